@@ -1,0 +1,81 @@
+#pragma once
+// The detector interface: an RGB-D frame and intrinsics in, ranked grasp rectangles out.
+// Nothing here knows about the simulator; the trial runner converts its frames into RgbdImage.
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "graspbench/detector/grasp_rect.hpp"
+
+namespace graspbench {
+
+/// Pinhole intrinsics of the image the detector sees (OpenCV convention: x right, y down, z forward).
+struct CameraIntrinsics {
+  int width = 640;
+  int height = 480;
+  double fx = 570.3;
+  double fy = 570.3;
+  double cx = 319.5;
+  double cy = 239.5;
+};
+
+/// One RGB-D observation.
+struct RgbdImage {
+  cv::Mat rgb;    ///< H×W CV_8UC3 in RGB channel order.
+  cv::Mat depth;  ///< H×W CV_32FC1, metres along the optical axis, 0 where missing.
+  CameraIntrinsics intrinsics;
+  /// H×W CV_16UC1 instance ids; only ground-truth detectors (the oracle) may read it. Empty when unknown.
+  cv::Mat mask;
+  /// Instance ids in `mask` that are graspable objects (the oracle's targets).
+  std::vector<int> object_ids;
+  /// Camera height above the support surface in metres, when known (lets depth detectors find the table).
+  std::optional<double> table_depth;
+};
+
+/// Options every detector may read; detector-specific keys go in `params`.
+struct DetectorConfig {
+  std::string model_path;                     ///< Model file for learned detectors; empty for baselines.
+  int threads = 0;                            ///< Intra-op threads; 0 = all cores.
+  unsigned long long seed = 0;                ///< For detectors that draw random numbers (the `random` baseline).
+  std::map<std::string, std::string> params;  ///< Free-form options ("key" -> "value").
+};
+
+class Detector {
+ public:
+  virtual ~Detector() = default;
+  /// Returns candidates ranked by descending confidence. Must not keep references to `image`.
+  virtual std::vector<GraspRect> detect(const RgbdImage& image) = 0;
+  /// Re-seeds per-trial randomness; deterministic detectors ignore it.
+  virtual void reseed(unsigned long long seed) {}
+  virtual std::string name() const = 0;
+  /// True for detectors that read ground truth (mask); reports label them as upper bounds.
+  virtual bool usesGroundTruth() const { return false; }
+};
+
+using DetectorFactory = std::function<std::unique_ptr<Detector>(const DetectorConfig&)>;
+
+/// Detectors register themselves by name (see `GRASPBENCH_REGISTER_DETECTOR`).
+class DetectorRegistry {
+ public:
+  static DetectorRegistry& instance();
+  void add(const std::string& name, const std::string& description, DetectorFactory factory);
+  /// Throws std::invalid_argument naming the unknown detector and the known ones.
+  std::unique_ptr<Detector> create(const std::string& name, const DetectorConfig& config) const;
+  bool contains(const std::string& name) const;
+  std::vector<std::pair<std::string, std::string>> list() const;  ///< (name, description), sorted.
+
+ private:
+  std::map<std::string, std::pair<std::string, DetectorFactory>> entries_;
+};
+
+/// Call once per detector from a function the registry's users call (static-library linking drops
+/// unreferenced self-registering objects, so registration is explicit: see registerBuiltinDetectors()).
+void registerBuiltinDetectors();
+
+}  // namespace graspbench

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Installs every Debian package graspbench needs to build, test and run.
+# Idempotent: when everything is present it only runs dpkg queries (well under a second).
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake pkg-config git
+  libbullet-dev libbullet-extras-dev
+  libeigen3-dev
+  libopencv-dev
+  libassimp-dev
+  libosmesa6-dev libgl-dev
+  libtorch-dev
+  libopenblas0-pthread
+  liburdfdom-dev
+  libyaml-cpp-dev
+  nlohmann-json3-dev
+  libcli11-dev
+  libgtest-dev libgmock-dev
+  libbenchmark-dev
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y --no-install-recommends "${missing[@]}"

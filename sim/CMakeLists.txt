@@ -1,0 +1,30 @@
+# graspbench_render: the pinhole camera, OSMesa off-screen rendering, sensor noise and frame files.
+# No Bullet; it draws whatever meshes and poses it is given.
+file(GLOB RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/render/*.cpp)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+graspbench_nonempty(RENDER_SOURCES)
+add_library(graspbench_render STATIC ${RENDER_SOURCES})
+target_include_directories(graspbench_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                             PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(graspbench_render SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(graspbench_render PUBLIC Eigen3::Eigen ${OpenCV_LIBS}
+                                        PRIVATE PkgConfig::OSMESA nlohmann_json::nlohmann_json)
+
+# graspbench_sim: scenes, assets, the Bullet world, the robot, kinematics and grasp execution.
+find_package(Bullet REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(assimp REQUIRED)
+file(GLOB SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+graspbench_nonempty(SIM_SOURCES)
+add_library(graspbench_sim STATIC ${SIM_SOURCES})
+target_include_directories(graspbench_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                          PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(graspbench_sim SYSTEM PUBLIC ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR} ${urdfdom_INCLUDE_DIRS})
+target_compile_definitions(graspbench_sim PUBLIC ${BULLET_DEFINITIONS})
+target_link_directories(graspbench_sim PUBLIC ${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS})
+target_link_libraries(graspbench_sim
+  PUBLIC graspbench_render Eigen3::Eigen yaml-cpp
+         BulletDynamics BulletCollision LinearMath HACD
+         ${urdfdom_LIBRARIES}
+  PRIVATE assimp::assimp nlohmann_json::nlohmann_json)

@@ -1,0 +1,26 @@
+// graspbench: the command-line program. Subcommands are defined in cli_*.cpp.
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include "cli.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"graspbench: physics-simulated benchmark for robotic grasp detection"};
+  app.set_version_flag("--version", GRASPBENCH_VERSION);
+  app.require_subcommand(1);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // CLI11 uses exit code 0 for --help; any real parse problem is a usage error (2).
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  } catch (const graspbench::cli::UsageError& e) {
+    std::cerr << "graspbench: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "graspbench: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
