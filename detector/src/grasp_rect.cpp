@@ -31,6 +31,23 @@ GraspRect GraspRect::fromCorners(const std::array<std::array<double, 2>, 4>& c) 
   return r;
 }
 
+std::array<std::array<double, 2>, 4> GraspRect::cornellCorners() const {
+  // Our order is [jaw1a, jaw1b, jaw2b, jaw2a] with 1->2 the opening; Cornell's starts one corner later.
+  const auto c = corners();
+  return {{c[1], c[2], c[3], c[0]}};
+}
+
+GraspRect GraspRect::fromCornellCorners(const std::array<std::array<double, 2>, 4>& p) {
+  return fromCorners({{p[3], p[0], p[1], p[2]}});
+}
+
+double normalizeAngle(double angle) {
+  double a = std::fmod(angle, std::numbers::pi);
+  if (a < 0) a += std::numbers::pi;
+  if (a >= std::numbers::pi) a -= std::numbers::pi;
+  return a;
+}
+
 double angleDifference(double a, double b) {
   double d = std::fmod(std::abs(a - b), std::numbers::pi);
   return std::min(d, std::numbers::pi - d);

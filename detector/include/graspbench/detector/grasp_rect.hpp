@@ -21,12 +21,24 @@ struct GraspRect {
   /// The four corners in order: the first two span the first jaw, the last two the second jaw.
   std::array<std::array<double, 2>, 4> corners() const;
   /// Builds a rectangle from four corners in the order `corners()` returns them
-  /// (Cornell order: corners 0-1 and 2-3 are the jaw edges, 1-2 is the opening).
+  /// (corners 0-1 and 2-3 are the jaw edges, 1-2 is the opening). This is NOT the order of
+  /// Cornell's files: use fromCornellCorners() for those.
   static GraspRect fromCorners(const std::array<std::array<double, 2>, 4>& corners);
+
+  /// The four corners in the order of Cornell's `cpos`/`cneg` files (x, y in pixels): edge 0→1 is the
+  /// jaw opening (it spans `width` along `angle`), edge 1→2 is a jaw (finger pad) edge. This is the
+  /// reading of the public GG-CNN / GR-ConvNet loaders (their `length` is |p1 − p0|).
+  std::array<std::array<double, 2>, 4> cornellCorners() const;
+  /// Inverse of cornellCorners(): width = |p1 − p0|, height = |p2 − p1|, angle = direction of p0→p1
+  /// (image axes, y down), centre = mean of the four points. Confidence is left at 0.
+  static GraspRect fromCornellCorners(const std::array<std::array<double, 2>, 4>& corners);
 };
 
 /// Angle difference in radians between two closing directions, modulo pi, in [0, pi/2].
 double angleDifference(double a, double b);
+
+/// Angle normalised into [0, pi) (closing directions are equivalent modulo pi).
+double normalizeAngle(double angle);
 
 /// Sorts by descending confidence; ties keep their order.
 void sortByConfidence(std::vector<GraspRect>& grasps);
