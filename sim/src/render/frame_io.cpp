@@ -1,0 +1,200 @@
+#include "graspbench/sim/frame_io.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <set>
+#include <stdexcept>
+
+namespace graspbench::sim {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr const char* kConvention =
+    "pinhole, no distortion; pixel (u, v) centre at integers, u right, v down; camera frame x right, y down, "
+    "z forward; depth in metres along z; world_from_camera maps camera-frame points to the world, row-major";
+constexpr double kDepthPngScale = 0.001;  // metres per depth.png unit
+
+[[noreturn]] void badKey(const std::string& source, const std::string& key, const std::string& expected,
+                         const nlohmann::json& got) {
+  throw std::invalid_argument(source + ": " + key + ": expected " + expected + ", got " + got.dump());
+}
+
+double number(const nlohmann::json& j, const std::string& source, const std::string& key) {
+  if (!j.contains(key)) throw std::invalid_argument(source + ": " + key + ": missing");
+  const nlohmann::json& v = j.at(key);
+  if (!v.is_number()) badKey(source, key, "a number", v);
+  return v.get<double>();
+}
+
+int integer(const nlohmann::json& j, const std::string& source, const std::string& key) {
+  if (!j.contains(key)) throw std::invalid_argument(source + ": " + key + ": missing");
+  const nlohmann::json& v = j.at(key);
+  if (!v.is_number_integer()) badKey(source, key, "an integer", v);
+  return v.get<int>();
+}
+
+void writeImage(const fs::path& path, const cv::Mat& image) {
+  bool ok = false;
+  try {
+    ok = cv::imwrite(path.string(), image);
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error(path.string() + ": cannot write: " + e.what());
+  }
+  if (!ok) throw std::runtime_error(path.string() + ": cannot write");
+}
+
+cv::Mat readImage(const fs::path& path, int flags, int expected_type, const PinholeCamera& camera) {
+  if (!fs::exists(path)) throw std::runtime_error(path.string() + ": missing");
+  cv::Mat image = cv::imread(path.string(), flags);
+  if (image.empty()) throw std::runtime_error(path.string() + ": not a readable image");
+  if (image.type() != expected_type)
+    throw std::runtime_error(path.string() + ": unexpected pixel type (OpenCV type " + std::to_string(image.type()) +
+                             ", expected " + std::to_string(expected_type) + ")");
+  if (image.cols != camera.width || image.rows != camera.height)
+    throw std::runtime_error(path.string() + ": size " + std::to_string(image.cols) + "x" +
+                             std::to_string(image.rows) + " differs from camera.json's " +
+                             std::to_string(camera.width) + "x" + std::to_string(camera.height));
+  return image;
+}
+
+void checkImage(const cv::Mat& image, int type, const PinholeCamera& camera, const char* name) {
+  if (image.type() != type || image.cols != camera.width || image.rows != camera.height)
+    throw std::invalid_argument(std::string("writeFrameSet: frame.") + name + ": expected " +
+                                std::to_string(camera.width) + "x" + std::to_string(camera.height) +
+                                " of OpenCV type " + std::to_string(type) + ", got " + std::to_string(image.cols) +
+                                "x" + std::to_string(image.rows) + " of type " + std::to_string(image.type()));
+}
+
+}  // namespace
+
+nlohmann::json cameraToJson(const PinholeCamera& c) {
+  nlohmann::json pose = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int k = 0; k < 4; ++k) row.push_back(c.world_from_camera.matrix()(r, k));
+    pose.push_back(row);
+  }
+  return {{"width", c.width},   {"height", c.height}, {"fx", c.fx},         {"fy", c.fy},
+          {"cx", c.cx},         {"cy", c.cy},         {"near_m", c.near_m}, {"far_m", c.far_m},
+          {"world_from_camera", pose}, {"depth_png_scale_m", kDepthPngScale}, {"convention", kConvention}};
+}
+
+PinholeCamera cameraFromJson(const nlohmann::json& j, const std::string& source) {
+  if (!j.is_object()) badKey(source, "(top level)", "an object", j);
+  static const std::set<std::string> known = {"width", "height", "fx", "fy", "cx", "cy", "near_m", "far_m",
+                                              "world_from_camera", "depth_png_scale_m", "convention"};
+  for (const auto& [key, value] : j.items())
+    if (!known.count(key)) throw std::invalid_argument(source + ": " + key + ": unknown key");
+  PinholeCamera c;
+  c.width = integer(j, source, "width");
+  c.height = integer(j, source, "height");
+  c.fx = number(j, source, "fx");
+  c.fy = number(j, source, "fy");
+  c.cx = number(j, source, "cx");
+  c.cy = number(j, source, "cy");
+  if (j.contains("near_m")) c.near_m = number(j, source, "near_m");
+  if (j.contains("far_m")) c.far_m = number(j, source, "far_m");
+  if (j.contains("depth_png_scale_m")) {
+    const double scale = number(j, source, "depth_png_scale_m");
+    if (scale != kDepthPngScale) badKey(source, "depth_png_scale_m", "0.001", j.at("depth_png_scale_m"));
+  }
+  if (j.contains("world_from_camera")) {
+    const nlohmann::json& m = j.at("world_from_camera");
+    if (!m.is_array() || m.size() != 4) badKey(source, "world_from_camera", "4 rows of 4 numbers", m);
+    Eigen::Matrix4d pose;
+    for (int r = 0; r < 4; ++r) {
+      const nlohmann::json& row = m.at(r);
+      if (!row.is_array() || row.size() != 4)
+        badKey(source, "world_from_camera[" + std::to_string(r) + "]", "4 numbers", row);
+      for (int k = 0; k < 4; ++k) {
+        if (!row.at(k).is_number())
+          badKey(source, "world_from_camera[" + std::to_string(r) + "][" + std::to_string(k) + "]", "a number",
+                 row.at(k));
+        pose(r, k) = row.at(k).get<double>();
+      }
+    }
+    c.world_from_camera.matrix() = pose;
+  }
+  try {
+    c.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(source + ": " + e.what());
+  }
+  return c;
+}
+
+cv::Mat depthPreview(const cv::Mat& depth_m) {
+  const cv::Mat valid = depth_m > 0.f;
+  double lo = 0, hi = 0;
+  cv::minMaxLoc(depth_m, &lo, &hi, nullptr, nullptr, valid);
+  cv::Mat scaled;
+  // Near → 255 (red in TURBO), far → 0 (blue).
+  const double span = hi > lo ? hi - lo : 1.0;
+  depth_m.convertTo(scaled, CV_8UC1, -255.0 / span, 255.0 * hi / span);
+  cv::Mat preview;
+  cv::applyColorMap(scaled, preview, cv::COLORMAP_TURBO);
+  preview.setTo(cv::Scalar::all(0), ~valid);
+  return preview;
+}
+
+void writeFrameSet(const std::string& dir, const Frame& frame) {
+  frame.camera.validate();
+  checkImage(frame.rgb, CV_8UC3, frame.camera, "rgb");
+  checkImage(frame.depth, CV_32FC1, frame.camera, "depth");
+  if (!frame.mask.empty()) checkImage(frame.mask, CV_16UC1, frame.camera, "mask");
+  const fs::path root(dir);
+  std::error_code ec;
+  fs::create_directories(root, ec);
+  if (ec) throw std::runtime_error(dir + ": cannot create folder: " + ec.message());
+
+  cv::Mat bgr;
+  cv::cvtColor(frame.rgb, bgr, cv::COLOR_RGB2BGR);
+  writeImage(root / "rgb.png", bgr);
+  cv::Mat depth_mm;
+  // convertTo rounds to nearest and saturates to [0, 65535]; NaN or negative become 0.
+  frame.depth.convertTo(depth_mm, CV_16UC1, 1.0 / kDepthPngScale);
+  writeImage(root / "depth.png", depth_mm);
+  writeImage(root / "depth.tiff", frame.depth);
+  if (!frame.mask.empty()) writeImage(root / "mask.png", frame.mask);
+  writeImage(root / "depth_preview.png", depthPreview(frame.depth));
+
+  const fs::path json_path = root / "camera.json";
+  std::ofstream out(json_path);
+  out << cameraToJson(frame.camera).dump(2) << "\n";
+  out.close();
+  if (!out) throw std::runtime_error(json_path.string() + ": cannot write");
+}
+
+Frame readFrameSet(const std::string& dir) {
+  const fs::path root(dir);
+  const fs::path json_path = root / "camera.json";
+  std::ifstream in(json_path);
+  if (!in) throw std::runtime_error(json_path.string() + ": missing or unreadable");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::runtime_error(json_path.string() + ": not valid JSON: " + e.what());
+  }
+  Frame frame;
+  frame.camera = cameraFromJson(j, json_path.string());
+  const cv::Mat bgr = readImage(root / "rgb.png", cv::IMREAD_COLOR, CV_8UC3, frame.camera);
+  cv::cvtColor(bgr, frame.rgb, cv::COLOR_BGR2RGB);
+  if (fs::exists(root / "depth.tiff")) {
+    frame.depth = readImage(root / "depth.tiff", cv::IMREAD_UNCHANGED, CV_32FC1, frame.camera);
+  } else if (fs::exists(root / "depth.png")) {
+    const cv::Mat mm = readImage(root / "depth.png", cv::IMREAD_UNCHANGED, CV_16UC1, frame.camera);
+    mm.convertTo(frame.depth, CV_32FC1, kDepthPngScale);
+  } else {
+    throw std::runtime_error((root / "depth.tiff").string() + " and " + (root / "depth.png").string() +
+                             ": both missing");
+  }
+  if (fs::exists(root / "mask.png"))
+    frame.mask = readImage(root / "mask.png", cv::IMREAD_UNCHANGED, CV_16UC1, frame.camera);
+  return frame;
+}
+
+}  // namespace graspbench::sim

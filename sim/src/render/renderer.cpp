@@ -1,0 +1,495 @@
+// OSMesa off-screen renderer: one framebuffer object with an RGBA8 colour attachment, an R16UI instance-id
+// attachment and a 32-bit float depth buffer, all written in one geometry pass.
+#include "graspbench/sim/renderer.hpp"
+
+#include <GL/osmesa.h>  // includes GL/gl.h and GL/glext.h (types, enums and PFNGL...PROC typedefs)
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace graspbench::sim {
+namespace {
+
+// GL 1.0/1.1 entry points have no PFN typedefs in glext.h; their prototypes in gl.h give the types.
+using PfnViewport = decltype(&::glViewport);
+using PfnEnable = decltype(&::glEnable);
+using PfnDisable = decltype(&::glDisable);
+using PfnDepthFunc = decltype(&::glDepthFunc);
+using PfnFrontFace = decltype(&::glFrontFace);
+using PfnCullFace = decltype(&::glCullFace);
+using PfnReadPixels = decltype(&::glReadPixels);
+using PfnPixelStorei = decltype(&::glPixelStorei);
+using PfnReadBuffer = decltype(&::glReadBuffer);
+using PfnGetString = decltype(&::glGetString);
+using PfnGetError = decltype(&::glGetError);
+using PfnDrawElements = decltype(&::glDrawElements);
+using PfnGenTextures = decltype(&::glGenTextures);
+using PfnBindTexture = decltype(&::glBindTexture);
+using PfnTexImage2D = decltype(&::glTexImage2D);
+using PfnTexParameteri = decltype(&::glTexParameteri);
+using PfnDeleteTextures = decltype(&::glDeleteTextures);
+using PfnFinish = decltype(&::glFinish);
+
+// Every GL function the renderer calls, loaded through OSMesaGetProcAddress so that calls reach OSMesa's
+// dispatch even if another libGL (GLVND/GLX) is loaded into the process.
+#define GRASPBENCH_GL_FUNCTIONS(X)                                    \
+  X(PfnViewport, Viewport)                                            \
+  X(PfnEnable, Enable)                                                \
+  X(PfnDisable, Disable)                                              \
+  X(PfnDepthFunc, DepthFunc)                                          \
+  X(PfnFrontFace, FrontFace)                                          \
+  X(PfnCullFace, CullFace)                                            \
+  X(PfnReadPixels, ReadPixels)                                        \
+  X(PfnPixelStorei, PixelStorei)                                      \
+  X(PfnReadBuffer, ReadBuffer)                                        \
+  X(PfnGetString, GetString)                                          \
+  X(PfnGetError, GetError)                                            \
+  X(PfnDrawElements, DrawElements)                                    \
+  X(PfnGenTextures, GenTextures)                                      \
+  X(PfnBindTexture, BindTexture)                                      \
+  X(PfnTexImage2D, TexImage2D)                                        \
+  X(PfnTexParameteri, TexParameteri)                                  \
+  X(PfnDeleteTextures, DeleteTextures)                                \
+  X(PfnFinish, Finish)                                                \
+  X(PFNGLACTIVETEXTUREPROC, ActiveTexture)                            \
+  X(PFNGLGENERATEMIPMAPPROC, GenerateMipmap)                          \
+  X(PFNGLDRAWBUFFERSPROC, DrawBuffers)                                \
+  X(PFNGLCLEARBUFFERFVPROC, ClearBufferfv)                            \
+  X(PFNGLCLEARBUFFERUIVPROC, ClearBufferuiv)                          \
+  X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers)                        \
+  X(PFNGLBINDFRAMEBUFFERPROC, BindFramebuffer)                        \
+  X(PFNGLDELETEFRAMEBUFFERSPROC, DeleteFramebuffers)                  \
+  X(PFNGLFRAMEBUFFERRENDERBUFFERPROC, FramebufferRenderbuffer)        \
+  X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, CheckFramebufferStatus)          \
+  X(PFNGLGENRENDERBUFFERSPROC, GenRenderbuffers)                      \
+  X(PFNGLBINDRENDERBUFFERPROC, BindRenderbuffer)                      \
+  X(PFNGLRENDERBUFFERSTORAGEPROC, RenderbufferStorage)                \
+  X(PFNGLDELETERENDERBUFFERSPROC, DeleteRenderbuffers)                \
+  X(PFNGLCREATESHADERPROC, CreateShader)                              \
+  X(PFNGLSHADERSOURCEPROC, ShaderSource)                              \
+  X(PFNGLCOMPILESHADERPROC, CompileShader)                            \
+  X(PFNGLGETSHADERIVPROC, GetShaderiv)                                \
+  X(PFNGLGETSHADERINFOLOGPROC, GetShaderInfoLog)                      \
+  X(PFNGLDELETESHADERPROC, DeleteShader)                              \
+  X(PFNGLCREATEPROGRAMPROC, CreateProgram)                            \
+  X(PFNGLATTACHSHADERPROC, AttachShader)                              \
+  X(PFNGLLINKPROGRAMPROC, LinkProgram)                                \
+  X(PFNGLGETPROGRAMIVPROC, GetProgramiv)                              \
+  X(PFNGLGETPROGRAMINFOLOGPROC, GetProgramInfoLog)                    \
+  X(PFNGLDELETEPROGRAMPROC, DeleteProgram)                            \
+  X(PFNGLUSEPROGRAMPROC, UseProgram)                                  \
+  X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)                  \
+  X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)                      \
+  X(PFNGLUNIFORMMATRIX3FVPROC, UniformMatrix3fv)                      \
+  X(PFNGLUNIFORM4FVPROC, Uniform4fv)                                  \
+  X(PFNGLUNIFORM3FVPROC, Uniform3fv)                                  \
+  X(PFNGLUNIFORM1UIPROC, Uniform1ui)                                  \
+  X(PFNGLUNIFORM1IPROC, Uniform1i)                                    \
+  X(PFNGLUNIFORM1FPROC, Uniform1f)                                    \
+  X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                        \
+  X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                        \
+  X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays)                  \
+  X(PFNGLGENBUFFERSPROC, GenBuffers)                                  \
+  X(PFNGLBINDBUFFERPROC, BindBuffer)                                  \
+  X(PFNGLBUFFERDATAPROC, BufferData)                                  \
+  X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                            \
+  X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)                \
+  X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)        \
+  X(PFNGLVERTEXATTRIB3FPROC, VertexAttrib3f)                          \
+  X(PFNGLVERTEXATTRIB2FPROC, VertexAttrib2f)
+
+struct Gl {
+#define GRASPBENCH_GL_MEMBER(type, name) type name = nullptr;
+  GRASPBENCH_GL_FUNCTIONS(GRASPBENCH_GL_MEMBER)
+#undef GRASPBENCH_GL_MEMBER
+
+  void load() {
+#define GRASPBENCH_GL_LOAD(type, name)                                                        \
+  name = reinterpret_cast<type>(OSMesaGetProcAddress("gl" #name));                             \
+  if (name == nullptr) throw std::runtime_error("renderer: OSMesaGetProcAddress(\"gl" #name "\") failed");
+    GRASPBENCH_GL_FUNCTIONS(GRASPBENCH_GL_LOAD)
+#undef GRASPBENCH_GL_LOAD
+  }
+};
+
+constexpr const char* kVertexShader = R"(#version 330 core
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec2 a_uv;
+uniform mat4 u_clip_from_mesh;
+uniform mat4 u_camera_from_mesh;
+uniform mat3 u_normal_matrix;
+out vec3 v_position;
+out vec3 v_normal;
+out vec2 v_uv;
+void main() {
+  v_position = (u_camera_from_mesh * vec4(a_position, 1.0)).xyz;
+  v_normal = u_normal_matrix * a_normal;
+  v_uv = a_uv;
+  gl_Position = u_clip_from_mesh * vec4(a_position, 1.0);
+}
+)";
+
+constexpr const char* kFragmentShader = R"(#version 330 core
+in vec3 v_position;
+in vec3 v_normal;
+in vec2 v_uv;
+uniform vec4 u_color;
+uniform bool u_flat;
+uniform bool u_textured;
+uniform sampler2D u_texture;
+uniform vec3 u_light;
+uniform float u_ambient;
+uniform float u_diffuse;
+uniform uint u_instance;
+layout(location = 0) out vec4 o_color;
+layout(location = 1) out uint o_instance;
+void main() {
+  vec3 n = u_flat ? cross(dFdx(v_position), dFdy(v_position)) : v_normal;
+  float len = length(n);
+  n = len > 1e-20 ? n / len : -normalize(v_position);
+  if (dot(n, v_position) > 0.0) n = -n;  // two-sided: light the side that faces the camera
+  // Texture rows are uploaded top row first, so OBJ-style v (0 at the bottom) is flipped here.
+  vec3 albedo = u_textured ? texture(u_texture, vec2(v_uv.x, 1.0 - v_uv.y)).rgb : u_color.rgb;
+  float shade = u_ambient + u_diffuse * max(dot(n, u_light), 0.0);
+  o_color = vec4(clamp(albedo * shade, 0.0, 1.0), 1.0);
+  o_instance = u_instance;
+}
+)";
+
+struct GpuMesh {
+  GLuint vao = 0;
+  GLuint buffers[4] = {0, 0, 0, 0};  // positions, normals, texcoords, indices
+  GLuint texture = 0;
+  GLsizei index_count = 0;
+  bool flat = true;
+  bool textured = false;
+  Eigen::Vector4f color;
+};
+
+}  // namespace
+
+struct Renderer::Impl {
+  OSMesaContext context = nullptr;
+  std::vector<unsigned char> default_buffer;  // OSMesa needs a bound buffer; drawing goes to the FBO
+  Gl gl;
+  GLuint framebuffer = 0;
+  GLuint renderbuffers[3] = {0, 0, 0};  // colour, instance id, depth
+  GLuint program = 0;
+  struct {
+    GLint clip_from_mesh, camera_from_mesh, normal_matrix, color, flat, textured, texture, light, ambient,
+        diffuse, instance;
+  } uniform{};
+  std::vector<GpuMesh> meshes;
+  int width = 0, height = 0;
+
+  void makeCurrent() {
+    if (!OSMesaMakeCurrent(context, default_buffer.data(), GL_UNSIGNED_BYTE, width, height))
+      throw std::runtime_error("renderer: OSMesaMakeCurrent failed");
+  }
+
+  void checkGl(const char* what) {
+    const GLenum e = gl.GetError();
+    if (e != GL_NO_ERROR) {
+      std::ostringstream s;
+      s << "renderer: OpenGL error 0x" << std::hex << e << " after " << what;
+      throw std::runtime_error(s.str());
+    }
+  }
+
+  GLuint compile(GLenum type, const char* source) {
+    const GLuint shader = gl.CreateShader(type);
+    gl.ShaderSource(shader, 1, &source, nullptr);
+    gl.CompileShader(shader);
+    GLint ok = 0;
+    gl.GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+      char log[2048] = {0};
+      gl.GetShaderInfoLog(shader, sizeof log, nullptr, log);
+      gl.DeleteShader(shader);
+      throw std::runtime_error(std::string("renderer: shader compilation failed: ") + log);
+    }
+    return shader;
+  }
+
+  void buildProgram() {
+    const GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader);
+    const GLuint fs = compile(GL_FRAGMENT_SHADER, kFragmentShader);
+    program = gl.CreateProgram();
+    gl.AttachShader(program, vs);
+    gl.AttachShader(program, fs);
+    gl.LinkProgram(program);
+    gl.DeleteShader(vs);
+    gl.DeleteShader(fs);
+    GLint ok = 0;
+    gl.GetProgramiv(program, GL_LINK_STATUS, &ok);
+    if (!ok) {
+      char log[2048] = {0};
+      gl.GetProgramInfoLog(program, sizeof log, nullptr, log);
+      throw std::runtime_error(std::string("renderer: shader link failed: ") + log);
+    }
+    auto loc = [&](const char* name) { return gl.GetUniformLocation(program, name); };
+    uniform.clip_from_mesh = loc("u_clip_from_mesh");
+    uniform.camera_from_mesh = loc("u_camera_from_mesh");
+    uniform.normal_matrix = loc("u_normal_matrix");
+    uniform.color = loc("u_color");
+    uniform.flat = loc("u_flat");
+    uniform.textured = loc("u_textured");
+    uniform.texture = loc("u_texture");
+    uniform.light = loc("u_light");
+    uniform.ambient = loc("u_ambient");
+    uniform.diffuse = loc("u_diffuse");
+    uniform.instance = loc("u_instance");
+  }
+
+  void buildFramebuffer() {
+    gl.GenFramebuffers(1, &framebuffer);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+    gl.GenRenderbuffers(3, renderbuffers);
+    const GLenum formats[3] = {GL_RGBA8, GL_R16UI, GL_DEPTH_COMPONENT32F};
+    const GLenum attachments[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_DEPTH_ATTACHMENT};
+    for (int i = 0; i < 3; ++i) {
+      gl.BindRenderbuffer(GL_RENDERBUFFER, renderbuffers[i]);
+      gl.RenderbufferStorage(GL_RENDERBUFFER, formats[i], width, height);
+      gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, attachments[i], GL_RENDERBUFFER, renderbuffers[i]);
+    }
+    const GLenum status = gl.CheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE) {
+      std::ostringstream s;
+      s << "renderer: framebuffer incomplete (status 0x" << std::hex << status << ")";
+      throw std::runtime_error(s.str());
+    }
+    const GLenum draw[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    gl.DrawBuffers(2, draw);
+    checkGl("framebuffer setup");
+  }
+};
+
+Renderer::Renderer(const RendererOptions& options) : options_(options), impl_(std::make_unique<Impl>()) {
+  if (options.width <= 0 || options.height <= 0) {
+    std::ostringstream s;
+    s << "renderer: width and height: expected > 0, got " << options.width << " x " << options.height;
+    throw std::invalid_argument(s.str());
+  }
+  if (!options.light_direction_camera.allFinite() || options.light_direction_camera.norm() < 1e-9f)
+    throw std::invalid_argument("renderer: light_direction_camera: expected a finite non-zero vector");
+  Impl& m = *impl_;
+  m.width = options.width;
+  m.height = options.height;
+  const int attribs[] = {OSMESA_FORMAT,        OSMESA_RGBA,         OSMESA_DEPTH_BITS, 0,
+                         OSMESA_STENCIL_BITS,  0,                   OSMESA_ACCUM_BITS, 0,
+                         OSMESA_PROFILE,       OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 3,
+                         OSMESA_CONTEXT_MINOR_VERSION, 3,           0};
+  m.context = OSMesaCreateContextAttribs(attribs, nullptr);
+  if (m.context == nullptr)
+    throw std::runtime_error("renderer: OSMesaCreateContextAttribs failed to create an OpenGL 3.3 core context");
+  m.default_buffer.assign(static_cast<size_t>(m.width) * m.height * 4, 0);
+  try {
+    m.makeCurrent();
+    m.gl.load();
+    m.gl.GetError();  // clear any error left by context creation
+    m.buildFramebuffer();
+    m.buildProgram();
+    m.gl.Enable(GL_DEPTH_TEST);
+    m.gl.DepthFunc(GL_LESS);
+    // glProjection() keeps image rows top-down in window space, which mirrors the winding: fronts are clockwise.
+    m.gl.FrontFace(GL_CW);
+    m.gl.CullFace(GL_BACK);
+    if (options.cull_back_faces) m.gl.Enable(GL_CULL_FACE);
+    m.gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    m.gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    m.gl.Viewport(0, 0, m.width, m.height);
+    m.checkGl("context setup");
+  } catch (...) {
+    OSMesaDestroyContext(m.context);
+    throw;
+  }
+}
+
+Renderer::~Renderer() {
+  Impl& m = *impl_;
+  if (m.context == nullptr) return;
+  if (OSMesaMakeCurrent(m.context, m.default_buffer.data(), GL_UNSIGNED_BYTE, m.width, m.height)) {
+    for (GpuMesh& g : m.meshes) {
+      m.gl.DeleteVertexArrays(1, &g.vao);
+      m.gl.DeleteBuffers(4, g.buffers);
+      if (g.texture) m.gl.DeleteTextures(1, &g.texture);
+    }
+    m.gl.DeleteProgram(m.program);
+    m.gl.DeleteRenderbuffers(3, m.renderbuffers);
+    m.gl.DeleteFramebuffers(1, &m.framebuffer);
+  }
+  OSMesaDestroyContext(m.context);
+}
+
+int Renderer::meshCount() const { return static_cast<int>(impl_->meshes.size()); }
+
+std::string Renderer::glInfo() const {
+  impl_->makeCurrent();
+  auto str = [&](GLenum name) {
+    const GLubyte* s = impl_->gl.GetString(name);
+    return s ? std::string(reinterpret_cast<const char*>(s)) : std::string("?");
+  };
+  return str(GL_RENDERER) + " / " + str(GL_VERSION);
+}
+
+MeshId Renderer::addMesh(const RenderMesh& mesh) {
+  const size_t n = mesh.positions.size();
+  auto bad = [&](const std::string& what) {
+    throw std::invalid_argument("renderer: addMesh (mesh " + std::to_string(impl_->meshes.size()) + "): " + what);
+  };
+  if (mesh.indices.size() % 3 != 0)
+    bad("indices: expected a multiple of 3, got " + std::to_string(mesh.indices.size()));
+  for (size_t i = 0; i < mesh.indices.size(); ++i)
+    if (mesh.indices[i] >= n)
+      bad("indices[" + std::to_string(i) + "]: expected < " + std::to_string(n) + " (vertex count), got " +
+          std::to_string(mesh.indices[i]));
+  for (size_t i = 0; i < n; ++i)
+    if (!mesh.positions[i].allFinite()) bad("positions[" + std::to_string(i) + "]: not finite");
+  if (!mesh.normals.empty() && mesh.normals.size() != n)
+    bad("normals: expected 0 or " + std::to_string(n) + " entries, got " + std::to_string(mesh.normals.size()));
+  if (!mesh.texcoords.empty() && mesh.texcoords.size() != n)
+    bad("texcoords: expected 0 or " + std::to_string(n) + " entries, got " +
+        std::to_string(mesh.texcoords.size()));
+  if (!mesh.texture.empty() && mesh.texture.type() != CV_8UC3)
+    bad("texture: expected CV_8UC3 (RGB), got OpenCV type " + std::to_string(mesh.texture.type()));
+  if (!mesh.texture.empty() && mesh.texcoords.empty()) bad("texture given without texcoords");
+  if (!mesh.color.allFinite()) bad("color: not finite");
+
+  Impl& m = *impl_;
+  m.makeCurrent();
+  Gl& gl = m.gl;
+  GpuMesh g;
+  g.flat = mesh.normals.empty();
+  g.textured = !mesh.texture.empty();
+  g.color = mesh.color;
+  g.index_count = static_cast<GLsizei>(mesh.indices.size());
+  gl.GenVertexArrays(1, &g.vao);
+  gl.BindVertexArray(g.vao);
+  gl.GenBuffers(4, g.buffers);
+  // Eigen::Vector3f / Vector2f are plain packed floats, so the std::vectors upload as they are.
+  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float) && sizeof(Eigen::Vector2f) == 2 * sizeof(float));
+  gl.BindBuffer(GL_ARRAY_BUFFER, g.buffers[0]);
+  gl.BufferData(GL_ARRAY_BUFFER, n * sizeof(Eigen::Vector3f), mesh.positions.data(), GL_STATIC_DRAW);
+  gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  gl.EnableVertexAttribArray(0);
+  if (!g.flat) {
+    gl.BindBuffer(GL_ARRAY_BUFFER, g.buffers[1]);
+    gl.BufferData(GL_ARRAY_BUFFER, n * sizeof(Eigen::Vector3f), mesh.normals.data(), GL_STATIC_DRAW);
+    gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+    gl.EnableVertexAttribArray(1);
+  }
+  if (!mesh.texcoords.empty()) {
+    gl.BindBuffer(GL_ARRAY_BUFFER, g.buffers[2]);
+    gl.BufferData(GL_ARRAY_BUFFER, n * sizeof(Eigen::Vector2f), mesh.texcoords.data(), GL_STATIC_DRAW);
+    gl.VertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
+    gl.EnableVertexAttribArray(2);
+  }
+  gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.buffers[3]);
+  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, mesh.indices.size() * sizeof(uint32_t), mesh.indices.data(),
+                GL_STATIC_DRAW);
+  gl.BindVertexArray(0);
+  if (g.textured) {
+    const cv::Mat tex = mesh.texture.isContinuous() ? mesh.texture : mesh.texture.clone();
+    gl.GenTextures(1, &g.texture);
+    gl.ActiveTexture(GL_TEXTURE0);
+    gl.BindTexture(GL_TEXTURE_2D, g.texture);
+    gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, tex.cols, tex.rows, 0, GL_RGB, GL_UNSIGNED_BYTE, tex.data);
+    gl.GenerateMipmap(GL_TEXTURE_2D);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+    gl.BindTexture(GL_TEXTURE_2D, 0);
+  }
+  m.checkGl("mesh upload");
+  m.meshes.push_back(g);
+  return static_cast<MeshId>(m.meshes.size() - 1);
+}
+
+Frame Renderer::render(const PinholeCamera& camera, const std::vector<DrawItem>& items) {
+  camera.validate();
+  Impl& m = *impl_;
+  if (camera.width != m.width || camera.height != m.height) {
+    std::ostringstream s;
+    s << "renderer: camera size " << camera.width << " x " << camera.height << " differs from the renderer's "
+      << m.width << " x " << m.height;
+    throw std::invalid_argument(s.str());
+  }
+  for (size_t i = 0; i < items.size(); ++i) {
+    if (items[i].mesh < 0 || items[i].mesh >= static_cast<int>(m.meshes.size())) {
+      throw std::invalid_argument("renderer: items[" + std::to_string(i) + "].mesh: expected an id in [0, " +
+                                  std::to_string(m.meshes.size()) + "), got " + std::to_string(items[i].mesh));
+    }
+    if (!items[i].world_from_mesh.matrix().allFinite() || !items[i].scale.allFinite())
+      throw std::invalid_argument("renderer: items[" + std::to_string(i) + "]: pose or scale not finite");
+  }
+
+  m.makeCurrent();
+  Gl& gl = m.gl;
+  gl.BindFramebuffer(GL_FRAMEBUFFER, m.framebuffer);
+  gl.Viewport(0, 0, m.width, m.height);
+  const float background[4] = {options_.background.x(), options_.background.y(), options_.background.z(), 1.f};
+  const GLuint zero_id[4] = {0, 0, 0, 0};
+  const float far_depth = 1.f;
+  gl.ClearBufferfv(GL_COLOR, 0, background);
+  gl.ClearBufferuiv(GL_COLOR, 1, zero_id);
+  gl.ClearBufferfv(GL_DEPTH, 0, &far_depth);
+
+  gl.UseProgram(m.program);
+  const Eigen::Vector3f light = options_.light_direction_camera.normalized();
+  gl.Uniform3fv(m.uniform.light, 1, light.data());
+  gl.Uniform1f(m.uniform.ambient, options_.ambient);
+  gl.Uniform1f(m.uniform.diffuse, options_.diffuse);
+  gl.Uniform1i(m.uniform.texture, 0);
+  gl.ActiveTexture(GL_TEXTURE0);
+
+  const Eigen::Matrix4d clip_from_camera = camera.glProjection().cast<double>();
+  const Eigen::Isometry3d camera_from_world = camera.world_from_camera.inverse(Eigen::Isometry);
+  for (const DrawItem& item : items) {
+    const GpuMesh& g = m.meshes[item.mesh];
+    if (g.index_count == 0) continue;
+    // Composed in double, handed to GL in float.
+    const Eigen::Matrix4d camera_from_mesh =
+        (camera_from_world * item.world_from_mesh).matrix() * Eigen::Affine3d(item.scale.asDiagonal()).matrix();
+    const Eigen::Matrix4f mv = camera_from_mesh.cast<float>();
+    const Eigen::Matrix4f mvp = (clip_from_camera * camera_from_mesh).cast<float>();
+    const Eigen::Matrix3f normal_matrix =
+        camera_from_mesh.topLeftCorner<3, 3>().inverse().transpose().cast<float>();
+    gl.UniformMatrix4fv(m.uniform.clip_from_mesh, 1, GL_FALSE, mvp.data());  // Eigen is column-major, as GL
+    gl.UniformMatrix4fv(m.uniform.camera_from_mesh, 1, GL_FALSE, mv.data());
+    gl.UniformMatrix3fv(m.uniform.normal_matrix, 1, GL_FALSE, normal_matrix.data());
+    gl.Uniform4fv(m.uniform.color, 1, g.color.data());
+    gl.Uniform1i(m.uniform.flat, g.flat ? 1 : 0);
+    gl.Uniform1i(m.uniform.textured, g.textured ? 1 : 0);
+    gl.Uniform1ui(m.uniform.instance, item.instance_id);
+    gl.BindTexture(GL_TEXTURE_2D, g.textured ? g.texture : 0);
+    gl.BindVertexArray(g.vao);
+    gl.DrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
+  }
+  gl.BindVertexArray(0);
+
+  Frame frame;
+  frame.camera = camera;
+  frame.rgb.create(m.height, m.width, CV_8UC3);
+  frame.mask.create(m.height, m.width, CV_16UC1);
+  frame.depth.create(m.height, m.width, CV_32FC1);
+  // Window row r is image row r (see PinholeCamera::glProjection), so the read-back needs no flip.
+  gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+  gl.ReadPixels(0, 0, m.width, m.height, GL_RGB, GL_UNSIGNED_BYTE, frame.rgb.data);
+  gl.ReadBuffer(GL_COLOR_ATTACHMENT1);
+  gl.ReadPixels(0, 0, m.width, m.height, GL_RED_INTEGER, GL_UNSIGNED_SHORT, frame.mask.data);
+  gl.ReadPixels(0, 0, m.width, m.height, GL_DEPTH_COMPONENT, GL_FLOAT, frame.depth.data);
+  m.checkGl("render");
+
+  // Same formula as PinholeCamera::depthFromWindow, inlined for speed; cleared pixels (d = 1) become 0.
+  const double n = camera.near_m, f = camera.far_m, nf = n * f, span = f - n;
+  float* d = frame.depth.ptr<float>();
+  const size_t count = frame.depth.total();
+  for (size_t i = 0; i < count; ++i) d[i] = d[i] < 1.f ? static_cast<float>(nf / (f - d[i] * span)) : 0.f;
+  return frame;
+}
+
+}  // namespace graspbench::sim
