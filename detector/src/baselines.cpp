@@ -1,0 +1,457 @@
+#include "graspbench/detector/baselines.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <numbers>
+#include <set>
+#include <stdexcept>
+
+#include <Eigen/Dense>
+#include <opencv2/imgproc.hpp>
+
+#include "params.hpp"
+
+namespace graspbench {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// Metres spanned by one pixel step along direction (c, s) at depth z (a fronto-parallel approximation).
+double metresPerPixel(const CameraIntrinsics& k, double z, double c, double s) {
+  return z * std::hypot(c / k.fx, s / k.fy);
+}
+
+bool inside(const cv::Mat& m, int u, int v) { return u >= 0 && v >= 0 && u < m.cols && v < m.rows; }
+
+double clamp01(double v) { return std::clamp(v, 0.0, 1.0); }
+
+void checkImage(const RgbdImage& image, const std::string& who) {
+  if (image.depth.empty()) throw std::invalid_argument(who + ": RgbdImage::depth is empty");
+  if (image.depth.type() != CV_32FC1)
+    throw std::invalid_argument(who + ": RgbdImage::depth must be CV_32FC1 metres, got OpenCV type " +
+                                std::to_string(image.depth.type()));
+  if (!(image.intrinsics.fx > 0) || !(image.intrinsics.fy > 0))
+    throw std::invalid_argument(who + ": intrinsics fx, fy must be > 0, got " + std::to_string(image.intrinsics.fx) +
+                                ", " + std::to_string(image.intrinsics.fy));
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------- options
+
+AnalyticOptions AnalyticOptions::fromParams(const std::map<std::string, std::string>& params) {
+  AnalyticOptions o;
+  detail::ParamReader r("analytic", params);
+  r.number("min_height", o.min_height, 1e-4, 1.0);
+  r.number("max_opening", o.max_opening, 1e-3, 1.0);
+  r.number("margin", o.margin, 0.0, 0.5);
+  r.number("finger_pad", o.finger_pad, 1e-3, 0.5);
+  r.number("finger_clearance", o.finger_clearance, 0.0, 0.5);
+  r.number("min_normal_alignment", o.min_normal_alignment, 0.0, 1.0);
+  r.integer("angles", o.angles, 1, 360);
+  r.integer("stride", o.stride, 1, 100);
+  r.integer("min_region", o.min_region, 1, 1 << 24);
+  r.integer("max_grasps", o.max_grasps, 1, 100000);
+  r.number("nms_radius", o.nms_radius, 0.0, 1e4);
+  r.number("w_clearance", o.w_clearance, 0.0, 1e3);
+  r.number("w_alignment", o.w_alignment, 0.0, 1e3);
+  r.number("w_centrality", o.w_centrality, 0.0, 1e3);
+  r.number("w_flatness", o.w_flatness, 0.0, 1e3);
+  r.integer("ransac_iterations", o.ransac_iterations, 1, 1000000);
+  r.number("ransac_threshold", o.ransac_threshold, 1e-5, 1.0);
+  r.finish();
+  if (o.margin >= o.max_opening)
+    throw std::invalid_argument("detector 'analytic': params.margin: expected < max_opening (" +
+                                std::to_string(o.max_opening) + "), got " + std::to_string(o.margin));
+  if (o.w_clearance + o.w_alignment + o.w_centrality + o.w_flatness <= 0)
+    throw std::invalid_argument("detector 'analytic': params.w_*: expected weights with a positive sum, got all 0");
+  return o;
+}
+
+OracleOptions OracleOptions::fromParams(const std::map<std::string, std::string>& params) {
+  OracleOptions o;
+  detail::ParamReader r("oracle", params);
+  r.number("max_opening", o.max_opening, 1e-3, 1.0);
+  r.number("margin", o.margin, 0.0, 0.5);
+  r.number("finger_pad", o.finger_pad, 1e-3, 0.5);
+  r.integer("min_region", o.min_region, 1, 1 << 24);
+  r.finish();
+  return o;
+}
+
+RandomOptions RandomOptions::fromParams(const std::map<std::string, std::string>& params) {
+  RandomOptions o;
+  detail::ParamReader r("random", params);
+  r.integer("count", o.count, 1, 100000);
+  r.number("min_opening", o.min_opening, 0.0, 1.0);
+  r.number("max_opening", o.max_opening, 1e-4, 1.0);
+  r.number("finger_pad", o.finger_pad, 1e-3, 0.5);
+  r.boolean("above_table", o.above_table);
+  r.finish();
+  if (o.min_opening > o.max_opening)
+    throw std::invalid_argument("detector 'random': params.min_opening: expected <= max_opening (" +
+                                std::to_string(o.max_opening) + "), got " + std::to_string(o.min_opening));
+  return o;
+}
+
+// --------------------------------------------------------------------------------------------- analytic
+
+AnalyticDetector::AnalyticDetector(AnalyticOptions options) : options_(options) {}
+
+cv::Mat AnalyticDetector::heightMap(const RgbdImage& image) const {
+  checkImage(image, "analytic");
+  const cv::Mat& depth = image.depth;
+  const auto& k = image.intrinsics;
+  cv::Mat height(depth.size(), CV_32F, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
+  if (image.table_depth) {
+    for (int v = 0; v < depth.rows; ++v)
+      for (int u = 0; u < depth.cols; ++u) {
+        const float z = depth.at<float>(v, u);
+        if (z > 0 && std::isfinite(z)) height.at<float>(v, u) = static_cast<float>(*image.table_depth - z);
+      }
+    return height;
+  }
+  // RANSAC on a 4-pixel grid of deprojected points, then a least-squares refit on the inliers.
+  std::vector<Eigen::Vector3d> pts;
+  for (int v = 0; v < depth.rows; v += 4)
+    for (int u = 0; u < depth.cols; u += 4) {
+      const float z = depth.at<float>(v, u);
+      if (z > 0 && std::isfinite(z)) pts.emplace_back((u - k.cx) / k.fx * z, (v - k.cy) / k.fy * z, z);
+    }
+  if (pts.size() < 3) return height;
+  std::mt19937_64 rng(0x9e3779b97f4a7c15ULL);  // fixed: the detector is deterministic
+  Eigen::Vector3d best_n(0, 0, 1);
+  double best_d = 0;
+  std::size_t best_count = 0;
+  for (int it = 0; it < options_.ransac_iterations; ++it) {
+    const auto& a = pts[rng() % pts.size()];
+    const auto& b = pts[rng() % pts.size()];
+    const auto& c = pts[rng() % pts.size()];
+    Eigen::Vector3d n = (b - a).cross(c - a);
+    if (n.norm() < 1e-12) continue;
+    n.normalize();
+    const double d = -n.dot(a);
+    std::size_t count = 0;
+    for (const auto& p : pts) count += std::abs(n.dot(p) + d) < options_.ransac_threshold;
+    if (count > best_count) best_count = count, best_n = n, best_d = d;
+  }
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  std::vector<const Eigen::Vector3d*> inliers;
+  for (const auto& p : pts)
+    if (std::abs(best_n.dot(p) + best_d) < options_.ransac_threshold) inliers.push_back(&p), centroid += p;
+  Eigen::Vector3d n = best_n;
+  if (inliers.size() >= 3) {
+    centroid /= static_cast<double>(inliers.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const auto* p : inliers) cov += (*p - centroid) * (*p - centroid).transpose();
+    n = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(0);
+  } else {
+    centroid = -best_d * best_n;
+  }
+  if (n.dot(centroid) > 0) n = -n;  // point towards the camera, so heights above the table are positive
+  for (int v = 0; v < depth.rows; ++v)
+    for (int u = 0; u < depth.cols; ++u) {
+      const float z = depth.at<float>(v, u);
+      if (!(z > 0 && std::isfinite(z))) continue;
+      const Eigen::Vector3d p((u - k.cx) / k.fx * z, (v - k.cy) / k.fy * z, z);
+      height.at<float>(v, u) = static_cast<float>(n.dot(p - centroid));
+    }
+  return height;
+}
+
+std::vector<GraspRect> AnalyticDetector::detect(const RgbdImage& image) {
+  const AnalyticOptions& o = options_;
+  const cv::Mat height = heightMap(image);
+  const cv::Mat& depth = image.depth;
+  const auto& k = image.intrinsics;
+
+  cv::Mat objects = height > o.min_height;  // NaN compares false: missing depth is not object
+  cv::morphologyEx(objects, objects, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
+  cv::Mat labels, stats, centroids;
+  const int n_labels = cv::connectedComponentsWithStats(objects, labels, stats, centroids, 8, CV_32S);
+
+  // Height gradients for edge normals (missing depth counts as table there).
+  cv::Mat h0 = height.clone();
+  cv::patchNaNs(h0, 0.0);
+  cv::Mat gx, gy;
+  cv::Sobel(h0, gx, CV_32F, 1, 0, 3);
+  cv::Sobel(h0, gy, CV_32F, 0, 1, 3);
+
+  const double wsum = o.w_clearance + o.w_alignment + o.w_centrality + o.w_flatness;
+  std::vector<GraspRect> candidates;
+
+  for (int label = 1; label < n_labels; ++label) {
+    if (stats.at<int>(label, cv::CC_STAT_AREA) < o.min_region) continue;
+    const double mx = centroids.at<double>(label, 0), my = centroids.at<double>(label, 1);
+    const int bx = stats.at<int>(label, cv::CC_STAT_LEFT), by = stats.at<int>(label, cv::CC_STAT_TOP);
+    const int bw = stats.at<int>(label, cv::CC_STAT_WIDTH), bh = stats.at<int>(label, cv::CC_STAT_HEIGHT);
+    double r_max = 1.0;  // farthest region pixel from the centroid
+    for (int v = by; v < by + bh; ++v)
+      for (int u = bx; u < bx + bw; ++u)
+        if (labels.at<int>(v, u) == label) r_max = std::max(r_max, std::hypot(u - mx, v - my));
+
+    const auto onRegion = [&](double u, double v) {
+      const int iu = static_cast<int>(std::lround(u)), iv = static_cast<int>(std::lround(v));
+      return inside(labels, iu, iv) && labels.at<int>(iv, iu) == label;
+    };
+
+    for (int v = by; v < by + bh; ++v)
+      for (int u = bx; u < bx + bw; ++u) {
+        if (u % o.stride != 0 || v % o.stride != 0 || labels.at<int>(v, u) != label) continue;
+        const double z_here = depth.at<float>(v, u);
+        for (int ai = 0; ai < o.angles; ++ai) {
+          const double theta = kPi * ai / o.angles;
+          const double c = std::cos(theta), s = std::sin(theta);
+          const double step_m = metresPerPixel(k, z_here, c, s);
+          const double pad_px = o.finger_pad / metresPerPixel(k, z_here, -s, c);
+          const int max_steps = static_cast<int>(std::ceil(o.max_opening / step_m)) + 2;
+
+          // Walk from (u0, v0) along +-d to the last region pixel; returns steps, or -1 when the walk
+          // leaves the image or exceeds the stroke (no visible edge within reach).
+          const auto walk = [&](double u0, double v0, double dir) {
+            int n = 0;
+            while (onRegion(u0 + dir * (n + 1) * c, v0 + dir * (n + 1) * s)) {
+              if (++n > max_steps) return -1;
+            }
+            const double ue = u0 + dir * (n + 1) * c, ve = v0 + dir * (n + 1) * s;
+            if (!inside(labels, static_cast<int>(std::lround(ue)), static_cast<int>(std::lround(ve)))) return -1;
+            return n;
+          };
+
+          const int fwd = walk(u, v, +1), bwd = walk(u, v, -1);
+          if (fwd < 0 || bwd < 0) continue;
+          const double extent_px = fwd + bwd + 1.0;  // boundaries half a step beyond the last pixels
+          const double extent_m = extent_px * step_m;
+          if (extent_m + o.margin > o.max_opening) continue;
+
+          // Grasp centre: the midpoint of the two boundaries.
+          const double gu = u + 0.5 * (fwd - bwd) * c, gv = v + 0.5 * (fwd - bwd) * s;
+
+          // Across the pad: where does each jaw meet the edge, and how is the edge oriented there?
+          double align_sum = 0;
+          int align_n = 0;
+          double fmin = 1e9, fmax = -1e9, bmin = 1e9, bmax = -1e9;
+          int lines = 0;
+          const double ts[] = {-0.5, -0.25, 0.0, 0.25, 0.5};
+          for (double t : ts) {
+            const double su = gu - s * t * pad_px, sv = gv + c * t * pad_px;
+            if (!onRegion(su, sv)) continue;
+            const int f = walk(su, sv, +1), b = walk(su, sv, -1);
+            if (f < 0 || b < 0) continue;
+            ++lines;
+            fmin = std::min(fmin, double(f)), fmax = std::max(fmax, double(f));
+            bmin = std::min(bmin, double(b)), bmax = std::max(bmax, double(b));
+            for (int side = -1; side <= 1; side += 2) {
+              const int n = side > 0 ? f : b;
+              const int eu = static_cast<int>(std::lround(su + side * (n + 0.5) * c));
+              const int ev = static_cast<int>(std::lround(sv + side * (n + 0.5) * s));
+              if (!inside(gx, eu, ev)) continue;
+              const double ex = gx.at<float>(ev, eu), ey = gy.at<float>(ev, eu);
+              const double g = std::hypot(ex, ey);
+              if (g > 1e-9) align_sum += std::abs(ex * c + ey * s) / g, ++align_n;
+            }
+          }
+          if (lines == 0) continue;
+          const double normal_align = align_n ? align_sum / align_n : 0.0;
+          if (normal_align < o.min_normal_alignment) continue;  // outside the friction cone: not antipodal
+          const double spread = std::max(fmax - fmin, bmax - bmin);  // jaw not parallel to the edge
+          const double consistency = clamp01(1.0 - spread / std::max(1.0, 0.5 * pad_px));
+          const double alignment = 0.5 * normal_align + 0.5 * consistency;
+
+          // Clearance: free (below min_height) pixels in a finger-sized box beyond each boundary.
+          const double clear_px = std::max(1.0, o.finger_clearance / step_m);
+          int free_n = 0, total_n = 0;
+          for (int side = -1; side <= 1; side += 2) {
+            const double edge = 0.5 * extent_px;  // boundary distance from the grasp centre, both sides
+            for (double a = 1.0; a <= clear_px + 0.5; a += 1.0)
+              for (double t : ts) {
+                const double pu = gu + side * (edge + a) * c - s * t * pad_px;
+                const double pv = gv + side * (edge + a) * s + c * t * pad_px;
+                const int iu = static_cast<int>(std::lround(pu)), iv = static_cast<int>(std::lround(pv));
+                ++total_n;
+                if (!inside(height, iu, iv)) continue;  // off the image: no room to verify
+                const float h = height.at<float>(iv, iu);
+                if (std::isnan(h)) free_n += 0;  // unknown space counts as occupied
+                else if (h < o.min_height) ++free_n;
+              }
+          }
+          const double clearance = total_n ? double(free_n) / total_n : 0.0;
+
+          // Flatness of the top along the closing line, and closeness to the region centroid.
+          double hs = 0, hss = 0;
+          int hn = 0;
+          for (int n = -bwd; n <= fwd; ++n) {
+            const int iu = static_cast<int>(std::lround(u + n * c)), iv = static_cast<int>(std::lround(v + n * s));
+            const float h = height.at<float>(iv, iu);
+            if (std::isfinite(h)) hs += h, hss += double(h) * h, ++hn;
+          }
+          const double mean = hn ? hs / hn : 0.0;
+          const double sd = hn ? std::sqrt(std::max(0.0, hss / hn - mean * mean)) : 0.0;
+          const double flatness = mean > 0 ? clamp01(1.0 - 2.0 * sd / mean) : 0.0;
+          const double centrality = clamp01(1.0 - std::hypot(gu - mx, gv - my) / r_max);
+
+          GraspRect g;
+          g.x = gu;
+          g.y = gv;
+          const int cu = std::clamp(static_cast<int>(std::lround(gu)), 0, depth.cols - 1);
+          const int cv_ = std::clamp(static_cast<int>(std::lround(gv)), 0, depth.rows - 1);
+          const double zc = depth.at<float>(cv_, cu) > 0 ? double(depth.at<float>(cv_, cu)) : z_here;
+          g.width = (extent_m + o.margin) / metresPerPixel(k, zc, c, s);
+          g.height = o.finger_pad / metresPerPixel(k, zc, -s, c);
+          g.angle = theta;
+          g.confidence = clamp01((o.w_clearance * clearance + o.w_alignment * alignment +
+                                  o.w_centrality * centrality + o.w_flatness * flatness) / wsum);
+          g.branch = "analytic";
+          candidates.push_back(g);
+        }
+      }
+  }
+
+  sortByConfidence(candidates);
+  std::vector<GraspRect> kept;
+  for (const auto& g : candidates) {
+    bool suppressed = false;
+    for (const auto& q : kept)
+      if (std::hypot(g.x - q.x, g.y - q.y) < o.nms_radius && angleDifference(g.angle, q.angle) < kPi / 12) {
+        suppressed = true;
+        break;
+      }
+    if (!suppressed) kept.push_back(g);
+    if (static_cast<int>(kept.size()) >= o.max_grasps) break;
+  }
+  return kept;
+}
+
+// ----------------------------------------------------------------------------------------------- oracle
+
+OracleDetector::OracleDetector(OracleOptions options) : options_(options) {}
+
+std::vector<GraspRect> OracleDetector::detect(const RgbdImage& image) {
+  checkImage(image, "oracle");
+  if (image.mask.empty()) throw std::invalid_argument("oracle: RgbdImage::mask is empty; the oracle needs ground truth");
+  if (image.mask.type() != CV_16UC1)
+    throw std::invalid_argument("oracle: RgbdImage::mask must be CV_16UC1, got OpenCV type " +
+                                std::to_string(image.mask.type()));
+  if (image.mask.size() != image.depth.size()) throw std::invalid_argument("oracle: mask and depth sizes differ");
+  std::vector<int> ids = image.object_ids;
+  if (ids.empty()) {  // every non-zero id is an object
+    std::set<int> seen;
+    for (int v = 0; v < image.mask.rows; ++v)
+      for (int u = 0; u < image.mask.cols; ++u)
+        if (const int id = image.mask.at<uint16_t>(v, u)) seen.insert(id);
+    ids.assign(seen.begin(), seen.end());
+  }
+  const auto& k = image.intrinsics;
+  std::vector<GraspRect> out;
+  for (const int id : ids) {
+    cv::Mat blob = image.mask == id;
+    std::vector<cv::Point> pts;
+    cv::findNonZero(blob, pts);
+    if (static_cast<int>(pts.size()) < options_.min_region) continue;
+    std::vector<float> zs;
+    for (const auto& p : pts)
+      if (const float z = image.depth.at<float>(p); z > 0 && std::isfinite(z)) zs.push_back(z);
+    if (zs.empty()) continue;  // no depth on the object: no metric size
+    std::nth_element(zs.begin(), zs.begin() + zs.size() / 2, zs.end());
+    const double z = zs[zs.size() / 2];
+    const cv::Moments m = cv::moments(blob, true);
+    const cv::RotatedRect box = cv::minAreaRect(pts);
+    cv::Point2f v[4];
+    box.points(v);
+    const cv::Point2f e1 = v[1] - v[0], e2 = v[2] - v[1];
+    const cv::Point2f narrow = std::hypot(e1.x, e1.y) <= std::hypot(e2.x, e2.y) ? e1 : e2;
+    const double len = std::hypot(narrow.x, narrow.y);
+    const double theta = len > 0 ? std::atan2(narrow.y, narrow.x) : 0.0;
+    const double c = std::cos(theta), s = std::sin(theta);
+    const double step_m = metresPerPixel(k, z, c, s);
+    const double extent_m = (len + 1.0) * step_m;  // +1: the rectangle runs through pixel centres
+    const double width_m = extent_m + options_.margin;
+    GraspRect g;
+    g.x = m.m10 / m.m00;
+    g.y = m.m01 / m.m00;
+    g.width = width_m / step_m;
+    g.height = options_.finger_pad / metresPerPixel(k, z, -s, c);
+    g.angle = normalizeAngle(theta);
+    // Fits: 0.5..1 growing with the slack left in the stroke; too wide: below 0.5, shrinking with the excess.
+    g.confidence = width_m <= options_.max_opening ? 0.5 + 0.5 * (1.0 - width_m / options_.max_opening)
+                                                   : 0.5 * options_.max_opening / width_m;
+    g.branch = "oracle";
+    out.push_back(g);
+  }
+  sortByConfidence(out);
+  return out;
+}
+
+// ----------------------------------------------------------------------------------------------- random
+
+RandomDetector::RandomDetector(RandomOptions options, unsigned long long seed) : options_(options), rng_(seed) {}
+
+double RandomDetector::uniform() { return static_cast<double>(rng_() >> 11) * 0x1.0p-53; }
+
+std::vector<GraspRect> RandomDetector::detect(const RgbdImage& image) {
+  checkImage(image, "random");
+  const cv::Mat& depth = image.depth;
+  std::vector<cv::Point> candidates;
+  std::vector<float> valid;
+  for (int v = 0; v < depth.rows; ++v)
+    for (int u = 0; u < depth.cols; ++u) {
+      const float z = depth.at<float>(v, u);
+      if (!(z > 0 && std::isfinite(z))) continue;
+      valid.push_back(z);
+      if (options_.above_table && image.table_depth && z < *image.table_depth - 0.005) candidates.emplace_back(u, v);
+    }
+  double fallback_z = 1.0;  // used where the centre has no depth: the image's median depth, else 1 m
+  if (!valid.empty()) {
+    std::nth_element(valid.begin(), valid.begin() + valid.size() / 2, valid.end());
+    fallback_z = valid[valid.size() / 2];
+  }
+  const auto& k = image.intrinsics;
+  std::vector<GraspRect> out;
+  for (int i = 0; i < options_.count; ++i) {
+    GraspRect g;
+    if (!candidates.empty()) {
+      const auto& p = candidates[std::min(candidates.size() - 1, static_cast<std::size_t>(uniform() * candidates.size()))];
+      g.x = p.x;
+      g.y = p.y;
+    } else {
+      g.x = uniform() * (depth.cols - 1);
+      g.y = uniform() * (depth.rows - 1);
+    }
+    g.angle = uniform() * kPi;
+    const double opening = options_.min_opening + uniform() * (options_.max_opening - options_.min_opening);
+    const float zc = depth.at<float>(static_cast<int>(std::lround(g.y)), static_cast<int>(std::lround(g.x)));
+    const double z = zc > 0 && std::isfinite(zc) ? double(zc) : fallback_z;
+    const double c = std::cos(g.angle), s = std::sin(g.angle);
+    g.width = opening / metresPerPixel(k, z, c, s);
+    g.height = options_.finger_pad / metresPerPixel(k, z, -s, c);
+    g.confidence = uniform();
+    g.branch = "random";
+    out.push_back(g);
+  }
+  sortByConfidence(out);
+  return out;
+}
+
+// ----------------------------------------------------------------------------------------- registration
+
+void registerBuiltinDetectors() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    auto& registry = DetectorRegistry::instance();
+    registry.add("analytic", "antipodal depth-edge pairs above the support plane (no learning)",
+                 [](const DetectorConfig& config) {
+                   return std::make_unique<AnalyticDetector>(AnalyticOptions::fromParams(config.params));
+                 });
+    registry.add("oracle", "ground-truth masks: centroid grasp across the narrow side (upper bound for perception)",
+                 [](const DetectorConfig& config) {
+                   return std::make_unique<OracleDetector>(OracleOptions::fromParams(config.params));
+                 });
+    registry.add("random", "uniformly random rectangles (lower bound)", [](const DetectorConfig& config) {
+      return std::make_unique<RandomDetector>(RandomOptions::fromParams(config.params), config.seed);
+    });
+  });
+}
+
+}  // namespace graspbench
