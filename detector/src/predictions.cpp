@@ -1,0 +1,97 @@
+#include "graspbench/detector/predictions.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+namespace graspbench {
+
+void writePredictions(const std::filesystem::path& file, const Predictions& predictions) {
+  std::ofstream out(file);
+  if (!out) throw std::runtime_error(file.string() + ": cannot open for writing");
+  for (const auto& [id, grasps] : predictions) {
+    nlohmann::json line{{"id", id}, {"grasps", nlohmann::json::array()}};
+    for (const auto& g : grasps)
+      line["grasps"].push_back({{"x", g.x}, {"y", g.y}, {"width", g.width}, {"height", g.height},
+                                {"angle", g.angle}, {"confidence", g.confidence}});
+    out << line.dump() << '\n';
+  }
+  if (!out) throw std::runtime_error(file.string() + ": write failed");
+}
+
+Predictions readPredictions(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error(file.string() + ": cannot open");
+  Predictions out;
+  int line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::string where = file.string() + ":" + std::to_string(line_no) + ": ";
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(line);
+    } catch (const nlohmann::json::exception& e) {
+      throw std::runtime_error(where + "invalid JSON: " + e.what());
+    }
+    if (!j.is_object() || !j.contains("id") || !j["id"].is_string())
+      throw std::runtime_error(where + "id: expected a string");
+    if (!j.contains("grasps") || !j["grasps"].is_array()) throw std::runtime_error(where + "grasps: expected an array");
+    const std::string id = j["id"].get<std::string>();
+    std::vector<GraspRect> grasps;
+    for (std::size_t i = 0; i < j["grasps"].size(); ++i) {
+      const auto& g = j["grasps"][i];
+      const std::string key = "grasps[" + std::to_string(i) + "].";
+      const auto num = [&](const char* name, bool required) {
+        if (!g.is_object()) throw std::runtime_error(where + "grasps[" + std::to_string(i) + "]: expected an object");
+        if (!g.contains(name)) {
+          if (required) throw std::runtime_error(where + key + name + ": missing");
+          return 0.0;
+        }
+        if (!g[name].is_number()) throw std::runtime_error(where + key + name + ": expected a number, got " + g[name].dump());
+        return g[name].get<double>();
+      };
+      GraspRect r;
+      r.x = num("x", true);
+      r.y = num("y", true);
+      r.width = num("width", true);
+      r.height = num("height", true);
+      r.angle = num("angle", true);
+      r.confidence = num("confidence", false);
+      if (g.contains("branch") && g["branch"].is_string()) r.branch = g["branch"].get<std::string>();
+      grasps.push_back(r);
+    }
+    if (!out.emplace(id, std::move(grasps)).second) throw std::runtime_error(where + "id: '" + id + "' repeated");
+  }
+  return out;
+}
+
+EvaluationResult evaluate(const Dataset& dataset, const Predictions& predictions, const MetricOptions& options) {
+  EvaluationResult r;
+  for (const auto& s : dataset.samples) {
+    ImageEvaluation e;
+    e.id = s.id;
+    auto it = predictions.find(s.id);
+    if (it != predictions.end() && !it->second.empty()) {
+      e.predicted = true;
+      const auto& preds = it->second;
+      const auto top = std::max_element(preds.begin(), preds.end(), [](const GraspRect& a, const GraspRect& b) {
+        return a.confidence < b.confidence;
+      });
+      e.correct = graspCorrect(*top, s.positives, options);
+      e.best_iou = bestIou(*top, s.positives, options);
+    } else {
+      ++r.missing;
+    }
+    r.correct += e.correct;
+    r.per_image.push_back(e);
+  }
+  r.images = dataset.samples.size();
+  for (const auto& [id, grasps] : predictions) r.unknown += dataset.find(id) == nullptr;
+  r.accuracy = r.images ? static_cast<double>(r.correct) / r.images : 0.0;
+  return r;
+}
+
+}  // namespace graspbench
