@@ -12,7 +12,9 @@ target_link_libraries(graspbench_render PUBLIC Eigen3::Eigen ${OpenCV_LIBS}
                                         PRIVATE PkgConfig::OSMESA nlohmann_json::nlohmann_json)
 
 # graspbench_sim: scenes, assets, the Bullet world, the robot, kinematics and grasp execution.
-find_package(Bullet REQUIRED)
+# Bullet's double-precision build (Debian ships both): contact and FK accuracy at the 1e-6 m level, and
+# grasps that do not jitter. Headers and libraries must agree, hence the PUBLIC definition.
+find_package(Bullet REQUIRED CONFIGS BulletConfig-float64.cmake)
 find_package(urdfdom REQUIRED)
 find_package(assimp REQUIRED)
 file(GLOB SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
@@ -21,10 +23,10 @@ add_library(graspbench_sim STATIC ${SIM_SOURCES})
 target_include_directories(graspbench_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(graspbench_sim SYSTEM PUBLIC ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR} ${urdfdom_INCLUDE_DIRS})
-target_compile_definitions(graspbench_sim PUBLIC ${BULLET_DEFINITIONS})
+target_compile_definitions(graspbench_sim PUBLIC BT_USE_DOUBLE_PRECISION)
 target_link_directories(graspbench_sim PUBLIC ${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS})
 target_link_libraries(graspbench_sim
   PUBLIC graspbench_render Eigen3::Eigen yaml-cpp
-         BulletDynamics BulletCollision LinearMath HACD
+         BulletDynamics-float64 BulletCollision-float64 LinearMath-float64 HACD-float64
          ${urdfdom_LIBRARIES}
   PRIVATE assimp::assimp nlohmann_json::nlohmann_json)

@@ -1,0 +1,53 @@
+#pragma once
+// Object assets: a mesh file plus a YAML file of physical properties beside it (docs/objects.md).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "graspbench/sim/mesh.hpp"
+
+namespace graspbench::sim {
+
+enum class CollisionModel { ConvexHull, ConvexDecomposition };
+
+/// What an object's YAML file says.
+struct ObjectSpec {
+  std::string name;
+  std::string yaml_path;                  ///< absolute path of the YAML file
+  std::string mesh_path;                  ///< absolute path of the mesh, resolved relative to the YAML file
+  double scale = 1.0;                     ///< mesh units -> metres
+  std::optional<double> mass;             ///< kg; exactly one of mass and density is set
+  std::optional<double> density;          ///< kg/m³
+  double friction = 0.8;                  ///< Coulomb coefficient (Bullet multiplies it with the other body's)
+  double rolling_friction = 0.0;
+  double spinning_friction = 0.0;
+  double restitution = 0.0;
+  Eigen::Vector3d color{0.7, 0.7, 0.7};   ///< RGB in [0, 1], used when the mesh has no material colour
+  CollisionModel collision = CollisionModel::ConvexHull;
+  std::vector<std::string> tags;
+};
+
+/// Parses an object YAML file; throws InputError listing every problem (file, key, line).
+ObjectSpec loadObjectSpec(const std::string& yaml_path);
+
+/// An object ready to instantiate: mesh, mass properties and convex collision pieces, all expressed in the
+/// object's body frame, whose origin is the centre of mass and whose axes are the mesh's axes.
+struct ObjectAsset {
+  ObjectSpec spec;
+  TriangleMesh mesh;                      ///< vertices relative to the centre of mass
+  Eigen::Vector3d mesh_offset = Eigen::Vector3d::Zero();  ///< centre of mass in the mesh file's coordinates
+  double mass = 0;                        ///< kg
+  double volume = 0;                      ///< m³
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  ///< about the COM, body axes, kg·m²
+  std::vector<ConvexPiece> collision_pieces;          ///< body frame
+  Eigen::Vector3d extent = Eigen::Vector3d::Zero();   ///< bounding-box size, m
+  bool hasTag(const std::string& tag) const;
+};
+
+/// Loads the spec, its mesh and builds the collision pieces. Throws InputError/runtime_error naming the files.
+ObjectAsset loadObjectAsset(const std::string& yaml_path);
+
+}  // namespace graspbench::sim

@@ -1,0 +1,89 @@
+#pragma once
+// Scene files (scenes/*.yaml, docs/scenes.md): what a trial world is built from.
+// A Scene is loaded once per process (meshes parsed, hulls computed, URDF read) and is immutable;
+// each trial builds its own TrialWorld from it.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "graspbench/sim/camera.hpp"
+#include "graspbench/sim/diagnostics.hpp"
+#include "graspbench/sim/object_asset.hpp"
+#include "graspbench/sim/robot_model.hpp"
+#include "graspbench/sim/sensor_noise.hpp"
+
+namespace graspbench::sim {
+
+struct PhysicsSettings {
+  double timestep = 1.0 / 240.0;       ///< s
+  int solver_iterations = 150;         ///< sequential-impulse iterations per step
+  Eigen::Vector3d gravity{0, 0, -9.81};  ///< m/s²
+};
+
+struct RobotSettings {
+  std::string urdf;                    ///< absolute path
+  Eigen::Isometry3d base_pose = Eigen::Isometry3d::Identity();  ///< world <- robot root link
+  Eigen::VectorXd home;                ///< arm joint values (rad), one per arm joint; default: the URDF's mid-range
+  std::string arm_base_link = "base";
+  std::string tcp_link = "tcp";
+  std::vector<std::string> finger_joints{"finger_joint_left", "finger_joint_right"};
+};
+
+struct TableSettings {
+  Eigen::Vector3d size{0.8, 1.0, 0.05};       ///< box extents, m
+  Eigen::Vector3d position{0.55, 0.0, 0.375};  ///< box centre, m (top at z = 0.4 by default)
+  double friction = 0.8;
+  Eigen::Vector3d color{0.55, 0.42, 0.30};
+  double topZ() const { return position.z() + 0.5 * size.z(); }
+};
+
+/// Axis-aligned region in world coordinates; an object whose centre leaves it has been removed.
+struct Workspace {
+  Eigen::Vector3d min{0.25, -0.35, 0.35};
+  Eigen::Vector3d max{0.85, 0.35, 1.0};
+  bool contains(const Eigen::Vector3d& p) const {
+    return (p.array() >= min.array()).all() && (p.array() <= max.array()).all();
+  }
+};
+
+struct PlacementSettings {
+  Eigen::Vector2d region_min{0.45, -0.12};  ///< xy of object centres, m
+  Eigen::Vector2d region_max{0.65, 0.12};
+  double yaw_min = -3.14159265358979;       ///< rad
+  double yaw_max = 3.14159265358979;
+  double drop_height = 0.02;                ///< gap between the object's lowest point and the table, m
+  double settle_time = 1.0;                 ///< s of simulation after dropping
+  double min_separation = 0.02;             ///< m between objects' bounding circles (clutter)
+};
+
+struct Scene {
+  std::string path;                         ///< absolute path of the scene file
+  std::string name;
+  PhysicsSettings physics;
+  RobotSettings robot;
+  TableSettings table;
+  Workspace workspace;
+  PinholeCamera camera;
+  DepthNoiseOptions noise;
+  PlacementSettings placement;
+  int object_count_min = 1, object_count_max = 1;
+  unsigned long long seed = 1;              ///< default run seed
+  std::vector<std::string> object_files;    ///< resolved object YAML files of the pool, sorted
+
+  // Loaded, immutable assets.
+  std::shared_ptr<const RobotModel> robot_model;
+  std::vector<std::shared_ptr<const ObjectAsset>> objects;  ///< one per object file, same order
+
+  /// Parses and loads everything the scene refers to. Throws InputError with every problem found.
+  static Scene load(const std::string& path);
+  /// Every problem in the file and the files it refers to; empty when valid. Never throws for bad input.
+  static std::vector<Diagnostic> validate(const std::string& path);
+  /// sha256-free content hash (FNV-1a 64 of the scene file's bytes) as 16 hex digits, for provenance.
+  std::string contentHash() const;
+};
+
+}  // namespace graspbench::sim

@@ -1,0 +1,142 @@
+#pragma once
+// The per-trial physical state: a Bullet multibody world holding the table, the robot and the objects.
+// Built from an immutable Scene; one TrialWorld per trial (rebuilding, not rewinding, is what makes trials
+// bitwise reproducible: Bullet keeps warm-starting caches that a rewind would not clear).
+
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "graspbench/sim/kinematics.hpp"
+#include "graspbench/sim/scene.hpp"
+
+class btCollisionObject;
+class btMultiBody;
+class btRigidBody;
+
+namespace graspbench::sim {
+
+/// Normal force pressing each finger onto one object, summed over its contact points.
+struct FingerContact {
+  double left_n = 0;   ///< N
+  double right_n = 0;  ///< N
+  int left_points = 0;
+  int right_points = 0;
+  bool both(double threshold_n) const { return left_n > threshold_n && right_n > threshold_n; }
+};
+
+/// One object instance in a world.
+struct PlacedObject {
+  int asset_index = -1;            ///< index into Scene::objects
+  btRigidBody* body = nullptr;
+  Eigen::Isometry3d body_from_object = Eigen::Isometry3d::Identity();  ///< principal frame <- mesh-COM frame
+  bool removed = false;            ///< taken out of the world (cleared in clutter rounds)
+};
+
+class TrialWorld;
+
+/// The arm and gripper as a Bullet multibody with joint motors.
+class Robot {
+ public:
+  const ArmKinematics& kinematics() const { return *kinematics_; }
+  int armDof() const { return kinematics_->dof(); }
+  Eigen::VectorXd armPositions() const;
+  Eigen::VectorXd armVelocities() const;
+  /// Position targets for the arm motors (rad), with feed-forward velocities (rad/s).
+  void setArmTargets(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot);
+  /// Teleports the arm and fingers (no dynamics); motors target the new posture.
+  void resetPosture(const Eigen::VectorXd& q, double opening_m);
+  /// Fingers move to a total opening (m) under position control with their full force.
+  void setFingerOpening(double opening_m);
+  /// Fingers close at `speed` (m/s) pushing with at most `max_force` (N) each: a force-limited grip.
+  void closeFingers(double max_force_n, double speed_mps);
+  double fingerOpening() const;  ///< m, distance between the pads' inner faces
+  /// TCP pose in the world (from Bullet's link state).
+  Eigen::Isometry3d tcpPose() const;
+  /// Link frame (URDF link frame, not the COM frame) of model link `link` in the world.
+  Eigen::Isometry3d linkPose(int link) const;
+  /// World <- arm base link (the frame kinematics() works in).
+  Eigen::Isometry3d armBasePose() const;
+  const std::vector<const btCollisionObject*>& leftFingerColliders() const { return left_colliders_; }
+  const std::vector<const btCollisionObject*>& rightFingerColliders() const { return right_colliders_; }
+  bool isRobotCollider(const btCollisionObject* o) const;
+  btMultiBody* multibody() const { return body_; }
+  const RobotModel& model() const { return *model_; }
+
+ private:
+  friend class TrialWorld;
+  struct Impl;
+  Robot() = default;
+  const RobotModel* model_ = nullptr;
+  std::unique_ptr<ArmKinematics> kinematics_;
+  btMultiBody* body_ = nullptr;
+  std::vector<int> arm_links_;          ///< multibody link index of each arm dof
+  int finger_links_[2] = {-1, -1};
+  std::vector<Eigen::Isometry3d> com_from_link_;  ///< per model link: COM frame <- link frame
+  std::vector<const btCollisionObject*> left_colliders_, right_colliders_, all_colliders_;
+  std::vector<void*> arm_motors_, finger_motors_;  ///< btMultiBodyJointMotor*
+  std::vector<double> arm_max_impulse_;
+  double finger_max_impulse_ = 0;
+  double timestep_ = 1.0 / 240.0;
+  int tcp_link_ = -1;
+  int arm_base_link_ = 0;
+};
+
+class TrialWorld {
+ public:
+  explicit TrialWorld(const Scene& scene);
+  ~TrialWorld();
+  TrialWorld(const TrialWorld&) = delete;
+  TrialWorld& operator=(const TrialWorld&) = delete;
+
+  const Scene& scene() const { return scene_; }
+  Robot& robot() { return robot_; }
+  const Robot& robot() const { return robot_; }
+
+  /// Adds an instance of Scene::objects[asset_index] with its mesh-COM frame at `world_from_object`.
+  int addObject(int asset_index, const Eigen::Isometry3d& world_from_object);
+  /// Draws the scene's object count and places them (random asset, position, yaw), then settles.
+  /// Placement and asset choice consume `rng` only, in a fixed order.
+  void placeObjects(std::mt19937_64& rng);
+  /// Takes object i out of the simulation (kept in the list, marked removed).
+  void removeObject(int i);
+  int objectCount() const { return static_cast<int>(objects_.size()); }
+  const PlacedObject& object(int i) const { return objects_.at(i); }
+  const ObjectAsset& objectAsset(int i) const { return *scene_.objects.at(objects_.at(i).asset_index); }
+  /// World pose of object i's mesh-COM frame (mesh axes, origin at the centre of mass).
+  Eigen::Isometry3d objectPose(int i) const;
+  Eigen::Vector3d objectLinearVelocity(int i) const;
+  /// Lowest point of object i's collision geometry in the world, m.
+  double objectBottomZ(int i) const;
+
+  /// Advances the simulation by n steps of the scene's timestep.
+  void step(int n = 1);
+  void stepFor(double seconds) { step(static_cast<int>(std::ceil(seconds / scene_.physics.timestep - 1e-9))); }
+  double time() const { return time_; }
+  /// True once any body has a non-finite or absurd (> 50 m/s) velocity.
+  bool unstable() const;
+
+  /// Normal forces of the fingers on object i (from this step's contact manifolds).
+  FingerContact fingerContact(int i) const;
+  /// True when object i touches any robot link other than the finger pads... or any robot link at all when
+  /// `include_fingers` is set.
+  bool robotTouches(int i, bool include_fingers) const;
+  /// True when object i touches the table.
+  bool onTable(int i) const;
+
+ private:
+  struct Bullet;
+  void buildRobot();
+  const Scene& scene_;
+  std::unique_ptr<Bullet> bt_;
+  Robot robot_;
+  std::vector<PlacedObject> objects_;
+  double time_ = 0;
+};
+
+}  // namespace graspbench::sim

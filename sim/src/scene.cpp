@@ -1,0 +1,330 @@
+#include "graspbench/sim/scene.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fnmatch.h>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "yaml_reader.hpp"
+
+namespace graspbench::sim {
+namespace fs = std::filesystem;
+using detail::YamlReader;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Eigen::Isometry3d poseFromYaml(YamlReader& r, const YAML::Node& parent, const std::string& path, const std::string& key) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  YAML::Node node = r.map(parent, path, key, false);
+  if (!node) return pose;
+  const std::string full = YamlReader::join(path, key);
+  r.checkKeys(node, full, {"position", "rpy"});
+  const Eigen::Vector3d p = r.vector<3>(node, full, "position", Eigen::Vector3d::Zero());
+  const Eigen::Vector3d rpy = r.vector<3>(node, full, "rpy", Eigen::Vector3d::Zero());
+  pose.translation() = p;
+  pose.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                   Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                   Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                      .toRotationMatrix();
+  return pose;
+}
+
+/// Expands one pool entry: a YAML file, a folder (all *.yaml in it) or a glob on the file name.
+std::vector<std::string> expandPoolEntry(const fs::path& base, const std::string& entry) {
+  fs::path p = base / entry;
+  std::vector<std::string> out;
+  if (entry.find_first_of("*?[") == std::string::npos) {
+    if (fs::is_directory(p)) {
+      for (const auto& e : fs::directory_iterator(p))
+        if (e.path().extension() == ".yaml") out.push_back(fs::absolute(e.path()).lexically_normal().string());
+    } else if (fs::exists(p)) {
+      out.push_back(fs::absolute(p).lexically_normal().string());
+    }
+  } else {
+    const fs::path dir = p.parent_path();
+    const std::string pattern = p.filename().string();
+    if (fs::is_directory(dir))
+      for (const auto& e : fs::directory_iterator(dir))
+        if (fnmatch(pattern.c_str(), e.path().filename().c_str(), 0) == 0)
+          out.push_back(fs::absolute(e.path()).lexically_normal().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+/// Parses the scene file itself (no assets loaded). Problems are collected in `r`.
+Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root) {
+  Scene s;
+  s.path = fs::absolute(path).lexically_normal().string();
+  const fs::path base = fs::path(s.path).parent_path();
+  if (!root.IsMap()) {
+    r.error("", root, "expected a mapping with the scene's sections");
+    return s;
+  }
+  r.checkKeys(root, "", {"name", "physics", "robot", "table", "workspace", "camera", "objects", "placement", "seed"});
+  s.name = r.scalar<std::string>(root, "", "name", false, "a string").value_or(fs::path(path).stem().string());
+  if (auto seed = r.scalar<unsigned long long>(root, "", "seed", false, "a non-negative integer")) s.seed = *seed;
+
+  if (YAML::Node n = r.map(root, "", "physics", false)) {
+    r.checkKeys(n, "physics", {"timestep", "solver_iterations", "gravity"});
+    s.physics.timestep = r.number(n, "physics", "timestep", s.physics.timestep, false, 0.0, true, 0.02);
+    s.physics.solver_iterations = r.integer(n, "physics", "solver_iterations", s.physics.solver_iterations, false, 1, 10000);
+    s.physics.gravity = r.vector<3>(n, "physics", "gravity", s.physics.gravity);
+  }
+
+  if (YAML::Node n = r.map(root, "", "robot", true)) {
+    r.checkKeys(n, "robot", {"urdf", "base_pose", "home", "arm_base_link", "tcp_link", "finger_joints"});
+    if (auto urdf = r.scalar<std::string>(n, "robot", "urdf", true, "a URDF file path")) {
+      s.robot.urdf = fs::absolute(base / *urdf).lexically_normal().string();
+      if (!fs::exists(s.robot.urdf)) r.error("robot.urdf", n["urdf"], "file not found: " + s.robot.urdf);
+    }
+    s.robot.base_pose = poseFromYaml(r, n, "robot", "base_pose");
+    if (n["home"]) {
+      if (auto home = r.numberList(n["home"], "robot.home"))
+        s.robot.home = Eigen::Map<const Eigen::VectorXd>(home->data(), static_cast<Eigen::Index>(home->size()));
+    }
+    s.robot.arm_base_link = r.scalar<std::string>(n, "robot", "arm_base_link", false, "a link name").value_or(s.robot.arm_base_link);
+    s.robot.tcp_link = r.scalar<std::string>(n, "robot", "tcp_link", false, "a link name").value_or(s.robot.tcp_link);
+    if (YAML::Node f = n["finger_joints"]) {
+      if (!f.IsSequence() || f.size() != 2) r.error("robot.finger_joints", f, "expected a list of two joint names");
+      else s.robot.finger_joints = {f[0].as<std::string>(), f[1].as<std::string>()};
+    }
+  }
+
+  if (YAML::Node n = r.map(root, "", "table", false)) {
+    r.checkKeys(n, "table", {"size", "position", "friction", "color"});
+    s.table.size = r.vector<3>(n, "table", "size", s.table.size);
+    if (s.table.size.minCoeff() <= 0) r.error("table.size", n["size"], "expected positive extents");
+    s.table.position = r.vector<3>(n, "table", "position", s.table.position);
+    s.table.friction = r.number(n, "table", "friction", s.table.friction, false, 0.0);
+    s.table.color = r.vector<3>(n, "table", "color", s.table.color);
+  }
+
+  if (YAML::Node n = r.map(root, "", "workspace", false)) {
+    r.checkKeys(n, "workspace", {"min", "max"});
+    s.workspace.min = r.vector<3>(n, "workspace", "min", s.workspace.min, true);
+    s.workspace.max = r.vector<3>(n, "workspace", "max", s.workspace.max, true);
+    if ((s.workspace.min.array() >= s.workspace.max.array()).any())
+      r.error("workspace", n, "expected min < max on every axis");
+  }
+
+  if (YAML::Node n = r.map(root, "", "camera", false)) {
+    r.checkKeys(n, "camera", {"width", "height", "fx", "fy", "cx", "cy", "near", "far", "position", "look_at", "up", "noise"});
+    PinholeCamera& c = s.camera;
+    c.width = r.integer(n, "camera", "width", c.width, false, -1000000, 1000000);
+    c.height = r.integer(n, "camera", "height", c.height, false, -1000000, 1000000);
+    c.fx = r.number(n, "camera", "fx", c.fx);
+    c.fy = r.number(n, "camera", "fy", c.fy);
+    c.cx = r.number(n, "camera", "cx", (c.width - 1) * 0.5);
+    c.cy = r.number(n, "camera", "cy", (c.height - 1) * 0.5);
+    c.near_m = r.number(n, "camera", "near", c.near_m);
+    c.far_m = r.number(n, "camera", "far", c.far_m);
+    const Eigen::Vector3d eye = r.vector<3>(n, "camera", "position", Eigen::Vector3d(0.55, 0.0, 1.25));
+    const Eigen::Vector3d target = r.vector<3>(n, "camera", "look_at", Eigen::Vector3d(0.55, 0.0, 0.4));
+    const Eigen::Vector3d up = r.vector<3>(n, "camera", "up", Eigen::Vector3d(-1, 0, 0));
+    if ((eye - target).norm() < 1e-6) r.error("camera.look_at", n, "must differ from camera.position");
+    else if (up.cross(target - eye).norm() < 1e-9) r.error("camera.up", n, "must not be parallel to the viewing direction");
+    else c.world_from_camera = PinholeCamera::lookAt(eye, target, up);
+    try {
+      c.validate();
+    } catch (const std::invalid_argument& e) {
+      r.error("camera", n, e.what());
+    }
+    if (YAML::Node noise = r.map(n, "camera", "noise", false)) {
+      r.checkKeys(noise, "camera.noise", {"enabled", "axial_base", "axial_quadratic", "axial_z0", "lateral_sigma_px",
+                                          "disparity_step_px", "baseline", "discontinuity_relative_jump",
+                                          "discontinuity_dilation_px", "discontinuity_drop_probability",
+                                          "min_range", "max_range"});
+      DepthNoiseOptions& o = s.noise;
+      const std::string np = "camera.noise";
+      if (auto e = r.scalar<bool>(noise, np, "enabled", false, "true or false")) o.enabled = *e;
+      o.axial_base_m = r.number(noise, np, "axial_base", o.axial_base_m, false, 0.0);
+      o.axial_quadratic_per_m = r.number(noise, np, "axial_quadratic", o.axial_quadratic_per_m, false, 0.0);
+      o.axial_z0_m = r.number(noise, np, "axial_z0", o.axial_z0_m);
+      o.lateral_sigma_px = r.number(noise, np, "lateral_sigma_px", o.lateral_sigma_px, false, 0.0);
+      if (noise["disparity_step_px"]) o.disparity_step_px = r.number(noise, np, "disparity_step_px", 0.125, false, 0.0, true);
+      o.baseline_m = r.number(noise, np, "baseline", o.baseline_m, false, 0.0, true);
+      if (noise["discontinuity_relative_jump"])
+        o.discontinuity_relative_jump = r.number(noise, np, "discontinuity_relative_jump", 0.02, false, 0.0, true);
+      o.discontinuity_dilation_px = r.integer(noise, np, "discontinuity_dilation_px", o.discontinuity_dilation_px, false, 0, 50);
+      o.discontinuity_drop_probability =
+          r.number(noise, np, "discontinuity_drop_probability", o.discontinuity_drop_probability, false, 0.0, false, 1.0);
+      if (noise["min_range"]) o.min_range_m = r.number(noise, np, "min_range", 0.4, false, 0.0);
+      if (noise["max_range"]) o.max_range_m = r.number(noise, np, "max_range", 4.5, false, 0.0, true);
+      try {
+        o.validate();
+      } catch (const std::invalid_argument& e) {
+        r.error(np, noise, e.what());
+      }
+    }
+  }
+
+  if (YAML::Node n = r.map(root, "", "objects", true)) {
+    r.checkKeys(n, "objects", {"pool", "count"});
+    YAML::Node pool = n["pool"];
+    if (!pool) r.error("objects.pool", n, "missing required key (expected a list of object files, folders or globs)");
+    else {
+      if (pool.IsScalar()) pool = YAML::Node(std::vector<std::string>{pool.as<std::string>()});
+      for (size_t i = 0; i < pool.size(); ++i) {
+        const std::string key = "objects.pool[" + std::to_string(i) + "]";
+        if (!pool[i].IsScalar()) {
+          r.error(key, pool[i], "expected a file path, folder or glob");
+          continue;
+        }
+        auto files = expandPoolEntry(base, pool[i].as<std::string>());
+        if (files.empty()) r.error(key, pool[i], "matches no object file: " + (base / pool[i].as<std::string>()).string());
+        s.object_files.insert(s.object_files.end(), files.begin(), files.end());
+      }
+      std::sort(s.object_files.begin(), s.object_files.end());
+      s.object_files.erase(std::unique(s.object_files.begin(), s.object_files.end()), s.object_files.end());
+    }
+    if (YAML::Node count = n["count"]) {
+      if (count.IsSequence()) {
+        auto v = r.numberList(count, "objects.count");
+        if (v && (v->size() != 2 || (*v)[0] < 1 || (*v)[1] < (*v)[0] || (*v)[1] > 50))
+          r.error("objects.count", count, "expected [min, max] with 1 <= min <= max <= 50");
+        else if (v) {
+          s.object_count_min = static_cast<int>((*v)[0]);
+          s.object_count_max = static_cast<int>((*v)[1]);
+        }
+      } else {
+        s.object_count_min = s.object_count_max = r.integer(n, "objects", "count", 1, false, 1, 50);
+      }
+    }
+  }
+
+  if (YAML::Node n = r.map(root, "", "placement", false)) {
+    r.checkKeys(n, "placement", {"region", "yaw", "drop_height", "settle_time", "min_separation"});
+    PlacementSettings& p = s.placement;
+    if (YAML::Node region = r.map(n, "placement", "region", false)) {
+      r.checkKeys(region, "placement.region", {"min", "max"});
+      p.region_min = r.vector<2>(region, "placement.region", "min", p.region_min, true);
+      p.region_max = r.vector<2>(region, "placement.region", "max", p.region_max, true);
+      if ((p.region_min.array() > p.region_max.array()).any()) r.error("placement.region", region, "expected min <= max");
+    }
+    if (n["yaw"]) {
+      Eigen::Vector2d yaw = r.vector<2>(n, "placement", "yaw", Eigen::Vector2d(p.yaw_min, p.yaw_max));
+      if (yaw[0] > yaw[1]) r.error("placement.yaw", n["yaw"], "expected [min, max] with min <= max (radians)");
+      p.yaw_min = yaw[0];
+      p.yaw_max = yaw[1];
+    }
+    p.drop_height = r.number(n, "placement", "drop_height", p.drop_height, false, 0.0, false, 1.0);
+    p.settle_time = r.number(n, "placement", "settle_time", p.settle_time, false, 0.0, false, 30.0);
+    p.min_separation = r.number(n, "placement", "min_separation", p.min_separation, false, 0.0);
+  }
+  (void)kPi;
+  return s;
+}
+
+/// Object assets are shared between scenes in one process (a test or a datagen run loads several).
+std::shared_ptr<const ObjectAsset> cachedObjectAsset(const std::string& file) {
+  static std::mutex mutex;
+  static std::map<std::string, std::shared_ptr<const ObjectAsset>> cache;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = cache.find(file);
+    if (it != cache.end()) return it->second;
+  }
+  auto asset = std::make_shared<const ObjectAsset>(loadObjectAsset(file));
+  std::lock_guard<std::mutex> lock(mutex);
+  return cache.emplace(file, asset).first->second;
+}
+
+/// Loads the URDF and objects, appending problems to `diagnostics`.
+void loadAssets(Scene& s, std::vector<Diagnostic>& diagnostics) {
+  try {
+    s.robot_model = std::make_shared<const RobotModel>(RobotModel::loadUrdf(s.robot.urdf));
+    const RobotModel& m = *s.robot_model;
+    for (const std::string& link : {s.robot.arm_base_link, s.robot.tcp_link}) {
+      try {
+        m.linkIndex(link);
+      } catch (const std::exception&) {
+        diagnostics.push_back({s.path, "robot", 0, "link '" + link + "' not found in " + s.robot.urdf});
+      }
+    }
+    for (const auto& j : s.robot.finger_joints) {
+      try {
+        m.jointIndex(j);
+      } catch (const std::exception&) {
+        diagnostics.push_back({s.path, "robot.finger_joints", 0, "joint '" + j + "' not found in " + s.robot.urdf});
+      }
+    }
+  } catch (const InputError& e) {
+    diagnostics.insert(diagnostics.end(), e.diagnostics().begin(), e.diagnostics().end());
+  } catch (const std::exception& e) {
+    diagnostics.push_back({s.path, "robot.urdf", 0, e.what()});
+  }
+  for (const auto& file : s.object_files) {
+    try {
+      s.objects.push_back(cachedObjectAsset(file));
+    } catch (const InputError& e) {
+      diagnostics.insert(diagnostics.end(), e.diagnostics().begin(), e.diagnostics().end());
+    } catch (const std::exception& e) {
+      diagnostics.push_back({file, "", 0, e.what()});
+    }
+  }
+}
+
+std::vector<Diagnostic> parseAndLoad(const std::string& path, Scene& out) {
+  std::vector<Diagnostic> diagnostics;
+  auto root = detail::parseYamlFile(path, diagnostics);
+  if (!root) return diagnostics;
+  YamlReader r(path);
+  out = parseScene(path, r, *root);
+  diagnostics = r.diagnostics();
+  if (!out.robot.urdf.empty() && fs::exists(out.robot.urdf)) loadAssets(out, diagnostics);
+  else if (diagnostics.empty()) diagnostics.push_back({path, "robot.urdf", 0, "no robot URDF given"});
+  if (out.robot_model && out.robot.home.size() > 0) {
+    // The home posture must match the arm's joint count; checked against the model's movable arm joints.
+    int arm_joints = 0;
+    for (const auto& j : out.robot_model->joints) {
+      const bool finger = std::find(out.robot.finger_joints.begin(), out.robot.finger_joints.end(), j.name) !=
+                          out.robot.finger_joints.end();
+      if (j.type != JointType::Fixed && !finger) ++arm_joints;
+    }
+    if (out.robot.home.size() != arm_joints)
+      diagnostics.push_back({path, "robot.home", 0,
+                             "expected " + std::to_string(arm_joints) + " joint values, got " +
+                                 std::to_string(out.robot.home.size())});
+  }
+  return diagnostics;
+}
+
+}  // namespace
+
+Scene Scene::load(const std::string& path) {
+  Scene scene;
+  auto diagnostics = parseAndLoad(path, scene);
+  if (!diagnostics.empty()) throw InputError(diagnostics);
+  return scene;
+}
+
+std::vector<Diagnostic> Scene::validate(const std::string& path) {
+  Scene scene;
+  try {
+    return parseAndLoad(path, scene);
+  } catch (const YAML::Exception& e) {
+    return {{path, "", e.mark.line + 1, std::string("malformed YAML: ") + e.msg}};
+  }
+}
+
+std::string Scene::contentHash() const {
+  std::ifstream in(path, std::ios::binary);
+  std::uint64_t h = 1469598103934665603ULL;
+  char c;
+  while (in.get(c)) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ULL;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+}  // namespace graspbench::sim

@@ -1,0 +1,524 @@
+#include "graspbench/sim/world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <Eigen/Eigenvalues>
+#include <btBulletDynamicsCommon.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
+#include "graspbench/sim/rng.hpp"
+
+namespace graspbench::sim {
+namespace {
+
+btVector3 toBt(const Eigen::Vector3d& v) { return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z())); }
+Eigen::Vector3d toEigen(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+btQuaternion toBt(const Eigen::Matrix3d& r) {
+  Eigen::Quaterniond q(r);
+  q.normalize();
+  return btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w()));
+}
+btTransform toBt(const Eigen::Isometry3d& t) { return btTransform(toBt(Eigen::Matrix3d(t.linear())), toBt(Eigen::Vector3d(t.translation()))); }
+Eigen::Isometry3d toEigen(const btTransform& t) {
+  const btQuaternion q = t.getRotation();
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized().toRotationMatrix();
+  out.translation() = toEigen(t.getOrigin());
+  return out;
+}
+
+/// Principal axes of an inertia tensor: returns R (columns = axes, right-handed) and the diagonal.
+std::pair<Eigen::Matrix3d, Eigen::Vector3d> principalAxes(const Eigen::Matrix3d& inertia) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(0.5 * (inertia + inertia.transpose()));
+  Eigen::Matrix3d r = solver.eigenvectors();
+  if (r.determinant() < 0) r.col(2) = -r.col(2);
+  return {r, solver.eigenvalues().cwiseMax(1e-9)};
+}
+
+std::unique_ptr<btCollisionShape> geometryShape(const Geometry& g) {
+  switch (g.type) {
+    case Geometry::Type::Box: return std::make_unique<btBoxShape>(toBt(Eigen::Vector3d(0.5 * g.box_size)));
+    case Geometry::Type::Cylinder:
+      return std::make_unique<btCylinderShapeZ>(btVector3(btScalar(g.radius), btScalar(g.radius), btScalar(0.5 * g.length)));
+    case Geometry::Type::Sphere: return std::make_unique<btSphereShape>(btScalar(g.radius));
+    case Geometry::Type::Mesh: {
+      TriangleMesh mesh = loadMesh(g.mesh_path, 1.0);
+      auto hull = std::make_unique<btConvexHullShape>();
+      for (const auto& v : convexHull(mesh)) hull->addPoint(toBt(Eigen::Vector3d(v.cwiseProduct(g.mesh_scale))), false);
+      hull->recalcLocalAabb();
+      hull->setMargin(0.001f);
+      return hull;
+    }
+  }
+  return nullptr;
+}
+
+constexpr double kPadFriction = 1.0;       // fingers' rubber pads; Bullet multiplies it with the object's μ
+constexpr double kPadSpinningFriction = 0.003;  // torsional friction (m) keeps a pinched object from pivoting
+constexpr double kMaxSaneSpeed = 50.0;     // m/s; beyond this the simulation has blown up
+
+}  // namespace
+
+struct TrialWorld::Bullet {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btMultiBodyConstraintSolver solver;
+  std::unique_ptr<btMultiBodyDynamicsWorld> world;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btCollisionObject>> objects;  // rigid bodies and link colliders
+  std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;
+  std::unique_ptr<btMultiBody> robot;
+  std::unique_ptr<btMotionState> table_state;
+  btRigidBody* table = nullptr;
+
+  Bullet() {
+    world = std::make_unique<btMultiBodyDynamicsWorld>(&dispatcher, &broadphase, &solver, &config);
+    // Same insertion order and sorted pairs give bitwise-identical runs.
+    world->getDispatchInfo().m_deterministicOverlappingPairs = true;
+  }
+  ~Bullet() {
+    for (auto& c : constraints) world->removeMultiBodyConstraint(c.get());
+    if (robot) world->removeMultiBody(robot.get());
+    for (auto& o : objects) {
+      if (auto* rb = btRigidBody::upcast(o.get())) world->removeRigidBody(rb);
+      else world->removeCollisionObject(o.get());
+    }
+  }
+};
+
+// ---------------------------------------------------------------------------------------------- Robot
+
+Eigen::VectorXd Robot::armPositions() const {
+  Eigen::VectorXd q(arm_links_.size());
+  for (size_t i = 0; i < arm_links_.size(); ++i) q[i] = body_->getJointPos(arm_links_[i]);
+  return q;
+}
+
+Eigen::VectorXd Robot::armVelocities() const {
+  Eigen::VectorXd v(arm_links_.size());
+  for (size_t i = 0; i < arm_links_.size(); ++i) v[i] = body_->getJointVel(arm_links_[i]);
+  return v;
+}
+
+void Robot::setArmTargets(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) {
+  if (q.size() != static_cast<Eigen::Index>(arm_links_.size()) || qdot.size() != q.size())
+    throw std::invalid_argument("Robot::setArmTargets: expected " + std::to_string(arm_links_.size()) +
+                                " joint values, got " + std::to_string(q.size()));
+  for (size_t i = 0; i < arm_links_.size(); ++i) {
+    auto* motor = static_cast<btMultiBodyJointMotor*>(arm_motors_[i]);
+    motor->setPositionTarget(btScalar(q[i]), btScalar(0.3));
+    motor->setVelocityTarget(btScalar(qdot[i]), btScalar(1.0));
+  }
+}
+
+void Robot::resetPosture(const Eigen::VectorXd& q, double opening_m) {
+  if (q.size() != static_cast<Eigen::Index>(arm_links_.size()))
+    throw std::invalid_argument("Robot::resetPosture: expected " + std::to_string(arm_links_.size()) +
+                                " joint values, got " + std::to_string(q.size()));
+  for (size_t i = 0; i < arm_links_.size(); ++i) {
+    body_->setJointPos(arm_links_[i], btScalar(q[i]));
+    body_->setJointVel(arm_links_[i], 0);
+  }
+  for (int f : finger_links_) {
+    body_->setJointPos(f, btScalar(0.5 * opening_m));
+    body_->setJointVel(f, 0);
+  }
+  btAlignedObjectArray<btQuaternion> scratch_q;
+  btAlignedObjectArray<btVector3> scratch_m;
+  body_->forwardKinematics(scratch_q, scratch_m);
+  body_->updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
+  setArmTargets(q, Eigen::VectorXd::Zero(q.size()));
+  setFingerOpening(opening_m);
+}
+
+void Robot::setFingerOpening(double opening_m) {
+  for (int k = 0; k < 2; ++k) {
+    auto* motor = static_cast<btMultiBodyJointMotor*>(finger_motors_[k]);
+    const auto& joint = model_->joints[finger_links_[k]];
+    const double target = std::clamp(0.5 * opening_m, joint.lower, joint.upper);
+    motor->setPositionTarget(btScalar(target), btScalar(0.2));
+    motor->setVelocityTarget(0, btScalar(1.0));
+    motor->setMaxAppliedImpulse(btScalar(finger_max_impulse_));
+  }
+}
+
+void Robot::closeFingers(double max_force_n, double speed_mps) {
+  for (int k = 0; k < 2; ++k) {
+    auto* motor = static_cast<btMultiBodyJointMotor*>(finger_motors_[k]);
+    motor->setPositionTarget(0, 0);  // pure velocity control: push until the force limit balances contact
+    motor->setVelocityTarget(btScalar(-std::abs(speed_mps)), btScalar(1.0));
+    motor->setMaxAppliedImpulse(btScalar(max_force_n * timestep_));
+  }
+}
+
+double Robot::fingerOpening() const { return body_->getJointPos(finger_links_[0]) + body_->getJointPos(finger_links_[1]); }
+
+Eigen::Isometry3d Robot::linkPose(int link) const {
+  if (link < 0 || link >= static_cast<int>(model_->links.size()))
+    throw std::out_of_range("Robot::linkPose: no link " + std::to_string(link));
+  const btTransform world_from_com =
+      link == 0 ? body_->getBaseWorldTransform() : body_->getLink(link - 1).m_cachedWorldTransform;
+  return toEigen(world_from_com) * com_from_link_[link];
+}
+
+Eigen::Isometry3d Robot::tcpPose() const { return linkPose(tcp_link_); }
+Eigen::Isometry3d Robot::armBasePose() const { return linkPose(arm_base_link_); }
+
+bool Robot::isRobotCollider(const btCollisionObject* o) const {
+  return std::find(all_colliders_.begin(), all_colliders_.end(), o) != all_colliders_.end();
+}
+
+// ---------------------------------------------------------------------------------------------- World
+
+TrialWorld::TrialWorld(const Scene& scene) : scene_(scene), bt_(std::make_unique<Bullet>()) {
+  if (!scene.robot_model) throw std::invalid_argument("TrialWorld: scene '" + scene.path + "' has no loaded robot");
+  btMultiBodyDynamicsWorld& w = *bt_->world;
+  w.setGravity(toBt(scene.physics.gravity));
+  w.getSolverInfo().m_numIterations = scene.physics.solver_iterations;
+  w.getSolverInfo().m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+
+  // Table: a static box.
+  const TableSettings& t = scene.table;
+  auto table_shape = std::make_unique<btBoxShape>(toBt(Eigen::Vector3d(0.5 * t.size)));
+  btTransform table_pose(btQuaternion::getIdentity(), toBt(t.position));
+  bt_->table_state = std::make_unique<btDefaultMotionState>(table_pose);
+  btRigidBody::btRigidBodyConstructionInfo info(0, bt_->table_state.get(), table_shape.get());
+  info.m_friction = btScalar(t.friction);
+  auto table = std::make_unique<btRigidBody>(info);
+  bt_->table = table.get();
+  w.addRigidBody(table.get());
+  bt_->shapes.push_back(std::move(table_shape));
+  bt_->objects.push_back(std::move(table));
+
+  buildRobot();
+}
+
+TrialWorld::~TrialWorld() = default;
+
+void TrialWorld::buildRobot() {
+  const RobotModel& m = *scene_.robot_model;
+  const RobotSettings& rs = scene_.robot;
+  Robot& r = robot_;
+  r.model_ = &m;
+  r.timestep_ = scene_.physics.timestep;
+  r.kinematics_ = std::make_unique<ArmKinematics>(m, rs.arm_base_link, rs.tcp_link);
+  r.tcp_link_ = m.linkIndex(rs.tcp_link);
+  r.arm_base_link_ = m.linkIndex(rs.arm_base_link);
+
+  // Each link's Bullet frame is its centre of mass with principal axes.
+  const int n_links = static_cast<int>(m.links.size());
+  std::vector<Eigen::Isometry3d> link_from_com(n_links);
+  std::vector<Eigen::Vector3d> inertia_diag(n_links);
+  std::vector<double> mass(n_links);
+  r.com_from_link_.resize(n_links);
+  for (int i = 0; i < n_links; ++i) {
+    const Inertial& in = m.links[i].inertial;
+    // Massless helper links (e.g. the TCP frame) get a token mass: Featherstone needs invertible links.
+    mass[i] = in.mass > 0 ? in.mass : 1e-3;
+    const Eigen::Matrix3d inertia = in.mass > 0 ? in.inertia : Eigen::Matrix3d::Identity() * 1e-7;
+    auto [axes, diag] = principalAxes(inertia);
+    Eigen::Isometry3d principal = Eigen::Isometry3d::Identity();
+    principal.linear() = axes;
+    link_from_com[i] = in.origin * principal;
+    inertia_diag[i] = diag;
+    r.com_from_link_[i] = link_from_com[i].inverse();
+  }
+
+  auto body = std::make_unique<btMultiBody>(n_links - 1, btScalar(mass[0]), toBt(inertia_diag[0]), true, false);
+  const Eigen::Isometry3d world_from_base_com = rs.base_pose * link_from_com[0];
+  body->setBasePos(toBt(Eigen::Vector3d(world_from_base_com.translation())));
+  body->setWorldToBaseRot(toBt(Eigen::Matrix3d(world_from_base_com.linear())).inverse());
+
+  for (int k = 0; k < n_links - 1; ++k) {
+    const Joint& j = m.joints[k];
+    const int child = j.child_link, parent = j.parent_link;
+    const Eigen::Isometry3d& pc = link_from_com[parent];  // parent link <- parent COM
+    const Eigen::Isometry3d& cc = link_from_com[child];   // child link <- child COM
+    // Rotation taking parent-COM coordinates to child-COM coordinates at q = 0.
+    const Eigen::Matrix3d rot_parent_to_this = (cc.linear().transpose() * j.origin.linear().transpose() * pc.linear());
+    const Eigen::Vector3d parent_com_to_pivot = pc.linear().transpose() * (j.origin.translation() - pc.translation());
+    const Eigen::Vector3d pivot_to_com = cc.linear().transpose() * cc.translation();
+    const Eigen::Vector3d axis = cc.linear().transpose() * j.axis;
+    // btQuaternion built from the matrix maps parent to this frame (Bullet's rotParentToThis convention).
+    const btQuaternion q = toBt(rot_parent_to_this);
+    const int bt_parent = parent - 1;
+    switch (j.type) {
+      case JointType::Revolute:
+        body->setupRevolute(k, btScalar(mass[child]), toBt(inertia_diag[child]), bt_parent, q, toBt(axis),
+                            toBt(parent_com_to_pivot), toBt(pivot_to_com), true);
+        break;
+      case JointType::Prismatic:
+        body->setupPrismatic(k, btScalar(mass[child]), toBt(inertia_diag[child]), bt_parent, q, toBt(axis),
+                             toBt(parent_com_to_pivot), toBt(pivot_to_com), true);
+        break;
+      case JointType::Fixed:
+        body->setupFixed(k, btScalar(mass[child]), toBt(inertia_diag[child]), bt_parent, q,
+                         toBt(parent_com_to_pivot), toBt(pivot_to_com), true);
+        break;
+    }
+    body->getLink(k).m_jointDamping = btScalar(j.damping);
+    body->getLink(k).m_jointFriction = btScalar(j.friction);
+  }
+  body->finalizeMultiDof();
+  body->setHasSelfCollision(false);
+  body->setLinearDamping(0);
+  body->setAngularDamping(0);
+  body->setUseGyroTerm(true);
+  body->setCanSleep(false);
+  btMultiBodyDynamicsWorld& w = *bt_->world;
+  w.addMultiBody(body.get());
+
+  const int finger_joint[2] = {m.jointIndex(rs.finger_joints[0]), m.jointIndex(rs.finger_joints[1])};
+  // Colliders: one compound per link with collision geometry. They live in the default group (a link whose
+  // colliders are all in the static group drops out of the simulation island and its motor is skipped).
+  for (int i = 0; i < n_links; ++i) {
+    const Link& link = m.links[i];
+    if (link.collisions.empty()) continue;
+    auto compound = std::make_unique<btCompoundShape>();
+    for (const Geometry& g : link.collisions) {
+      auto shape = geometryShape(g);
+      shape->setMargin(std::min<btScalar>(shape->getMargin(), btScalar(0.001)));
+      compound->addChildShape(toBt(r.com_from_link_[i] * g.origin), shape.get());
+      bt_->shapes.push_back(std::move(shape));
+    }
+    auto collider = std::make_unique<btMultiBodyLinkCollider>(body.get(), i - 1);
+    collider->setCollisionShape(compound.get());
+    const bool is_finger = (i - 1 == finger_joint[0]) || (i - 1 == finger_joint[1]);
+    collider->setFriction(btScalar(is_finger ? kPadFriction : 0.5));
+    if (is_finger) {
+      collider->setSpinningFriction(btScalar(kPadSpinningFriction));
+      collider->setCollisionFlags(collider->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
+    }
+    if (i == 0) body->setBaseCollider(collider.get());
+    else body->getLink(i - 1).m_collider = collider.get();
+    w.addCollisionObject(collider.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
+    r.all_colliders_.push_back(collider.get());
+    if (i - 1 == finger_joint[0]) r.left_colliders_.push_back(collider.get());
+    if (i - 1 == finger_joint[1]) r.right_colliders_.push_back(collider.get());
+    bt_->shapes.push_back(std::move(compound));
+    bt_->objects.push_back(std::move(collider));
+  }
+
+  // Limits and motors for every movable joint.
+  const auto& chain = r.kinematics_->jointIndices();
+  for (int k = 0; k < n_links - 1; ++k) {
+    const Joint& j = m.joints[k];
+    if (j.type == JointType::Fixed) continue;
+    auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(body.get(), k, btScalar(j.lower), btScalar(j.upper));
+    w.addMultiBodyConstraint(limit.get());
+    bt_->constraints.push_back(std::move(limit));
+    const double max_impulse = j.effort * scene_.physics.timestep;
+    auto motor = std::make_unique<btMultiBodyJointMotor>(body.get(), k, 0, btScalar(max_impulse));
+    w.addMultiBodyConstraint(motor.get());
+    const bool in_arm = std::find(chain.begin(), chain.end(), k) != chain.end();
+    if (in_arm) {
+      r.arm_links_.push_back(k);
+      r.arm_motors_.push_back(motor.get());
+      r.arm_max_impulse_.push_back(max_impulse);
+    }
+    bt_->constraints.push_back(std::move(motor));
+  }
+  // Arm motors were pushed in model order; order them like the kinematic chain.
+  std::vector<int> order(chain.size());
+  for (size_t c = 0; c < chain.size(); ++c)
+    order[c] = static_cast<int>(std::find(r.arm_links_.begin(), r.arm_links_.end(), chain[c]) - r.arm_links_.begin());
+  std::vector<int> links;
+  std::vector<void*> motors;
+  for (int o : order) {
+    links.push_back(r.arm_links_[o]);
+    motors.push_back(r.arm_motors_[o]);
+  }
+  r.arm_links_ = links;
+  r.arm_motors_ = motors;
+  for (int f = 0; f < 2; ++f) {
+    r.finger_links_[f] = finger_joint[f];
+    for (auto& c : bt_->constraints)
+      if (auto* motor = dynamic_cast<btMultiBodyJointMotor*>(c.get()); motor && motor->getLinkA() == finger_joint[f])
+        r.finger_motors_.push_back(motor);
+    r.finger_max_impulse_ = m.joints[finger_joint[f]].effort * scene_.physics.timestep;
+  }
+  r.body_ = body.get();
+  bt_->robot = std::move(body);
+
+  Eigen::VectorXd home = rs.home.size() ? rs.home : 0.5 * (r.kinematics_->lowerLimits() + r.kinematics_->upperLimits());
+  r.resetPosture(home, 0.08);
+}
+
+int TrialWorld::addObject(int asset_index, const Eigen::Isometry3d& world_from_object) {
+  if (asset_index < 0 || asset_index >= static_cast<int>(scene_.objects.size()))
+    throw std::out_of_range("TrialWorld::addObject: asset index " + std::to_string(asset_index) + " not in [0, " +
+                            std::to_string(scene_.objects.size()) + ")");
+  const ObjectAsset& asset = *scene_.objects[asset_index];
+  auto [axes, diag] = principalAxes(asset.inertia);
+  Eigen::Isometry3d object_from_body = Eigen::Isometry3d::Identity();
+  object_from_body.linear() = axes;
+  auto compound = std::make_unique<btCompoundShape>();
+  const Eigen::Isometry3d body_from_object = object_from_body.inverse();
+  for (const auto& piece : asset.collision_pieces) {
+    auto hull = std::make_unique<btConvexHullShape>();
+    for (const auto& v : piece) hull->addPoint(toBt(Eigen::Vector3d(body_from_object * v)), false);
+    hull->recalcLocalAabb();
+    hull->setMargin(btScalar(0.001));
+    compound->addChildShape(btTransform::getIdentity(), hull.get());
+    bt_->shapes.push_back(std::move(hull));
+  }
+  btRigidBody::btRigidBodyConstructionInfo info(btScalar(asset.mass), nullptr, compound.get(), toBt(diag));
+  info.m_startWorldTransform = toBt(Eigen::Isometry3d(world_from_object * object_from_body));
+  info.m_friction = btScalar(asset.spec.friction);
+  info.m_rollingFriction = btScalar(asset.spec.rolling_friction);
+  info.m_spinningFriction = btScalar(asset.spec.spinning_friction);
+  info.m_restitution = btScalar(asset.spec.restitution);
+  auto rb = std::make_unique<btRigidBody>(info);
+  rb->setActivationState(DISABLE_DEACTIVATION);
+  bt_->world->addRigidBody(rb.get());
+  PlacedObject placed;
+  placed.asset_index = asset_index;
+  placed.body = rb.get();
+  placed.body_from_object = body_from_object;
+  objects_.push_back(placed);
+  bt_->shapes.push_back(std::move(compound));
+  bt_->objects.push_back(std::move(rb));
+  return static_cast<int>(objects_.size()) - 1;
+}
+
+void TrialWorld::placeObjects(std::mt19937_64& rng) {
+  if (scene_.objects.empty()) throw std::runtime_error(scene_.path + ": the object pool is empty");
+  const PlacementSettings& p = scene_.placement;
+  const int count = uniformInt(rng, scene_.object_count_min, scene_.object_count_max);
+  std::vector<std::pair<Eigen::Vector2d, double>> circles;  // centre, radius
+  for (int n = 0; n < count; ++n) {
+    const int asset_index = uniformInt(rng, 0, static_cast<int>(scene_.objects.size()) - 1);
+    const ObjectAsset& asset = *scene_.objects[asset_index];
+    const Eigen::AlignedBox3d box = asset.mesh.bounds();
+    const double radius = 0.5 * std::hypot(asset.extent.x(), asset.extent.y());
+    // Rejection sampling keeps objects apart; after 100 tries the object goes where the last draw put it.
+    Eigen::Vector2d xy;
+    double yaw = 0;
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      xy = Eigen::Vector2d(uniform(rng, p.region_min.x(), p.region_max.x()), uniform(rng, p.region_min.y(), p.region_max.y()));
+      yaw = uniform(rng, p.yaw_min, p.yaw_max);
+      bool clear = true;
+      for (const auto& [c, rad] : circles) clear = clear && (xy - c).norm() > rad + radius + p.min_separation;
+      if (clear) break;
+    }
+    circles.emplace_back(xy, radius);
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    // The mesh-COM frame's lowest point (box.min().z()) sits drop_height above the table top.
+    pose.translation() = Eigen::Vector3d(xy.x(), xy.y(), scene_.table.topZ() + p.drop_height - box.min().z());
+    addObject(asset_index, pose);
+  }
+  stepFor(p.settle_time);
+}
+
+void TrialWorld::removeObject(int i) {
+  PlacedObject& o = objects_.at(i);
+  if (o.removed) return;
+  bt_->world->removeRigidBody(o.body);
+  o.removed = true;
+}
+
+Eigen::Isometry3d TrialWorld::objectPose(int i) const {
+  const PlacedObject& o = objects_.at(i);
+  return toEigen(o.body->getWorldTransform()) * o.body_from_object;
+}
+
+Eigen::Vector3d TrialWorld::objectLinearVelocity(int i) const { return toEigen(objects_.at(i).body->getLinearVelocity()); }
+
+double TrialWorld::objectBottomZ(int i) const {
+  btVector3 lo, hi;
+  objects_.at(i).body->getAabb(lo, hi);
+  return lo.z();
+}
+
+void TrialWorld::step(int n) {
+  const btScalar dt = btScalar(scene_.physics.timestep);
+  for (int k = 0; k < n; ++k) {
+    bt_->world->stepSimulation(dt, 0, dt);
+    time_ += scene_.physics.timestep;
+  }
+}
+
+bool TrialWorld::unstable() const {
+  for (const auto& o : objects_) {
+    if (o.removed) continue;
+    const btVector3 v = o.body->getLinearVelocity(), w = o.body->getAngularVelocity();
+    const btVector3 p = o.body->getWorldTransform().getOrigin();
+    if (!std::isfinite(v.length()) || !std::isfinite(p.length()) || v.length() > kMaxSaneSpeed || w.length() > 500) return true;
+  }
+  for (int k = 0; k < robot_.body_->getNumLinks(); ++k)
+    if (!std::isfinite(robot_.body_->getJointVel(k)) || std::abs(robot_.body_->getJointVel(k)) > 100) return true;
+  return false;
+}
+
+FingerContact TrialWorld::fingerContact(int i) const {
+  FingerContact out;
+  const btCollisionObject* target = objects_.at(i).body;
+  const double dt = scene_.physics.timestep;
+  const int n = bt_->dispatcher.getNumManifolds();
+  for (int k = 0; k < n; ++k) {
+    const btPersistentManifold* m = bt_->dispatcher.getManifoldByIndexInternal(k);
+    const btCollisionObject* a = m->getBody0();
+    const btCollisionObject* b = m->getBody1();
+    const btCollisionObject* other = a == target ? b : (b == target ? a : nullptr);
+    if (!other) continue;
+    const auto& left = robot_.left_colliders_;
+    const auto& right = robot_.right_colliders_;
+    const bool is_left = std::find(left.begin(), left.end(), other) != left.end();
+    const bool is_right = std::find(right.begin(), right.end(), other) != right.end();
+    if (!is_left && !is_right) continue;
+    for (int c = 0; c < m->getNumContacts(); ++c) {
+      const btManifoldPoint& pt = m->getContactPoint(c);
+      if (pt.getDistance() > 0.002) continue;
+      const double force = pt.getAppliedImpulse() / dt;
+      if (is_left) {
+        out.left_n += force;
+        ++out.left_points;
+      } else {
+        out.right_n += force;
+        ++out.right_points;
+      }
+    }
+  }
+  return out;
+}
+
+bool TrialWorld::robotTouches(int i, bool include_fingers) const {
+  const btCollisionObject* target = objects_.at(i).body;
+  const int n = bt_->dispatcher.getNumManifolds();
+  for (int k = 0; k < n; ++k) {
+    const btPersistentManifold* m = bt_->dispatcher.getManifoldByIndexInternal(k);
+    const btCollisionObject* other = m->getBody0() == target ? m->getBody1() : (m->getBody1() == target ? m->getBody0() : nullptr);
+    if (!other || !robot_.isRobotCollider(other)) continue;
+    const bool finger = std::find(robot_.left_colliders_.begin(), robot_.left_colliders_.end(), other) != robot_.left_colliders_.end() ||
+                        std::find(robot_.right_colliders_.begin(), robot_.right_colliders_.end(), other) != robot_.right_colliders_.end();
+    if (finger && !include_fingers) continue;
+    for (int c = 0; c < m->getNumContacts(); ++c)
+      if (m->getContactPoint(c).getDistance() < 0.001) return true;
+  }
+  return false;
+}
+
+bool TrialWorld::onTable(int i) const {
+  const btCollisionObject* target = objects_.at(i).body;
+  const int n = bt_->dispatcher.getNumManifolds();
+  for (int k = 0; k < n; ++k) {
+    const btPersistentManifold* m = bt_->dispatcher.getManifoldByIndexInternal(k);
+    const bool pair = (m->getBody0() == target && m->getBody1() == bt_->table) ||
+                      (m->getBody1() == target && m->getBody0() == bt_->table);
+    if (!pair) continue;
+    for (int c = 0; c < m->getNumContacts(); ++c)
+      if (m->getContactPoint(c).getDistance() < 0.001) return true;
+  }
+  return false;
+}
+
+}  // namespace graspbench::sim
