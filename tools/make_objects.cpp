@@ -1,0 +1,1100 @@
+// make_objects: generates the procedural household object set (meshes + object asset YAML),
+// split into train/ and test/, and checks every written mesh by reading it back with assimp.
+//
+//   build/tools/make_objects --out assets/objects [--seed 7]
+//
+// Conventions: metres, Z up, the origin at the bottom centre of the object's axis-aligned bounding box
+// (x/y centre of the box, z = 0 on the lowest point), so the object rests on z = 0 in its natural pose.
+// See docs/objects.md for the families, the split and the YAML keys.
+
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
+#include <assimp/material.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <CLI/CLI.hpp>
+#include <Eigen/Geometry>
+#include <opencv2/imgproc.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <numeric>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace fs = std::filesystem;
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kMm = 1e-3;
+
+// ---------------------------------------------------------------------------------------------
+// Random draws. std::uniform_real_distribution differs between standard libraries, so uniform
+// numbers are made from the raw 64-bit output, which std::mt19937_64 fixes everywhere.
+// ---------------------------------------------------------------------------------------------
+using Rng = std::mt19937_64;
+
+/// Uniform draw in [a, b) from the top 53 bits of one generator output.
+double uniform(Rng& rng, double a, double b) {
+  const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;
+  return a + (b - a) * u;
+}
+
+/// Rounds to a multiple of `step` so the YAML holds short, exact-looking numbers.
+double round_to(double v, double step) { return std::round(v / step) * step; }
+
+// ---------------------------------------------------------------------------------------------
+// Triangle mesh under construction (double precision). Vertices are duplicated along creases so
+// each copy carries the normal of its own face; closedness is checked on positions.
+// ---------------------------------------------------------------------------------------------
+struct Mesh {
+  std::vector<Vector3d> p;  ///< positions, metres
+  std::vector<Vector3d> n;  ///< unit vertex normals
+  std::vector<std::array<std::uint32_t, 3>> f;  ///< counter-clockwise seen from outside
+
+  std::uint32_t add(const Vector3d& pos, const Vector3d& nrm) {
+    p.push_back(pos);
+    n.push_back(nrm.normalized());
+    return static_cast<std::uint32_t>(p.size() - 1);
+  }
+  void tri(std::uint32_t a, std::uint32_t b, std::uint32_t c) { f.push_back({a, b, c}); }
+  void append(const Mesh& o) {
+    const auto base = static_cast<std::uint32_t>(p.size());
+    p.insert(p.end(), o.p.begin(), o.p.end());
+    n.insert(n.end(), o.n.begin(), o.n.end());
+    for (const auto& t : o.f) f.push_back({t[0] + base, t[1] + base, t[2] + base});
+  }
+  /// Applies a rigid motion (rotation must be proper, so winding stays outward).
+  Mesh& transform(const Eigen::Isometry3d& T) {
+    for (auto& v : p) v = T * v;
+    for (auto& v : n) v = T.linear() * v;
+    return *this;
+  }
+  Mesh& translate(const Vector3d& d) {
+    for (auto& v : p) v += d;
+    return *this;
+  }
+  /// Shifts the mesh so the bounding box's x/y centre is at the origin and its lowest point at z = 0.
+  Mesh& to_bottom_centre() {
+    Vector3d lo = p.front(), hi = p.front();
+    for (const auto& v : p) {
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+    return translate(Vector3d(-(lo.x() + hi.x()) / 2, -(lo.y() + hi.y()) / 2, -lo.z()));
+  }
+};
+
+/// One point of a lathe profile in the (r, z) half plane. `crease` splits the normal there.
+struct ProfilePoint {
+  double r, z;
+  bool crease = true;
+};
+
+/// Surface of revolution about +z. The profile runs from the axis (r = 0) around the solid and back to
+/// the axis, with the solid on its left as seen travelling along it (bottom outward, up the outside,
+/// and for hollow shapes down the inside), so the normal (dz, -dr) points out of the solid.
+Mesh lathe(const std::vector<ProfilePoint>& prof, int segments) {
+  if (prof.size() < 3 || prof.front().r != 0.0 || prof.back().r != 0.0)
+    throw std::logic_error("lathe: profile must start and end on the axis");
+  const std::size_t m = prof.size();
+  std::vector<Vector2d> seg_n(m - 1);
+  for (std::size_t i = 0; i + 1 < m; ++i) {
+    const Vector2d d(prof[i + 1].r - prof[i].r, prof[i + 1].z - prof[i].z);
+    if (d.norm() < 1e-9) throw std::logic_error("lathe: repeated profile point");
+    seg_n[i] = Vector2d(d.y(), -d.x()).normalized();
+  }
+  auto ring_normal = [&](std::size_t i, bool start_of_band) -> Vector2d {
+    // Normal of profile point i as seen by the band that starts (or ends) there.
+    if (i == 0) return seg_n[0];
+    if (i == m - 1) return seg_n[m - 2];
+    if (prof[i].crease) return start_of_band ? seg_n[i] : seg_n[i - 1];
+    return (seg_n[i - 1] + seg_n[i]).normalized();
+  };
+  Mesh mesh;
+  auto at = [&](const ProfilePoint& q, double phi) {
+    return Vector3d(q.r * std::cos(phi), q.r * std::sin(phi), q.z);
+  };
+  auto nrm = [&](const Vector2d& n2, double phi) {
+    return Vector3d(n2.x() * std::cos(phi), n2.x() * std::sin(phi), n2.y());
+  };
+  for (std::size_t i = 0; i + 1 < m; ++i) {
+    const auto& a = prof[i];
+    const auto& b = prof[i + 1];
+    const Vector2d na = ring_normal(i, true), nb = ring_normal(i + 1, false);
+    std::vector<std::uint32_t> ra, rb;
+    if (a.r == 0.0) ra.push_back(mesh.add(Vector3d(0, 0, a.z), Vector3d(0, 0, na.y() > 0 ? 1 : -1)));
+    else
+      for (int j = 0; j < segments; ++j) {
+        const double phi = 2 * kPi * j / segments;
+        ra.push_back(mesh.add(at(a, phi), nrm(na, phi)));
+      }
+    if (b.r == 0.0) rb.push_back(mesh.add(Vector3d(0, 0, b.z), Vector3d(0, 0, nb.y() > 0 ? 1 : -1)));
+    else
+      for (int j = 0; j < segments; ++j) {
+        const double phi = 2 * kPi * j / segments;
+        rb.push_back(mesh.add(at(b, phi), nrm(nb, phi)));
+      }
+    for (int j = 0; j < segments; ++j) {
+      const int k = (j + 1) % segments;
+      if (a.r == 0.0) {
+        mesh.tri(ra[0], rb[k], rb[j]);
+      } else if (b.r == 0.0) {
+        mesh.tri(ra[j], ra[k], rb[0]);
+      } else {
+        mesh.tri(ra[j], ra[k], rb[k]);
+        mesh.tri(ra[j], rb[k], rb[j]);
+      }
+    }
+  }
+  return mesh;
+}
+
+/// Prism: a simple counter-clockwise polygon in the x/y plane, triangulated by `tris` (indices into
+/// `poly`, counter-clockwise), extruded from z0 to z1 > z0. Flat normals on every face.
+Mesh extrude(const std::vector<Vector2d>& poly, const std::vector<std::array<int, 3>>& tris, double z0,
+             double z1) {
+  Mesh mesh;
+  const std::size_t m = poly.size();
+  std::vector<std::uint32_t> bot(m), top(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    bot[i] = mesh.add(Vector3d(poly[i].x(), poly[i].y(), z0), Vector3d(0, 0, -1));
+    top[i] = mesh.add(Vector3d(poly[i].x(), poly[i].y(), z1), Vector3d(0, 0, 1));
+  }
+  for (const auto& t : tris) {
+    mesh.tri(top[t[0]], top[t[1]], top[t[2]]);
+    mesh.tri(bot[t[0]], bot[t[2]], bot[t[1]]);
+  }
+  for (std::size_t i = 0; i < m; ++i) {
+    const Vector2d& u = poly[i];
+    const Vector2d& v = poly[(i + 1) % m];
+    const Vector3d nr(v.y() - u.y(), -(v.x() - u.x()), 0);
+    const auto a = mesh.add(Vector3d(u.x(), u.y(), z0), nr), b = mesh.add(Vector3d(v.x(), v.y(), z0), nr);
+    const auto c = mesh.add(Vector3d(v.x(), v.y(), z1), nr), d = mesh.add(Vector3d(u.x(), u.y(), z1), nr);
+    mesh.tri(a, b, c);
+    mesh.tri(a, c, d);
+  }
+  return mesh;
+}
+
+/// Axis-aligned box with its lower corner at `lo` and sizes `size` (metres).
+Mesh box(const Vector3d& lo, const Vector3d& size) {
+  const std::vector<Vector2d> rect{{lo.x(), lo.y()},
+                                   {lo.x() + size.x(), lo.y()},
+                                   {lo.x() + size.x(), lo.y() + size.y()},
+                                   {lo.x(), lo.y() + size.y()}};
+  return extrude(rect, {{0, 1, 2}, {0, 2, 3}}, lo.z(), lo.z() + size.z());
+}
+
+/// Tube swept along a centre line (points c, at least 2), with cross-section radii (ra along the
+/// frame's normal, rb along its binormal) per centre point, `sides` points around, and flat caps.
+/// `wobble(alpha)` scales the radius around the section (1 for a round tube).
+Mesh sweep(const std::vector<Vector3d>& c, const std::vector<double>& ra, const std::vector<double>& rb, int sides,
+           const std::function<double(double)>& wobble = [](double) { return 1.0; }) {
+  const std::size_t K = c.size();
+  std::vector<Vector3d> t(K);
+  for (std::size_t k = 0; k < K; ++k) {
+    const Vector3d d = (k + 1 < K ? c[k + 1] : c[k]) - (k > 0 ? c[k - 1] : c[k]);
+    t[k] = d.normalized();
+  }
+  // Parallel-transported frame: no twist along the tube.
+  Vector3d nk = std::abs(t[0].z()) < 0.9 ? t[0].cross(Vector3d::UnitZ()).cross(t[0]).normalized()
+                                          : t[0].cross(Vector3d::UnitX()).cross(t[0]).normalized();
+  Mesh mesh;
+  std::vector<std::vector<Vector3d>> ring(K, std::vector<Vector3d>(sides));
+  std::vector<std::vector<Vector3d>> ring_n(K, std::vector<Vector3d>(sides));
+  for (std::size_t k = 0; k < K; ++k) {
+    if (k > 0) nk = (nk - nk.dot(t[k]) * t[k]).normalized();
+    const Vector3d bk = t[k].cross(nk);
+    for (int j = 0; j < sides; ++j) {
+      const double al = 2 * kPi * j / sides;
+      const double w = wobble(al);
+      ring[k][j] = c[k] + w * (ra[k] * std::cos(al) * nk + rb[k] * std::sin(al) * bk);
+      // Normal of an ellipse (ra cos, rb sin): (rb cos, ra sin) in the (n, b) plane.
+      ring_n[k][j] = (rb[k] * std::cos(al) * nk + ra[k] * std::sin(al) * bk).normalized();
+    }
+  }
+  std::vector<std::vector<std::uint32_t>> id(K, std::vector<std::uint32_t>(sides));
+  for (std::size_t k = 0; k < K; ++k)
+    for (int j = 0; j < sides; ++j) id[k][j] = mesh.add(ring[k][j], ring_n[k][j]);
+  for (std::size_t k = 0; k + 1 < K; ++k)
+    for (int j = 0; j < sides; ++j) {
+      const int q = (j + 1) % sides;
+      mesh.tri(id[k][j], id[k][q], id[k + 1][q]);
+      mesh.tri(id[k][j], id[k + 1][q], id[k + 1][j]);
+    }
+  // Caps: separate vertices so they get the flat cap normal.
+  for (int end = 0; end < 2; ++end) {
+    const std::size_t k = end == 0 ? 0 : K - 1;
+    const Vector3d cn = end == 0 ? Vector3d(-t[k]) : Vector3d(t[k]);
+    const auto centre = mesh.add(c[k], cn);
+    std::vector<std::uint32_t> r(sides);
+    for (int j = 0; j < sides; ++j) r[j] = mesh.add(ring[k][j], cn);
+    for (int j = 0; j < sides; ++j) {
+      const int q = (j + 1) % sides;
+      if (end == 0) mesh.tri(centre, r[q], r[j]);
+      else mesh.tri(centre, r[j], r[q]);
+    }
+  }
+  return mesh;
+}
+
+/// Torus lying flat: major radius R (centre of the tube), tube radius r, centred at the origin.
+Mesh torus(double R, double r, int major, int minor) {
+  Mesh mesh;
+  std::vector<std::uint32_t> id(major * minor);
+  for (int i = 0; i < major; ++i) {
+    const double u = 2 * kPi * i / major;
+    for (int j = 0; j < minor; ++j) {
+      const double v = 2 * kPi * j / minor;
+      const Vector3d nr(std::cos(v) * std::cos(u), std::cos(v) * std::sin(u), std::sin(v));
+      const Vector3d pos(R * std::cos(u), R * std::sin(u), 0);
+      id[i * minor + j] = mesh.add(pos + r * nr, nr);
+    }
+  }
+  for (int i = 0; i < major; ++i)
+    for (int j = 0; j < minor; ++j) {
+      const int i1 = (i + 1) % major, j1 = (j + 1) % minor;
+      const auto a = id[i * minor + j], b = id[i1 * minor + j], c = id[i1 * minor + j1], d = id[i * minor + j1];
+      mesh.tri(a, b, c);
+      mesh.tri(a, c, d);
+    }
+  return mesh;
+}
+
+/// Sphere of radius R centred at the origin, as a lathe of a half circle.
+Mesh sphere(double R, int rings, int segments) {
+  std::vector<ProfilePoint> prof;
+  for (int i = 0; i <= rings; ++i) {
+    const double th = -kPi / 2 + kPi * i / rings;
+    prof.push_back({i == 0 || i == rings ? 0.0 : R * std::cos(th), R * std::sin(th), false});
+  }
+  return lathe(prof, segments);
+}
+
+Eigen::Isometry3d rotation(const Vector3d& axis, double angle) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+  return T;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The object set.
+// ---------------------------------------------------------------------------------------------
+enum class Fit { fits, too_wide };
+
+/// Everything an object's YAML needs besides its name, plus the mesh itself.
+struct Built {
+  Mesh mesh;
+  double mass = 0.1;            ///< kg
+  double friction = 0.6;        ///< Coulomb coefficient
+  double rolling_friction = 0;  ///< Bullet rolling friction
+  double spinning_friction = 0;
+  double restitution = 0.05;
+  Vector3d color{0.5, 0.5, 0.5};
+  bool concave = false;  ///< convex_decomposition if true, convex_hull otherwise
+};
+
+struct Spec {
+  std::string family;
+  std::string split;   ///< "train" or "test"
+  std::string format;  ///< assimp export id: obj, stl, ply
+  Fit fit;
+  std::function<Built(Rng&)> build;
+};
+
+Vector3d jitter_color(Rng& rng, const Vector3d& base, double amount) {
+  Vector3d c;
+  for (int i = 0; i < 3; ++i) c[i] = std::clamp(base[i] + uniform(rng, -amount, amount), 0.02, 0.98);
+  return c;
+}
+
+/// Signed volume of a closed outward mesh (m^3); used for masses from an effective density.
+double volume(const Mesh& m) {
+  double v = 0;
+  for (const auto& t : m.f) v += m.p[t[0]].dot(m.p[t[1]].cross(m.p[t[2]])) / 6.0;
+  return v;
+}
+
+double mass_from(const Mesh& m, double density) { return std::clamp(round_to(volume(m) * density, 0.005), 0.05, 1.0); }
+
+// Families. Sizes are drawn in millimetres and converted; ranges per variant are chosen so the
+// "fits" objects have a top-down grasp width of 15-70 mm and the "too wide" ones exceed 90 mm everywhere.
+
+Built make_box(Rng& rng, double lx0, double lx1, double ly0, double ly1, double lz0, double lz1, double density,
+               const Vector3d& base_color) {
+  Built b;
+  const Vector3d size(uniform(rng, lx0, lx1) * kMm, uniform(rng, ly0, ly1) * kMm, uniform(rng, lz0, lz1) * kMm);
+  b.mesh = box(Vector3d(-size.x() / 2, -size.y() / 2, 0), size);
+  b.mass = mass_from(b.mesh, density);
+  b.friction = 0.6;
+  b.color = jitter_color(rng, base_color, 0.12);
+  return b;
+}
+
+Built make_can(Rng& rng, double d0, double d1, double h0, double h1, double density) {
+  Built b;
+  const double R = uniform(rng, d0, d1) / 2 * kMm, H = uniform(rng, h0, h1) * kMm, c = 2.5 * kMm;
+  b.mesh = lathe({{0, 0}, {R - c, 0}, {R, c}, {R, H - c}, {R - c, H}, {0, H}}, 48);
+  b.mass = mass_from(b.mesh, density);
+  b.friction = 0.45;
+  b.rolling_friction = 0.002;
+  b.color = jitter_color(rng, Vector3d(0.75, 0.75, 0.78), 0.2);
+  return b;
+}
+
+Built make_bottle(Rng& rng) {
+  Built b;
+  const double R = uniform(rng, 27, 33) * kMm, H = uniform(rng, 180, 240) * kMm;
+  const double rn = uniform(rng, 11, 14) * kMm, rc = rn + 1.5 * kMm, hcap = 18 * kMm;
+  const double hbody = H * uniform(rng, 0.55, 0.65), hsh = H - hcap - hbody - 25 * kMm;
+  std::vector<ProfilePoint> prof{{0, 0}, {R - 3 * kMm, 0}, {R, 3 * kMm}, {R, hbody}};
+  prof.back().crease = false;
+  for (int i = 1; i <= 8; ++i) {  // shoulder: cosine blend from body radius to neck radius
+    const double s = i / 8.0;
+    prof.push_back({rn + (R - rn) * 0.5 * (1 + std::cos(kPi * s)), hbody + hsh * s, i == 8});
+  }
+  prof.push_back({rn, H - hcap});
+  prof.push_back({rc, H - hcap});
+  prof.push_back({rc, H});
+  prof.push_back({0, H});
+  b.mesh = lathe(prof, 40);
+  b.mass = mass_from(b.mesh, 900);  // a filled plastic bottle
+  b.friction = 0.5;
+  b.color = jitter_color(rng, Vector3d(0.25, 0.55, 0.75), 0.2);
+  return b;
+}
+
+Built make_bowl(Rng& rng, double d0, double d1) {
+  Built b;
+  const double R = uniform(rng, d0, d1) / 2 * kMm;
+  // Small bowls are deep (dessert bowls, ramekins); wide ones are shallower.
+  const double H = R * (R < 0.05 ? uniform(rng, 0.75, 0.9) : uniform(rng, 0.45, 0.6)), rf = R * uniform(rng, 0.5, 0.6);
+  const double w = std::max(3.0 * kMm, 0.06 * R), tb = std::max(4.0 * kMm, 0.08 * R);
+  std::vector<ProfilePoint> prof{{0, 0}, {rf, 0}};
+  const int n = 10;
+  for (int i = 1; i <= n; ++i) {  // outer wall: quarter ellipse from the foot to the rim
+    const double th = kPi / 2 * i / n;
+    prof.push_back({rf + (R - rf) * std::sin(th), H * (1 - std::cos(th)), i == n});
+  }
+  prof.push_back({R - w, H});
+  for (int i = n - 1; i >= 0; --i) {  // inner wall: quarter ellipse from the rim down to the axis
+    const double th = kPi / 2 * i / n;
+    prof.push_back({(R - w) * std::sin(th), tb + (H - tb) * (1 - std::cos(th)), false});
+  }
+  prof.back().r = 0.0;
+  b.mesh = lathe(prof, 48);
+  b.mass = mass_from(b.mesh, 2300);  // stoneware
+  b.friction = 0.5;
+  b.concave = true;
+  b.color = jitter_color(rng, Vector3d(0.85, 0.82, 0.70), 0.15);
+  return b;
+}
+
+Built make_mug(Rng& rng) {
+  Built b;
+  const double R = uniform(rng, 30, 33) * kMm, H = uniform(rng, 80, 100) * kMm;
+  const double w = 4.5 * kMm, tb = 6 * kMm, c = 2 * kMm;
+  Mesh body = lathe({{0, 0}, {R - c, 0}, {R, c}, {R, H}, {R - w, H}, {R - w, tb}, {0, tb}}, 40);
+  // Handle: a half torus in the x/z plane whose ends sit inside the wall, entering it radially.
+  const double xc = R - w / 2, a = H * uniform(rng, 0.28, 0.33), zc = H * 0.52, tr = 5.5 * kMm;
+  std::vector<Vector3d> cl;
+  std::vector<double> rr;
+  for (int i = 0; i <= 16; ++i) {
+    const double phi = -kPi / 2 + kPi * i / 16;
+    cl.emplace_back(xc + a * std::cos(phi), 0, zc + a * std::sin(phi));
+    rr.push_back(tr);
+  }
+  std::vector<double> rt(rr.size(), tr * 1.25);  // a little wider across than along the loop
+  body.append(sweep(cl, rr, rt, 12));
+  b.mesh = body;
+  b.mass = std::clamp(round_to(volume(b.mesh) * 2300, 0.005), 0.05, 1.0);
+  b.friction = 0.5;
+  b.concave = true;
+  b.color = jitter_color(rng, Vector3d(0.8, 0.3, 0.25), 0.2);
+  return b;
+}
+
+Built make_banana(Rng& rng) {
+  Built b;
+  const double L = uniform(rng, 160, 200) * kMm, rmax = uniform(rng, 15, 18) * kMm;
+  const double span = uniform(rng, 0.9, 1.2);  // radians of arc
+  const double Rc = L / span;
+  const int K = 28;
+  std::vector<Vector3d> cl;
+  std::vector<double> ra, rb;
+  for (int k = 0; k <= K; ++k) {
+    const double s = static_cast<double>(k) / K, phi = -span / 2 + span * s;
+    cl.emplace_back(Rc * std::sin(phi), Rc * std::cos(phi), 0);
+    // Tapered body, with a thin stem over the last tenth.
+    const double body = 0.25 + 0.75 * std::pow(std::sin(kPi * std::min(s / 0.9, 1.0)), 0.6);
+    const double r = s > 0.9 ? 0.3 * rmax : std::max(0.3, body) * rmax;
+    ra.push_back(r);
+    rb.push_back(r * 0.92);
+  }
+  b.mesh = sweep(cl, ra, rb, 15, [](double al) { return 1.0 + 0.05 * std::cos(5 * al); });
+  b.mass = mass_from(b.mesh, 950);
+  b.friction = 0.6;
+  b.rolling_friction = 0.003;
+  b.concave = true;
+  b.color = jitter_color(rng, Vector3d(0.92, 0.80, 0.22), 0.06);
+  return b;
+}
+
+Built make_hammer(Rng& rng) {
+  Built b;
+  const double L = uniform(rng, 230, 300) * kMm, hw = uniform(rng, 11, 14) * kMm, hh = uniform(rng, 9, 12) * kMm;
+  const double head_len = uniform(rng, 90, 120) * kMm, head_w = uniform(rng, 22, 28) * kMm;
+  const double head_h = 2 * hh + uniform(rng, 6, 10) * kMm;
+  // Handle along +x, lying on the ground, ending in the middle of the head.
+  std::vector<Vector3d> cl;
+  std::vector<double> ra, rb;
+  for (int k = 0; k <= 6; ++k) {
+    const double s = k / 6.0;
+    cl.emplace_back(L * s, 0, hh);
+    ra.push_back(hh);   // vertical half-size
+    rb.push_back(hw * (1.0 - 0.15 * s));  // slightly thinner towards the head
+  }
+  Mesh m = sweep(cl, ra, rb, 16);
+  const Mesh head = box(Vector3d(L - head_w / 2, -head_len / 2, 0), Vector3d(head_w, head_len, head_h));
+  // Wooden handle, steel head (the part of the handle inside the head is counted as wood too).
+  b.mass = std::clamp(round_to(volume(m) * 650 + volume(head) * 7850, 0.005), 0.05, 1.0);
+  m.append(head);
+  b.mesh = m;
+  b.friction = 0.6;
+  b.concave = true;
+  b.color = jitter_color(rng, Vector3d(0.55, 0.38, 0.22), 0.1);
+  return b;
+}
+
+Built make_lshape(Rng& rng) {
+  Built b;
+  const double a = uniform(rng, 90, 130) * kMm, c = uniform(rng, 70, 100) * kMm;
+  const double w = uniform(rng, 25, 40) * kMm, h = uniform(rng, 20, 35) * kMm;
+  // Counter-clockwise outline starting at the reflex corner, fanned from it.
+  const std::vector<Vector2d> poly{{w, w}, {w, c}, {0, c}, {0, 0}, {a, 0}, {a, w}};
+  b.mesh = extrude(poly, {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 5}}, 0, h);
+  b.mass = mass_from(b.mesh, 650);  // wood
+  b.friction = 0.6;
+  b.concave = true;
+  b.color = jitter_color(rng, Vector3d(0.3, 0.6, 0.3), 0.2);
+  return b;
+}
+
+Built make_torus(Rng& rng) {
+  Built b;
+  const double D = uniform(rng, 55, 67) * kMm, r = uniform(rng, 7, 11) * kMm;
+  b.mesh = torus(D / 2 - r, r, 48, 20);
+  b.mass = mass_from(b.mesh, 1100);  // rubber ring
+  b.friction = 0.8;
+  b.rolling_friction = 0.002;
+  b.concave = true;
+  b.color = jitter_color(rng, Vector3d(0.2, 0.3, 0.8), 0.2);
+  return b;
+}
+
+Built make_wedge(Rng& rng) {
+  Built b;
+  const double len = uniform(rng, 60, 110) * kMm, h = uniform(rng, 30, 55) * kMm, depth = uniform(rng, 30, 60) * kMm;
+  const double apex = uniform(rng, 0.0, 0.5) * len;  // 0: right-angled door wedge, 0.5: symmetric prism
+  // Triangle in the x/z plane, extruded along y: built in x/y and rotated about x by +90 degrees.
+  const std::vector<Vector2d> tri{{0, 0}, {len, 0}, {apex, h}};
+  Mesh m = extrude(tri, {{0, 1, 2}}, -depth / 2, depth / 2);
+  m.transform(rotation(Vector3d::UnitX(), kPi / 2));
+  b.mesh = m;
+  b.mass = mass_from(b.mesh, 700);
+  b.friction = 0.65;
+  b.color = jitter_color(rng, Vector3d(0.8, 0.6, 0.2), 0.2);
+  return b;
+}
+
+Built make_ball(Rng& rng, double d0, double d1, double density) {
+  Built b;
+  const double R = uniform(rng, d0, d1) / 2 * kMm;
+  b.mesh = sphere(R, 24, 40);
+  b.mass = mass_from(b.mesh, density);
+  b.friction = 0.8;
+  b.rolling_friction = 0.005;
+  b.spinning_friction = 0.002;
+  b.restitution = 0.3;
+  b.color = jitter_color(rng, Vector3d(0.9, 0.4, 0.1), 0.3);
+  return b;
+}
+
+Built make_spray(Rng& rng) {
+  Built b;
+  const double R = uniform(rng, 28, 32) * kMm, H = uniform(rng, 150, 190) * kMm, rn = 12 * kMm;
+  std::vector<ProfilePoint> prof{{0, 0}, {R - 3 * kMm, 0}, {R, 3 * kMm}, {R, H * 0.72}};
+  prof.back().crease = false;
+  for (int i = 1; i <= 6; ++i) {
+    const double s = i / 6.0;
+    prof.push_back({rn + (R - rn) * 0.5 * (1 + std::cos(kPi * s)), H * 0.72 + H * 0.12 * s, i == 6});
+  }
+  prof.push_back({rn, H});
+  prof.push_back({0, H});
+  Mesh m = lathe(prof, 36);
+  // Trigger head: a block on the neck, a nozzle pointing +x and a trigger below it.
+  const double hw = 2 * rn + 2 * kMm, hh = 30 * kMm;
+  m.append(box(Vector3d(-rn - 6 * kMm, -hw / 2, H - 6 * kMm), Vector3d(2 * rn + 12 * kMm, hw, hh)));
+  const double nl = uniform(rng, 30, 40) * kMm;
+  m.append(box(Vector3d(rn, -7 * kMm, H + hh - 20 * kMm), Vector3d(nl, 14 * kMm, 12 * kMm)));
+  m.append(box(Vector3d(rn + 2 * kMm, -6 * kMm, H - 22 * kMm), Vector3d(10 * kMm, 12 * kMm, 26 * kMm)));
+  b.mesh = m;
+  b.mass = std::clamp(round_to(volume(lathe(prof, 36)) * 950, 0.005), 0.05, 1.0);
+  b.friction = 0.5;
+  b.concave = true;
+  b.color = jitter_color(rng, Vector3d(0.9, 0.9, 0.9), 0.08);
+  return b;
+}
+
+Built make_screwdriver(Rng& rng) {
+  Built b;
+  const double Rh = uniform(rng, 12, 16) * kMm, Lh = uniform(rng, 90, 110) * kMm;
+  const double rs = uniform(rng, 2.5, 3.5) * kMm, Ls = uniform(rng, 80, 130) * kMm;
+  // Lathe along z (handle end at z = 0), laid along +x afterwards.
+  std::vector<ProfilePoint> prof{{0, 0}, {Rh * 0.8, 0}};
+  for (int i = 1; i <= 10; ++i) {  // handle: swells to Rh, slight grip ridges, tapers to the ferrule
+    const double s = i / 10.0;
+    const double r = Rh * (0.85 + 0.15 * std::sin(kPi * s)) * (1 + 0.04 * std::cos(6 * kPi * s));
+    prof.push_back({r, Lh * s, false});
+  }
+  prof.back().crease = true;
+  prof.push_back({rs * 2.2, Lh + 8 * kMm});
+  prof.push_back({rs, Lh + 12 * kMm});
+  prof.push_back({rs, Lh + 12 * kMm + Ls});
+  prof.push_back({rs * 0.45, Lh + 18 * kMm + Ls});
+  prof.push_back({0, Lh + 18 * kMm + Ls});
+  b.mesh = lathe(prof, 24);
+  b.mesh.transform(rotation(Vector3d::UnitY(), kPi / 2));
+  b.mass = std::clamp(round_to(volume(b.mesh) * 1300 + 0.02, 0.005), 0.05, 1.0);
+  b.friction = 0.6;
+  b.rolling_friction = 0.003;
+  b.concave = true;
+  b.color = jitter_color(rng, Vector3d(0.85, 0.15, 0.15), 0.12);
+  return b;
+}
+
+std::vector<Spec> object_set() {
+  using F = Fit;
+  auto cereal = [](Rng& r) { return make_box(r, 170, 200, 50, 66, 250, 300, 160, {0.85, 0.7, 0.2}); };
+  auto block = [](Rng& r) { return make_box(r, 30, 60, 25, 55, 25, 60, 700, {0.6, 0.35, 0.2}); };
+  auto big_box = [](Rng& r) { return make_box(r, 150, 200, 110, 140, 80, 120, 120, {0.7, 0.55, 0.35}); };
+  auto can = [](Rng& r) { return make_can(r, 52, 66, 90, 130, 1000); };
+  auto tin = [](Rng& r) { return make_can(r, 105, 125, 100, 140, 500); };
+  auto small_bowl = [](Rng& r) { return make_bowl(r, 58, 66); };
+  auto wide_bowl = [](Rng& r) { return make_bowl(r, 140, 170); };
+  auto ball = [](Rng& r) { return make_ball(r, 40, 66, 450); };
+  auto big_ball = [](Rng& r) { return make_ball(r, 180, 220, 80); };
+  return {
+      // train
+      {"box", "train", "obj", F::fits, cereal},
+      {"box", "train", "stl", F::fits, block},
+      {"box", "train", "obj", F::too_wide, big_box},
+      {"can", "train", "obj", F::fits, can},
+      {"can", "train", "obj", F::fits, can},
+      {"bottle", "train", "obj", F::fits, make_bottle},
+      {"bottle", "train", "ply", F::fits, make_bottle},
+      {"bowl", "train", "obj", F::fits, small_bowl},
+      {"bowl", "train", "obj", F::fits, small_bowl},
+      {"bowl", "train", "obj", F::too_wide, wide_bowl},
+      {"mug", "train", "obj", F::fits, make_mug},
+      {"mug", "train", "obj", F::fits, make_mug},
+      {"banana", "train", "obj", F::fits, make_banana},
+      {"banana", "train", "obj", F::fits, make_banana},
+      {"hammer", "train", "obj", F::fits, make_hammer},
+      {"hammer", "train", "obj", F::fits, make_hammer},
+      {"lshape", "train", "obj", F::fits, make_lshape},
+      {"lshape", "train", "stl", F::fits, make_lshape},
+      {"torus", "train", "obj", F::fits, make_torus},
+      {"torus", "train", "ply", F::fits, make_torus},
+      {"wedge", "train", "obj", F::fits, make_wedge},
+      {"wedge", "train", "stl", F::fits, make_wedge},
+      {"ball", "train", "obj", F::fits, ball},
+      {"ball", "train", "ply", F::fits, ball},
+      {"spray", "train", "obj", F::fits, make_spray},
+      {"screwdriver", "train", "obj", F::fits, make_screwdriver},
+      // test: unseen parameters of every family
+      {"box", "test", "obj", F::fits, cereal},
+      {"box", "test", "stl", F::fits, block},
+      {"can", "test", "obj", F::fits, can},
+      {"can", "test", "obj", F::too_wide, tin},
+      {"bottle", "test", "obj", F::fits, make_bottle},
+      {"bowl", "test", "ply", F::fits, small_bowl},
+      {"mug", "test", "obj", F::fits, make_mug},
+      {"banana", "test", "obj", F::fits, make_banana},
+      {"hammer", "test", "obj", F::fits, make_hammer},
+      {"lshape", "test", "obj", F::fits, make_lshape},
+      {"torus", "test", "obj", F::fits, make_torus},
+      {"wedge", "test", "obj", F::fits, make_wedge},
+      {"ball", "test", "obj", F::fits, ball},
+      {"ball", "test", "ply", F::too_wide, big_ball},
+      {"spray", "test", "obj", F::fits, make_spray},
+      {"screwdriver", "test", "ply", F::fits, make_screwdriver},
+  };
+}
+
+// ---------------------------------------------------------------------------------------------
+// Export through assimp.
+// ---------------------------------------------------------------------------------------------
+
+/// Builds a one-mesh aiScene. Arrays are allocated with new[] because ~aiScene/~aiMesh/~aiNode
+/// release them with delete[].
+std::unique_ptr<aiScene> to_scene(const Mesh& m, const std::string& name, const Vector3d& color) {
+  auto scene = std::make_unique<aiScene>();
+  scene->mRootNode = new aiNode(name);
+  scene->mRootNode->mNumMeshes = 1;
+  scene->mRootNode->mMeshes = new unsigned int[1]{0};
+
+  auto* mat = new aiMaterial();
+  const aiString mat_name(name + "_material");
+  mat->AddProperty(&mat_name, AI_MATKEY_NAME);
+  const aiColor3D diffuse(static_cast<float>(color.x()), static_cast<float>(color.y()), static_cast<float>(color.z()));
+  mat->AddProperty(&diffuse, 1, AI_MATKEY_COLOR_DIFFUSE);
+  scene->mNumMaterials = 1;
+  scene->mMaterials = new aiMaterial*[1]{mat};
+
+  auto* mesh = new aiMesh();
+  mesh->mName = aiString(name);
+  mesh->mMaterialIndex = 0;
+  mesh->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+  mesh->mNumVertices = static_cast<unsigned int>(m.p.size());
+  mesh->mVertices = new aiVector3D[m.p.size()];
+  mesh->mNormals = new aiVector3D[m.p.size()];
+  for (std::size_t i = 0; i < m.p.size(); ++i) {
+    mesh->mVertices[i] = aiVector3D(static_cast<float>(m.p[i].x()), static_cast<float>(m.p[i].y()),
+                                    static_cast<float>(m.p[i].z()));
+    mesh->mNormals[i] = aiVector3D(static_cast<float>(m.n[i].x()), static_cast<float>(m.n[i].y()),
+                                   static_cast<float>(m.n[i].z()));
+  }
+  mesh->mNumFaces = static_cast<unsigned int>(m.f.size());
+  mesh->mFaces = new aiFace[m.f.size()];
+  for (std::size_t i = 0; i < m.f.size(); ++i) {
+    mesh->mFaces[i].mNumIndices = 3;
+    mesh->mFaces[i].mIndices = new unsigned int[3]{m.f[i][0], m.f[i][1], m.f[i][2]};
+  }
+  scene->mNumMeshes = 1;
+  scene->mMeshes = new aiMesh*[1]{mesh};
+  return scene;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Self-check on the file as read back (what the harness will load).
+// ---------------------------------------------------------------------------------------------
+
+struct Measured {
+  std::size_t triangles = 0;
+  std::size_t shells = 0;
+  Vector3d lo, hi;                       ///< bounding box, metres
+  double volume = 0;                     ///< m^3 (overlapping shells counted twice)
+  double hull_min_width = 0;             ///< narrowest horizontal extent of the whole object, metres
+  std::optional<double> grasp_width;     ///< narrowest stable top-down grasp opening in [15, 70] mm, metres
+  double narrowest_stable = 0;           ///< narrowest stable top-down opening of any size, metres
+  bool has_normals = true;               ///< every mesh in the file carries vertex normals
+};
+
+struct CheckError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+[[noreturn]] void fail(const std::string& file, const std::string& what) { throw CheckError(file + ": " + what); }
+
+/// Narrowest horizontal width of a point set: rotating-calipers minimum over the convex hull's edges.
+double min_caliper_width(const std::vector<cv::Point2f>& pts) {
+  std::vector<cv::Point2f> hull;
+  cv::convexHull(pts, hull);
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const cv::Point2f a = hull[i], b = hull[(i + 1) % hull.size()];
+    const cv::Point2f d = b - a;
+    const double len = std::hypot(d.x, d.y);
+    if (len < 1e-9) continue;
+    double far = 0;
+    for (const auto& q : hull) far = std::max(far, std::abs(d.x * (q.y - a.y) - d.y * (q.x - a.x)) / len);
+    best = std::min(best, far);
+  }
+  return best;
+}
+
+/// Top-down parallel-jaw grasp widths from the object's silhouette seen from above.
+/// For each closing direction (2 degree steps) the silhouette is cut into strips as wide as a finger pad
+/// (20 mm) along the closing direction; the opening a strip needs is the extent of the silhouette inside
+/// it. A strip counts as stable only if each jaw's contact (the extreme column, within 0.5 mm) is reached
+/// more than 5 mm inside the pad or at both of its edges - otherwise the jaw would touch a rounded flank at
+/// the pad's corner and squeeze the object out sideways (a ball gripped off-centre).
+void grasp_widths(const std::vector<cv::Point2f>& pts, const std::vector<std::array<int, 3>>& tris,
+                  Measured& out) {
+  constexpr double res = 0.5e-3, pad = 20e-3, tol = 0.5e-3, edge = 5e-3;
+  double reach = 0;
+  for (const auto& q : pts) reach = std::max(reach, std::hypot(static_cast<double>(q.x), static_cast<double>(q.y)));
+  const int N = static_cast<int>(std::ceil(2 * reach / res)) + 16;
+  const cv::Point2f c(N / 2.0f, N / 2.0f);
+  cv::Mat sil = cv::Mat::zeros(N, N, CV_8U);
+  constexpr int shift = 4;
+  for (const auto& t : tris) {
+    cv::Point poly[3];
+    for (int k = 0; k < 3; ++k) {
+      const auto& q = pts[t[k]];
+      poly[k] = cv::Point(static_cast<int>(std::lround((c.x + q.x / res) * (1 << shift))),
+                          static_cast<int>(std::lround((c.y + q.y / res) * (1 << shift))));
+    }
+    cv::fillConvexPoly(sil, poly, 3, cv::Scalar(255), cv::LINE_8, shift);
+  }
+  const int W = static_cast<int>(std::lround(pad / res)), tolp = static_cast<int>(std::lround(tol / res));
+  const int edgep = static_cast<int>(std::lround(edge / res));
+  std::optional<double> best_fit;
+  double best_any = std::numeric_limits<double>::infinity();
+  cv::Mat rot;
+  std::vector<int> left(N), right(N);
+  for (int deg = 0; deg < 180; deg += 2) {
+    cv::warpAffine(sil, rot, cv::getRotationMatrix2D(c, deg, 1.0), sil.size(), cv::INTER_NEAREST);
+    for (int r = 0; r < N; ++r) {
+      const auto* row = rot.ptr<std::uint8_t>(r);
+      left[r] = -1;
+      right[r] = -1;
+      for (int x = 0; x < N; ++x)
+        if (row[x]) {
+          if (left[r] < 0) left[r] = x;
+          right[r] = x;
+        }
+    }
+    for (int r0 = 0; r0 + W <= N; r0 += 2) {
+      int lo = N, hi = -1;
+      for (int r = r0; r < r0 + W; ++r)
+        if (left[r] >= 0) {
+          lo = std::min(lo, left[r]);
+          hi = std::max(hi, right[r]);
+        }
+      if (hi < 0) continue;
+      // Where along the pad each jaw touches.
+      auto stable = [&](bool is_left) {
+        bool interior = false, first = false, last = false;
+        for (int r = r0; r < r0 + W; ++r) {
+          if (left[r] < 0) continue;
+          const bool touch = is_left ? left[r] <= lo + tolp : right[r] >= hi - tolp;
+          if (!touch) continue;
+          if (r < r0 + edgep) first = true;
+          else if (r >= r0 + W - edgep) last = true;
+          else interior = true;
+        }
+        return interior || (first && last);
+      };
+      if (!stable(true) || !stable(false)) continue;
+      const double width = (hi - lo + 1) * res;
+      best_any = std::min(best_any, width);
+      if (width >= 15e-3 && width <= 70e-3 && (!best_fit || width < *best_fit)) best_fit = width;
+    }
+  }
+  out.grasp_width = best_fit;
+  out.narrowest_stable = best_any;
+}
+
+/// Reads a written mesh back with assimp and checks it: triangles only, closed and consistently wound
+/// (every edge used once in each direction after welding equal positions), every shell with positive
+/// volume (outward winding), finite values, unit vertex normals that agree with their faces.
+Measured check_mesh_file(const fs::path& file, bool require_normals = true) {
+  const std::string fname = file.string();
+  Assimp::Importer importer;
+  const aiScene* sc = importer.ReadFile(fname, aiProcess_Triangulate);
+  if (!sc || !sc->mRootNode) fail(fname, std::string("assimp cannot read it back: ") + importer.GetErrorString());
+  std::map<std::array<float, 3>, std::uint32_t> weld;
+  std::vector<Vector3d> pos;
+  std::vector<std::array<std::uint32_t, 3>> tris;
+  std::vector<std::array<Vector3d, 3>> tri_normals;
+  bool has_normals = true;
+  for (unsigned mi = 0; mi < sc->mNumMeshes; ++mi) {
+    const aiMesh* m = sc->mMeshes[mi];
+    if (!m->HasNormals()) {
+      if (require_normals) fail(fname, "mesh " + std::to_string(mi) + " has no vertex normals");
+      has_normals = false;
+    }
+    std::vector<std::uint32_t> map(m->mNumVertices);
+    for (unsigned v = 0; v < m->mNumVertices; ++v) {
+      const aiVector3D& q = m->mVertices[v];
+      const aiVector3D nq = m->HasNormals() ? m->mNormals[v] : aiVector3D(0, 0, 1);
+      for (float x : {q.x, q.y, q.z, nq.x, nq.y, nq.z})
+        if (!std::isfinite(x)) fail(fname, "vertex " + std::to_string(v) + " is not finite");
+      if (std::abs(nq.Length() - 1.0f) > 1e-3f)
+        fail(fname, "vertex " + std::to_string(v) + " normal has length " + std::to_string(nq.Length()));
+      const std::array<float, 3> key{q.x, q.y, q.z};
+      auto [it, inserted] = weld.emplace(key, static_cast<std::uint32_t>(pos.size()));
+      if (inserted) pos.emplace_back(q.x, q.y, q.z);
+      map[v] = it->second;
+    }
+    for (unsigned fi = 0; fi < m->mNumFaces; ++fi) {
+      const aiFace& face = m->mFaces[fi];
+      if (face.mNumIndices != 3)
+        fail(fname, "face " + std::to_string(fi) + " has " + std::to_string(face.mNumIndices) + " corners");
+      std::array<Vector3d, 3> tn;
+      for (int k = 0; k < 3; ++k) {
+        const aiVector3D nq = m->HasNormals() ? m->mNormals[face.mIndices[k]] : aiVector3D(0, 0, 0);
+        tn[k] = Vector3d(nq.x, nq.y, nq.z);
+      }
+      tris.push_back({map[face.mIndices[0]], map[face.mIndices[1]], map[face.mIndices[2]]});
+      tri_normals.push_back(tn);
+    }
+  }
+  Measured out;
+  out.has_normals = has_normals;
+  out.triangles = tris.size();
+  if (tris.empty()) fail(fname, "no triangles");
+
+  // Directed edges: a closed, consistently wound surface uses each edge exactly once per direction.
+  std::unordered_map<std::uint64_t, int> directed;
+  auto key = [](std::uint32_t a, std::uint32_t b) { return (static_cast<std::uint64_t>(a) << 32) | b; };
+  for (std::size_t i = 0; i < tris.size(); ++i) {
+    const auto& t = tris[i];
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) fail(fname, "triangle " + std::to_string(i) + " is degenerate");
+    for (int k = 0; k < 3; ++k) ++directed[key(t[k], t[(k + 1) % 3])];
+  }
+  for (const auto& [k, count] : directed) {
+    const auto a = static_cast<std::uint32_t>(k >> 32), b = static_cast<std::uint32_t>(k & 0xffffffffu);
+    const auto rev = directed.find(key(b, a));
+    const int rc = rev == directed.end() ? 0 : rev->second;
+    if (count != 1 || rc != 1) {
+      std::ostringstream s;
+      s << "edge (" << pos[a].transpose() << ") -> (" << pos[b].transpose() << ") is used " << count
+        << " time(s) this way and " << rc << " the other: mesh is not closed and consistently wound";
+      fail(fname, s.str());
+    }
+  }
+  // Shells (connected components) and their signed volumes; normals against face orientation.
+  std::vector<std::uint32_t> parent(pos.size());
+  std::iota(parent.begin(), parent.end(), 0u);
+  std::function<std::uint32_t(std::uint32_t)> root = [&](std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (const auto& t : tris) {
+    parent[root(t[1])] = root(t[0]);
+    parent[root(t[2])] = root(t[0]);
+  }
+  std::map<std::uint32_t, double> shell_volume;
+  for (std::size_t i = 0; i < tris.size(); ++i) {
+    const auto& t = tris[i];
+    const Vector3d& a = pos[t[0]];
+    const Vector3d& b = pos[t[1]];
+    const Vector3d& c = pos[t[2]];
+    shell_volume[root(t[0])] += a.dot(b.cross(c)) / 6.0;
+    const Vector3d fn = (b - a).cross(c - a);
+    const Vector3d vn = tri_normals[i][0] + tri_normals[i][1] + tri_normals[i][2];
+    if (fn.norm() < 1e-14) fail(fname, "triangle " + std::to_string(i) + " has zero area");
+    if (vn.norm() > 0 && fn.normalized().dot(vn.normalized()) < 0.2)
+      fail(fname, "triangle " + std::to_string(i) + ": vertex normals disagree with the winding (cos " +
+                      std::to_string(fn.normalized().dot(vn.normalized())) + ")");
+  }
+  out.shells = shell_volume.size();
+  for (const auto& [r, v] : shell_volume) {
+    if (!(v > 0)) fail(fname, "a shell has signed volume " + std::to_string(v) + " m^3 (inward winding)");
+    out.volume += v;
+  }
+  out.lo = out.hi = pos.front();
+  for (const auto& q : pos) {
+    out.lo = out.lo.cwiseMin(q);
+    out.hi = out.hi.cwiseMax(q);
+  }
+  std::vector<cv::Point2f> pts;
+  pts.reserve(pos.size());
+  for (const auto& q : pos) pts.emplace_back(static_cast<float>(q.x()), static_cast<float>(q.y()));
+  out.hull_min_width = min_caliper_width(pts);
+  std::vector<std::array<int, 3>> itris;
+  for (const auto& t : tris) itris.push_back({static_cast<int>(t[0]), static_cast<int>(t[1]), static_cast<int>(t[2])});
+  grasp_widths(pts, itris, out);
+  return out;
+}
+
+void check_object(const std::string& fname, const Spec& spec, const Built& b, const Measured& m) {
+  std::ostringstream s;
+  s << std::setprecision(4);
+  if (m.triangles > 3000) fail(fname, "has " + std::to_string(m.triangles) + " triangles, expected <= 3000");
+  if (std::abs(m.lo.z()) > 1e-6) {
+    s << "lowest point at z = " << m.lo.z() << " m, expected 0";
+    fail(fname, s.str());
+  }
+  const double cx = (m.lo.x() + m.hi.x()) / 2, cy = (m.lo.y() + m.hi.y()) / 2;
+  if (std::abs(cx) > 1e-6 || std::abs(cy) > 1e-6) {
+    s << "bounding-box centre at (" << cx << ", " << cy << ") m, expected (0, 0)";
+    fail(fname, s.str());
+  }
+  const Vector3d size = m.hi - m.lo;
+  for (int i = 0; i < 3; ++i)
+    if (size[i] < 0.005 || size[i] > 0.35) {
+      s << "size along " << "xyz"[i] << " is " << size[i] << " m, expected 0.005 to 0.35";
+      fail(fname, s.str());
+    }
+  if (b.mass < 0.05 || b.mass > 1.0) {
+    s << "mass " << b.mass << " kg, expected 0.05 to 1.0";
+    fail(fname, s.str());
+  }
+  if (spec.fit == Fit::fits && !m.grasp_width) {
+    s << "intended to fit the gripper but has no stable top-down grasp width in 15-70 mm (narrowest "
+      << m.narrowest_stable * 1e3 << " mm)";
+    fail(fname, s.str());
+  }
+  if (spec.fit == Fit::too_wide && (m.hull_min_width <= 0.09 || m.narrowest_stable <= 0.08)) {
+    s << "intended too wide but its narrowest horizontal extent is " << m.hull_min_width * 1e3
+      << " mm (must be > 90) and narrowest stable grasp " << m.narrowest_stable * 1e3 << " mm (must be > 80)";
+    fail(fname, s.str());
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Object asset YAML.
+// ---------------------------------------------------------------------------------------------
+void write_yaml(const fs::path& file, const std::string& name, const std::string& mesh_file, const Spec& spec,
+                const Built& b, std::uint64_t seed) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(6);
+  e << YAML::Comment("Generated by make_objects --seed " + std::to_string(seed) + " (family " + spec.family +
+                     ", " + spec.split + "); see docs/objects.md");
+  e << YAML::BeginMap;
+  e << YAML::Key << "name" << YAML::Value << name;
+  e << YAML::Key << "mesh" << YAML::Value << mesh_file;
+  e << YAML::Key << "scale" << YAML::Value << 1.0;
+  e << YAML::Key << "mass" << YAML::Value << round_to(b.mass, 0.001);
+  e << YAML::Key << "friction" << YAML::Value << round_to(b.friction, 0.01);
+  e << YAML::Key << "rolling_friction" << YAML::Value << round_to(b.rolling_friction, 0.0001);
+  e << YAML::Key << "spinning_friction" << YAML::Value << round_to(b.spinning_friction, 0.0001);
+  e << YAML::Key << "restitution" << YAML::Value << round_to(b.restitution, 0.01);
+  e << YAML::Key << "color" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (int i = 0; i < 3; ++i) e << round_to(b.color[i], 0.01);
+  e << YAML::EndSeq;
+  e << YAML::Key << "collision" << YAML::Value << (b.concave ? "convex_decomposition" : "convex_hull");
+  e << YAML::Key << "tags" << YAML::Value << YAML::Flow << YAML::BeginSeq << spec.family
+    << (spec.fit == Fit::fits ? "fits" : "too_wide") << YAML::EndSeq;
+  e << YAML::EndMap;
+  if (!e.good()) throw std::runtime_error(file.string() + ": YAML emitter error: " + e.GetLastError());
+  std::ofstream os(file, std::ios::binary);
+  os << e.c_str() << "\n";
+  if (!os) throw std::runtime_error(file.string() + ": cannot write");
+}
+
+}  // namespace
+
+namespace {
+
+std::string fmt_mm(double metres, int digits = 1) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << metres * 1e3;
+  return s.str();
+}
+
+/// `--check`: the mesh checks and measurements for files a user wrote. Returns the exit code.
+int check_files(const std::vector<std::string>& files) {
+  int rc = 0;
+  for (const auto& f : files) {
+    try {
+      const Measured m = check_mesh_file(f, false);
+      const Vector3d size = m.hi - m.lo;
+      std::cout << f << ": closed, outward, " << (m.has_normals ? "" : "no vertex normals, ") << m.triangles << " triangles, " << m.shells << " shell(s), volume "
+                << std::setprecision(4) << m.volume * 1e6 << " cm^3, size " << fmt_mm(size.x()) << " x "
+                << fmt_mm(size.y()) << " x " << fmt_mm(size.z()) << " mm, lowest z " << fmt_mm(m.lo.z(), 2)
+                << " mm, box centre (" << fmt_mm((m.lo.x() + m.hi.x()) / 2, 2) << ", "
+                << fmt_mm((m.lo.y() + m.hi.y()) / 2, 2) << ") mm, narrowest extent " << fmt_mm(m.hull_min_width)
+                << " mm, narrowest stable grasp " << fmt_mm(m.narrowest_stable) << " mm, "
+                << (m.grasp_width ? "fits" : (m.hull_min_width > 0.09 ? "too_wide" : "neither fits nor too_wide"))
+                << "\n";
+    } catch (const std::exception& ex) {
+      std::cerr << "make_objects: " << ex.what() << "\n";
+      rc = 1;
+    }
+  }
+  return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Generates the procedural household object set (meshes + object YAML, train/test split)"};
+  std::string out_dir = "assets/objects";
+  std::uint64_t seed = 7;
+  std::vector<std::string> check;
+  app.add_option("--out", out_dir, "output folder; train/ and test/ are created inside")->capture_default_str();
+  app.add_option("--seed", seed, "seed of the parameter draws (object i uses mt19937_64(seed_seq{seed, i}))")
+      ->capture_default_str();
+  app.add_option("--check", check, "only check these mesh files (closed, outward, normals) and print their measures")
+      ->check(CLI::ExistingFile);
+  CLI11_PARSE(app, argc, argv);
+  if (!check.empty()) return check_files(check);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    const auto specs = object_set();
+    std::map<std::string, int> counter;
+    std::ostringstream manifest;
+    manifest << "name,split,family,mesh,size_x_mm,size_y_mm,size_z_mm,triangles,shells,mass_kg,"
+                "narrowest_grasp_mm,narrowest_extent_mm,class\n";
+    std::cout << std::left << std::setw(16) << "name" << std::setw(6) << "split" << std::setw(13) << "family"
+              << std::setw(15) << "size mm" << std::setw(6) << "tris" << std::setw(7) << "kg" << std::setw(7)
+              << "grasp" << std::setw(7) << "extent"
+              << "class\n";
+    for (std::size_t i = 0; i < specs.size(); ++i) {
+      const Spec& spec = specs[i];
+      std::seed_seq ss{static_cast<std::uint32_t>(seed & 0xffffffffu), static_cast<std::uint32_t>(seed >> 32),
+                       static_cast<std::uint32_t>(i)};
+      Rng rng(ss);
+      Built b = spec.build(rng);
+      b.mesh.to_bottom_centre();
+      for (int k = 0; k < 3; ++k) b.color[k] = round_to(b.color[k], 0.01);  // same colour in mesh and YAML
+
+      std::ostringstream nm;
+      nm << spec.family << "_" << std::setw(2) << std::setfill('0') << ++counter[spec.family];
+      const std::string name = nm.str();
+      const fs::path dir = fs::path(out_dir) / spec.split;
+      fs::create_directories(dir);
+      const std::string mesh_file = name + "." + spec.format;
+      const fs::path mesh_path = dir / mesh_file;
+
+      const auto scene = to_scene(b.mesh, name, b.color);
+      Assimp::Exporter exporter;
+      if (exporter.Export(scene.get(), spec.format, mesh_path.string()) != aiReturn_SUCCESS)
+        throw std::runtime_error(mesh_path.string() + ": assimp export failed: " + exporter.GetErrorString());
+
+      const Measured m = check_mesh_file(mesh_path);
+      check_object(mesh_path.string(), spec, b, m);
+      write_yaml(dir / (name + ".yaml"), name, mesh_file, spec, b, seed);
+
+      const Vector3d size = m.hi - m.lo;
+      const std::string dims = fmt_mm(size.x(), 0) + "x" + fmt_mm(size.y(), 0) + "x" + fmt_mm(size.z(), 0);
+      const std::string cls = spec.fit == Fit::fits ? "fits" : "too_wide";
+      std::ostringstream mass;
+      mass << std::fixed << std::setprecision(3) << b.mass;
+      std::cout << std::left << std::setw(16) << name << std::setw(6) << spec.split << std::setw(13) << spec.family
+                << std::setw(15) << dims << std::setw(6) << m.triangles << std::setw(7) << mass.str() << std::setw(7)
+                << fmt_mm(m.narrowest_stable) << std::setw(7) << fmt_mm(m.hull_min_width) << cls << "\n";
+      manifest << name << "," << spec.split << "," << spec.family << "," << spec.split << "/" << mesh_file << ","
+               << fmt_mm(size.x()) << "," << fmt_mm(size.y()) << "," << fmt_mm(size.z()) << "," << m.triangles << ","
+               << m.shells << "," << mass.str() << "," << fmt_mm(m.narrowest_stable) << ","
+               << fmt_mm(m.hull_min_width) << "," << cls << "\n";
+    }
+    const fs::path mpath = fs::path(out_dir) / "manifest.csv";
+    std::ofstream mf(mpath, std::ios::binary);
+    mf << manifest.str();
+    if (!mf) throw std::runtime_error(mpath.string() + ": cannot write");
+  } catch (const std::exception& ex) {
+    std::cerr << "make_objects: " << ex.what() << "\n";
+    return 1;
+  }
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << "wrote and checked the object set in " << std::fixed << std::setprecision(2) << secs << " s\n";
+  return 0;
+}
