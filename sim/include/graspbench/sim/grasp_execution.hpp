@@ -1,0 +1,84 @@
+#pragma once
+// Executing one parallel-jaw grasp with the arm: pre-grasp, descend, force-limited close, lift, hold, carry
+// the object out of the workspace — and scoring it as the paper's robot experiment does.
+
+#include <array>
+#include <string>
+
+#include <Eigen/Geometry>
+
+#include "graspbench/sim/world.hpp"
+
+namespace graspbench::sim {
+
+/// A grasp in the world: where the TCP goes, from which direction, rotated how, opened how far.
+struct GraspPose {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< TCP (centre between the pads) at the grasp, world, m
+  Eigen::Vector3d approach{0, 0, -1};                  ///< unit direction of travel into the grasp (TCP z axis)
+  double yaw = 0;          ///< closing direction's angle in the world xy plane, rad (projected normal to approach)
+  double opening = 0.08;   ///< finger opening before closing, m (clamped to the gripper's stroke)
+
+  /// World <- TCP rotation: z = approach, y = closing direction.
+  Eigen::Matrix3d orientation() const;
+  Eigen::Isometry3d tcpPose() const;
+};
+
+/// Why a grasp failed. Exactly one per failed trial; "none" for a success.
+enum class FailureReason {
+  None,
+  NoGrasp,                 ///< the detector returned no candidate (set by the trial runner)
+  Unreachable,             ///< no IK solution for a waypoint, or outside the workspace
+  CollisionOnApproach,     ///< the arm hit something, or shoved the object, before closing
+  NoContact,               ///< after closing, not both fingers press on the object
+  SlippedDuringHold,       ///< contact lost or object dropped while lifting or during the hold
+  DroppedDuringRemoval,    ///< lost while carrying it out of the workspace
+  PhysicsUnstable,         ///< the simulation blew up (non-finite or absurd velocities)
+  Timeout,                 ///< a motion did not converge in its time budget
+};
+std::string toString(FailureReason reason);
+/// All reason codes, in declaration order (for reports).
+const std::array<FailureReason, 9>& allFailureReasons();
+
+struct ExecutionOptions {
+  double pregrasp_distance = 0.10;   ///< m behind the grasp along the approach
+  double joint_speed = 1.0;          ///< rad/s, peak joint speed of free moves
+  double cartesian_speed = 0.10;     ///< m/s, descent and lift
+  double waypoint_spacing = 0.01;    ///< m between IK waypoints of straight-line moves
+  double grip_force = 70.0;          ///< N per finger, force limit while closing and holding
+  double close_speed = 0.05;         ///< m/s per finger while closing
+  double close_time = 1.0;           ///< s allowed for the fingers to close and settle
+  double contact_force_threshold = 1.0;  ///< N, per finger, for "force contact"
+  double lift_height = 0.20;         ///< m above the grasp position
+  double hold_time = 3.0;            ///< s held in the air with contact kept
+  double clearance = 0.01;           ///< m between the object's lowest point and the table to count as lifted
+  double contact_loss_grace = 0.1;   ///< s contact may drop (solver chatter) before it counts as lost
+  double shove_tolerance = 0.02;     ///< m the object may be pushed before closing without failing the approach
+  double removal_margin = 0.10;      ///< m beyond the workspace's +y boundary where the object is carried
+  double settle_time = 0.5;          ///< s allowed for the arm to converge on a waypoint
+  double tracking_tolerance = 0.02;  ///< rad, joint error at which a free move counts as arrived
+  IkOptions ik;                      ///< for every waypoint
+};
+
+struct ExecutionReport {
+  bool success = false;
+  FailureReason reason = FailureReason::None;
+  std::string detail;                ///< a sentence on what happened
+  FingerContact after_close;         ///< forces once the fingers settled
+  FingerContact after_hold;          ///< forces at the end of the hold
+  FingerContact after_removal;
+  bool contact = false, lifted = false, held = false, removed = false;
+  double max_ik_position_error = 0;  ///< m, over the planned waypoints
+  /// Simulated seconds per stage: approach (to pre-grasp and descent), close, lift+hold, removal.
+  double sim_approach = 0, sim_close = 0, sim_hold = 0, sim_removal = 0;
+};
+
+/// Plans the waypoints with IK (fails fast with Unreachable) and executes the grasp on object `target`.
+/// Checks world.unstable() throughout; never throws for physics trouble.
+ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& grasp, const ExecutionOptions& options = {});
+
+/// A grasp computed from the object's geometry (ground truth): top-down, at a height the fingers can reach,
+/// closing across the narrowest horizontal extent of the object's slice at that height, opening = width + margin.
+/// Returns false when no slice fits the stroke.
+bool geometricGrasp(const TrialWorld& world, int target, GraspPose& out, double margin = 0.02);
+
+}  // namespace graspbench::sim

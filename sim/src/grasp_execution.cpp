@@ -1,0 +1,314 @@
+#include "graspbench/sim/grasp_execution.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <optional>
+
+namespace graspbench::sim {
+
+Eigen::Matrix3d GraspPose::orientation() const {
+  const Eigen::Vector3d z = approach.normalized();
+  Eigen::Vector3d y(std::cos(yaw), std::sin(yaw), 0);
+  y = (y - y.dot(z) * z);
+  if (y.norm() < 1e-6) y = z.unitOrthogonal();  // approach along the yaw direction: any perpendicular will do
+  y.normalize();
+  Eigen::Matrix3d r;
+  r.col(0) = y.cross(z);
+  r.col(1) = y;
+  r.col(2) = z;
+  return r;
+}
+
+Eigen::Isometry3d GraspPose::tcpPose() const {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = orientation();
+  t.translation() = position;
+  return t;
+}
+
+std::string toString(FailureReason reason) {
+  switch (reason) {
+    case FailureReason::None: return "none";
+    case FailureReason::NoGrasp: return "no_grasp";
+    case FailureReason::Unreachable: return "unreachable";
+    case FailureReason::CollisionOnApproach: return "collision_on_approach";
+    case FailureReason::NoContact: return "no_contact";
+    case FailureReason::SlippedDuringHold: return "slipped_during_hold";
+    case FailureReason::DroppedDuringRemoval: return "dropped_during_removal";
+    case FailureReason::PhysicsUnstable: return "physics_unstable";
+    case FailureReason::Timeout: return "timeout";
+  }
+  return "unknown";
+}
+
+const std::array<FailureReason, 9>& allFailureReasons() {
+  static const std::array<FailureReason, 9> all = {
+      FailureReason::None,        FailureReason::NoGrasp,           FailureReason::Unreachable,
+      FailureReason::CollisionOnApproach, FailureReason::NoContact, FailureReason::SlippedDuringHold,
+      FailureReason::DroppedDuringRemoval, FailureReason::PhysicsUnstable, FailureReason::Timeout};
+  return all;
+}
+
+namespace {
+
+struct Failure {
+  FailureReason reason;
+  std::string detail;
+};
+
+/// Runs motions and watches for blow-ups; every helper returns a failure or nothing.
+class Executor {
+ public:
+  Executor(TrialWorld& world, int target, const ExecutionOptions& options)
+      : world_(world), robot_(world.robot()), target_(target), o_(options) {}
+
+  /// Joint-space move with a smooth (cosine) profile, then waits for the arm to arrive.
+  std::optional<Failure> moveJoints(const Eigen::VectorXd& goal, const std::function<std::optional<Failure>()>& watch = {}) {
+    const Eigen::VectorXd start = robot_.armPositions();
+    const double span = (goal - start).cwiseAbs().maxCoeff();
+    const double duration = std::max(0.2, 1.5 * span / o_.joint_speed);  // cosine peak speed = π/2 × mean
+    const double dt = world_.scene().physics.timestep;
+    const int steps = static_cast<int>(std::ceil(duration / dt));
+    for (int k = 1; k <= steps; ++k) {
+      const double s = 0.5 - 0.5 * std::cos(M_PI * k / steps);
+      const double ds = 0.5 * M_PI / steps * std::sin(M_PI * k / steps) / dt;
+      robot_.setArmTargets(start + s * (goal - start), ds * (goal - start));
+      if (auto f = stepAndCheck(watch)) return f;
+    }
+    return settle(goal, watch);
+  }
+
+  /// Straight-line TCP move through pre-solved joint waypoints at the Cartesian speed.
+  std::optional<Failure> followPath(const std::vector<Eigen::VectorXd>& path, double length,
+                                    const std::function<std::optional<Failure>()>& watch = {}) {
+    if (path.size() < 2) return std::nullopt;
+    const double dt = world_.scene().physics.timestep;
+    const double segment_time = length / (path.size() - 1) / o_.cartesian_speed;
+    const int steps = std::max(1, static_cast<int>(std::ceil(segment_time / dt)));
+    for (size_t w = 1; w < path.size(); ++w) {
+      const Eigen::VectorXd velocity = (path[w] - path[w - 1]) / (steps * dt);
+      for (int k = 1; k <= steps; ++k) {
+        robot_.setArmTargets(path[w - 1] + (path[w] - path[w - 1]) * (double(k) / steps), velocity);
+        if (auto f = stepAndCheck(watch)) return f;
+      }
+    }
+    return settle(path.back(), watch);
+  }
+
+  std::optional<Failure> settle(const Eigen::VectorXd& goal, const std::function<std::optional<Failure>()>& watch) {
+    robot_.setArmTargets(goal, Eigen::VectorXd::Zero(goal.size()));
+    const double dt = world_.scene().physics.timestep;
+    for (double t = 0; t < o_.settle_time; t += dt) {
+      if ((robot_.armPositions() - goal).cwiseAbs().maxCoeff() < o_.tracking_tolerance &&
+          robot_.armVelocities().cwiseAbs().maxCoeff() < 0.05)
+        return std::nullopt;
+      if (auto f = stepAndCheck(watch)) return f;
+    }
+    return Failure{FailureReason::Timeout, "the arm did not reach its waypoint within " + std::to_string(o_.settle_time) + " s"};
+  }
+
+  std::optional<Failure> wait(double seconds, const std::function<std::optional<Failure>()>& watch = {}) {
+    const double dt = world_.scene().physics.timestep;
+    for (double t = 0; t < seconds - 1e-9; t += dt)
+      if (auto f = stepAndCheck(watch)) return f;
+    return std::nullopt;
+  }
+
+  std::optional<Failure> stepAndCheck(const std::function<std::optional<Failure>()>& watch) {
+    world_.step();
+    if (world_.unstable()) return Failure{FailureReason::PhysicsUnstable, "non-finite or absurd velocities"};
+    if (watch) return watch();
+    return std::nullopt;
+  }
+
+ private:
+  TrialWorld& world_;
+  Robot& robot_;
+  int target_;
+  const ExecutionOptions& o_;
+};
+
+/// IK waypoints along a straight TCP line (orientation fixed), each seeded by the previous.
+bool solvePath(const ArmKinematics& kin, const Eigen::Isometry3d& base_from_world, const Eigen::Isometry3d& from,
+               const Eigen::Isometry3d& to, const Eigen::VectorXd& seed, const ExecutionOptions& o,
+               std::vector<Eigen::VectorXd>& path, double& worst_error) {
+  const double length = (to.translation() - from.translation()).norm();
+  const int n = std::max(1, static_cast<int>(std::ceil(length / o.waypoint_spacing)));
+  Eigen::VectorXd q = seed;
+  path = {seed};
+  IkOptions ik = o.ik;
+  ik.restarts = 0;  // waypoints must stay on the seed's branch: a restart could flip the elbow mid-line
+  for (int k = 1; k <= n; ++k) {
+    Eigen::Isometry3d target = from;
+    target.translation() = from.translation() + (to.translation() - from.translation()) * (double(k) / n);
+    const IkResult r = kin.inverse(base_from_world * target, q, ik);
+    if (!r.success) return false;
+    worst_error = std::max(worst_error, r.position_error);
+    q = r.q;
+    path.push_back(q);
+  }
+  return true;
+}
+
+}  // namespace
+
+ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& grasp, const ExecutionOptions& o) {
+  ExecutionReport report;
+  Robot& robot = world.robot();
+  const ArmKinematics& kin = robot.kinematics();
+  const Scene& scene = world.scene();
+  const double dt = scene.physics.timestep;
+  auto fail = [&](FailureReason reason, const std::string& detail) {
+    report.success = false;
+    report.reason = reason;
+    report.detail = detail;
+    return report;
+  };
+  if (!grasp.position.allFinite() || !grasp.approach.allFinite() || grasp.approach.norm() < 1e-9 || !std::isfinite(grasp.yaw))
+    return fail(FailureReason::Unreachable, "grasp pose is not finite");
+
+  // ---- Plan every waypoint first: an unreachable grasp costs no simulation time.
+  const Eigen::Isometry3d base_from_world = robot.armBasePose().inverse();
+  const Eigen::Isometry3d at_grasp = grasp.tcpPose();
+  Eigen::Isometry3d pregrasp = at_grasp;
+  pregrasp.translation() -= o.pregrasp_distance * grasp.approach.normalized();
+  Eigen::Isometry3d lifted = at_grasp;
+  lifted.translation().z() += o.lift_height;
+  Eigen::Isometry3d carried = lifted;
+  carried.translation().y() = scene.workspace.max.y() + o.removal_margin;
+  carried.translation().x() = 0.5 * (scene.workspace.min.x() + scene.workspace.max.x());
+
+  IkOptions ik = o.ik;
+  if (scene.robot.home.size()) ik.home = scene.robot.home;
+  const IkResult pre = kin.inverse(base_from_world * pregrasp, robot.armPositions(), ik);
+  if (!pre.success) return fail(FailureReason::Unreachable, "no IK solution for the pre-grasp pose");
+  report.max_ik_position_error = pre.position_error;
+  std::vector<Eigen::VectorXd> descent, lift;
+  if (!solvePath(kin, base_from_world, pregrasp, at_grasp, pre.q, o, descent, report.max_ik_position_error))
+    return fail(FailureReason::Unreachable, "no IK solution along the descent");
+  if (!solvePath(kin, base_from_world, at_grasp, lifted, descent.back(), o, lift, report.max_ik_position_error))
+    return fail(FailureReason::Unreachable, "no IK solution along the lift");
+  const IkResult carry = kin.inverse(base_from_world * carried, lift.back(), ik);
+  if (!carry.success) return fail(FailureReason::Unreachable, "no IK solution for the removal pose");
+
+  Executor ex(world, target, o);
+  const Eigen::Vector3d object_start = world.objectPose(target).translation();
+  // Before closing: only the fingers may touch the object, and it may not be shoved far.
+  auto approach_watch = [&]() -> std::optional<Failure> {
+    if (world.robotTouches(target, false)) return Failure{FailureReason::CollisionOnApproach, "the hand or arm hit the object"};
+    if ((world.objectPose(target).translation() - object_start).norm() > o.shove_tolerance)
+      return Failure{FailureReason::CollisionOnApproach, "the object was pushed before the fingers closed"};
+    return std::nullopt;
+  };
+
+  // ---- Approach: free move to the pre-grasp with the fingers open, then the straight descent.
+  double t0 = world.time();
+  robot.setFingerOpening(std::clamp(grasp.opening, 0.0, 0.08));
+  if (auto f = ex.moveJoints(pre.q, approach_watch)) return fail(f->reason, f->detail);
+  if (auto f = ex.followPath(descent, o.pregrasp_distance, approach_watch)) return fail(f->reason, f->detail);
+  report.sim_approach = world.time() - t0;
+
+  // ---- Close under the force limit.
+  t0 = world.time();
+  robot.closeFingers(o.grip_force, o.close_speed);
+  if (auto f = ex.wait(o.close_time)) return fail(f->reason, f->detail);
+  report.after_close = world.fingerContact(target);
+  report.sim_close = world.time() - t0;
+  report.contact = report.after_close.both(o.contact_force_threshold);
+  if (!report.contact)
+    return fail(FailureReason::NoContact, "after closing the fingers press with " + std::to_string(report.after_close.left_n) +
+                                              " N and " + std::to_string(report.after_close.right_n) + " N");
+
+  // ---- Lift and hold: contact must be kept (brief solver chatter allowed) and the object must stay up.
+  t0 = world.time();
+  double lost_for = 0;
+  auto contact_watch = [&](FailureReason reason) {
+    return [&, reason]() -> std::optional<Failure> {
+      if (world.fingerContact(target).both(o.contact_force_threshold)) lost_for = 0;
+      else lost_for += dt;
+      if (lost_for > o.contact_loss_grace) return Failure{reason, "finger contact lost"};
+      return std::nullopt;
+    };
+  };
+  if (auto f = ex.followPath(lift, o.lift_height, contact_watch(FailureReason::SlippedDuringHold))) return fail(f->reason, f->detail);
+  const double table_top = scene.table.topZ();
+  report.lifted = world.objectBottomZ(target) > table_top + o.clearance && !world.onTable(target);
+  if (!report.lifted) return fail(FailureReason::SlippedDuringHold, "the object did not leave the table");
+  const Eigen::Vector3d tcp_to_object = world.objectPose(target).translation() - robot.tcpPose().translation();
+  auto hold_watch = [&, base_watch = contact_watch(FailureReason::SlippedDuringHold)]() -> std::optional<Failure> {
+    if (auto f = base_watch()) return f;
+    const Eigen::Vector3d now = world.objectPose(target).translation() - robot.tcpPose().translation();
+    if ((now - tcp_to_object).norm() > 0.02) return Failure{FailureReason::SlippedDuringHold, "the object slid in the gripper"};
+    return std::nullopt;
+  };
+  if (auto f = ex.wait(o.hold_time, hold_watch)) return fail(f->reason, f->detail);
+  report.after_hold = world.fingerContact(target);
+  report.held = true;
+  report.sim_hold = world.time() - t0;
+
+  // ---- Removal: carry it out of the workspace; it must still be in the gripper there.
+  t0 = world.time();
+  if (auto f = ex.moveJoints(carry.q, contact_watch(FailureReason::DroppedDuringRemoval))) return fail(f->reason, f->detail);
+  report.after_removal = world.fingerContact(target);
+  report.sim_removal = world.time() - t0;
+  const bool outside = !scene.workspace.contains(world.objectPose(target).translation());
+  report.removed = outside && report.after_removal.both(o.contact_force_threshold);
+  if (!report.removed)
+    return fail(FailureReason::DroppedDuringRemoval, outside ? "contact lost at the removal point" : "the object is still inside the workspace");
+  report.success = true;
+  report.reason = FailureReason::None;
+  report.detail = "grasped, held for " + std::to_string(o.hold_time) + " s and removed";
+  return report;
+}
+
+bool geometricGrasp(const TrialWorld& world, int target, GraspPose& out, double margin) {
+  const ObjectAsset& asset = world.objectAsset(target);
+  const Eigen::Isometry3d pose = world.objectPose(target);
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(asset.mesh.vertices.size());
+  for (const auto& v : asset.mesh.vertices) points.push_back(pose * v);
+  double top = -1e9, bottom = 1e9;
+  for (const auto& p : points) {
+    top = std::max(top, p.z());
+    bottom = std::min(bottom, p.z());
+  }
+  // The pads are 20 mm tall: keep their lower edge clear of the table and their centre 15 mm under the top,
+  // but no lower than the object's middle for tall objects (the hand must not hit the object's top face).
+  const double table_top = world.scene().table.topZ();
+  const double z = std::max({table_top + 0.015, top - 0.035, 0.5 * (top + bottom) - 0.0});
+  const double grasp_z = std::min(z, top - 0.01);
+  std::vector<Eigen::Vector2d> slice;
+  for (const auto& p : points)
+    if (std::abs(p.z() - grasp_z) < 0.012) slice.emplace_back(p.x(), p.y());
+  if (slice.size() < 3) {  // coarse meshes: use the whole silhouette
+    slice.clear();
+    for (const auto& p : points) slice.emplace_back(p.x(), p.y());
+  }
+  double best_width = 1e9, best_angle = 0;
+  Eigen::Vector2d best_centre = Eigen::Vector2d::Zero();
+  for (int deg = 0; deg < 180; ++deg) {
+    const double a = deg * M_PI / 180.0;
+    const Eigen::Vector2d d(std::cos(a), std::sin(a)), n(-std::sin(a), std::cos(a));
+    double lo = 1e9, hi = -1e9, lo_n = 1e9, hi_n = -1e9;
+    for (const auto& p : slice) {
+      lo = std::min(lo, p.dot(d));
+      hi = std::max(hi, p.dot(d));
+      lo_n = std::min(lo_n, p.dot(n));
+      hi_n = std::max(hi_n, p.dot(n));
+    }
+    if (hi - lo < best_width) {
+      best_width = hi - lo;
+      best_angle = a;
+      best_centre = 0.5 * (lo + hi) * d + 0.5 * (lo_n + hi_n) * n;
+    }
+  }
+  if (best_width + margin > 0.08) return false;
+  out.position = Eigen::Vector3d(best_centre.x(), best_centre.y(), grasp_z);
+  out.approach = Eigen::Vector3d(0, 0, -1);
+  out.yaw = best_angle;
+  out.opening = std::min(0.08, best_width + margin);
+  return true;
+}
+
+}  // namespace graspbench::sim

@@ -1,0 +1,72 @@
+// Grasp execution: a geometric pick succeeds end to end, and the grip obeys Coulomb friction.
+#include <gtest/gtest.h>
+
+#include "graspbench/sim/grasp_execution.hpp"
+
+using namespace graspbench::sim;
+
+namespace {
+
+const Scene& cubeScene() {
+  static const Scene scene = Scene::load(std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/cube_scene.yaml");
+  return scene;
+}
+
+int placeCube(TrialWorld& world, double yaw) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  pose.translation() = Eigen::Vector3d(0.55, 0.0, world.scene().table.topZ() + 0.025);
+  const int i = world.addObject(0, pose);
+  world.stepFor(0.3);
+  return i;
+}
+
+}  // namespace
+
+TEST(GraspExecution, GeometricGraspClosesAcrossTheCube) {
+  TrialWorld world(cubeScene());
+  const int i = placeCube(world, 0.3);
+  GraspPose grasp;
+  ASSERT_TRUE(geometricGrasp(world, i, grasp));
+  EXPECT_NEAR(grasp.opening, 0.05 + 0.02, 2e-3);  // the cube's 50 mm side plus the margin
+  const double off = std::fmod(grasp.yaw - 0.3 + 2 * M_PI, M_PI / 2);  // square: either face pair
+  EXPECT_LT(std::min(off, M_PI / 2 - off), 0.03);
+  EXPECT_NEAR(grasp.position.x(), 0.55, 2e-3);
+}
+
+TEST(GraspExecution, PickLiftsHoldsAndRemovesTheCube) {
+  TrialWorld world(cubeScene());
+  const int i = placeCube(world, 0.3);
+  GraspPose grasp;
+  ASSERT_TRUE(geometricGrasp(world, i, grasp));
+  const ExecutionReport r = executeGrasp(world, i, grasp);
+  EXPECT_TRUE(r.success) << toString(r.reason) << ": " << r.detail;
+  EXPECT_TRUE(r.held);
+  EXPECT_FALSE(cubeScene().workspace.contains(world.objectPose(i).translation()));
+  // A force-limited grip presses with its limit (70 N) on each side, within solver noise.
+  EXPECT_NEAR(r.after_hold.left_n, 70.0, 10.0);
+  EXPECT_NEAR(r.after_hold.right_n, 70.0, 10.0);
+}
+
+// Coulomb: a grip of F per finger with combined friction μ holds a mass m while 2μF > mg.
+// Cube μ 0.5 × pad μ 1.0 = 0.5 combined; m = 1 kg.
+TEST(GraspExecution, FrictionLimitedHoldFollowsCoulomb) {
+  const double mu = 0.5, mg = 1.0 * 9.81;
+  auto hold = [&](double force) {
+    TrialWorld world(cubeScene());
+    const int i = placeCube(world, 0.0);
+    GraspPose grasp;
+    EXPECT_TRUE(geometricGrasp(world, i, grasp));
+    ExecutionOptions o;
+    o.grip_force = force;
+    o.cartesian_speed = 0.05;  // slow lift: inertial forces stay small against the margins
+    return executeGrasp(world, i, grasp, o);
+  };
+  const double holding = 1.5 * mg / (2 * mu) * 1.02;  // 2μF = 1.53 mg
+  const double slipping = 0.5 * mg / (2 * mu) * 0.98;  // 2μF = 0.49 mg
+  const ExecutionReport strong = hold(holding);
+  EXPECT_TRUE(strong.held) << "F = " << holding << " N: " << toString(strong.reason) << ": " << strong.detail;
+  const ExecutionReport weak = hold(slipping);
+  EXPECT_FALSE(weak.held) << "F = " << slipping << " N should slip";
+  EXPECT_EQ(weak.reason, FailureReason::SlippedDuringHold) << toString(weak.reason) << ": " << weak.detail;
+}
