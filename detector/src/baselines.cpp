@@ -310,17 +310,36 @@ std::vector<GraspRect> AnalyticDetector::detect(const RgbdImage& image) {
   }
 
   sortByConfidence(candidates);
+  // Non-maximum suppression. Candidates of the same direction scoring within 0.02 of a kept grasp are
+  // pixel-level variants of it; their confidence-weighted mean centre is steadier than the single best.
+  struct Cluster {
+    double sx = 0, sy = 0, sw = 0, wsum = 0;
+  };
   std::vector<GraspRect> kept;
+  std::vector<Cluster> clusters;
   for (const auto& g : candidates) {
-    bool suppressed = false;
-    for (const auto& q : kept)
-      if (std::hypot(g.x - q.x, g.y - q.y) < o.nms_radius && angleDifference(g.angle, q.angle) < kPi / 12) {
-        suppressed = true;
+    std::size_t owner = kept.size();
+    for (std::size_t i = 0; i < kept.size(); ++i)
+      if (std::hypot(g.x - kept[i].x, g.y - kept[i].y) < o.nms_radius && angleDifference(g.angle, kept[i].angle) < kPi / 12) {
+        owner = i;
         break;
       }
-    if (!suppressed) kept.push_back(g);
-    if (static_cast<int>(kept.size()) >= o.max_grasps) break;
+    if (owner == kept.size()) {
+      if (static_cast<int>(kept.size()) >= o.max_grasps) continue;
+      kept.push_back(g);
+      clusters.emplace_back();
+    }
+    if (g.angle == kept[owner].angle && g.confidence >= kept[owner].confidence - 0.02) {
+      auto& c = clusters[owner];
+      c.sx += g.confidence * g.x, c.sy += g.confidence * g.y, c.sw += g.confidence * g.width, c.wsum += g.confidence;
+    }
   }
+  for (std::size_t i = 0; i < kept.size(); ++i)
+    if (clusters[i].wsum > 0) {
+      kept[i].x = clusters[i].sx / clusters[i].wsum;
+      kept[i].y = clusters[i].sy / clusters[i].wsum;
+      kept[i].width = clusters[i].sw / clusters[i].wsum;
+    }
   return kept;
 }
 

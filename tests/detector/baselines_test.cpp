@@ -96,8 +96,7 @@ TEST(Analytic, RotatedOffCentreBoxWithRansacPlane) {
   EXPECT_NEAR(h.at<float>(static_cast<int>(c[1]), static_cast<int>(c[0])), 0.05, 1e-4);
   const auto grasps = det.detect(img);
   ASSERT_FALSE(grasps.empty());
-  // The visible side walls widen the region by a pixel or two; the centre tolerance allows for it.
-  expectAcrossNarrowSide(grasps.front(), b, det.options().margin, 4.0);
+  expectAcrossNarrowSide(grasps.front(), b, det.options().margin, 3.0);
 }
 
 TEST(Analytic, BoxWiderThanTheStrokeGivesNoGrasp) {
