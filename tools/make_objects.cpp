@@ -872,7 +872,8 @@ Measured check_mesh_file(const fs::path& file, bool require_normals = true) {
     const int rc = rev == directed.end() ? 0 : rev->second;
     if (count != 1 || rc != 1) {
       std::ostringstream s;
-      s << "edge (" << pos[a].transpose() << ") -> (" << pos[b].transpose() << ") is used " << count
+      s << "edge (" << pos[a].x() << ", " << pos[a].y() << ", " << pos[a].z() << ") -> (" << pos[b].x() << ", "
+        << pos[b].y() << ", " << pos[b].z() << ") is used " << count
         << " time(s) this way and " << rc << " the other: mesh is not closed and consistently wound";
       fail(fname, s.str());
     }
