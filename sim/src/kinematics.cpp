@@ -17,6 +17,10 @@ namespace {
 /// that the linearisation stays valid far from the target.
 constexpr double kMaxStepPosition = 0.1;     // m
 constexpr double kMaxStepOrientation = 0.5;  // rad
+/// An attempt whose error has not shrunk by kStallRatio within kStallIterations is stuck (typically a joint
+/// pinned on a limit in a local minimum); it is abandoned early so the remaining restarts get the time.
+constexpr int kStallIterations = 40;
+constexpr double kStallRatio = 0.99;
 
 Eigen::Isometry3d jointMotion(const Eigen::Vector3d& axis, bool prismatic, double q) {
   Eigen::Isometry3d m = Eigen::Isometry3d::Identity();
@@ -179,6 +183,8 @@ IkResult ArmKinematics::inverse(const Eigen::Isometry3d& target, const Eigen::Ve
   std::mt19937_64 rng(options.seed);
 
   auto attempt = [&](Eigen::VectorXd q) {
+    double attempt_best = std::numeric_limits<double>::infinity();
+    int last_progress = 0;
     for (int it = 0;; ++it) {
       const auto frames = jointFrames(q);
       const Eigen::Isometry3d tip = tipFrom(frames);
@@ -196,6 +202,12 @@ IkResult ArmKinematics::inverse(const Eigen::Isometry3d& target, const Eigen::Ve
         best_score = score;
       }
       if (ok || it == options.max_iterations) return ok;
+      if (score < kStallRatio * attempt_best) {
+        attempt_best = score;
+        last_progress = it;
+      } else if (it - last_progress >= kStallIterations) {
+        return false;
+      }
       ++total_iterations;
 
       // Bound the correction asked of this linearisation.

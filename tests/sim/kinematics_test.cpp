@@ -226,7 +226,8 @@ TEST(ArmKinematics, InverseIsDeterministicAndStaysWithinLimitsForUnreachableTarg
   EXPECT_TRUE(a.q.allFinite());
   EXPECT_TRUE(((a.q - k.lowerLimits()).array() >= 0).all() && ((k.upperLimits() - a.q).array() >= 0).all());
   EXPECT_EQ(a.q, b.q);
-  EXPECT_EQ(a.iterations, 300);  // every attempt used up
+  EXPECT_GT(a.iterations, 0);
+  EXPECT_LE(a.iterations, 300);  // three attempts of at most 100 (stalled ones end early)
   // The best it can do is stretch toward the target: well short of the 2.06 m to the target.
   EXPECT_GT(a.position_error, 0.8);
 }
