@@ -168,7 +168,13 @@ std::vector<GraspRect> AnalyticDetector::detect(const RgbdImage& image) {
   const auto& k = image.intrinsics;
 
   cv::Mat objects = height > o.min_height;  // NaN compares false: missing depth is not object
-  cv::morphologyEx(objects, objects, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, {3, 3});
+  cv::morphologyEx(objects, objects, cv::MORPH_OPEN, kernel);
+  // Sensor dropouts inside an object would read as edges: fill missing pixels that closing covers,
+  // and only those (closing everything would bridge narrow gaps between objects).
+  cv::Mat closed, missing = height != height;  // NaN is the only value unequal to itself
+  cv::morphologyEx(objects, closed, cv::MORPH_CLOSE, kernel);
+  objects |= closed & missing;
   cv::Mat labels, stats, centroids;
   const int n_labels = cv::connectedComponentsWithStats(objects, labels, stats, centroids, 8, CV_32S);
 

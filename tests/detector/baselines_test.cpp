@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -61,11 +62,16 @@ std::array<double, 2> topCentre(const BoxScene& b) {
 
 double widthMetres(const GraspRect& g, double z) { return g.width * z / 570.0; }
 
-void expectAcrossNarrowSide(const GraspRect& g, const BoxScene& b, double margin, double centre_tol_px) {
+// The top grasp closes across the 40 mm side: its angle, its centre split into the offset across the
+// box (between the jaws: must be small) and along it (any position along the 120 mm side holds, so
+// that tolerance is looser), and its size in metres.
+void expectAcrossNarrowSide(const GraspRect& g, const BoxScene& b, double margin, double across_tol_px,
+                            double along_tol_px) {
   const auto c = topCentre(b);
+  const double dx = g.x - c[0], dy = g.y - c[1];
   EXPECT_LT(angleDifference(g.angle, b.yaw), 15 * kDeg) << "angle " << g.angle / kDeg << " deg";
-  EXPECT_NEAR(g.x, c[0], centre_tol_px);
-  EXPECT_NEAR(g.y, c[1], centre_tol_px);
+  EXPECT_LT(std::abs(dx * std::cos(b.yaw) + dy * std::sin(b.yaw)), across_tol_px) << dx << ", " << dy;
+  EXPECT_LT(std::abs(-dx * std::sin(b.yaw) + dy * std::cos(b.yaw)), along_tol_px) << dx << ", " << dy;
   EXPECT_NEAR(widthMetres(g, b.table - b.sz), b.sx + margin, 0.005);
   EXPECT_NEAR(g.height * (b.table - b.sz) / 570.0, 0.02, 0.002);
   EXPECT_GE(g.confidence, 0.0);
@@ -79,7 +85,7 @@ TEST(Analytic, ClosesAcrossTheNarrowSideOfACentredBox) {
   AnalyticDetector det;
   const auto grasps = det.detect(img);
   ASSERT_FALSE(grasps.empty());
-  expectAcrossNarrowSide(grasps.front(), b, det.options().margin, 3.0);
+  expectAcrossNarrowSide(grasps.front(), b, det.options().margin, 2.0, 2.0);
   for (std::size_t i = 1; i < grasps.size(); ++i) EXPECT_LE(grasps[i].confidence, grasps[i - 1].confidence);
 }
 
@@ -96,7 +102,28 @@ TEST(Analytic, RotatedOffCentreBoxWithRansacPlane) {
   EXPECT_NEAR(h.at<float>(static_cast<int>(c[1]), static_cast<int>(c[0])), 0.05, 1e-4);
   const auto grasps = det.detect(img);
   ASSERT_FALSE(grasps.empty());
-  expectAcrossNarrowSide(grasps.front(), b, det.options().margin, 3.0);
+  expectAcrossNarrowSide(grasps.front(), b, det.options().margin, 2.0, 3.0);
+}
+
+TEST(Analytic, SurvivesKinectLikeNoiseAndDropouts) {
+  BoxScene b;
+  b.x = -0.05;
+  b.y = 0.02;
+  b.yaw = 110 * kDeg;
+  auto img = render(b);
+  // Axial noise of a Kinect at 0.8 m (Nguyen et al. 2012: 1.2 mm + 1.9 mm (z - 0.4)^2 = 1.5 mm) and 2 %
+  // of the pixels missing.
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.0015);
+  for (int v = 0; v < img.depth.rows; ++v)
+    for (int u = 0; u < img.depth.cols; ++u) {
+      float& z = img.depth.at<float>(v, u);
+      z = rng() % 50 == 0 ? 0.0f : static_cast<float>(z + noise(rng));
+    }
+  AnalyticDetector det;
+  const auto grasps = det.detect(img);
+  ASSERT_FALSE(grasps.empty());
+  expectAcrossNarrowSide(grasps.front(), b, det.options().margin, 3.0, 8.0);
 }
 
 TEST(Analytic, BoxWiderThanTheStrokeGivesNoGrasp) {
@@ -116,7 +143,7 @@ TEST(Oracle, ClosesAcrossTheNarrowSideFromTheMask) {
   EXPECT_TRUE(det.usesGroundTruth());
   const auto grasps = det.detect(img);
   ASSERT_EQ(grasps.size(), 1u);
-  expectAcrossNarrowSide(grasps.front(), b, 0.01, 3.0);
+  expectAcrossNarrowSide(grasps.front(), b, 0.01, 2.0, 2.0);
   EXPECT_GT(grasps.front().confidence, 0.5);  // 50 mm fits the 80 mm stroke
 }
 
