@@ -239,3 +239,30 @@ TEST(ArmKinematics, InverseFromTheAnswerTakesNoIterations) {
   EXPECT_EQ(r.iterations, 0);
   EXPECT_EQ(r.q, ready());
 }
+
+// The 4-DoF gantry of docs/robots.md: prismatic x, y, lift and a yaw wrist; top-down poses are exactly reachable.
+TEST(ArmKinematics, GantryExampleReachesTopDownPoses) {
+  const auto m = gs::RobotModel::loadUrdf(std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/urdf/gantry4.urdf");
+  const gs::ArmKinematics k(m, "base", "tcp");
+  ASSERT_EQ(k.dof(), 4);
+  // At q = 0 the tcp hangs 1.0 − 0.075 − 0.315 − 0.015 − 0.07 = 0.525 m above the base, approach pointing down.
+  const Eigen::Isometry3d t0 = k.forward(Eigen::VectorXd::Zero(4));
+  EXPECT_NEAR((t0.translation() - Eigen::Vector3d(0, 0, 0.525)).norm(), 0, 1e-12);
+  EXPECT_NEAR(t0.linear().col(2).z(), -1.0, 1e-12);
+  Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
+  target.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()) * t0.linear();
+  target.translation() = Eigen::Vector3d(0.2, -0.3, 0.1);
+  const gs::IkResult r = k.inverse(target, Eigen::VectorXd::Zero(4));
+  ASSERT_TRUE(r.success) << r.position_error << " " << r.orientation_error;
+  EXPECT_NEAR(r.q[0], 0.2, 1e-4);
+  EXPECT_NEAR(r.q[1], -0.3, 1e-4);
+  EXPECT_NEAR(r.q[2], 0.425, 1e-4);  // lift moves down (axis −z)
+  EXPECT_NEAR(r.q[3], 0.7, 1e-3);    // the wrist turns about the vertical, before the hand's flip
+  // A tilted approach is outside what four joints can do: reported as a failure, within limits.
+  target.linear() = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX()) * t0.linear();
+  gs::IkOptions o;
+  o.restarts = 1;
+  const gs::IkResult tilted = k.inverse(target, Eigen::VectorXd::Zero(4), o);
+  EXPECT_FALSE(tilted.success);
+  EXPECT_NEAR(tilted.orientation_error, 0.5, 1e-3);
+}

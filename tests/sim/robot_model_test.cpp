@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 namespace {
 
 const std::string kArm7 = std::string(GRASPBENCH_SOURCE_DIR) + "/assets/robots/arm7/arm7.urdf";
-const std::string kBadDir = std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/urdf";
+const std::string kBadDir = std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/urdf";  // bad URDFs and an example
 
 // Masses as written by assets/robots/arm7/make_arm7.py, kg.
 const std::map<std::string, double> kMasses = {
@@ -170,9 +170,9 @@ TEST(RobotModel, Arm7MassesAsWrittenAndMovingLinksHaveColliders) {
   EXPECT_GT(m.links[m.linkIndex("link3")].visuals[0].rgba.head<3>().minCoeff(), 0.9);
 }
 
-// The written inertial of every link equals that of its collision primitives as uniform-density solids.
-TEST(RobotModel, Arm7InertiasMatchTheCollisionGeometry) {
-  const auto& m = arm7();
+/// Checks that every link's written inertial equals that of its collision primitives as uniform-density
+/// solids (overlaps counted twice), to relative tolerance `tol`.
+void expectInertiasMatchGeometry(const gs::RobotModel& m, double tol) {
   for (const auto& link : m.links) {
     if (link.collisions.empty()) continue;
     double volume = 0;
@@ -189,14 +189,25 @@ TEST(RobotModel, Arm7InertiasMatchTheCollisionGeometry) {
       inertia += r * solidInertia(g, mi) * r.transpose() +
                  mi * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
     }
-    // Written with 12 significant digits.
-    EXPECT_NEAR((link.inertial.origin.translation() - com).norm(), 0, 1e-9) << link.name;
-    EXPECT_TRUE(link.inertial.origin.linear().isIdentity(1e-12)) << link.name;
-    EXPECT_LT((link.inertial.inertia - inertia).norm(), 1e-9 * inertia.norm() + 1e-12) << link.name << "\n"
-                                                                                       << link.inertial.inertia
-                                                                                       << "\nvs\n"
-                                                                                       << inertia;
+    EXPECT_NEAR((link.inertial.origin.translation() - com).norm(), 0, 1e-9) << m.name << ": " << link.name;
+    EXPECT_TRUE(link.inertial.origin.linear().isIdentity(1e-12)) << m.name << ": " << link.name;
+    EXPECT_LT((link.inertial.inertia - inertia).norm(), tol * inertia.norm()) << m.name << ": " << link.name << "\n"
+                                                                            << link.inertial.inertia << "\nvs\n"
+                                                                            << inertia;
   }
+}
+
+// arm7's inertias are written with 12 significant digits.
+TEST(RobotModel, Arm7InertiasMatchTheCollisionGeometry) { expectInertiasMatchGeometry(arm7(), 1e-9); }
+
+// The documented bring-your-own-robot example: loads, and its hand-written inertias (6 digits) are right.
+TEST(RobotModel, GantryExampleLoadsWithConsistentInertias) {
+  const auto m = gs::RobotModel::loadUrdf(kBadDir + "/gantry4.urdf");
+  EXPECT_EQ(m.name, "gantry4");
+  EXPECT_NEAR(m.totalMass(), 6.1, 1e-12);
+  EXPECT_EQ(m.links[0].name, "base");
+  EXPECT_EQ(m.links[0].inertial.mass, 0.0);  // a root without <inertial> is a fixed frame
+  expectInertiasMatchGeometry(m, 1e-5);
 }
 
 // The pads' inner faces meet at the TCP plane when closed: the pad contact geometry the brief of the harness relies on.
