@@ -13,3 +13,13 @@ endforeach()
 if(TARGET make_objects)
   target_link_libraries(make_objects PRIVATE assimp::assimp opencv_core opencv_imgproc)
 endif()
+
+# The generator's own checks, and a golden test: regenerating with the default seed reproduces the
+# committed assets byte for byte. (tools/ is added before the top level enables testing, hence the call.)
+if(GRASPBENCH_BUILD_TESTS AND TARGET make_objects)
+  enable_testing()
+  add_test(NAME make_objects.self_test COMMAND make_objects --self-test)
+  add_test(NAME make_objects.reproduces_assets
+           COMMAND sh -c "rm -rf objects_regen && '$<TARGET_FILE:make_objects>' --out objects_regen > /dev/null && diff -r objects_regen '${PROJECT_SOURCE_DIR}/assets/objects'"
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endif()

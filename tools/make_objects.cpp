@@ -17,6 +17,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
 #include <yaml-cpp/yaml.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -989,6 +990,34 @@ void write_yaml(const fs::path& file, const std::string& name, const std::string
   if (!os) throw std::runtime_error(file.string() + ": cannot write");
 }
 
+/// Parses a written object YAML back and checks it holds exactly the loader's keys with the intended values.
+void check_yaml(const fs::path& file, const std::string& name, const Built& b) {
+  const std::string f = file.string();
+  const YAML::Node y = YAML::LoadFile(f);
+  static const std::vector<std::string> keys{"name",         "mesh",        "scale",     "mass",      "friction",
+                                             "rolling_friction", "spinning_friction", "restitution", "color",
+                                             "collision",    "tags"};
+  for (const auto& kv : y) {
+    const auto k = kv.first.as<std::string>();
+    if (std::find(keys.begin(), keys.end(), k) == keys.end()) fail(f, "unexpected key '" + k + "'");
+  }
+  for (const auto& k : keys)
+    if (!y[k]) fail(f, "missing key '" + k + "'");
+  if (y["name"].as<std::string>() != name) fail(f, "name: expected " + name + ", got " + y["name"].as<std::string>());
+  if (!fs::exists(file.parent_path() / y["mesh"].as<std::string>()))
+    fail(f, "mesh: file " + y["mesh"].as<std::string>() + " does not exist beside the YAML");
+  if (std::abs(y["mass"].as<double>() - b.mass) > 5e-4)
+    fail(f, "mass: expected " + std::to_string(b.mass) + ", got " + y["mass"].as<std::string>());
+  const auto color = y["color"].as<std::vector<double>>();
+  if (color.size() != 3) fail(f, "color: expected 3 values, got " + std::to_string(color.size()));
+  for (int i = 0; i < 3; ++i)
+    if (!(color[i] >= 0 && color[i] <= 1)) fail(f, "color[" + std::to_string(i) + "]: expected in [0, 1], got " +
+                                                   std::to_string(color[i]));
+  const auto tags = y["tags"].as<std::vector<std::string>>();
+  const auto n_class = std::count(tags.begin(), tags.end(), "fits") + std::count(tags.begin(), tags.end(), "too_wide");
+  if (n_class != 1) fail(f, "tags: expected exactly one of fits / too_wide, got " + std::to_string(n_class));
+}
+
 }  // namespace
 
 namespace {
@@ -1022,6 +1051,102 @@ int check_files(const std::vector<std::string>& files) {
   return rc;
 }
 
+/// `--self-test`: the checks and measures against shapes whose answers are known, and against broken
+/// meshes they must reject. Writes into a folder under the system temp directory. Returns the exit code.
+int self_test() {
+  const fs::path dir = fs::temp_directory_path() / ("make_objects_self_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  int failures = 0;
+  auto expect = [&](bool ok, const std::string& what) {
+    std::cout << (ok ? "ok    " : "FAIL  ") << what << "\n";
+    if (!ok) ++failures;
+  };
+  auto write = [&](const Mesh& m, const std::string& file) {
+    const fs::path path = dir / file;
+    const auto scene = to_scene(m, "t", Vector3d(0.5, 0.5, 0.5));
+    Assimp::Exporter ex;
+    if (ex.Export(scene.get(), path.extension().string().substr(1), path.string()) != aiReturn_SUCCESS)
+      throw std::runtime_error(path.string() + ": export failed: " + ex.GetErrorString());
+    return path;
+  };
+  auto rejects = [&](const Mesh& m, const std::string& file, const std::string& message) {
+    try {
+      check_mesh_file(write(m, file));
+      expect(false, file + " is rejected (" + message + ")");
+    } catch (const CheckError& e) {
+      const bool named = std::string(e.what()).find(message) != std::string::npos;
+      expect(named, file + " is rejected: " + e.what());
+    }
+  };
+  auto near = [](double a, double b, double tol) { return std::abs(a - b) <= tol; };
+  auto mm = [](double v) { return fmt_mm(v, 2) + " mm"; };
+
+  // A 40 x 30 x 20 mm box in each format: exact volume and widths.
+  Mesh cube = box(Vector3d(-0.02, -0.015, 0), Vector3d(0.04, 0.03, 0.02));
+  for (const std::string ext : {"obj", "stl", "ply"}) {
+    const Measured m = check_mesh_file(write(cube, "box." + ext));
+    expect(near(m.volume, 24e-6, 1e-10), "box." + ext + " volume " + std::to_string(m.volume * 1e6) + " cm^3 (24)");
+    expect(near(m.hull_min_width, 0.03, 1e-6), "box." + ext + " narrowest extent " + mm(m.hull_min_width) + " (30)");
+    expect(m.grasp_width && near(*m.grasp_width, 0.03, 1e-3),
+           "box." + ext + " grasp width " + mm(m.narrowest_stable) + " (30 within 1 mm)");
+  }
+  // Spheres: the polyhedron's volume is just below 4/3 pi R^3; the stable grasp is the diameter, not a flank.
+  for (const double D : {0.06, 0.1}) {
+    const Mesh s = sphere(D / 2, 24, 40);
+    const Measured m = check_mesh_file(write(s, "sphere" + fmt_mm(D, 0) + ".obj"));
+    const double exact = 4.0 / 3.0 * kPi * std::pow(D / 2, 3);
+    expect(m.volume < exact && m.volume > 0.98 * exact,
+           "sphere " + mm(D) + " volume within 2% below 4/3 pi R^3 (" + std::to_string(m.volume / exact) + ")");
+    expect(near(m.narrowest_stable, D, 2e-3), "sphere " + mm(D) + " narrowest stable grasp " + mm(m.narrowest_stable));
+    expect(D < 0.07 ? m.grasp_width.has_value() : !m.grasp_width.has_value(),
+           "sphere " + mm(D) + (D < 0.07 ? " fits" : " does not fit"));
+  }
+  // A lathe cup: volume of the revolved profile, (pi R^2 H - pi r^2 (H - t)) for a straight-walled cup.
+  {
+    const double R = 0.03, r = 0.025, H = 0.08, t = 0.005;
+    const Mesh cup = lathe({{0, 0}, {R, 0}, {R, H}, {r, H}, {r, t}, {0, t}}, 64);
+    const Measured m = check_mesh_file(write(cup, "cup.obj"));
+    const double exact = kPi * R * R * H - kPi * r * r * (H - t);
+    const double poly = exact * std::sin(2 * kPi / 64) / (2 * kPi / 64);  // inscribed 64-gon area ratio
+    expect(near(m.volume, poly, 1e-9), "cup volume " + std::to_string(m.volume * 1e6) + " cm^3 (" +
+                                           std::to_string(poly * 1e6) + ")");
+  }
+  // Torus: Pappus, 2 pi^2 R r^2 (polygonal sections make it slightly smaller).
+  {
+    const Measured m = check_mesh_file(write(torus(0.025, 0.008, 48, 20), "torus.obj"));
+    const double exact = 2 * kPi * kPi * 0.025 * 0.008 * 0.008;
+    expect(m.volume < exact && m.volume > 0.97 * exact, "torus volume ratio " + std::to_string(m.volume / exact));
+  }
+  // Mugs: two overlapping closed shells; the narrowest stable grasp is across the handle.
+  {
+    Rng rng(1);
+    Built mug = make_mug(rng);
+    mug.mesh.to_bottom_centre();
+    const Measured m = check_mesh_file(write(mug.mesh, "mug.obj"));
+    expect(m.shells == 2, "mug has " + std::to_string(m.shells) + " shells (2)");
+    expect(near(m.narrowest_stable, 2 * 1.25 * 5.5e-3, 1.5e-3), "mug handle grasp " + mm(m.narrowest_stable) + " (13.75)");
+  }
+  // Broken meshes must be rejected with the reason named.
+  {
+    Mesh open = cube;
+    open.f.pop_back();
+    rejects(open, "open.obj", "not closed");
+    Mesh flipped = cube;
+    std::swap(flipped.f[3][1], flipped.f[3][2]);
+    rejects(flipped, "flipped.obj", "not closed");
+    Mesh inside_out = cube;
+    for (auto& t : inside_out.f) std::swap(t[1], t[2]);
+    for (auto& v : inside_out.n) v = -v;
+    rejects(inside_out, "inside_out.obj", "inward winding");
+    Mesh bad_normals = cube;
+    for (auto& v : bad_normals.n) v = -v;
+    rejects(bad_normals, "bad_normals.obj", "disagree with the winding");
+  }
+  fs::remove_all(dir);
+  std::cout << (failures ? std::to_string(failures) + " check(s) failed\n" : "all self-test checks passed\n");
+  return failures ? 1 : 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -1034,7 +1159,17 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--check", check, "only check these mesh files (closed, outward, normals) and print their measures")
       ->check(CLI::ExistingFile);
+  bool run_self_test = false;
+  app.add_flag("--self-test", run_self_test, "check the checks on shapes with known answers and on broken meshes");
   CLI11_PARSE(app, argc, argv);
+  if (run_self_test) {
+    try {
+      return self_test();
+    } catch (const std::exception& ex) {
+      std::cerr << "make_objects: self-test: " << ex.what() << "\n";
+      return 1;
+    }
+  }
   if (!check.empty()) return check_files(check);
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -1073,6 +1208,7 @@ int main(int argc, char** argv) {
       const Measured m = check_mesh_file(mesh_path);
       check_object(mesh_path.string(), spec, b, m);
       write_yaml(dir / (name + ".yaml"), name, mesh_file, spec, b, seed);
+      check_yaml(dir / (name + ".yaml"), name, b);
 
       const Vector3d size = m.hi - m.lo;
       const std::string dims = fmt_mm(size.x(), 0) + "x" + fmt_mm(size.y(), 0) + "x" + fmt_mm(size.z(), 0);
