@@ -18,41 +18,49 @@ struct BoxScene {
   double table = 0.8;             // table depth (camera looks straight down), metres
 };
 
-// Ray-casts a table plane and one box into a 640x480 depth image (fx = fy = 570); mask id 1 = box.
-RgbdImage render(const BoxScene& b) {
+// Ray-casts a table plane and boxes into a 640x480 depth image (fx = fy = 570); mask id i + 1 = boxes[i].
+// All boxes stand on the table of the first.
+RgbdImage render(const std::vector<BoxScene>& boxes) {
   RgbdImage img;
   img.intrinsics = {640, 480, 570.0, 570.0, 319.5, 239.5};
   img.depth = cv::Mat(480, 640, CV_32F);
   img.mask = cv::Mat(480, 640, CV_16U, cv::Scalar(0));
   img.rgb = cv::Mat(480, 640, CV_8UC3, cv::Scalar(90, 90, 90));
-  const double c = std::cos(b.yaw), s = std::sin(b.yaw);
-  const double half[3] = {b.sx / 2, b.sy / 2, b.sz / 2};
-  const double centre[3] = {b.x, b.y, b.table - b.sz / 2};
+  const double table = boxes.front().table;
   for (int v = 0; v < 480; ++v)
     for (int u = 0; u < 640; ++u) {
       const double d[3] = {(u - 319.5) / 570.0, (v - 239.5) / 570.0, 1.0};
-      // Slab test in the box frame; the ray starts at the camera origin.
-      const double o_w[3] = {-centre[0], -centre[1], -centre[2]};
-      const double o[3] = {c * o_w[0] + s * o_w[1], -s * o_w[0] + c * o_w[1], o_w[2]};
-      const double dl[3] = {c * d[0] + s * d[1], -s * d[0] + c * d[1], d[2]};
-      double t0 = 0, t1 = 1e9;
-      for (int i = 0; i < 3; ++i) {
-        if (std::abs(dl[i]) < 1e-15) {
-          if (std::abs(o[i]) > half[i]) t0 = 2e9;
-          continue;
+      double nearest = table;  // d.z = 1: the ray parameter t is the depth
+      int id = 0;
+      for (std::size_t k = 0; k < boxes.size(); ++k) {
+        const BoxScene& b = boxes[k];
+        const double c = std::cos(b.yaw), s = std::sin(b.yaw);
+        const double half[3] = {b.sx / 2, b.sy / 2, b.sz / 2};
+        // Slab test in the box frame; the ray starts at the camera origin.
+        const double o_w[3] = {-b.x, -b.y, -(table - b.sz / 2)};
+        const double o[3] = {c * o_w[0] + s * o_w[1], -s * o_w[0] + c * o_w[1], o_w[2]};
+        const double dl[3] = {c * d[0] + s * d[1], -s * d[0] + c * d[1], d[2]};
+        double t0 = 0, t1 = 1e9;
+        for (int i = 0; i < 3; ++i) {
+          if (std::abs(dl[i]) < 1e-15) {
+            if (std::abs(o[i]) > half[i]) t0 = 2e9;
+            continue;
+          }
+          double ta = (-half[i] - o[i]) / dl[i], tb = (half[i] - o[i]) / dl[i];
+          if (ta > tb) std::swap(ta, tb);
+          t0 = std::max(t0, ta);
+          t1 = std::min(t1, tb);
         }
-        double ta = (-half[i] - o[i]) / dl[i], tb = (half[i] - o[i]) / dl[i];
-        if (ta > tb) std::swap(ta, tb);
-        t0 = std::max(t0, ta);
-        t1 = std::min(t1, tb);
+        if (t0 <= t1 && t0 < nearest) nearest = t0, id = static_cast<int>(k) + 1;
       }
-      const bool hit = t0 <= t1 && t0 < b.table;
-      img.depth.at<float>(v, u) = static_cast<float>(hit ? t0 : b.table);  // d.z = 1: t is the depth
-      if (hit) img.mask.at<uint16_t>(v, u) = 1;
+      img.depth.at<float>(v, u) = static_cast<float>(nearest);
+      img.mask.at<uint16_t>(v, u) = static_cast<uint16_t>(id);
     }
-  img.object_ids = {1};
+  for (std::size_t k = 0; k < boxes.size(); ++k) img.object_ids.push_back(static_cast<int>(k) + 1);
   return img;
 }
+
+RgbdImage render(const BoxScene& b) { return render(std::vector<BoxScene>{b}); }
 
 // Pixel of the box top's centre.
 std::array<double, 2> topCentre(const BoxScene& b) {
@@ -126,6 +134,32 @@ TEST(Analytic, SurvivesKinectLikeNoiseAndDropouts) {
   expectAcrossNarrowSide(grasps.front(), b, det.options().margin, 3.0, 8.0);
 }
 
+TEST(Analytic, ANeighbourBlockingAFingerLowersConfidence) {
+  // Box A stands alone; box B has box C 6 mm beside its 120 mm face, half the 12 mm a finger needs.
+  // The gap straddles the optical axis, so both walls face away from the camera and the table shows
+  // through it.
+  BoxScene a, b, c;
+  a.y = 0.145;  // beyond B's and C's ends, its long faces near the axis
+  b.x = -0.023;
+  c.x = 0.023;
+  auto img = render({a, b, c});
+  img.table_depth = 0.8;
+  const auto grasps = AnalyticDetector().detect(img);
+  ASSERT_FALSE(grasps.empty());
+  const auto onBox = [&](const GraspRect& g) {
+    return img.mask.at<uint16_t>(static_cast<int>(std::lround(g.y)), static_cast<int>(std::lround(g.x)));
+  };
+  EXPECT_EQ(onBox(grasps.front()), 1);  // the free box comes first
+  double best_b = -1;
+  for (const auto& g : grasps)
+    if (onBox(g) == 2) best_b = std::max(best_b, g.confidence);
+  ASSERT_GE(best_b, 0.0) << "box B still has a (worse) grasp";
+  // Half of one of B's two finger boxes overlaps C: clearance drops by about a quarter, confidence by
+  // about 0.35 * 0.25 = 0.09 (measured: 1.00 for A, 0.88 for B).
+  EXPECT_LT(best_b, grasps.front().confidence - 0.05);
+  EXPECT_GT(best_b, grasps.front().confidence - 0.2);
+}
+
 TEST(Analytic, BoxWiderThanTheStrokeGivesNoGrasp) {
   BoxScene b;
   b.sx = 0.10;  // 100 mm x 120 mm: neither side fits an 80 mm stroke
@@ -148,13 +182,13 @@ TEST(Oracle, ClosesAcrossTheNarrowSideFromTheMask) {
 }
 
 TEST(Oracle, NeedsAMask) {
-  auto img = render({});
+  auto img = render(BoxScene{});
   img.mask.release();
   EXPECT_THROW(OracleDetector().detect(img), std::invalid_argument);
 }
 
 TEST(Random, ReproducibleForASeed) {
-  auto img = render({});
+  auto img = render(BoxScene{});
   img.table_depth = 0.8;
   RandomDetector a({}, 42), b({}, 42), c({}, 43);
   const auto ga = a.detect(img), gb = b.detect(img), gc = c.detect(img);
@@ -189,7 +223,7 @@ TEST(Registry, BuiltinsRegisterIdempotentlyAndParseParams) {
   DetectorConfig cfg;
   cfg.seed = 7;
   cfg.params = {{"count", "3"}};
-  EXPECT_EQ(reg.create("random", cfg)->detect(render({})).size(), 3u);
+  EXPECT_EQ(reg.create("random", cfg)->detect(render(BoxScene{})).size(), 3u);
   cfg.params = {{"max_opening", "wide"}};
   try {
     reg.create("analytic", cfg);
