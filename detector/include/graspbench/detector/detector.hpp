@@ -60,7 +60,8 @@ class Detector {
 
 using DetectorFactory = std::function<std::unique_ptr<Detector>(const DetectorConfig&)>;
 
-/// Detectors register themselves by name (see `GRASPBENCH_REGISTER_DETECTOR`).
+/// Detectors by name. Factories are added explicitly with add(); registerBuiltinDetectors() adds the
+/// baselines. Adding a name again replaces its entry.
 class DetectorRegistry {
  public:
   static DetectorRegistry& instance();
@@ -74,8 +75,8 @@ class DetectorRegistry {
   std::map<std::string, std::pair<std::string, DetectorFactory>> entries_;
 };
 
-/// Call once per detector from a function the registry's users call (static-library linking drops
-/// unreferenced self-registering objects, so registration is explicit: see registerBuiltinDetectors()).
+/// Registers `analytic`, `oracle` and `random` (baselines.hpp); later calls do nothing. Registration is
+/// explicit because static-library linking drops unreferenced self-registering objects.
 void registerBuiltinDetectors();
 
 }  // namespace graspbench
