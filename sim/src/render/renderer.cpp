@@ -4,6 +4,9 @@
 
 #include <GL/osmesa.h>  // includes GL/gl.h and GL/glext.h (types, enums and PFNGL...PROC typedefs)
 
+#include <algorithm>
+#include <array>
+#include <map>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -114,60 +117,130 @@ struct Gl {
   }
 };
 
-constexpr const char* kVertexShader = R"(#version 330 core
+// Lambert shading is evaluated per vertex (Gouraud) so that the fragment stage only writes colour and id:
+// on llvmpipe the fragment shader runs for every covered pixel and dominates the frame time.
+// TEXTURED is defined for meshes with a texture.
+constexpr const char* kVertexShader = R"(
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec2 a_uv;
 uniform mat4 u_clip_from_mesh;
 uniform mat4 u_camera_from_mesh;
 uniform mat3 u_normal_matrix;
-out vec3 v_position;
-out vec3 v_normal;
+uniform vec4 u_color;
+uniform vec3 u_light;
+uniform float u_ambient;
+uniform float u_diffuse;
+#ifdef TEXTURED
+out float v_shade;
 out vec2 v_uv;
+#else
+out vec3 v_color;
+#endif
 void main() {
-  v_position = (u_camera_from_mesh * vec4(a_position, 1.0)).xyz;
-  v_normal = u_normal_matrix * a_normal;
+  vec3 p = (u_camera_from_mesh * vec4(a_position, 1.0)).xyz;
+  vec3 n = u_normal_matrix * a_normal;
+  float len = length(n);
+  n = len > 1e-20 ? n / len : -normalize(p);
+  if (dot(n, p) > 0.0) n = -n;  // two-sided: light the side that faces the camera
+  float shade = u_ambient + u_diffuse * max(dot(n, u_light), 0.0);
+#ifdef TEXTURED
+  v_shade = shade;
   v_uv = a_uv;
+#else
+  v_color = clamp(u_color.rgb * shade, 0.0, 1.0);
+#endif
   gl_Position = u_clip_from_mesh * vec4(a_position, 1.0);
 }
 )";
 
-constexpr const char* kFragmentShader = R"(#version 330 core
-in vec3 v_position;
-in vec3 v_normal;
+constexpr const char* kFragmentShader = R"(
+#ifdef TEXTURED
+in float v_shade;
 in vec2 v_uv;
-uniform vec4 u_color;
-uniform bool u_flat;
-uniform bool u_textured;
 uniform sampler2D u_texture;
-uniform vec3 u_light;
-uniform float u_ambient;
-uniform float u_diffuse;
+#else
+in vec3 v_color;
+#endif
 uniform uint u_instance;
 layout(location = 0) out vec4 o_color;
 layout(location = 1) out uint o_instance;
 void main() {
-  vec3 n = u_flat ? cross(dFdx(v_position), dFdy(v_position)) : v_normal;
-  float len = length(n);
-  n = len > 1e-20 ? n / len : -normalize(v_position);
-  if (dot(n, v_position) > 0.0) n = -n;  // two-sided: light the side that faces the camera
+#ifdef TEXTURED
   // Texture rows are uploaded top row first, so OBJ-style v (0 at the bottom) is flipped here.
-  vec3 albedo = u_textured ? texture(u_texture, vec2(v_uv.x, 1.0 - v_uv.y)).rgb : u_color.rgb;
-  float shade = u_ambient + u_diffuse * max(dot(n, u_light), 0.0);
-  o_color = vec4(clamp(albedo * shade, 0.0, 1.0), 1.0);
+  o_color = vec4(clamp(texture(u_texture, vec2(v_uv.x, 1.0 - v_uv.y)).rgb * v_shade, 0.0, 1.0), 1.0);
+#else
+  o_color = vec4(v_color, 1.0);
+#endif
   o_instance = u_instance;
 }
 )";
+
+struct Program {
+  GLuint id = 0;
+  GLint clip_from_mesh = -1, camera_from_mesh = -1, normal_matrix = -1, color = -1, light = -1, ambient = -1,
+        diffuse = -1, instance = -1, texture = -1;
+};
 
 struct GpuMesh {
   GLuint vao = 0;
   GLuint buffers[4] = {0, 0, 0, 0};  // positions, normals, texcoords, indices
   GLuint texture = 0;
   GLsizei index_count = 0;
-  bool flat = true;
   bool textured = false;
+  /// 0: draw two-sided; +1: closed with outward counter-clockwise winding; -1: closed with inward winding.
+  int closed_orientation = 0;
   Eigen::Vector4f color;
+  Eigen::Vector3d bound_centre = Eigen::Vector3d::Zero();  // bounding sphere in the mesh frame, m
+  double bound_radius = 0.0;
 };
+
+// +1 / -1 when the triangles form a closed, consistently oriented surface with positive / negative signed volume
+// (counter-clockwise seen from outside / from inside), 0 otherwise. Vertices closer than about a millionth of the
+// mesh size are welded first (on a grid), since meshes split vertices along normal and texture seams; a weld
+// missed at a grid-cell border only makes the answer a safe 0.
+int closedOrientation(const std::vector<Eigen::Vector3f>& positions, const std::vector<uint32_t>& indices) {
+  if (indices.empty() || positions.empty()) return 0;
+  Eigen::Vector3f lo = positions[0], hi = positions[0];
+  for (const Eigen::Vector3f& p : positions) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double step = 1e-6 * std::max(static_cast<double>((hi - lo).maxCoeff()), 1e-12);
+  std::map<std::array<long long, 3>, uint32_t> ids;
+  std::vector<uint32_t> weld(positions.size());
+  for (size_t i = 0; i < positions.size(); ++i) {
+    const std::array<long long, 3> key{std::llround(positions[i].x() / step), std::llround(positions[i].y() / step),
+                                       std::llround(positions[i].z() / step)};
+    weld[i] = ids.emplace(key, static_cast<uint32_t>(ids.size())).first->second;
+  }
+  std::map<std::pair<uint32_t, uint32_t>, int> directed;  // directed edge -> use count
+  double volume6 = 0.0;
+  for (size_t t = 0; t + 2 < indices.size(); t += 3) {
+    const uint32_t v[3] = {weld[indices[t]], weld[indices[t + 1]], weld[indices[t + 2]]};
+    if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2]) continue;  // degenerate: contributes nothing
+    for (int k = 0; k < 3; ++k)
+      if (++directed[{v[k], v[(k + 1) % 3]}] > 1) return 0;  // edge used twice in one direction
+    const Eigen::Vector3d a = positions[indices[t]].cast<double>(), b = positions[indices[t + 1]].cast<double>(),
+                          c = positions[indices[t + 2]].cast<double>();
+    volume6 += a.dot(b.cross(c));
+  }
+  for (const auto& [edge, count] : directed)
+    if (!directed.count({edge.second, edge.first})) return 0;  // a border edge: the surface is open
+  if (directed.empty() || volume6 == 0.0) return 0;
+  return volume6 > 0.0 ? 1 : -1;
+}
+
+// True when a sphere (camera frame) lies wholly outside the view frustum of `camera`.
+bool outsideFrustum(const PinholeCamera& camera, const Eigen::Vector3d& c, double r) {
+  if (c.z() + r < camera.near_m || c.z() - r > camera.far_m) return true;
+  // Side planes through the optical centre and the outer edges of the border pixels: x = a·z etc.
+  const double left = (-0.5 - camera.cx) / camera.fx, right = (camera.width - 0.5 - camera.cx) / camera.fx;
+  const double top = (-0.5 - camera.cy) / camera.fy, bottom = (camera.height - 0.5 - camera.cy) / camera.fy;
+  auto beyond = [r](double signed_offset, double slope) { return signed_offset < -r * std::sqrt(1.0 + slope * slope); };
+  return beyond(c.x() - left * c.z(), left) || beyond(right * c.z() - c.x(), right) ||
+         beyond(c.y() - top * c.z(), top) || beyond(bottom * c.z() - c.y(), bottom);
+}
 
 }  // namespace
 
@@ -177,13 +250,10 @@ struct Renderer::Impl {
   Gl gl;
   GLuint framebuffer = 0;
   GLuint renderbuffers[3] = {0, 0, 0};  // colour, instance id, depth
-  GLuint program = 0;
-  struct {
-    GLint clip_from_mesh, camera_from_mesh, normal_matrix, color, flat, textured, texture, light, ambient,
-        diffuse, instance;
-  } uniform{};
+  Program plain, textured;
   std::vector<GpuMesh> meshes;
   int width = 0, height = 0;
+  int last_drawn = 0;
 
   void makeCurrent() {
     if (!OSMesaMakeCurrent(context, default_buffer.data(), GL_UNSIGNED_BYTE, width, height))
@@ -214,34 +284,36 @@ struct Renderer::Impl {
     return shader;
   }
 
-  void buildProgram() {
-    const GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader);
-    const GLuint fs = compile(GL_FRAGMENT_SHADER, kFragmentShader);
-    program = gl.CreateProgram();
-    gl.AttachShader(program, vs);
-    gl.AttachShader(program, fs);
-    gl.LinkProgram(program);
+  Program buildProgram(bool with_texture) {
+    const std::string header = std::string("#version 330 core\n") + (with_texture ? "#define TEXTURED 1\n" : "");
+    const GLuint vs = compile(GL_VERTEX_SHADER, (header + kVertexShader).c_str());
+    const GLuint fs = compile(GL_FRAGMENT_SHADER, (header + kFragmentShader).c_str());
+    Program p;
+    p.id = gl.CreateProgram();
+    gl.AttachShader(p.id, vs);
+    gl.AttachShader(p.id, fs);
+    gl.LinkProgram(p.id);
     gl.DeleteShader(vs);
     gl.DeleteShader(fs);
     GLint ok = 0;
-    gl.GetProgramiv(program, GL_LINK_STATUS, &ok);
+    gl.GetProgramiv(p.id, GL_LINK_STATUS, &ok);
     if (!ok) {
       char log[2048] = {0};
-      gl.GetProgramInfoLog(program, sizeof log, nullptr, log);
+      gl.GetProgramInfoLog(p.id, sizeof log, nullptr, log);
+      gl.DeleteProgram(p.id);
       throw std::runtime_error(std::string("renderer: shader link failed: ") + log);
     }
-    auto loc = [&](const char* name) { return gl.GetUniformLocation(program, name); };
-    uniform.clip_from_mesh = loc("u_clip_from_mesh");
-    uniform.camera_from_mesh = loc("u_camera_from_mesh");
-    uniform.normal_matrix = loc("u_normal_matrix");
-    uniform.color = loc("u_color");
-    uniform.flat = loc("u_flat");
-    uniform.textured = loc("u_textured");
-    uniform.texture = loc("u_texture");
-    uniform.light = loc("u_light");
-    uniform.ambient = loc("u_ambient");
-    uniform.diffuse = loc("u_diffuse");
-    uniform.instance = loc("u_instance");
+    auto loc = [&](const char* name) { return gl.GetUniformLocation(p.id, name); };
+    p.clip_from_mesh = loc("u_clip_from_mesh");
+    p.camera_from_mesh = loc("u_camera_from_mesh");
+    p.normal_matrix = loc("u_normal_matrix");
+    p.color = loc("u_color");
+    p.light = loc("u_light");
+    p.ambient = loc("u_ambient");
+    p.diffuse = loc("u_diffuse");
+    p.instance = loc("u_instance");
+    p.texture = loc("u_texture");
+    return p;
   }
 
   void buildFramebuffer() {
@@ -291,13 +363,13 @@ Renderer::Renderer(const RendererOptions& options) : options_(options), impl_(st
     m.gl.load();
     m.gl.GetError();  // clear any error left by context creation
     m.buildFramebuffer();
-    m.buildProgram();
+    m.plain = m.buildProgram(false);
+    m.textured = m.buildProgram(true);
     m.gl.Enable(GL_DEPTH_TEST);
     m.gl.DepthFunc(GL_LESS);
     // glProjection() keeps image rows top-down in window space, which mirrors the winding: fronts are clockwise.
     m.gl.FrontFace(GL_CW);
     m.gl.CullFace(GL_BACK);
-    if (options.cull_back_faces) m.gl.Enable(GL_CULL_FACE);
     m.gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
     m.gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
     m.gl.Viewport(0, 0, m.width, m.height);
@@ -317,7 +389,8 @@ Renderer::~Renderer() {
       m.gl.DeleteBuffers(4, g.buffers);
       if (g.texture) m.gl.DeleteTextures(1, &g.texture);
     }
-    m.gl.DeleteProgram(m.program);
+    m.gl.DeleteProgram(m.plain.id);
+    m.gl.DeleteProgram(m.textured.id);
     m.gl.DeleteRenderbuffers(3, m.renderbuffers);
     m.gl.DeleteFramebuffers(1, &m.framebuffer);
   }
@@ -325,6 +398,14 @@ Renderer::~Renderer() {
 }
 
 int Renderer::meshCount() const { return static_cast<int>(impl_->meshes.size()); }
+
+bool Renderer::meshIsClosed(MeshId id) const {
+  if (id < 0 || id >= meshCount())
+    throw std::invalid_argument("renderer: meshIsClosed: unknown mesh id " + std::to_string(id));
+  return impl_->meshes[id].closed_orientation != 0;
+}
+
+int Renderer::lastDrawnItemCount() const { return impl_->last_drawn; }
 
 std::string Renderer::glInfo() const {
   impl_->makeCurrent();
@@ -358,37 +439,72 @@ MeshId Renderer::addMesh(const RenderMesh& mesh) {
   if (!mesh.texture.empty() && mesh.texcoords.empty()) bad("texture given without texcoords");
   if (!mesh.color.allFinite()) bad("color: not finite");
 
+  for (size_t i = 0; i < mesh.normals.size(); ++i)
+    if (!mesh.normals[i].allFinite()) bad("normals[" + std::to_string(i) + "]: not finite");
+
+  // Without normals every triangle gets its own three vertices carrying its face normal (flat shading).
+  const RenderMesh* source = &mesh;
+  RenderMesh flat;
+  if (mesh.normals.empty()) {
+    const bool uv = !mesh.texcoords.empty();
+    for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+      const Eigen::Vector3f& a = mesh.positions[mesh.indices[t]];
+      const Eigen::Vector3f& b = mesh.positions[mesh.indices[t + 1]];
+      const Eigen::Vector3f& c = mesh.positions[mesh.indices[t + 2]];
+      Eigen::Vector3f normal = (b - a).cross(c - a);
+      normal = normal.norm() > 0.f ? normal.normalized() : Eigen::Vector3f::UnitZ();  // degenerate: any
+      for (size_t k = 0; k < 3; ++k) {
+        flat.indices.push_back(static_cast<uint32_t>(flat.positions.size()));
+        flat.positions.push_back(mesh.positions[mesh.indices[t + k]]);
+        flat.normals.push_back(normal);
+        if (uv) flat.texcoords.push_back(mesh.texcoords[mesh.indices[t + k]]);
+      }
+    }
+    source = &flat;
+  }
+  const RenderMesh& data = *source;
+  const size_t vertices = data.positions.size();
+
   Impl& m = *impl_;
   m.makeCurrent();
   Gl& gl = m.gl;
   GpuMesh g;
-  g.flat = mesh.normals.empty();
   g.textured = !mesh.texture.empty();
   g.color = mesh.color;
-  g.index_count = static_cast<GLsizei>(mesh.indices.size());
+  g.index_count = static_cast<GLsizei>(data.indices.size());
+  g.closed_orientation = closedOrientation(data.positions, data.indices);
+  if (vertices > 0) {
+    Eigen::Vector3f lo = data.positions[0], hi = data.positions[0];
+    for (const Eigen::Vector3f& p : data.positions) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    g.bound_centre = (0.5f * (lo + hi)).cast<double>();
+    for (const Eigen::Vector3f& p : data.positions)
+      g.bound_radius = std::max(g.bound_radius, (p.cast<double>() - g.bound_centre).norm());
+    g.bound_radius = g.bound_radius * (1.0 + 1e-6) + 1e-9;  // margin for float rounding
+  }
   gl.GenVertexArrays(1, &g.vao);
   gl.BindVertexArray(g.vao);
   gl.GenBuffers(4, g.buffers);
   // Eigen::Vector3f / Vector2f are plain packed floats, so the std::vectors upload as they are.
   static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float) && sizeof(Eigen::Vector2f) == 2 * sizeof(float));
   gl.BindBuffer(GL_ARRAY_BUFFER, g.buffers[0]);
-  gl.BufferData(GL_ARRAY_BUFFER, n * sizeof(Eigen::Vector3f), mesh.positions.data(), GL_STATIC_DRAW);
+  gl.BufferData(GL_ARRAY_BUFFER, vertices * sizeof(Eigen::Vector3f), data.positions.data(), GL_STATIC_DRAW);
   gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
   gl.EnableVertexAttribArray(0);
-  if (!g.flat) {
-    gl.BindBuffer(GL_ARRAY_BUFFER, g.buffers[1]);
-    gl.BufferData(GL_ARRAY_BUFFER, n * sizeof(Eigen::Vector3f), mesh.normals.data(), GL_STATIC_DRAW);
-    gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-    gl.EnableVertexAttribArray(1);
-  }
-  if (!mesh.texcoords.empty()) {
+  gl.BindBuffer(GL_ARRAY_BUFFER, g.buffers[1]);
+  gl.BufferData(GL_ARRAY_BUFFER, vertices * sizeof(Eigen::Vector3f), data.normals.data(), GL_STATIC_DRAW);
+  gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  gl.EnableVertexAttribArray(1);
+  if (!data.texcoords.empty()) {
     gl.BindBuffer(GL_ARRAY_BUFFER, g.buffers[2]);
-    gl.BufferData(GL_ARRAY_BUFFER, n * sizeof(Eigen::Vector2f), mesh.texcoords.data(), GL_STATIC_DRAW);
+    gl.BufferData(GL_ARRAY_BUFFER, vertices * sizeof(Eigen::Vector2f), data.texcoords.data(), GL_STATIC_DRAW);
     gl.VertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
     gl.EnableVertexAttribArray(2);
   }
   gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.buffers[3]);
-  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, mesh.indices.size() * sizeof(uint32_t), mesh.indices.data(),
+  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, data.indices.size() * sizeof(uint32_t), data.indices.data(),
                 GL_STATIC_DRAW);
   gl.BindVertexArray(0);
   if (g.textured) {
@@ -410,6 +526,12 @@ MeshId Renderer::addMesh(const RenderMesh& mesh) {
 }
 
 Frame Renderer::render(const PinholeCamera& camera, const std::vector<DrawItem>& items) {
+  Frame frame;
+  render(camera, items, frame);
+  return frame;
+}
+
+void Renderer::render(const PinholeCamera& camera, const std::vector<DrawItem>& items, Frame& frame) {
   camera.validate();
   Impl& m = *impl_;
   if (camera.width != m.width || camera.height != m.height) {
@@ -438,19 +560,30 @@ Frame Renderer::render(const PinholeCamera& camera, const std::vector<DrawItem>&
   gl.ClearBufferuiv(GL_COLOR, 1, zero_id);
   gl.ClearBufferfv(GL_DEPTH, 0, &far_depth);
 
-  gl.UseProgram(m.program);
   const Eigen::Vector3f light = options_.light_direction_camera.normalized();
-  gl.Uniform3fv(m.uniform.light, 1, light.data());
-  gl.Uniform1f(m.uniform.ambient, options_.ambient);
-  gl.Uniform1f(m.uniform.diffuse, options_.diffuse);
-  gl.Uniform1i(m.uniform.texture, 0);
+  for (const Program* p : {&m.plain, &m.textured}) {
+    gl.UseProgram(p->id);
+    gl.Uniform3fv(p->light, 1, light.data());
+    gl.Uniform1f(p->ambient, options_.ambient);
+    gl.Uniform1f(p->diffuse, options_.diffuse);
+  }
+  gl.Uniform1i(m.textured.texture, 0);
   gl.ActiveTexture(GL_TEXTURE0);
+  const Program* current = &m.textured;
+  int cull_state = 0;  // 0: culling off, +1: cull back faces, -1: cull front faces
+  gl.Disable(GL_CULL_FACE);
 
   const Eigen::Matrix4d clip_from_camera = camera.glProjection().cast<double>();
   const Eigen::Isometry3d camera_from_world = camera.world_from_camera.inverse(Eigen::Isometry);
+  m.last_drawn = 0;
   for (const DrawItem& item : items) {
     const GpuMesh& g = m.meshes[item.mesh];
     if (g.index_count == 0) continue;
+    if (options_.frustum_culling) {
+      const Eigen::Vector3d centre =
+          camera_from_world * (item.world_from_mesh * item.scale.cwiseProduct(g.bound_centre));
+      if (outsideFrustum(camera, centre, g.bound_radius * item.scale.cwiseAbs().maxCoeff())) continue;
+    }
     // Composed in double, handed to GL in float.
     const Eigen::Matrix4d camera_from_mesh =
         (camera_from_world * item.world_from_mesh).matrix() * Eigen::Affine3d(item.scale.asDiagonal()).matrix();
@@ -458,21 +591,40 @@ Frame Renderer::render(const PinholeCamera& camera, const std::vector<DrawItem>&
     const Eigen::Matrix4f mvp = (clip_from_camera * camera_from_mesh).cast<float>();
     const Eigen::Matrix3f normal_matrix =
         camera_from_mesh.topLeftCorner<3, 3>().inverse().transpose().cast<float>();
-    gl.UniformMatrix4fv(m.uniform.clip_from_mesh, 1, GL_FALSE, mvp.data());  // Eigen is column-major, as GL
-    gl.UniformMatrix4fv(m.uniform.camera_from_mesh, 1, GL_FALSE, mv.data());
-    gl.UniformMatrix3fv(m.uniform.normal_matrix, 1, GL_FALSE, normal_matrix.data());
-    gl.Uniform4fv(m.uniform.color, 1, g.color.data());
-    gl.Uniform1i(m.uniform.flat, g.flat ? 1 : 0);
-    gl.Uniform1i(m.uniform.textured, g.textured ? 1 : 0);
-    gl.Uniform1ui(m.uniform.instance, item.instance_id);
-    gl.BindTexture(GL_TEXTURE_2D, g.textured ? g.texture : 0);
+    const Program* wanted = g.textured ? &m.textured : &m.plain;
+    if (wanted != current) {
+      gl.UseProgram(wanted->id);
+      current = wanted;
+    }
+    const Program& p = *current;
+    gl.UniformMatrix4fv(p.clip_from_mesh, 1, GL_FALSE, mvp.data());  // Eigen is column-major, as GL
+    gl.UniformMatrix4fv(p.camera_from_mesh, 1, GL_FALSE, mv.data());
+    gl.UniformMatrix3fv(p.normal_matrix, 1, GL_FALSE, normal_matrix.data());
+    gl.Uniform4fv(p.color, 1, g.color.data());
+    gl.Uniform1ui(p.instance, item.instance_id);
+    if (g.textured) gl.BindTexture(GL_TEXTURE_2D, g.texture);
+    // A mirroring transform (negative scale) swaps which side of each triangle faces outwards.
+    const int orientation =
+        options_.cull_back_faces ? g.closed_orientation * (camera_from_mesh.topLeftCorner<3, 3>().determinant() < 0 ? -1 : 1) : 0;
+    if (orientation != cull_state) {
+      if (orientation == 0) {
+        gl.Disable(GL_CULL_FACE);
+      } else {
+        if (cull_state == 0) gl.Enable(GL_CULL_FACE);
+        gl.CullFace(orientation > 0 ? GL_BACK : GL_FRONT);
+      }
+      cull_state = orientation;
+    }
     gl.BindVertexArray(g.vao);
     gl.DrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
+    ++m.last_drawn;
   }
   gl.BindVertexArray(0);
 
-  Frame frame;
   frame.camera = camera;
+  // create() keeps buffers of the right size and type; glReadPixels needs them continuous (no ROI views).
+  for (cv::Mat* image : {&frame.rgb, &frame.mask, &frame.depth})
+    if (!image->isContinuous()) image->release();
   frame.rgb.create(m.height, m.width, CV_8UC3);
   frame.mask.create(m.height, m.width, CV_16UC1);
   frame.depth.create(m.height, m.width, CV_32FC1);
@@ -489,7 +641,6 @@ Frame Renderer::render(const PinholeCamera& camera, const std::vector<DrawItem>&
   float* d = frame.depth.ptr<float>();
   const size_t count = frame.depth.total();
   for (size_t i = 0; i < count; ++i) d[i] = d[i] < 1.f ? static_cast<float>(nf / (f - d[i] * span)) : 0.f;
-  return frame;
 }
 
 }  // namespace graspbench::sim

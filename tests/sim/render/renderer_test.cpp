@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <map>
+#include <set>
 #include <opencv2/imgproc.hpp>
 #include <thread>
 
@@ -321,4 +322,78 @@ TEST(Renderer, SeveralRenderersAlternateAndRunOnThreads) {
   t1.join();
   EXPECT_TRUE(ok[0]);
   EXPECT_TRUE(ok[1]);
+}
+
+TEST(Renderer, FrustumCullingNeverChangesTheImage) {
+  PinholeCamera camera;
+  camera.world_from_camera = PinholeCamera::lookAt({0.7, 0.0, 0.6}, {0.0, 0.0, 0.0}, {0, 0, 1});
+  RendererOptions on, off;
+  off.frustum_culling = false;
+  Renderer a(on), b(off);
+  std::vector<DrawItem> items;
+  for (Renderer* r : {&a, &b}) {
+    const MeshId ball = r->addMesh(makeSphereMesh(0.05f, 24, 12));
+    const MeshId rod = r->addMesh(makeCylinderMesh(0.02f, 0.6f, 24));
+    items.clear();
+    uint16_t id = 1;
+    // A grid of items in, across and beyond every side of the view, behind the camera and past the far plane.
+    for (double x = -2.0; x <= 2.0; x += 0.25)
+      for (double y = -1.5; y <= 1.5; y += 0.25) items.push_back({ball, at(x, y, 0.05), Eigen::Vector3d::Ones(), id++});
+    items.push_back({ball, at(1.2, 0.0, 1.0), Eigen::Vector3d::Ones(), id++});  // behind the camera
+    items.push_back({ball, at(-6.0, 0.0, -2.0), Eigen::Vector3d::Ones(), id++});  // beyond far
+    items.push_back({rod, at(0.0, 0.45, 0.1), Eigen::Vector3d(1.0, 1.0, 3.0), id++});  // scaled, crossing a border
+  }
+  const Frame fa = a.render(camera, items), fb = b.render(camera, items);
+  EXPECT_TRUE(sameBytes(fa.rgb, fb.rgb));
+  EXPECT_TRUE(sameBytes(fa.depth, fb.depth));
+  EXPECT_TRUE(sameBytes(fa.mask, fb.mask));
+  EXPECT_GT(cv::countNonZero(fa.mask == items.back().instance_id), 0);
+  EXPECT_EQ(b.lastDrawnItemCount(), static_cast<int>(items.size()));
+  // Every item that shows in the mask was drawn; most of the grid was skipped.
+  std::set<uint16_t> visible(fa.mask.begin<uint16_t>(), fa.mask.end<uint16_t>());
+  visible.erase(0);
+  EXPECT_GE(a.lastDrawnItemCount(), static_cast<int>(visible.size()));
+  EXPECT_LT(a.lastDrawnItemCount(), static_cast<int>(items.size()) / 2);
+  EXPECT_LE(a.lastDrawnItemCount(), static_cast<int>(visible.size()) + 12);  // only spheres grazing the borders
+}
+
+TEST(Renderer, BackFaceCullingOnlyForClosedMeshesAndNeverChangesTheImage) {
+  PinholeCamera camera;
+  camera.world_from_camera = PinholeCamera::lookAt({0.6, -0.3, 0.5}, {0.0, 0.0, 0.05}, {0, 0, 1});
+  RendererOptions on, off;
+  off.cull_back_faces = false;
+  Renderer a(on), b(off);
+  RenderMesh inward = makeSphereMesh(0.05f, 32, 16);
+  for (size_t t = 0; t < inward.indices.size(); t += 3) std::swap(inward.indices[t + 1], inward.indices[t + 2]);
+  RenderMesh quad;  // an open surface, seen from its back
+  quad.positions = {{-0.1f, -0.1f, 0.f}, {0.1f, -0.1f, 0.f}, {0.1f, 0.1f, 0.f}, {-0.1f, 0.1f, 0.f}};
+  quad.indices = {0, 2, 1, 0, 3, 2};  // normal -z: faces away from the camera above
+  RenderMesh flat_box = makeBoxMesh({0.08f, 0.05f, 0.03f});
+  flat_box.normals.clear();
+  std::vector<DrawItem> items;
+  for (Renderer* r : {&a, &b}) {
+    const MeshId sphere = r->addMesh(makeSphereMesh(0.05f, 32, 16));
+    const MeshId can = r->addMesh(makeCylinderMesh(0.03f, 0.1f, 40));
+    const MeshId box = r->addMesh(makeBoxMesh({0.06f, 0.04f, 0.02f}));
+    const MeshId in = r->addMesh(inward);
+    const MeshId open = r->addMesh(quad);
+    const MeshId flat = r->addMesh(flat_box);
+    EXPECT_TRUE(r->meshIsClosed(sphere));
+    EXPECT_TRUE(r->meshIsClosed(can));
+    EXPECT_TRUE(r->meshIsClosed(box));
+    EXPECT_TRUE(r->meshIsClosed(in));
+    EXPECT_TRUE(r->meshIsClosed(flat));
+    EXPECT_FALSE(r->meshIsClosed(open));
+    items = {{open, at(0.0, 0.0, 0.0), Eigen::Vector3d::Ones(), 1},
+             {sphere, at(0.05, 0.05, 0.05), Eigen::Vector3d::Ones(), 2},
+             {can, at(-0.05, 0.08, 0.05), Eigen::Vector3d::Ones(), 3},
+             {box, at(0.1, -0.08, 0.02), Eigen::Vector3d(-1.5, 1.0, 1.0), 4},  // mirrored
+             {in, at(-0.08, -0.06, 0.05), Eigen::Vector3d::Ones(), 5},
+             {flat, at(0.12, 0.1, 0.02), Eigen::Vector3d::Ones(), 6}};
+  }
+  const Frame fa = a.render(camera, items), fb = b.render(camera, items);
+  EXPECT_TRUE(sameBytes(fa.depth, fb.depth));
+  EXPECT_TRUE(sameBytes(fa.mask, fb.mask));
+  EXPECT_TRUE(sameBytes(fa.rgb, fb.rgb));
+  for (uint16_t id = 1; id <= 6; ++id) EXPECT_GT(cv::countNonZero(fa.mask == id), 50) << id;
 }

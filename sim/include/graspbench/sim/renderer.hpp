@@ -47,9 +47,14 @@ struct RendererOptions {
   float ambient = 0.35f;  ///< ambient light intensity (unitless, fraction of albedo)
   float diffuse = 0.65f;  ///< directional light intensity (unitless, fraction of albedo at normal incidence)
   Eigen::Vector3f background{0.f, 0.f, 0.f};  ///< RGB in [0, 1] where nothing is drawn
-  /// Skip triangles whose front (counter-clockwise, seen from outside) faces away from the camera. Faster, but
-  /// only correct for closed meshes with consistent outward winding; off by default.
-  bool cull_back_faces = false;
+  /// Skip triangles that face away from the camera, for meshes where that cannot change the image: addMesh checks
+  /// that the mesh is closed and consistently wound (after welding vertices at equal positions, every edge is used
+  /// once in each direction) and takes the winding's orientation from the sign of its volume. Other meshes are
+  /// always drawn two-sided. On llvmpipe this halves the per-triangle cost of closed meshes.
+  bool cull_back_faces = true;
+  /// Skip items whose bounding sphere lies wholly outside the camera's view (between near and far, inside the
+  /// image borders) before they reach OpenGL. Never changes the images; saves vertex work for off-screen items.
+  bool frustum_culling = true;
 };
 
 /// Owns one OSMesa OpenGL context with an off-screen framebuffer (RGB8 colour, R16UI instance id, 32-bit float
@@ -75,6 +80,17 @@ class Renderer {
   /// 32-bit depth buffer, linearised with the camera's near/far planes. Throws std::invalid_argument for an
   /// invalid camera, a size mismatch or an unknown mesh id.
   Frame render(const PinholeCamera& camera, const std::vector<DrawItem>& items);
+
+  /// The same, writing into `out` and reusing its image buffers when they already have the right size and type
+  /// (no allocation and no fresh pages per frame: use this in loops). Buffers shared with other cv::Mat headers
+  /// are overwritten in place.
+  void render(const PinholeCamera& camera, const std::vector<DrawItem>& items, Frame& out);
+
+  /// Whether mesh `id` was found closed and consistently wound, so that its back faces are culled.
+  bool meshIsClosed(MeshId id) const;
+
+  /// How many items the last render() handed to OpenGL (the rest were outside the view; see frustum_culling).
+  int lastDrawnItemCount() const;
 
   /// The OpenGL renderer and version strings, e.g. "llvmpipe (LLVM 15, 256 bits) / 4.5 (Core Profile) Mesa 22.3.6".
   std::string glInfo() const;
