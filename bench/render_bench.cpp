@@ -67,13 +67,14 @@ Scene buildScene(Renderer& renderer, int objects) {
 
 void renderTabletop(benchmark::State& state, bool cull) {
   RendererOptions options;
-  options.cull_back_faces = cull;
+  options.cull_back_faces = cull;  // closed meshes only
   Renderer renderer(options);
   const Scene scene = buildScene(renderer, static_cast<int>(state.range(0)));
   size_t arm_px = 0;
   int drawn = 0;
+  Frame f;
   for (auto _ : state) {
-    Frame f = renderer.render(scene.camera, scene.items);
+    renderer.render(scene.camera, scene.items, f);
     benchmark::DoNotOptimize(f.depth.data);
     state.PauseTiming();
     arm_px = static_cast<size_t>(cv::countNonZero(f.mask == 2));
@@ -84,10 +85,26 @@ void renderTabletop(benchmark::State& state, bool cull) {
   state.counters["triangles"] = static_cast<double>(scene.triangles);
   state.counters["arm_px"] = static_cast<double>(arm_px);
   state.counters["drawn_items"] = drawn;
+  int closed = 0;
+  for (int id = 0; id < renderer.meshCount(); ++id) closed += renderer.meshIsClosed(id);
+  state.counters["closed_meshes"] = closed;
 }
 
-void BM_RenderTabletop(benchmark::State& state) { renderTabletop(state, false); }
-void BM_RenderTabletopCulled(benchmark::State& state) { renderTabletop(state, true); }
+// Default options: back faces of closed meshes culled, items outside the view skipped.
+void BM_RenderTabletop(benchmark::State& state) { renderTabletop(state, true); }
+// Every triangle rasterised from both sides, for comparison.
+void BM_RenderTabletopTwoSided(benchmark::State& state) { renderTabletop(state, false); }
+
+// A fresh Frame per call (allocation and first-touch page faults included), as Renderer::render(camera, items).
+void BM_RenderTabletopNewFrame(benchmark::State& state) {
+  Renderer renderer;
+  const Scene scene = buildScene(renderer, static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    Frame f = renderer.render(scene.camera, scene.items);
+    benchmark::DoNotOptimize(f.depth.data);
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
 
 void BM_DepthNoise(benchmark::State& state) {
   Renderer renderer;
@@ -108,7 +125,8 @@ void BM_DepthNoise(benchmark::State& state) {
 
 // Real time gives the frame rate; process CPU time (all llvmpipe threads) shows the work per frame.
 BENCHMARK(BM_RenderTabletop)->Arg(1)->Arg(5)->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_RenderTabletopCulled)->Arg(1)->Arg(5)->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderTabletopTwoSided)->Arg(1)->Arg(5)->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderTabletopNewFrame)->Arg(5)->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DepthNoise)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
