@@ -172,7 +172,10 @@ std::vector<GraspRect> AnalyticDetector::detect(const RgbdImage& image) {
   cv::morphologyEx(objects, objects, cv::MORPH_OPEN, kernel);
   // Sensor dropouts inside an object would read as edges: fill missing pixels that closing covers,
   // and only those (closing everything would bridge narrow gaps between objects).
-  cv::Mat closed, missing = height != height;  // NaN is the only value unequal to itself
+  // (An explicit test: OpenCV's vectorised `height != height` does not flag NaN on large images.)
+  cv::Mat closed, missing(height.size(), CV_8U);
+  for (int v = 0; v < height.rows; ++v)
+    for (int u = 0; u < height.cols; ++u) missing.at<uchar>(v, u) = std::isnan(height.at<float>(v, u)) ? 255 : 0;
   cv::morphologyEx(objects, closed, cv::MORPH_CLOSE, kernel);
   objects |= closed & missing;
   cv::Mat labels, stats, centroids;

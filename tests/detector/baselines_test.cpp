@@ -134,6 +134,19 @@ TEST(Analytic, SurvivesKinectLikeNoiseAndDropouts) {
   expectAcrossNarrowSide(grasps.front(), b, det.options().margin, 3.0, 8.0);
 }
 
+TEST(Analytic, ASeamOfMissingDepthDoesNotSplitTheObject) {
+  // A one-pixel column without depth runs down the middle of the box's top (a specular stripe, say).
+  BoxScene b;
+  auto img = render(b);
+  img.table_depth = b.table;
+  for (int v = 0; v < img.depth.rows; ++v)
+    if (img.mask.at<uint16_t>(v, 320)) img.depth.at<float>(v, 320) = 0.0f;
+  AnalyticDetector det;
+  const auto grasps = det.detect(img);
+  ASSERT_FALSE(grasps.empty());
+  expectAcrossNarrowSide(grasps.front(), b, det.options().margin, 2.0, 3.0);
+}
+
 TEST(Analytic, ANeighbourBlockingAFingerLowersConfidence) {
   // Box A stands alone; box B has box C 6 mm beside its 120 mm face, half the 12 mm a finger needs.
   // The gap straddles the optical axis, so both walls face away from the camera and the table shows
