@@ -266,3 +266,40 @@ TEST(ArmKinematics, GantryExampleReachesTopDownPoses) {
   EXPECT_FALSE(tilted.success);
   EXPECT_NEAR(tilted.orientation_error, 0.5, 1e-3);
 }
+
+// The effort limits hold the arm's own weight in every posture: the static gravity torque about each joint
+// axis, Σ z·((c − p) × m g) over the links it carries, stays below 70 % of that joint's effort limit, so a
+// motor has headroom for a payload.
+TEST(ArmKinematics, Arm7EffortLimitsCarryItsOwnWeightEverywhere) {
+  const auto& m = arm7();
+  const gs::ArmKinematics k(m, "base", "tcp");
+  std::mt19937_64 rng(5);
+  Eigen::VectorXd worst = Eigen::VectorXd::Zero(7);
+  const int hand_index = 8;  // chain: base, link1..link7, hand, tcp
+  for (int trial = 0; trial < 2000; ++trial) {
+    const auto poses = k.linkPoses(randomWithin(k, rng));
+    std::vector<Eigen::Vector3d> com;
+    std::vector<double> mass;
+    for (size_t c = 1; c < poses.size(); ++c) {
+      const auto& link = m.links[k.chainLinks()[c]];
+      com.push_back(poses[c] * link.inertial.origin.translation());
+      mass.push_back(link.inertial.mass);
+    }
+    for (const char* f : {"finger_left", "finger_right"}) {
+      const auto& link = m.links[m.linkIndex(f)];
+      com.push_back(poses[hand_index] * link.inertial.origin.translation());
+      mass.push_back(link.inertial.mass);
+    }
+    for (int j = 0; j < 7; ++j) {
+      const Eigen::Vector3d z = poses[j + 1].linear().col(2), p = poses[j + 1].translation();
+      double tau = 0;
+      for (size_t c = static_cast<size_t>(j); c < com.size(); ++c)
+        tau += z.dot((com[c] - p).cross(Eigen::Vector3d(0, 0, -9.81 * mass[c])));
+      worst[j] = std::max(worst[j], std::abs(tau));
+    }
+  }
+  EXPECT_LT(worst[0], 1e-9);  // joint 1 turns about the vertical
+  for (int j = 0; j < 7; ++j)
+    EXPECT_LT(worst[j], 0.7 * m.joints[k.jointIndices()[j]].effort) << "joint" << j + 1 << ": " << worst[j] << " N·m";
+  EXPECT_GT(worst[1], 30.0);  // the shoulder does carry most of the arm (≈ 13 kg at up to ≈ 0.4 m)
+}
