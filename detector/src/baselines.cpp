@@ -322,7 +322,7 @@ std::vector<GraspRect> AnalyticDetector::detect(const RgbdImage& image) {
   // Non-maximum suppression. Candidates of the same direction scoring within 0.02 of a kept grasp are
   // pixel-level variants of it; their confidence-weighted mean centre is steadier than the single best.
   struct Cluster {
-    double sx = 0, sy = 0, sw = 0, wsum = 0;
+    double sx = 0, sy = 0, sw = 0, sc = 0, ss = 0, wsum = 0;
   };
   std::vector<GraspRect> kept;
   std::vector<Cluster> clusters;
@@ -338,9 +338,11 @@ std::vector<GraspRect> AnalyticDetector::detect(const RgbdImage& image) {
       kept.push_back(g);
       clusters.emplace_back();
     }
-    if (g.angle == kept[owner].angle && g.confidence >= kept[owner].confidence - 0.02) {
+    if (g.confidence >= kept[owner].confidence - 0.02) {
       auto& c = clusters[owner];
-      c.sx += g.confidence * g.x, c.sy += g.confidence * g.y, c.sw += g.confidence * g.width, c.wsum += g.confidence;
+      const double w = g.confidence;
+      c.sx += w * g.x, c.sy += w * g.y, c.sw += w * g.width, c.wsum += w;
+      c.sc += w * std::cos(2 * g.angle), c.ss += w * std::sin(2 * g.angle);  // doubled: angles are modulo pi
     }
   }
   for (std::size_t i = 0; i < kept.size(); ++i)
@@ -348,6 +350,7 @@ std::vector<GraspRect> AnalyticDetector::detect(const RgbdImage& image) {
       kept[i].x = clusters[i].sx / clusters[i].wsum;
       kept[i].y = clusters[i].sy / clusters[i].wsum;
       kept[i].width = clusters[i].sw / clusters[i].wsum;
+      kept[i].angle = normalizeAngle(0.5 * std::atan2(clusters[i].ss, clusters[i].sc));
     }
   return kept;
 }

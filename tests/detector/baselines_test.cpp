@@ -131,7 +131,7 @@ TEST(Analytic, SurvivesKinectLikeNoiseAndDropouts) {
   AnalyticDetector det;
   const auto grasps = det.detect(img);
   ASSERT_FALSE(grasps.empty());
-  expectAcrossNarrowSide(grasps.front(), b, det.options().margin, 3.0, 8.0);
+  expectAcrossNarrowSide(grasps.front(), b, det.options().margin, 2.0, 5.0);
 }
 
 TEST(Analytic, ASeamOfMissingDepthDoesNotSplitTheObject) {
