@@ -393,7 +393,7 @@ Built make_bowl(Rng& rng, double d0, double d1) {
   const double H = R * (R < 0.05 ? uniform(rng, 0.75, 0.9) : uniform(rng, 0.45, 0.6)), rf = R * uniform(rng, 0.5, 0.6);
   const double w = std::max(3.0 * kMm, 0.06 * R), tb = std::max(4.0 * kMm, 0.08 * R);
   std::vector<ProfilePoint> prof{{0, 0}, {rf, 0}};
-  const int n = 10;
+  const int n = 8;
   for (int i = 1; i <= n; ++i) {  // outer wall: quarter ellipse from the foot to the rim
     const double th = kPi / 2 * i / n;
     prof.push_back({rf + (R - rf) * std::sin(th), H * (1 - std::cos(th)), i == n});
@@ -404,7 +404,7 @@ Built make_bowl(Rng& rng, double d0, double d1) {
     prof.push_back({(R - w) * std::sin(th), tb + (H - tb) * (1 - std::cos(th)), false});
   }
   prof.back().r = 0.0;
-  b.mesh = lathe(prof, 48);
+  b.mesh = lathe(prof, 36);
   b.mass = mass_from(b.mesh, 2300);  // stoneware
   b.friction = 0.5;
   b.concave = true;
@@ -505,7 +505,7 @@ Built make_lshape(Rng& rng) {
 Built make_torus(Rng& rng) {
   Built b;
   const double D = uniform(rng, 55, 67) * kMm, r = uniform(rng, 7, 11) * kMm;
-  b.mesh = torus(D / 2 - r, r, 48, 20);
+  b.mesh = torus(D / 2 - r, r, 36, 16);
   b.mass = mass_from(b.mesh, 1100);  // rubber ring
   b.friction = 0.8;
   b.rolling_friction = 0.002;
