@@ -9,6 +9,9 @@ int main(int argc, char** argv) {
   CLI::App app{"graspbench: physics-simulated benchmark for robotic grasp detection"};
   app.set_version_flag("--version", GRASPBENCH_VERSION);
   app.require_subcommand(1);
+  graspbench::cli::addSceneCommand(app);
+  graspbench::cli::addPickCommand(app);
+  graspbench::cli::addRenderCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,27 @@
+#pragma once
+// Helpers shared by the subcommands: turning input problems into usage errors (exit code 2).
+
+#include <filesystem>
+#include <string>
+
+#include "cli.hpp"
+#include "graspbench/sim/scene.hpp"
+
+namespace graspbench::cli {
+
+/// Loads a scene; every problem in it becomes one UsageError listing them all.
+inline sim::Scene loadSceneOrThrow(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw UsageError(path + ": scene file not found");
+  try {
+    return sim::Scene::load(path);
+  } catch (const sim::InputError& e) {
+    throw UsageError(std::string("invalid scene:\n") + e.what());
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
+}
+
+/// Creates `dir` (and parents) and checks that a file can be written into it.
+void ensureWritableDirectory(const std::string& dir);
+
+}  // namespace graspbench::cli
