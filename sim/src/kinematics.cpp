@@ -230,7 +230,7 @@ IkResult ArmKinematics::inverse(const Eigen::Isometry3d& target, const Eigen::Ve
         const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(a);
         dq = fixed_dq + ja.transpose() * ldlt.solve(residual);
         // Exact null-space projector of the active Jacobian, so posture motion does not disturb the tip.
-        if (options.nullspace_gain > 0) {
+        if (options.nullspace_gain > 0 && n > 0) {
           Eigen::JacobiSVD<Eigen::MatrixXd> svd(ja, Eigen::ComputeFullV);
           const auto& sv = svd.singularValues();
           Eigen::MatrixXd nproj = Eigen::MatrixXd::Identity(n, n);
@@ -256,6 +256,7 @@ IkResult ArmKinematics::inverse(const Eigen::Isometry3d& target, const Eigen::Ve
         }
         if (!clamped) break;
       }
+      if (!dq.allFinite()) return false;  // only with damping 0 at a singularity; keep the best so far
       q = (q + dq).cwiseMax(lower_).cwiseMin(upper_);
     }
   };

@@ -303,3 +303,29 @@ TEST(ArmKinematics, Arm7EffortLimitsCarryItsOwnWeightEverywhere) {
     EXPECT_LT(worst[j], 0.7 * m.joints[k.jointIndices()[j]].effort) << "joint" << j + 1 << ": " << worst[j] << " N·m";
   EXPECT_GT(worst[1], 30.0);  // the shoulder does carry most of the arm (≈ 13 kg at up to ≈ 0.4 m)
 }
+
+TEST(ArmKinematics, EdgeCasesZeroDofChainAndUndampedSolve) {
+  // hand -> tcp is a fixed offset: no joints, FK is the constant 0.1034 m along z.
+  const gs::ArmKinematics fixed(arm7(), "hand", "tcp");
+  EXPECT_EQ(fixed.dof(), 0);
+  const Eigen::VectorXd none(0);
+  EXPECT_NEAR((fixed.forward(none).translation() - Eigen::Vector3d(0, 0, 0.1034)).norm(), 0, 1e-12);
+  EXPECT_EQ(fixed.jacobian(none).cols(), 0);
+  EXPECT_TRUE(fixed.inverse(fixed.forward(none), none).success);
+  Eigen::Isometry3d moved = fixed.forward(none);
+  moved.translation().x() += 0.01;
+  const gs::IkResult r = fixed.inverse(moved, none);
+  EXPECT_FALSE(r.success);
+  EXPECT_NEAR(r.position_error, 0.01, 1e-12);
+
+  // Undamped (Gauss-Newton) steps from the stretched-out singular posture q = 0 stay finite and within limits.
+  const gs::ArmKinematics k(arm7(), "base", "tcp");
+  gs::IkOptions o;
+  o.damping = 0;
+  o.restarts = 2;
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(7);
+  q0[3] = -0.0698;  // elbow straight, on its limit
+  const gs::IkResult u = k.inverse(k.forward(ready()), q0, o);
+  EXPECT_TRUE(u.q.allFinite());
+  EXPECT_TRUE(((u.q - k.lowerLimits()).array() >= 0).all() && ((k.upperLimits() - u.q).array() >= 0).all());
+}
