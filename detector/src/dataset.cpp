@@ -260,6 +260,7 @@ Dataset Dataset::subset(const std::vector<std::string>& ids) const {
 
 cv::Mat Dataset::loadRgb(std::size_t index) const {
   const auto& s = samples.at(index);
+  if (!fs::exists(s.rgb_path)) throw std::runtime_error(s.rgb_path.string() + ": missing colour image");
   cv::Mat bgr = cv::imread(s.rgb_path.string(), cv::IMREAD_COLOR);
   if (bgr.empty()) throw std::runtime_error(s.rgb_path.string() + ": cannot read image");
   cv::Mat rgb;
@@ -273,6 +274,7 @@ cv::Mat Dataset::loadDepth(std::size_t index) const {
     const cv::Mat rgb = loadRgb(index);
     return readCornellPointCloud(s.depth_path, rgb.cols, rgb.rows);
   }
+  if (!fs::exists(s.depth_path)) throw std::runtime_error(s.depth_path.string() + ": missing depth file");
   cv::Mat depth = cv::imread(s.depth_path.string(), cv::IMREAD_UNCHANGED);
   if (depth.empty()) throw std::runtime_error(s.depth_path.string() + ": cannot read depth image");
   if (depth.channels() != 1)

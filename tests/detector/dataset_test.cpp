@@ -169,6 +169,38 @@ TEST(Cornell, MalformedAndNanRectangles) {
   EXPECT_THROW(readCornellRectangles(file), std::runtime_error);
 }
 
+TEST(Cornell, BadPointCloudAndMissingImagesAreReported) {
+  const fs::path root = freshDir("cornell_bad_pcd");
+  const fs::path cloud = root / "pcd0001.txt";
+  {
+    std::ofstream out(cloud);
+    out << "# .PCD v.7 - Point Cloud Data file format\nFIELDS x y z rgb index\nSIZE 4 4 4 4 4\nTYPE F F F F U\n"
+           "COUNT 1 1 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n"
+           "30 40 1200 4.2e-39 3\n1 2 3 0 99999\n";
+  }
+  try {
+    readCornellPointCloud(cloud, 4, 4);
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("pcd0001.txt:11: index 99999"), std::string::npos) << e.what();
+  }
+  // The first point alone: range sqrt(30^2 + 40^2 + 1200^2) mm at row 0, column 3.
+  { std::ofstream(cloud, std::ios::trunc) << "FIELDS x y z rgb index\nDATA ascii\n30 40 1200 0 3\n"; }
+  const cv::Mat range = readCornellPointCloud(cloud, 4, 4);
+  EXPECT_NEAR(range.at<float>(0, 3), std::sqrt(30.0 * 30 + 40 * 40 + 1200 * 1200) / 1000.0, 1e-6);
+  EXPECT_EQ(cv::countNonZero(range), 1);
+
+  Dataset ds;
+  ds.samples.push_back({"pcd0002", root / "nope.png", root / "nope.tiff", {}, {}, {}, "x"});
+  try {
+    ds.loadRgb(0);
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("nope.png"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ds.loadDepth(0), std::runtime_error);
+}
+
 TEST(Jacquard, WriteReadRoundTrip) {
   const fs::path root = freshDir("jacquard");
   const std::vector<GraspRect> g0 = {rect(30.5, 20.25, 25.0, 9.0, 0.7), rect(28.0, 22.0, 15.0, 9.0, -0.4)};
