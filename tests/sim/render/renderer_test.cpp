@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <map>
+#include <numbers>
 #include <set>
 #include <opencv2/imgproc.hpp>
 #include <thread>
@@ -170,7 +171,7 @@ TEST(Renderer, MaskIdsMatchDrawnItemsAndOcclusion) {
 
   // The sphere of radius r at distance d covers a disc of radius f·r / sqrt(d² − r²) pixels.
   const double r_px = camera.fx * 0.05 / std::sqrt(1.0 - 0.05 * 0.05);
-  EXPECT_NEAR(counts[7], M_PI * r_px * r_px, 2.0 * M_PI * r_px * 0.5 + 0.01 * M_PI * r_px * r_px);
+  EXPECT_NEAR(counts[7], std::numbers::pi * r_px * r_px, 2.0 * std::numbers::pi * r_px * 0.5 + 0.01 * std::numbers::pi * r_px * r_px);
 }
 
 TEST(Renderer, LambertShadingOfAFacingPlane) {
@@ -396,4 +397,28 @@ TEST(Renderer, BackFaceCullingOnlyForClosedMeshesAndNeverChangesTheImage) {
   EXPECT_TRUE(sameBytes(fa.mask, fb.mask));
   EXPECT_TRUE(sameBytes(fa.rgb, fb.rgb));
   for (uint16_t id = 1; id <= 6; ++id) EXPECT_GT(cv::countNonZero(fa.mask == id), 50) << id;
+}
+
+TEST(Renderer, RenderIntoAReusedFrame) {
+  Renderer renderer;
+  PinholeCamera camera;
+  const MeshId ball = renderer.addMesh(makeSphereMesh(0.1f, 32, 16));
+  const std::vector<DrawItem> items = {{ball, at(0.05, 0.0, 1.0), Eigen::Vector3d::Ones(), 3}};
+  const Frame fresh = renderer.render(camera, items);
+  Frame reused;
+  renderer.render(camera, {}, reused);
+  const uchar* depth_buffer = reused.depth.data;
+  renderer.render(camera, items, reused);
+  EXPECT_EQ(reused.depth.data, depth_buffer);  // same buffer, overwritten
+  EXPECT_TRUE(sameBytes(reused.depth, fresh.depth));
+  EXPECT_TRUE(sameBytes(reused.rgb, fresh.rgb));
+  EXPECT_TRUE(sameBytes(reused.mask, fresh.mask));
+  // A view into a larger image is not continuous; it is replaced rather than written past its rows.
+  cv::Mat big(600, 800, CV_8UC3, cv::Scalar::all(7));
+  Frame view;
+  view.rgb = big(cv::Rect(10, 10, 640, 480));
+  renderer.render(camera, items, view);
+  EXPECT_TRUE(view.rgb.isContinuous());
+  EXPECT_TRUE(sameBytes(view.rgb, fresh.rgb));
+  EXPECT_EQ(cv::countNonZero(big.reshape(1) != 7), 0);
 }
