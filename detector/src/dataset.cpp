@@ -292,6 +292,20 @@ cv::Mat Dataset::loadAxialDepth(std::size_t index, const CameraIntrinsics& intri
   return depthKind() == DepthKind::kRange ? rangeToAxial(d, intrinsics) : d;
 }
 
+RgbdImage Dataset::loadImage(std::size_t index, const CameraIntrinsics& intrinsics) const {
+  RgbdImage image;
+  image.rgb = loadRgb(index);
+  image.intrinsics = intrinsics;
+  image.intrinsics.width = image.rgb.cols;
+  image.intrinsics.height = image.rgb.rows;
+  image.depth = loadAxialDepth(index, image.intrinsics);
+  if (image.depth.size() != image.rgb.size())
+    throw std::runtime_error(samples[index].depth_path.string() + ": depth is " + std::to_string(image.depth.cols) + "x" +
+                             std::to_string(image.depth.rows) + " but the colour image is " +
+                             std::to_string(image.rgb.cols) + "x" + std::to_string(image.rgb.rows));
+  return image;
+}
+
 std::vector<std::string> Dataset::objects() const {
   std::set<std::string> names;
   for (const auto& s : samples) names.insert(s.object);

@@ -100,6 +100,10 @@ TEST(Cornell, WriteReadRoundTrip) {
   EXPECT_NEAR(range.at<float>(47, 63), makeDepth(0).at<float>(47, 63) * std::sqrt(1 + a * a + b * b), 1e-6);
   EXPECT_LT(cv::norm(axial, makeDepth(0), cv::NORM_INF), 1e-6);
   EXPECT_EQ(axial.at<float>(5, 7), 0.0f);
+  const RgbdImage frame = ds.loadImage(1, kSmall);
+  EXPECT_EQ(frame.intrinsics.width, 64);
+  EXPECT_LT(cv::norm(frame.depth, makeDepth(1), cv::NORM_INF), 1e-6);
+  EXPECT_EQ(cv::norm(frame.rgb, makeRgb(1), cv::NORM_INF), 0.0);
 }
 
 TEST(Cornell, OpeningIsTheFirstEdgeOfEachBlock) {

@@ -104,10 +104,7 @@ TEST(DocsExamples, DatasetsMd) {
   auto analytic = DetectorRegistry::instance().create("analytic", {});
   Predictions predictions;
   for (std::size_t i = 0; i < test.size(); ++i) {
-    RgbdImage frame;
-    frame.rgb = test.loadRgb(i);
-    frame.intrinsics = CameraIntrinsics{};
-    frame.depth = test.loadAxialDepth(i, frame.intrinsics);  // Cornell TIFFs hold range
+    const RgbdImage frame = test.loadImage(i, CameraIntrinsics{});  // axial depth: Cornell TIFFs hold range
     predictions[test.samples[i].id] = analytic->detect(frame);
   }
   writePredictions(root / "predictions.jsonl", predictions);

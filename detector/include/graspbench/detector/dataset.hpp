@@ -72,6 +72,9 @@ struct Dataset {
   cv::Mat loadDepth(std::size_t index) const;
   /// Depth along the optical axis (converts Cornell's range with `intrinsics`).
   cv::Mat loadAxialDepth(std::size_t index, const CameraIntrinsics& intrinsics) const;
+  /// Detector input for one sample: colour, axial depth and `intrinsics` with width and height set
+  /// from the image; no mask (datasets carry none).
+  RgbdImage loadImage(std::size_t index, const CameraIntrinsics& intrinsics) const;
   /// The names of all objects, sorted, without repeats.
   std::vector<std::string> objects() const;
 };
