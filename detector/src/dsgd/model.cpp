@@ -1,0 +1,811 @@
+// DsgdModel (creation, the model file, inference), DsgdDetector, DsgdTrainer and the registration of
+// the torch detectors.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iomanip>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+#include <torch/script.h>
+
+#include "dsgd/networks.hpp"
+#include "dsgd/preprocess.hpp"
+#include "graspbench/detector/dsgd.hpp"
+#include "graspbench/detector/torch_detectors.hpp"
+
+namespace graspbench {
+using namespace dsgd;
+using torch::indexing::Slice;
+
+namespace {
+
+constexpr const char* kMagic = "GRASPBENCH-DSGD";
+constexpr int kFormatVersion = 1;
+
+std::uint64_t fnv1a64(const char* data, size_t n) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (size_t i = 0; i < n; ++i) {
+    h ^= static_cast<unsigned char>(data[i]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+std::string hex64(std::uint64_t v) {
+  std::ostringstream s;
+  s << std::hex << std::setw(16) << std::setfill('0') << v;
+  return s.str();
+}
+
+std::string shapeString(const torch::Tensor& t) {
+  std::ostringstream s;
+  s << t.sizes();
+  return s.str();
+}
+
+/// Region grasp (cx, cy, w, h) in input pixels from regions [K, 4] (x1y1x2y2) and deltas [K, 4].
+torch::Tensor regionGrasp(const torch::Tensor& regions, const torch::Tensor& deltas) {
+  static const double kMaxLog = std::log(1000.0 / 16.0);
+  auto a = toCentreSize(regions);
+  return torch::stack({a.select(1, 0) + deltas.select(1, 0) * a.select(1, 2),
+                       a.select(1, 1) + deltas.select(1, 1) * a.select(1, 3),
+                       a.select(1, 2) * torch::exp(deltas.select(1, 2).clamp_max(kMaxLog)),
+                       a.select(1, 3) * torch::exp(deltas.select(1, 3).clamp_max(kMaxLog))},
+                      1);
+}
+
+/// Axis-aligned bounding boxes [G, 4] (x1y1x2y2) of rotated rectangles.
+torch::Tensor boundingBoxes(const std::vector<GraspRect>& rects) {
+  auto out = torch::empty({int64_t(rects.size()), 4});
+  auto acc = out.accessor<float, 2>();
+  for (size_t i = 0; i < rects.size(); ++i) {
+    double x1 = 1e30, y1 = 1e30, x2 = -1e30, y2 = -1e30;
+    for (const auto& p : rects[i].corners()) {
+      x1 = std::min(x1, p[0]), y1 = std::min(y1, p[1]);
+      x2 = std::max(x2, p[0]), y2 = std::max(y2, p[1]);
+    }
+    acc[int64_t(i)][0] = float(x1), acc[int64_t(i)][1] = float(y1), acc[int64_t(i)][2] = float(x2), acc[int64_t(i)][3] = float(y2);
+  }
+  return out;
+}
+
+/// Rectangles as [G, 4] (x, y, w, h) / S.
+torch::Tensor rectTargets(const std::vector<GraspRect>& rects, int s) {
+  std::vector<float> v;
+  for (const auto& r : rects)
+    v.insert(v.end(), {float(r.x / s), float(r.y / s), float(r.width / s), float(r.height / s)});
+  return torch::tensor(v).view({int64_t(rects.size()), 4});
+}
+
+torch::Tensor angleTargets(const std::vector<GraspRect>& rects, int bins) {
+  std::vector<int64_t> v;
+  for (const auto& r : rects) v.push_back(dsgd_loss::angleBin(r.angle, bins));
+  return torch::tensor(v, torch::kLong);
+}
+
+}  // namespace
+
+// ================================================================ loss primitives (public)
+namespace dsgd_loss {
+int angleBin(double angle, int bins) {
+  const double pi = std::numbers::pi;
+  double a = std::fmod(angle + pi / 2, pi);
+  if (a < 0) a += pi;
+  return std::min(bins - 1, int(std::floor(a / pi * bins)));
+}
+
+double binAngle(int bin, int bins) { return -std::numbers::pi / 2 + (bin + 0.5) * std::numbers::pi / bins; }
+
+static torch::Tensor row(const std::vector<float>& v) { return torch::tensor(v).view({1, int64_t(v.size())}); }
+
+double regression(const std::vector<float>& pred, const std::vector<float>& target) {
+  if (pred.size() != target.size() || pred.empty())
+    throw std::invalid_argument("dsgd_loss::regression: expected equal non-empty sizes, got " + std::to_string(pred.size()) +
+                                " and " + std::to_string(target.size()));
+  return regLoss(row(pred), row(target)).item<double>();
+}
+
+double classification(const std::vector<float>& logits, int label) {
+  if (label < 0 || label >= int(logits.size()))
+    throw std::invalid_argument("dsgd_loss::classification: label: expected 0.." + std::to_string(int(logits.size()) - 1) +
+                                ", got " + std::to_string(label));
+  return clsLoss(row(logits), torch::tensor(std::vector<int64_t>{label}, torch::kLong)).item<double>();
+}
+
+double segmentation(const std::vector<float>& logits, const std::vector<float>& target) {
+  if (logits.size() != target.size() || logits.empty())
+    throw std::invalid_argument("dsgd_loss::segmentation: expected equal non-empty sizes");
+  return segLoss(row(logits), row(target)).item<double>();
+}
+
+double ggpn(const std::vector<float>& box, const std::vector<float>& box_target, const std::vector<float>& theta_logits,
+            int theta_bin, double lambda1) {
+  return (1 - lambda1) * regression(box, box_target) + lambda1 * classification(theta_logits, theta_bin);
+}
+}  // namespace dsgd_loss
+
+// ================================================================ model
+struct DsgdModel::Impl {
+  DsgdConfig config;
+  DsgdNet net{nullptr};
+  torch::Device device = torch::kCPU;
+  torch::Tensor anchors;  // for input_size, on `device`
+
+  explicit Impl(const DsgdConfig& c) : config(c), net(c) {}
+
+  torch::Tensor anchorsFor(int64_t h, int64_t w) {
+    if (!anchors.defined() || anchors.size(0) != h * w * net->rgn->anchors)
+      anchors = makeAnchors(config, h, w, 16.0).to(device);
+    return anchors;
+  }
+
+  void toDevice(torch::Device d) {
+    device = d;
+    net->to(d);
+    anchors = torch::Tensor();
+  }
+
+  DsgdResult infer(const torch::Tensor& x, const DsgdOptions& o);
+};
+
+DsgdModel::DsgdModel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+DsgdModel::DsgdModel(DsgdModel&&) noexcept = default;
+DsgdModel& DsgdModel::operator=(DsgdModel&&) noexcept = default;
+DsgdModel::~DsgdModel() = default;
+
+DsgdModel DsgdModel::create(const DsgdConfig& config, unsigned long long seed) {
+  config.validate();
+  torch::manual_seed(seed);
+  return DsgdModel(std::make_unique<Impl>(config));
+}
+
+const DsgdConfig& DsgdModel::config() const { return impl_->config; }
+
+std::int64_t DsgdModel::parameterCount(const std::string& part) const {
+  torch::nn::Module* m = impl_->net.get();
+  if (part == "ggpn") m = impl_->net->ggpn.get();
+  else if (part == "gen") m = impl_->net->gen.get();
+  else if (part == "pgn") m = impl_->net->pgn.get();
+  else if (part == "rgn") m = impl_->net->rgn.get();
+  else if (!part.empty())
+    throw std::invalid_argument("parameterCount: part: expected '', ggpn, gen, pgn or rgn, got '" + part + "'");
+  std::int64_t n = 0;
+  for (const auto& p : m->parameters()) n += p.numel();
+  return n;
+}
+
+double DsgdModel::baseNetworkMacs() const {
+  const int s = impl_->config.input_size;
+  auto& n = impl_->net;
+  return n->ggpn->base->macs(s) + n->gen->base->macs(s) + n->pgn->base->macs(s) + n->rgn->base->macs(s);
+}
+
+void DsgdModel::save(const std::string& path) const {
+  c10::Dict<std::string, at::Tensor> weights;
+  for (const auto& p : impl_->net->named_parameters(true)) weights.insert(p.key(), p.value().detach().cpu());
+  for (const auto& b : impl_->net->named_buffers(true)) weights.insert(b.key(), b.value().detach().cpu());
+  const std::vector<char> bytes = torch::pickle_save(c10::IValue(weights));
+  nlohmann::json header = {{"format_version", kFormatVersion},
+                           {"config", nlohmann::json::parse(impl_->config.toJson())},
+                           {"weights_bytes", bytes.size()},
+                           {"weights_fnv1a64", hex64(fnv1a64(bytes.data(), bytes.size()))}};
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw std::runtime_error(path + ": cannot open for writing");
+  out << kMagic << '\n' << header.dump() << '\n';
+  out.write(bytes.data(), std::streamsize(bytes.size()));
+  out.close();
+  if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+DsgdModel DsgdModel::load(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open DSGD model file");
+  std::string magic, header_line;
+  std::getline(in, magic);
+  if (magic != kMagic)
+    throw std::runtime_error(path + ": not a DSGD model file (expected first line '" + kMagic + "', got '" +
+                             magic.substr(0, 40) + "')");
+  if (!std::getline(in, header_line)) throw std::runtime_error(path + ": truncated: header line missing");
+  nlohmann::json header;
+  try {
+    header = nlohmann::json::parse(header_line);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path + ": header: invalid JSON (" + e.what() + ")");
+  }
+  if (!header.is_object()) throw std::runtime_error(path + ": header: expected a JSON object");
+  for (const char* key : {"format_version", "config", "weights_bytes", "weights_fnv1a64"})
+    if (!header.contains(key)) throw std::runtime_error(path + ": header: " + key + ": missing");
+  if (!header["format_version"].is_number_integer() || header["format_version"].get<int>() != kFormatVersion)
+    throw std::runtime_error(path + ": header: format_version: expected " + std::to_string(kFormatVersion) + ", got " +
+                             header["format_version"].dump());
+  DsgdConfig config;
+  try {
+    config = DsgdConfig::fromJson(header["config"].dump(), path + ": config");
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(e.what());
+  }
+  if (!header["weights_bytes"].is_number_unsigned() || !header["weights_fnv1a64"].is_string())
+    throw std::runtime_error(path + ": header: weights_bytes/weights_fnv1a64: wrong type");
+  const auto expected = header["weights_bytes"].get<std::uint64_t>();
+  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.size() < expected)
+    throw std::runtime_error(path + ": truncated: expected " + std::to_string(expected) + " weight bytes, found " +
+                             std::to_string(bytes.size()));
+  if (bytes.size() > expected)
+    throw std::runtime_error(path + ": " + std::to_string(bytes.size() - expected) + " unexpected bytes after the weights");
+  const std::string hash = hex64(fnv1a64(bytes.data(), bytes.size()));
+  if (hash != header["weights_fnv1a64"].get<std::string>())
+    throw std::runtime_error(path + ": corrupt: weights checksum mismatch (header says " +
+                             header["weights_fnv1a64"].get<std::string>() + ", data hashes to " + hash + ")");
+  c10::IValue value;
+  try {
+    value = torch::pickle_load(bytes);
+  } catch (const c10::Error& e) {
+    const std::string what = e.what();
+    throw std::runtime_error(path + ": weights: cannot decode (" + what.substr(0, what.find('\n')) + ")");
+  }
+  if (!value.isGenericDict()) throw std::runtime_error(path + ": weights: expected a name -> tensor dictionary");
+  std::map<std::string, at::Tensor> stored;
+  for (const auto& e : value.toGenericDict()) {
+    if (!e.key().isString() || !e.value().isTensor())
+      throw std::runtime_error(path + ": weights: expected a name -> tensor dictionary");
+    stored[e.key().toStringRef()] = e.value().toTensor();
+  }
+  DsgdModel model(std::make_unique<Impl>(config));
+  torch::NoGradGuard guard;
+  size_t used = 0;
+  auto assign = [&](const std::string& name, torch::Tensor& dst) {
+    auto it = stored.find(name);
+    if (it == stored.end())
+      throw std::runtime_error(path + ": weights: '" + name + "' missing (configuration '" + config.name + "' needs it)");
+    if (it->second.sizes() != dst.sizes())
+      throw std::runtime_error(path + ": weights: '" + name + "': expected shape " + shapeString(dst) +
+                               " for configuration '" + config.name + "', got " + shapeString(it->second));
+    if (it->second.scalar_type() != dst.scalar_type())
+      throw std::runtime_error(path + ": weights: '" + name + "': expected dtype " + std::string(c10::toString(dst.scalar_type())) +
+                               ", got " + c10::toString(it->second.scalar_type()));
+    dst.copy_(it->second);
+    ++used;
+  };
+  for (auto& p : model.impl_->net->named_parameters(true)) assign(p.key(), p.value());
+  for (auto& b : model.impl_->net->named_buffers(true)) assign(b.key(), b.value());
+  if (used != stored.size()) {
+    std::string extra;
+    auto params = model.impl_->net->named_parameters(true);
+    auto buffers = model.impl_->net->named_buffers(true);
+    for (const auto& [name, t] : stored)
+      if (!params.contains(name) && !buffers.contains(name)) { extra = name; break; }
+    throw std::runtime_error(path + ": weights: '" + extra + "' is not part of configuration '" + config.name + "'");
+  }
+  return model;
+}
+
+std::map<std::string, std::vector<std::int64_t>> DsgdModel::outputShapes(int batch, int input_size) {
+  DsgdConfig c = impl_->config;
+  if (input_size > 0) c.input_size = input_size;
+  c.validate("outputShapes");
+  torch::NoGradGuard guard;
+  auto& net = impl_->net;
+  // Batch statistics (train-mode batch norm) keep an untrained deep network's activations finite on
+  // random input; the running statistics are restored afterwards.
+  std::vector<torch::Tensor> saved;
+  for (const auto& b : net->buffers(true)) saved.push_back(b.clone());
+  net->train();
+  auto x = torch::randn({batch, 3, c.input_size, c.input_size}, torch::TensorOptions().device(impl_->device));
+  std::map<std::string, std::vector<std::int64_t>> out;
+  auto put = [&](const std::string& k, const torch::Tensor& t) { out[k] = t.sizes().vec(); };
+  auto g = net->ggpn->forward(x);
+  put("ggpn.box", g[0]);
+  put("ggpn.theta", g[1]);
+  put("gen.rho", net->gen->forward(x)[0]);
+  auto p = net->pgn->forward(x);
+  put("pgn.xy", p.xy), put("pgn.w", p.w), put("pgn.h", p.h), put("pgn.theta", p.theta);
+  auto f = net->rgn->base(x);
+  auto srn = net->rgn->srn(f);
+  put("srn.scores", srn.scores), put("srn.deltas", srn.deltas);
+  auto anchors = makeAnchors(c, f.size(2), f.size(3), 16.0).to(impl_->device);
+  std::vector<torch::Tensor> rois;
+  for (int64_t b = 0; b < batch; ++b) {
+    auto boxes = proposals(c, srn, anchors, b, c.regions).first;
+    rois.push_back(torch::cat({torch::full({boxes.size(0), 1}, double(b), boxes.options()), boxes}, 1));
+  }
+  auto r = net->rgn->rgpn(f, torch::cat(rois));
+  put("rgpn.box", r.box), put("rgpn.theta", r.theta), put("rgpn.rho", r.rho), put("rgpn.seg", r.seg);
+  auto buffers = net->buffers(true);
+  for (size_t i = 0; i < buffers.size(); ++i) buffers[i].copy_(saved[i]);
+  net->eval();
+  return out;
+}
+
+DsgdResult DsgdModel::Impl::infer(const torch::Tensor& x, const DsgdOptions& o) {
+  torch::NoGradGuard guard;
+  net->eval();
+  const int s = config.input_size, bins = config.angle_bins;
+  DsgdResult res;
+
+  // GGN: GGPN's rectangle, scored by the GEN on the grasp image.
+  auto g = net->ggpn->forward(x);
+  auto box = g[0][0].to(torch::kCPU).contiguous();
+  GraspRect global = boxToRect(box.data_ptr<float>(), dsgd_loss::binAngle(int(g[1][0].argmax().item<int64_t>()), bins), s);
+  auto rho_g = torch::softmax(net->gen->forward(graspImage(x, {global}, config))[0], 1);
+  global.confidence = rho_g[0][1].item<double>();
+  global.branch = "ggn";
+  res.ggn.push_back(global);
+
+  // PGN: local maxima of M_xy, each with the w, h, θ at its pixel.
+  auto p = net->pgn->forward(x);
+  auto q = torch::sigmoid(p.xy[0][0]);
+  const int rad = o.pgn_peak_radius > 0 ? o.pgn_peak_radius : std::max(1, s / 32);
+  auto pooled = torch::max_pool2d(q.unsqueeze(0).unsqueeze(0), {2 * rad + 1, 2 * rad + 1}, {1, 1}, {rad, rad})[0][0];
+  auto peaks = torch::where(q >= pooled, q, torch::zeros_like(q)).flatten();
+  const int64_t n_peaks = std::min<int64_t>(o.pgn_candidates, peaks.size(0));
+  auto [vals, idx] = peaks.topk(n_peaks);
+  vals = vals.cpu(), idx = idx.cpu();
+  auto mw = p.w[0][0].cpu(), mh = p.h[0][0].cpu();
+  auto mt = p.theta[0].argmax(0).cpu();
+  for (int64_t i = 0; i < n_peaks; ++i) {
+    const float v = vals[i].item<float>();
+    if (!(v > 0.0f)) break;
+    const int64_t k = idx[i].item<int64_t>(), r = k / s, c = k % s;
+    GraspRect g2;
+    g2.x = double(c), g2.y = double(r);
+    g2.width = std::abs(mw[r][c].item<double>()) * s;
+    g2.height = std::abs(mh[r][c].item<double>()) * s;
+    g2.angle = dsgd_loss::binAngle(int(mt[r][c].item<int64_t>()), bins);
+    g2.confidence = v;
+    g2.branch = "pgn";
+    res.pgn.push_back(g2);
+  }
+
+  // RGN: SRN proposals -> RGPN's graspable-class grasp per region, ranked by ρ_r.
+  auto f = net->rgn->base(x);
+  auto srn = net->rgn->srn(f);
+  auto [boxes, probs] = proposals(config, srn, anchorsFor(f.size(2), f.size(3)), 0, config.regions);
+  if (boxes.size(0) > 0) {
+    auto rois = torch::cat({torch::zeros({boxes.size(0), 1}, boxes.options()), boxes}, 1);
+    auto r = net->rgn->rgpn(f, rois);
+    auto rho = torch::softmax(r.rho, 1).select(1, 1).cpu();
+    auto rect = regionGrasp(boxes, r.box.select(1, 1)).cpu().contiguous();
+    auto theta = r.theta.select(1, 1).argmax(1).cpu();
+    auto ra = rect.accessor<float, 2>();
+    for (int64_t i = 0; i < boxes.size(0); ++i) {
+      GraspRect g3;
+      g3.x = ra[i][0], g3.y = ra[i][1], g3.width = std::abs(ra[i][2]), g3.height = std::abs(ra[i][3]);
+      g3.angle = dsgd_loss::binAngle(int(theta[i].item<int64_t>()), bins);
+      g3.confidence = rho[i].item<double>();
+      g3.branch = "rgn";
+      res.rgn.push_back(g3);
+    }
+    sortByConfidence(res.rgn);
+    if (int(res.rgn.size()) > o.rgn_candidates) res.rgn.resize(size_t(std::max(0, o.rgn_candidates)));
+  }
+
+  res.selected_branch = selectDsgdBranch(res.ggn, res.pgn, res.rgn, o.rgn_threshold, o.pgn_threshold);
+  if (res.selected_branch == "rgn") res.selected = res.rgn.front();
+  else if (res.selected_branch == "pgn") res.selected = res.pgn.front();
+  else if (res.selected_branch == "ggn") res.selected = res.ggn.front();
+  return res;
+}
+
+DsgdResult DsgdModel::inferRgd(const cv::Mat& rgd, const DsgdOptions& options) {
+  return impl_->infer(toInput({rgd}, impl_->config).to(impl_->device), options);
+}
+
+double DsgdModel::timeBaseForwardMs(int repeats) {
+  torch::NoGradGuard guard;
+  auto& n = impl_->net;
+  n->eval();
+  const int s = impl_->config.input_size;
+  auto x = torch::randn({1, 3, s, s}, torch::TensorOptions().device(impl_->device));
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < repeats; ++i) {
+    n->ggpn->base(x), n->gen->base(x), n->pgn->base(x), n->rgn->base(x);
+  }
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / std::max(1, repeats);
+}
+
+// ================================================================ detector
+DsgdDetector::DsgdDetector(DsgdModel model, DsgdOptions options) : model_(std::move(model)), options_(options) {
+  if (!(options_.rgn_threshold >= 0 && options_.rgn_threshold <= 1))
+    throw std::invalid_argument("dsgd: rgn_threshold: expected in [0, 1], got " + std::to_string(options_.rgn_threshold));
+  if (!(options_.pgn_threshold >= 0 && options_.pgn_threshold <= 1))
+    throw std::invalid_argument("dsgd: pgn_threshold: expected in [0, 1], got " + std::to_string(options_.pgn_threshold));
+  if (options_.pgn_candidates < 1) throw std::invalid_argument("dsgd: pgn_candidates: expected >= 1, got " + std::to_string(options_.pgn_candidates));
+  if (options_.rgn_candidates < 1) throw std::invalid_argument("dsgd: rgn_candidates: expected >= 1, got " + std::to_string(options_.rgn_candidates));
+  const int threads = options_.threads > 0 ? options_.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  torch::set_num_threads(threads);
+  if (options_.allow_cuda && torch::cuda::is_available()) model_.impl_->toDevice(torch::kCUDA);
+}
+
+DsgdResult DsgdDetector::detectAll(const RgbdImage& image) {
+  const int s = model_.config().input_size;
+  const cv::Mat rgd = makeRgdImage(image.rgb, image.depth);
+  const CropTransform t = squareCrop(rgd.cols, rgd.rows, s, options_.crop_size);
+  DsgdResult r = model_.inferRgd(applyCrop(rgd, t, s), options_);
+  for (auto* list : {&r.ggn, &r.pgn, &r.rgn})
+    for (auto& g : *list) g = t.toOriginal(g);
+  if (!r.selected_branch.empty()) r.selected = t.toOriginal(r.selected);
+  return r;
+}
+
+std::vector<GraspRect> DsgdDetector::detect(const RgbdImage& image) {
+  DsgdResult r = detectAll(image);
+  std::vector<GraspRect> rest;
+  for (const auto* list : {&r.rgn, &r.pgn, &r.ggn})
+    for (size_t i = 0; i < list->size(); ++i)
+      if (!(i == 0 && !list->empty() && list->front().branch == r.selected_branch)) rest.push_back((*list)[i]);
+  sortByConfidence(rest);
+  std::vector<GraspRect> out;
+  if (!r.selected_branch.empty()) out.push_back(r.selected);
+  out.insert(out.end(), rest.begin(), rest.end());
+  return out;
+}
+
+// ================================================================ trainer
+struct DsgdTrainer::Impl {
+  DsgdModel& model;
+  DsgdTrainOptions opt;
+  std::mt19937_64 rng;
+  torch::optim::Adam adam;
+
+  Impl(DsgdModel& m, const DsgdTrainOptions& o)
+      : model(m),
+        opt(o),
+        rng(o.seed),
+        adam(m.impl_->net->parameters(), torch::optim::AdamOptions(o.learning_rate).weight_decay(o.weight_decay)) {}
+
+  struct Batch {
+    torch::Tensor x;                            // [B, 3, S, S]
+    std::vector<std::vector<GraspRect>> gts;    // network pixels
+    torch::Tensor masks;                        // [B, 1, S, S] float 0/1
+    std::vector<bool> has_mask;
+  };
+
+  Batch prepare(const std::vector<DsgdSample>& samples) {
+    const int s = model.config().input_size;
+    if (samples.empty()) throw std::invalid_argument("dsgd training: empty batch");
+    Batch b;
+    std::vector<cv::Mat> rgd;
+    std::vector<torch::Tensor> masks;
+    for (size_t i = 0; i < samples.size(); ++i) {
+      const auto& smp = samples[i];
+      const std::string where = "dsgd training: sample " + std::to_string(i);
+      cv::Mat img;
+      try {
+        img = makeRgdImage(smp.image.rgb, smp.image.depth);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(where + ": " + e.what());
+      }
+      const CropTransform t = squareCrop(img.cols, img.rows, s, std::nullopt);
+      rgd.push_back(applyCrop(img, t, s));
+      std::vector<GraspRect> gts;
+      for (const auto& g : smp.grasps) {
+        GraspRect n = t.toNetwork(g);
+        if (n.x >= 0 && n.y >= 0 && n.x < s && n.y < s && n.width > 0 && n.height > 0) gts.push_back(n);
+      }
+      if (gts.empty()) throw std::invalid_argument(where + ": grasps: none with its centre inside the network input");
+      b.gts.push_back(gts);
+      cv::Mat m(s, s, CV_32FC1, cv::Scalar(0));
+      const bool has = !smp.object_mask.empty();
+      if (has) {
+        if (smp.object_mask.size() != img.size() || smp.object_mask.type() != CV_8UC1)
+          throw std::invalid_argument(where + ": object_mask: expected CV_8UC1 of the image's size");
+        cv::Mat crop = applyCrop(smp.object_mask, t, s, true);
+        cv::Mat bin = crop > 0;
+        bin.convertTo(m, CV_32FC1, 1.0 / 255.0);
+      }
+      b.has_mask.push_back(has);
+      masks.push_back(torch::from_blob(m.data, {1, s, s}, torch::kFloat32).clone());
+    }
+    const auto dev = model.impl_->device;
+    b.x = toInput(rgd, model.config()).to(dev);
+    b.masks = torch::stack(masks).to(dev);
+    return b;
+  }
+
+  template <typename T>
+  std::vector<T> sample(std::vector<T> v, size_t n) {
+    std::shuffle(v.begin(), v.end(), rng);
+    if (v.size() > n) v.resize(n);
+    return v;
+  }
+
+  struct Terms {
+    torch::Tensor ggpn, gen, srn, rgpn, pgn;
+  };
+
+  Terms losses(const Batch& b) {
+    auto& net = model.impl_->net;
+    const DsgdConfig& c = model.config();
+    const int s = c.input_size, bins = c.angle_bins;
+    const auto dev = model.impl_->device;
+    const int64_t nb = b.x.size(0);
+    Terms t;
+
+    // ---- GGPN: regress to the nearest ground-truth rectangle.
+    {
+      auto g = net->ggpn->forward(b.x);
+      std::vector<GraspRect> chosen;
+      auto pred = g[0].detach().cpu();
+      for (int64_t i = 0; i < nb; ++i) {
+        auto targets = rectTargets(b.gts[size_t(i)], s);
+        auto d = (targets - pred[i].unsqueeze(0)).norm(2, 1) / targets.norm(2, 1).clamp_min(1e-6);
+        chosen.push_back(b.gts[size_t(i)][size_t(d.argmin().item<int64_t>())]);
+      }
+      t.ggpn = (1 - opt.lambda1) * regLoss(g[0], rectTargets(chosen, s).to(dev)) +
+               opt.lambda1 * clsLoss(g[1], angleTargets(chosen, bins).to(dev));
+    }
+    // ---- GEN: a ground-truth rectangle (valid) and the same one turned by 90° ± 15° (invalid).
+    {
+      std::vector<GraspRect> rects;
+      std::vector<int64_t> rows, labels;
+      std::uniform_real_distribution<double> jitter(-std::numbers::pi / 12, std::numbers::pi / 12);
+      for (int64_t i = 0; i < nb; ++i) {
+        const auto& gts = b.gts[size_t(i)];
+        GraspRect pos = gts[std::uniform_int_distribution<size_t>(0, gts.size() - 1)(rng)];
+        GraspRect neg = pos;
+        neg.angle += std::numbers::pi / 2 + jitter(rng);
+        rects.push_back(pos), rects.push_back(neg);
+        rows.push_back(i), rows.push_back(i);
+        labels.push_back(1), labels.push_back(0);
+      }
+      auto gi = graspImage(b.x.index_select(0, torch::tensor(rows, torch::kLong).to(dev)), rects, c);
+      t.gen = clsLoss(net->gen->forward(gi)[0], torch::tensor(labels, torch::kLong).to(dev));
+    }
+    // ---- PGN: maps with the central third (along the opening) of each rectangle positive.
+    {
+      std::vector<torch::Tensor> xy, w, h, th;
+      for (int64_t i = 0; i < nb; ++i) {
+        cv::Mat mxy(s, s, CV_32FC1, cv::Scalar(0)), mw = mxy.clone(), mh = mxy.clone(), mt(s, s, CV_32FC1, cv::Scalar(-1));
+        for (const auto& g : b.gts[size_t(i)]) {
+          GraspRect core = g;
+          core.width = std::max(1.0, g.width / 3.0);
+          std::vector<cv::Point> pts;
+          for (const auto& p : core.corners()) pts.emplace_back(int(std::lround(p[0] * 16)), int(std::lround(p[1] * 16)));
+          cv::fillConvexPoly(mxy, pts, cv::Scalar(1.0), cv::LINE_8, 4);
+          cv::fillConvexPoly(mw, pts, cv::Scalar(g.width / s), cv::LINE_8, 4);
+          cv::fillConvexPoly(mh, pts, cv::Scalar(g.height / s), cv::LINE_8, 4);
+          cv::fillConvexPoly(mt, pts, cv::Scalar(dsgd_loss::angleBin(g.angle, bins)), cv::LINE_8, 4);
+        }
+        auto tensor = [&](const cv::Mat& m) { return torch::from_blob(m.data, {1, s, s}, torch::kFloat32).clone(); };
+        xy.push_back(tensor(mxy)), w.push_back(tensor(mw)), h.push_back(tensor(mh));
+        th.push_back(tensor(mt).squeeze(0).to(torch::kLong));
+      }
+      auto p = net->pgn->forward(b.x);
+      t.pgn = regLoss(torch::sigmoid(p.xy), torch::stack(xy).to(dev)) + regLoss(p.w, torch::stack(w).to(dev)) +
+              regLoss(p.h, torch::stack(h).to(dev)) + clsLoss(p.theta, torch::stack(th).to(dev));
+    }
+    // ---- RGN: SRN over sampled anchors, RGPN over sampled regions.
+    {
+      auto f = net->rgn->base(b.x);
+      auto srn = net->rgn->srn(f);
+      auto anchors = model.impl_->anchorsFor(f.size(2), f.size(3));
+      std::vector<torch::Tensor> reg_pred, reg_tgt, cls_logit, cls_lbl;
+      std::vector<torch::Tensor> rois, roi_lbl, roi_gt_rect, roi_gt_theta, roi_has_mask;
+      std::vector<int64_t> roi_is_pos;
+      for (int64_t i = 0; i < nb; ++i) {
+        const auto& gts = b.gts[size_t(i)];
+        auto gt_boxes = boundingBoxes(gts).to(dev);
+        auto iou = boxIou(anchors, gt_boxes);  // [N, G]
+        auto [best, match] = iou.max(1);
+        auto best_c = best.cpu();
+        auto lbl = torch::full({anchors.size(0)}, -1, torch::kLong);
+        lbl.masked_fill_(best_c < opt.srn_negative_iou, 0);
+        lbl.masked_fill_(best_c >= opt.srn_positive_iou, 1);
+        auto match_c = match.cpu();
+        auto forced = iou.argmax(0).cpu();  // the best anchor of each ground truth is positive
+        for (int64_t gi = 0; gi < forced.size(0); ++gi) {
+          lbl[forced[gi].item<int64_t>()] = 1;
+          match_c[forced[gi].item<int64_t>()] = gi;
+        }
+        std::vector<int64_t> pos, neg;
+        auto la = lbl.accessor<int64_t, 1>();
+        for (int64_t a = 0; a < lbl.size(0); ++a) {
+          if (la[a] == 1) pos.push_back(a);
+          else if (la[a] == 0) neg.push_back(a);
+        }
+        const size_t n = size_t(opt.srn_anchors_per_image);
+        pos = sample(pos, n / 2);
+        neg = sample(neg, n - pos.size());
+        auto pidx = torch::tensor(pos, torch::kLong).to(dev);
+        auto nidx = torch::tensor(neg, torch::kLong).to(dev);
+        auto decoded = decodeBoxes(anchors.index_select(0, pidx), srn.deltas[i].index_select(0, pidx));
+        reg_pred.push_back(toCentreSize(decoded) / double(s));
+        reg_tgt.push_back(toCentreSize(gt_boxes.index_select(0, match_c.index_select(0, pidx.cpu()).to(dev))) / double(s));
+        auto all = torch::cat({pidx, nidx});
+        cls_logit.push_back(srn.scores[i].index_select(0, all));
+        cls_lbl.push_back(torch::cat({torch::ones({int64_t(pos.size())}, torch::kLong), torch::zeros({int64_t(neg.size())}, torch::kLong)}).to(dev));
+
+        // Regions: current proposals plus the ground-truth boxes, labelled by IoU with the grasps' boxes.
+        torch::Tensor props;
+        {
+          torch::NoGradGuard guard;
+          SrnOutputs detached{srn.scores.detach(), srn.deltas.detach()};
+          props = proposals(c, detached, anchors, i, c.regions).first;
+        }
+        auto regions = torch::cat({props, gt_boxes});
+        auto riou = boxIou(regions, gt_boxes);
+        auto [rbest, rmatch] = riou.max(1);
+        auto rbest_c = rbest.cpu();
+        std::vector<int64_t> rpos, rneg;
+        for (int64_t r = 0; r < regions.size(0); ++r) (rbest_c[r].item<float>() >= opt.rgpn_positive_iou ? rpos : rneg).push_back(r);
+        const size_t nr = size_t(opt.rgpn_rois_per_image);
+        rpos = sample(rpos, nr / 2);
+        rneg = sample(rneg, nr - rpos.size());
+        std::vector<int64_t> chosen = rpos;
+        chosen.insert(chosen.end(), rneg.begin(), rneg.end());
+        auto cidx = torch::tensor(chosen, torch::kLong).to(dev);
+        auto sel = regions.index_select(0, cidx);
+        rois.push_back(torch::cat({torch::full({sel.size(0), 1}, double(i), sel.options()), sel}, 1));
+        roi_lbl.push_back(torch::cat({torch::ones({int64_t(rpos.size())}, torch::kLong), torch::zeros({int64_t(rneg.size())}, torch::kLong)}));
+        std::vector<GraspRect> matched;
+        auto rmatch_c = rmatch.cpu();
+        for (int64_t r : rpos) matched.push_back(gts[size_t(rmatch_c[r].item<int64_t>())]);
+        if (!matched.empty()) {
+          roi_gt_rect.push_back(rectTargets(matched, s));
+          roi_gt_theta.push_back(angleTargets(matched, bins));
+        }
+        for (size_t k = 0; k < chosen.size(); ++k) roi_is_pos.push_back(k < rpos.size() ? 1 : 0);
+        roi_has_mask.push_back(torch::full({int64_t(rpos.size())}, b.has_mask[size_t(i)] ? 1 : 0, torch::kLong));
+      }
+      t.srn = (1 - opt.lambda2) * regLoss(torch::cat(reg_pred), torch::cat(reg_tgt)) +
+              opt.lambda2 * clsLoss(torch::cat(cls_logit), torch::cat(cls_lbl));
+
+      auto all_rois = torch::cat(rois);
+      auto out = net->rgn->rgpn(f, all_rois);
+      auto is_pos = torch::tensor(roi_is_pos, torch::kLong);
+      auto pidx = torch::nonzero(is_pos).flatten().to(dev);
+      auto pos_rois = all_rois.index_select(0, pidx);
+      auto pred_rect = regionGrasp(pos_rois.narrow(1, 1, 4), out.box.index_select(0, pidx).select(1, 1)) / double(s);
+      t.rgpn = regLoss(pred_rect, torch::cat(roi_gt_rect).to(dev)) +
+               opt.lambda3 * clsLoss(out.theta.index_select(0, pidx).select(1, 1), torch::cat(roi_gt_theta).to(dev)) +
+               opt.lambda3 * clsLoss(out.rho, torch::cat(roi_lbl).to(dev));
+      auto with_mask = torch::nonzero(torch::cat(roi_has_mask)).flatten().to(dev);
+      if (with_mask.size(0) > 0) {
+        auto mrois = pos_rois.index_select(0, with_mask);
+        auto target = (roiAlign(b.masks, mrois, 1.0, 2 * c.roi_size, 1) > 0.5).to(torch::kFloat32).squeeze(1);
+        auto pred = out.seg.index_select(0, pidx).index_select(0, with_mask).select(1, 1);
+        t.rgpn = t.rgpn + segLoss(pred, target);
+      }
+    }
+    return t;
+  }
+
+  static DsgdLosses values(const Terms& t) {
+    DsgdLosses l;
+    l.ggpn = t.ggpn.item<double>();
+    l.gen = t.gen.item<double>();
+    l.srn = t.srn.item<double>();
+    l.rgpn = t.rgpn.item<double>();
+    l.rgn = l.srn + l.rgpn;
+    l.pgn = t.pgn.item<double>();
+    return l;
+  }
+};
+
+DsgdTrainer::DsgdTrainer(DsgdModel& model, DsgdTrainOptions options) {
+  if (!(options.learning_rate > 0)) throw std::invalid_argument("dsgd training: learning_rate: expected > 0, got " + std::to_string(options.learning_rate));
+  if (options.srn_anchors_per_image < 2) throw std::invalid_argument("dsgd training: srn_anchors_per_image: expected >= 2");
+  if (options.rgpn_rois_per_image < 2) throw std::invalid_argument("dsgd training: rgpn_rois_per_image: expected >= 2");
+  impl_ = std::make_unique<Impl>(model, options);
+}
+DsgdTrainer::~DsgdTrainer() = default;
+
+DsgdLosses DsgdTrainer::step(const std::vector<DsgdSample>& batch) {
+  auto b = impl_->prepare(batch);
+  impl_->model.impl_->net->train();
+  auto t = impl_->losses(b);
+  // The four networks share no parameters and the GEN's input is built without gradients, so one
+  // backward pass over the sum trains GGPN and GEN independently and PGN / RGN end to end.
+  impl_->adam.zero_grad();
+  (t.ggpn + t.gen + t.srn + t.rgpn + t.pgn).backward();
+  impl_->adam.step();
+  return Impl::values(t);
+}
+
+DsgdLosses DsgdTrainer::evaluate(const std::vector<DsgdSample>& batch) {
+  auto b = impl_->prepare(batch);
+  torch::NoGradGuard guard;
+  impl_->model.impl_->net->eval();
+  return Impl::values(impl_->losses(b));
+}
+
+void DsgdTrainer::setLearningRate(double lr) {
+  for (auto& group : impl_->adam.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+}
+
+// ================================================================ TorchScript helper
+void saveTorchScriptModule(const std::string& path, const std::string& forward_source) {
+  torch::jit::Module m("graspbench_model");
+  try {
+    m.define(forward_source);
+  } catch (const std::exception& e) {  // c10::Error or torch::jit::ErrorReport
+    const std::string what = e.what();
+    throw std::invalid_argument("TorchScript source: " + what.substr(0, what.find('\n')));
+  }
+  try {
+    m.save(path);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": cannot write TorchScript module");
+  }
+}
+
+// ================================================================ registration
+namespace {
+double paramDouble(const DetectorConfig& c, const std::string& key, double fallback) {
+  auto it = c.params.find(key);
+  if (it == c.params.end()) return fallback;
+  try {
+    size_t used = 0;
+    double v = std::stod(it->second, &used);
+    if (used != it->second.size()) throw std::invalid_argument("trailing");
+    return v;
+  } catch (const std::exception&) {
+    throw std::invalid_argument("detector params: " + key + ": expected a number, got '" + it->second + "'");
+  }
+}
+int paramInt(const DetectorConfig& c, const std::string& key, int fallback) {
+  const double v = paramDouble(c, key, fallback);
+  if (v != std::floor(v)) throw std::invalid_argument("detector params: " + key + ": expected an integer, got '" + c.params.at(key) + "'");
+  return int(v);
+}
+void rejectUnknownParams(const DetectorConfig& c, const std::vector<std::string>& known, const std::string& detector) {
+  for (const auto& [k, v] : c.params)
+    if (std::find(known.begin(), known.end(), k) == known.end()) {
+      std::string list;
+      for (const auto& n : known) list += " " + n;
+      throw std::invalid_argument(detector + ": params: unknown key '" + k + "' (known:" + list + ")");
+    }
+}
+}  // namespace
+
+TorchScriptOptions torchScriptOptionsFromParams(const DetectorConfig& c) {
+  rejectUnknownParams(c, {"input", "input_size", "crop_size", "width_scale", "jaw_ratio", "angle_sign", "blur_sigma",
+                          "peak_radius", "min_quality", "max_grasps"},
+                      "torchscript");
+  TorchScriptOptions o;
+  if (auto it = c.params.find("input"); it != c.params.end()) o.input = it->second;
+  o.input_size = paramInt(c, "input_size", o.input_size);
+  if (c.params.count("crop_size")) o.crop_size = paramInt(c, "crop_size", 0);
+  o.width_scale = paramDouble(c, "width_scale", o.width_scale);
+  o.jaw_ratio = paramDouble(c, "jaw_ratio", o.jaw_ratio);
+  o.angle_sign = paramDouble(c, "angle_sign", o.angle_sign);
+  o.blur_sigma = paramDouble(c, "blur_sigma", o.blur_sigma);
+  o.peak_radius = paramInt(c, "peak_radius", o.peak_radius);
+  o.min_quality = paramDouble(c, "min_quality", o.min_quality);
+  o.max_grasps = paramInt(c, "max_grasps", o.max_grasps);
+  o.threads = c.threads;
+  return o;
+}
+
+void registerTorchDetectors() {
+  auto& reg = DetectorRegistry::instance();
+  reg.add("dsgd", "DSGD: DenseNet global/pixel/region grasp networks with confidence-switched selection (model_path = .dsgd file)",
+          [](const DetectorConfig& c) -> std::unique_ptr<Detector> {
+            if (c.model_path.empty()) throw std::invalid_argument("dsgd: model_path: required (a DSGD model file)");
+            rejectUnknownParams(c, {"rgn_threshold", "pgn_threshold", "crop_size", "pgn_candidates", "rgn_candidates"}, "dsgd");
+            DsgdOptions o;
+            o.rgn_threshold = paramDouble(c, "rgn_threshold", o.rgn_threshold);
+            o.pgn_threshold = paramDouble(c, "pgn_threshold", o.pgn_threshold);
+            if (c.params.count("crop_size")) o.crop_size = paramInt(c, "crop_size", 0);
+            o.pgn_candidates = paramInt(c, "pgn_candidates", o.pgn_candidates);
+            o.rgn_candidates = paramInt(c, "rgn_candidates", o.rgn_candidates);
+            o.threads = c.threads;
+            return std::make_unique<DsgdDetector>(DsgdModel::load(c.model_path), o);
+          });
+  reg.add("torchscript", "TorchScript model predicting quality/cos2θ/sin2θ/width maps (GG-CNN, GR-ConvNet exports)",
+          [](const DetectorConfig& c) -> std::unique_ptr<Detector> {
+            if (c.model_path.empty()) throw std::invalid_argument("torchscript: model_path: required (a TorchScript file)");
+            return std::make_unique<TorchScriptDetector>(c.model_path, torchScriptOptionsFromParams(c));
+          });
+}
+
+}  // namespace graspbench

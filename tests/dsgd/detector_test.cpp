@@ -1,0 +1,109 @@
+// The `dsgd` detector on camera-sized images: RGD input, crop mapping, selection and ranking.
+#include <filesystem>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "dsgd/test_util.hpp"
+#include "graspbench/detector/dsgd.hpp"
+#include "graspbench/detector/torch_detectors.hpp"
+
+namespace graspbench {
+namespace {
+
+TEST(DsgdRgd, BlueChannelIsNormalisedDepth) {
+  cv::Mat rgb(4, 4, CV_8UC3, cv::Scalar(10, 20, 30));
+  cv::Mat depth(4, 4, CV_32FC1, cv::Scalar(0.8f));
+  depth.at<float>(0, 0) = 0.6f;   // nearest -> 0
+  depth.at<float>(1, 1) = 0.7f;   // halfway -> 127.5
+  depth.at<float>(2, 2) = 0.0f;   // missing -> 255 (far)
+  const cv::Mat rgd = makeRgdImage(rgb, depth);
+  EXPECT_EQ(rgd.at<cv::Vec3b>(0, 0), cv::Vec3b(10, 20, 0));
+  EXPECT_NEAR(rgd.at<cv::Vec3b>(1, 1)[2], 127.5, 1.0);
+  EXPECT_EQ(rgd.at<cv::Vec3b>(2, 2)[2], 255);
+  EXPECT_EQ(rgd.at<cv::Vec3b>(3, 3), cv::Vec3b(10, 20, 255));
+  EXPECT_THROW(makeRgdImage(rgb, cv::Mat(3, 4, CV_32FC1, cv::Scalar(1))), std::invalid_argument);
+}
+
+TEST(DsgdDetector, MapsGraspsBackToCameraPixels) {
+  auto model = DsgdModel::create(testing_dsgd::tinyConfig(), 4);
+  DsgdOptions options{.threads = 1, .pgn_candidates = 8, .rgn_candidates = 8};
+  // Reference: the centred 480×480 square of a 640×480 image, resized to 64×64, run directly.
+  auto scene = testing_dsgd::blockScene(640, 480, 300, 250, 200, 60, 0.3);
+  const cv::Mat rgd = makeRgdImage(scene.image.rgb, scene.image.depth);
+  cv::Mat net_input;
+  cv::resize(rgd(cv::Rect(80, 0, 480, 480)), net_input, cv::Size(64, 64), 0, 0, cv::INTER_AREA);
+  const DsgdResult direct = model.inferRgd(net_input, options);
+
+  DsgdDetector detector(std::move(model), options);
+  const DsgdResult all = detector.detectAll(scene.image);
+  const double scale = 480.0 / 64.0;
+  ASSERT_EQ(all.pgn.size(), direct.pgn.size());
+  ASSERT_EQ(all.rgn.size(), direct.rgn.size());
+  ASSERT_EQ(all.ggn.size(), 1u);
+  auto check = [&](const GraspRect& a, const GraspRect& n) {
+    // Pixel centre i of the network maps to 80 + (i + 0.5)·scale − 0.5 in the camera image.
+    EXPECT_NEAR(a.x, 80 + (n.x + 0.5) * scale - 0.5, 1e-6);
+    EXPECT_NEAR(a.y, (n.y + 0.5) * scale - 0.5, 1e-6);
+    EXPECT_NEAR(a.width, n.width * scale, 1e-6);
+    EXPECT_NEAR(a.height, n.height * scale, 1e-6);
+    EXPECT_DOUBLE_EQ(a.angle, n.angle);
+    EXPECT_DOUBLE_EQ(a.confidence, n.confidence);
+    EXPECT_EQ(a.branch, n.branch);
+  };
+  check(all.ggn[0], direct.ggn[0]);
+  for (size_t i = 0; i < all.pgn.size(); ++i) check(all.pgn[i], direct.pgn[i]);
+  for (size_t i = 0; i < all.rgn.size(); ++i) check(all.rgn[i], direct.rgn[i]);
+  for (size_t i = 1; i < all.rgn.size(); ++i) EXPECT_GE(all.rgn[i - 1].confidence, all.rgn[i].confidence);
+  for (size_t i = 1; i < all.pgn.size(); ++i) EXPECT_GE(all.pgn[i - 1].confidence, all.pgn[i].confidence);
+  EXPECT_EQ(all.selected_branch,
+            selectDsgdBranch(all.ggn, all.pgn, all.rgn, options.rgn_threshold, options.pgn_threshold));
+
+  // detect(): the selection first, then every other candidate by confidence.
+  const auto ranked = detector.detect(scene.image);
+  ASSERT_EQ(ranked.size(), all.ggn.size() + all.pgn.size() + all.rgn.size());
+  EXPECT_EQ(ranked.front().branch, all.selected_branch);
+  EXPECT_DOUBLE_EQ(ranked.front().x, all.selected.x);
+  for (size_t i = 2; i < ranked.size(); ++i) EXPECT_GE(ranked[i - 1].confidence, ranked[i].confidence);
+}
+
+TEST(DsgdDetector, ThresholdsSwitchBranches) {
+  auto model = DsgdModel::create(testing_dsgd::tinyConfig(), 4);
+  auto scene = testing_dsgd::blockScene(64, 64, 30, 30, 25, 8, 0.0);
+  DsgdDetector always_rgn(DsgdModel::create(testing_dsgd::tinyConfig(), 4), {.rgn_threshold = 0.0, .threads = 1});
+  EXPECT_EQ(always_rgn.detectAll(scene.image).selected_branch, "rgn");
+  DsgdDetector always_pgn(DsgdModel::create(testing_dsgd::tinyConfig(), 4), {.rgn_threshold = 1.0, .pgn_threshold = 0.0, .threads = 1});
+  EXPECT_EQ(always_pgn.detectAll(scene.image).selected_branch, "pgn");
+  DsgdDetector always_ggn(std::move(model), {.rgn_threshold = 1.0, .pgn_threshold = 1.0, .threads = 1});
+  const auto r = always_ggn.detectAll(scene.image);
+  EXPECT_EQ(r.selected_branch, "ggn");
+  EXPECT_EQ(r.selected.branch, "ggn");
+}
+
+TEST(DsgdDetector, RegisteredWithTheRegistry) {
+  registerTorchDetectors();
+  auto& reg = DetectorRegistry::instance();
+  ASSERT_TRUE(reg.contains("dsgd"));
+  ASSERT_TRUE(reg.contains("torchscript"));
+  const std::string path = testing_dsgd::tempPath("registry.dsgd");
+  DsgdModel::create(testing_dsgd::tinyConfig(), 1).save(path);
+  DetectorConfig config;
+  config.model_path = path;
+  config.threads = 1;
+  config.params["pgn_threshold"] = "0.5";
+  auto det = reg.create("dsgd", config);
+  EXPECT_EQ(det->name(), "dsgd");
+  auto scene = testing_dsgd::blockScene(64, 64, 30, 30, 25, 8, 0.0);
+  const auto grasps = det->detect(scene.image);
+  ASSERT_FALSE(grasps.empty());
+  config.params["pgn_threshold"] = "high";
+  EXPECT_THROW(reg.create("dsgd", config), std::invalid_argument);
+  config.params.clear();
+  config.params["colour"] = "red";
+  EXPECT_THROW(reg.create("dsgd", config), std::invalid_argument);
+  EXPECT_THROW(reg.create("dsgd", DetectorConfig{}), std::invalid_argument);  // no model_path
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace graspbench

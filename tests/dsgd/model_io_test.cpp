@@ -1,0 +1,140 @@
+// The model file: save -> load reproduces outputs; damaged or mismatched files give clear errors.
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "dsgd/test_util.hpp"
+#include "graspbench/detector/dsgd.hpp"
+
+namespace graspbench {
+namespace {
+using testing_dsgd::tempPath;
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+void writeFile(const std::string& path, const std::string& data) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(data.data(), std::streamsize(data.size()));
+}
+
+/// Expects load(path) to throw a runtime_error whose message contains the path and `needle`.
+void expectLoadError(const std::string& path, const std::string& needle) {
+  try {
+    DsgdModel::load(path);
+    FAIL() << "loading " << path << " should fail with '" << needle << "'";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find(needle), std::string::npos) << what;
+  }
+}
+
+cv::Mat testRgd(int s) {
+  auto scene = testing_dsgd::blockScene(s, s, s * 0.45, s * 0.55, s * 0.4, s * 0.15, 0.4);
+  return makeRgdImage(scene.image.rgb, scene.image.depth);
+}
+
+void expectSameGrasps(const std::vector<GraspRect>& a, const std::vector<GraspRect>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].x, b[i].x);
+    EXPECT_EQ(a[i].y, b[i].y);
+    EXPECT_EQ(a[i].width, b[i].width);
+    EXPECT_EQ(a[i].height, b[i].height);
+    EXPECT_EQ(a[i].angle, b[i].angle);
+    EXPECT_EQ(a[i].confidence, b[i].confidence);
+  }
+}
+
+class DsgdModelFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    path_ = tempPath("model_io.dsgd");
+    auto model = DsgdModel::create(testing_dsgd::tinyConfig(), 7);
+    // A few training steps move batch-norm statistics and weights away from their initial values.
+    DsgdTrainer trainer(model, {.learning_rate = 0.01, .seed = 3});
+    auto data = testing_dsgd::blockScenes(2, 64, 64, 5);
+    for (int i = 0; i < 3; ++i) trainer.step(data);
+    expected_ = model.inferRgd(testRgd(64), {.pgn_candidates = 5, .rgn_candidates = 5});
+    model.save(path_);
+  }
+  void TearDown() override { std::filesystem::remove(path_); }
+  std::string path_;
+  DsgdResult expected_;
+};
+
+TEST_F(DsgdModelFile, SaveThenLoadGivesIdenticalOutputs) {
+  auto loaded = DsgdModel::load(path_);
+  EXPECT_EQ(loaded.config(), testing_dsgd::tinyConfig());
+  const auto got = loaded.inferRgd(testRgd(64), {.pgn_candidates = 5, .rgn_candidates = 5});
+  expectSameGrasps(got.ggn, expected_.ggn);
+  expectSameGrasps(got.pgn, expected_.pgn);
+  expectSameGrasps(got.rgn, expected_.rgn);
+  EXPECT_EQ(got.selected_branch, expected_.selected_branch);
+  EXPECT_FALSE(expected_.pgn.empty());
+  EXPECT_FALSE(expected_.rgn.empty());
+}
+
+TEST_F(DsgdModelFile, TruncatedFileIsRejected) {
+  const std::string data = readFile(path_);
+  writeFile(path_, data.substr(0, data.size() - 100));
+  expectLoadError(path_, "truncated");
+  writeFile(path_, data.substr(0, 10));
+  expectLoadError(path_, "not a DSGD model file");
+}
+
+TEST_F(DsgdModelFile, CorruptWeightsAreRejected) {
+  std::string data = readFile(path_);
+  data[data.size() - 200] ^= 0x5a;
+  writeFile(path_, data);
+  expectLoadError(path_, "checksum mismatch");
+}
+
+TEST_F(DsgdModelFile, CorruptHeaderIsRejected) {
+  std::string data = readFile(path_);
+  const size_t brace = data.find('{');
+  data[brace + 1] = '#';
+  writeFile(path_, data);
+  expectLoadError(path_, "header: invalid JSON");
+}
+
+TEST_F(DsgdModelFile, WeightsOfAnotherConfigurationAreRejected) {
+  // The other model's weights with this model's configuration in the header (checksum kept valid).
+  auto other_config = testing_dsgd::tinyConfig();
+  other_config.rgn.growth = 6;
+  const std::string other_path = tempPath("model_io_other.dsgd");
+  DsgdModel::create(other_config, 1).save(other_path);
+  const std::string mine = readFile(path_), other = readFile(other_path);
+  std::filesystem::remove(other_path);
+  const size_t mine_eol = mine.find('\n', mine.find('\n') + 1), other_eol = other.find('\n', other.find('\n') + 1);
+  auto mine_header = nlohmann::json::parse(mine.substr(mine.find('\n') + 1, mine_eol - mine.find('\n') - 1));
+  auto header = nlohmann::json::parse(other.substr(other.find('\n') + 1, other_eol - other.find('\n') - 1));
+  header["config"] = mine_header["config"];
+  writeFile(path_, "GRASPBENCH-DSGD\n" + header.dump() + "\n" + other.substr(other_eol + 1));
+  expectLoadError(path_, "expected shape");
+}
+
+TEST_F(DsgdModelFile, UnsupportedVersionAndBadConfigAreRejected) {
+  const std::string data = readFile(path_);
+  const size_t eol = data.find('\n', data.find('\n') + 1);
+  auto header = nlohmann::json::parse(data.substr(data.find('\n') + 1, eol - data.find('\n') - 1));
+  auto bumped = header;
+  bumped["format_version"] = 99;
+  writeFile(path_, "GRASPBENCH-DSGD\n" + bumped.dump() + "\n" + data.substr(eol + 1));
+  expectLoadError(path_, "format_version");
+  auto bad = header;
+  bad["config"]["angle_bins"] = 0;
+  writeFile(path_, "GRASPBENCH-DSGD\n" + bad.dump() + "\n" + data.substr(eol + 1));
+  expectLoadError(path_, "angle_bins");
+}
+
+TEST(DsgdModelFileMissing, NamesThePath) {
+  expectLoadError(tempPath("does_not_exist.dsgd"), "cannot open");
+}
+
+}  // namespace
+}  // namespace graspbench
