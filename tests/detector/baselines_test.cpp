@@ -95,6 +95,15 @@ TEST(Analytic, ClosesAcrossTheNarrowSideOfACentredBox) {
   ASSERT_FALSE(grasps.empty());
   expectAcrossNarrowSide(grasps.front(), b, det.options().margin, 2.0, 2.0);
   for (std::size_t i = 1; i < grasps.size(); ++i) EXPECT_LE(grasps[i].confidence, grasps[i - 1].confidence);
+  // Deterministic: a second run, and a fresh detector, give the same rectangles bit for bit.
+  for (const auto& again : {det.detect(img), AnalyticDetector().detect(img)}) {
+    ASSERT_EQ(again.size(), grasps.size());
+    for (std::size_t i = 0; i < grasps.size(); ++i) {
+      EXPECT_EQ(again[i].x, grasps[i].x);
+      EXPECT_EQ(again[i].angle, grasps[i].angle);
+      EXPECT_EQ(again[i].confidence, grasps[i].confidence);
+    }
+  }
 }
 
 TEST(Analytic, RotatedOffCentreBoxWithRansacPlane) {
