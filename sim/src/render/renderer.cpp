@@ -6,8 +6,8 @@
 
 #include <algorithm>
 #include <array>
-#include <map>
 #include <cmath>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -547,6 +547,8 @@ void Renderer::render(const PinholeCamera& camera, const std::vector<DrawItem>& 
     }
     if (!items[i].world_from_mesh.matrix().allFinite() || !items[i].scale.allFinite())
       throw std::invalid_argument("renderer: items[" + std::to_string(i) + "]: pose or scale not finite");
+    if (items[i].scale.cwiseAbs().minCoeff() == 0.0)
+      throw std::invalid_argument("renderer: items[" + std::to_string(i) + "].scale: expected non-zero on every axis");
   }
 
   m.makeCurrent();
@@ -604,8 +606,8 @@ void Renderer::render(const PinholeCamera& camera, const std::vector<DrawItem>& 
     gl.Uniform1ui(p.instance, item.instance_id);
     if (g.textured) gl.BindTexture(GL_TEXTURE_2D, g.texture);
     // A mirroring transform (negative scale) swaps which side of each triangle faces outwards.
-    const int orientation =
-        options_.cull_back_faces ? g.closed_orientation * (camera_from_mesh.topLeftCorner<3, 3>().determinant() < 0 ? -1 : 1) : 0;
+    const int mirror = camera_from_mesh.topLeftCorner<3, 3>().determinant() < 0 ? -1 : 1;
+    const int orientation = options_.cull_back_faces ? g.closed_orientation * mirror : 0;
     if (orientation != cull_state) {
       if (orientation == 0) {
         gl.Disable(GL_CULL_FACE);

@@ -267,6 +267,7 @@ TEST(Renderer, RejectsBadInput) {
   bad.fx = -1;
   EXPECT_THROW(renderer.render(bad, {}), std::invalid_argument);
   EXPECT_THROW(renderer.render(camera, {{box + 1, at(0, 0, 1)}}), std::invalid_argument);
+  EXPECT_THROW(renderer.render(camera, {{box, at(0, 0, 1), Eigen::Vector3d(1, 0, 1)}}), std::invalid_argument);
   RendererOptions zero;
   zero.width = 0;
   EXPECT_THROW(Renderer{zero}, std::invalid_argument);
