@@ -281,6 +281,10 @@ RobotModel RobotModel::parseUrdf(const std::string& xml, const std::string& sour
       j.child_link = index;
       validateInertial(ctx, out.links.back(), static_cast<bool>(link->inertial), j.type != JointType::Fixed,
                        j.name);
+      // A moving link without colliders drops out of Bullet's simulation islands and its motor is skipped.
+      if (j.type != JointType::Fixed && out.links.back().collisions.empty())
+        ctx.fail("link '" + out.links.back().name + "': has no <collision> but moves (joint '" + j.name +
+                 "' is not fixed); a moving link needs at least one collision shape");
       out.joints.push_back(std::move(j));
     }
     std::vector<urdf::JointSharedPtr> children = link->child_joints;

@@ -294,6 +294,7 @@ TEST(RobotModel, RejectsOtherBadInputWithNamedValues) {
                R"(<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="-0.01" iyz="0" izz="0.01"/></inertial>)"),
        "link 'b': inertia: expected positive definite"},
       {twoLink(kGoodJoint, ""), "link 'b': has no <inertial> but moves (joint 'j'"},
+      {twoLink(kGoodJoint), "link 'b': has no <collision> but moves (joint 'j'"},
       {twoLink(kGoodJoint, inertial,
                R"(<collision><geometry><box size="0.1 0 0.1"/></geometry></collision>)"),
        "link 'b': collision[0]: box size: expected > 0 in every axis, got 0.1 0 0.1"},

@@ -63,9 +63,10 @@ struct Joint {
 /// Validation on load (each failure is a std::runtime_error whose message starts with the file path):
 /// unreadable file; XML that urdfdom rejects (its diagnostics are included); a joint naming a missing
 /// link; more than one root; a non-root link whose `<inertial>` has mass <= 0 or an inertia that is not
-/// positive definite; a link on a movable joint without `<inertial>`; a revolute or prismatic joint with
-/// lower > upper, effort <= 0 or velocity <= 0; a zero joint axis; a non-positive primitive size; a mesh
-/// file that does not exist; continuous, floating or planar joints (unsupported).
+/// positive definite; a link on a movable joint without `<inertial>` or without `<collision>` (the physics
+/// engine needs both); a revolute or prismatic joint with lower > upper, effort <= 0 or velocity <= 0; a
+/// zero joint axis; a non-positive primitive size; a mesh file that does not exist; continuous, floating or
+/// planar joints (unsupported).
 struct RobotModel {
   std::string name;         ///< the `<robot name=...>` attribute
   std::string source_path;  ///< the file (or source name) it was read from
