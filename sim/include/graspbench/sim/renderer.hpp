@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <opencv2/core.hpp>
+#include <string>
 #include <vector>
 
 #include "graspbench/sim/camera.hpp"
@@ -32,12 +33,14 @@ using MeshId = int;
 struct DrawItem {
   MeshId mesh = 0;                                                  ///< from Renderer::addMesh
   Eigen::Isometry3d world_from_mesh = Eigen::Isometry3d::Identity();  ///< pose of the mesh frame in the world
-  Eigen::Vector3d scale = Eigen::Vector3d::Ones();  ///< per-axis scale applied in the mesh frame before the pose
+  /// Per-axis scale applied in the mesh frame before the pose; non-zero, negative values mirror the mesh.
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();
   uint16_t instance_id = 0;  ///< written to Frame::mask where this item is visible (0 = counts as background)
 };
 
 /// Image size and shading. Colour output is Lambert shading of the albedo under one directional light plus
-/// ambient light, clamped to [0, 1]; lighting is two-sided (a surface is lit as seen from the camera).
+/// ambient light, evaluated per vertex and clamped to [0, 1]; lighting is two-sided (a surface is lit from the
+/// side the camera sees).
 struct RendererOptions {
   int width = 640;   ///< image width, pixels; cameras given to render() must have this width
   int height = 480;  ///< image height, pixels
@@ -48,8 +51,8 @@ struct RendererOptions {
   float diffuse = 0.65f;  ///< directional light intensity (unitless, fraction of albedo at normal incidence)
   Eigen::Vector3f background{0.f, 0.f, 0.f};  ///< RGB in [0, 1] where nothing is drawn
   /// Skip triangles that face away from the camera, for meshes where that cannot change the image: addMesh checks
-  /// that the mesh is closed and consistently wound (after welding vertices at equal positions, every edge is used
-  /// once in each direction) and takes the winding's orientation from the sign of its volume. Other meshes are
+  /// that the mesh is closed and consistently wound (after welding vertices closer than a millionth of the mesh's size, every
+  /// edge is used once in each direction) and takes the winding's orientation from the sign of its volume. Other meshes are
   /// always drawn two-sided. On llvmpipe this halves the per-triangle cost of closed meshes.
   bool cull_back_faces = true;
   /// Skip items whose bounding sphere lies wholly outside the camera's view (between near and far, inside the
@@ -57,7 +60,7 @@ struct RendererOptions {
   bool frustum_culling = true;
 };
 
-/// Owns one OSMesa OpenGL context with an off-screen framebuffer (RGB8 colour, R16UI instance id, 32-bit float
+/// Owns one OSMesa OpenGL context with an off-screen framebuffer (RGBA8 colour, R16UI instance id, 32-bit float
 /// depth); each render() is one geometry pass. Not thread-safe: use one Renderer per thread. Several renderers may
 /// exist in one process and on different threads; every call makes its own context current on the calling thread.
 class Renderer {
@@ -69,7 +72,7 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  /// Uploads the mesh to GPU buffers once and returns its id. Throws std::invalid_argument for bad meshes
+  /// Uploads the mesh to OpenGL vertex buffers once and returns its id. Throws std::invalid_argument for bad meshes
   /// (index out of range, index count not a multiple of 3, normals/texcoords count mismatch, bad texture type).
   MeshId addMesh(const RenderMesh& mesh);
 
@@ -78,7 +81,7 @@ class Renderer {
 
   /// Renders the items as seen by `camera` (whose width/height must equal the options'). Depth comes from the
   /// 32-bit depth buffer, linearised with the camera's near/far planes. Throws std::invalid_argument for an
-  /// invalid camera, a size mismatch or an unknown mesh id.
+  /// invalid camera, a size mismatch, an unknown mesh id or a zero scale.
   Frame render(const PinholeCamera& camera, const std::vector<DrawItem>& items);
 
   /// The same, writing into `out` and reusing its image buffers when they already have the right size and type
