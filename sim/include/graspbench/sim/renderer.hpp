@@ -51,9 +51,9 @@ struct RendererOptions {
   float diffuse = 0.65f;  ///< directional light intensity (unitless, fraction of albedo at normal incidence)
   Eigen::Vector3f background{0.f, 0.f, 0.f};  ///< RGB in [0, 1] where nothing is drawn
   /// Skip triangles that face away from the camera, for meshes where that cannot change the image: addMesh checks
-  /// that the mesh is closed and consistently wound (after welding vertices closer than a millionth of the mesh's size, every
-  /// edge is used once in each direction) and takes the winding's orientation from the sign of its volume. Other meshes are
-  /// always drawn two-sided. On llvmpipe this halves the per-triangle cost of closed meshes.
+  /// that the mesh is closed and consistently wound (after welding vertices closer than a millionth of the mesh's
+  /// size, every edge is used once in each direction) and takes the winding's orientation from the sign of its
+  /// volume. Other meshes are always drawn two-sided. On llvmpipe this halves the per-triangle cost of closed meshes.
   bool cull_back_faces = true;
   /// Skip items whose bounding sphere lies wholly outside the camera's view (between near and far, inside the
   /// image borders) before they reach OpenGL. Never changes the images; saves vertex work for off-screen items.
