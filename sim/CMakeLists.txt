@@ -9,7 +9,7 @@ target_include_directories(graspbench_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
                                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(graspbench_render SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(graspbench_render PUBLIC Eigen3::Eigen ${OpenCV_LIBS}
-                                        PRIVATE PkgConfig::OSMESA nlohmann_json::nlohmann_json)
+                                        PUBLIC nlohmann_json::nlohmann_json PRIVATE PkgConfig::OSMESA)
 
 # graspbench_sim: scenes, assets, the Bullet world, the robot, kinematics and grasp execution.
 # Bullet's double-precision build (Debian ships both): contact and FK accuracy at the 1e-6 m level, and

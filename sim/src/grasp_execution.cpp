@@ -1,8 +1,12 @@
 #include "graspbench/sim/grasp_execution.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
+#include <map>
+
+#include <opencv2/imgproc.hpp>
 #include <optional>
 
 namespace graspbench::sim {
@@ -205,13 +209,21 @@ ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& gra
   // ---- Approach: free move to the pre-grasp with the fingers open, then the straight descent.
   double t0 = world.time();
   robot.setFingerOpening(std::clamp(grasp.opening, 0.0, 0.08));
-  if (auto f = ex.moveJoints(pre.q, approach_watch)) return fail(f->reason, f->detail);
-  if (auto f = ex.followPath(descent, o.pregrasp_distance, approach_watch)) return fail(f->reason, f->detail);
+  // A descent that stalls with the fingers on something has collided, not timed out.
+  auto approach_failure = [&](const Failure& f) {
+    if (f.reason == FailureReason::Timeout && world.robotTouches(target, true))
+      return fail(FailureReason::CollisionOnApproach, "the fingers landed on the object");
+    return fail(f.reason, f.detail + " (approach)");
+  };
+  if (auto f = ex.moveJoints(pre.q, approach_watch)) return approach_failure(*f);
+  if (auto f = ex.followPath(descent, o.pregrasp_distance, approach_watch)) return approach_failure(*f);
   report.sim_approach = world.time() - t0;
 
   // ---- Close under the force limit.
   t0 = world.time();
-  robot.closeFingers(o.grip_force, o.close_speed);
+  // The URDF's finger effort is the hardware limit; the option may ask for less, never more.
+  const double finger_effort = robot.model().joints[robot.model().jointIndex(scene.robot.finger_joints[0])].effort;
+  robot.closeFingers(std::min(o.grip_force, finger_effort), o.close_speed);
   if (auto f = ex.wait(o.close_time)) return fail(f->reason, f->detail);
   report.after_close = world.fingerContact(target);
   report.sim_close = world.time() - t0;
@@ -231,7 +243,8 @@ ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& gra
       return std::nullopt;
     };
   };
-  if (auto f = ex.followPath(lift, o.lift_height, contact_watch(FailureReason::SlippedDuringHold))) return fail(f->reason, f->detail);
+  if (auto f = ex.followPath(lift, o.lift_height, contact_watch(FailureReason::SlippedDuringHold)))
+    return fail(f->reason, f->detail + " (lift)");
   const double table_top = scene.table.topZ();
   report.lifted = world.objectBottomZ(target) > table_top + o.clearance && !world.onTable(target);
   if (!report.lifted) return fail(FailureReason::SlippedDuringHold, "the object did not leave the table");
@@ -262,53 +275,170 @@ ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& gra
   return report;
 }
 
+namespace {
+
+/// A solid stretch of a line through the object: from `lo` to `hi` along the line, with |cos| between the
+/// boundary normal and the line at each end (1 = the surface faces the jaw squarely).
+struct Chord {
+  double lo, hi, cos_lo, cos_hi;
+};
+
+/// Cross-section of the object's convex collision pieces at height z: one convex polygon per piece that the
+/// plane cuts (the section of a convex polytope is the hull of where its point pairs straddle the plane).
+std::vector<std::vector<Eigen::Vector2d>> sectionPolygons(const std::vector<std::vector<Eigen::Vector3d>>& pieces, double z) {
+  std::vector<std::vector<Eigen::Vector2d>> polygons;
+  for (const auto& piece : pieces) {
+    std::vector<cv::Point2d> cut;
+    for (size_t i = 0; i < piece.size(); ++i)
+      for (size_t j = i + 1; j < piece.size(); ++j) {
+        const double a = piece[i].z() - z, b = piece[j].z() - z;
+        if (a * b >= 0) continue;
+        const Eigen::Vector3d p = piece[i] + (a / (a - b)) * (piece[j] - piece[i]);
+        cut.emplace_back(p.x(), p.y());
+      }
+    if (cut.size() < 3) continue;
+    std::vector<cv::Point2f> cutf(cut.begin(), cut.end()), hull;
+    cv::convexHull(cutf, hull, false, true);  // counter-clockwise
+    if (hull.size() < 3) continue;
+    std::vector<Eigen::Vector2d> polygon;
+    for (const auto& p : hull) polygon.emplace_back(p.x, p.y);
+    polygons.push_back(std::move(polygon));
+  }
+  return polygons;
+}
+
+/// Solid chords of the line origin + t·d through the union of convex polygons, sorted, overlaps merged.
+std::vector<Chord> lineChords(const std::vector<std::vector<Eigen::Vector2d>>& polygons, const Eigen::Vector2d& origin,
+                              const Eigen::Vector2d& d) {
+  std::vector<Chord> chords;
+  for (const auto& poly : polygons) {
+    // Cyrus-Beck clipping against each edge's half-plane.
+    double lo = -1e9, hi = 1e9, cos_lo = 0, cos_hi = 0;
+    double area = 0;
+    for (size_t k = 0; k < poly.size(); ++k) area += poly[k].x() * poly[(k + 1) % poly.size()].y() - poly[(k + 1) % poly.size()].x() * poly[k].y();
+    const double orient = area >= 0 ? 1.0 : -1.0;
+    bool empty = false;
+    for (size_t k = 0; k < poly.size() && !empty; ++k) {
+      const Eigen::Vector2d e = poly[(k + 1) % poly.size()] - poly[k];
+      if (e.norm() < 1e-12) continue;
+      const Eigen::Vector2d outward = orient * Eigen::Vector2d(e.y(), -e.x()).normalized();
+      const double num = outward.dot(poly[k] - origin), den = outward.dot(d);
+      if (std::abs(den) < 1e-12) {
+        if (num < 0) empty = true;
+        continue;
+      }
+      const double t = num / den;
+      if (den > 0 && t < hi) {
+        hi = t;
+        cos_hi = std::abs(den);
+      } else if (den < 0 && t > lo) {
+        lo = t;
+        cos_lo = std::abs(den);
+      }
+    }
+    if (!empty && lo < hi) chords.push_back({lo, hi, cos_lo, cos_hi});
+  }
+  std::sort(chords.begin(), chords.end(), [](const Chord& a, const Chord& b) { return a.lo < b.lo; });
+  std::vector<Chord> merged;
+  for (const Chord& c : chords) {
+    if (!merged.empty() && c.lo <= merged.back().hi + 1e-6) {
+      if (c.hi > merged.back().hi) {
+        merged.back().hi = c.hi;
+        merged.back().cos_hi = c.cos_hi;
+      }
+    } else {
+      merged.push_back(c);
+    }
+  }
+  return merged;
+}
+
+}  // namespace
+
 bool geometricGrasp(const TrialWorld& world, int target, GraspPose& out, double margin) {
   const ObjectAsset& asset = world.objectAsset(target);
   const Eigen::Isometry3d pose = world.objectPose(target);
-  std::vector<Eigen::Vector3d> points;
-  points.reserve(asset.mesh.vertices.size());
-  for (const auto& v : asset.mesh.vertices) points.push_back(pose * v);
-  double top = -1e9, bottom = 1e9;
-  for (const auto& p : points) {
-    top = std::max(top, p.z());
-    bottom = std::min(bottom, p.z());
+  // The grasp is planned on the collision geometry: it is what the fingers will actually meet.
+  std::vector<std::vector<Eigen::Vector3d>> pieces;
+  double top = -1e9;
+  for (const auto& piece : asset.collision_pieces) {
+    std::vector<Eigen::Vector3d> world_piece;
+    for (const auto& v : piece) {
+      world_piece.push_back(pose * v);
+      top = std::max(top, world_piece.back().z());
+    }
+    pieces.push_back(std::move(world_piece));
   }
-  // The pads are 20 mm tall: keep their lower edge clear of the table and their centre 15 mm under the top,
-  // but no lower than the object's middle for tall objects (the hand must not hit the object's top face).
+  const Eigen::Vector2d com = pose.translation().head<2>();
   const double table_top = world.scene().table.topZ();
-  const double z = std::max({table_top + 0.015, top - 0.035, 0.5 * (top + bottom) - 0.0});
-  const double grasp_z = std::min(z, top - 0.01);
-  std::vector<Eigen::Vector2d> slice;
-  for (const auto& p : points)
-    if (std::abs(p.z() - grasp_z) < 0.012) slice.emplace_back(p.x(), p.y());
-  if (slice.size() < 3) {  // coarse meshes: use the whole silhouette
-    slice.clear();
-    for (const auto& p : points) slice.emplace_back(p.x(), p.y());
-  }
-  double best_width = 1e9, best_angle = 0;
-  Eigen::Vector2d best_centre = Eigen::Vector2d::Zero();
-  for (int deg = 0; deg < 180; ++deg) {
-    const double a = deg * M_PI / 180.0;
-    const Eigen::Vector2d d(std::cos(a), std::sin(a)), n(-std::sin(a), std::cos(a));
-    double lo = 1e9, hi = -1e9, lo_n = 1e9, hi_n = -1e9;
-    for (const auto& p : slice) {
-      lo = std::min(lo, p.dot(d));
-      hi = std::max(hi, p.dot(d));
-      lo_n = std::min(lo_n, p.dot(n));
-      hi_n = std::max(hi_n, p.dot(n));
+  constexpr double kStroke = 0.08;
+  constexpr double kPadThickness = 0.008;
+  constexpr double kPadHalfHeight = 0.010;  // pads reach 10 mm below the TCP
+  constexpr double kPadHalfWidth = 0.009;   // and 10 mm either side of the closing line
+  constexpr double kMinMargin = 0.008;      // opening beyond the object's width, m, when the stroke allows no more
+  const double cos_cone = std::cos(20.0 * M_PI / 180.0);
+  // Heights the hand can use: the pads' lower edge clear of the table, the hand's underside (45 mm over the
+  // TCP, with 5 mm to spare) clear of the object's top. High grasps first.
+  const double z_low = std::max(table_top + 0.014, top - 0.045);
+  const double z_high = std::max(z_low, top - 0.012);
+  std::vector<double> heights;
+  for (double z = z_high; z >= z_low - 1e-9; z -= 0.008) heights.push_back(z);
+
+  struct Candidate {
+    double score, z, angle, opening;
+    Eigen::Vector2d centre, d, n;
+  };
+  std::vector<Candidate> candidates;
+  std::map<long, std::vector<std::vector<Eigen::Vector2d>>> sections;  // by height in 0.1 mm
+  auto sectionAt = [&](double z) -> const std::vector<std::vector<Eigen::Vector2d>>& {
+    const long key = std::lround(z * 1e4);
+    auto it = sections.find(key);
+    if (it == sections.end()) it = sections.emplace(key, sectionPolygons(pieces, key * 1e-4)).first;
+    return it->second;
+  };
+  for (double z : heights) {
+    const auto& section = sectionAt(z);
+    if (section.empty()) continue;
+    for (int deg = 0; deg < 180; deg += 3) {
+      const double a = deg * M_PI / 180.0;
+      const Eigen::Vector2d d(std::cos(a), std::sin(a)), n(-std::sin(a), std::cos(a));
+      for (double s = -0.15; s <= 0.15; s += 0.004) {
+        const Eigen::Vector2d origin = com + s * n;
+        for (const Chord& c : lineChords(section, origin, d)) {
+          const double width = c.hi - c.lo;
+          if (width + kMinMargin > kStroke || width < 0.005) continue;
+          // Antipodal: both contact normals within the friction cone's half-angle (~20°) of the closing line.
+          if (c.cos_lo < cos_cone || c.cos_hi < cos_cone) continue;
+          const Eigen::Vector2d centre = origin + 0.5 * (c.lo + c.hi) * d;
+          // Near the centre of mass (less torque on the grip), high on the object, and not too thin.
+          const double score = (centre - com).norm() + 0.3 * (z_high - z) + 0.5 * std::max(0.0, 0.025 - width);
+          candidates.push_back({score, z, a, std::min(kStroke, width + margin), centre, d, n});
+        }
+      }
     }
-    if (hi - lo < best_width) {
-      best_width = hi - lo;
-      best_angle = a;
-      best_centre = 0.5 * (lo + hi) * d + 0.5 * (lo_n + hi_n) * n;
-    }
   }
-  if (best_width + margin > 0.08) return false;
-  out.position = Eigen::Vector3d(best_centre.x(), best_centre.y(), grasp_z);
-  out.approach = Eigen::Vector3d(0, 0, -1);
-  out.yaw = best_angle;
-  out.opening = std::min(0.08, best_width + margin);
-  return true;
+  std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) { return x.score < y.score; });
+
+  // The pads sweep down from above: no solid between the pads' lower edge and the object's top may lie
+  // under a pad (between its inner and outer face) anywhere across the pad's width.
+  for (const Candidate& c : candidates) {
+    const double inner = 0.5 * c.opening - 0.0005, outer = 0.5 * c.opening + kPadThickness + 0.002;
+    bool clear = true;
+    for (double z = c.z - kPadHalfHeight; z < top && clear; z += 0.004)
+      for (double s : {-kPadHalfWidth, 0.0, kPadHalfWidth}) {
+        for (const Chord& ch : lineChords(sectionAt(z), c.centre + s * c.n, c.d))
+          // A chord overlapping either pad's slab [inner, outer] (on both sides of the centre) blocks it.
+          if ((ch.hi > inner && ch.lo < outer) || (ch.lo < -inner && ch.hi > -outer)) clear = false;
+        if (!clear) break;
+      }
+    if (!clear) continue;
+    out.position = Eigen::Vector3d(c.centre.x(), c.centre.y(), c.z);
+    out.approach = Eigen::Vector3d(0, 0, -1);
+    out.yaw = c.angle;
+    out.opening = c.opening;
+    return true;
+  }
+  return false;
 }
 
 }  // namespace graspbench::sim

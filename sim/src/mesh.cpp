@@ -62,8 +62,8 @@ TriangleMesh loadMesh(const std::string& path, double scale) {
       aiColor3D diffuse;
       aiString material_name;
       material->Get(AI_MATKEY_NAME, material_name);
-      // assimp invents a grey default material for files without one; that is not the file's colour.
-      const bool invented = std::string(material_name.C_Str()) == AI_DEFAULT_MATERIAL_NAME;
+      // assimp invents a default material for files without one (unnamed for PLY); that is not the file's colour.
+      const bool invented = material_name.length == 0 || std::string(material_name.C_Str()) == AI_DEFAULT_MATERIAL_NAME;
       if (!invented && !mesh.material_color && material->Get(AI_MATKEY_COLOR_DIFFUSE, diffuse) == AI_SUCCESS)
         mesh.material_color = Eigen::Vector3d(diffuse.r, diffuse.g, diffuse.b);
       aiString texture;

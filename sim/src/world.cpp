@@ -51,9 +51,9 @@ std::unique_ptr<btCollisionShape> geometryShape(const Geometry& g) {
     case Geometry::Type::Mesh: {
       TriangleMesh mesh = loadMesh(g.mesh_path, 1.0);
       auto hull = std::make_unique<btConvexHullShape>();
+      hull->setMargin(0.001);
       for (const auto& v : convexHull(mesh)) hull->addPoint(toBt(Eigen::Vector3d(v.cwiseProduct(g.mesh_scale))), false);
       hull->recalcLocalAabb();
-      hull->setMargin(0.001f);
       return hull;
     }
   }
@@ -364,9 +364,9 @@ int TrialWorld::addObject(int asset_index, const Eigen::Isometry3d& world_from_o
   const Eigen::Isometry3d body_from_object = object_from_body.inverse();
   for (const auto& piece : asset.collision_pieces) {
     auto hull = std::make_unique<btConvexHullShape>();
+    hull->setMargin(btScalar(0.001));  // before the AABB is cached: Bullet's default 4 cm would inflate it
     for (const auto& v : piece) hull->addPoint(toBt(Eigen::Vector3d(body_from_object * v)), false);
     hull->recalcLocalAabb();
-    hull->setMargin(btScalar(0.001));
     compound->addChildShape(btTransform::getIdentity(), hull.get());
     bt_->shapes.push_back(std::move(hull));
   }
@@ -434,9 +434,11 @@ Eigen::Isometry3d TrialWorld::objectPose(int i) const {
 Eigen::Vector3d TrialWorld::objectLinearVelocity(int i) const { return toEigen(objects_.at(i).body->getLinearVelocity()); }
 
 double TrialWorld::objectBottomZ(int i) const {
-  btVector3 lo, hi;
-  objects_.at(i).body->getAabb(lo, hi);
-  return lo.z();
+  const Eigen::Isometry3d pose = objectPose(i);
+  double bottom = 1e9;
+  for (const auto& piece : objectAsset(i).collision_pieces)
+    for (const auto& v : piece) bottom = std::min(bottom, (pose * v).z());
+  return bottom;
 }
 
 void TrialWorld::step(int n) {

@@ -44,7 +44,7 @@ struct ExecutionOptions {
   double joint_speed = 1.0;          ///< rad/s, peak joint speed of free moves
   double cartesian_speed = 0.10;     ///< m/s, descent and lift
   double waypoint_spacing = 0.01;    ///< m between IK waypoints of straight-line moves
-  double grip_force = 70.0;          ///< N per finger, force limit while closing and holding
+  double grip_force = 70.0;          ///< N per finger while closing and holding (capped at the URDF's finger effort)
   double close_speed = 0.05;         ///< m/s per finger while closing
   double close_time = 1.0;           ///< s allowed for the fingers to close and settle
   double contact_force_threshold = 1.0;  ///< N, per finger, for "force contact"
@@ -54,7 +54,7 @@ struct ExecutionOptions {
   double contact_loss_grace = 0.1;   ///< s contact may drop (solver chatter) before it counts as lost
   double shove_tolerance = 0.02;     ///< m the object may be pushed before closing without failing the approach
   double removal_margin = 0.10;      ///< m beyond the workspace's +y boundary where the object is carried
-  double settle_time = 0.5;          ///< s allowed for the arm to converge on a waypoint
+  double settle_time = 1.0;          ///< s allowed for the arm to converge on a waypoint
   double tracking_tolerance = 0.02;  ///< rad, joint error at which a free move counts as arrived
   IkOptions ik;                      ///< for every waypoint
 };
@@ -80,5 +80,6 @@ ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& gra
 /// closing across the narrowest horizontal extent of the object's slice at that height, opening = width + margin.
 /// Returns false when no slice fits the stroke.
 bool geometricGrasp(const TrialWorld& world, int target, GraspPose& out, double margin = 0.02);
+/// (The margin shrinks to 8 mm where the stroke allows no more; contacts must be antipodal within 20°.)
 
 }  // namespace graspbench::sim

@@ -46,7 +46,7 @@ ConvexPiece convexHull(const TriangleMesh& mesh);
 /// Options for approximate convex decomposition with HACD.
 struct DecompositionOptions {
   int min_clusters = 2;          ///< HACD stops merging below this many pieces
-  double concavity = 0.002;      ///< allowed concavity per piece, as a fraction of the mesh's bounding-box diagonal
+  double concavity = 0.01;       ///< allowed concavity per piece, fraction of the mesh's size (looser: fewer pieces, faster contacts)
   int max_vertices_per_hull = 64;
 };
 /// Convex pieces covering the mesh (HACD from Bullet's extras). Falls back to the single hull when HACD
