@@ -22,7 +22,7 @@ constexpr double kPi = 3.14159265358979323846;
 Eigen::Isometry3d poseFromYaml(YamlReader& r, const YAML::Node& parent, const std::string& path, const std::string& key) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   YAML::Node node = r.map(parent, path, key, false);
-  if (!node) return pose;
+  if (!node.IsMap()) return pose;
   const std::string full = YamlReader::join(path, key);
   r.checkKeys(node, full, {"position", "rpy"});
   const Eigen::Vector3d p = r.vector<3>(node, full, "position", Eigen::Vector3d::Zero());
@@ -71,14 +71,14 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
   s.name = r.scalar<std::string>(root, "", "name", false, "a string").value_or(fs::path(path).stem().string());
   if (auto seed = r.scalar<unsigned long long>(root, "", "seed", false, "a non-negative integer")) s.seed = *seed;
 
-  if (YAML::Node n = r.map(root, "", "physics", false)) {
+  if (YAML::Node n = r.map(root, "", "physics", false); n.IsMap()) {
     r.checkKeys(n, "physics", {"timestep", "solver_iterations", "gravity"});
     s.physics.timestep = r.number(n, "physics", "timestep", s.physics.timestep, false, 0.0, true, 0.02);
     s.physics.solver_iterations = r.integer(n, "physics", "solver_iterations", s.physics.solver_iterations, false, 1, 10000);
     s.physics.gravity = r.vector<3>(n, "physics", "gravity", s.physics.gravity);
   }
 
-  if (YAML::Node n = r.map(root, "", "robot", true)) {
+  if (YAML::Node n = r.map(root, "", "robot", true); n.IsMap()) {
     r.checkKeys(n, "robot", {"urdf", "base_pose", "home", "arm_base_link", "tcp_link", "finger_joints"});
     if (auto urdf = r.scalar<std::string>(n, "robot", "urdf", true, "a URDF file path")) {
       s.robot.urdf = fs::absolute(base / *urdf).lexically_normal().string();
@@ -97,7 +97,7 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
     }
   }
 
-  if (YAML::Node n = r.map(root, "", "table", false)) {
+  if (YAML::Node n = r.map(root, "", "table", false); n.IsMap()) {
     r.checkKeys(n, "table", {"size", "position", "friction", "color"});
     s.table.size = r.vector<3>(n, "table", "size", s.table.size);
     if (s.table.size.minCoeff() <= 0) r.error("table.size", n["size"], "expected positive extents");
@@ -106,7 +106,7 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
     s.table.color = r.vector<3>(n, "table", "color", s.table.color);
   }
 
-  if (YAML::Node n = r.map(root, "", "workspace", false)) {
+  if (YAML::Node n = r.map(root, "", "workspace", false); n.IsMap()) {
     r.checkKeys(n, "workspace", {"min", "max"});
     s.workspace.min = r.vector<3>(n, "workspace", "min", s.workspace.min, true);
     s.workspace.max = r.vector<3>(n, "workspace", "max", s.workspace.max, true);
@@ -114,7 +114,7 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
       r.error("workspace", n, "expected min < max on every axis");
   }
 
-  if (YAML::Node n = r.map(root, "", "camera", false)) {
+  if (YAML::Node n = r.map(root, "", "camera", false); n.IsMap()) {
     r.checkKeys(n, "camera", {"width", "height", "fx", "fy", "cx", "cy", "near", "far", "position", "look_at", "up", "noise"});
     PinholeCamera& c = s.camera;
     c.width = r.integer(n, "camera", "width", c.width, false, -1000000, 1000000);
@@ -134,9 +134,11 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
     try {
       c.validate();
     } catch (const std::invalid_argument& e) {
-      r.error("camera", n, e.what());
+      std::string what = e.what();
+      if (what.rfind("camera: ", 0) == 0) what = what.substr(8);  // the key path already says "camera"
+      r.error("camera", n, what);
     }
-    if (YAML::Node noise = r.map(n, "camera", "noise", false)) {
+    if (YAML::Node noise = r.map(n, "camera", "noise", false); noise.IsMap()) {
       r.checkKeys(noise, "camera.noise", {"enabled", "axial_base", "axial_quadratic", "axial_z0", "lateral_sigma_px",
                                           "disparity_step_px", "baseline", "discontinuity_relative_jump",
                                           "discontinuity_dilation_px", "discontinuity_drop_probability",
@@ -165,7 +167,7 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
     }
   }
 
-  if (YAML::Node n = r.map(root, "", "objects", true)) {
+  if (YAML::Node n = r.map(root, "", "objects", true); n.IsMap()) {
     r.checkKeys(n, "objects", {"pool", "count"});
     YAML::Node pool = n["pool"];
     if (!pool) r.error("objects.pool", n, "missing required key (expected a list of object files, folders or globs)");
@@ -199,10 +201,10 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
     }
   }
 
-  if (YAML::Node n = r.map(root, "", "placement", false)) {
+  if (YAML::Node n = r.map(root, "", "placement", false); n.IsMap()) {
     r.checkKeys(n, "placement", {"region", "yaw", "drop_height", "settle_time", "min_separation"});
     PlacementSettings& p = s.placement;
-    if (YAML::Node region = r.map(n, "placement", "region", false)) {
+    if (YAML::Node region = r.map(n, "placement", "region", false); region.IsMap()) {
       r.checkKeys(region, "placement.region", {"min", "max"});
       p.region_min = r.vector<2>(region, "placement.region", "min", p.region_min, true);
       p.region_max = r.vector<2>(region, "placement.region", "max", p.region_max, true);

@@ -1,0 +1,134 @@
+// Scene and object files: the shipped scenes are valid, and every kind of bad input is reported with the
+// file, the key and what was expected.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "graspbench/sim/scene.hpp"
+
+using namespace graspbench::sim;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kSource = GRASPBENCH_SOURCE_DIR;
+
+/// A scratch folder with a scene that refers to the shipped robot and to objects written next to it.
+class BadInput : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) / ("graspbench_scene_test_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    fs::copy_file(kSource + "/tests/data/objects/cube_50mm.obj", dir_ / "cube.obj");
+  }
+  void write(const std::string& name, const std::string& text) { std::ofstream(dir_ / name) << text; }
+  std::string sceneWith(const std::string& object_yaml, const std::string& extra = "") {
+    write("object.yaml", object_yaml);
+    write("scene.yaml", "robot:\n  urdf: " + kSource + "/assets/robots/arm7/arm7.urdf\nobjects:\n  pool: [object.yaml]\n" + extra);
+    return (dir_ / "scene.yaml").string();
+  }
+  static std::string all(const std::vector<Diagnostic>& d) {
+    std::string out;
+    for (const auto& x : d) out += x.str() + "\n";
+    return out;
+  }
+  fs::path dir_;
+};
+
+const std::string kGoodObject = "mesh: cube.obj\nmass: 0.5\n";
+
+}  // namespace
+
+TEST(Scene, EveryShippedSceneIsValid) {
+  int count = 0;
+  for (const auto& e : fs::directory_iterator(kSource + "/scenes")) {
+    if (e.path().extension() != ".yaml") continue;
+    ++count;
+    EXPECT_TRUE(Scene::validate(e.path().string()).empty()) << e.path();
+  }
+  EXPECT_GE(count, 2);
+}
+
+TEST(Scene, DefaultSceneUsesTheHeldOutObjectsAndAKinectCamera) {
+  const Scene scene = Scene::load(kSource + "/scenes/default.yaml");
+  ASSERT_FALSE(scene.objects.empty());
+  for (const auto& file : scene.object_files) EXPECT_NE(file.find("/objects/test/"), std::string::npos) << file;
+  EXPECT_EQ(scene.camera.width, 640);
+  EXPECT_EQ(scene.camera.height, 480);
+  EXPECT_NEAR(scene.camera.fx, 570.3, 1e-9);
+  EXPECT_NEAR(scene.table.topZ(), 0.4, 1e-12);
+  // The camera looks straight down at the table centre.
+  const Eigen::Vector3d optical_axis = scene.camera.world_from_camera.linear().col(2);
+  EXPECT_NEAR(optical_axis.z(), -1.0, 1e-9);
+}
+
+TEST_F(BadInput, ValidSceneHasNoDiagnostics) { EXPECT_EQ(all(Scene::validate(sceneWith(kGoodObject))), ""); }
+
+TEST_F(BadInput, MissingMeshFileNamesTheFile) {
+  const auto d = Scene::validate(sceneWith("mesh: nowhere.obj\nmass: 0.5\n"));
+  ASSERT_FALSE(d.empty());
+  EXPECT_NE(all(d).find("object.yaml"), std::string::npos) << all(d);
+  EXPECT_NE(all(d).find("mesh file not found"), std::string::npos) << all(d);
+  EXPECT_NE(all(d).find("nowhere.obj"), std::string::npos) << all(d);
+}
+
+TEST_F(BadInput, MalformedYamlGivesTheLine) {
+  write("scene.yaml", "robot:\n  urdf: x.urdf\nobjects: [unclosed\n");
+  const auto d = Scene::validate((dir_ / "scene.yaml").string());
+  ASSERT_EQ(d.size(), 1u) << all(d);
+  EXPECT_NE(d[0].message.find("malformed YAML"), std::string::npos);
+  EXPECT_GE(d[0].line, 3);
+}
+
+TEST_F(BadInput, UnknownKeyIsAnErrorWithItsPath) {
+  const auto d = Scene::validate(sceneWith(kGoodObject, "camera:\n  fxx: 500\n"));
+  ASSERT_EQ(d.size(), 1u) << all(d);
+  EXPECT_EQ(d[0].key, "camera.fxx");
+  EXPECT_EQ(d[0].line, 6);
+  EXPECT_NE(d[0].message.find("unknown key"), std::string::npos);
+}
+
+TEST_F(BadInput, NegativeMassSaysWhatWasExpected) {
+  const auto d = Scene::validate(sceneWith("mesh: cube.obj\nmass: -1\n"));
+  ASSERT_FALSE(d.empty());
+  EXPECT_EQ(d[0].key, "mass");
+  EXPECT_NE(d[0].str().find("object.yaml:2: mass: expected > 0, got -1"), std::string::npos) << all(d);
+}
+
+TEST_F(BadInput, NanVertexIsRejected) {
+  write("cube.obj", "v 0 0 0\nv 1 0 0\nv 0 nan 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n");
+  const auto d = Scene::validate(sceneWith(kGoodObject));
+  ASSERT_FALSE(d.empty());
+  EXPECT_NE(all(d).find("cube.obj"), std::string::npos) << all(d);
+  EXPECT_NE(all(d).find("not finite"), std::string::npos) << all(d);
+}
+
+TEST_F(BadInput, ZeroVolumeMeshIsRejected) {
+  write("cube.obj", "v 0 0 0\nv 0.1 0 0\nv 0.1 0.1 0\nv 0 0.1 0\nf 1 2 3\nf 1 3 4\n");
+  const auto d = Scene::validate(sceneWith(kGoodObject));
+  ASSERT_FALSE(d.empty());
+  EXPECT_NE(all(d).find("encloses no volume"), std::string::npos) << all(d);
+}
+
+TEST_F(BadInput, UrdfJointWithMissingParentIsReported) {
+  sceneWith(kGoodObject);
+  write("scene.yaml", "robot:\n  urdf: " + kSource + "/tests/data/urdf/missing_parent.urdf\nobjects:\n  pool: [object.yaml]\n");
+  const auto d = Scene::validate((dir_ / "scene.yaml").string());
+  ASSERT_FALSE(d.empty());
+  EXPECT_NE(all(d).find("missing_parent.urdf"), std::string::npos) << all(d);
+}
+
+TEST_F(BadInput, BadCameraIsRejectedAtLoad) {
+  const auto d = Scene::validate(sceneWith(kGoodObject, "camera:\n  fx: -5\n  cx: 900\n"));
+  ASSERT_FALSE(d.empty());
+  EXPECT_EQ(d[0].key, "camera");
+  EXPECT_NE(d[0].message.find("fx"), std::string::npos) << all(d);
+  EXPECT_THROW(Scene::load((dir_ / "scene.yaml").string()), InputError);
+}
+
+TEST_F(BadInput, EveryProblemIsReportedNotOnlyTheFirst) {
+  const auto d = Scene::validate(sceneWith(kGoodObject, "physics:\n  timestep: 0\n  solver_iterations: -3\nplacement:\n  settle: 1\n"));
+  EXPECT_EQ(d.size(), 3u) << all(d);
+}
