@@ -271,52 +271,84 @@ torch::Tensor boxIou(const torch::Tensor& a, const torch::Tensor& b) {
   return inter / uni.clamp_min(1e-9);
 }
 
-torch::Tensor nms(const torch::Tensor& boxes, const torch::Tensor& scores, double iou_threshold) {
-  const auto order = std::get<1>(scores.sort(0, true));
-  const auto sorted = boxes.index_select(0, order).contiguous();
-  const auto iou = boxIou(sorted, sorted).cpu().contiguous();
+torch::Tensor nms(const torch::Tensor& boxes, const torch::Tensor& scores, double iou_threshold, int64_t max_keep) {
+  // Greedy, on CPU accessors: each candidate is compared only with the boxes kept so far, and the loop
+  // stops after max_keep (a full IoU matrix of 1000 proposals costs far more than the selection).
+  const auto order = std::get<1>(scores.sort(0, true)).cpu();
+  const auto sorted = boxes.index_select(0, order.to(boxes.device())).to(torch::kCPU, torch::kFloat32).contiguous();
   const int64_t n = sorted.size(0);
-  auto acc = iou.accessor<float, 2>();
-  std::vector<char> removed(size_t(n), 0);
+  const float* b = sorted.data_ptr<float>();
+  const auto* ord = order.data_ptr<int64_t>();
   std::vector<int64_t> keep;
-  for (int64_t i = 0; i < n; ++i) {
-    if (removed[size_t(i)]) continue;
-    keep.push_back(i);
-    for (int64_t j = i + 1; j < n; ++j)
-      if (acc[i][j] > iou_threshold) removed[size_t(j)] = 1;
+  for (int64_t i = 0; i < n && (max_keep <= 0 || int64_t(keep.size()) < max_keep); ++i) {
+    const float* bi = b + 4 * i;
+    const float area_i = std::max(0.0f, bi[2] - bi[0]) * std::max(0.0f, bi[3] - bi[1]);
+    bool suppressed = false;
+    for (int64_t kept : keep) {
+      const float* bk = b + 4 * kept;
+      const float iw = std::min(bi[2], bk[2]) - std::max(bi[0], bk[0]);
+      const float ih = std::min(bi[3], bk[3]) - std::max(bi[1], bk[1]);
+      if (iw <= 0 || ih <= 0) continue;
+      const float inter = iw * ih;
+      const float area_k = (bk[2] - bk[0]) * (bk[3] - bk[1]);
+      if (inter / std::max(area_i + area_k - inter, 1e-9f) > iou_threshold) {
+        suppressed = true;
+        break;
+      }
+    }
+    if (!suppressed) keep.push_back(i);
   }
-  auto kept = torch::tensor(keep, torch::kLong).to(order.device());
-  return order.index_select(0, kept);
+  std::vector<int64_t> idx;
+  idx.reserve(keep.size());
+  for (int64_t i : keep) idx.push_back(ord[i]);
+  return torch::tensor(idx, torch::kLong).to(boxes.device());
 }
 
+namespace {
+/// Bilinear ROI Align weights along one axis: [K, out, size] = the mean over `sampling` samples per
+/// cell of each sample's two interpolation weights (pixels outside the map contribute zero).
+torch::Tensor axisWeights(const torch::Tensor& start, const torch::Tensor& length, int64_t size, int out, int sampling) {
+  const int n = out * sampling;
+  const auto t = (torch::arange(n, start.options()) + 0.5) / double(n);
+  // Sample positions in continuous coordinates (pixel centres at i + 0.5), shifted to centre-at-i.
+  const auto pos = start.unsqueeze(1) + t.unsqueeze(0) * length.unsqueeze(1) - 0.5;  // [K, n]
+  const auto lo = pos.floor();
+  const auto w_hi = (pos - lo).unsqueeze(2), w_lo = 1.0 - w_hi;
+  const auto grid = torch::arange(size, start.options()).view({1, 1, size});
+  const auto l = lo.unsqueeze(2);
+  auto w = w_lo * (grid == l).to(start.scalar_type()) + w_hi * (grid == l + 1).to(start.scalar_type());  // [K, n, size]
+  return w.view({start.size(0), out, sampling, size}).mean(2);
+}
+}  // namespace
+
 torch::Tensor roiAlign(const torch::Tensor& features, const torch::Tensor& rois, double scale, int out, int sampling) {
+  // Bilinear sampling is separable, so each region's out×out cells are A_y · F · A_xᵀ with per-axis
+  // weight matrices: two batched matrix products instead of gathering every sample.
   const int64_t k = rois.size(0), c = features.size(1), hgt = features.size(2), wid = features.size(3);
-  auto result = torch::zeros({k, c, out, out}, features.options());
-  if (k == 0) return result;
-  const int n = out * sampling;  // samples per side
-  const auto t = (torch::arange(n, rois.options()) + 0.5) / double(n);
+  if (k == 0) return torch::zeros({0, c, out, out}, features.options());
+  const auto x1 = rois.select(1, 1) * scale, y1 = rois.select(1, 2) * scale;
+  const auto ax = axisWeights(x1, rois.select(1, 3) * scale - x1, wid, out, sampling);  // [K, out, W]
+  const auto ay = axisWeights(y1, rois.select(1, 4) * scale - y1, hgt, out, sampling);  // [K, out, H]
   const auto batch_idx = rois.select(1, 0).to(torch::kLong);
+  std::vector<torch::Tensor> parts, order;
   for (int64_t b = 0; b < features.size(0); ++b) {
     const auto idx = torch::nonzero(batch_idx == b).flatten();
+    if (idx.size(0) == 0) continue;
     const int64_t kb = idx.size(0);
-    if (kb == 0) continue;
-    const auto r = rois.index_select(0, idx);
-    // Continuous feature coordinates (pixel centres at i + 0.5), aligned: shifted by half a pixel.
-    const auto x1 = r.select(1, 1).unsqueeze(1) * scale, y1 = r.select(1, 2).unsqueeze(1) * scale;
-    const auto rw = r.select(1, 3).unsqueeze(1) * scale - x1, rh = r.select(1, 4).unsqueeze(1) * scale - y1;
-    const auto xs = x1 + t.unsqueeze(0) * rw;  // [kb, n]
-    const auto ys = y1 + t.unsqueeze(0) * rh;
-    // grid_sample (align_corners = false): u = 2·x / W − 1 for continuous coordinate x.
-    const auto u = (xs * (2.0 / double(wid)) - 1.0).unsqueeze(1).expand({kb, n, n});
-    const auto v = (ys * (2.0 / double(hgt)) - 1.0).unsqueeze(2).expand({kb, n, n});
-    const auto grid = torch::stack({u, v}, -1).reshape({1, kb * n, n, 2});
-    auto sampled = F::grid_sample(features.narrow(0, b, 1), grid,
-                                  F::GridSampleFuncOptions().mode(torch::kBilinear).padding_mode(torch::kZeros).align_corners(false));
-    sampled = sampled.view({c, kb, n, n}).permute({1, 0, 2, 3});
-    auto pooled = sampling > 1 ? torch::avg_pool2d(sampled, {sampling, sampling}) : sampled;
-    result.index_copy_(0, idx, pooled);
+    // Rows: one GEMM [kb·out, H] × [H, C·W] -> [kb, out, C, W].
+    const auto f = features[b].permute({1, 0, 2}).reshape({hgt, c * wid});
+    const auto rows = torch::mm(ay.index_select(0, idx).reshape({kb * out, hgt}), f).view({kb, out * c, wid});
+    // Columns: per region [out·C, W] × [W, out] -> [kb, C, out, out].
+    const auto cells = torch::bmm(rows, ax.index_select(0, idx).transpose(1, 2));
+    parts.push_back(cells.view({kb, out, c, out}).permute({0, 2, 1, 3}).contiguous());
+    order.push_back(idx);
   }
-  return result;
+  auto pooled = parts.size() == 1 ? parts[0] : torch::cat(parts);
+  auto where = order.size() == 1 ? order[0] : torch::cat(order);
+  // Back to the order of `rois` (identity when all regions come from one image in order).
+  auto inverse = torch::empty_like(where);
+  inverse.index_put_({where}, torch::arange(where.size(0), where.options()));
+  return pooled.index_select(0, inverse);
 }
 
 std::pair<torch::Tensor, torch::Tensor> proposals(const DsgdConfig& c, const SrnOutputs& srn, const torch::Tensor& anchors,
@@ -332,8 +364,7 @@ std::pair<torch::Tensor, torch::Tensor> proposals(const DsgdConfig& c, const Srn
   auto top = std::get<1>(prob.topk(pre));
   boxes = boxes.index_select(0, top);
   prob = prob.index_select(0, top);
-  auto keep = nms(boxes, prob, 0.7);
-  keep = keep.narrow(0, 0, std::min<int64_t>(keep.size(0), k));
+  auto keep = nms(boxes, prob, 0.7, k);
   return {boxes.index_select(0, keep), prob.index_select(0, keep)};
 }
 

@@ -145,11 +145,13 @@ torch::Tensor decodeBoxes(const torch::Tensor& boxes, const torch::Tensor& delta
 torch::Tensor toCentreSize(const torch::Tensor& boxes);
 /// Pairwise IoU [N, M] of axis-aligned boxes.
 torch::Tensor boxIou(const torch::Tensor& a, const torch::Tensor& b);
-/// Greedy non-maximum suppression; returns kept indices ordered by descending score.
-torch::Tensor nms(const torch::Tensor& boxes, const torch::Tensor& scores, double iou_threshold);
+/// Greedy non-maximum suppression; returns at most `max_keep` (0 = all) kept indices ordered by
+/// descending score.
+torch::Tensor nms(const torch::Tensor& boxes, const torch::Tensor& scores, double iou_threshold, int64_t max_keep = 0);
 /// ROI Align: features [B, C, H, W], rois [K, 5] (batch, x1, y1, x2, y2 in input pixels),
 /// `scale` = feature pixels per input pixel -> [K, C, out, out]; each cell averages
-/// sampling×sampling bilinear samples (torchvision's aligned=True convention).
+/// sampling×sampling bilinear samples (torchvision's aligned=True convention; samples' neighbours
+/// outside the map read zero).
 torch::Tensor roiAlign(const torch::Tensor& features, const torch::Tensor& rois, double scale, int out,
                        int sampling);
 /// SRN proposals for image `b`: [k, 4] boxes and [k] graspable probabilities after NMS.
