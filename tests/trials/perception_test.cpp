@@ -1,0 +1,137 @@
+// Frame → detector input and rectangle → grasp pose on synthetic frames whose geometry is known by hand.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "graspbench/trials/perception.hpp"
+
+using namespace graspbench;
+using namespace graspbench::trials;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// The default scene's camera: 0.85 m above a table top at z = 0.4, looking straight down, image top = +x.
+/// Its axes in the world: camera x = −y, camera y = −x, camera z = −z.
+sim::PinholeCamera topDownCamera() {
+  sim::PinholeCamera c;
+  c.world_from_camera = sim::PinholeCamera::lookAt({0.55, 0.0, 1.25}, {0.55, 0.0, 0.4}, {1, 0, 0});
+  return c;
+}
+
+/// The table at depth 0.85 with a 40×40 px box top 5 cm higher (depth 0.80) centred on pixel (400, 300).
+cv::Mat boxDepth() {
+  cv::Mat d(480, 640, CV_32FC1, cv::Scalar(0.85f));
+  d(cv::Rect(380, 280, 41, 41)).setTo(0.80f);
+  return d;
+}
+
+sim::Workspace workspace() { return {}; }  // x 0.25..0.85, y −0.35..0.35, z 0.35..1.0
+
+}  // namespace
+
+TEST(RectToPose, KnownPixelMapsToTheExpectedWorldPointYawAndOpening) {
+  const sim::PinholeCamera cam = topDownCamera();
+  GraspRect r;
+  r.x = 400, r.y = 300, r.width = 28.515, r.height = 10, r.angle = 0;  // 28.515 px at 0.80 m = 40 mm
+  const RectPose rp = rectToPose(r, cam, boxDepth(), 0.4, workspace());
+  ASSERT_TRUE(rp.pose) << toString(rp.rejection);
+  // Depth images are float32: 0.8f differs from 0.8 by 1.2e-8 m.
+  constexpr double tol = 1e-7;
+  EXPECT_NEAR(rp.depth, 0.80, 1e-6);
+  // Camera-frame point: ((400 − 319.5) / 570.3 · 0.8, (300 − 239.5) / 570.3 · 0.8, 0.8) = (0.112923, 0.084868, 0.8).
+  const double xc = (400 - 319.5) / 570.3 * 0.8, yc = (300 - 239.5) / 570.3 * 0.8;
+  EXPECT_NEAR(rp.surface_point.x(), 0.55 - yc, tol);
+  EXPECT_NEAR(rp.surface_point.y(), -xc, tol);
+  EXPECT_NEAR(rp.surface_point.z(), 0.45, tol);
+  // Pushed 15 mm down along the approach (straight down).
+  EXPECT_NEAR(rp.pose->position.x(), 0.55 - yc, tol);
+  EXPECT_NEAR(rp.pose->position.y(), -xc, tol);
+  EXPECT_NEAR(rp.pose->position.z(), 0.435, tol);
+  EXPECT_NEAR((rp.pose->approach - Eigen::Vector3d(0, 0, -1)).norm(), 0.0, 1e-12);
+  // Image +u is world −y: yaw −90°.
+  EXPECT_NEAR(rp.pose->yaw, -kPi / 2, 1e-9);
+  EXPECT_NEAR(rp.pose->opening, 0.040 + 0.010, 1e-6);
+
+  // Image +v (θ = 90°) is world −x: yaw ±180°.
+  r.angle = kPi / 2;
+  const RectPose down = rectToPose(r, cam, boxDepth(), 0.4, workspace());
+  ASSERT_TRUE(down.pose);
+  EXPECT_NEAR(std::abs(down.pose->yaw), kPi, 1e-9);
+  // 45° in the image: between −y and −x, i.e. −135°.
+  r.angle = kPi / 4;
+  EXPECT_NEAR(rectToPose(r, cam, boxDepth(), 0.4, workspace()).pose->yaw, -3 * kPi / 4, 1e-9);
+}
+
+TEST(RectToPose, OpeningIsClampedToTheStrokeAndTheTcpStaysAboveTheTable) {
+  const sim::PinholeCamera cam = topDownCamera();
+  GraspRect r;
+  r.x = 320, r.y = 240, r.width = 200, r.angle = 0.3;  // on the bare table (depth 0.85, z = 0.4)
+  const RectPose rp = rectToPose(r, cam, boxDepth(), 0.4, workspace());
+  ASSERT_TRUE(rp.pose);
+  EXPECT_NEAR(rp.pose->opening, 0.080, 1e-12);
+  // 0.4 − 0.015 would be inside the table: floored at table + 14 mm.
+  EXPECT_NEAR(rp.pose->position.z(), 0.414, 1e-9);
+
+  RectToPoseOptions o;
+  o.grasp_depth = 0.03;
+  o.opening_margin = 0.0;
+  o.max_opening = 0.1;
+  r.x = 400, r.y = 300, r.width = 28.515;
+  const RectPose deep = rectToPose(r, cam, boxDepth(), 0.4, workspace(), o);
+  ASSERT_TRUE(deep.pose);
+  EXPECT_NEAR(deep.pose->position.z(), 0.42, 1e-7);
+  EXPECT_NEAR(deep.pose->opening, 0.040, 1e-6);
+}
+
+TEST(RectToPose, MedianDepthSkipsMissingPixelsAndOutliers) {
+  cv::Mat d = boxDepth();
+  // Around (400, 300): the centre and eight more pixels missing, two speckles far off.
+  d(cv::Rect(398, 298, 3, 3)).setTo(0.0f);
+  d.at<float>(302, 402) = 0.3f;
+  d.at<float>(298, 402) = std::numeric_limits<float>::quiet_NaN();
+  d.at<float>(302, 398) = 1.9f;
+  const auto z = robustDepth(d, 400, 300, 2);
+  ASSERT_TRUE(z);
+  EXPECT_NEAR(*z, 0.80, 1e-6);
+  const cv::Mat empty(480, 640, CV_32FC1, cv::Scalar(0.0f));
+  EXPECT_FALSE(robustDepth(empty, 400, 300, 2));
+  GraspRect r;
+  r.x = 400, r.y = 300, r.width = 20;
+  const RectPose rp = rectToPose(r, topDownCamera(), empty, 0.4, workspace());
+  EXPECT_FALSE(rp.pose);
+  EXPECT_EQ(rp.rejection, PoseRejection::NoDepth);
+}
+
+TEST(RectToPose, PointsOutsideTheWorkspaceOrImageAreRejected) {
+  GraspRect r;
+  // Pixel (0, 0) on the table: x = 0.55 + 239.5 / 570.3 · 0.85 = 0.907 > 0.85.
+  r.x = 0, r.y = 0, r.width = 20;
+  RectPose rp = rectToPose(r, topDownCamera(), boxDepth(), 0.4, workspace());
+  EXPECT_FALSE(rp.pose);
+  EXPECT_EQ(rp.rejection, PoseRejection::OutsideWorkspace);
+  r.x = 700;
+  rp = rectToPose(r, topDownCamera(), boxDepth(), 0.4, workspace());
+  EXPECT_EQ(rp.rejection, PoseRejection::OutsideImage);
+}
+
+TEST(DetectorInput, TableDepthOnlyForATopDownCamera) {
+  sim::Frame f;
+  f.camera = topDownCamera();
+  f.depth = boxDepth();
+  f.rgb = cv::Mat(480, 640, CV_8UC3, cv::Scalar(1, 2, 3));
+  f.mask = cv::Mat(480, 640, CV_16UC1, cv::Scalar(0));
+  RgbdImage in = toDetectorInput(f, 0.4, {10, 12});
+  ASSERT_TRUE(in.table_depth);
+  EXPECT_NEAR(*in.table_depth, 0.85, 1e-12);
+  EXPECT_EQ(in.intrinsics.fx, 570.3);
+  EXPECT_EQ(in.intrinsics.cx, 319.5);
+  EXPECT_EQ(in.object_ids, (std::vector<int>{10, 12}));
+  EXPECT_EQ(in.depth.size(), f.depth.size());
+  EXPECT_EQ(in.mask.type(), CV_16UC1);
+  // Tilted by 30°: the table is not at one depth.
+  f.camera.world_from_camera = sim::PinholeCamera::lookAt({0.1, 0.0, 1.0}, {0.55, 0.0, 0.4}, {1, 0, 0});
+  EXPECT_FALSE(toDetectorInput(f, 0.4, {10}).table_depth);
+}

@@ -1,0 +1,65 @@
+#pragma once
+// The two conversions between the simulator and a detector: a rendered Frame becomes the detector's
+// RgbdImage, and an image-space GraspRect becomes a world GraspPose that executeGrasp() can run.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "graspbench/detector/detector.hpp"
+#include "graspbench/detector/grasp_rect.hpp"
+#include "graspbench/sim/frame.hpp"
+#include "graspbench/sim/grasp_execution.hpp"
+#include "graspbench/sim/scene.hpp"
+
+namespace graspbench::trials {
+
+/// Detector input from a rendered frame: rgb, depth and intrinsics copied from the frame, the instance mask
+/// and `object_ids` (the mask ids of the graspable objects, for the oracle), and `table_depth` — the
+/// camera's height above the table top (metres) when its optical axis points straight down (within
+/// `max_tilt_rad` of −z), std::nullopt otherwise (a tilted camera sees the table at varying depth).
+RgbdImage toDetectorInput(const sim::Frame& frame, double table_top_z, const std::vector<int>& object_ids,
+                          double max_tilt_rad = 0.01);
+
+/// How a rectangle becomes a grasp pose.
+struct RectToPoseOptions {
+  /// Half-size of the square window around the rectangle's centre whose valid depths (> 0, finite) are
+  /// medianed, pixels (2 → a 5×5 window).
+  int depth_window = 2;
+  /// Added to the metric opening (w_px · depth / fx), metres.
+  double opening_margin = 0.010;
+  /// The gripper's stroke: the opening is clamped to it, metres (Franka Hand: 0.08).
+  double max_opening = 0.080;
+  /// The TCP goes this far beyond the deprojected surface point along the approach, metres.
+  double grasp_depth = 0.015;
+  /// ... but never lower than this above the table top, metres (the finger tips stay off the table).
+  double min_height_above_table = 0.014;
+};
+
+/// Why a rectangle did not give a pose (reported as "unreachable" when no candidate is left).
+enum class PoseRejection { None, NoDepth, OutsideImage, OutsideWorkspace };
+std::string toString(PoseRejection r);
+
+struct RectPose {
+  std::optional<sim::GraspPose> pose;  ///< set when the rectangle gave a pose inside the workspace
+  PoseRejection rejection = PoseRejection::None;
+  double depth = 0;                    ///< robust depth used at the centre, metres along the optical axis (0 if none)
+  Eigen::Vector3d surface_point = Eigen::Vector3d::Zero();  ///< deprojected centre, world, m
+};
+
+/// Median of the valid depths (> 0 and finite) in the (2r+1)² window around pixel (u, v), clipped to the
+/// image; std::nullopt when the window holds none.
+std::optional<double> robustDepth(const cv::Mat& depth, double u, double v, int radius);
+
+/// Converts a rectangle seen by `camera` in `depth` (CV_32FC1, metres along the optical axis) to a grasp:
+///  - position: the centre pixel deprojected with robustDepth(), then pushed `grasp_depth` along the
+///    approach, and raised to `table_top_z + min_height_above_table` if it would end up lower;
+///  - approach: the camera's optical axis (camera +z) in the world — a top-down camera gives a top-down grasp;
+///  - yaw: the image closing direction (cos θ, sin θ) as a camera-frame vector (x right, y down), rotated
+///    into the world and measured in the world xy plane (atan2(y, x));
+///  - opening: width_px · depth / fx + opening_margin, clamped to [0, max_opening].
+/// The pose is rejected when the centre has no valid depth or the position leaves `workspace`.
+RectPose rectToPose(const GraspRect& rect, const sim::PinholeCamera& camera, const cv::Mat& depth,
+                    double table_top_z, const sim::Workspace& workspace, const RectToPoseOptions& options = {});
+
+}  // namespace graspbench::trials

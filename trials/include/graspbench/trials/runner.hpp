@@ -1,0 +1,85 @@
+#pragma once
+// The batch runner behind `graspbench trials` (docs/trials.md): N independent trials over worker threads,
+// one JSON line per trial appended to DIR/trials.jsonl as it ends, resumable, then DIR/summary.json and
+// DIR/report.html with a thumbnail per trial under DIR/thumbs/.
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "graspbench/sim/scene.hpp"
+#include "graspbench/trials/trial.hpp"
+
+namespace graspbench::trials {
+
+struct RunOptions {
+  std::string detector = "analytic";          ///< a DetectorRegistry name
+  std::string model_path;                     ///< model file for learned detectors; empty for baselines
+  std::map<std::string, std::string> detector_params;  ///< DetectorConfig::params
+  int trials = 200;                           ///< trial indices 0 .. trials-1 (> 0)
+  std::uint64_t seed = 1;                     ///< run seed
+  int jobs = 1;                               ///< worker threads (> 0), each with its own detector and renderer
+  std::string out_dir;                        ///< created if missing
+  /// Continue DIR/trials.jsonl: finished trial indices are kept, a truncated last line is dropped and redone.
+  /// Without it an existing trials.jsonl is an error (nothing is overwritten).
+  bool resume = false;
+  /// Clutter rounds instead of single-object trials; unset = automatic (the scene places more than one object).
+  std::optional<bool> clutter;
+  TrialOptions trial;                         ///< policy, thresholds, durations (TrialOptions::clutter is set from `clutter`)
+  bool thumbnails = true;                     ///< write DIR/thumbs/NNNN.jpg
+  int thumbnail_width = 320;                  ///< pixels
+  /// Progress on this stream: a bar with ETA when `progress_tty`, else one plain line every ~5% of the trials.
+  std::ostream* progress = nullptr;
+  bool progress_tty = false;
+};
+
+/// Provenance written into every record.
+struct Provenance {
+  std::string scene_path, scene_name, scene_hash;  ///< Scene::contentHash()
+  std::string detector, model_path, model_hash;    ///< model_hash: FNV-1a 64 of the file, "" without a model
+  std::string git_commit;                          ///< "unknown" when it cannot be found
+  std::string policy;
+  bool clutter = false;
+  std::uint64_t seed = 0;
+};
+
+/// What the run ended with (the same figures as summary.json).
+struct RunResult {
+  int trials = 0;               ///< distinct trials in trials.jsonl (== RunOptions::trials after a full run)
+  int ran = 0;                  ///< trials run by this call (the rest were resumed)
+  int successes = 0;            ///< successful trials (clutter: successful grasps)
+  int attempts = 0;             ///< grasp attempts (== trials for single-object scenes)
+  double success_rate = 0;      ///< successes / attempts
+  std::pair<double, double> wilson95{0, 1};
+  std::map<std::string, int> reasons;  ///< count per failure reason code
+  double percent_cleared = 0;   ///< clutter: objects removed / objects placed, %
+  double wall_seconds = 0;      ///< this call
+  std::string summary_path, report_path, records_path;
+};
+
+/// Runs the batch. Throws std::invalid_argument for bad options (naming the option and value) or a resumed
+/// trials.jsonl that does not match this run (naming the file, line and key), std::runtime_error for I/O errors.
+RunResult runTrials(const sim::Scene& scene, const RunOptions& options);
+
+/// Registers the baselines and, when built with libtorch, `dsgd` and `torchscript`. Idempotent.
+void registerAvailableDetectors();
+
+/// FNV-1a 64 of a file's bytes as 16 hex digits; throws std::runtime_error naming the file if it cannot be read.
+std::string fileHash(const std::string& path);
+
+/// `git rev-parse HEAD` of the source tree, or "unknown".
+std::string gitCommit();
+
+/// The record of one trial as one line of JSON (no newline).
+std::string recordLine(const TrialResult& result, const Provenance& provenance);
+
+/// Reads DIR/trials.jsonl-style records, one JSON object per line. A last line that does not parse (a run
+/// killed mid-write) is dropped and its byte offset returned in `valid_bytes` (the length of the valid
+/// prefix); any other bad line throws std::invalid_argument naming the file and line.
+std::vector<std::string> readRecordLines(const std::string& path, std::uintmax_t* valid_bytes = nullptr);
+
+}  // namespace graspbench::trials

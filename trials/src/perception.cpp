@@ -1,0 +1,87 @@
+#include "graspbench/trials/perception.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace graspbench::trials {
+
+RgbdImage toDetectorInput(const sim::Frame& frame, double table_top_z, const std::vector<int>& object_ids,
+                          double max_tilt_rad) {
+  RgbdImage image;
+  image.rgb = frame.rgb;
+  image.depth = frame.depth;
+  image.mask = frame.mask;
+  image.object_ids = object_ids;
+  const sim::PinholeCamera& c = frame.camera;
+  image.intrinsics = CameraIntrinsics{c.width, c.height, c.fx, c.fy, c.cx, c.cy};
+  const Eigen::Vector3d axis = c.world_from_camera.linear().col(2);
+  // Angle between the optical axis and straight down.
+  const double tilt = std::acos(std::clamp(-axis.z() / axis.norm(), -1.0, 1.0));
+  const double height = c.world_from_camera.translation().z() - table_top_z;
+  if (tilt <= max_tilt_rad && height > 0) image.table_depth = height * std::cos(tilt);
+  return image;
+}
+
+std::string toString(PoseRejection r) {
+  switch (r) {
+    case PoseRejection::None: return "none";
+    case PoseRejection::NoDepth: return "no valid depth at the rectangle's centre";
+    case PoseRejection::OutsideImage: return "rectangle centre outside the image";
+    case PoseRejection::OutsideWorkspace: return "grasp point outside the workspace";
+  }
+  return "unknown";
+}
+
+std::optional<double> robustDepth(const cv::Mat& depth, double u, double v, int radius) {
+  if (depth.empty() || depth.type() != CV_32FC1 || !std::isfinite(u) || !std::isfinite(v)) return std::nullopt;
+  const int cu = static_cast<int>(std::lround(u)), cv_ = static_cast<int>(std::lround(v));
+  std::vector<float> values;
+  values.reserve(static_cast<size_t>((2 * radius + 1) * (2 * radius + 1)));
+  for (int y = std::max(0, cv_ - radius); y <= std::min(depth.rows - 1, cv_ + radius); ++y)
+    for (int x = std::max(0, cu - radius); x <= std::min(depth.cols - 1, cu + radius); ++x) {
+      const float z = depth.at<float>(y, x);
+      if (std::isfinite(z) && z > 0) values.push_back(z);
+    }
+  if (values.empty()) return std::nullopt;
+  const size_t mid = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + static_cast<long>(mid), values.end());
+  double m = values[mid];
+  if (values.size() % 2 == 0) {  // even count: mean of the two middle values
+    const float lower = *std::max_element(values.begin(), values.begin() + static_cast<long>(mid));
+    m = 0.5 * (m + lower);
+  }
+  return m;
+}
+
+RectPose rectToPose(const GraspRect& rect, const sim::PinholeCamera& camera, const cv::Mat& depth,
+                    double table_top_z, const sim::Workspace& workspace, const RectToPoseOptions& o) {
+  RectPose out;
+  if (!(rect.x >= -0.5 && rect.x <= camera.width - 0.5 && rect.y >= -0.5 && rect.y <= camera.height - 0.5)) {
+    out.rejection = PoseRejection::OutsideImage;
+    return out;
+  }
+  const std::optional<double> z = robustDepth(depth, rect.x, rect.y, o.depth_window);
+  if (!z) {
+    out.rejection = PoseRejection::NoDepth;
+    return out;
+  }
+  out.depth = *z;
+  out.surface_point = camera.deproject(rect.x, rect.y, *z);
+  const Eigen::Matrix3d r = camera.world_from_camera.linear();
+  sim::GraspPose pose;
+  pose.approach = r.col(2).normalized();
+  Eigen::Vector3d p = out.surface_point + o.grasp_depth * pose.approach;
+  p.z() = std::max(p.z(), table_top_z + o.min_height_above_table);
+  pose.position = p;
+  const Eigen::Vector3d closing = r * Eigen::Vector3d(std::cos(rect.angle), std::sin(rect.angle), 0.0);
+  pose.yaw = std::atan2(closing.y(), closing.x());
+  pose.opening = std::clamp(rect.width * *z / camera.fx + o.opening_margin, 0.0, o.max_opening);
+  if (!workspace.contains(pose.position)) {
+    out.rejection = PoseRejection::OutsideWorkspace;
+    return out;
+  }
+  out.pose = pose;
+  return out;
+}
+
+}  // namespace graspbench::trials

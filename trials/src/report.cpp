@@ -1,0 +1,202 @@
+#include "report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "graspbench/sim/grasp_execution.hpp"
+#include "graspbench/trials/stats.hpp"
+#include "graspbench/trials/trial.hpp"
+
+namespace graspbench::trials {
+using nlohmann::json;
+
+namespace {
+
+std::string esc(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '&': o += "&amp;"; break;
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '"': o += "&quot;"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
+
+std::string num(double v, int digits = 3) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+/// Per-record attempts in a uniform shape: a clutter round's "attempts", or the record itself.
+std::vector<const json*> attemptsOf(const json& rec) {
+  std::vector<const json*> out;
+  if (rec.contains("attempts"))
+    for (const json& a : rec["attempts"]) out.push_back(&a);
+  else
+    out.push_back(&rec);
+  return out;
+}
+
+}  // namespace
+
+json summarize(const std::vector<json>& records, const Provenance& p, bool ground_truth, double wall_seconds) {
+  json reasons = json::object();
+  for (sim::FailureReason r : sim::allFailureReasons())
+    if (r != sim::FailureReason::None) reasons[sim::toString(r)] = 0;
+  reasons[kErrorReason] = 0;
+  std::map<std::string, std::pair<int, int>> per_object;  // name -> (attempts, successes)
+  int attempts = 0, successes = 0, tried = 0, placed = 0, cleared = 0, rounds_cleared = 0;
+  double t_reset = 0, t_render = 0, t_detect = 0, t_execute = 0, sim_exec = 0, sim_reset = 0, trial_wall = 0;
+  for (const json& rec : records) {
+    trial_wall += rec.value("wall_seconds", 0.0);
+    for (const json* a : attemptsOf(rec)) {
+      ++attempts;
+      const bool ok = a->value("outcome", "") == "success";
+      successes += ok;
+      if (!ok) reasons[a->value("reason", std::string("error"))] = reasons.value(a->value("reason", std::string("error")), 0) + 1;
+      std::string obj = a->value("object", "");
+      if (obj.empty()) obj = "(none)";
+      auto& po = per_object[obj];
+      ++po.first;
+      po.second += ok;
+      tried += a->value("candidates_tried", 0);
+      const json t = a->value("times", json::object());
+      t_reset += t.value("reset", 0.0);
+      t_render += t.value("render", 0.0);
+      t_detect += t.value("detect", 0.0);
+      t_execute += t.value("execute", 0.0);
+      sim_exec += t.value("execute_sim", 0.0);
+      sim_reset += t.value("reset_sim", 0.0);
+    }
+    if (p.clutter) {
+      placed += static_cast<int>(rec.value("objects_placed", json::array()).size());
+      cleared += rec.value("cleared", 0);
+      rounds_cleared += rec.value("outcome", "") == "success";
+    }
+  }
+  json s;
+  s["trials"] = records.size();
+  if (p.clutter) s["attempts"] = attempts;
+  s["successes"] = successes;
+  s["success_rate"] = attempts ? double(successes) / attempts : 0.0;
+  const auto w = wilsonInterval(successes, attempts);
+  s["wilson95"] = {w.first, w.second};
+  s["reasons"] = reasons;
+  json po = json::object();
+  for (const auto& [name, c] : per_object)
+    po[name] = {{"trials", c.first}, {"successes", c.second}, {"success_rate", c.first ? double(c.second) / c.first : 0.0}};
+  s["per_object"] = po;
+  if (p.clutter) {
+    s["objects_placed"] = placed;
+    s["objects_cleared"] = cleared;
+    s["percent_cleared"] = placed ? 100.0 * cleared / placed : 0.0;
+    s["rounds_cleared"] = rounds_cleared;
+  }
+  s["wall_seconds"] = wall_seconds;
+  s["trial_seconds"] = trial_wall;
+  const double stage_total = t_reset + t_render + t_detect + t_execute;
+  s["stage_seconds"] = {{"reset", t_reset}, {"render", t_render}, {"detect", t_detect}, {"execute", t_execute}};
+  auto share = [&](double v) { return stage_total > 0 ? v / stage_total : 0.0; };
+  s["stage_share"] = {{"reset", share(t_reset)}, {"render", share(t_render)}, {"detect", share(t_detect)},
+                      {"execute", share(t_execute)}};
+  s["sim_seconds"] = sim_exec + sim_reset;
+  s["real_time_factor"] = (t_reset + t_execute) > 0 ? (sim_exec + sim_reset) / (t_reset + t_execute) : 0.0;
+  s["candidates_tried_mean"] = attempts ? double(tried) / attempts : 0.0;
+  s["detector"] = p.detector;
+  s["ground_truth"] = ground_truth;
+  s["model"] = p.model_path;
+  s["model_hash"] = p.model_hash;
+  s["scene"] = {{"name", p.scene_name}, {"path", p.scene_path}, {"hash", p.scene_hash}};
+  s["seed"] = p.seed;
+  s["policy"] = p.policy;
+  s["clutter"] = p.clutter;
+  s["git_commit"] = p.git_commit;
+  return s;
+}
+
+std::string reportHtml(const json& s, const std::vector<json>& records, bool thumbnails) {
+  std::ostringstream h;
+  const bool clutter = s.value("clutter", false);
+  const std::string detector = s.value("detector", "");
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>graspbench trials: " << esc(detector) << " on "
+    << esc(s["scene"].value("name", "")) << "</title>\n<style>\n"
+    << "body{font-family:sans-serif;margin:1.5em;color:#222}table{border-collapse:collapse}td,th{padding:2px 10px;"
+       "border-bottom:1px solid #ddd;text-align:left}.grid{display:flex;flex-wrap:wrap;gap:10px}.card{width:250px;"
+       "font-size:12px}.card img{width:250px;display:block}.ok{color:#1a7f37}.bad{color:#c62828}\n</style></head><body>\n";
+  h << "<h1>" << esc(detector) << (s.value("ground_truth", false) ? " (ground truth: an upper bound)" : "") << " on "
+    << esc(s["scene"].value("name", "")) << "</h1>\n<table>\n";
+  const int successes = s.value("successes", 0);
+  const int attempts = s.value("attempts", s.value("trials", 0));
+  auto row = [&](const std::string& k, const std::string& v) { h << "<tr><th>" << esc(k) << "</th><td>" << esc(v) << "</td></tr>\n"; };
+  row(clutter ? "rounds" : "trials", std::to_string(s.value("trials", 0)));
+  if (clutter) row("grasp attempts", std::to_string(attempts));
+  row("successes", std::to_string(successes));
+  row("success rate", num(100 * s.value("success_rate", 0.0), 1) + "% (Wilson 95%: " + num(100 * s["wilson95"][0].get<double>(), 1) +
+                          "% to " + num(100 * s["wilson95"][1].get<double>(), 1) + "%)");
+  if (clutter) row("percent cleared", num(s.value("percent_cleared", 0.0), 1) + "%");
+  row("policy", s.value("policy", ""));
+  row("seed", std::to_string(s.value("seed", 0ull)));
+  row("scene", s["scene"].value("path", "") + " (hash " + s["scene"].value("hash", "") + ")");
+  if (!s.value("model", std::string()).empty()) row("model", s.value("model", "") + " (hash " + s.value("model_hash", "") + ")");
+  row("git commit", s.value("git_commit", ""));
+  row("wall time", num(s.value("wall_seconds", 0.0), 1) + " s (this invocation)");
+  const json sh = s["stage_share"];
+  row("time per stage", "reset " + num(100 * sh.value("reset", 0.0), 1) + "%, render " + num(100 * sh.value("render", 0.0), 1) +
+                            "%, detect " + num(100 * sh.value("detect", 0.0), 1) + "%, execute " +
+                            num(100 * sh.value("execute", 0.0), 1) + "%");
+  row("physics real-time factor", num(s.value("real_time_factor", 0.0), 2) + "x");
+  h << "</table>\n";
+
+  // Outcome chart: one bar per outcome (success and each reason with a count), inline SVG.
+  std::vector<std::pair<std::string, int>> bars{{"success", successes}};
+  for (const auto& [k, v] : s["reasons"].items())
+    if (v.get<int>() > 0) bars.emplace_back(k, v.get<int>());
+  const int bar_h = 22, label_w = 190, chart_w = 420;
+  const int max_count = std::max(1, std::max_element(bars.begin(), bars.end(), [](auto& a, auto& b) { return a.second < b.second; })->second);
+  h << "<h2>Outcomes</h2>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << label_w + chart_w + 80 << "\" height=\""
+    << bar_h * int(bars.size()) + 10 << "\" role=\"img\" aria-label=\"outcome counts\">\n";
+  for (size_t i = 0; i < bars.size(); ++i) {
+    const int y = int(i) * bar_h + 5;
+    const int w = int(std::lround(double(chart_w) * bars[i].second / max_count));
+    const char* colour = i == 0 ? "#2e7d32" : "#c62828";
+    h << "<text x=\"" << label_w - 6 << "\" y=\"" << y + 15 << "\" text-anchor=\"end\" font-size=\"13\">" << esc(bars[i].first)
+      << "</text><rect x=\"" << label_w << "\" y=\"" << y << "\" width=\"" << w << "\" height=\"" << bar_h - 4 << "\" fill=\""
+      << colour << "\"/><text x=\"" << label_w + w + 5 << "\" y=\"" << y + 15 << "\" font-size=\"13\">" << bars[i].second << " ("
+      << num(attempts ? 100.0 * bars[i].second / attempts : 0.0, 1) << "%)</text>\n";
+  }
+  h << "</svg>\n";
+
+  h << "<h2>Per object</h2>\n<table><tr><th>object</th><th>" << (clutter ? "attempts" : "trials")
+    << "</th><th>successes</th><th>rate</th></tr>\n";
+  for (const auto& [name, v] : s["per_object"].items())
+    h << "<tr><td>" << esc(name) << "</td><td>" << v.value("trials", 0) << "</td><td>" << v.value("successes", 0) << "</td><td>"
+      << num(100 * v.value("success_rate", 0.0), 1) << "%</td></tr>\n";
+  h << "</table>\n";
+
+  h << "<h2>Trials</h2>\n<p>Yellow: all candidates; green/red: the executed grasp (success/failure).</p>\n<div class=\"grid\">\n";
+  for (const json& r : records) {
+    const int t = r.value("trial", 0);
+    char name[32];
+    std::snprintf(name, sizeof name, "thumbs/%04d.jpg", t);
+    const bool ok = r.value("outcome", "") == "success";
+    h << "<div class=\"card\">";
+    if (thumbnails) h << "<img src=\"" << name << "\" alt=\"trial " << t << "\" loading=\"lazy\">";
+    h << "<b>trial " << t << "</b> " << esc(r.value("object", "")) << "<br><span class=\"" << (ok ? "ok" : "bad") << "\">"
+      << (ok ? "success" : esc(r.value("reason", ""))) << "</span>";
+    if (clutter) h << " — cleared " << r.value("cleared", 0) << "/" << r.value("objects_placed", json::array()).size();
+    if (!ok && !r.value("detail", std::string()).empty()) h << "<br>" << esc(r.value("detail", ""));
+    h << "<br>candidates tried " << r.value("candidates_tried", 0) << "</div>\n";
+  }
+  h << "</div>\n</body></html>\n";
+  return h.str();
+}
+
+}  // namespace graspbench::trials

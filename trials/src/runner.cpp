@@ -1,0 +1,423 @@
+#include "graspbench/trials/runner.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "graspbench/sim/rng.hpp"
+#include "report.hpp"
+#include "graspbench/trials/stats.hpp"
+
+#if __has_include("graspbench/detector/torch_detectors.hpp") && defined(GRASPBENCH_HAVE_TORCH)
+#include "graspbench/detector/torch_detectors.hpp"
+#define GRASPBENCH_TRIALS_TORCH 1
+#endif
+
+namespace graspbench::trials {
+namespace fs = std::filesystem;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+json vec3(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+json forces(const sim::FingerContact& c) { return json::array({c.left_n, c.right_n}); }
+json rectJson(const GraspRect& g) {
+  return {{"x", g.x}, {"y", g.y}, {"width", g.width}, {"height", g.height}, {"angle", g.angle},
+          {"confidence", g.confidence}, {"branch", g.branch}};
+}
+
+json attemptJson(const Attempt& a) {
+  json j;
+  j["object"] = a.object;
+  j["outcome"] = a.success ? "success" : "failure";
+  j["reason"] = a.reason;
+  j["detail"] = a.detail;
+  if (a.chosen && a.pose) {
+    j["grasp"] = {{"candidate", *a.chosen},
+                  {"rect", rectJson(a.candidates[size_t(*a.chosen)])},
+                  {"pose", {{"position", vec3(a.pose->position)}, {"approach", vec3(a.pose->approach)},
+                            {"yaw", a.pose->yaw}, {"opening", a.pose->opening}}}};
+  } else {
+    j["grasp"] = nullptr;
+  }
+  j["candidates"] = a.candidates.size();
+  j["candidates_tried"] = a.candidates_tried;
+  j["finger_forces"] = {{"after_close", forces(a.execution.after_close)},
+                        {"after_hold", forces(a.execution.after_hold)},
+                        {"after_removal", forces(a.execution.after_removal)}};
+  j["stages"] = {{"contact", a.execution.contact}, {"lifted", a.execution.lifted}, {"held", a.execution.held},
+                 {"removed", a.execution.removed}};
+  j["times"] = {{"reset", a.times.reset}, {"render", a.times.render}, {"detect", a.times.detect},
+                {"execute", a.times.execute}, {"execute_sim", a.times.execute_sim}, {"reset_sim", a.times.reset_sim}};
+  return j;
+}
+
+json provenanceJson(const Provenance& p) {
+  return {{"scene", p.scene_path}, {"scene_name", p.scene_name}, {"scene_hash", p.scene_hash},
+          {"detector", p.detector}, {"model", p.model_path}, {"model_hash", p.model_hash},
+          {"git_commit", p.git_commit}, {"policy", p.policy}, {"clutter", p.clutter}};
+}
+
+/// Draws every candidate thinly and the executed one boldly (green: success, red: failure).
+cv::Mat thumbnail(const Attempt& a, int width) {
+  if (a.rgb.empty()) return {};
+  cv::Mat bgr;
+  cv::cvtColor(a.rgb, bgr, cv::COLOR_RGB2BGR);
+  auto draw = [&](const GraspRect& g, const cv::Scalar& colour, int thick) {
+    const auto c = g.corners();
+    std::vector<cv::Point> pts;
+    for (const auto& p : c) pts.emplace_back(int(std::lround(p[0] * 8)), int(std::lround(p[1] * 8)));
+    cv::line(bgr, pts[0], pts[1], colour, thick + 1, cv::LINE_AA, 3);  // jaws thicker
+    cv::line(bgr, pts[2], pts[3], colour, thick + 1, cv::LINE_AA, 3);
+    cv::line(bgr, pts[1], pts[2], colour, thick, cv::LINE_AA, 3);
+    cv::line(bgr, pts[3], pts[0], colour, thick, cv::LINE_AA, 3);
+  };
+  for (size_t i = 0; i < a.candidates.size(); ++i)
+    if (!a.chosen || int(i) != *a.chosen) draw(a.candidates[i], cv::Scalar(0, 215, 255), 1);
+  if (a.chosen) draw(a.candidates[size_t(*a.chosen)], a.success ? cv::Scalar(0, 200, 0) : cv::Scalar(0, 0, 230), 2);
+  if (width > 0 && width < bgr.cols) {
+    cv::Mat small;
+    cv::resize(bgr, small, cv::Size(width, int(std::lround(bgr.rows * double(width) / bgr.cols))), 0, 0, cv::INTER_AREA);
+    return small;
+  }
+  return bgr;
+}
+
+std::string thumbName(int trial) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "thumbs/%04d.jpg", trial);
+  return buf;
+}
+
+std::string duration(double s) {
+  char buf[32];
+  if (!std::isfinite(s) || s < 0) return "?";
+  const int t = int(std::lround(s));
+  if (t >= 3600) std::snprintf(buf, sizeof buf, "%dh%02dm", t / 3600, (t / 60) % 60);
+  else if (t >= 60) std::snprintf(buf, sizeof buf, "%dm%02ds", t / 60, t % 60);
+  else std::snprintf(buf, sizeof buf, "%ds", t);
+  return buf;
+}
+
+class Progress {
+ public:
+  Progress(std::ostream* out, bool tty, int total, int already) : out_(out), tty_(tty), total_(total), done_(already),
+                                                                   start_done_(already), start_(Clock::now()) {}
+  void update(bool success) {
+    if (!out_) return;
+    ++done_;
+    successes_ += success;
+    const int ran = done_ - start_done_;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    const double eta = ran > 0 ? elapsed / ran * (total_ - done_) : NAN;
+    char line[200];
+    if (tty_) {
+      const int width = 30, filled = total_ ? width * done_ / total_ : width;
+      std::string bar(size_t(filled), '#');
+      bar += std::string(size_t(width - filled), '.');
+      std::snprintf(line, sizeof line, "\r[%s] %d/%d  success %d/%d  elapsed %s  ETA %s   ", bar.c_str(), done_, total_,
+                    successes_, ran, duration(elapsed).c_str(), duration(eta).c_str());
+      *out_ << line << (done_ == total_ ? "\n" : "") << std::flush;
+    } else {
+      const int step = std::max(1, total_ / 20);
+      if (done_ % step == 0 || done_ == total_) {
+        std::snprintf(line, sizeof line, "trials: %d/%d done, %d of %d successful in this run, elapsed %s, ETA %s\n", done_,
+                      total_, successes_, ran, duration(elapsed).c_str(), duration(eta).c_str());
+        *out_ << line << std::flush;
+      }
+    }
+  }
+
+ private:
+  std::ostream* out_;
+  bool tty_;
+  int total_, done_, start_done_, successes_ = 0;
+  Clock::time_point start_;
+};
+
+}  // namespace
+
+void registerAvailableDetectors() {
+  registerBuiltinDetectors();
+#ifdef GRASPBENCH_TRIALS_TORCH
+  registerTorchDetectors();
+#endif
+}
+
+std::string fileHash(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot read the file to hash it");
+  std::uint64_t h = 1469598103934665603ULL;
+  char buf[1 << 16];
+  while (in) {
+    in.read(buf, sizeof buf);
+    for (std::streamsize i = 0; i < in.gcount(); ++i) h = (h ^ static_cast<unsigned char>(buf[i])) * 1099511628211ULL;
+  }
+  char out[17];
+  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+  return out;
+}
+
+std::string gitCommit() {
+#ifdef GRASPBENCH_SOURCE_DIR
+  const std::string cmd = std::string("git -C '") + GRASPBENCH_SOURCE_DIR + "' rev-parse HEAD 2>/dev/null";
+  if (FILE* p = popen(cmd.c_str(), "r")) {
+    char buf[128] = {0};
+    const bool got = std::fgets(buf, sizeof buf, p) != nullptr;
+    const int rc = pclose(p);
+    std::string s = got ? std::string(buf) : "";
+    while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
+    if (rc == 0 && s.size() == 40) return s;
+  }
+#endif
+  return "unknown";
+}
+
+std::string recordLine(const TrialResult& r, const Provenance& p) {
+  json j;
+  j["trial"] = r.trial;
+  j["seed"] = r.run_seed;
+  j["seeds"] = {{"placement", r.placement_seed}, {"noise", r.noise_seed}, {"detector", r.detector_seed},
+                {"policy", r.policy_seed}};
+  j["objects_placed"] = r.placed;
+  const Attempt& first = r.attempts.front();
+  if (!p.clutter) {
+    json a = attemptJson(first);
+    // The target object, or the (only) placed object when no grasp reached one.
+    if (a["object"].get<std::string>().empty() && !r.placed.empty()) a["object"] = r.placed.front();
+    for (auto& [k, v] : a.items()) j[k] = v;
+  } else {
+    int successes = 0;
+    std::string last_reason = "none", last_detail;
+    json attempts = json::array();
+    for (const Attempt& a : r.attempts) {
+      attempts.push_back(attemptJson(a));
+      successes += a.success;
+      if (!a.success) last_reason = a.reason, last_detail = a.detail;
+    }
+    const bool all = r.cleared == r.objects_placed && r.objects_placed > 0;
+    j["object"] = r.placed.empty() ? "" : r.placed.front();
+    j["outcome"] = all ? "success" : "failure";  // a round succeeds when the table is cleared
+    j["reason"] = all ? "none" : last_reason;
+    j["detail"] = last_detail;
+    j["attempts"] = attempts;
+    j["grasp_successes"] = successes;
+    j["cleared"] = r.cleared;
+    j["percent_cleared"] = r.objects_placed ? 100.0 * r.cleared / r.objects_placed : 0.0;
+  }
+  j["wall_seconds"] = r.wall_seconds;
+  j["provenance"] = provenanceJson(p);
+  return j.dump();
+}
+
+std::vector<std::string> readRecordLines(const std::string& path, std::uintmax_t* valid_bytes) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot read");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  std::vector<std::string> lines;
+  size_t pos = 0, valid = 0;
+  int line_no = 0;
+  while (pos < text.size()) {
+    ++line_no;
+    const size_t nl = text.find('\n', pos);
+    const bool last = nl == std::string::npos || nl + 1 >= text.size();
+    const std::string line = text.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos);
+    const size_t next = nl == std::string::npos ? text.size() : nl + 1;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) {
+      pos = next;
+      if (nl != std::string::npos) valid = next;
+      continue;
+    }
+    json j = json::parse(line, nullptr, /*allow_exceptions=*/false);
+    const bool ok = !j.is_discarded() && j.is_object() && j.contains("trial") && j["trial"].is_number_integer();
+    if (!ok) {
+      if (last) break;  // killed mid-write: drop it, it is redone
+      throw std::invalid_argument(path + ": line " + std::to_string(line_no) + ": not a trial record (invalid JSON or no integer 'trial')");
+    }
+    if (nl == std::string::npos) break;  // complete JSON without its newline: also a cut-off write, redo it
+    lines.push_back(line);
+    valid = next;
+    pos = next;
+  }
+  if (valid_bytes) *valid_bytes = valid;
+  return lines;
+}
+
+RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
+  const auto t_start = Clock::now();
+  if (o.trials <= 0) throw std::invalid_argument("--trials: expected > 0, got " + std::to_string(o.trials));
+  if (o.jobs <= 0) throw std::invalid_argument("--jobs: expected > 0, got " + std::to_string(o.jobs));
+  if (o.out_dir.empty()) throw std::invalid_argument("--out: expected a folder, got an empty path");
+  registerAvailableDetectors();
+  if (!DetectorRegistry::instance().contains(o.detector)) {
+    std::string known;
+    for (const auto& [name, desc] : DetectorRegistry::instance().list()) known += (known.empty() ? "" : ", ") + name;
+    throw std::invalid_argument("--detector: unknown detector '" + o.detector + "' (known: " + known + ")");
+  }
+
+  Provenance prov;
+  prov.scene_path = scene.path;
+  prov.scene_name = scene.name;
+  prov.scene_hash = scene.contentHash();
+  prov.detector = o.detector;
+  prov.model_path = o.model_path;
+  prov.model_hash = o.model_path.empty() ? "" : fileHash(o.model_path);
+  prov.git_commit = gitCommit();
+  prov.policy = o.trial.policy.toString();
+  prov.clutter = o.clutter.value_or(scene.object_count_max > 1);
+  prov.seed = o.seed;
+  TrialOptions topt = o.trial;
+  topt.clutter = prov.clutter;
+
+  fs::create_directories(o.out_dir);
+  const fs::path dir(o.out_dir);
+  const fs::path records = dir / "trials.jsonl";
+  if (o.thumbnails) fs::create_directories(dir / "thumbs");
+
+  // Finished trials of an earlier, interrupted run.
+  std::set<int> done;
+  if (fs::exists(records)) {
+    if (!o.resume)
+      throw std::invalid_argument(records.string() + ": exists; pass --resume to continue that run or choose another --out");
+    std::uintmax_t valid = 0;
+    const auto lines = readRecordLines(records.string(), &valid);
+    int line_no = 0;
+    for (const std::string& line : lines) {
+      ++line_no;
+      const json j = json::parse(line);
+      const json p = j.value("provenance", json::object());
+      auto expect = [&](const char* key, const json& want) {
+        if (p.value(key, json()) != want)
+          throw std::invalid_argument(records.string() + ": line " + std::to_string(line_no) + ": provenance." + key + ": expected " +
+                                      want.dump() + " for this run, got " + p.value(key, json()).dump());
+      };
+      expect("scene_hash", prov.scene_hash);
+      expect("detector", prov.detector);
+      expect("model_hash", prov.model_hash);
+      expect("policy", prov.policy);
+      expect("clutter", prov.clutter);
+      if (j.value("seed", json()) != json(o.seed))
+        throw std::invalid_argument(records.string() + ": line " + std::to_string(line_no) + ": seed: expected " +
+                                    std::to_string(o.seed) + " for this run, got " + j.value("seed", json()).dump());
+      const int t = j["trial"].get<int>();
+      if (t < 0 || t >= o.trials)
+        throw std::invalid_argument(records.string() + ": line " + std::to_string(line_no) + ": trial: expected 0.." +
+                                    std::to_string(o.trials - 1) + " (--trials " + std::to_string(o.trials) + "), got " + std::to_string(t));
+      done.insert(t);
+    }
+    fs::resize_file(records, valid);  // drops a cut-off last line
+  }
+
+  std::vector<int> todo;
+  for (int i = 0; i < o.trials; ++i)
+    if (!done.count(i)) todo.push_back(i);
+
+  std::ofstream out(records, std::ios::app | std::ios::binary);
+  if (!out) throw std::runtime_error(records.string() + ": cannot open for appending");
+
+  // One detector per worker, created here so that a bad model or parameter fails before any trial.
+  const int jobs = std::max(1, std::min<int>(o.jobs, static_cast<int>(todo.size())));
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::unique_ptr<Detector>> detectors;
+  for (int w = 0; w < jobs; ++w) {
+    DetectorConfig cfg;
+    cfg.model_path = o.model_path;
+    cfg.threads = std::max(1, cores / jobs);
+    cfg.seed = o.seed;
+    cfg.params = o.detector_params;
+    detectors.push_back(DetectorRegistry::instance().create(o.detector, cfg));
+  }
+  const bool ground_truth = detectors.empty() ? false : detectors.front()->usesGroundTruth();
+
+  std::mutex write_mutex;
+  std::atomic<size_t> next{0};
+  std::exception_ptr failure;
+  Progress progress(o.progress, o.progress_tty, o.trials, static_cast<int>(done.size()));
+  auto worker = [&](int w) {
+    try {
+      sim::WorldRenderer renderer(scene);  // an OSMesa context per thread
+      for (size_t k = next++; k < todo.size(); k = next++) {
+        {
+          std::lock_guard<std::mutex> lock(write_mutex);
+          if (failure) return;
+        }
+        const TrialResult r = runTrial(scene, *detectors[size_t(w)], renderer, o.seed, todo[k], topt);
+        if (o.thumbnails) {
+          const cv::Mat thumb = thumbnail(r.attempts.front(), o.thumbnail_width);
+          if (!thumb.empty() && !cv::imwrite((dir / thumbName(r.trial)).string(), thumb, {cv::IMWRITE_JPEG_QUALITY, 85}))
+            throw std::runtime_error((dir / thumbName(r.trial)).string() + ": cannot write the thumbnail");
+        }
+        const std::string line = recordLine(r, prov);
+        std::lock_guard<std::mutex> lock(write_mutex);
+        out << line << '\n' << std::flush;
+        if (!out) throw std::runtime_error(records.string() + ": write failed");
+        int successes = 0;
+        for (const Attempt& a : r.attempts) successes += a.success;
+        progress.update(prov.clutter ? r.cleared == r.objects_placed : r.success());
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(write_mutex);
+      if (!failure) failure = std::current_exception();
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int w = 0; w < jobs && !todo.empty(); ++w) threads.emplace_back(worker, w);
+  for (auto& t : threads) t.join();
+  out.close();
+  if (failure) std::rethrow_exception(failure);
+
+  // Everything in trials.jsonl (earlier runs included) makes the summary and the report.
+  const auto lines = readRecordLines(records.string());
+  std::vector<json> recs;
+  std::set<int> seen;
+  for (const std::string& line : lines) {
+    json j = json::parse(line);
+    if (seen.insert(j["trial"].get<int>()).second) recs.push_back(std::move(j));
+  }
+  std::sort(recs.begin(), recs.end(), [](const json& a, const json& b) { return a["trial"].get<int>() < b["trial"].get<int>(); });
+
+  RunResult res;
+  res.trials = static_cast<int>(recs.size());
+  res.ran = static_cast<int>(todo.size());
+  res.wall_seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
+  const json summary = summarize(recs, prov, ground_truth, res.wall_seconds);
+  res.successes = summary["successes"].get<int>();
+  res.attempts = summary.value("attempts", res.trials);
+  res.success_rate = summary["success_rate"].get<double>();
+  res.wilson95 = {summary["wilson95"][0].get<double>(), summary["wilson95"][1].get<double>()};
+  for (auto& [k, v] : summary["reasons"].items()) res.reasons[k] = v.get<int>();
+  res.percent_cleared = summary.value("percent_cleared", 0.0);
+  res.records_path = records.string();
+  res.summary_path = (dir / "summary.json").string();
+  res.report_path = (dir / "report.html").string();
+  {
+    std::ofstream s(res.summary_path);
+    s << summary.dump(2) << '\n';
+    if (!s) throw std::runtime_error(res.summary_path + ": write failed");
+  }
+  {
+    std::ofstream h(res.report_path);
+    h << reportHtml(summary, recs, o.thumbnails);
+    if (!h) throw std::runtime_error(res.report_path + ": write failed");
+  }
+  return res;
+}
+
+}  // namespace graspbench::trials

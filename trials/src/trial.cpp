@@ -1,0 +1,246 @@
+#include "graspbench/trials/trial.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "graspbench/sim/rng.hpp"
+#include "graspbench/sim/world.hpp"
+
+namespace graspbench::trials {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// World index of the present object whose centre of mass is nearest to p; -1 when none is left.
+int nearestObject(const sim::TrialWorld& world, const Eigen::Vector3d& p) {
+  int best = -1;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < world.objectCount(); ++i) {
+    if (world.object(i).removed) continue;
+    const double d = (world.objectPose(i).translation() - p).norm();
+    if (d < best_d) best_d = d, best = i;
+  }
+  return best;
+}
+
+std::vector<int> presentObjectIds(const sim::TrialWorld& world) {
+  std::vector<int> ids;
+  for (int i = 0; i < world.objectCount(); ++i)
+    if (!world.object(i).removed) ids.push_back(sim::mask_id::kFirstObject + i);
+  return ids;
+}
+
+int presentCount(const sim::TrialWorld& world) {
+  int n = 0;
+  for (int i = 0; i < world.objectCount(); ++i) n += !world.object(i).removed;
+  return n;
+}
+
+/// The order in which candidates are tried, by the policy. Random draws use `policy_rng` only.
+std::vector<int> candidateOrder(const std::vector<GraspRect>& rects, const std::vector<RectPose>& poses,
+                                const SelectionPolicy& policy, std::mt19937_64& policy_rng) {
+  std::vector<int> order;
+  if (policy.kind == SelectionPolicy::Kind::MostConfident) {
+    for (int i = 0; i < static_cast<int>(rects.size()); ++i) order.push_back(i);
+    return order;
+  }
+  for (int i = 0; i < static_cast<int>(rects.size()); ++i)
+    if (rects[size_t(i)].confidence > policy.threshold && poses[size_t(i)].pose) order.push_back(i);
+  // Fisher–Yates with sim::uniformInt (std::shuffle's sequence is implementation-defined): trying the
+  // shuffled list in order is a uniform random choice among the executable candidates.
+  for (int i = static_cast<int>(order.size()) - 1; i > 0; --i) std::swap(order[size_t(i)], order[size_t(sim::uniformInt(policy_rng, 0, i))]);
+  return order;
+}
+
+/// One detect-select-execute attempt in the world as it is.
+void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector, sim::WorldRenderer& renderer,
+             std::mt19937_64& noise_rng, std::mt19937_64& policy_rng, std::uint64_t detector_seed,
+             const TrialOptions& o, Attempt& a) {
+  auto t = Clock::now();
+  const sim::Frame frame = renderer.render(world, noise_rng);
+  a.times.render = since(t);
+  a.rgb = frame.rgb;
+
+  t = Clock::now();
+  const RgbdImage image = toDetectorInput(frame, scene.table.topZ(), presentObjectIds(world));
+  detector.reseed(detector_seed);
+  a.candidates = detector.detect(image);
+  a.times.detect = since(t);
+  if (a.candidates.empty()) {
+    a.reason = sim::toString(sim::FailureReason::NoGrasp);
+    a.detail = "the detector returned no candidate";
+    return;
+  }
+
+  t = Clock::now();
+  std::vector<RectPose> poses;
+  poses.reserve(a.candidates.size());
+  for (const GraspRect& r : a.candidates)
+    poses.push_back(rectToPose(r, frame.camera, frame.depth, scene.table.topZ(), scene.workspace, o.pose));
+  const std::vector<int> order = candidateOrder(a.candidates, poses, o.policy, policy_rng);
+  if (order.empty()) {
+    a.times.execute = since(t);
+    a.reason = sim::toString(sim::FailureReason::NoGrasp);
+    a.detail = "no candidate with confidence above " + std::to_string(o.policy.threshold) + " inside the workspace";
+    return;
+  }
+  const int limit = o.max_candidates ? std::min<int>(*o.max_candidates, int(order.size())) : int(order.size());
+  std::string last_skip;
+  for (int k = 0; k < limit; ++k) {
+    const int ci = order[size_t(k)];
+    a.candidates_tried = k + 1;
+    const RectPose& rp = poses[size_t(ci)];
+    if (!rp.pose) {
+      last_skip = "candidate " + std::to_string(ci) + ": " + toString(rp.rejection);
+      continue;
+    }
+    const int target = nearestObject(world, rp.pose->position);
+    if (target < 0) break;
+    sim::ExecutionReport report = sim::executeGrasp(world, target, *rp.pose, o.execution);
+    // Unreachable is decided before anything is simulated: the world is untouched, try the next one.
+    if (!report.success && report.reason == sim::FailureReason::Unreachable) {
+      last_skip = "candidate " + std::to_string(ci) + ": " + report.detail;
+      continue;
+    }
+    a.chosen = ci;
+    a.pose = rp.pose;
+    a.target = target;
+    a.object = world.objectAsset(target).spec.name;
+    a.success = report.success;
+    a.reason = report.success ? "none" : sim::toString(report.reason);
+    a.detail = report.detail;
+    a.times.execute_sim = report.sim_approach + report.sim_close + report.sim_hold + report.sim_removal;
+    a.execution = std::move(report);
+    a.times.execute = since(t);
+    return;
+  }
+  a.times.execute = since(t);
+  a.reason = sim::toString(sim::FailureReason::Unreachable);
+  a.detail = "none of " + std::to_string(a.candidates_tried) + " candidates is executable (last: " + last_skip + ")";
+}
+
+}  // namespace
+
+SelectionPolicy SelectionPolicy::parse(const std::string& text) {
+  SelectionPolicy p;
+  if (text == "most-confident") return p;
+  const std::string prefix = "random-above:";
+  if (text.rfind(prefix, 0) == 0) {
+    const std::string num = text.substr(prefix.size());
+    size_t used = 0;
+    double t = std::numeric_limits<double>::quiet_NaN();
+    try {
+      t = std::stod(num, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != num.size() || num.empty() || !(t >= 0 && t < 1))
+      throw std::invalid_argument("--policy: " + text + ": expected a threshold in [0, 1) after 'random-above:', got '" + num + "'");
+    p.kind = Kind::RandomAbove;
+    p.threshold = t;
+    return p;
+  }
+  throw std::invalid_argument("--policy: expected 'most-confident' or 'random-above:<threshold>', got '" + text + "'");
+}
+
+std::string SelectionPolicy::toString() const {
+  if (kind == Kind::MostConfident) return "most-confident";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "random-above:%g", threshold);
+  return buf;
+}
+
+TrialResult runTrial(const sim::Scene& scene, Detector& detector, sim::WorldRenderer& renderer,
+                     std::uint64_t run_seed, int trial_index, const TrialOptions& o) {
+  const auto t_start = Clock::now();
+  TrialResult r;
+  r.trial = trial_index;
+  r.run_seed = run_seed;
+  const auto idx = static_cast<std::uint64_t>(trial_index);
+  r.placement_seed = sim::trialSeed(run_seed, idx, "placement");
+  r.noise_seed = sim::trialSeed(run_seed, idx, "noise");
+  r.detector_seed = sim::trialSeed(run_seed, idx, "detector");
+  r.policy_seed = sim::trialSeed(run_seed, idx, "policy");
+  std::mt19937_64 placement_rng(r.placement_seed), noise_rng(r.noise_seed), policy_rng(r.policy_seed);
+
+  Attempt first;
+  std::unique_ptr<sim::TrialWorld> world;
+  try {
+    auto t = Clock::now();
+    world = std::make_unique<sim::TrialWorld>(scene);
+    world->placeObjects(placement_rng);
+    first.times.reset = since(t);
+    first.times.reset_sim = world->time();
+    r.objects_placed = world->objectCount();
+    for (int i = 0; i < world->objectCount(); ++i) r.placed.push_back(world->objectAsset(i).spec.name);
+    if (world->unstable()) {
+      first.reason = sim::toString(sim::FailureReason::PhysicsUnstable);
+      first.detail = "the simulation blew up while the objects settled";
+      r.attempts.push_back(std::move(first));
+      r.wall_seconds = since(t_start);
+      return r;
+    }
+  } catch (const std::exception& e) {
+    first.reason = kErrorReason;
+    first.detail = std::string("while placing the objects: ") + e.what();
+    r.attempts.push_back(std::move(first));
+    r.wall_seconds = since(t_start);
+    return r;
+  }
+
+  const Eigen::VectorXd home = scene.robot.home.size() ? scene.robot.home : world->robot().armPositions();
+  const int max_attempts = !o.clutter ? 1 : (o.max_attempts ? *o.max_attempts : 2 * r.objects_placed);
+  int consecutive_failures = 0;
+  for (int k = 0; k < max_attempts; ++k) {
+    Attempt a = k == 0 ? std::move(first) : Attempt{};
+    const std::uint64_t detector_seed = k == 0 ? r.detector_seed : sim::mixSeed(r.detector_seed + static_cast<std::uint64_t>(k));
+    try {
+      attempt(scene, *world, detector, renderer, noise_rng, policy_rng, detector_seed, o, a);
+    } catch (const std::exception& e) {
+      a.success = false;
+      a.reason = kErrorReason;
+      a.detail = e.what();
+    }
+    const bool success = a.success;
+    const bool fatal = a.reason == kErrorReason || a.reason == sim::toString(sim::FailureReason::PhysicsUnstable);
+    if (success) ++r.cleared;
+    consecutive_failures = success ? 0 : consecutive_failures + 1;
+    const int target = a.target;
+    r.attempts.push_back(std::move(a));
+    if (!o.clutter || fatal || consecutive_failures >= o.max_consecutive_failures) break;
+
+    // Next attempt: the grasped object leaves the world, the arm goes home with open fingers, objects that
+    // fell off the table or left the workspace are taken out (they count as not cleared), the rest settles.
+    auto t = Clock::now();
+    const double sim_before = world->time();
+    try {
+      if (success && target >= 0) world->removeObject(target);
+      world->robot().setFingerOpening(o.pose.max_opening);
+      world->stepFor(0.2);
+      world->robot().resetPosture(home, o.pose.max_opening);
+      for (int i = 0; i < world->objectCount(); ++i) {
+        if (world->object(i).removed) continue;
+        const Eigen::Vector3d p = world->objectPose(i).translation();
+        if (!scene.workspace.contains(p) || p.z() < scene.table.topZ() - 0.02) world->removeObject(i);
+      }
+      world->stepFor(o.between_attempts_settle);
+    } catch (const std::exception& e) {
+      Attempt err;
+      err.reason = kErrorReason;
+      err.detail = std::string("while resetting between attempts: ") + e.what();
+      r.attempts.push_back(std::move(err));
+      break;
+    }
+    r.attempts.back().times.reset += since(t);
+    r.attempts.back().times.reset_sim += world->time() - sim_before;
+    if (world->unstable()) break;
+    if (presentCount(*world) == 0) break;
+  }
+  r.wall_seconds = since(t_start);
+  return r;
+}
+
+}  // namespace graspbench::trials
