@@ -1,0 +1,88 @@
+// The graspbench program's contract for bad input: a message naming the file and problem, exit code 2.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kSource = GRASPBENCH_SOURCE_DIR;
+const std::string kProgram = std::string(GRASPBENCH_BINARY_DIR) + "/graspbench";
+
+struct Result {
+  int code = -1;
+  std::string output;
+};
+
+Result run(const std::string& args) {
+  Result r;
+  FILE* pipe = popen((kProgram + " " + args + " 2>&1").c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf;
+  while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) r.output.append(buf.data(), n);
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+class CliBadInput : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) / ("graspbench_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    fs::copy_file(kSource + "/tests/data/objects/cube_50mm.obj", dir_ / "cube.obj");
+  }
+  std::string scene(const std::string& object_yaml, const std::string& urdf = kSource + "/assets/robots/arm7/arm7.urdf") {
+    std::ofstream(dir_ / "object.yaml") << object_yaml;
+    std::ofstream(dir_ / "scene.yaml") << "robot:\n  urdf: " << urdf << "\nobjects:\n  pool: [object.yaml]\n";
+    return (dir_ / "scene.yaml").string();
+  }
+  fs::path dir_;
+};
+
+}  // namespace
+
+TEST_F(CliBadInput, ValidSceneExitsZero) {
+  const Result r = run("scene validate " + scene("mesh: cube.obj\nmass: 0.5\n"));
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("valid"), std::string::npos);
+}
+
+TEST_F(CliBadInput, EachBadInputExitsTwoNamingTheProblem) {
+  struct Case {
+    std::string object_yaml, mesh, urdf, expect_file, expect_text;
+  };
+  const std::string urdf = kSource + "/assets/robots/arm7/arm7.urdf";
+  const std::vector<Case> cases = {
+      {"mesh: missing.obj\nmass: 0.5\n", "", urdf, "object.yaml", "mesh file not found"},
+      {"mesh: cube.obj\nmass: [0.5\n", "", urdf, "object.yaml", "malformed YAML"},
+      {"mesh: cube.obj\nmass: 0.5\ncolour: [1, 0, 0]\n", "", urdf, "object.yaml", "colour: unknown key"},
+      {"mesh: cube.obj\nmass: -1\n", "", urdf, "object.yaml", "mass: expected > 0, got -1"},
+      {"mesh: nan.obj\nmass: 0.5\n", "v 0 0 0\nv 1 0 0\nv 0 nan 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n", urdf,
+       "nan.obj", "not finite"},
+      {"mesh: flat.obj\nmass: 0.5\n", "v 0 0 0\nv 0.1 0 0\nv 0.1 0.1 0\nv 0 0.1 0\nf 1 2 3\nf 1 3 4\n", urdf, "flat.obj",
+       "encloses no volume"},
+      {"mesh: cube.obj\nmass: 0.5\n", "", kSource + "/tests/data/urdf/missing_parent.urdf", "missing_parent.urdf", "parent"},
+  };
+  for (const Case& c : cases) {
+    if (!c.mesh.empty()) std::ofstream(dir_ / (c.object_yaml.find("nan.obj") != std::string::npos ? "nan.obj" : "flat.obj")) << c.mesh;
+    const Result r = run("scene validate " + scene(c.object_yaml, c.urdf));
+    EXPECT_EQ(r.code, 2) << c.expect_text << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.expect_file), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(c.expect_text), std::string::npos) << r.output;
+  }
+}
+
+TEST(Cli, MissingSceneAndBadArgumentsExitTwo) {
+  EXPECT_EQ(run("pick --scene /nonexistent/scene.yaml").code, 2);
+  EXPECT_EQ(run("pick --scene " + kSource + "/scenes/default.yaml --count 0").code, 2);
+  EXPECT_EQ(run("no-such-command").code, 2);
+  EXPECT_EQ(run("--help").code, 0);
+}
