@@ -422,6 +422,7 @@ DsgdDetector::DsgdDetector(DsgdModel model, DsgdOptions options) : model_(std::m
   if (options_.rgn_candidates < 1) throw std::invalid_argument("dsgd: rgn_candidates: expected >= 1, got " + std::to_string(options_.rgn_candidates));
   const int threads = options_.threads > 0 ? options_.threads : int(std::max(1u, std::thread::hardware_concurrency()));
   torch::set_num_threads(threads);
+  limitBlasThreads();
   if (options_.allow_cuda && torch::cuda::is_available()) model_.impl_->toDevice(torch::kCUDA);
 }
 

@@ -1,6 +1,8 @@
 // RGD input construction and the square crop shared by the torch detectors.
 #include "dsgd/preprocess.hpp"
 
+#include <dlfcn.h>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -85,6 +87,14 @@ cv::Mat applyCrop(const cv::Mat& image, const CropTransform& t, int input_size, 
   const int interp = nearest ? cv::INTER_NEAREST : (side > input_size ? cv::INTER_AREA : cv::INTER_LINEAR);
   cv::resize(roi, out, cv::Size(input_size, input_size), 0, 0, interp);
   return out;
+}
+
+bool limitBlasThreads() {
+  using SetThreads = void (*)(int);
+  auto* fn = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+  if (fn == nullptr) return false;
+  fn(1);
+  return true;
 }
 
 }  // namespace dsgd

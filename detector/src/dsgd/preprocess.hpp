@@ -26,4 +26,9 @@ CropTransform squareCrop(int width, int height, int input_size, std::optional<in
 /// `nearest` for label images).
 cv::Mat applyCrop(const cv::Mat& image, const CropTransform& t, int input_size, bool nearest = false);
 
+/// Sets OpenBLAS's own thread pool to one thread when OpenBLAS provides libblas (looked up at run time,
+/// so other BLAS builds are left alone). libtorch parallelises operators itself; OpenBLAS threads on top
+/// oversubscribe the cores (docs/dsgd.md has the measurement). Returns true if OpenBLAS was found.
+bool limitBlasThreads();
+
 }  // namespace graspbench::dsgd

@@ -42,6 +42,7 @@ TorchScriptDetector::TorchScriptDetector(const std::string& path, TorchScriptOpt
   }
   impl_->module.eval();
   torch::set_num_threads(o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency())));
+  dsgd::limitBlasThreads();
 }
 
 TorchScriptDetector::~TorchScriptDetector() = default;
