@@ -68,10 +68,22 @@ TEST(RectToPose, KnownPixelMapsToTheExpectedWorldPointYawAndOpening) {
 TEST(RectToPose, OpeningIsClampedToTheStrokeAndTheTcpStaysAboveTheTable) {
   const sim::PinholeCamera cam = topDownCamera();
   GraspRect r;
-  r.x = 320, r.y = 240, r.width = 200, r.angle = 0.3;  // on the bare table (depth 0.85, z = 0.4)
+  r.x = 320, r.y = 240, r.width = 60, r.angle = 0.3;  // on the bare table (depth 0.85, z = 0.4): 89.4 mm
+  // Wider than the 80 mm stroke: executed with the opening clamped to the stroke...
   const RectPose rp = rectToPose(r, cam, boxDepth(), 0.4, workspace());
   ASSERT_TRUE(rp.pose);
   EXPECT_NEAR(rp.pose->opening, 0.080, 1e-12);
+  // ... or, when asked, rejected (the fingers would land on the object).
+  RectToPoseOptions reject;
+  reject.reject_wider_than_stroke = true;
+  const RectPose wide = rectToPose(r, cam, boxDepth(), 0.4, workspace(), reject);
+  EXPECT_FALSE(wide.pose);
+  EXPECT_EQ(wide.rejection, PoseRejection::WiderThanStroke);
+  // 75 mm + 10 mm margin: the margin is clamped, the rectangle kept.
+  r.width = 75.0 / 0.85 * 0.5703;
+  const RectPose fits = rectToPose(r, cam, boxDepth(), 0.4, workspace());
+  ASSERT_TRUE(fits.pose);
+  EXPECT_NEAR(fits.pose->opening, 0.080, 1e-12);
   // 0.4 − 0.015 would be inside the table: floored at table + 14 mm.
   EXPECT_NEAR(rp.pose->position.z(), 0.414, 1e-9);
 

@@ -19,7 +19,7 @@ struct TrialsArgs {
   std::vector<std::string> params;
   int trials = 200, jobs = 1;
   unsigned long long seed = 1;
-  bool resume = false, no_thumbnails = false, clutter = false, single = false;
+  bool resume = false, overwrite = false, no_thumbnails = false, clutter = false, single = false;
 };
 
 void runTrialsCommand(const TrialsArgs& a, bool seed_given) {
@@ -54,6 +54,7 @@ void runTrialsCommand(const TrialsArgs& a, bool seed_given) {
   o.jobs = a.jobs;
   o.out_dir = a.out;
   o.resume = a.resume;
+  o.overwrite = a.overwrite;
   if (a.clutter) o.clutter = true;
   if (a.single) o.clutter = false;
   o.thumbnails = !a.no_thumbnails;
@@ -115,7 +116,8 @@ void addTrialsCommand(CLI::App& app) {
   auto* seed_opt = t->add_option("--seed", args->seed, "Run seed (default: the scene's seed)");
   t->add_option("--jobs", args->jobs, "Worker threads; results do not depend on it")->capture_default_str();
   t->add_option("--out", args->out, "Output folder")->required();
-  t->add_flag("--resume", args->resume, "Continue an interrupted run in --out");
+  auto* resume = t->add_flag("--resume", args->resume, "Continue an interrupted run in --out");
+  t->add_flag("--overwrite", args->overwrite, "Replace an earlier run's trials.jsonl and thumbs/ in --out")->excludes(resume);
   t->add_option("--policy", args->policy, "most-confident | random-above:<threshold>")->capture_default_str();
   t->add_flag("--clutter", args->clutter, "Clutter rounds (default when the scene places more than one object)");
   t->add_flag("--single", args->single, "One attempt per trial even in a multi-object scene");

@@ -28,6 +28,7 @@ std::string toString(PoseRejection r) {
     case PoseRejection::NoDepth: return "no valid depth at the rectangle's centre";
     case PoseRejection::OutsideImage: return "rectangle centre outside the image";
     case PoseRejection::OutsideWorkspace: return "grasp point outside the workspace";
+    case PoseRejection::WiderThanStroke: return "rectangle wider than the gripper's stroke";
   }
   return "unknown";
 }
@@ -75,7 +76,12 @@ RectPose rectToPose(const GraspRect& rect, const sim::PinholeCamera& camera, con
   pose.position = p;
   const Eigen::Vector3d closing = r * Eigen::Vector3d(std::cos(rect.angle), std::sin(rect.angle), 0.0);
   pose.yaw = std::atan2(closing.y(), closing.x());
-  pose.opening = std::clamp(rect.width * *z / camera.fx + o.opening_margin, 0.0, o.max_opening);
+  const double width_m = std::abs(rect.width) * *z / camera.fx;
+  pose.opening = std::clamp(width_m + o.opening_margin, 0.0, o.max_opening);
+  if (o.reject_wider_than_stroke && width_m > o.max_opening) {
+    out.rejection = PoseRejection::WiderThanStroke;
+    return out;
+  }
   if (!workspace.contains(pose.position)) {
     out.rejection = PoseRejection::OutsideWorkspace;
     return out;

@@ -52,7 +52,7 @@ json summarize(const std::vector<json>& records, const Provenance& p, bool groun
   for (sim::FailureReason r : sim::allFailureReasons())
     if (r != sim::FailureReason::None) reasons[sim::toString(r)] = 0;
   reasons[kErrorReason] = 0;
-  std::map<std::string, std::pair<int, int>> per_object;  // name -> (attempts, successes)
+  std::map<std::string, std::pair<int, int>> per_object, per_tag;  // name -> (attempts, successes)
   int attempts = 0, successes = 0, tried = 0, placed = 0, cleared = 0, rounds_cleared = 0;
   double t_reset = 0, t_render = 0, t_detect = 0, t_execute = 0, sim_exec = 0, sim_reset = 0, trial_wall = 0;
   for (const json& rec : records) {
@@ -67,6 +67,11 @@ json summarize(const std::vector<json>& records, const Provenance& p, bool groun
       auto& po = per_object[obj];
       ++po.first;
       po.second += ok;
+      for (const json& tag : a->value("object_tags", json::array())) {
+        auto& pt = per_tag[tag.get<std::string>()];
+        ++pt.first;
+        pt.second += ok;
+      }
       tried += a->value("candidates_tried", 0);
       const json t = a->value("times", json::object());
       t_reset += t.value("reset", 0.0);
@@ -94,6 +99,11 @@ json summarize(const std::vector<json>& records, const Provenance& p, bool groun
   for (const auto& [name, c] : per_object)
     po[name] = {{"trials", c.first}, {"successes", c.second}, {"success_rate", c.first ? double(c.second) / c.first : 0.0}};
   s["per_object"] = po;
+  json pt = json::object();
+  for (const auto& [name, c] : per_tag)
+    pt[name] = {{"trials", c.first}, {"successes", c.second}, {"success_rate", c.first ? double(c.second) / c.first : 0.0},
+                {"wilson95", {wilsonInterval(c.second, c.first).first, wilsonInterval(c.second, c.first).second}}};
+  s["per_tag"] = pt;
   if (p.clutter) {
     s["objects_placed"] = placed;
     s["objects_cleared"] = cleared;
@@ -180,6 +190,15 @@ std::string reportHtml(const json& s, const std::vector<json>& records, bool thu
     h << "<tr><td>" << esc(name) << "</td><td>" << v.value("trials", 0) << "</td><td>" << v.value("successes", 0) << "</td><td>"
       << num(100 * v.value("success_rate", 0.0), 1) << "%</td></tr>\n";
   h << "</table>\n";
+  if (!s["per_tag"].empty()) {
+    h << "<h2>Per object tag</h2>\n<table><tr><th>tag</th><th>" << (clutter ? "attempts" : "trials")
+      << "</th><th>successes</th><th>rate (Wilson 95%)</th></tr>\n";
+    for (const auto& [name, v] : s["per_tag"].items())
+      h << "<tr><td>" << esc(name) << "</td><td>" << v.value("trials", 0) << "</td><td>" << v.value("successes", 0) << "</td><td>"
+        << num(100 * v.value("success_rate", 0.0), 1) << "% (" << num(100 * v["wilson95"][0].get<double>(), 1) << "% to "
+        << num(100 * v["wilson95"][1].get<double>(), 1) << "%)</td></tr>\n";
+    h << "</table>\n";
+  }
 
   h << "<h2>Trials</h2>\n<p>Yellow: all candidates; green/red: the executed grasp (success/failure).</p>\n<div class=\"grid\">\n";
   for (const json& r : records) {

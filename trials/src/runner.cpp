@@ -41,9 +41,12 @@ json rectJson(const GraspRect& g) {
           {"confidence", g.confidence}, {"branch", g.branch}};
 }
 
-json attemptJson(const Attempt& a) {
+json attemptJson(const Attempt& a, const TrialResult& r) {
   json j;
   j["object"] = a.object;
+  j["object_tags"] = json::array();
+  for (size_t i = 0; i < r.placed.size(); ++i)
+    if (r.placed[i] == a.object && i < r.placed_tags.size()) j["object_tags"] = r.placed_tags[i];
   j["outcome"] = a.success ? "success" : "failure";
   j["reason"] = a.reason;
   j["detail"] = a.detail;
@@ -197,16 +200,19 @@ std::string recordLine(const TrialResult& r, const Provenance& p) {
   j["objects_placed"] = r.placed;
   const Attempt& first = r.attempts.front();
   if (!p.clutter) {
-    json a = attemptJson(first);
+    json a = attemptJson(first, r);
     // The target object, or the (only) placed object when no grasp reached one.
-    if (a["object"].get<std::string>().empty() && !r.placed.empty()) a["object"] = r.placed.front();
+    if (a["object"].get<std::string>().empty() && !r.placed.empty()) {
+      a["object"] = r.placed.front();
+      if (!r.placed_tags.empty()) a["object_tags"] = r.placed_tags.front();
+    }
     for (auto& [k, v] : a.items()) j[k] = v;
   } else {
     int successes = 0;
     std::string last_reason = "none", last_detail;
     json attempts = json::array();
     for (const Attempt& a : r.attempts) {
-      attempts.push_back(attemptJson(a));
+      attempts.push_back(attemptJson(a, r));
       successes += a.success;
       if (!a.success) last_reason = a.reason, last_detail = a.detail;
     }
@@ -286,16 +292,21 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
   TrialOptions topt = o.trial;
   topt.clutter = prov.clutter;
 
+  if (o.resume && o.overwrite) throw std::invalid_argument("--resume and --overwrite exclude each other");
   fs::create_directories(o.out_dir);
   const fs::path dir(o.out_dir);
   const fs::path records = dir / "trials.jsonl";
+  if (o.overwrite) {
+    fs::remove(records);
+    fs::remove_all(dir / "thumbs");
+  }
   if (o.thumbnails) fs::create_directories(dir / "thumbs");
 
   // Finished trials of an earlier, interrupted run.
   std::set<int> done;
   if (fs::exists(records)) {
     if (!o.resume)
-      throw std::invalid_argument(records.string() + ": exists; pass --resume to continue that run or choose another --out");
+      throw std::invalid_argument(records.string() + ": exists; pass --resume to continue that run, --overwrite to replace it, or choose another --out");
     std::uintmax_t valid = 0;
     const auto lines = readRecordLines(records.string(), &valid);
     int line_no = 0;

@@ -89,11 +89,13 @@ void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector
   }
   const int limit = o.max_candidates ? std::min<int>(*o.max_candidates, int(order.size())) : int(order.size());
   std::string last_skip;
+  bool any_unreachable = false;  // a candidate failed IK or left the workspace (else none was executable at all)
   for (int k = 0; k < limit; ++k) {
     const int ci = order[size_t(k)];
     a.candidates_tried = k + 1;
     const RectPose& rp = poses[size_t(ci)];
     if (!rp.pose) {
+      any_unreachable |= rp.rejection == PoseRejection::OutsideWorkspace;
       last_skip = "candidate " + std::to_string(ci) + ": " + toString(rp.rejection);
       continue;
     }
@@ -102,6 +104,7 @@ void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector
     sim::ExecutionReport report = sim::executeGrasp(world, target, *rp.pose, o.execution);
     // Unreachable is decided before anything is simulated: the world is untouched, try the next one.
     if (!report.success && report.reason == sim::FailureReason::Unreachable) {
+      any_unreachable = true;
       last_skip = "candidate " + std::to_string(ci) + ": " + report.detail;
       continue;
     }
@@ -118,7 +121,9 @@ void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector
     return;
   }
   a.times.execute = since(t);
-  a.reason = sim::toString(sim::FailureReason::Unreachable);
+  // Unreachable when some candidate was a real grasp the arm cannot make; no_grasp when none was a grasp
+  // the gripper could make anywhere (too wide, no depth).
+  a.reason = sim::toString(any_unreachable ? sim::FailureReason::Unreachable : sim::FailureReason::NoGrasp);
   a.detail = "none of " + std::to_string(a.candidates_tried) + " candidates is executable (last: " + last_skip + ")";
 }
 
@@ -175,7 +180,10 @@ TrialResult runTrial(const sim::Scene& scene, Detector& detector, sim::WorldRend
     first.times.reset = since(t);
     first.times.reset_sim = world->time();
     r.objects_placed = world->objectCount();
-    for (int i = 0; i < world->objectCount(); ++i) r.placed.push_back(world->objectAsset(i).spec.name);
+    for (int i = 0; i < world->objectCount(); ++i) {
+      r.placed.push_back(world->objectAsset(i).spec.name);
+      r.placed_tags.push_back(world->objectAsset(i).spec.tags);
+    }
     if (world->unstable()) {
       first.reason = sim::toString(sim::FailureReason::PhysicsUnstable);
       first.detail = "the simulation blew up while the objects settled";

@@ -34,10 +34,14 @@ struct RectToPoseOptions {
   double grasp_depth = 0.015;
   /// ... but never lower than this above the table top, metres (the finger tips stay off the table).
   double min_height_above_table = 0.014;
+  /// Reject a rectangle whose metric width (before the margin) exceeds max_opening instead of executing it
+  /// with the opening clamped to the stroke. Off by default: a rectangle's width may overstate the width
+  /// at its centre (a hammer's silhouette box spans its head), and the physics then decides.
+  bool reject_wider_than_stroke = false;
 };
 
 /// Why a rectangle did not give a pose (reported as "unreachable" when no candidate is left).
-enum class PoseRejection { None, NoDepth, OutsideImage, OutsideWorkspace };
+enum class PoseRejection { None, NoDepth, OutsideImage, OutsideWorkspace, WiderThanStroke };
 std::string toString(PoseRejection r);
 
 struct RectPose {
@@ -58,7 +62,8 @@ std::optional<double> robustDepth(const cv::Mat& depth, double u, double v, int 
 ///  - yaw: the image closing direction (cos θ, sin θ) as a camera-frame vector (x right, y down), rotated
 ///    into the world and measured in the world xy plane (atan2(y, x));
 ///  - opening: width_px · depth / fx + opening_margin, clamped to [0, max_opening].
-/// The pose is rejected when the centre has no valid depth or the position leaves `workspace`.
+/// The pose is rejected when the centre has no valid depth, the position leaves `workspace`, or (with
+/// reject_wider_than_stroke) width_px · depth / fx > max_opening.
 RectPose rectToPose(const GraspRect& rect, const sim::PinholeCamera& camera, const cv::Mat& depth,
                     double table_top_z, const sim::Workspace& workspace, const RectToPoseOptions& options = {});
 

@@ -27,6 +27,8 @@ struct RunOptions {
   /// Continue DIR/trials.jsonl: finished trial indices are kept, a truncated last line is dropped and redone.
   /// Without it an existing trials.jsonl is an error (nothing is overwritten).
   bool resume = false;
+  /// Start afresh: delete an existing trials.jsonl and thumbs/ first (excludes `resume`).
+  bool overwrite = false;
   /// Clutter rounds instead of single-object trials; unset = automatic (the scene places more than one object).
   std::optional<bool> clutter;
   TrialOptions trial;                         ///< policy, thresholds, durations (TrialOptions::clutter is set from `clutter`)

@@ -84,6 +84,7 @@ struct TrialResult {
   std::uint64_t placement_seed = 0, noise_seed = 0, detector_seed = 0, policy_seed = 0;  ///< trialSeed() of each purpose
   int objects_placed = 0;
   std::vector<std::string> placed;  ///< object name of each placed object, in world order
+  std::vector<std::vector<std::string>> placed_tags;  ///< their tags (e.g. "fits", "too_wide"), same order
   std::vector<Attempt> attempts;    ///< at least one
   int cleared = 0;                  ///< objects removed by successful grasps
   double wall_seconds = 0;
