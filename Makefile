@@ -2,6 +2,9 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
+# libgomp spins idle threads by default; with libtorch and parallel trial jobs on few cores that starves the
+# other threads (a DSGD frame took seconds instead of ~50 ms). It is read when libgomp loads, so it is set here.
+export OMP_WAIT_POLICY ?= PASSIVE
 
 .PHONY: deps configure build trials test bench clean
 

@@ -1,7 +1,12 @@
 #include "graspbench/sim/object_asset.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
 
 #include "yaml_reader.hpp"
 
@@ -56,6 +61,93 @@ ObjectSpec loadObjectSpec(const std::string& yaml_path) {
   return spec;
 }
 
+namespace {
+
+/// Where convex decompositions are cached: $GRASPBENCH_CACHE_DIR, else $XDG_CACHE_HOME/graspbench, else
+/// ~/.cache/graspbench. HACD takes seconds per concave mesh; every process that loads a scene would pay it.
+std::optional<fs::path> cacheDirectory() {
+  if (const char* dir = std::getenv("GRASPBENCH_CACHE_DIR"); dir && *dir) return fs::path(dir);
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return fs::path(xdg) / "graspbench";
+  if (const char* home = std::getenv("HOME"); home && *home) return fs::path(home) / ".cache" / "graspbench";
+  return std::nullopt;
+}
+
+/// FNV-1a over the mesh file's bytes and everything else the decomposition depends on.
+std::string decompositionKey(const ObjectSpec& spec, const DecompositionOptions& o) {
+  std::uint64_t h = 1469598103934665603ULL;
+  auto add = [&h](const void* data, size_t n) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ULL;
+  };
+  std::ifstream in(spec.mesh_path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  add(bytes.data(), bytes.size());
+  const int version = 1;
+  add(&version, sizeof version);
+  add(&spec.scale, sizeof spec.scale);
+  add(&o.min_clusters, sizeof o.min_clusters);
+  add(&o.concavity, sizeof o.concavity);
+  add(&o.max_vertices_per_hull, sizeof o.max_vertices_per_hull);
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+std::optional<std::vector<ConvexPiece>> readPieces(const fs::path& file) {
+  std::ifstream in(file);
+  std::string magic;
+  size_t count = 0;
+  if (!(in >> magic >> count) || magic != "graspbench-hulls-v1" || count == 0 || count > 100000) return std::nullopt;
+  std::vector<ConvexPiece> pieces(count);
+  for (auto& piece : pieces) {
+    size_t n = 0;
+    if (!(in >> n) || n < 4 || n > 100000) return std::nullopt;
+    piece.resize(n);
+    for (auto& v : piece)
+      if (!(in >> v.x() >> v.y() >> v.z()) || !v.allFinite()) return std::nullopt;
+  }
+  return pieces;
+}
+
+void writePieces(const fs::path& file, const std::vector<ConvexPiece>& pieces) {
+  std::error_code ec;
+  fs::create_directories(file.parent_path(), ec);
+  if (ec) return;  // no cache, not an error
+  std::ostringstream tmp_name;
+  tmp_name << file.string() << ".tmp" << std::this_thread::get_id();
+  {
+    std::ofstream out(tmp_name.str());
+    if (!out) return;
+    out << "graspbench-hulls-v1 " << pieces.size() << "\n";
+    char buf[96];
+    for (const auto& piece : pieces) {
+      out << piece.size() << "\n";
+      for (const auto& v : piece) {
+        std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g\n", v.x(), v.y(), v.z());  // exact round trip
+        out << buf;
+      }
+    }
+    if (!out) return;
+  }
+  fs::rename(tmp_name.str(), file, ec);  // atomic: parallel loaders never see half a file
+  if (ec) fs::remove(tmp_name.str(), ec);
+}
+
+std::vector<ConvexPiece> cachedDecomposition(const ObjectSpec& spec, const TriangleMesh& mesh) {
+  const DecompositionOptions options;
+  const auto dir = cacheDirectory();
+  fs::path file;
+  if (dir) {
+    file = *dir / ("hacd-" + decompositionKey(spec, options) + ".txt");
+    if (auto pieces = readPieces(file)) return *pieces;
+  }
+  auto pieces = convexDecomposition(mesh, options);
+  if (dir) writePieces(file, pieces);
+  return pieces;
+}
+
+}  // namespace
+
 bool ObjectAsset::hasTag(const std::string& tag) const {
   return std::find(spec.tags.begin(), spec.tags.end(), tag) != spec.tags.end();
 }
@@ -71,7 +163,7 @@ ObjectAsset loadObjectAsset(const std::string& yaml_path) {
   asset.mesh_offset = props.center_of_mass;
   for (auto& v : mesh.vertices) v -= props.center_of_mass;
   asset.extent = mesh.bounds().sizes();
-  if (asset.spec.collision == CollisionModel::ConvexDecomposition) asset.collision_pieces = convexDecomposition(mesh);
+  if (asset.spec.collision == CollisionModel::ConvexDecomposition) asset.collision_pieces = cachedDecomposition(asset.spec, mesh);
   else asset.collision_pieces = {convexHull(mesh)};
   if (!asset.spec.mesh_path.empty() && !mesh.material_color) mesh.material_color = asset.spec.color;
   asset.mesh = std::move(mesh);
