@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   graspbench::cli::addSceneCommand(app);
   graspbench::cli::addPickCommand(app);
   graspbench::cli::addRenderCommand(app);
+  graspbench::cli::addDetectCommand(app);
   graspbench::cli::addTrialsCommand(app);
   try {
     app.parse(argc, argv);
