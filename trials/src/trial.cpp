@@ -244,7 +244,13 @@ TrialResult runTrial(const sim::Scene& scene, Detector& detector, sim::WorldRend
     }
     r.attempts.back().times.reset += since(t);
     r.attempts.back().times.reset_sim += world->time() - sim_before;
-    if (world->unstable()) break;
+    if (world->unstable()) {
+      Attempt u;
+      u.reason = sim::toString(sim::FailureReason::PhysicsUnstable);
+      u.detail = "the simulation blew up while resetting between attempts";
+      r.attempts.push_back(std::move(u));
+      break;
+    }
     if (presentCount(*world) == 0) break;
   }
   r.wall_seconds = since(t_start);

@@ -1,0 +1,46 @@
+// Trial throughput: N trials of the default scene with the analytic detector, by number of jobs.
+// Counters: trials per second of wall time, the physics real-time factor and the share of wall time per
+// stage (reset, render, detect, execute), read back from the run's summary.json.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "graspbench/trials/runner.hpp"
+
+namespace {
+
+const graspbench::sim::Scene& defaultScene() {
+  static const graspbench::sim::Scene scene =
+      graspbench::sim::Scene::load(std::string(GRASPBENCH_SOURCE_DIR) + "/scenes/default.yaml");
+  return scene;
+}
+
+void BM_AnalyticTrials(benchmark::State& state) {
+  const auto& scene = defaultScene();
+  const auto dir = std::filesystem::temp_directory_path() / "graspbench_trials_bench";
+  graspbench::trials::RunOptions o;
+  o.detector = "analytic";
+  o.trials = static_cast<int>(state.range(0));
+  o.jobs = static_cast<int>(state.range(1));
+  o.seed = 1;
+  o.out_dir = dir.string();
+  o.overwrite = true;
+  o.thumbnails = false;
+  graspbench::trials::RunResult r;
+  for (auto _ : state) r = graspbench::trials::runTrials(scene, o);
+  std::ifstream in(r.summary_path);
+  const auto s = nlohmann::json::parse(in);
+  state.counters["trials_per_s"] = r.trials / r.wall_seconds;
+  state.counters["success_rate"] = r.success_rate;
+  state.counters["real_time_factor"] = s["real_time_factor"].get<double>();
+  for (const char* stage : {"reset", "render", "detect", "execute"})
+    state.counters[std::string("share_") + stage] = s["stage_share"][stage].get<double>();
+}
+
+}  // namespace
+
+BENCHMARK(BM_AnalyticTrials)->Args({20, 1})->Args({20, 2})->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK_MAIN();
