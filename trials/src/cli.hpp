@@ -20,5 +20,6 @@ void addRenderCommand(CLI::App& app);   // render
 void addDetectCommand(CLI::App& app);   // detect
 void addTrialsCommand(CLI::App& app);   // trials, check
 void addDatasetCommands(CLI::App& app); // datagen, train, eval
+void addModelCommand(CLI::App& app);    // model create, model info
 
 }  // namespace graspbench::cli

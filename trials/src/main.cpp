@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   graspbench::cli::addPickCommand(app);
   graspbench::cli::addRenderCommand(app);
   graspbench::cli::addDetectCommand(app);
+  graspbench::cli::addModelCommand(app);
   graspbench::cli::addTrialsCommand(app);
   try {
     app.parse(argc, argv);
