@@ -251,8 +251,12 @@ ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& gra
   const Eigen::Vector3d tcp_to_object = world.objectPose(target).translation() - robot.tcpPose().translation();
   auto hold_watch = [&, base_watch = contact_watch(FailureReason::SlippedDuringHold)]() -> std::optional<Failure> {
     if (auto f = base_watch()) return f;
+    // Pivoting a little about the pads is still holding; sliding through them or touching down is not.
     const Eigen::Vector3d now = world.objectPose(target).translation() - robot.tcpPose().translation();
-    if ((now - tcp_to_object).norm() > 0.02) return Failure{FailureReason::SlippedDuringHold, "the object slid in the gripper"};
+    if ((now - tcp_to_object).norm() > o.hold_slip_tolerance)
+      return Failure{FailureReason::SlippedDuringHold, "the object slid in the gripper"};
+    if (world.objectBottomZ(target) < table_top + o.clearance)
+      return Failure{FailureReason::SlippedDuringHold, "the object came back down to the table"};
     return std::nullopt;
   };
   if (auto f = ex.wait(o.hold_time, hold_watch)) return fail(f->reason, f->detail);

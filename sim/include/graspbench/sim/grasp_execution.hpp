@@ -51,6 +51,7 @@ struct ExecutionOptions {
   double lift_height = 0.20;         ///< m above the grasp position
   double hold_time = 3.0;            ///< s held in the air with contact kept
   double clearance = 0.01;           ///< m between the object's lowest point and the table to count as lifted
+  double hold_slip_tolerance = 0.05; ///< m the object's centre may move relative to the TCP during the hold
   double contact_loss_grace = 0.1;   ///< s contact may drop (solver chatter) before it counts as lost
   double shove_tolerance = 0.02;     ///< m the object may be pushed before closing without failing the approach
   double removal_margin = 0.10;      ///< m beyond the workspace's +y boundary where the object is carried
