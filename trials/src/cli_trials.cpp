@@ -19,6 +19,8 @@ struct TrialsArgs {
   std::vector<std::string> params;
   int trials = 200, jobs = 1;
   unsigned long long seed = 1;
+  trials::RectToPoseOptions pose;
+  bool reject_wide = false;
   bool resume = false, overwrite = false, no_thumbnails = false, clutter = false, single = false;
 };
 
@@ -53,6 +55,12 @@ void runTrialsCommand(const TrialsArgs& a, bool seed_given) {
   o.seed = seed_given ? a.seed : scene.seed;
   o.jobs = a.jobs;
   o.out_dir = a.out;
+  if (!(a.pose.grasp_depth >= 0 && a.pose.grasp_depth < 0.2))
+    throw UsageError("--grasp-depth: expected metres in [0, 0.2), got " + std::to_string(a.pose.grasp_depth));
+  if (!(a.pose.opening_margin >= 0 && a.pose.opening_margin < 0.08))
+    throw UsageError("--opening-margin: expected metres in [0, 0.08), got " + std::to_string(a.pose.opening_margin));
+  o.trial.pose = a.pose;
+  o.trial.pose.reject_wider_than_stroke = a.reject_wide;
   o.resume = a.resume;
   o.overwrite = a.overwrite;
   if (a.clutter) o.clutter = true;
@@ -121,6 +129,10 @@ void addTrialsCommand(CLI::App& app) {
   t->add_option("--policy", args->policy, "most-confident | random-above:<threshold>")->capture_default_str();
   t->add_flag("--clutter", args->clutter, "Clutter rounds (default when the scene places more than one object)");
   t->add_flag("--single", args->single, "One attempt per trial even in a multi-object scene");
+  t->add_option("--grasp-depth", args->pose.grasp_depth, "TCP beyond the deprojected surface point along the approach, m")
+      ->capture_default_str();
+  t->add_option("--opening-margin", args->pose.opening_margin, "Added to the rectangle's metric width, m")->capture_default_str();
+  t->add_flag("--reject-wide", args->reject_wide, "Skip rectangles wider than the stroke instead of clamping the opening");
   t->add_flag("--no-thumbnails", args->no_thumbnails, "Do not write thumbs/ (report without images)");
   t->callback([args, seed_opt] { runTrialsCommand(*args, seed_opt->count() > 0); });
 

@@ -73,7 +73,8 @@ json attemptJson(const Attempt& a, const TrialResult& r) {
 json provenanceJson(const Provenance& p) {
   return {{"scene", p.scene_path}, {"scene_name", p.scene_name}, {"scene_hash", p.scene_hash},
           {"detector", p.detector}, {"model", p.model_path}, {"model_hash", p.model_hash},
-          {"git_commit", p.git_commit}, {"policy", p.policy}, {"clutter", p.clutter}};
+          {"git_commit", p.git_commit}, {"policy", p.policy}, {"clutter", p.clutter},
+          {"pose", {{"grasp_depth", p.grasp_depth}, {"opening_margin", p.opening_margin}, {"reject_wide", p.reject_wide}}}};
 }
 
 /// Draws every candidate thinly and the executed one boldly (green: success, red: failure).
@@ -178,14 +179,15 @@ std::string fileHash(const std::string& path) {
 
 std::string gitCommit() {
 #ifdef GRASPBENCH_SOURCE_DIR
-  const std::string cmd = std::string("git -C '") + GRASPBENCH_SOURCE_DIR + "' rev-parse HEAD 2>/dev/null";
+  // The commit, with "-dirty" when tracked files differ from it (results then depend on uncommitted code).
+  const std::string cmd = std::string("git -C '") + GRASPBENCH_SOURCE_DIR + "' describe --always --dirty --abbrev=40 2>/dev/null";
   if (FILE* p = popen(cmd.c_str(), "r")) {
     char buf[128] = {0};
     const bool got = std::fgets(buf, sizeof buf, p) != nullptr;
     const int rc = pclose(p);
     std::string s = got ? std::string(buf) : "";
     while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
-    if (rc == 0 && s.size() == 40) return s;
+    if (rc == 0 && s.size() >= 40) return s;
   }
 #endif
   return "unknown";
@@ -289,6 +291,9 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
   prov.policy = o.trial.policy.toString();
   prov.clutter = o.clutter.value_or(scene.object_count_max > 1);
   prov.seed = o.seed;
+  prov.grasp_depth = o.trial.pose.grasp_depth;
+  prov.opening_margin = o.trial.pose.opening_margin;
+  prov.reject_wide = o.trial.pose.reject_wider_than_stroke;
   TrialOptions topt = o.trial;
   topt.clutter = prov.clutter;
 
@@ -324,6 +329,7 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
       expect("model_hash", prov.model_hash);
       expect("policy", prov.policy);
       expect("clutter", prov.clutter);
+      expect("pose", provenanceJson(prov)["pose"]);
       if (j.value("seed", json()) != json(o.seed))
         throw std::invalid_argument(records.string() + ": line " + std::to_string(line_no) + ": seed: expected " +
                                     std::to_string(o.seed) + " for this run, got " + j.value("seed", json()).dump());

@@ -43,9 +43,11 @@ struct RunOptions {
 struct Provenance {
   std::string scene_path, scene_name, scene_hash;  ///< Scene::contentHash()
   std::string detector, model_path, model_hash;    ///< model_hash: FNV-1a 64 of the file, "" without a model
-  std::string git_commit;                          ///< "unknown" when it cannot be found
+  std::string git_commit;                          ///< gitCommit(); "unknown" when it cannot be found
   std::string policy;
   bool clutter = false;
+  double grasp_depth = 0, opening_margin = 0;  ///< RectToPoseOptions of the run, m
+  bool reject_wide = false;
   std::uint64_t seed = 0;
 };
 
@@ -73,7 +75,8 @@ void registerAvailableDetectors();
 /// FNV-1a 64 of a file's bytes as 16 hex digits; throws std::runtime_error naming the file if it cannot be read.
 std::string fileHash(const std::string& path);
 
-/// `git rev-parse HEAD` of the source tree, or "unknown".
+/// The source tree's commit (`git describe --always --dirty --abbrev=40`: 40 hex digits, "-dirty" appended
+/// when tracked files have uncommitted changes), or "unknown" without git.
 std::string gitCommit();
 
 /// The record of one trial as one line of JSON (no newline).
