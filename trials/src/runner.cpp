@@ -385,8 +385,6 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
         std::lock_guard<std::mutex> lock(write_mutex);
         out << line << '\n' << std::flush;
         if (!out) throw std::runtime_error(records.string() + ": write failed");
-        int successes = 0;
-        for (const Attempt& a : r.attempts) successes += a.success;
         progress.update(prov.clutter ? r.cleared == r.objects_placed : r.success());
       }
     } catch (...) {
