@@ -13,7 +13,7 @@ else
   DETECTOR=(--detector analytic)
 fi
 if "$BIN" trials --help >/dev/null 2>&1; then
-  "$BIN" trials --scene scenes/default.yaml "${DETECTOR[@]}" --trials 200 --seed 1 --jobs "$JOBS" --out "$OUT" --resume
+  "$BIN" trials --scene scenes/default.yaml "${DETECTOR[@]}" --trials 200 --seed 1 --jobs "$JOBS" --out "$OUT" --overwrite
   echo "summary: $OUT/summary.json, report: $OUT/report.html"
   cat "$OUT/summary.json"
 else

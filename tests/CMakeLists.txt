@@ -25,3 +25,14 @@ if(TARGET graspbench_dsgd)
   graspbench_add_tests(dsgd graspbench_dsgd)
 endif()
 graspbench_add_tests(trials graspbench_trials)
+
+# The CI regression gate: a short seeded run of the default scene with the analytic detector, checked against
+# the committed baseline (one-sided test, docs/trials.md). Fails when the success rate drops significantly.
+add_test(NAME trials.regression_run
+         COMMAND graspbench trials --scene ${CMAKE_SOURCE_DIR}/scenes/default.yaml --detector analytic --trials 40
+                 --seed 1 --jobs 2 --no-thumbnails --overwrite --out ${CMAKE_BINARY_DIR}/test_output/regression)
+set_tests_properties(trials.regression_run PROPERTIES FIXTURES_SETUP trials_regression TIMEOUT 900)
+add_test(NAME trials.regression_check
+         COMMAND graspbench check ${CMAKE_BINARY_DIR}/test_output/regression/summary.json
+                 --baseline ${CMAKE_SOURCE_DIR}/tests/trials/data/regression_baseline_analytic40.json)
+set_tests_properties(trials.regression_check PROPERTIES FIXTURES_REQUIRED trials_regression)

@@ -2,6 +2,8 @@
 // round stops when the table is clear, and the records/summary count attempts and percent cleared.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -35,7 +37,8 @@ TEST(Clutter, OracleClearsTwoCubesOneAttemptEach) {
 
 TEST(Clutter, RunnerReportsAttemptsAndPercentCleared) {
   const sim::Scene scene = sim::Scene::load(std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/two_cubes_camera.yaml");
-  const fs::path dir = fs::path(GRASPBENCH_BINARY_DIR) / "test_output" / "trials" / "clutter";
+  // Per process: ctest runs tests in parallel processes.
+  const fs::path dir = fs::path(GRASPBENCH_BINARY_DIR) / "test_output" / "trials" / ("clutter_" + std::to_string(getpid()));
   fs::remove_all(dir);
   RunOptions o;
   o.detector = "oracle";

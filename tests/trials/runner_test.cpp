@@ -2,6 +2,8 @@
 // run after a cut-off trials.jsonl ends with exactly N distinct trials equal to an uninterrupted run.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -25,7 +27,8 @@ const sim::Scene& cubeScene() {
 }
 
 fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::path(GRASPBENCH_BINARY_DIR) / "test_output" / "trials" / name;
+  // ctest runs each test in its own process, in parallel: folders are per process so runs never collide.
+  const fs::path d = fs::path(GRASPBENCH_BINARY_DIR) / "test_output" / "trials" / (name + "_" + std::to_string(getpid()));
   fs::remove_all(d);
   return d;
 }
@@ -54,10 +57,16 @@ std::map<int, json> outcomes(const fs::path& dir) {
   return out;
 }
 
+/// Folder of the reference run (per process, see freshDir).
+const fs::path& referenceDir() {
+  static const fs::path dir = freshDir("jobs1");
+  return dir;
+}
+
 /// One uninterrupted 4-trial run with one job, shared by the tests.
 const std::map<int, json>& referenceRun() {
   static const std::map<int, json> ref = [] {
-    const fs::path dir = freshDir("jobs1");
+    const fs::path dir = referenceDir();
     runTrials(cubeScene(), oracleRun(dir, 1));
     return outcomes(dir);
   }();
@@ -114,7 +123,7 @@ TEST(Runner, ResumeAfterACutOffLastLineEndsWithExactlyNDistinctTrials) {
   const fs::path dir = freshDir("resume");
   fs::create_directories(dir);
   // A run killed while writing its third record: two whole lines and half of the third.
-  std::ifstream in(fs::path(GRASPBENCH_BINARY_DIR) / "test_output/trials/jobs1/trials.jsonl");
+  std::ifstream in(referenceDir() / "trials.jsonl");
   std::string l1, l2, l3;
   std::getline(in, l1), std::getline(in, l2), std::getline(in, l3);
   {
