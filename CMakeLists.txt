@@ -25,14 +25,6 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
-# A target whose folder has no sources yet still configures (folders fill in as work lands).
-function(graspbench_nonempty var)
-  if(NOT ${var})
-    file(WRITE ${CMAKE_BINARY_DIR}/empty_${var}.cpp "// no sources yet\n")
-    set(${var} ${CMAKE_BINARY_DIR}/empty_${var}.cpp PARENT_SCOPE)
-  endif()
-endfunction()
-
 add_subdirectory(sim)
 add_subdirectory(detector)
 add_subdirectory(trials)

@@ -1,7 +1,6 @@
 # graspbench_detector: grasp rectangles, the detector interface and registry, baselines, the rectangle
 # metric and dataset formats. No libtorch, no simulator.
 file(GLOB DETECTOR_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-graspbench_nonempty(DETECTOR_SOURCES)
 add_library(graspbench_detector STATIC ${DETECTOR_SOURCES})
 target_include_directories(graspbench_detector PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                                PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -14,8 +13,7 @@ target_include_directories(graspbench_detector SYSTEM PUBLIC ${OpenCV_INCLUDE_DI
 if(GRASPBENCH_WITH_TORCH)
   find_package(Torch REQUIRED)
   file(GLOB DSGD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/dsgd/*.cpp)
-  graspbench_nonempty(DSGD_SOURCES)
-add_library(graspbench_dsgd STATIC ${DSGD_SOURCES})
+  add_library(graspbench_dsgd STATIC ${DSGD_SOURCES})
   target_include_directories(graspbench_dsgd PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(graspbench_dsgd PUBLIC graspbench_detector

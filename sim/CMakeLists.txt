@@ -3,7 +3,6 @@
 file(GLOB RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/render/*.cpp)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
-graspbench_nonempty(RENDER_SOURCES)
 add_library(graspbench_render STATIC ${RENDER_SOURCES})
 target_include_directories(graspbench_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -18,7 +17,6 @@ find_package(Bullet REQUIRED CONFIGS BulletConfig-float64.cmake)
 find_package(urdfdom REQUIRED)
 find_package(assimp REQUIRED)
 file(GLOB SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-graspbench_nonempty(SIM_SOURCES)
 add_library(graspbench_sim STATIC ${SIM_SOURCES})
 target_include_directories(graspbench_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

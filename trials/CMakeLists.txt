@@ -2,7 +2,6 @@
 # the trial state machine, the batch runner, reports, datagen — and the `graspbench` program.
 file(GLOB TRIALS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(FILTER TRIALS_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
-graspbench_nonempty(TRIALS_SOURCES)
 add_library(graspbench_trials STATIC ${TRIALS_SOURCES})
 target_include_directories(graspbench_trials PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
