@@ -16,7 +16,7 @@ namespace graspbench {
 struct AnalyticOptions {
   /// Pixels higher than this above the support plane belong to objects, metres.
   double min_height = 0.008;
-  /// Largest jaw opening of the gripper, metres (Franka Hand: 0.08).
+  /// Largest jaw opening of the gripper, metres (arm7's hand: 0.08).
   double max_opening = 0.08;
   /// Added to the measured object extent across the closing line, metres; the rectangle's width is
   /// extent + margin and must not exceed max_opening.

@@ -28,7 +28,7 @@ struct RectToPoseOptions {
   int depth_window = 2;
   /// Added to the metric opening (w_px · depth / fx), metres.
   double opening_margin = 0.010;
-  /// The gripper's stroke: the opening is clamped to it, metres (Franka Hand: 0.08).
+  /// The gripper's stroke: the opening is clamped to it, metres (arm7's hand: 0.08).
   double max_opening = 0.080;
   /// The TCP goes this far beyond the deprojected surface point along the approach, metres.
   double grasp_depth = 0.015;
