@@ -361,6 +361,14 @@ OracleDetector::OracleDetector(OracleOptions options) : options_(options) {}
 
 std::vector<GraspRect> OracleDetector::detect(const RgbdImage& image) {
   checkImage(image, "oracle");
+  // Geometry ground truth, when the source has it, beats anything read off the mask (an L-shape's or a
+  // mug's mask rectangle is not a grasp).
+  if (image.ground_truth_grasps) {
+    std::vector<GraspRect> out = *image.ground_truth_grasps;
+    for (auto& r : out) r.branch = "oracle";
+    sortByConfidence(out);
+    return out;
+  }
   if (image.mask.empty()) throw std::invalid_argument("oracle: RgbdImage::mask is empty; the oracle needs ground truth");
   if (image.mask.type() != CV_16UC1)
     throw std::invalid_argument("oracle: RgbdImage::mask must be CV_16UC1, got OpenCV type " +

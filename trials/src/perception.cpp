@@ -22,6 +22,33 @@ RgbdImage toDetectorInput(const sim::Frame& frame, double table_top_z, const std
   return image;
 }
 
+std::vector<GroundTruthGrasp> groundTruthGrasps(const sim::TrialWorld& world, const sim::PinholeCamera& camera,
+                                                double opening_margin) {
+  constexpr double kPadSize = 0.02;  // m, along the jaw
+  std::vector<GroundTruthGrasp> out;
+  const Eigen::Isometry3d camera_from_world = camera.world_from_camera.inverse();
+  for (int i = 0; i < world.objectCount(); ++i) {
+    if (world.object(i).removed) continue;
+    sim::GraspPose g;
+    if (!sim::geometricGrasp(world, i, g)) continue;
+    const double z = (camera_from_world * g.position).z();
+    const Eigen::Vector3d closing = g.orientation().col(1);
+    const auto centre = camera.project(g.position);
+    const auto along = camera.project(g.position + 0.02 * closing);
+    if (!centre || !along || z <= 0) continue;
+    GraspRect r;
+    r.x = centre->x();
+    r.y = centre->y();
+    r.angle = std::atan2(along->y() - centre->y(), along->x() - centre->x());
+    r.width = std::max(0.005, g.opening - opening_margin) * camera.fx / z;
+    r.height = kPadSize * camera.fx / z;
+    r.confidence = 1.0;
+    r.branch = "oracle";
+    out.push_back({r, g});
+  }
+  return out;
+}
+
 std::string toString(PoseRejection r) {
   switch (r) {
     case PoseRejection::None: return "none";

@@ -65,7 +65,13 @@ void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector
   a.rgb = frame.rgb;
 
   t = Clock::now();
-  const RgbdImage image = toDetectorInput(frame, scene.table.topZ(), presentObjectIds(world));
+  RgbdImage image = toDetectorInput(frame, scene.table.topZ(), presentObjectIds(world));
+  std::vector<GroundTruthGrasp> truth;
+  if (detector.usesGroundTruth()) {
+    truth = groundTruthGrasps(world, frame.camera, o.pose.opening_margin);
+    image.ground_truth_grasps.emplace();
+    for (const auto& t : truth) image.ground_truth_grasps->push_back(t.rect);
+  }
   detector.reseed(detector_seed);
   a.candidates = detector.detect(image);
   a.times.detect = since(t);
@@ -78,8 +84,15 @@ void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector
   t = Clock::now();
   std::vector<RectPose> poses;
   poses.reserve(a.candidates.size());
-  for (const GraspRect& r : a.candidates)
+  for (const GraspRect& r : a.candidates) {
     poses.push_back(rectToPose(r, frame.camera, frame.depth, scene.table.topZ(), scene.workspace, o.pose));
+    // A ground-truth rectangle is executed with the pose it was made from.
+    for (const auto& t : truth)
+      if (t.rect.x == r.x && t.rect.y == r.y && t.rect.angle == r.angle && t.rect.width == r.width) {
+        poses.back().pose = t.pose;
+        poses.back().rejection = PoseRejection::None;
+      }
+  }
   const std::vector<int> order = candidateOrder(a.candidates, poses, o.policy, policy_rng);
   if (order.empty()) {
     a.times.execute = since(t);

@@ -34,6 +34,10 @@ struct RgbdImage {
   cv::Mat mask;
   /// Instance ids in `mask` that are graspable objects (the oracle's targets).
   std::vector<int> object_ids;
+  /// Grasps computed from the scene's geometry (the simulator's ground truth), in this image's pixels, ranked.
+  /// Only ground-truth detectors (the oracle) may read them. std::nullopt when unknown (real images); an
+  /// empty list means the geometry has no grasp the gripper can make.
+  std::optional<std::vector<GraspRect>> ground_truth_grasps;
   /// Camera height above the support surface in metres, when known (lets depth detectors find the table).
   std::optional<double> table_depth;
 };

@@ -11,6 +11,7 @@
 #include "graspbench/sim/frame.hpp"
 #include "graspbench/sim/grasp_execution.hpp"
 #include "graspbench/sim/scene.hpp"
+#include "graspbench/sim/world.hpp"
 
 namespace graspbench::trials {
 
@@ -20,6 +21,18 @@ namespace graspbench::trials {
 /// `max_tilt_rad` of −z), std::nullopt otherwise (a tilted camera sees the table at varying depth).
 RgbdImage toDetectorInput(const sim::Frame& frame, double table_top_z, const std::vector<int>& object_ids,
                           double max_tilt_rad = 0.01);
+
+/// Ground-truth grasps of the objects still in the world, as rectangles in the camera's image: for each object,
+/// sim::geometricGrasp (planned on its collision geometry) projected through the camera. The rectangle's width
+/// is the grasp's opening less `opening_margin` (which rectToPose adds back), its height the 20 mm pad;
+/// confidence 1. Objects with no grasp that fits the stroke contribute nothing. Each rectangle comes with
+/// the pose it was made from, which the trial executes as it is (a rectangle cannot say at what height).
+struct GroundTruthGrasp {
+  GraspRect rect;
+  sim::GraspPose pose;
+};
+std::vector<GroundTruthGrasp> groundTruthGrasps(const sim::TrialWorld& world, const sim::PinholeCamera& camera,
+                                                double opening_margin);
 
 /// How a rectangle becomes a grasp pose.
 struct RectToPoseOptions {

@@ -1,0 +1,35 @@
+// Ground-truth grasps for the oracle: the geometric grasp of each object, projected into the camera image.
+#include <gtest/gtest.h>
+
+#include "graspbench/sim/world.hpp"
+#include "graspbench/trials/perception.hpp"
+
+using namespace graspbench;
+
+TEST(GroundTruthGrasps, CubeGraspProjectsOntoTheCube) {
+  const sim::Scene scene =
+      sim::Scene::load(std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/cube_scene_camera.yaml");
+  sim::TrialWorld world(scene);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(0.55, 0.02, scene.table.topZ() + 0.025);
+  world.addObject(0, pose);
+  world.stepFor(0.3);
+  const double margin = 0.01;
+  const auto truth = trials::groundTruthGrasps(world, scene.camera, margin);
+  ASSERT_EQ(truth.size(), 1u);
+  const GraspRect& r = truth[0].rect;
+  const sim::GraspPose& g = truth[0].pose;
+  // The rectangle's centre is where the camera sees the grasp point.
+  const auto centre = scene.camera.project(g.position);
+  ASSERT_TRUE(centre);
+  EXPECT_NEAR(r.x, centre->x(), 1e-9);
+  EXPECT_NEAR(r.y, centre->y(), 1e-9);
+  // ... which is over the cube's centre (the cube is axis-aligned, so the grasp is centred on it).
+  EXPECT_NEAR(g.position.x(), 0.55, 2e-3);
+  EXPECT_NEAR(g.position.y(), 0.02, 2e-3);
+  // Width: the opening less the margin rectToPose adds back, at the grasp point's depth.
+  const double z = (scene.camera.world_from_camera.inverse() * g.position).z();
+  EXPECT_NEAR(r.width, (g.opening - margin) * scene.camera.fx / z, 1e-6);
+  EXPECT_NEAR(g.opening, 0.05 + 0.02, 2e-3);  // 50 mm cube plus the 20 mm geometric margin
+  EXPECT_DOUBLE_EQ(r.confidence, 1.0);
+}
