@@ -17,8 +17,6 @@ using detail::YamlReader;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 Eigen::Isometry3d poseFromYaml(YamlReader& r, const YAML::Node& parent, const std::string& path, const std::string& key) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   YAML::Node node = r.map(parent, path, key, false);
@@ -220,7 +218,6 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
     p.settle_time = r.number(n, "placement", "settle_time", p.settle_time, false, 0.0, false, 30.0);
     p.min_separation = r.number(n, "placement", "min_separation", p.min_separation, false, 0.0);
   }
-  (void)kPi;
   return s;
 }
 
