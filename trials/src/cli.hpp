@@ -19,7 +19,9 @@ void addPickCommand(CLI::App& app);     // pick
 void addRenderCommand(CLI::App& app);   // render
 void addDetectCommand(CLI::App& app);   // detect
 void addTrialsCommand(CLI::App& app);   // trials, check
-void addDatasetCommands(CLI::App& app); // datagen, train, eval
+void addDatagenCommand(CLI::App& app);  // datagen
+void addTrainCommand(CLI::App& app);    // train
+void addEvalCommand(CLI::App& app);     // eval
 void addModelCommand(CLI::App& app);    // model create, model info
 
 }  // namespace graspbench::cli

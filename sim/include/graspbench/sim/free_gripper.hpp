@@ -1,0 +1,88 @@
+#pragma once
+// A free-floating copy of the scene robot's gripper, for testing grasp candidates physically without the
+// arm (data generation): the hand is mounted on a single prismatic joint along the grasp's approach axis,
+// so it can descend, close with its force-limited fingers, lift and hold exactly like the arm's hand does,
+// but with no IK, no arm collisions and a few hundred simulation steps per test.
+
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "graspbench/sim/grasp_execution.hpp"
+#include "graspbench/sim/scene.hpp"
+#include "graspbench/sim/world.hpp"
+
+namespace graspbench::sim {
+
+/// An object as it lies on the table: which asset, and its mesh-COM frame in the world.
+struct ObjectState {
+  int asset_index = -1;                                    ///< index into Scene::objects
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< world <- mesh-COM frame (TrialWorld::objectPose)
+};
+/// The objects of a settled world that are still on the table, in world order.
+std::vector<ObjectState> objectStates(const TrialWorld& world);
+
+struct FreeGripperOptions {
+  double start_distance = 0.08;         ///< m behind the grasp along the approach where the hand starts, open
+  double approach_speed = 0.20;         ///< m/s while descending to the grasp
+  double grip_force = 70.0;             ///< N per finger (capped at the URDF's finger effort)
+  double close_speed = 0.05;            ///< m/s per finger
+  double close_time = 1.0;              ///< s allowed for the fingers to close and settle
+  double contact_force_threshold = 1.0; ///< N per finger for "force contact"
+  double lift_height = 0.15;            ///< m lifted along −approach after closing
+  double lift_speed = 0.20;             ///< m/s
+  double hold_time = 3.0;               ///< s held in the air with contact kept
+  double clearance = 0.01;              ///< m between the object's lowest point and the table to count as lifted
+  double hold_slip_tolerance = 0.05;    ///< m the object's centre may move relative to the hand during the hold
+  double shove_tolerance = 0.02;        ///< m the target may be pushed before closing without failing the approach
+  double contact_loss_grace = 0.1;      ///< s contact may drop (solver chatter) before it counts as lost
+};
+
+struct FreeGripperResult {
+  bool success = false;
+  FailureReason reason = FailureReason::None;  ///< CollisionOnApproach, NoContact, SlippedDuringHold, PhysicsUnstable
+  std::string detail;                          ///< a sentence on what happened
+  FingerContact after_close, after_hold;
+  double sim_seconds = 0;                      ///< simulated time of the whole test
+};
+
+/// Built once per scene (finds the hand: the subtree of the robot that holds both finger joints and the
+/// TCP link); test() is const and thread-safe, each call builds its own small world.
+class FreeGripper {
+ public:
+  /// Throws std::invalid_argument naming the scene file when the robot has no such hand subtree.
+  explicit FreeGripper(const Scene& scene);
+  ~FreeGripper();
+  FreeGripper(FreeGripper&&) noexcept;
+  /// Places `objects` as given (zero velocity) on the scene's table, puts the open hand `start_distance`
+  /// behind `grasp`, then descends, closes, lifts and holds. Success needs force contact on both fingers
+  /// with object `target` after closing, the object lifted clear of the table, and contact and a stable
+  /// grip for the whole hold. Deterministic: the same arguments give the same result bit for bit.
+  FreeGripperResult test(const std::vector<ObjectState>& objects, int target, const GraspPose& grasp,
+                         const FreeGripperOptions& options = {}) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Options for enumerating grasp candidates on an object's collision geometry.
+struct GraspCandidateOptions {
+  double margin = 0.02;           ///< opening beyond the object's width, m (shrinks to 8 mm where the stroke allows no more)
+  double angle_step_deg = 3.0;    ///< closing-direction step, degrees
+  double offset_step = 0.004;     ///< m between parallel closing lines
+  double height_step = 0.008;     ///< m between slice heights
+  double friction_cone_deg = 20;  ///< contact normals within this angle of the closing line count as antipodal
+  bool require_pad_clearance = true;  ///< drop candidates whose pads would hit the object while descending
+};
+
+/// Every top-down antipodal grasp of object `target` that fits the stroke (and, by default, whose pads
+/// clear the object on the way down), best first by the same score geometricGrasp() uses; geometricGrasp()
+/// returns the first of these.
+std::vector<GraspPose> geometricGraspCandidates(const TrialWorld& world, int target,
+                                                const GraspCandidateOptions& options = {});
+
+}  // namespace graspbench::sim
