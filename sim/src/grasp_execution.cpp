@@ -6,8 +6,12 @@
 #include <functional>
 #include <map>
 
-#include <opencv2/imgproc.hpp>
 #include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
 
 namespace graspbench::sim {
 
@@ -359,7 +363,23 @@ std::vector<Chord> lineChords(const std::vector<std::vector<Eigen::Vector2d>>& p
 
 }  // namespace
 
-bool geometricGrasp(const TrialWorld& world, int target, GraspPose& out, double margin) {
+std::vector<GraspPose> geometricGraspCandidates(const TrialWorld& world, int target, const GraspCandidateOptions& o) {
+  if (target < 0 || target >= world.objectCount())
+    throw std::out_of_range("geometricGraspCandidates: object " + std::to_string(target) + " not in [0, " +
+                            std::to_string(world.objectCount()) + ")");
+  auto positive = [](const char* key, double v) {
+    if (!(v > 0) || !std::isfinite(v))
+      throw std::invalid_argument(std::string("GraspCandidateOptions.") + key + ": expected > 0, got " + std::to_string(v));
+  };
+  positive("angle_step_deg", o.angle_step_deg);
+  positive("offset_step", o.offset_step);
+  positive("height_step", o.height_step);
+  if (!(o.margin >= 0) || !std::isfinite(o.margin))
+    throw std::invalid_argument("GraspCandidateOptions.margin: expected >= 0, got " + std::to_string(o.margin));
+  if (!(o.friction_cone_deg > 0 && o.friction_cone_deg < 90))
+    throw std::invalid_argument("GraspCandidateOptions.friction_cone_deg: expected in (0, 90), got " + std::to_string(o.friction_cone_deg));
+  if (o.max_candidates && *o.max_candidates == 0) return {};
+
   const ObjectAsset& asset = world.objectAsset(target);
   const Eigen::Isometry3d pose = world.objectPose(target);
   // The grasp is planned on the collision geometry: it is what the fingers will actually meet.
@@ -380,13 +400,13 @@ bool geometricGrasp(const TrialWorld& world, int target, GraspPose& out, double 
   constexpr double kPadHalfHeight = 0.010;  // pads reach 10 mm below the TCP
   constexpr double kPadHalfWidth = 0.009;   // and 10 mm either side of the closing line
   constexpr double kMinMargin = 0.008;      // opening beyond the object's width, m, when the stroke allows no more
-  const double cos_cone = std::cos(20.0 * M_PI / 180.0);
+  const double cos_cone = std::cos(o.friction_cone_deg * M_PI / 180.0);
   // Heights the hand can use: the pads' lower edge clear of the table, the hand's underside (45 mm over the
   // TCP, with 5 mm to spare) clear of the object's top. High grasps first.
   const double z_low = std::max(table_top + 0.014, top - 0.045);
   const double z_high = std::max(z_low, top - 0.012);
   std::vector<double> heights;
-  for (double z = z_high; z >= z_low - 1e-9; z -= 0.008) heights.push_back(z);
+  for (double z = z_high; z >= z_low - 1e-9; z -= o.height_step) heights.push_back(z);
 
   struct Candidate {
     double score, z, angle, opening;
@@ -403,20 +423,21 @@ bool geometricGrasp(const TrialWorld& world, int target, GraspPose& out, double 
   for (double z : heights) {
     const auto& section = sectionAt(z);
     if (section.empty()) continue;
-    for (int deg = 0; deg < 180; deg += 3) {
-      const double a = deg * M_PI / 180.0;
+    // Angles as k·step (not accumulated): with a whole-degree step they are exactly the integers of degrees.
+    for (int k = 0; k * o.angle_step_deg < 180.0; ++k) {
+      const double a = (k * o.angle_step_deg) * M_PI / 180.0;
       const Eigen::Vector2d d(std::cos(a), std::sin(a)), n(-std::sin(a), std::cos(a));
-      for (double s = -0.15; s <= 0.15; s += 0.004) {
+      for (double s = -0.15; s <= 0.15; s += o.offset_step) {
         const Eigen::Vector2d origin = com + s * n;
         for (const Chord& c : lineChords(section, origin, d)) {
           const double width = c.hi - c.lo;
           if (width + kMinMargin > kStroke || width < 0.005) continue;
-          // Antipodal: both contact normals within the friction cone's half-angle (~20°) of the closing line.
+          // Antipodal: both contact normals within the friction cone's half-angle of the closing line.
           if (c.cos_lo < cos_cone || c.cos_hi < cos_cone) continue;
           const Eigen::Vector2d centre = origin + 0.5 * (c.lo + c.hi) * d;
           // Near the centre of mass (less torque on the grip), high on the object, and not too thin.
           const double score = (centre - com).norm() + 0.3 * (z_high - z) + 0.5 * std::max(0.0, 0.025 - width);
-          candidates.push_back({score, z, a, std::min(kStroke, width + margin), centre, d, n});
+          candidates.push_back({score, z, a, std::min(kStroke, width + o.margin), centre, d, n});
         }
       }
     }
@@ -424,25 +445,39 @@ bool geometricGrasp(const TrialWorld& world, int target, GraspPose& out, double 
   std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) { return x.score < y.score; });
 
   // The pads sweep down from above: no solid between the pads' lower edge and the object's top may lie
-  // under a pad (between its inner and outer face) anywhere across the pad's width.
-  for (const Candidate& c : candidates) {
+  // under a pad (between its inner and outer face) anywhere across the pad's width. Checked in score order
+  // and only until max_candidates are found: that check costs more than the enumeration.
+  auto padsClear = [&](const Candidate& c) {
     const double inner = 0.5 * c.opening - 0.0005, outer = 0.5 * c.opening + kPadThickness + 0.002;
-    bool clear = true;
-    for (double z = c.z - kPadHalfHeight; z < top && clear; z += 0.004)
-      for (double s : {-kPadHalfWidth, 0.0, kPadHalfWidth}) {
+    for (double z = c.z - kPadHalfHeight; z < top; z += 0.004)
+      for (double s : {-kPadHalfWidth, 0.0, kPadHalfWidth})
         for (const Chord& ch : lineChords(sectionAt(z), c.centre + s * c.n, c.d))
           // A chord overlapping either pad's slab [inner, outer] (on both sides of the centre) blocks it.
-          if ((ch.hi > inner && ch.lo < outer) || (ch.lo < -inner && ch.hi > -outer)) clear = false;
-        if (!clear) break;
-      }
-    if (!clear) continue;
-    out.position = Eigen::Vector3d(c.centre.x(), c.centre.y(), c.z);
-    out.approach = Eigen::Vector3d(0, 0, -1);
-    out.yaw = c.angle;
-    out.opening = c.opening;
+          if ((ch.hi > inner && ch.lo < outer) || (ch.lo < -inner && ch.hi > -outer)) return false;
     return true;
+  };
+  std::vector<GraspPose> out;
+  for (const Candidate& c : candidates) {
+    if (o.require_pad_clearance && !padsClear(c)) continue;
+    GraspPose g;
+    g.position = Eigen::Vector3d(c.centre.x(), c.centre.y(), c.z);
+    g.approach = Eigen::Vector3d(0, 0, -1);
+    g.yaw = c.angle;
+    g.opening = c.opening;
+    out.push_back(g);
+    if (o.max_candidates && out.size() >= *o.max_candidates) break;
   }
-  return false;
+  return out;
+}
+
+bool geometricGrasp(const TrialWorld& world, int target, GraspPose& out, double margin) {
+  GraspCandidateOptions o;
+  o.margin = margin;
+  o.max_candidates = 1;
+  const std::vector<GraspPose> first = geometricGraspCandidates(world, target, o);
+  if (first.empty()) return false;
+  out = first.front();
+  return true;
 }
 
 }  // namespace graspbench::sim

@@ -39,6 +39,8 @@ struct FreeGripperOptions {
   double hold_slip_tolerance = 0.05;    ///< m the object's centre may move relative to the hand during the hold
   double shove_tolerance = 0.02;        ///< m the target may be pushed before closing without failing the approach
   double contact_loss_grace = 0.1;      ///< s contact may drop (solver chatter) before it counts as lost
+  double stall_tolerance = 0.005;       ///< m the hand may lag its commanded descent before it counts as blocked
+  double settle_time = 0.5;             ///< s allowed for the hand to come to rest after each move
 };
 
 struct FreeGripperResult {
@@ -47,10 +49,19 @@ struct FreeGripperResult {
   std::string detail;                          ///< a sentence on what happened
   FingerContact after_close, after_hold;
   double sim_seconds = 0;                      ///< simulated time of the whole test
+  double object_rise = 0;                      ///< m the target's centre rose (world z) by the end of the hold; 0 on failure
 };
 
 /// Built once per scene (finds the hand: the subtree of the robot that holds both finger joints and the
 /// TCP link); test() is const and thread-safe, each call builds its own small world.
+///
+/// The hand model: a fixed root link "gripper_mount" whose frame is the TCP frame at the start, a prismatic
+/// joint "approach" along the TCP's z axis (±0.5 m, 300 N, 1 m/s; q = 0 at the start, q = start_distance
+/// at the grasp), then a copy of the robot's links below the lowest common ancestor of the finger joints
+/// (arm7: "hand", its fingers and the "tcp" frame) with their inertials, collisions and joints. TrialWorld
+/// builds it with the arm's finger friction, pads and motors. Failures mirror executeGrasp(): a non-finger
+/// link touching the target or the target shoved more than shove_tolerance before closing, or the hand
+/// stopped short of the grasp (on the object, the table or another object) is CollisionOnApproach.
 class FreeGripper {
  public:
   /// Throws std::invalid_argument naming the scene file when the robot has no such hand subtree.
@@ -61,6 +72,9 @@ class FreeGripper {
   /// behind `grasp`, then descends, closes, lifts and holds. Success needs force contact on both fingers
   /// with object `target` after closing, the object lifted clear of the table, and contact and a stable
   /// grip for the whole hold. Deterministic: the same arguments give the same result bit for bit.
+  /// `target` indexes `objects`. Throws std::out_of_range for a bad target or asset index and
+  /// std::invalid_argument for options out of range (the message names the option and its value); a grasp
+  /// pose that is not finite is a CollisionOnApproach result, not an exception.
   FreeGripperResult test(const std::vector<ObjectState>& objects, int target, const GraspPose& grasp,
                          const FreeGripperOptions& options = {}) const;
 
@@ -69,20 +83,6 @@ class FreeGripper {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Options for enumerating grasp candidates on an object's collision geometry.
-struct GraspCandidateOptions {
-  double margin = 0.02;           ///< opening beyond the object's width, m (shrinks to 8 mm where the stroke allows no more)
-  double angle_step_deg = 3.0;    ///< closing-direction step, degrees
-  double offset_step = 0.004;     ///< m between parallel closing lines
-  double height_step = 0.008;     ///< m between slice heights
-  double friction_cone_deg = 20;  ///< contact normals within this angle of the closing line count as antipodal
-  bool require_pad_clearance = true;  ///< drop candidates whose pads would hit the object while descending
-};
-
-/// Every top-down antipodal grasp of object `target` that fits the stroke (and, by default, whose pads
-/// clear the object on the way down), best first by the same score geometricGrasp() uses; geometricGrasp()
-/// returns the first of these.
-std::vector<GraspPose> geometricGraspCandidates(const TrialWorld& world, int target,
-                                                const GraspCandidateOptions& options = {});
+// GraspCandidateOptions and geometricGraspCandidates() are declared in grasp_execution.hpp (included above).
 
 }  // namespace graspbench::sim

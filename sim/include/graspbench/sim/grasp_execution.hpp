@@ -3,7 +3,10 @@
 // the object out of the workspace — and scoring it as the paper's robot experiment does.
 
 #include <array>
+#include <cstddef>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -82,5 +85,28 @@ ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& gra
 /// Returns false when no slice fits the stroke.
 bool geometricGrasp(const TrialWorld& world, int target, GraspPose& out, double margin = 0.02);
 /// (The margin shrinks to 8 mm where the stroke allows no more; contacts must be antipodal within 20°.)
+/// It is the first of geometricGraspCandidates(world, target, {.margin = margin, .max_candidates = 1}).
+
+/// Options for enumerating grasp candidates on an object's collision geometry.
+struct GraspCandidateOptions {
+  double margin = 0.02;           ///< opening beyond the object's width, m (shrinks to 8 mm where the stroke allows no more)
+  double angle_step_deg = 3.0;    ///< closing-direction step, degrees
+  double offset_step = 0.004;     ///< m between parallel closing lines
+  double height_step = 0.008;     ///< m between slice heights
+  double friction_cone_deg = 20;  ///< contact normals within this angle of the closing line count as antipodal
+  bool require_pad_clearance = true;  ///< drop candidates whose pads would hit the object while descending
+  /// Stop after this many candidates (the pad-clearance check runs only until then); all when unset.
+  std::optional<size_t> max_candidates;
+};
+
+/// Every top-down antipodal grasp of object `target` that fits the stroke (and, by default, whose pads
+/// clear the object on the way down), best first by the same score geometricGrasp() uses; geometricGrasp()
+/// returns the first of these (with max_candidates = 1). Every candidate is top-down (approach (0, 0, −1)),
+/// its position the TCP at the grasp in the world, m, its yaw the closing direction in [0, π), its opening
+/// min(0.08, chord width + margin), m. Neighbouring candidates differ by one angle, offset or height step,
+/// so the list is dense: thousands for a 5 cm cube. Throws std::out_of_range for a bad target and
+/// std::invalid_argument for non-positive steps or a cone outside (0°, 90°).
+std::vector<GraspPose> geometricGraspCandidates(const TrialWorld& world, int target,
+                                                const GraspCandidateOptions& options = {});
 
 }  // namespace graspbench::sim

@@ -1,0 +1,298 @@
+#include "graspbench/sim/free_gripper.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+namespace graspbench::sim {
+
+std::vector<ObjectState> objectStates(const TrialWorld& world) {
+  std::vector<ObjectState> states;
+  for (int i = 0; i < world.objectCount(); ++i) {
+    if (world.object(i).removed) continue;
+    states.push_back({world.object(i).asset_index, world.objectPose(i)});
+  }
+  return states;
+}
+
+namespace {
+
+constexpr const char* kMountLink = "gripper_mount";
+constexpr const char* kApproachJoint = "approach";
+constexpr double kApproachTravel = 0.5;     // m either way of q = 0 (the start pose)
+constexpr double kApproachEffort = 300.0;   // N: lifts the hand and a 1 kg object with a wide margin
+constexpr double kApproachVelocity = 1.0;   // m/s
+
+/// Ancestor links of `link`, from itself up to the root.
+std::vector<int> ancestors(const RobotModel& m, int link) {
+  std::vector<int> chain{link};
+  while (link != 0) {
+    link = m.joints[link - 1].parent_link;
+    chain.push_back(link);
+  }
+  return chain;
+}
+
+/// The hand alone: a fixed mount link, a prismatic joint along the TCP's z axis, then a copy of the subtree
+/// rooted at the lowest common ancestor of the finger joints. The mount frame is the TCP frame at q = 0.
+RobotModel handModel(const Scene& scene) {
+  const RobotModel& arm = *scene.robot_model;
+  const std::string where = scene.path + ": robot '" + arm.source_path + "'";
+  int finger_parent[2];
+  for (int f = 0; f < 2; ++f) {
+    int joint = -1;
+    try {
+      joint = arm.jointIndex(scene.robot.finger_joints.at(f));
+    } catch (const std::exception&) {
+      throw std::invalid_argument(where + ": no finger joint '" +
+                                  (f < static_cast<int>(scene.robot.finger_joints.size()) ? scene.robot.finger_joints[f] : "") + "'");
+    }
+    finger_parent[f] = arm.joints[joint].parent_link;
+  }
+  // Lowest common ancestor of the two fingers' parent links.
+  const std::vector<int> left = ancestors(arm, finger_parent[0]), right = ancestors(arm, finger_parent[1]);
+  int hand = -1;
+  for (int l : left)
+    if (std::find(right.begin(), right.end(), l) != right.end()) {
+      hand = l;
+      break;
+    }
+  int tcp = -1;
+  try {
+    tcp = arm.linkIndex(scene.robot.tcp_link);
+  } catch (const std::exception&) {
+    throw std::invalid_argument(where + ": no TCP link '" + scene.robot.tcp_link + "'");
+  }
+  const std::vector<int> tcp_chain = ancestors(arm, tcp);
+  if (hand < 0 || std::find(tcp_chain.begin(), tcp_chain.end(), hand) == tcp_chain.end())
+    throw std::invalid_argument(where + ": the TCP link '" + scene.robot.tcp_link +
+                                "' is not below the link that holds both finger joints ('" + arm.links[hand].name + "')");
+  if (hand == 0) throw std::invalid_argument(where + ": the finger joints hang from the root link; there is no hand to cut off");
+
+  // hand link <- TCP link at the joints' zero positions.
+  Eigen::Isometry3d hand_from_tcp = Eigen::Isometry3d::Identity();
+  for (int link = tcp; link != hand; link = arm.joints[link - 1].parent_link) {
+    if (arm.joints[link - 1].type != JointType::Fixed)
+      throw std::invalid_argument(where + ": joint '" + arm.joints[link - 1].name +
+                                  "' between the hand and the TCP moves; the TCP must be fixed to the hand");
+    hand_from_tcp = arm.joints[link - 1].origin * hand_from_tcp;
+  }
+
+  // Subtree of `hand`, in the arm's (topological) order.
+  std::vector<int> old_to_new(arm.links.size(), -1);
+  RobotModel m;
+  m.name = arm.name + "_free_hand";
+  m.source_path = arm.source_path + " (free-floating hand)";
+  Link mount;
+  mount.name = kMountLink;
+  mount.inertial.mass = 0.1;  // fixed base: its mass never moves anything
+  mount.inertial.inertia = Eigen::Matrix3d::Identity() * 1e-5;
+  m.links.push_back(mount);
+  for (int l = hand; l < static_cast<int>(arm.links.size()); ++l) {
+    if (l != hand) {
+      const int parent = arm.joints[l - 1].parent_link;
+      if (old_to_new[parent] < 0) continue;
+    }
+    if (arm.links[l].name == kMountLink)
+      throw std::invalid_argument(where + ": the hand already has a link called '" + kMountLink + "'");
+    old_to_new[l] = static_cast<int>(m.links.size());
+    m.links.push_back(arm.links[l]);
+    Joint j;
+    if (l == hand) {
+      j.name = kApproachJoint;
+      j.type = JointType::Prismatic;
+      j.parent_link = 0;
+      j.origin = hand_from_tcp.inverse();  // mount (= TCP at q = 0) <- hand
+      j.axis = hand_from_tcp.linear().col(2).normalized();  // the TCP's z axis in the hand frame: +q approaches
+      j.lower = -kApproachTravel;
+      j.upper = kApproachTravel;
+      j.effort = kApproachEffort;
+      j.velocity = kApproachVelocity;
+    } else {
+      j = arm.joints[l - 1];
+      j.parent_link = old_to_new[j.parent_link];
+      if (j.name == kApproachJoint)
+        throw std::invalid_argument(where + ": the hand already has a joint called '" + kApproachJoint + "'");
+    }
+    j.child_link = old_to_new[l];
+    m.joints.push_back(j);
+  }
+  return m;
+}
+
+struct Failure {
+  FailureReason reason;
+  std::string detail;
+};
+
+}  // namespace
+
+struct FreeGripper::Impl {
+  Scene hand_scene;  ///< the scene with the hand model in place of the arm; base_pose set per test
+};
+
+FreeGripper::FreeGripper(const Scene& scene) : impl_(std::make_unique<Impl>()) {
+  if (!scene.robot_model) throw std::invalid_argument("FreeGripper: scene '" + scene.path + "' has no loaded robot");
+  Scene s = scene;
+  s.robot_model = std::make_shared<const RobotModel>(handModel(scene));
+  s.robot.arm_base_link = kMountLink;
+  s.robot.home = Eigen::VectorXd::Zero(1);
+  s.robot.base_pose = Eigen::Isometry3d::Identity();
+  impl_->hand_scene = std::move(s);
+}
+
+FreeGripper::~FreeGripper() = default;
+FreeGripper::FreeGripper(FreeGripper&&) noexcept = default;
+
+FreeGripperResult FreeGripper::test(const std::vector<ObjectState>& objects, int target, const GraspPose& grasp,
+                                    const FreeGripperOptions& o) const {
+  const std::string where = "FreeGripper::test: ";
+  if (target < 0 || target >= static_cast<int>(objects.size()))
+    throw std::out_of_range(where + "target " + std::to_string(target) + " not in [0, " + std::to_string(objects.size()) + ")");
+  auto check = [&](const char* key, double v, double lo, double hi) {
+    if (!(v >= lo && v <= hi))
+      throw std::invalid_argument(where + "options." + key + ": expected in [" + std::to_string(lo) + ", " +
+                                  std::to_string(hi) + "], got " + std::to_string(v));
+  };
+  check("start_distance", o.start_distance, 0.0, kApproachTravel);
+  check("lift_height", o.lift_height, 0.0, kApproachTravel - 0.0);
+  if (o.start_distance - o.lift_height < -kApproachTravel)
+    throw std::invalid_argument(where + "options.lift_height - start_distance: expected <= " + std::to_string(kApproachTravel) +
+                                " m, got " + std::to_string(o.lift_height - o.start_distance));
+  check("approach_speed", o.approach_speed, 1e-3, kApproachVelocity);
+  check("lift_speed", o.lift_speed, 1e-3, kApproachVelocity);
+  check("grip_force", o.grip_force, 0.0, 1e4);
+  check("close_speed", o.close_speed, 1e-4, 10.0);
+  check("close_time", o.close_time, 0.0, 60.0);
+  check("hold_time", o.hold_time, 0.0, 600.0);
+  check("settle_time", o.settle_time, 0.0, 60.0);
+  check("stall_tolerance", o.stall_tolerance, 1e-4, 1.0);
+
+  FreeGripperResult result;
+  auto fail = [&](FailureReason reason, const std::string& detail, const TrialWorld& world) {
+    result.success = false;
+    result.reason = reason;
+    result.detail = detail;
+    result.sim_seconds = world.time();
+    return result;
+  };
+  for (size_t k = 0; k < objects.size(); ++k)
+    if (!objects[k].pose.matrix().allFinite())
+      throw std::invalid_argument(where + "objects[" + std::to_string(k) + "].pose is not finite");
+
+  if (!grasp.position.allFinite() || !grasp.approach.allFinite() || grasp.approach.norm() < 1e-9 || !std::isfinite(grasp.yaw) ||
+      !std::isfinite(grasp.opening)) {
+    result.reason = FailureReason::CollisionOnApproach;
+    result.detail = "grasp pose is not finite";
+    return result;
+  }
+  // The world: this test's own copy of the hand scene, the mount where the TCP starts.
+  const Eigen::Vector3d approach = grasp.approach.normalized();
+  Eigen::Isometry3d start = grasp.tcpPose();
+  start.translation() -= o.start_distance * approach;
+  Scene scene = impl_->hand_scene;
+  scene.robot.base_pose = start;
+  TrialWorld w(scene);
+  Robot& robot = w.robot();
+  const RobotModel& model = robot.model();
+  const Joint& finger = model.joints[model.jointIndex(scene.robot.finger_joints[0])];
+  const double max_opening = 2 * finger.upper;
+  robot.resetPosture(Eigen::VectorXd::Zero(1), std::clamp(grasp.opening, 0.0, max_opening));
+  for (const ObjectState& s : objects) w.addObject(s.asset_index, s.pose);
+
+  const double dt = scene.physics.timestep;
+  auto step = [&](const std::function<std::optional<Failure>()>& watch) -> std::optional<Failure> {
+    w.step();
+    if (w.unstable()) return Failure{FailureReason::PhysicsUnstable, "non-finite or absurd velocities"};
+    if (watch) return watch();
+    return std::nullopt;
+  };
+  auto q = [&]() { return robot.armPositions()[0]; };
+  // A cosine-profile move of the approach joint (smooth start and stop: no jerk on a held object), peak speed
+  // about `speed`; `stall` fails the move when the hand lags its command (something blocks it).
+  auto move = [&](double goal, double speed, const std::function<std::optional<Failure>()>& watch,
+                  bool stall) -> std::optional<Failure> {
+    const double from = q();
+    const double duration = std::max(0.1, 1.5 * std::abs(goal - from) / speed);  // cosine peak = π/2 × mean speed
+    const int steps = static_cast<int>(std::ceil(duration / dt));
+    for (int k = 1; k <= steps; ++k) {
+      const double s = 0.5 - 0.5 * std::cos(M_PI * k / steps);
+      const double ds = 0.5 * M_PI / steps * std::sin(M_PI * k / steps) / dt;
+      const double target_q = from + s * (goal - from);
+      robot.setArmTargets(Eigen::VectorXd::Constant(1, target_q), Eigen::VectorXd::Constant(1, ds * (goal - from)));
+      if (auto f = step(watch)) return f;
+      if (stall && std::abs(q() - target_q) > o.stall_tolerance)
+        return Failure{FailureReason::CollisionOnApproach,
+                       w.robotTouches(target, true) ? "the hand was stopped on the object " + std::to_string(goal - q()) + " m short of the grasp"
+                                                    : "the hand was stopped (table or another object) " + std::to_string(goal - q()) +
+                                                          " m short of the grasp"};
+    }
+    robot.setArmTargets(Eigen::VectorXd::Constant(1, goal), Eigen::VectorXd::Zero(1));
+    for (double t = 0; t < o.settle_time - 1e-9; t += dt) {
+      if (std::abs(q() - goal) < 0.5 * o.stall_tolerance && std::abs(robot.armVelocities()[0]) < 0.01) return std::nullopt;
+      if (auto f = step(watch)) return f;
+    }
+    if (stall)
+      return Failure{FailureReason::CollisionOnApproach,
+                     "the hand did not settle at the grasp (" + std::to_string(goal - q()) + " m short)"};
+    return std::nullopt;
+  };
+
+  // ---- Approach: before closing only the fingers may touch the target, and it may not be shoved far.
+  const Eigen::Vector3d object_start = w.objectPose(target).translation();
+  auto approach_watch = [&]() -> std::optional<Failure> {
+    if (w.robotTouches(target, false)) return Failure{FailureReason::CollisionOnApproach, "the hand hit the object"};
+    if ((w.objectPose(target).translation() - object_start).norm() > o.shove_tolerance)
+      return Failure{FailureReason::CollisionOnApproach, "the object was pushed before the fingers closed"};
+    return std::nullopt;
+  };
+  if (auto f = move(o.start_distance, o.approach_speed, approach_watch, true)) return fail(f->reason, f->detail + " (approach)", w);
+
+  // ---- Close under the force limit (the URDF's finger effort is the hardware limit), the hand holding still.
+  robot.closeFingers(std::min(o.grip_force, finger.effort), o.close_speed);
+  for (double t = 0; t < o.close_time - 1e-9; t += dt)
+    if (auto f = step({})) return fail(f->reason, f->detail + " (close)", w);
+  result.after_close = w.fingerContact(target);
+  if (!result.after_close.both(o.contact_force_threshold))
+    return fail(FailureReason::NoContact,
+                "after closing the fingers press with " + std::to_string(result.after_close.left_n) + " N and " +
+                    std::to_string(result.after_close.right_n) + " N",
+                w);
+
+  // ---- Lift and hold: contact kept (brief solver chatter allowed), the object up and not sliding.
+  double lost_for = 0;
+  auto contact_watch = [&]() -> std::optional<Failure> {
+    if (w.fingerContact(target).both(o.contact_force_threshold)) lost_for = 0;
+    else lost_for += dt;
+    if (lost_for > o.contact_loss_grace) return Failure{FailureReason::SlippedDuringHold, "finger contact lost"};
+    return std::nullopt;
+  };
+  if (auto f = move(o.start_distance - o.lift_height, o.lift_speed, contact_watch, false)) return fail(f->reason, f->detail + " (lift)", w);
+  const double table_top = scene.table.topZ();
+  if (!(w.objectBottomZ(target) > table_top + o.clearance && !w.onTable(target)))
+    return fail(FailureReason::SlippedDuringHold, "the object did not leave the table", w);
+  const Eigen::Vector3d tcp_to_object = w.objectPose(target).translation() - robot.tcpPose().translation();
+  auto hold_watch = [&]() -> std::optional<Failure> {
+    if (auto f = contact_watch()) return f;
+    // Pivoting a little about the pads is still holding; sliding through them or touching down is not.
+    const Eigen::Vector3d now = w.objectPose(target).translation() - robot.tcpPose().translation();
+    if ((now - tcp_to_object).norm() > o.hold_slip_tolerance) return Failure{FailureReason::SlippedDuringHold, "the object slid in the gripper"};
+    if (w.objectBottomZ(target) < table_top + o.clearance)
+      return Failure{FailureReason::SlippedDuringHold, "the object came back down to the table"};
+    return std::nullopt;
+  };
+  for (double t = 0; t < o.hold_time - 1e-9; t += dt)
+    if (auto f = step(hold_watch)) return fail(f->reason, f->detail + " (hold)", w);
+  result.after_hold = w.fingerContact(target);
+  result.object_rise = w.objectPose(target).translation().z() - object_start.z();
+  result.success = true;
+  result.reason = FailureReason::None;
+  result.detail = "grasped, lifted and held for " + std::to_string(o.hold_time) + " s";
+  result.sim_seconds = w.time();
+  return result;
+}
+
+}  // namespace graspbench::sim
