@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <thread>
 
 #include "graspbench/sim/free_gripper.hpp"
 
@@ -120,6 +121,18 @@ TEST(FreeGripper, FrictionLimitedHoldFollowsCoulomb) {
   EXPECT_NEAR(strong.after_hold.left_n, o.grip_force, 0.2 * o.grip_force);
 }
 
+TEST(FreeGripper, PadsDrivenIntoTheTableCollideOnApproach) {
+  CubeCase c = cubeCase();
+  // Beside the cube, with the TCP 2 mm over the table: the pads reach 10 mm below the TCP, into the table top.
+  c.grasp.position += 0.10 * c.grasp.orientation().col(0);
+  c.grasp.position.z() = cubeScene().table.topZ() + 0.002;
+  const FreeGripperResult r = gripper().test(c.objects, 0, c.grasp);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.reason, FailureReason::CollisionOnApproach) << toString(r.reason) << ": " << r.detail;
+  // It stopped on the table: the descent had not finished (1.5 × start_distance / approach_speed).
+  EXPECT_LT(r.sim_seconds, 1.5 * FreeGripperOptions{}.start_distance / FreeGripperOptions{}.approach_speed);
+}
+
 TEST(FreeGripper, SameArgumentsGiveBitwiseIdenticalResults) {
   const CubeCase c = cubeCase();
   const FreeGripperResult a = gripper().test(c.objects, 0, c.grasp);
@@ -132,6 +145,14 @@ TEST(FreeGripper, SameArgumentsGiveBitwiseIdenticalResults) {
   EXPECT_EQ(a.after_hold.right_n, b.after_hold.right_n);
   EXPECT_EQ(a.object_rise, b.object_rise);
   EXPECT_EQ(a.sim_seconds, b.sim_seconds);
+  // test() is const and builds its own world: concurrent calls give the same bits.
+  FreeGripperResult in_thread;
+  std::thread t([&] { in_thread = gripper().test(c.objects, 0, c.grasp); });
+  const FreeGripperResult here = gripper().test(c.objects, 0, c.grasp);
+  t.join();
+  EXPECT_EQ(in_thread.after_hold.left_n, a.after_hold.left_n);
+  EXPECT_EQ(here.after_hold.right_n, a.after_hold.right_n);
+  EXPECT_EQ(in_thread.object_rise, a.object_rise);
 }
 
 TEST(FreeGripper, AgreesWithTheArmOnTheCube) {
