@@ -158,7 +158,7 @@ FreeGripperResult FreeGripper::test(const std::vector<ObjectState>& objects, int
                                   std::to_string(hi) + "], got " + std::to_string(v));
   };
   check("start_distance", o.start_distance, 0.0, kApproachTravel);
-  check("lift_height", o.lift_height, 0.0, kApproachTravel - 0.0);
+  check("lift_height", o.lift_height, 0.0, 2 * kApproachTravel);
   if (o.start_distance - o.lift_height < -kApproachTravel)
     throw std::invalid_argument(where + "options.lift_height - start_distance: expected <= " + std::to_string(kApproachTravel) +
                                 " m, got " + std::to_string(o.lift_height - o.start_distance));

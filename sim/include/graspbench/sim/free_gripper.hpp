@@ -2,7 +2,8 @@
 // A free-floating copy of the scene robot's gripper, for testing grasp candidates physically without the
 // arm (data generation): the hand is mounted on a single prismatic joint along the grasp's approach axis,
 // so it can descend, close with its force-limited fingers, lift and hold exactly like the arm's hand does,
-// but with no IK, no arm collisions and a few hundred simulation steps per test.
+// but with no IK and no arm collisions: about 1400 steps at 240 Hz (5.7 simulated seconds, most of them the
+// 3 s hold) for a grasp that holds, a few hundred for one that fails on the way down or on closing.
 
 #include <memory>
 #include <random>
@@ -22,18 +23,19 @@ struct ObjectState {
   int asset_index = -1;                                    ///< index into Scene::objects
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< world <- mesh-COM frame (TrialWorld::objectPose)
 };
-/// The objects of a settled world that are still on the table, in world order.
+/// The objects of a settled world that have not been removed (TrialWorld::removeObject), in world order;
+/// an index into this list is not a world index once objects were removed.
 std::vector<ObjectState> objectStates(const TrialWorld& world);
 
 struct FreeGripperOptions {
   double start_distance = 0.08;         ///< m behind the grasp along the approach where the hand starts, open
-  double approach_speed = 0.20;         ///< m/s while descending to the grasp
+  double approach_speed = 0.20;         ///< m/s while descending (cosine profile lasting 1.5 × distance / speed: peak ≈ 1.05 × speed)
   double grip_force = 70.0;             ///< N per finger (capped at the URDF's finger effort)
   double close_speed = 0.05;            ///< m/s per finger
   double close_time = 1.0;              ///< s allowed for the fingers to close and settle
   double contact_force_threshold = 1.0; ///< N per finger for "force contact"
   double lift_height = 0.15;            ///< m lifted along −approach after closing
-  double lift_speed = 0.20;             ///< m/s
+  double lift_speed = 0.20;             ///< m/s (same profile as the descent: no jerk on the held object)
   double hold_time = 3.0;               ///< s held in the air with contact kept
   double clearance = 0.01;              ///< m between the object's lowest point and the table to count as lifted
   double hold_slip_tolerance = 0.05;    ///< m the object's centre may move relative to the hand during the hold
