@@ -723,6 +723,39 @@ void DsgdTrainer::setLearningRate(double lr) {
   for (auto& group : impl_->adam.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
 }
 
+void DsgdTrainer::saveState(const std::string& path) const {
+  try {
+    torch::serialize::OutputArchive archive;
+    impl_->adam.save(archive);
+    std::ostringstream rng;
+    rng << impl_->rng;
+    std::string text = rng.str();
+    archive.write("graspbench_trainer_rng",
+                  torch::from_blob(text.data(), {int64_t(text.size())}, torch::kUInt8).clone());
+    archive.save_to(path);
+  } catch (const c10::Error& e) {
+    const std::string what = e.what();
+    throw std::runtime_error(path + ": cannot write trainer state (" + what.substr(0, what.find('\n')) + ")");
+  }
+}
+
+void DsgdTrainer::loadState(const std::string& path) {
+  try {
+    torch::serialize::InputArchive archive;
+    archive.load_from(path);
+    impl_->adam.load(archive);
+    torch::Tensor t;
+    archive.read("graspbench_trainer_rng", t);
+    t = t.contiguous();
+    std::istringstream rng(std::string(reinterpret_cast<const char*>(t.data_ptr<std::uint8_t>()), size_t(t.numel())));
+    rng >> impl_->rng;
+    if (rng.fail()) throw std::runtime_error(path + ": graspbench_trainer_rng: not a generator state");
+  } catch (const c10::Error& e) {
+    const std::string what = e.what();
+    throw std::runtime_error(path + ": not a trainer state for this model (" + what.substr(0, what.find('\n')) + ")");
+  }
+}
+
 // ================================================================ TorchScript helper
 void saveTorchScriptModule(const std::string& path, const std::string& forward_source) {
   torch::jit::Module m("graspbench_model");

@@ -202,6 +202,12 @@ class DsgdTrainer {
   /// Losses without updating (eval-mode batch norm, no gradients).
   DsgdLosses evaluate(const std::vector<DsgdSample>& batch);
   void setLearningRate(double lr);
+  /// Writes what a continuation needs besides the model's weights: ADAM's per-parameter moments and
+  /// step counts, and the state of the generator that samples anchors, regions and GEN negatives.
+  void saveState(const std::string& path) const;
+  /// Restores a saveState() file into this trainer (built on a model with the same configuration).
+  /// Throws std::runtime_error naming the file when it cannot be read or does not fit the model.
+  void loadState(const std::string& path);
 
  private:
   struct Impl;

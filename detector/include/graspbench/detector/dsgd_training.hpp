@@ -1,0 +1,123 @@
+#pragma once
+// Training and evaluation of DSGD models on grasp datasets (the `graspbench train` and `graspbench eval`
+// commands): the paper's recipe (ADAM, step learning-rate schedule, random-rotation augmentation),
+// per-epoch losses and validation accuracy, checkpoints with exact resume, and Table II style
+// evaluation. docs/training.md describes the options, the CSV, the checkpoint and the JSON.
+// This header is torch-free.
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "graspbench/detector/dataset.hpp"
+#include "graspbench/detector/dsgd.hpp"
+#include "graspbench/detector/grasp_rect.hpp"
+#include "graspbench/detector/metric.hpp"
+
+namespace graspbench {
+
+// ------------------------------------------------------------------------------------------ pieces
+
+/// The paper's schedule: `base` until 50% of the epochs, base/10 from 50%, base/100 from 75%.
+/// `epoch` counts from 0; epoch e is in the second phase when e ≥ 0.5·epochs, the third when e ≥ 0.75·epochs.
+double dsgdLearningRate(int epoch, int epochs, double base = 0.01);
+
+/// A rectangle mapped through a 2×3 affine transform of image coordinates (its corners are mapped and
+/// the rectangle rebuilt from them; exact for rotations, translations and uniform scales).
+GraspRect transformRect(const GraspRect& rect, const cv::Matx23d& transform);
+
+/// The rotation about the image centre ((W−1)/2, (H−1)/2 in pixel-centre coordinates) by `angle`
+/// radians, counter-clockwise as seen on screen (cv::getRotationMatrix2D's convention).
+cv::Matx23d imageRotation(int width, int height, double angle);
+
+/// One sample rotated about the image centre: RGB bilinear, depth nearest-neighbour (missing pixels
+/// stay missing rather than blending with their neighbours), both with replicated borders; every
+/// rectangle is mapped with the same transform (transformRect).
+DsgdSample rotateSample(const DsgdSample& sample, double angle);
+
+/// The augmentation angle of sample `index` in `epoch`, radians, uniform in [−max, max): drawn from a
+/// std::mt19937_64 seeded with (seed, epoch, index), so it does not depend on batch order or threads.
+double augmentationAngle(unsigned long long seed, int epoch, std::size_t index, double max_angle);
+
+/// Camera intrinsics of a dataset: `root/camera.json` ({"fx","fy","cx","cy","width","height"}) when present,
+/// else the Kinect defaults of CameraIntrinsics (and `*note` says so when note is given). Throws
+/// std::invalid_argument naming the file and key on a malformed file.
+CameraIntrinsics readDatasetCamera(const std::filesystem::path& root, std::string* note = nullptr);
+
+/// The samples of one split: `root/splits.json`'s list named `split`, or every sample for "all". Throws
+/// std::invalid_argument naming the split and the known ones when it is not in the file, or naming the
+/// file when it is missing (and `split` is not "all").
+Dataset datasetSplit(const Dataset& dataset, const std::string& split);
+
+// ------------------------------------------------------------------------------------------ training
+
+struct DsgdTrainRunOptions {
+  std::filesystem::path data;  ///< Dataset root (Cornell or Jacquard layout, splits.json, camera.json).
+  DsgdConfig config = DsgdConfig::named("cpu-small");  ///< Architecture of a new model.
+  int epochs = 150;            ///< Total epochs (the learning-rate schedule is relative to this).
+  std::filesystem::path out;   ///< Final model file; `<out>.csv` and the `<out>.ckpt/` folder go beside it.
+  bool resume = false;         ///< Continue from `<out>.ckpt/` (the run's settings must match it).
+  int batch = 8;               ///< Images per optimisation step (the last batch of an epoch may be smaller).
+  unsigned long long seed = 0; ///< Seeds initialisation, batch order, augmentation and the trainer's sampling.
+  int threads = 0;             ///< Intra-op threads; 0 = all hardware cores.
+  std::string split = "train";     ///< Training split in splits.json ("all" = every sample).
+  std::string val_split = "val";   ///< Validation split; empty = no validation.
+  std::optional<int> limit;        ///< Use at most this many images of each split (the first by id).
+  /// Stop after this many completed epochs in total (the checkpoint stays resumable); unset = run all.
+  std::optional<int> stop_after;
+  double learning_rate = 0.01;     ///< Base ADAM step size (divided by 10 at 50% and 75% of the epochs).
+  double weight_decay = 5e-4;      ///< L2 decay on weights and biases.
+  double rotation_max_deg = 180;   ///< Augmentation: uniform rotation in [−max, max) degrees; 0 = none.
+  MetricOptions metric;            ///< Validation metric.
+  DsgdOptions inference;           ///< Validation inference (thresholds); threads are set from `threads`.
+  std::ostream* log = nullptr;     ///< Per-epoch lines (and a progress bar on a terminal) go here.
+  bool log_tty = false;            ///< `log` is a terminal: redraw a progress bar within each epoch.
+};
+
+/// Validation accuracy of one model on a list of images, per branch, by the rectangle metric.
+struct DsgdAccuracy {
+  std::size_t images = 0;
+  double ggn = 0, pgn = 0, rgn = 0, dsgd = 0;  ///< Fractions in [0, 1] (top grasp of each branch; the selection).
+  std::map<std::string, int> selected;          ///< How often DSGD selected each branch ("ggn", "pgn", "rgn", "").
+  double ms_per_image = 0;                      ///< Inference wall time incl. pre/post-processing.
+};
+
+/// One row of `<out>.csv`.
+struct DsgdEpochRecord {
+  int epoch = 0;                 ///< 1-based.
+  double learning_rate = 0;
+  std::size_t train_images = 0;
+  DsgdLosses loss;               ///< Means over the epoch's training images.
+  std::optional<DsgdAccuracy> val;  ///< Unset without a validation split.
+  double seconds = 0;            ///< Wall time of the epoch (training + validation).
+};
+
+/// The CSV header line (no newline) and one record's line.
+std::string dsgdEpochCsvHeader();
+std::string dsgdEpochCsvRow(const DsgdEpochRecord& record);
+
+struct DsgdTrainRunResult {
+  std::vector<DsgdEpochRecord> epochs;  ///< Every epoch so far, including those before a resume.
+  std::filesystem::path model, csv, checkpoint;
+  bool finished = false;                ///< All epochs done and the model file written.
+};
+
+/// Trains a model (or resumes one) as described in docs/training.md. Writes `<out>.ckpt/` after every
+/// epoch and `<out>.csv`; writes `out` when the last epoch is done. Throws std::invalid_argument for bad
+/// options or inputs (missing data folder, no samples, unknown split, epochs < 1, a checkpoint that does
+/// not match), naming the option or file.
+DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& options);
+
+// ------------------------------------------------------------------------------------------ evaluation
+
+/// Scores a model on a dataset: each branch's top grasp and the switched selection, per image, and the
+/// mean inference time (colour/depth → RGD, crop, networks, mapping back; image loading excluded).
+DsgdAccuracy evaluateDsgd(DsgdModel model, const Dataset& dataset, const CameraIntrinsics& intrinsics,
+                          const DsgdOptions& options = {}, const MetricOptions& metric = {});
+
+}  // namespace graspbench

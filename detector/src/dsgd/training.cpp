@@ -1,0 +1,553 @@
+// DSGD training runs (recipe, augmentation, checkpoints, resume) and evaluation; docs/training.md.
+#include "graspbench/detector/dsgd_training.hpp"
+
+#include <ATen/Parallel.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <numbers>
+#include <numeric>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "dsgd/preprocess.hpp"
+
+namespace graspbench {
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+constexpr const char* kCheckpointFormat = "graspbench-dsgd-checkpoint";
+constexpr int kCheckpointVersion = 1;
+
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::uint64_t fnv1a64(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+std::string hex64(std::uint64_t v) {
+  std::ostringstream s;
+  s << std::hex << std::setw(16) << std::setfill('0') << v;
+  return s.str();
+}
+
+/// Writes `text` to `path` through a temporary file and a rename, so a reader never sees half a file.
+void writeAtomically(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error(tmp.string() + ": cannot open for writing");
+    out << text;
+    out.close();
+    if (!out) throw std::runtime_error(tmp.string() + ": write failed");
+  }
+  fs::rename(tmp, path);
+}
+
+/// Top grasp of each branch and the selection, scored against the positives.
+struct Tally {
+  std::size_t images = 0, ggn = 0, pgn = 0, rgn = 0, dsgd = 0;
+  std::map<std::string, int> selected;
+  double seconds = 0;
+
+  void add(const DsgdResult& r, const std::vector<GraspRect>& gt, const MetricOptions& m) {
+    auto top = [&](const std::vector<GraspRect>& list) { return !list.empty() && graspCorrect(list.front(), gt, m); };
+    ++images;
+    ggn += top(r.ggn), pgn += top(r.pgn), rgn += top(r.rgn);
+    dsgd += !r.selected_branch.empty() && graspCorrect(r.selected, gt, m);
+    ++selected[r.selected_branch];
+  }
+
+  DsgdAccuracy accuracy() const {
+    DsgdAccuracy a;
+    a.images = images;
+    const double n = std::max<std::size_t>(1, images);
+    a.ggn = ggn / n, a.pgn = pgn / n, a.rgn = rgn / n, a.dsgd = dsgd / n;
+    a.selected = selected;
+    a.ms_per_image = images ? 1000.0 * seconds / double(images) : 0.0;
+    return a;
+  }
+};
+
+void setThreads(int threads) {
+  at::set_num_threads(threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency())));
+  dsgd::limitBlasThreads();
+}
+
+/// A training image at the scale where the network's square crop needs no resizing: the shorter side
+/// becomes input_size. Grasps follow the same pixel-centre mapping x' = (x + 0.5)·s − 0.5.
+DsgdSample scaledSample(const RgbdImage& image, const std::vector<GraspRect>& positives, int input_size) {
+  const int w = image.rgb.cols, h = image.rgb.rows;
+  const double scale = double(std::min(w, h)) / input_size;  // original pixels per scaled pixel
+  const int w2 = std::max(input_size, int(std::lround(w / scale))), h2 = std::max(input_size, int(std::lround(h / scale)));
+  DsgdSample s;
+  s.image.intrinsics = image.intrinsics;
+  cv::resize(image.rgb, s.image.rgb, {w2, h2}, 0, 0, scale > 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
+  cv::resize(image.depth, s.image.depth, {w2, h2}, 0, 0, cv::INTER_NEAREST);
+  const double sx = double(w2) / w, sy = double(h2) / h;
+  const cv::Matx23d m(sx, 0, 0.5 * sx - 0.5, 0, sy, 0.5 * sy - 0.5);
+  for (const auto& g : positives) s.grasps.push_back(transformRect(g, m));
+  return s;
+}
+
+/// Grasps whose centre lies inside the centred input_size square the trainer crops (scale 1).
+std::vector<GraspRect> inView(const std::vector<GraspRect>& grasps, int w, int h, int input_size) {
+  const double x0 = (w - input_size) / 2, y0 = (h - input_size) / 2;
+  std::vector<GraspRect> out;
+  for (const auto& g : grasps)
+    if (g.x - x0 >= 0 && g.y - y0 >= 0 && g.x - x0 < input_size && g.y - y0 < input_size && g.width > 0 && g.height > 0)
+      out.push_back(g);
+  return out;
+}
+
+/// A validation image ready for the network: the cropped RGD and the mapping back to image pixels.
+struct CachedView {
+  cv::Mat rgd;
+  dsgd::CropTransform crop;
+  std::vector<GraspRect> positives;  // image pixels
+};
+
+std::vector<CachedView> cacheViews(const Dataset& d, const CameraIntrinsics& intr, int input_size) {
+  std::vector<CachedView> out;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    const RgbdImage img = d.loadImage(i, intr);
+    const cv::Mat rgd = makeRgdImage(img.rgb, img.depth);
+    CachedView v;
+    v.crop = dsgd::squareCrop(rgd.cols, rgd.rows, input_size, std::nullopt);
+    v.rgd = dsgd::applyCrop(rgd, v.crop, input_size);
+    v.positives = d.samples[i].positives;
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+
+DsgdAccuracy scoreViews(DsgdModel& model, const std::vector<CachedView>& views, const DsgdOptions& o, const MetricOptions& m) {
+  Tally tally;
+  for (const auto& v : views) {
+    const auto t0 = Clock::now();
+    DsgdResult r = model.inferRgd(v.rgd, o);
+    for (auto* list : {&r.ggn, &r.pgn, &r.rgn})
+      for (auto& g : *list) g = v.crop.toOriginal(g);
+    if (!r.selected_branch.empty()) r.selected = v.crop.toOriginal(r.selected);
+    tally.seconds += secondsSince(t0);
+    tally.add(r, v.positives, m);
+  }
+  return tally.accuracy();
+}
+
+nlohmann::json toJson(const DsgdEpochRecord& r) {
+  nlohmann::json j = {{"epoch", r.epoch},
+                      {"learning_rate", r.learning_rate},
+                      {"train_images", r.train_images},
+                      {"loss", {{"ggpn", r.loss.ggpn}, {"gen", r.loss.gen}, {"srn", r.loss.srn}, {"rgpn", r.loss.rgpn},
+                                {"rgn", r.loss.rgn}, {"pgn", r.loss.pgn}}},
+                      {"seconds", r.seconds}};
+  if (r.val)
+    j["val"] = {{"images", r.val->images}, {"ggn", r.val->ggn}, {"pgn", r.val->pgn}, {"rgn", r.val->rgn},
+                {"dsgd", r.val->dsgd}, {"selected", r.val->selected}, {"ms_per_image", r.val->ms_per_image}};
+  return j;
+}
+
+DsgdEpochRecord recordFromJson(const nlohmann::json& j) {
+  DsgdEpochRecord r;
+  r.epoch = j.at("epoch").get<int>();
+  r.learning_rate = j.at("learning_rate").get<double>();
+  r.train_images = j.at("train_images").get<std::size_t>();
+  const auto& l = j.at("loss");
+  r.loss.ggpn = l.at("ggpn"), r.loss.gen = l.at("gen"), r.loss.srn = l.at("srn"), r.loss.rgpn = l.at("rgpn");
+  r.loss.rgn = l.at("rgn"), r.loss.pgn = l.at("pgn");
+  r.seconds = j.at("seconds").get<double>();
+  if (j.contains("val")) {
+    const auto& v = j["val"];
+    DsgdAccuracy a;
+    a.images = v.at("images"), a.ggn = v.at("ggn"), a.pgn = v.at("pgn"), a.rgn = v.at("rgn"), a.dsgd = v.at("dsgd");
+    a.selected = v.at("selected").get<std::map<std::string, int>>();
+    a.ms_per_image = v.at("ms_per_image");
+    r.val = a;
+  }
+  return r;
+}
+
+/// The run settings a checkpoint must share with a resumed run (everything that changes the result).
+nlohmann::json runSettings(const DsgdTrainRunOptions& o, const std::string& train_ids_hash) {
+  return {{"config", nlohmann::json::parse(o.config.toJson())},
+          {"seed", o.seed},
+          {"batch", o.batch},
+          {"split", o.split},
+          {"val_split", o.val_split},
+          {"limit", o.limit ? nlohmann::json(*o.limit) : nlohmann::json()},
+          {"learning_rate", o.learning_rate},
+          {"weight_decay", o.weight_decay},
+          {"rotation_max_deg", o.rotation_max_deg},
+          {"train_ids_fnv1a64", train_ids_hash}};
+}
+
+std::string duration(double s) {
+  if (!std::isfinite(s)) return "?";
+  char b[32];
+  if (s < 60) std::snprintf(b, sizeof b, "%.0fs", s);
+  else if (s < 3600) std::snprintf(b, sizeof b, "%dm%02ds", int(s) / 60, int(s) % 60);
+  else std::snprintf(b, sizeof b, "%dh%02dm", int(s) / 3600, int(s) % 3600 / 60);
+  return b;
+}
+
+Dataset limited(Dataset d, const std::optional<int>& limit) {
+  if (limit && int(d.samples.size()) > *limit) d.samples.resize(size_t(*limit));
+  return d;
+}
+
+}  // namespace
+
+// ================================================================ pieces
+double dsgdLearningRate(int epoch, int epochs, double base) {
+  if (epochs < 1) throw std::invalid_argument("dsgdLearningRate: epochs: expected >= 1, got " + std::to_string(epochs));
+  // Integer comparisons (2e >= E, 4e >= 3E) avoid rounding at the boundaries.
+  if (4 * epoch >= 3 * epochs) return base / 100.0;
+  if (2 * epoch >= epochs) return base / 10.0;
+  return base;
+}
+
+GraspRect transformRect(const GraspRect& rect, const cv::Matx23d& m) {
+  auto c = rect.corners();
+  for (auto& p : c) {
+    const double x = p[0], y = p[1];
+    p = {m(0, 0) * x + m(0, 1) * y + m(0, 2), m(1, 0) * x + m(1, 1) * y + m(1, 2)};
+  }
+  GraspRect out = GraspRect::fromCorners(c);
+  out.confidence = rect.confidence;
+  out.branch = rect.branch;
+  return out;
+}
+
+cv::Matx23d imageRotation(int width, int height, double angle) {
+  const cv::Mat m = cv::getRotationMatrix2D(cv::Point2f(float((width - 1) / 2.0), float((height - 1) / 2.0)),
+                                            angle * 180.0 / std::numbers::pi, 1.0);
+  // getRotationMatrix2D takes a float centre; rebuild the translation in double precision.
+  const double cx = (width - 1) / 2.0, cy = (height - 1) / 2.0, a = m.at<double>(0, 0), b = m.at<double>(0, 1);
+  return cv::Matx23d(a, b, (1 - a) * cx - b * cy, -b, a, b * cx + (1 - a) * cy);
+}
+
+DsgdSample rotateSample(const DsgdSample& s, double angle) {
+  const int w = s.image.rgb.cols, h = s.image.rgb.rows;
+  const cv::Matx23d m = imageRotation(w, h, angle);
+  DsgdSample out;
+  out.image.intrinsics = s.image.intrinsics;
+  cv::warpAffine(s.image.rgb, out.image.rgb, m, {w, h}, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  cv::warpAffine(s.image.depth, out.image.depth, m, {w, h}, cv::INTER_NEAREST, cv::BORDER_REPLICATE);
+  if (!s.object_mask.empty())
+    cv::warpAffine(s.object_mask, out.object_mask, m, {w, h}, cv::INTER_NEAREST, cv::BORDER_CONSTANT, cv::Scalar(0));
+  for (const auto& g : s.grasps) out.grasps.push_back(transformRect(g, m));
+  return out;
+}
+
+double augmentationAngle(unsigned long long seed, int epoch, std::size_t index, double max_angle) {
+  if (!(max_angle > 0)) return 0.0;
+  std::seed_seq seq{std::uint32_t(seed), std::uint32_t(seed >> 32), std::uint32_t(epoch), std::uint32_t(index),
+                    std::uint32_t(std::uint64_t(index) >> 32), 0x726f74u /* "rot" */};
+  std::mt19937_64 rng(seq);
+  return std::uniform_real_distribution<double>(-max_angle, max_angle)(rng);
+}
+
+CameraIntrinsics readDatasetCamera(const fs::path& root, std::string* note) {
+  const fs::path file = root / "camera.json";
+  CameraIntrinsics c;
+  if (!fs::exists(file)) {
+    if (note)
+      *note = file.string() + ": not found; using the Kinect intrinsics fx = fy = 570.3, cx = 319.5, cy = 239.5, 640x480";
+    return c;
+  }
+  std::ifstream in(file);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) throw std::invalid_argument(file.string() + ": expected a JSON object");
+  auto num = [&](const char* key, double& dst, bool positive) {
+    if (!j.contains(key)) return;
+    if (!j[key].is_number()) throw std::invalid_argument(file.string() + ": " + key + ": expected a number, got " + j[key].dump());
+    const double v = j[key].get<double>();
+    if (positive && !(v > 0)) throw std::invalid_argument(file.string() + ": " + key + ": expected > 0, got " + j[key].dump());
+    dst = v;
+  };
+  double w = c.width, h = c.height;
+  num("fx", c.fx, true), num("fy", c.fy, true), num("cx", c.cx, false), num("cy", c.cy, false);
+  num("width", w, true), num("height", h, true);
+  c.width = int(w), c.height = int(h);
+  for (const auto& [k, v] : j.items())
+    if (k != "fx" && k != "fy" && k != "cx" && k != "cy" && k != "width" && k != "height")
+      throw std::invalid_argument(file.string() + ": unknown key '" + k + "' (known: fx, fy, cx, cy, width, height)");
+  return c;
+}
+
+Dataset datasetSplit(const Dataset& dataset, const std::string& split) {
+  if (split == "all") return dataset;
+  const fs::path file = dataset.root / "splits.json";
+  if (!fs::exists(file))
+    throw std::invalid_argument(file.string() + ": not found (needed for split '" + split + "'; use split 'all' for every image)");
+  Splits s;
+  try {
+    s = readSplits(file);
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(e.what());
+  }
+  auto it = s.ids.find(split);
+  if (it == s.ids.end()) {
+    std::string known;
+    for (const auto& [name, ids] : s.ids) known += (known.empty() ? "" : ", ") + name;
+    throw std::invalid_argument(file.string() + ": split '" + split + "' not found (known: " + known + ", or 'all')");
+  }
+  try {
+    return dataset.subset(it->second);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(file.string() + ": split '" + split + "': " + e.what());
+  }
+}
+
+std::string dsgdEpochCsvHeader() {
+  return "epoch,learning_rate,train_images,loss_ggpn,loss_gen,loss_srn,loss_rgpn,loss_rgn,loss_pgn,"
+         "val_images,val_ggn,val_pgn,val_rgn,val_dsgd,seconds";
+}
+
+std::string dsgdEpochCsvRow(const DsgdEpochRecord& r) {
+  char b[512];
+  std::snprintf(b, sizeof b, "%d,%.6g,%zu,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,", r.epoch, r.learning_rate, r.train_images, r.loss.ggpn,
+                r.loss.gen, r.loss.srn, r.loss.rgpn, r.loss.rgn, r.loss.pgn);
+  std::string s = b;
+  if (r.val) {
+    std::snprintf(b, sizeof b, "%zu,%.4f,%.4f,%.4f,%.4f,", r.val->images, r.val->ggn, r.val->pgn, r.val->rgn, r.val->dsgd);
+    s += b;
+  } else {
+    s += ",,,,,";
+  }
+  std::snprintf(b, sizeof b, "%.3f", r.seconds);
+  return s + b;
+}
+
+// ================================================================ training
+DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& o) {
+  if (o.epochs < 1) throw std::invalid_argument("epochs: expected >= 1, got " + std::to_string(o.epochs));
+  if (o.batch < 1) throw std::invalid_argument("batch: expected >= 1, got " + std::to_string(o.batch));
+  if (o.threads < 0) throw std::invalid_argument("threads: expected >= 0, got " + std::to_string(o.threads));
+  if (o.limit && *o.limit < 1) throw std::invalid_argument("limit: expected >= 1, got " + std::to_string(*o.limit));
+  if (o.stop_after && *o.stop_after < 1) throw std::invalid_argument("stop_after: expected >= 1, got " + std::to_string(*o.stop_after));
+  if (!(o.rotation_max_deg >= 0 && o.rotation_max_deg <= 180))
+    throw std::invalid_argument("rotation_max_deg: expected in [0, 180], got " + std::to_string(o.rotation_max_deg));
+  if (o.out.empty()) throw std::invalid_argument("out: expected a model file path");
+  if (!fs::is_directory(o.data)) throw std::invalid_argument(o.data.string() + ": data: no such folder");
+  o.config.validate("config");
+  std::ostream* log = o.log;
+  auto say = [&](const std::string& line) {
+    if (log) *log << line << "\n" << std::flush;
+  };
+
+  Dataset all;
+  try {
+    all = readDataset(o.data, {.warn = [&](const std::string& w) { say("note: " + w); }});
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(o.data.string() + ": data: " + e.what());
+  }
+  const Dataset train = limited(datasetSplit(all, o.split), o.limit);
+  if (train.samples.empty()) throw std::invalid_argument(o.data.string() + ": split '" + o.split + "': no samples");
+  std::optional<Dataset> val;
+  if (!o.val_split.empty()) val = limited(datasetSplit(all, o.val_split), o.limit);
+  std::string camera_note;
+  const CameraIntrinsics intr = readDatasetCamera(o.data, &camera_note);
+  if (!camera_note.empty()) say("note: " + camera_note);
+
+  std::string joined;
+  for (const auto& s : train.samples) joined += s.id + "\n";
+  const nlohmann::json settings = runSettings(o, hex64(fnv1a64(joined)));
+
+  const fs::path ckpt = o.out.string() + ".ckpt", csv = o.out.string() + ".csv", state_file = ckpt / "state.json";
+  DsgdTrainRunResult result;
+  result.model = o.out, result.csv = csv, result.checkpoint = ckpt;
+  if (o.out.has_parent_path()) fs::create_directories(o.out.parent_path());
+
+  setThreads(o.threads);
+  const int s = o.config.input_size;
+
+  // Model, trainer and history: fresh or from the checkpoint.
+  std::optional<DsgdModel> model;
+  int start_epoch = 0;
+  nlohmann::json state = nlohmann::json::object();
+  if (o.resume) {
+    if (!fs::exists(state_file)) throw std::invalid_argument(state_file.string() + ": no checkpoint to resume (train without --resume first)");
+    std::ifstream in(state_file);
+    state = nlohmann::json::parse(in, nullptr, false);
+    if (state.is_discarded() || !state.is_object() || state.value("format", "") != kCheckpointFormat)
+      throw std::invalid_argument(state_file.string() + ": not a DSGD checkpoint state file");
+    if (state.value("version", 0) != kCheckpointVersion)
+      throw std::invalid_argument(state_file.string() + ": version: expected " + std::to_string(kCheckpointVersion) + ", got " +
+                                  state["version"].dump());
+    for (const auto& [key, value] : settings.items())
+      if (!state["settings"].contains(key) || state["settings"][key] != value)
+        throw std::invalid_argument(state_file.string() + ": settings." + key + ": the checkpoint has " +
+                                    (state["settings"].contains(key) ? state["settings"][key].dump() : "nothing") +
+                                    ", this run has " + value.dump() + " (resume with the same settings)");
+    start_epoch = state.at("epoch").get<int>();
+    if (state.at("epochs").get<int>() != o.epochs)
+      say("note: " + state_file.string() + ": the checkpoint was made for " + state["epochs"].dump() + " epochs, continuing to " +
+          std::to_string(o.epochs) + " (the learning-rate schedule follows the new total)");
+    try {
+      model.emplace(DsgdModel::load((ckpt / state.at("model").get<std::string>()).string()));
+    } catch (const std::runtime_error& e) {
+      throw std::invalid_argument(e.what());
+    }
+    for (const auto& r : state.at("history")) result.epochs.push_back(recordFromJson(r));
+  } else {
+    if (fs::exists(state_file))
+      throw std::invalid_argument(ckpt.string() + ": a checkpoint exists; pass --resume to continue it or remove the folder");
+    model.emplace(DsgdModel::create(o.config, o.seed));
+  }
+  DsgdTrainer trainer(*model, {.learning_rate = o.learning_rate, .weight_decay = o.weight_decay, .seed = o.seed});
+  if (o.resume) {
+    try {
+      trainer.loadState((ckpt / state.at("trainer").get<std::string>()).string());
+    } catch (const std::runtime_error& e) {
+      throw std::invalid_argument(e.what());
+    }
+  }
+
+  const int end_epoch = std::min(o.epochs, o.stop_after.value_or(o.epochs));
+  if (start_epoch >= end_epoch) {
+    say("nothing to do: the checkpoint has " + std::to_string(start_epoch) + " epochs");
+  }
+  if (start_epoch < end_epoch) {
+    // Preload: decode every image once; training images at the scale of the network's crop.
+    const auto t_load = Clock::now();
+    std::vector<DsgdSample> cache;
+    std::vector<std::size_t> cache_index;  // position in `train` (seeds the augmentation)
+    std::size_t dropped = 0;
+    for (std::size_t i = 0; i < train.size(); ++i) {
+      DsgdSample smp = scaledSample(train.loadImage(i, intr), train.samples[i].positives, s);
+      smp.grasps = inView(smp.grasps, smp.image.rgb.cols, smp.image.rgb.rows, s);
+      if (smp.grasps.empty()) {
+        ++dropped;
+        continue;
+      }
+      cache.push_back(std::move(smp));
+      cache_index.push_back(i);
+    }
+    if (dropped) say("note: " + std::to_string(dropped) + " training images have no positive rectangle inside the network's centre crop; skipped");
+    if (cache.empty()) throw std::invalid_argument(o.data.string() + ": split '" + o.split + "': no image has a positive rectangle inside the centre crop");
+    std::vector<CachedView> views;
+    if (val) views = cacheViews(*val, intr, s);
+    say("loaded " + std::to_string(cache.size()) + " training and " + std::to_string(views.size()) + " validation images in " +
+        duration(secondsSince(t_load)));
+    DsgdOptions inference = o.inference;
+    inference.threads = o.threads;
+
+    const double max_angle = o.rotation_max_deg * std::numbers::pi / 180.0;
+    for (int epoch = start_epoch; epoch < end_epoch; ++epoch) {
+      const auto t0 = Clock::now();
+      DsgdEpochRecord rec;
+      rec.epoch = epoch + 1;
+      rec.learning_rate = dsgdLearningRate(epoch, o.epochs, o.learning_rate);
+      trainer.setLearningRate(rec.learning_rate);
+      std::vector<std::size_t> order(cache.size());
+      std::iota(order.begin(), order.end(), 0);
+      std::seed_seq seq{std::uint32_t(o.seed), std::uint32_t(o.seed >> 32), std::uint32_t(epoch), 0x6f7264u /* "ord" */};
+      std::mt19937_64 shuffle_rng(seq);
+      std::shuffle(order.begin(), order.end(), shuffle_rng);
+      const std::size_t batches = (order.size() + size_t(o.batch) - 1) / size_t(o.batch);
+      for (std::size_t b = 0; b < batches; ++b) {
+        std::vector<DsgdSample> batch;
+        for (std::size_t k = b * size_t(o.batch); k < std::min(order.size(), (b + 1) * size_t(o.batch)); ++k) {
+          const DsgdSample& base = cache[order[k]];
+          DsgdSample r = rotateSample(base, augmentationAngle(o.seed, epoch, cache_index[order[k]], max_angle));
+          r.grasps = inView(r.grasps, r.image.rgb.cols, r.image.rgb.rows, s);
+          batch.push_back(r.grasps.empty() ? base : std::move(r));  // rotated out of view: use the original
+        }
+        const DsgdLosses l = trainer.step(batch);
+        const double n = double(batch.size());
+        rec.loss.ggpn += n * l.ggpn, rec.loss.gen += n * l.gen, rec.loss.srn += n * l.srn;
+        rec.loss.rgpn += n * l.rgpn, rec.loss.rgn += n * l.rgn, rec.loss.pgn += n * l.pgn;
+        rec.train_images += batch.size();
+        if (log && o.log_tty) {
+          const double el = secondsSince(t0);
+          const int width = 30, filled = int(width * (b + 1) / batches);
+          char line[256];
+          std::snprintf(line, sizeof line, "\r[%s%s] epoch %d/%d batch %zu/%zu  loss %.3f  elapsed %s  ETA %s   ",
+                        std::string(size_t(filled), '#').c_str(), std::string(size_t(width - filled), '.').c_str(), rec.epoch,
+                        o.epochs, b + 1, batches, l.ggpn + l.gen + l.rgn + l.pgn, duration(el).c_str(),
+                        duration(el / double(b + 1) * double(batches - b - 1)).c_str());
+          *log << line << std::flush;
+        }
+      }
+      const double n = double(rec.train_images);
+      rec.loss.ggpn /= n, rec.loss.gen /= n, rec.loss.srn /= n, rec.loss.rgpn /= n, rec.loss.rgn /= n, rec.loss.pgn /= n;
+      if (val) rec.val = scoreViews(*model, views, inference, o.metric);
+      rec.seconds = secondsSince(t0);
+      result.epochs.push_back(rec);
+
+      // Checkpoint: new files first, then the state file (renamed into place), then the old files go.
+      fs::create_directories(ckpt);
+      char tag[32];
+      std::snprintf(tag, sizeof tag, "%04d", rec.epoch);
+      const std::string model_name = std::string("model-") + tag + ".dsgd", trainer_name = std::string("trainer-") + tag + ".pt";
+      model->save((ckpt / model_name).string());
+      trainer.saveState((ckpt / trainer_name).string());
+      nlohmann::json history = nlohmann::json::array();
+      for (const auto& r : result.epochs) history.push_back(toJson(r));
+      const std::string old_model = state.value("model", ""), old_trainer = state.value("trainer", "");
+      state = {{"format", kCheckpointFormat}, {"version", kCheckpointVersion}, {"epoch", rec.epoch}, {"epochs", o.epochs},
+               {"settings", settings},        {"model", model_name},          {"trainer", trainer_name}, {"history", history}};
+      writeAtomically(state_file, state.dump(1) + "\n");
+      std::error_code ec;
+      if (!old_model.empty() && old_model != model_name) fs::remove(ckpt / old_model, ec);
+      if (!old_trainer.empty() && old_trainer != trainer_name) fs::remove(ckpt / old_trainer, ec);
+      std::string table = dsgdEpochCsvHeader() + "\n";
+      for (const auto& r : result.epochs) table += dsgdEpochCsvRow(r) + "\n";
+      writeAtomically(csv, table);
+
+      if (log) {
+        char line[512];
+        std::snprintf(line, sizeof line, "%sepoch %d/%d  lr %.3g  loss ggpn %.4f gen %.4f srn %.4f rgpn %.4f pgn %.4f", o.log_tty ? "\r" : "",
+                      rec.epoch, o.epochs, rec.learning_rate, rec.loss.ggpn, rec.loss.gen, rec.loss.srn, rec.loss.rgpn, rec.loss.pgn);
+        std::string out = line;
+        if (rec.val) {
+          std::snprintf(line, sizeof line, "  val ggn %.3f pgn %.3f rgn %.3f dsgd %.3f (%zu images)", rec.val->ggn, rec.val->pgn,
+                        rec.val->rgn, rec.val->dsgd, rec.val->images);
+          out += line;
+        }
+        std::snprintf(line, sizeof line, "  %.1f s", rec.seconds);
+        say(out + line + (o.log_tty ? "          " : ""));
+      }
+    }
+  }
+  const int done = result.epochs.empty() ? 0 : result.epochs.back().epoch;
+  if (done >= o.epochs) {
+    const fs::path tmp = o.out.string() + ".tmp";
+    model->save(tmp.string());
+    fs::rename(tmp, o.out);
+    result.finished = true;
+  }
+  return result;
+}
+
+// ================================================================ evaluation
+DsgdAccuracy evaluateDsgd(DsgdModel model, const Dataset& dataset, const CameraIntrinsics& intrinsics,
+                          const DsgdOptions& options, const MetricOptions& metric) {
+  DsgdDetector detector(std::move(model), options);
+  Tally tally;
+  for (std::size_t i = 0; i < dataset.size(); ++i) {
+    const RgbdImage image = dataset.loadImage(i, intrinsics);
+    const auto t0 = Clock::now();
+    const DsgdResult r = detector.detectAll(image);
+    tally.seconds += secondsSince(t0);
+    tally.add(r, dataset.samples[i].positives, metric);
+  }
+  return tally.accuracy();
+}
+
+}  // namespace graspbench

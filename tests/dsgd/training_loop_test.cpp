@@ -1,0 +1,260 @@
+// Training runs on tiny synthetic Cornell datasets: the learning-rate schedule, the rotation
+// augmentation's geometry, losses and the per-epoch CSV, exact resume, and the train/eval commands.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "dsgd/test_util.hpp"
+#include "graspbench/detector/dsgd_training.hpp"
+#include "graspbench/detector/predictions.hpp"
+
+namespace graspbench {
+namespace {
+namespace fs = std::filesystem;
+constexpr double kPi = std::numbers::pi;
+
+constexpr int kWidth = 128, kHeight = 96;
+
+CameraIntrinsics testCamera() {
+  CameraIntrinsics c;
+  c.width = kWidth, c.height = kHeight, c.fx = c.fy = 114.0, c.cx = 63.5, c.cy = 47.5;
+  return c;
+}
+
+/// A bright bar (`length`×`breadth` px at `angle`) 5 cm above a table at 0.70 m.
+DsgdSample barScene(double cx, double cy, double length, double breadth, double angle) {
+  DsgdSample s = testing_dsgd::blockScene(kWidth, kHeight, cx, cy, length, breadth, angle);
+  s.image.rgb.setTo(cv::Scalar(60, 60, 60), s.object_mask == 0);
+  s.image.rgb.setTo(cv::Scalar(250, 250, 250), s.object_mask);
+  return s;
+}
+
+/// A Cornell tree of `n` bar images with splits "train" (first n − n_val) and "val" and a camera.json.
+fs::path writeBarDataset(const std::string& name, int n, int n_val, unsigned long long seed) {
+  const fs::path root = testing_dsgd::tempPath(name);
+  fs::remove_all(root);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Splits splits;
+  splits.options.fractions = {{"train", double(n - n_val) / n}, {"val", double(n_val) / n}};
+  {
+    CornellWriter writer(root, {.write_point_cloud = false});
+    for (int i = 0; i < n; ++i) {
+      const DsgdSample s = barScene(64 + 16 * (u(rng) - 0.5), 48 + 12 * (u(rng) - 0.5), 40 + 10 * u(rng), 10 + 4 * u(rng), u(rng) * kPi);
+      writer.add(100 + i, s.image.rgb, s.image.depth, testCamera(), s.grasps, {}, "bar" + std::to_string(i));
+      char id[16];
+      std::snprintf(id, sizeof id, "pcd%04d", 100 + i);
+      splits.ids[i < n - n_val ? "train" : "val"].push_back(id);
+    }
+    writer.finish();
+  }
+  writeSplits(root / "splits.json", splits);
+  const CameraIntrinsics c = testCamera();
+  std::ofstream(root / "camera.json") << nlohmann::json{{"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}, {"width", c.width}, {"height", c.height}}.dump();
+  return root;
+}
+
+DsgdTrainRunOptions tinyRun(const fs::path& data, const fs::path& out, int epochs) {
+  DsgdTrainRunOptions o;
+  o.data = data;
+  o.config = testing_dsgd::tinyConfig();
+  o.epochs = epochs;
+  o.out = out;
+  o.batch = 2;
+  o.seed = 3;
+  o.threads = 1;
+  o.learning_rate = 0.003;
+  return o;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> splitCsv(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream s(line);
+  for (std::string f; std::getline(s, f, ',');) out.push_back(f);
+  if (!line.empty() && line.back() == ',') out.push_back("");
+  return out;
+}
+
+TEST(DsgdTrainingLoop, LearningRateDropsTenfoldAtHalfAndThreeQuarters) {
+  EXPECT_DOUBLE_EQ(dsgdLearningRate(0, 100), 0.01);
+  EXPECT_DOUBLE_EQ(dsgdLearningRate(49, 100), 0.01);   // 49%
+  EXPECT_DOUBLE_EQ(dsgdLearningRate(50, 100), 0.001);  // 50%
+  EXPECT_DOUBLE_EQ(dsgdLearningRate(74, 100), 0.001);
+  EXPECT_DOUBLE_EQ(dsgdLearningRate(75, 100), 0.0001);  // 75%
+  EXPECT_DOUBLE_EQ(dsgdLearningRate(149, 150), 0.0001);
+  EXPECT_DOUBLE_EQ(dsgdLearningRate(74, 150), 0.01);  // 49.3% of 150
+  EXPECT_DOUBLE_EQ(dsgdLearningRate(75, 150), 0.001);
+  EXPECT_DOUBLE_EQ(dsgdLearningRate(2, 4, 0.5), 0.05);
+  EXPECT_THROW(dsgdLearningRate(0, 0), std::invalid_argument);
+}
+
+TEST(DsgdTrainingLoop, RotationMovesTheBarAndItsRectanglesTogether) {
+  const double bar_angle = 20 * kPi / 180, turn = 35 * kPi / 180;
+  const DsgdSample s = barScene(70, 50, 56, 12, bar_angle);
+  const DsgdSample r = rotateSample(s, turn);
+  ASSERT_EQ(r.grasps.size(), 1u);
+  // Counter-clockwise on screen (y down) lowers the image-axes angle; the centre turns about the image centre.
+  const double cx = (kWidth - 1) / 2.0, cy = (kHeight - 1) / 2.0, dx = 70 - cx, dy = 50 - cy;
+  EXPECT_NEAR(r.grasps[0].x, cx + std::cos(turn) * dx + std::sin(turn) * dy, 1e-9);
+  EXPECT_NEAR(r.grasps[0].y, cy - std::sin(turn) * dx + std::cos(turn) * dy, 1e-9);
+  EXPECT_NEAR(angleDifference(r.grasps[0].angle, s.grasps[0].angle - turn), 0.0, 1e-9);
+  EXPECT_NEAR(r.grasps[0].width, s.grasps[0].width, 1e-9);
+
+  // The bar's bright pixels lie under the rotated bar rectangle, and their centroid is its centre.
+  GraspRect bar;
+  bar.x = 70, bar.y = 50, bar.width = 56, bar.height = 12, bar.angle = bar_angle;
+  const GraspRect moved = transformRect(bar, imageRotation(kWidth, kHeight, turn));
+  GraspRect grown = moved;
+  grown.width += 2, grown.height += 2;  // half a pixel of anti-aliasing each side, and then some
+  const auto c = grown.corners();
+  std::vector<cv::Point2f> poly;
+  for (const auto& p : c) poly.emplace_back(float(p[0]), float(p[1]));
+  int bright = 0, outside = 0;
+  double sx = 0, sy = 0;
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x) {
+      const cv::Vec3b v = r.image.rgb.at<cv::Vec3b>(y, x);
+      if (v[0] < 200) continue;
+      ++bright, sx += x, sy += y;
+      if (cv::pointPolygonTest(poly, cv::Point2f(float(x), float(y)), false) < 0) ++outside;
+      EXPECT_FLOAT_EQ(r.image.depth.at<float>(y, x), 0.65f) << x << "," << y;
+    }
+  EXPECT_EQ(outside, 0);
+  EXPECT_NEAR(bright, 56 * 12, 0.08 * 56 * 12);
+  EXPECT_NEAR(sx / bright, moved.x, 0.5);
+  EXPECT_NEAR(sy / bright, moved.y, 0.5);
+  // The grasp's centre is on the bar and its closing direction is across the bar's narrow side.
+  EXPECT_NEAR(angleDifference(r.grasps[0].angle, moved.angle + kPi / 2), 0.0, 1e-9);
+
+  // Angles are seeded per (seed, epoch, image): reproducible, different across images and epochs.
+  EXPECT_EQ(augmentationAngle(5, 2, 7, kPi), augmentationAngle(5, 2, 7, kPi));
+  EXPECT_NE(augmentationAngle(5, 2, 7, kPi), augmentationAngle(5, 2, 8, kPi));
+  EXPECT_NE(augmentationAngle(5, 2, 7, kPi), augmentationAngle(5, 3, 7, kPi));
+  double lo = 10, hi = -10;
+  for (int i = 0; i < 2000; ++i) {
+    const double a = augmentationAngle(1, 0, size_t(i), 0.5);
+    lo = std::min(lo, a), hi = std::max(hi, a);
+  }
+  EXPECT_GE(lo, -0.5);
+  EXPECT_LT(hi, 0.5);
+  EXPECT_LT(lo, -0.49);
+  EXPECT_GT(hi, 0.49);
+  EXPECT_EQ(augmentationAngle(1, 0, 0, 0.0), 0.0);
+}
+
+TEST(DsgdTrainingLoop, LossesFallAndTheCsvHasOneRowPerEpoch) {
+  const fs::path data = writeBarDataset("loop_data", 8, 2, 4);
+  const fs::path out = testing_dsgd::tempPath("loop_out/model.dsgd");
+  fs::remove_all(out.parent_path());
+  DsgdTrainRunOptions o = tinyRun(data, out, 12);
+  o.learning_rate = 0.01;  // the paper's base rate
+  const DsgdTrainRunResult r = trainDsgd(o);
+  ASSERT_TRUE(r.finished);
+  ASSERT_EQ(r.epochs.size(), 12u);
+  auto total = [](const DsgdLosses& l) { return l.ggpn + l.gen + l.rgn + l.pgn; };
+  const double first = total(r.epochs[0].loss) + total(r.epochs[1].loss), last = total(r.epochs[10].loss) + total(r.epochs[11].loss);
+  EXPECT_LT(last, 0.9 * first) << "first two epochs " << first << ", last two " << last;
+  for (auto [name, field] : std::initializer_list<std::pair<const char*, double DsgdLosses::*>>{
+           {"ggpn", &DsgdLosses::ggpn}, {"gen", &DsgdLosses::gen}, {"srn", &DsgdLosses::srn},
+           {"rgpn", &DsgdLosses::rgpn}, {"pgn", &DsgdLosses::pgn}}) {
+    const double a = r.epochs[0].loss.*field + r.epochs[1].loss.*field, b = r.epochs[10].loss.*field + r.epochs[11].loss.*field;
+    EXPECT_LT(b, a) << name << ": first two epochs " << a << ", last two " << b;
+  }
+  for (const auto& e : r.epochs) {
+    EXPECT_EQ(e.train_images, 6u);
+    ASSERT_TRUE(e.val.has_value());
+    EXPECT_EQ(e.val->images, 2u);
+    for (double a : {e.val->ggn, e.val->pgn, e.val->rgn, e.val->dsgd}) EXPECT_TRUE(a >= 0 && a <= 1) << a;
+    EXPECT_NEAR(e.loss.rgn, e.loss.srn + e.loss.rgpn, 1e-9);
+    EXPECT_GT(e.seconds, 0);
+  }
+
+  std::ifstream csv(r.csv);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(csv, l);) lines.push_back(l);
+  ASSERT_EQ(lines.size(), 13u);
+  EXPECT_EQ(lines[0], dsgdEpochCsvHeader());
+  EXPECT_EQ(lines[0], "epoch,learning_rate,train_images,loss_ggpn,loss_gen,loss_srn,loss_rgpn,loss_rgn,loss_pgn,"
+                      "val_images,val_ggn,val_pgn,val_rgn,val_dsgd,seconds");
+  for (int i = 1; i <= 12; ++i) {
+    const auto f = splitCsv(lines[size_t(i)]);
+    ASSERT_EQ(f.size(), 15u) << lines[size_t(i)];
+    EXPECT_EQ(std::stoi(f[0]), i);
+    EXPECT_DOUBLE_EQ(std::stod(f[1]), dsgdLearningRate(i - 1, 12, 0.01));
+    EXPECT_NEAR(std::stod(f[3]), r.epochs[size_t(i - 1)].loss.ggpn, 1e-5);
+    EXPECT_EQ(f[9], "2");
+  }
+  // The final model is an ordinary model file of the configuration trained.
+  const DsgdModel m = DsgdModel::load(out.string());
+  EXPECT_EQ(m.config(), testing_dsgd::tinyConfig());
+  // Evaluation of the model file: one count per image, accuracies are fractions of two images.
+  const Dataset val = datasetSplit(readDataset(data), "val");
+  const DsgdAccuracy acc = evaluateDsgd(DsgdModel::load(out.string()), val, testCamera(), {.threads = 1});
+  EXPECT_EQ(acc.images, 2u);
+  for (double a : {acc.ggn, acc.pgn, acc.rgn, acc.dsgd}) EXPECT_TRUE(a == 0 || a == 0.5 || a == 1) << a;
+  int selections = 0;
+  for (const auto& [k, v] : acc.selected) selections += v;
+  EXPECT_EQ(selections, 2);
+  EXPECT_GT(acc.ms_per_image, 0);
+  // Validation in the loop scores the same model the same way as evaluateDsgd (same crop and metric).
+  EXPECT_DOUBLE_EQ(acc.dsgd, r.epochs.back().val->dsgd);
+  EXPECT_DOUBLE_EQ(acc.ggn, r.epochs.back().val->ggn);
+}
+
+TEST(DsgdTrainingLoop, ResumedRunEqualsAStraightRun) {
+  const fs::path data = writeBarDataset("resume_data", 6, 0, 9);
+  const fs::path dir = testing_dsgd::tempPath("resume_out");
+  fs::remove_all(dir);
+  DsgdTrainRunOptions straight = tinyRun(data, dir / "straight.dsgd", 4);
+  straight.val_split = "";
+  const DsgdTrainRunResult sr = trainDsgd(straight);
+  ASSERT_TRUE(sr.finished);
+
+  DsgdTrainRunOptions half = tinyRun(data, dir / "resumed.dsgd", 4);
+  half.val_split = "";
+  half.stop_after = 2;
+  const DsgdTrainRunResult first = trainDsgd(half);
+  EXPECT_FALSE(first.finished);
+  EXPECT_EQ(first.epochs.size(), 2u);
+  EXPECT_FALSE(fs::exists(dir / "resumed.dsgd"));
+  EXPECT_THROW(trainDsgd(half), std::invalid_argument);  // a checkpoint exists and --resume is not given
+  half.stop_after.reset();
+  half.resume = true;
+  const DsgdTrainRunResult second = trainDsgd(half);
+  ASSERT_TRUE(second.finished);
+  ASSERT_EQ(second.epochs.size(), 4u);
+  // Identical weights, batch-norm statistics and configuration: the files are byte-identical.
+  EXPECT_EQ(slurp(dir / "straight.dsgd"), slurp(dir / "resumed.dsgd"));
+  for (size_t e = 0; e < 4; ++e) {
+    EXPECT_EQ(sr.epochs[e].loss.pgn, second.epochs[e].loss.pgn) << e;
+    EXPECT_EQ(sr.epochs[e].loss.rgpn, second.epochs[e].loss.rgpn) << e;
+  }
+  // Resuming with another seed would not continue the same run: refused, naming the setting.
+  DsgdTrainRunOptions other = half;
+  other.seed = 4;
+  try {
+    trainDsgd(other);
+    FAIL() << "resume with another seed accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("settings.seed"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace graspbench
