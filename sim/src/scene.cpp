@@ -166,7 +166,16 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
   }
 
   if (YAML::Node n = r.map(root, "", "objects", true); n.IsMap()) {
-    r.checkKeys(n, "objects", {"pool", "count"});
+    r.checkKeys(n, "objects", {"pool", "count", "require_tags"});
+    if (YAML::Node tags = n["require_tags"]) {
+      if (!tags.IsSequence()) r.error("objects.require_tags", tags, "expected a list of tag names");
+      else
+        for (size_t i = 0; i < tags.size(); ++i) {
+          if (!tags[i].IsScalar() || tags[i].as<std::string>().empty())
+            r.error("objects.require_tags[" + std::to_string(i) + "]", tags[i], "expected a tag name");
+          else s.require_tags.push_back(tags[i].as<std::string>());
+        }
+    }
     YAML::Node pool = n["pool"];
     if (!pool) r.error("objects.pool", n, "missing required key (expected a list of object files, folders or globs)");
     else {
@@ -259,15 +268,29 @@ void loadAssets(Scene& s, std::vector<Diagnostic>& diagnostics) {
   } catch (const std::exception& e) {
     diagnostics.push_back({s.path, "robot.urdf", 0, e.what()});
   }
+  std::vector<std::string> kept_files;
   for (const auto& file : s.object_files) {
     try {
-      s.objects.push_back(cachedObjectAsset(file));
+      auto asset = cachedObjectAsset(file);
+      // The pool keeps only objects carrying every required tag (e.g. "fits": graspable within the stroke).
+      const bool keep = std::all_of(s.require_tags.begin(), s.require_tags.end(),
+                                    [&](const std::string& t) { return asset->hasTag(t); });
+      if (!keep) continue;
+      s.objects.push_back(std::move(asset));
+      kept_files.push_back(file);
     } catch (const InputError& e) {
       diagnostics.insert(diagnostics.end(), e.diagnostics().begin(), e.diagnostics().end());
     } catch (const std::exception& e) {
       diagnostics.push_back({file, "", 0, e.what()});
     }
   }
+  if (diagnostics.empty() && !s.object_files.empty() && kept_files.empty()) {
+    std::string tags;
+    for (const auto& t : s.require_tags) tags += (tags.empty() ? "" : ", ") + t;
+    diagnostics.push_back({s.path, "objects.require_tags", 0,
+                           "no object of the pool carries every tag of [" + tags + "]"});
+  }
+  if (diagnostics.empty()) s.object_files = kept_files;
 }
 
 std::vector<Diagnostic> parseAndLoad(const std::string& path, Scene& out) {

@@ -34,7 +34,7 @@ struct FreeGripperOptions {
   double close_speed = 0.05;            ///< m/s per finger
   double close_time = 1.0;              ///< s allowed for the fingers to close and settle
   double contact_force_threshold = 1.0; ///< N per finger for "force contact"
-  double lift_height = 0.15;            ///< m lifted along −approach after closing
+  double lift_height = 0.20;            ///< m lifted along −approach after closing (as the arm lifts, so labels agree)
   double lift_speed = 0.20;             ///< m/s (same profile as the descent: no jerk on the held object)
   double hold_time = 3.0;               ///< s held in the air with contact kept
   double clearance = 0.01;              ///< m between the object's lowest point and the table to count as lifted

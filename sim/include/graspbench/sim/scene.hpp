@@ -72,7 +72,8 @@ struct Scene {
   PlacementSettings placement;
   int object_count_min = 1, object_count_max = 1;
   unsigned long long seed = 1;              ///< default run seed
-  std::vector<std::string> object_files;    ///< resolved object YAML files of the pool, sorted
+  std::vector<std::string> object_files;    ///< resolved object YAML files of the pool, sorted (after require_tags)
+  std::vector<std::string> require_tags;    ///< pool objects must carry every one of these tags (empty: all kept)
 
   // Loaded, immutable assets.
   std::shared_ptr<const RobotModel> robot_model;
