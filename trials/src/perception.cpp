@@ -22,29 +22,34 @@ RgbdImage toDetectorInput(const sim::Frame& frame, double table_top_z, const std
   return image;
 }
 
+std::optional<GraspRect> projectGrasp(const sim::GraspPose& g, const sim::PinholeCamera& camera, double opening_margin) {
+  constexpr double kPadSize = 0.02;  // m, along the jaw
+  const double z = (camera.world_from_camera.inverse() * g.position).z();
+  const Eigen::Vector3d closing = g.orientation().col(1);
+  const auto centre = camera.project(g.position);
+  const auto along = camera.project(g.position + 0.02 * closing);
+  if (!centre || !along || z <= 0) return std::nullopt;
+  GraspRect r;
+  r.x = centre->x();
+  r.y = centre->y();
+  r.angle = std::atan2(along->y() - centre->y(), along->x() - centre->x());
+  r.width = std::max(0.005, g.opening - opening_margin) * camera.fx / z;
+  r.height = kPadSize * camera.fx / z;
+  r.confidence = 1.0;
+  return r;
+}
+
 std::vector<GroundTruthGrasp> groundTruthGrasps(const sim::TrialWorld& world, const sim::PinholeCamera& camera,
                                                 double opening_margin) {
-  constexpr double kPadSize = 0.02;  // m, along the jaw
   std::vector<GroundTruthGrasp> out;
-  const Eigen::Isometry3d camera_from_world = camera.world_from_camera.inverse();
   for (int i = 0; i < world.objectCount(); ++i) {
     if (world.object(i).removed) continue;
     sim::GraspPose g;
     if (!sim::geometricGrasp(world, i, g)) continue;
-    const double z = (camera_from_world * g.position).z();
-    const Eigen::Vector3d closing = g.orientation().col(1);
-    const auto centre = camera.project(g.position);
-    const auto along = camera.project(g.position + 0.02 * closing);
-    if (!centre || !along || z <= 0) continue;
-    GraspRect r;
-    r.x = centre->x();
-    r.y = centre->y();
-    r.angle = std::atan2(along->y() - centre->y(), along->x() - centre->x());
-    r.width = std::max(0.005, g.opening - opening_margin) * camera.fx / z;
-    r.height = kPadSize * camera.fx / z;
-    r.confidence = 1.0;
-    r.branch = "oracle";
-    out.push_back({r, g});
+    auto r = projectGrasp(g, camera, opening_margin);
+    if (!r) continue;
+    r->branch = "oracle";
+    out.push_back({*r, g});
   }
   return out;
 }
@@ -56,6 +61,7 @@ std::string toString(PoseRejection r) {
     case PoseRejection::OutsideImage: return "rectangle centre outside the image";
     case PoseRejection::OutsideWorkspace: return "grasp point outside the workspace";
     case PoseRejection::WiderThanStroke: return "rectangle wider than the gripper's stroke";
+    case PoseRejection::PadsBlocked: return "a pad's footprint is blocked in the depth image at every opening";
   }
   return "unknown";
 }
@@ -80,6 +86,35 @@ std::optional<double> robustDepth(const cv::Mat& depth, double u, double v, int 
   }
   return m;
 }
+
+namespace {
+
+/// Whether both pads of `pose` can descend to it: every sampled point of each pad's footprint (a
+/// thickness × length slab just outside the opening) sees, in `depth`, a surface no higher than the pad's
+/// lower edge. Missing depth counts as clear (it is mostly at silhouette edges, beyond the surface).
+bool padsClear(const sim::GraspPose& pose, const sim::PinholeCamera& camera, const cv::Mat& depth,
+               const RectToPoseOptions& o) {
+  const Eigen::Matrix3d axes = pose.orientation();
+  const Eigen::Vector3d jaw = axes.col(0), closing = axes.col(1), approach = axes.col(2);
+  const Eigen::Isometry3d camera_from_world = camera.world_from_camera.inverse();
+  for (int side : {-1, 1})
+    for (double t : {0.15, 0.5, 0.85})
+      for (double j : {-0.5, -0.25, 0.0, 0.25, 0.5}) {
+        const Eigen::Vector3d q = pose.position + side * (0.5 * pose.opening + t * o.pad_thickness) * closing +
+                                  j * o.pad_length * jaw;
+        const auto px = camera.project(q);
+        if (!px) continue;
+        const int u = static_cast<int>(std::lround(px->x())), v = static_cast<int>(std::lround(px->y()));
+        if (u < 0 || v < 0 || u >= depth.cols || v >= depth.rows) continue;
+        const float surface = depth.at<float>(v, u);
+        if (!(std::isfinite(surface) && surface > 0)) continue;
+        const double pad_edge = (camera_from_world * (q + o.pad_reach * approach)).z();
+        if (surface < pad_edge - o.clearance_tolerance) return false;
+      }
+  return true;
+}
+
+}  // namespace
 
 RectPose rectToPose(const GraspRect& rect, const sim::PinholeCamera& camera, const cv::Mat& depth,
                     double table_top_z, const sim::Workspace& workspace, const RectToPoseOptions& o) {
@@ -112,6 +147,25 @@ RectPose rectToPose(const GraspRect& rect, const sim::PinholeCamera& camera, con
   if (!workspace.contains(pose.position)) {
     out.rejection = PoseRejection::OutsideWorkspace;
     return out;
+  }
+  if (o.check_pad_clearance) {
+    // Wider first (the rectangle's width may understate the object's), then shallower: a rim or a handle
+    // may leave room for the pads only near its top.
+    bool clear = false;
+    const sim::GraspPose deepest = pose;
+    for (double d = o.grasp_depth; !clear && d >= std::min(o.grasp_depth, o.min_grasp_depth) - 1e-9; d -= o.widen_step) {
+      pose = deepest;
+      pose.position = deepest.position - (o.grasp_depth - d) * pose.approach;
+      clear = padsClear(pose, camera, depth, o);
+      while (!clear && pose.opening < o.max_opening - 1e-9) {
+        pose.opening = std::min(o.max_opening, pose.opening + o.widen_step);
+        clear = padsClear(pose, camera, depth, o);
+      }
+    }
+    if (!clear) {
+      out.rejection = PoseRejection::PadsBlocked;
+      return out;
+    }
   }
   out.pose = pose;
   return out;

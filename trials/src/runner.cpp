@@ -19,6 +19,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "graspbench/sim/rng.hpp"
+#include "progress.hpp"
 #include "report.hpp"
 #include "graspbench/trials/stats.hpp"
 
@@ -107,52 +108,6 @@ std::string thumbName(int trial) {
   std::snprintf(buf, sizeof buf, "thumbs/%04d.jpg", trial);
   return buf;
 }
-
-std::string duration(double s) {
-  char buf[32];
-  if (!std::isfinite(s) || s < 0) return "?";
-  const int t = int(std::lround(s));
-  if (t >= 3600) std::snprintf(buf, sizeof buf, "%dh%02dm", t / 3600, (t / 60) % 60);
-  else if (t >= 60) std::snprintf(buf, sizeof buf, "%dm%02ds", t / 60, t % 60);
-  else std::snprintf(buf, sizeof buf, "%ds", t);
-  return buf;
-}
-
-class Progress {
- public:
-  Progress(std::ostream* out, bool tty, int total, int already) : out_(out), tty_(tty), total_(total), done_(already),
-                                                                   start_done_(already), start_(Clock::now()) {}
-  void update(bool success) {
-    if (!out_) return;
-    ++done_;
-    successes_ += success;
-    const int ran = done_ - start_done_;
-    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-    const double eta = ran > 0 ? elapsed / ran * (total_ - done_) : NAN;
-    char line[200];
-    if (tty_) {
-      const int width = 30, filled = total_ ? width * done_ / total_ : width;
-      std::string bar(size_t(filled), '#');
-      bar += std::string(size_t(width - filled), '.');
-      std::snprintf(line, sizeof line, "\r[%s] %d/%d  success %d/%d  elapsed %s  ETA %s   ", bar.c_str(), done_, total_,
-                    successes_, ran, duration(elapsed).c_str(), duration(eta).c_str());
-      *out_ << line << (done_ == total_ ? "\n" : "") << std::flush;
-    } else {
-      const int step = std::max(1, total_ / 20);
-      if (done_ % step == 0 || done_ == total_) {
-        std::snprintf(line, sizeof line, "trials: %d/%d done, %d of %d successful in this run, elapsed %s, ETA %s\n", done_,
-                      total_, successes_, ran, duration(elapsed).c_str(), duration(eta).c_str());
-        *out_ << line << std::flush;
-      }
-    }
-  }
-
- private:
-  std::ostream* out_;
-  bool tty_;
-  int total_, done_, start_done_, successes_ = 0;
-  Clock::time_point start_;
-};
 
 }  // namespace
 
@@ -366,7 +321,8 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
   std::mutex write_mutex;
   std::atomic<size_t> next{0};
   std::exception_ptr failure;
-  Progress progress(o.progress, o.progress_tty, o.trials, static_cast<int>(done.size()));
+  cli::ProgressBar progress(o.progress, o.progress_tty, "trials", o.trials, static_cast<int>(done.size()));
+  int run_successes = 0, run_done = 0;
   auto worker = [&](int w) {
     try {
       sim::WorldRenderer renderer(scene);  // an OSMesa context per thread
@@ -385,7 +341,8 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
         std::lock_guard<std::mutex> lock(write_mutex);
         out << line << '\n' << std::flush;
         if (!out) throw std::runtime_error(records.string() + ": write failed");
-        progress.update(prov.clutter ? r.cleared == r.objects_placed : r.success());
+        run_successes += prov.clutter ? r.cleared == r.objects_placed : r.success();
+        progress.update("success " + std::to_string(run_successes) + "/" + std::to_string(++run_done));
       }
     } catch (...) {
       std::lock_guard<std::mutex> lock(write_mutex);

@@ -31,6 +31,11 @@ struct GroundTruthGrasp {
   GraspRect rect;
   sim::GraspPose pose;
 };
+/// A grasp pose as the camera sees it: centre = the projected TCP, angle = the projected closing direction,
+/// width = (opening − opening_margin) and height = the 20 mm pad, both scaled by fx / (TCP depth);
+/// confidence 1. std::nullopt when the TCP is behind the camera or does not project.
+std::optional<GraspRect> projectGrasp(const sim::GraspPose& grasp, const sim::PinholeCamera& camera,
+                                      double opening_margin);
 std::vector<GroundTruthGrasp> groundTruthGrasps(const sim::TrialWorld& world, const sim::PinholeCamera& camera,
                                                 double opening_margin);
 
@@ -51,10 +56,21 @@ struct RectToPoseOptions {
   /// with the opening clamped to the stroke. Off by default: a rectangle's width may overstate the width
   /// at its centre (a hammer's silhouette box spans its head), and the physics then decides.
   bool reject_wider_than_stroke = false;
+  /// Check in the depth image that both pads can descend to the grasp: no surface under a pad's footprint
+  /// may lie above the pad's lower edge. When one does, the opening is widened in `widen_step` steps up to
+  /// max_opening; a rectangle whose pads stay blocked is rejected (PadsBlocked) and the next one is tried.
+  bool check_pad_clearance = true;
+  double pad_thickness = 0.012;      ///< m, a pad's extent along the closing direction beyond the opening
+  double pad_length = 0.020;         ///< m, a pad's extent along the jaw
+  double pad_reach = 0.010;          ///< m the pads reach beyond the TCP along the approach
+  double clearance_tolerance = 0.002;  ///< m a surface may rise above the pad's edge (depth noise, mesh facets)
+  double widen_step = 0.005;         ///< m, step of the widened opening and of the shallower grasp depths
+  /// When no opening clears the pads at grasp_depth, shallower grasps are tried down to this depth, m.
+  double min_grasp_depth = 0.005;
 };
 
 /// Why a rectangle did not give a pose (reported as "unreachable" when no candidate is left).
-enum class PoseRejection { None, NoDepth, OutsideImage, OutsideWorkspace, WiderThanStroke };
+enum class PoseRejection { None, NoDepth, OutsideImage, OutsideWorkspace, WiderThanStroke, PadsBlocked };
 std::string toString(PoseRejection r);
 
 struct RectPose {
@@ -75,8 +91,10 @@ std::optional<double> robustDepth(const cv::Mat& depth, double u, double v, int 
 ///  - yaw: the image closing direction (cos θ, sin θ) as a camera-frame vector (x right, y down), rotated
 ///    into the world and measured in the world xy plane (atan2(y, x));
 ///  - opening: width_px · depth / fx + opening_margin, clamped to [0, max_opening].
-/// The pose is rejected when the centre has no valid depth, the position leaves `workspace`, or (with
-/// reject_wider_than_stroke) width_px · depth / fx > max_opening.
+/// The pose is rejected when the centre has no valid depth, the position leaves `workspace`, (with
+/// reject_wider_than_stroke) width_px · depth / fx > max_opening, or (with check_pad_clearance) a pad's
+/// footprint stays blocked in the depth image at every opening up to max_opening and every grasp depth
+/// down to min_grasp_depth.
 RectPose rectToPose(const GraspRect& rect, const sim::PinholeCamera& camera, const cv::Mat& depth,
                     double table_top_z, const sim::Workspace& workspace, const RectToPoseOptions& options = {});
 
