@@ -1,0 +1,144 @@
+// Physics-labelled data generation: labels agree with the arm's execution, rectangles lie on the object,
+// shards combine into one readable Cornell dataset, and the same seed gives the same labels.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "graspbench/detector/dataset.hpp"
+#include "graspbench/sim/grasp_execution.hpp"
+#include "graspbench/trials/datagen.hpp"
+
+using namespace graspbench;
+namespace fs = std::filesystem;
+
+namespace {
+
+const sim::Scene& cubeScene() {
+  static const sim::Scene scene =
+      sim::Scene::load(std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/cube_scene_camera.yaml");
+  return scene;
+}
+
+trials::DatagenOptions smallOptions() {
+  trials::DatagenOptions o;
+  o.images = 2;
+  o.seed = 7;
+  o.grasps_per_object = 6;
+  o.perturbed_fraction = 1.0 / 3.0;  // 4 antipodal + 2 perturbed
+  return o;
+}
+
+}  // namespace
+
+TEST(Datagen, PositivesAreConfirmedByTheArmWhenReplayed) {
+  const sim::Scene& scene = cubeScene();
+  const sim::FreeGripper gripper(scene);
+  sim::WorldRenderer renderer(scene);
+  const trials::GeneratedImage img = trials::generateImage(scene, gripper, renderer, smallOptions(), 0);
+  ASSERT_EQ(img.objects.size(), 1u);
+  ASSERT_EQ(img.grasps.size(), 6u);
+  int replayed = 0, confirmed = 0;
+  for (const trials::TestedGrasp& g : img.grasps) {
+    if (!g.success) continue;
+    // An antipodal positive's centre is on the cube in the instance mask (a perturbed one, moved up to 30 mm
+    // along the jaw, may hold the cube by its edge with its centre beside it).
+    const int u = static_cast<int>(std::lround(g.rect.x)), v = static_cast<int>(std::lround(g.rect.y));
+    if (!g.perturbed)
+      EXPECT_EQ(img.frame.mask.at<uint16_t>(v, u), sim::mask_id::kFirstObject) << "rect centre " << u << "," << v;
+    // The same grasp executed by the arm, on the cube where datagen saw it.
+    sim::TrialWorld world(scene);
+    world.addObject(img.objects[0].asset_index, img.objects[0].pose);
+    const sim::ExecutionReport report = sim::executeGrasp(world, 0, g.pose);
+    ++replayed;
+    confirmed += report.success;
+    EXPECT_TRUE(report.success) << "datagen positive failed on the arm: " << report.detail;
+  }
+  EXPECT_GE(replayed, 3) << "the cube's antipodal candidates should mostly hold";
+  EXPECT_EQ(confirmed, replayed);
+}
+
+TEST(Datagen, PerturbedCandidatesAcrossTheCubeAreMostlyNegatives) {
+  const sim::Scene& scene = cubeScene();
+  const sim::FreeGripper gripper(scene);
+  sim::WorldRenderer renderer(scene);
+  trials::DatagenOptions o = smallOptions();
+  o.grasps_per_object = 6;
+  o.perturbed_fraction = 1.0;
+  const trials::GeneratedImage img = trials::generateImage(scene, gripper, renderer, o, 1);
+  ASSERT_EQ(img.grasps.size(), 6u);
+  int failures = 0;
+  for (const auto& g : img.grasps) {
+    EXPECT_TRUE(g.perturbed);
+    failures += !g.success;
+    if (!g.success) EXPECT_NE(g.reason, "none");
+  }
+  // Turned 30–90° off a face normal, or moved 15–30 mm off the centre of a 50 mm cube: most cannot hold.
+  EXPECT_GE(failures, 3);
+}
+
+TEST(Datagen, SameSeedSameLabels) {
+  const sim::Scene& scene = cubeScene();
+  const sim::FreeGripper gripper(scene);
+  sim::WorldRenderer renderer(scene);
+  const auto a = trials::generateImage(scene, gripper, renderer, smallOptions(), 1);
+  const auto b = trials::generateImage(scene, gripper, renderer, smallOptions(), 1);
+  ASSERT_EQ(a.grasps.size(), b.grasps.size());
+  for (size_t i = 0; i < a.grasps.size(); ++i) {
+    EXPECT_EQ(a.grasps[i].rect.x, b.grasps[i].rect.x);
+    EXPECT_EQ(a.grasps[i].rect.angle, b.grasps[i].rect.angle);
+    EXPECT_EQ(a.grasps[i].success, b.grasps[i].success);
+  }
+}
+
+TEST(Datagen, ShardsCombineIntoOneCornellDataset) {
+  const fs::path out = fs::path(testing::TempDir()) / "datagen_shards";
+  fs::remove_all(out);
+  const sim::Scene& scene = cubeScene();
+  trials::DatagenOptions o = smallOptions();
+  o.images = 2;
+  o.test_images = 1;
+  o.grasps_per_object = 3;
+  o.perturbed_fraction = 0.0;
+  o.shard_count = 2;
+  o.shard_index = 0;
+  EXPECT_FALSE(trials::runDatagen(scene, &scene, out, o).combined);  // shard 1 is not made yet
+  EXPECT_FALSE(fs::exists(out / "splits.json"));
+  o.shard_index = 1;
+  const auto s1 = trials::runDatagen(scene, &scene, out, o);
+  EXPECT_TRUE(s1.combined);
+  EXPECT_EQ(s1.images, 1);  // image 1 of 0..2
+
+  const Dataset data = readCornell(out);
+  ASSERT_EQ(data.size(), 3u);
+  EXPECT_EQ(data.samples[0].id, "pcd0000");
+  EXPECT_EQ(data.samples[2].id, "pcd0002");
+  for (const auto& s : data.samples) {
+    EXPECT_EQ(s.object, "cube_1kg");
+    EXPECT_EQ(s.positives.size() + s.negatives.size(), 3u);
+  }
+  const Splits splits = readSplits(out / "splits.json");
+  ASSERT_TRUE(splits.ids.count("test"));
+  EXPECT_EQ(splits.ids.at("test"), std::vector<std::string>{"pcd0002"});
+  std::ifstream in(out / "datagen.json");
+  const auto summary = nlohmann::json::parse(in);
+  EXPECT_EQ(summary["images_made"], 3);
+  EXPECT_GT(summary["grasps_tested_per_second"].get<double>(), 0.0);
+  // The depth written is range; converted back to axial it matches the table plane under the camera (0.85 m).
+  const CameraIntrinsics k{320, 240, 285.15, 285.15, 159.5, 119.5};
+  const cv::Mat axial = data.loadAxialDepth(0, k);
+  EXPECT_NEAR(axial.at<float>(5, 5), 0.85, 1e-3);
+}
+
+TEST(Datagen, RejectsBadOptions) {
+  const sim::Scene& scene = cubeScene();
+  trials::DatagenOptions o = smallOptions();
+  o.test_images = 1;
+  EXPECT_THROW(trials::runDatagen(scene, nullptr, testing::TempDir(), o), std::invalid_argument);
+  o = smallOptions();
+  o.shard_index = 2;
+  o.shard_count = 2;
+  EXPECT_THROW(trials::runDatagen(scene, nullptr, testing::TempDir(), o), std::invalid_argument);
+}

@@ -1,0 +1,95 @@
+// `graspbench datagen`: physics-labelled grasp datasets in the Cornell layout (docs/datasets.md).
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <regex>
+
+#include "cli_common.hpp"
+#include "graspbench/trials/datagen.hpp"
+
+namespace graspbench::cli {
+namespace {
+
+struct DatagenArgs {
+  std::string scene, test_scene, out, shard = "0/1";
+  trials::DatagenOptions options;
+  bool overwrite = false;
+};
+
+void runDatagenCommand(const DatagenArgs& a) {
+  trials::DatagenOptions o = a.options;
+  std::smatch m;
+  const std::regex shard_re(R"((\d+)/(\d+))");
+  if (!std::regex_match(a.shard, m, shard_re)) throw UsageError("--shard: expected i/n (e.g. 0/2), got '" + a.shard + "'");
+  o.shard_index = std::stoi(m[1]);
+  o.shard_count = std::stoi(m[2]);
+  if (o.shard_count < 1 || o.shard_index >= o.shard_count)
+    throw UsageError("--shard: expected 0 <= i < n, got '" + a.shard + "'");
+  if (o.images < 0) throw UsageError("--images: expected >= 0, got " + std::to_string(o.images));
+  if (o.test_images < 0) throw UsageError("--test-images: expected >= 0, got " + std::to_string(o.test_images));
+  if (o.images + o.test_images <= 0) throw UsageError("--images and --test-images: nothing to make (both 0)");
+  if (o.images + o.test_images > 10000)
+    throw UsageError("--images + --test-images: the Cornell layout numbers at most 10000 images");
+  if (o.test_images > 0 && a.test_scene.empty()) throw UsageError("--test-images needs --test-scene");
+  if (o.grasps_per_object < 1) throw UsageError("--grasps-per-object: expected >= 1");
+  if (!(o.perturbed_fraction >= 0 && o.perturbed_fraction <= 1)) throw UsageError("--perturbed: expected in [0, 1]");
+  if (!(o.val_fraction >= 0 && o.val_fraction < 1)) throw UsageError("--val-fraction: expected in [0, 1)");
+  if (o.jobs < 1) throw UsageError("--jobs: expected >= 1, got " + std::to_string(o.jobs));
+
+  const sim::Scene train = loadSceneOrThrow(a.scene);
+  std::optional<sim::Scene> test;
+  if (o.test_images > 0) test = loadSceneOrThrow(a.test_scene);
+  ensureWritableDirectory(a.out);
+  const auto shard_dir = std::filesystem::path(a.out) / ("shard-" + std::to_string(o.shard_index) + "-of-" +
+                                                         std::to_string(o.shard_count));
+  if (std::filesystem::exists(shard_dir / "shard.json") && !a.overwrite)
+    throw UsageError(shard_dir.string() + ": this shard is already made (use --overwrite to make it again)");
+  if (a.overwrite) std::filesystem::remove_all(shard_dir);
+
+  const trials::DatagenSummary s =
+      trials::runDatagen(train, test ? &*test : nullptr, a.out, o, &std::cerr, isatty(fileno(stderr)));
+  std::printf("made %d images in %.1f s wall: %ld grasps tested (%.2f per second), %ld positive (%.1f%%), %ld not "
+              "executable\n",
+              s.images, s.wall_seconds, s.tested, s.tested_per_second, s.positives,
+              s.tested ? 100.0 * double(s.positives) / double(s.tested) : 0.0, s.not_executable);
+  if (!s.reasons.empty()) {
+    std::printf("failure reasons:");
+    for (const auto& [reason, count] : s.reasons) std::printf(" %s %ld", reason.c_str(), count);
+    std::printf("\n");
+  }
+  if (s.combined) std::printf("dataset complete: %s (objects.json, splits.json, camera.json, datagen.json)\n", a.out.c_str());
+  else std::printf("shard %d/%d done; the dataset's root files are written when the last shard finishes\n",
+                   o.shard_index, o.shard_count);
+}
+
+}  // namespace
+
+void addDatagenCommand(CLI::App& app) {
+  auto a = std::make_shared<DatagenArgs>();
+  CLI::App* c = app.add_subcommand("datagen", "Make a physics-labelled grasp dataset (Cornell layout)");
+  c->add_option("--scene", a->scene, "Scene of the training images (its object pool: the training objects)")
+      ->required()->check(CLI::ExistingFile);
+  c->add_option("--images", a->options.images, "Images of the training scene (split into train and val)")->required();
+  c->add_option("--test-scene", a->test_scene, "Scene of the test images (its pool: the held-out objects)")
+      ->check(CLI::ExistingFile);
+  c->add_option("--test-images", a->options.test_images, "Images of the test scene (split test)")->capture_default_str();
+  c->add_option("--seed", a->options.seed, "Run seed")->capture_default_str();
+  c->add_option("--out", a->out, "Dataset folder")->required();
+  c->add_option("--shard", a->shard, "Make only images N with N % n == i (i/n); shards combine in --out")
+      ->capture_default_str();
+  c->add_option("--jobs", a->options.jobs, "Worker threads")->capture_default_str();
+  c->add_option("--grasps-per-object", a->options.grasps_per_object, "Candidates tested per object and image")
+      ->capture_default_str();
+  c->add_option("--perturbed", a->options.perturbed_fraction, "Share of perturbed (mostly failing) candidates")
+      ->capture_default_str();
+  c->add_option("--val-fraction", a->options.val_fraction, "Share of training-scene images held out as val")
+      ->capture_default_str();
+  c->add_flag("--point-cloud", a->options.write_point_cloud, "Also write Cornell's ASCII point clouds (15 MB each)");
+  c->add_flag("--overwrite", a->overwrite, "Make this shard again if it exists");
+  c->callback([a] { runDatagenCommand(*a); });
+}
+
+}  // namespace graspbench::cli

@@ -1,0 +1,371 @@
+#include "graspbench/trials/datagen.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+#include <thread>
+#include <tuple>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "graspbench/detector/dataset.hpp"
+#include "graspbench/sim/rng.hpp"
+#include "graspbench/trials/runner.hpp"
+#include "progress.hpp"
+
+namespace graspbench::trials {
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string shardFolder(int index, int count) {
+  return "shard-" + std::to_string(index) + "-of-" + std::to_string(count);
+}
+
+std::string sampleId(int number) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "pcd%04d", number);
+  return buf;
+}
+
+/// Uniform integer in [0, n) from raw draws (std::uniform_int_distribution is implementation-defined).
+std::size_t pick(std::mt19937_64& rng, std::size_t n) { return static_cast<std::size_t>(rng() % n); }
+
+/// Candidates that look alike to the camera (same centre within 3 px, angle within 10°, width within 4 px)
+/// are one rectangle for the dataset; the first (best-scored) one stands for them.
+std::vector<sim::GraspPose> distinctInImage(const std::vector<sim::GraspPose>& poses, const sim::PinholeCamera& camera,
+                                            double opening_margin) {
+  std::set<std::tuple<long, long, long, long>> seen;
+  std::vector<sim::GraspPose> out;
+  for (const auto& p : poses) {
+    const auto r = projectGrasp(p, camera, opening_margin);
+    if (!r) continue;
+    double deg = std::fmod(r->angle * 180.0 / M_PI, 180.0);
+    if (deg < 0) deg += 180.0;
+    const auto key = std::make_tuple(std::lround(r->x / 3.0), std::lround(r->y / 3.0), std::lround(deg / 10.0) % 18,
+                                     std::lround(r->width / 4.0));
+    if (seen.insert(key).second) out.push_back(p);
+  }
+  return out;
+}
+
+/// A copy of `g` turned by 30–90° about the approach, or moved 15–30 mm across or along the jaw.
+sim::GraspPose perturb(const sim::GraspPose& g, std::mt19937_64& rng) {
+  sim::GraspPose p = g;
+  const double sign = (rng() & 1) ? 1.0 : -1.0;
+  const int kind = static_cast<int>(pick(rng, 3));
+  if (kind == 0) {
+    p.yaw += sign * sim::uniform(rng, 30.0, 90.0) * M_PI / 180.0;
+  } else {
+    const Eigen::Matrix3d axes = g.orientation();
+    const Eigen::Vector3d dir = kind == 1 ? axes.col(1) : axes.col(0);  // closing direction or jaw
+    p.position += sign * sim::uniform(rng, 0.015, 0.030) * dir;
+  }
+  return p;
+}
+
+json poseJson(const sim::GraspPose& p) {
+  return {{"position", {p.position.x(), p.position.y(), p.position.z()}},
+          {"approach", {p.approach.x(), p.approach.y(), p.approach.z()}},
+          {"yaw", p.yaw},
+          {"opening", p.opening}};
+}
+
+json rectJson(const GraspRect& r) {
+  return {{"x", r.x}, {"y", r.y}, {"angle", r.angle}, {"width", r.width}, {"height", r.height}};
+}
+
+void writeJsonAtomically(const fs::path& file, const json& j) {
+  const fs::path tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw std::runtime_error(tmp.string() + ": cannot write");
+    out << j.dump(2) << "\n";
+    if (!out) throw std::runtime_error(tmp.string() + ": write failed");
+  }
+  fs::rename(tmp, file);
+}
+
+void validate(const DatagenOptions& o, const sim::Scene* test_scene) {
+  auto fail = [](const std::string& what) { throw std::invalid_argument("datagen: " + what); };
+  if (o.images < 0 || o.test_images < 0 || o.images + o.test_images <= 0)
+    fail("expected images + test_images > 0, got " + std::to_string(o.images) + " + " + std::to_string(o.test_images));
+  if (o.images + o.test_images > 10000) fail("Cornell numbering holds at most 10000 images, asked for " +
+                                             std::to_string(o.images + o.test_images));
+  if (o.test_images > 0 && !test_scene) fail("test_images > 0 needs a test scene");
+  if (o.grasps_per_object < 1) fail("grasps_per_object: expected >= 1, got " + std::to_string(o.grasps_per_object));
+  if (!(o.perturbed_fraction >= 0 && o.perturbed_fraction <= 1))
+    fail("perturbed_fraction: expected in [0, 1], got " + std::to_string(o.perturbed_fraction));
+  if (!(o.val_fraction >= 0 && o.val_fraction < 1)) fail("val_fraction: expected in [0, 1), got " + std::to_string(o.val_fraction));
+  if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count)
+    fail("shard: expected 0 <= index < count, got " + std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count));
+  if (o.jobs < 1) fail("jobs: expected >= 1, got " + std::to_string(o.jobs));
+}
+
+}  // namespace
+
+int GeneratedImage::tested() const {
+  return static_cast<int>(std::count_if(grasps.begin(), grasps.end(), [](const TestedGrasp& g) { return g.executable; }));
+}
+int GeneratedImage::positives() const {
+  return static_cast<int>(std::count_if(grasps.begin(), grasps.end(), [](const TestedGrasp& g) { return g.success; }));
+}
+
+std::string datagenSplit(const DatagenOptions& o, int number) {
+  if (number >= o.images) return "test";
+  auto rng = sim::trialRng(o.seed, static_cast<std::uint64_t>(number), "datagen.split");
+  return sim::uniform(rng, 0.0, 1.0) < o.val_fraction ? "val" : "train";
+}
+
+GeneratedImage generateImage(const sim::Scene& scene, const sim::FreeGripper& gripper, sim::WorldRenderer& renderer,
+                             const DatagenOptions& o, int number) {
+  const auto t0 = Clock::now();
+  const auto n = static_cast<std::uint64_t>(number);
+  auto placement_rng = sim::trialRng(o.seed, n, "datagen.placement");
+  auto noise_rng = sim::trialRng(o.seed, n, "datagen.noise");
+  auto candidate_rng = sim::trialRng(o.seed, n, "datagen.candidates");
+
+  GeneratedImage img;
+  img.number = number;
+  img.split = datagenSplit(o, number);
+  sim::TrialWorld world(scene);
+  world.placeObjects(placement_rng);
+  img.frame = renderer.render(world, noise_rng);
+  img.objects = sim::objectStates(world);
+  for (int i = 0; i < world.objectCount(); ++i) img.object_names.push_back(world.objectAsset(i).spec.name);
+  const sim::PinholeCamera& camera = img.frame.camera;
+
+  const int perturbed = static_cast<int>(std::lround(o.grasps_per_object * o.perturbed_fraction));
+  for (int target = 0; target < world.objectCount(); ++target) {
+    if (world.object(target).removed) continue;
+    std::vector<sim::GraspPose> pool =
+        distinctInImage(sim::geometricGraspCandidates(world, target, o.candidates), camera, o.pose.opening_margin);
+    if (pool.empty()) continue;
+    // Antipodal candidates drawn without replacement (a partial Fisher–Yates shuffle), then perturbed copies.
+    std::vector<std::pair<sim::GraspPose, bool>> drawn;
+    const int antipodal = std::min<int>(o.grasps_per_object - perturbed, static_cast<int>(pool.size()));
+    for (int k = 0; k < antipodal; ++k) {
+      std::swap(pool[static_cast<std::size_t>(k)], pool[static_cast<std::size_t>(k) + pick(candidate_rng, pool.size() - k)]);
+      drawn.emplace_back(pool[static_cast<std::size_t>(k)], false);
+    }
+    for (int k = 0; k < o.grasps_per_object - antipodal; ++k)
+      drawn.emplace_back(perturb(pool[pick(candidate_rng, pool.size())], candidate_rng), true);
+
+    for (const auto& [candidate, is_perturbed] : drawn) {
+      TestedGrasp t;
+      t.object = target;
+      t.perturbed = is_perturbed;
+      const auto rect = projectGrasp(candidate, camera, o.pose.opening_margin);
+      if (!rect) continue;
+      t.rect = *rect;
+      t.rect.branch = "datagen";
+      const RectPose rp = rectToPose(t.rect, camera, img.frame.depth, scene.table.topZ(), scene.workspace, o.pose);
+      if (!rp.pose) {
+        t.reason = "not_executable: " + toString(rp.rejection);
+      } else {
+        t.executable = true;
+        t.pose = *rp.pose;
+        const sim::FreeGripperResult res = gripper.test(img.objects, target, t.pose, o.gripper);
+        t.success = res.success;
+        t.reason = sim::toString(res.reason);
+      }
+      img.grasps.push_back(std::move(t));
+    }
+  }
+  img.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return img;
+}
+
+DatagenSummary runDatagen(const sim::Scene& train_scene, const sim::Scene* test_scene, const fs::path& out,
+                          const DatagenOptions& o, std::ostream* progress, bool progress_tty) {
+  validate(o, test_scene);
+  const fs::path shard_dir = out / shardFolder(o.shard_index, o.shard_count);
+  fs::create_directories(shard_dir);
+  std::vector<int> numbers;
+  for (int n = o.shard_index; n < o.images + o.test_images; n += o.shard_count) numbers.push_back(n);
+
+  const sim::FreeGripper train_gripper(train_scene);
+  std::unique_ptr<sim::FreeGripper> test_gripper;
+  if (test_scene && o.test_images > 0) test_gripper = std::make_unique<sim::FreeGripper>(*test_scene);
+
+  CornellWriter writer(shard_dir, CornellWriteOptions{o.write_point_cloud});
+  std::mutex mutex;
+  std::map<int, json> records;  // written sorted by image number, so the file does not depend on --jobs
+  DatagenSummary summary;
+  cli::ProgressBar bar(progress, progress_tty, "images", static_cast<int>(numbers.size()));
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr failure;
+  const auto t0 = Clock::now();
+
+  auto worker = [&]() {
+    try {
+      // One OSMesa context per thread and scene.
+      std::unique_ptr<sim::WorldRenderer> train_renderer, test_renderer;
+      for (std::size_t i; (i = next++) < numbers.size();) {
+        const int number = numbers[i];
+        const bool is_test = number >= o.images;
+        const sim::Scene& scene = is_test ? *test_scene : train_scene;
+        auto& renderer = is_test ? test_renderer : train_renderer;
+        if (!renderer) renderer = std::make_unique<sim::WorldRenderer>(scene);
+        GeneratedImage img = generateImage(scene, is_test ? *test_gripper : train_gripper, *renderer, o, number);
+
+        std::vector<GraspRect> positives, negatives;
+        json grasps = json::array();
+        for (const TestedGrasp& g : img.grasps) {
+          (g.success ? positives : negatives).push_back(g.rect);
+          json jg = {{"rect", rectJson(g.rect)}, {"object", img.object_names.at(static_cast<std::size_t>(g.object))},
+                     {"object_index", g.object}, {"perturbed", g.perturbed}, {"executable", g.executable},
+                     {"success", g.success}, {"reason", g.reason}};
+          if (g.executable) jg["pose"] = poseJson(g.pose);
+          grasps.push_back(std::move(jg));
+        }
+        json objects = json::array();
+        for (std::size_t k = 0; k < img.objects.size(); ++k) {
+          const Eigen::Isometry3d& p = img.objects[k].pose;
+          const Eigen::Quaterniond q(p.linear());
+          objects.push_back({{"name", img.object_names[k]},
+                             {"asset", scene.object_files.at(static_cast<std::size_t>(img.objects[k].asset_index))},
+                             {"position", {p.translation().x(), p.translation().y(), p.translation().z()}},
+                             {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}});
+        }
+        const std::string object = img.object_names.empty() ? "none" : img.object_names.front();
+        cv::Mat mask(img.frame.mask.size(), CV_8UC1, cv::Scalar(0));
+        if (!img.frame.mask.empty()) mask.setTo(255, img.frame.mask >= sim::mask_id::kFirstObject);
+
+        std::lock_guard<std::mutex> lock(mutex);
+        const sim::PinholeCamera& c = img.frame.camera;
+        writer.add(number, img.frame.rgb, img.frame.depth, CameraIntrinsics{c.width, c.height, c.fx, c.fy, c.cx, c.cy},
+                   positives, negatives, object);
+        // Beside the Cornell files (which readers ignore): the objects' mask, for the RGN's segmentation loss.
+        char folder[8];
+        std::snprintf(folder, sizeof folder, "%02d", number / 100);
+        const fs::path mask_file = shard_dir / folder / (sampleId(number) + "mask.png");
+        if (!cv::imwrite(mask_file.string(), mask)) throw std::runtime_error(mask_file.string() + ": cannot write");
+        records[number] = {{"id", sampleId(number)}, {"number", number}, {"split", img.split},
+                           {"scene", scene.path}, {"objects", objects}, {"grasps", grasps},
+                           {"positives", positives.size()}, {"negatives", negatives.size()},
+                           {"tested", img.tested()}, {"wall_seconds", img.wall_seconds}};
+        summary.images++;
+        summary.tested += img.tested();
+        summary.positives += img.positives();
+        for (const TestedGrasp& g : img.grasps) {
+          if (!g.executable) summary.not_executable++;
+          else if (!g.success) summary.reasons[g.reason]++;
+        }
+        bar.update("grasps tested " + std::to_string(summary.tested) + ", positive " + std::to_string(summary.positives));
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!failure) failure = std::current_exception();
+      next = numbers.size();
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < std::min<int>(o.jobs, static_cast<int>(std::max<std::size_t>(1, numbers.size()))); ++j)
+    threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
+  writer.finish();
+
+  summary.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  summary.tested_per_second = summary.wall_seconds > 0 ? summary.tested / summary.wall_seconds : 0;
+  {
+    std::ofstream lines(shard_dir / "grasps.jsonl");
+    for (const auto& [number, record] : records) lines << record.dump() << "\n";
+    if (!lines) throw std::runtime_error((shard_dir / "grasps.jsonl").string() + ": write failed");
+  }
+  json shard = {{"shard_index", o.shard_index}, {"shard_count", o.shard_count}, {"seed", o.seed},
+                {"images", o.images}, {"test_images", o.test_images}, {"grasps_per_object", o.grasps_per_object},
+                {"perturbed_fraction", o.perturbed_fraction}, {"val_fraction", o.val_fraction},
+                {"jobs", o.jobs}, {"train_scene", train_scene.path}, {"train_scene_hash", train_scene.contentHash()},
+                {"test_scene", test_scene ? test_scene->path : ""},
+                {"test_scene_hash", test_scene ? test_scene->contentHash() : ""}, {"git_commit", gitCommit()},
+                {"made", summary.images}, {"tested", summary.tested}, {"positives", summary.positives},
+                {"not_executable", summary.not_executable}, {"failure_reasons", summary.reasons},
+                {"wall_seconds", summary.wall_seconds}, {"tested_per_second", summary.tested_per_second},
+                {"camera", {{"width", train_scene.camera.width}, {"height", train_scene.camera.height},
+                            {"fx", train_scene.camera.fx}, {"fy", train_scene.camera.fy},
+                            {"cx", train_scene.camera.cx}, {"cy", train_scene.camera.cy}}}};
+  json splits = json::object();
+  for (const auto& [number, record] : records) splits[record["split"].get<std::string>()].push_back(sampleId(number));
+  shard["splits"] = splits;
+  writeJsonAtomically(shard_dir / "shard.json", shard);
+  summary.combined = combineDatagenShards(out, o.shard_count);
+  return summary;
+}
+
+bool combineDatagenShards(const fs::path& out, int shard_count) {
+  std::vector<json> shards;
+  for (int i = 0; i < shard_count; ++i) {
+    const fs::path file = out / shardFolder(i, shard_count) / "shard.json";
+    if (!fs::exists(file)) return false;
+    std::ifstream in(file);
+    try {
+      shards.push_back(json::parse(in));
+    } catch (const json::exception& e) {
+      throw std::runtime_error(file.string() + ": not a shard summary: " + e.what());
+    }
+  }
+  json objects = json::object();
+  std::map<std::string, std::vector<std::string>> split_ids;
+  long tested = 0, positives = 0, not_executable = 0, made = 0;
+  double wall_max = 0, wall_sum = 0;
+  std::map<std::string, long> reasons;
+  for (std::size_t i = 0; i < shards.size(); ++i) {
+    const fs::path folder = out / shardFolder(static_cast<int>(i), shard_count);
+    std::ifstream in(folder / "objects.json");
+    if (in) {
+      const json o = json::parse(in, nullptr, false);
+      if (o.is_object())
+        for (const auto& [id, name] : o.items()) objects[id] = name;
+    }
+    for (const auto& [split, ids] : shards[i]["splits"].items())
+      for (const auto& id : ids) split_ids[split].push_back(id.get<std::string>());
+    tested += shards[i]["tested"].get<long>();
+    positives += shards[i]["positives"].get<long>();
+    not_executable += shards[i]["not_executable"].get<long>();
+    made += shards[i]["made"].get<long>();
+    wall_max = std::max(wall_max, shards[i]["wall_seconds"].get<double>());
+    wall_sum += shards[i]["wall_seconds"].get<double>();
+    for (const auto& [reason, count] : shards[i]["failure_reasons"].items()) reasons[reason] += count.get<long>();
+  }
+  writeJsonAtomically(out / "objects.json", objects);
+  Splits splits;
+  splits.options.kind = SplitKind::kObject;
+  splits.options.seed = shards.front()["seed"].get<std::uint64_t>();
+  splits.options.fractions.clear();
+  for (auto& [name, ids] : split_ids) {
+    std::sort(ids.begin(), ids.end());
+    splits.options.fractions.emplace_back(name, double(ids.size()) / double(std::max(1L, made)));
+    splits.ids[name] = ids;
+  }
+  writeSplits(out / "splits.json", splits);
+  writeJsonAtomically(out / "camera.json", shards.front()["camera"]);
+  json summary = shards.front();
+  for (const char* key : {"shard_index", "made", "tested", "positives", "not_executable", "failure_reasons",
+                          "wall_seconds", "tested_per_second", "splits", "jobs"})
+    summary.erase(key);
+  summary["images_made"] = made;
+  summary["grasps_tested"] = tested;
+  summary["positives"] = positives;
+  summary["not_executable"] = not_executable;
+  summary["failure_reasons"] = reasons;
+  summary["wall_seconds_longest_shard"] = wall_max;
+  summary["wall_seconds_sum"] = wall_sum;
+  summary["grasps_tested_per_second"] = wall_max > 0 ? tested / wall_max : 0;
+  summary["split_sizes"] = json::object();
+  for (const auto& [name, ids] : split_ids) summary["split_sizes"][name] = ids.size();
+  writeJsonAtomically(out / "datagen.json", summary);
+  return true;
+}
+
+}  // namespace graspbench::trials
