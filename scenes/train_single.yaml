@@ -36,6 +36,7 @@ camera:
     enabled: false
 objects:
   pool: [../assets/objects/train/*.yaml]
+  require_tags: [fits]             # leaves out the two deliberately ungraspable (too_wide) training objects
   count: 1
 placement:
   region: {min: [0.45, -0.12], max: [0.65, 0.12]}
