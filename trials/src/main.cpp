@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   graspbench::cli::addDetectCommand(app);
   graspbench::cli::addModelCommand(app);
   graspbench::cli::addTrialsCommand(app);
+  graspbench::cli::addTrainCommand(app);
+  graspbench::cli::addEvalCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

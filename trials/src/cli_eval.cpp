@@ -1,0 +1,175 @@
+// `graspbench eval`: rectangle-metric accuracy of a DSGD model per branch (the paper's Table II) or of
+// any detector's predictions file; docs/training.md.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+
+#include <nlohmann/json.hpp>
+
+#include "cli.hpp"
+#include "graspbench/detector/dsgd.hpp"
+#include "graspbench/detector/predictions.hpp"
+
+#ifdef GRASPBENCH_HAVE_TORCH
+#include "graspbench/detector/dsgd_training.hpp"
+#endif
+
+namespace graspbench::cli {
+namespace {
+
+struct EvalArgs {
+  std::string model, predictions, data, split = "test", out, metric = "exact";
+  int threads = 0;
+  double rgn_threshold = DsgdOptions{}.rgn_threshold, pgn_threshold = DsgdOptions{}.pgn_threshold;
+};
+
+std::string fileHash(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::istreambuf_iterator<char> it(in), end; it != end; ++it) h = (h ^ static_cast<unsigned char>(*it)) * 1099511628211ull;
+  char b[20];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
+  return b;
+}
+
+/// The split's samples; "all" = every image. Without splits.json only "all" works.
+Dataset loadSplit(const std::string& root, const std::string& split) {
+  if (!std::filesystem::is_directory(root)) throw UsageError(root + ": --data: no such folder");
+  Dataset all;
+  try {
+    all = readDataset(root);
+  } catch (const std::runtime_error& e) {
+    throw UsageError(root + ": --data: " + e.what());
+  }
+  if (split == "all") return all;
+  const auto file = std::filesystem::path(root) / "splits.json";
+  if (!std::filesystem::exists(file)) throw UsageError(file.string() + ": not found (needed for --split " + split + "; --split all uses every image)");
+  Splits s;
+  try {
+    s = readSplits(file);
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
+  auto it = s.ids.find(split);
+  if (it == s.ids.end()) {
+    std::string known;
+    for (const auto& [name, ids] : s.ids) known += (known.empty() ? "" : ", ") + name;
+    throw UsageError(file.string() + ": --split: '" + split + "' not found (known: " + known + ", or all)");
+  }
+  try {
+    return all.subset(it->second);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(file.string() + ": split '" + split + "': " + e.what());
+  }
+}
+
+void writeJson(const std::string& out, const nlohmann::json& j) {
+  if (out.empty()) return;
+  std::ofstream f(out);
+  if (!f) throw UsageError(out + ": --out: cannot open for writing");
+  f << j.dump(2) << "\n";
+  if (!f) throw UsageError(out + ": --out: write failed");
+}
+
+void runEval(const EvalArgs& a) {
+  MetricOptions metric;
+  if (a.metric == "exact") metric.mode = IouMode::kExact;
+  else if (a.metric == "rasterised") metric.mode = IouMode::kRasterised;
+  else throw UsageError("--metric: expected exact or rasterised, got '" + a.metric + "'");
+  if (a.model.empty() == a.predictions.empty()) throw UsageError("eval: give exactly one of --model FILE and --predictions FILE");
+  const Dataset d = loadSplit(a.data, a.split);
+  if (d.samples.empty()) throw UsageError(a.data + ": split '" + a.split + "': no samples");
+  nlohmann::json j = {{"data", a.data}, {"split", a.split}, {"images", d.size()}, {"metric", a.metric}};
+
+  if (!a.predictions.empty()) {
+    if (!std::filesystem::is_regular_file(a.predictions)) throw UsageError(a.predictions + ": --predictions: no such file");
+    Predictions p;
+    try {
+      p = readPredictions(a.predictions);
+    } catch (const std::runtime_error& e) {
+      throw UsageError(e.what());
+    }
+    const EvaluationResult r = evaluate(d, p, metric);
+    j["predictions"] = a.predictions;
+    j["accuracy"] = {{"predictions", r.accuracy}};
+    j["correct"] = r.correct;
+    j["missing"] = r.missing;
+    j["unknown"] = r.unknown;
+    std::printf("%-12s %8s %8s %8s\n", "predictions", "images", "missing", "accuracy");
+    std::printf("%-12s %8zu %8zu %7.1f%%\n", "", r.images, r.missing, 100 * r.accuracy);
+    writeJson(a.out, j);
+    return;
+  }
+#ifdef GRASPBENCH_HAVE_TORCH
+  if (a.threads < 0) throw UsageError("--threads: expected >= 0, got " + std::to_string(a.threads));
+  if (!std::filesystem::is_regular_file(a.model)) throw UsageError(a.model + ": --model: no such file");
+  std::optional<DsgdModel> model;
+  try {
+    model.emplace(DsgdModel::load(a.model));
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
+  DsgdOptions o;
+  o.threads = a.threads;
+  o.rgn_threshold = a.rgn_threshold, o.pgn_threshold = a.pgn_threshold;
+  if (!(o.rgn_threshold >= 0 && o.rgn_threshold <= 1)) throw UsageError("--rgn-threshold: expected in [0, 1]");
+  if (!(o.pgn_threshold >= 0 && o.pgn_threshold <= 1)) throw UsageError("--pgn-threshold: expected in [0, 1]");
+  std::string note;
+  CameraIntrinsics intr;
+  try {
+    intr = readDatasetCamera(a.data, &note);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  if (!note.empty()) std::cerr << "note: " << note << "\n";
+  const std::string config = model->config().name;
+  const int input = model->config().input_size;
+  DsgdAccuracy r;
+  try {
+    r = evaluateDsgd(std::move(*model), d, intr, o, metric);
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
+  j["model"] = a.model;
+  j["model_fnv1a64"] = fileHash(a.model);
+  j["config"] = config;
+  j["input_size"] = input;
+  j["threads"] = a.threads;
+  j["rgn_threshold"] = o.rgn_threshold;
+  j["pgn_threshold"] = o.pgn_threshold;
+  j["accuracy"] = {{"ggn", r.ggn}, {"pgn", r.pgn}, {"rgn", r.rgn}, {"dsgd", r.dsgd}};
+  j["selected"] = r.selected;
+  j["ms_per_image"] = r.ms_per_image;
+  std::printf("%s on %s/%s (%zu images, %s metric)\n", a.model.c_str(), a.data.c_str(), a.split.c_str(), r.images, a.metric.c_str());
+  std::printf("%-8s %9s\n", "branch", "accuracy");
+  for (const auto& [name, acc] : {std::pair{"GGN", r.ggn}, {"PGN", r.pgn}, {"RGN", r.rgn}, {"DSGD", r.dsgd}})
+    std::printf("%-8s %8.1f%%\n", name, 100 * acc);
+  std::printf("selected: ggn %d, pgn %d, rgn %d; %.1f ms per image\n", r.selected.count("ggn") ? r.selected.at("ggn") : 0,
+              r.selected.count("pgn") ? r.selected.at("pgn") : 0, r.selected.count("rgn") ? r.selected.at("rgn") : 0,
+              r.ms_per_image);
+  writeJson(a.out, j);
+#else
+  throw UsageError("eval --model: this build has no libtorch (DSGD); --predictions works");
+#endif
+}
+
+}  // namespace
+
+void addEvalCommand(CLI::App& app) {
+  auto a = std::make_shared<EvalArgs>();
+  auto* e = app.add_subcommand("eval", "Rectangle-metric accuracy of a DSGD model per branch, or of a predictions file");
+  auto* m = e->add_option("--model", a->model, "DSGD model file");
+  auto* p = e->add_option("--predictions", a->predictions, "Predictions file (JSON lines, docs/training.md)");
+  m->excludes(p);
+  e->add_option("--data", a->data, "Dataset root")->required();
+  e->add_option("--split", a->split, "Split in splits.json ('all' = every image)")->capture_default_str();
+  e->add_option("--out", a->out, "JSON file to write");
+  e->add_option("--threads", a->threads, "Intra-op threads (0 = all cores)")->capture_default_str();
+  e->add_option("--metric", a->metric, "IoU: exact or rasterised")->capture_default_str();
+  e->add_option("--rgn-threshold", a->rgn_threshold, "DSGD selection: RGN confidence threshold")->capture_default_str();
+  e->add_option("--pgn-threshold", a->pgn_threshold, "DSGD selection: PGN confidence threshold")->capture_default_str();
+  e->callback([a] { runEval(*a); });
+}
+
+}  // namespace graspbench::cli

@@ -1,0 +1,90 @@
+// `graspbench train`: trains a DSGD model on a grasp dataset (the paper's recipe); docs/training.md.
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "cli.hpp"
+
+#ifdef GRASPBENCH_HAVE_TORCH
+#include "graspbench/detector/dsgd_training.hpp"
+#endif
+
+namespace graspbench::cli {
+
+void addTrainCommand(CLI::App& app) {
+#ifdef GRASPBENCH_HAVE_TORCH
+  struct Args {
+    std::string data, config = "cpu-small", out, split = "train", val_split = "val";
+    int epochs = 0, batch = 8, threads = 0, limit = 0, stop_after = 0;
+    unsigned long long seed = 0;
+    double rotation = 180;
+    bool resume = false;
+  };
+  auto a = std::make_shared<Args>();
+  std::string names;
+  for (const auto& n : DsgdConfig::names()) names += (names.empty() ? "" : ", ") + n;
+  auto* t = app.add_subcommand("train", "Train a DSGD model on a grasp dataset (writes MODEL, MODEL.csv, MODEL.ckpt/)");
+  t->add_option("--data", a->data, "Dataset root (Cornell or Jacquard layout with splits.json)")->required();
+  t->add_option("--config", a->config, "Configuration: " + names)->capture_default_str();
+  t->add_option("--epochs", a->epochs, "Total epochs (>= 1)")->required();
+  t->add_option("--out", a->out, "Model file to write when training ends")->required();
+  t->add_flag("--resume", a->resume, "Continue from MODEL.ckpt/ with the same settings");
+  t->add_option("--batch", a->batch, "Images per optimisation step")->capture_default_str();
+  t->add_option("--seed", a->seed, "Seed of initialisation, batch order, augmentation and sampling")->capture_default_str();
+  t->add_option("--threads", a->threads, "Intra-op threads (0 = all cores)")->capture_default_str();
+  t->add_option("--split", a->split, "Training split in splits.json ('all' = every image)")->capture_default_str();
+  t->add_option("--val-split", a->val_split, "Validation split ('none' = no validation)")->capture_default_str();
+  auto* limit = t->add_option("--limit", a->limit, "Use at most N images of each split (the first by id)");
+  auto* stop = t->add_option("--stop-after", a->stop_after, "Stop after N epochs in total, leaving a resumable checkpoint");
+  t->add_option("--rotation", a->rotation, "Augmentation: uniform random rotation in [-X, X) degrees (0 = none)")
+      ->capture_default_str();
+  t->callback([a, limit, stop] {
+    DsgdTrainRunOptions o;
+    try {
+      o.config = DsgdConfig::named(a->config);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--config: ") + e.what());
+    }
+    if (a->epochs < 1) throw UsageError("--epochs: expected >= 1, got " + std::to_string(a->epochs));
+    if (a->batch < 1) throw UsageError("--batch: expected >= 1, got " + std::to_string(a->batch));
+    if (a->threads < 0) throw UsageError("--threads: expected >= 0, got " + std::to_string(a->threads));
+    if (limit->count()) {
+      if (a->limit < 1) throw UsageError("--limit: expected >= 1, got " + std::to_string(a->limit));
+      o.limit = a->limit;
+    }
+    if (stop->count()) {
+      if (a->stop_after < 1) throw UsageError("--stop-after: expected >= 1, got " + std::to_string(a->stop_after));
+      o.stop_after = a->stop_after;
+    }
+    o.data = a->data;
+    o.epochs = a->epochs;
+    o.out = a->out;
+    o.resume = a->resume;
+    o.batch = a->batch;
+    o.seed = a->seed;
+    o.threads = a->threads;
+    o.split = a->split;
+    o.val_split = a->val_split == "none" ? "" : a->val_split;
+    o.rotation_max_deg = a->rotation;
+    o.log = &std::cerr;
+    o.log_tty = isatty(fileno(stderr));
+    DsgdTrainRunResult r;
+    try {
+      r = trainDsgd(o);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+    if (r.finished)
+      std::printf("wrote %s (%d epochs), %s, checkpoint %s\n", r.model.c_str(), r.epochs.empty() ? 0 : r.epochs.back().epoch,
+                  r.csv.c_str(), r.checkpoint.c_str());
+    else
+      std::printf("stopped after %d of %d epochs; resume with --resume (checkpoint %s, log %s)\n",
+                  r.epochs.empty() ? 0 : r.epochs.back().epoch, o.epochs, r.checkpoint.c_str(), r.csv.c_str());
+  });
+#else
+  (void)app;
+#endif
+}
+
+}  // namespace graspbench::cli
