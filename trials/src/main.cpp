@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   graspbench::cli::addDetectCommand(app);
   graspbench::cli::addModelCommand(app);
   graspbench::cli::addTrialsCommand(app);
+  graspbench::cli::addDatagenCommand(app);
   graspbench::cli::addTrainCommand(app);
   graspbench::cli::addEvalCommand(app);
   try {
