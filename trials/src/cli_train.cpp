@@ -1,4 +1,5 @@
 // `graspbench train`: trains a DSGD model on a grasp dataset (the paper's recipe); docs/training.md.
+#include <malloc.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -67,6 +68,11 @@ void addTrainCommand(CLI::App& app) {
     o.split = a->split;
     o.val_split = a->val_split == "none" ? "" : a->val_split;
     o.rotation_max_deg = a->rotation;
+    // Training allocates and frees the same large activation buffers every step; glibc serves blocks
+    // above its mmap threshold with fresh mappings that the kernel must zero each time (measured: about
+    // half the wall time of a cpu-small epoch in system time). Keeping them on the heap avoids that.
+    if (mallopt(M_MMAP_THRESHOLD, 1 << 30) == 0) mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
     o.log = &std::cerr;
     o.log_tty = isatty(fileno(stderr));
     DsgdTrainRunResult r;
