@@ -10,6 +10,8 @@
 #include <random>
 #include <sstream>
 
+#include <sys/wait.h>
+
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -254,6 +256,76 @@ TEST(DsgdTrainingLoop, ResumedRunEqualsAStraightRun) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("settings.seed"), std::string::npos) << e.what();
   }
+}
+
+
+/// Runs the graspbench program (built beside the tests) and returns its exit status; output goes to `log`.
+int graspbench(const std::string& args, const fs::path& log) {
+  const std::string cmd = std::string(GRASPBENCH_BINARY_DIR) + "/graspbench " + args + " > " + log.string() + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+TEST(DsgdTrainingLoop, TrainAndEvalCommands) {
+  if (!fs::exists(fs::path(GRASPBENCH_BINARY_DIR) / "graspbench")) GTEST_SKIP() << "the graspbench program is not built";
+  const fs::path data = writeBarDataset("cli_data", 5, 2, 12);
+  const fs::path dir = testing_dsgd::tempPath("cli_out");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path log = dir / "log.txt";
+  const std::string d = " --data " + data.string();
+  // Bad input: exit 2 with a message naming the thing.
+  EXPECT_EQ(graspbench("train" + d + " --config nope --epochs 1 --out " + (dir / "m.dsgd").string(), log), 2);
+  EXPECT_NE(slurp(log).find("cpu-small"), std::string::npos) << slurp(log);  // the known configurations are listed
+  EXPECT_EQ(graspbench("train" + d + " --epochs 0 --out " + (dir / "m.dsgd").string(), log), 2);
+  EXPECT_NE(slurp(log).find("--epochs"), std::string::npos) << slurp(log);
+  EXPECT_EQ(graspbench("train" + d + " --split nosuch --epochs 1 --out " + (dir / "m.dsgd").string(), log), 2);
+  EXPECT_NE(slurp(log).find("nosuch"), std::string::npos) << slurp(log);
+  EXPECT_EQ(graspbench("train --data " + (dir / "missing").string() + " --epochs 1 --out " + (dir / "m.dsgd").string(), log), 2);
+  EXPECT_NE(slurp(log).find("missing"), std::string::npos) << slurp(log);
+
+  // A freshly initialised model file evaluated per branch: Table II's keys, accuracies in [0, 1].
+  ASSERT_EQ(graspbench("model create --config cpu-small --out " + (dir / "m.dsgd").string(), log), 0) << slurp(log);
+  ASSERT_EQ(graspbench("eval --model " + (dir / "m.dsgd").string() + d + " --split val --threads 1 --out " + (dir / "eval.json").string(), log), 0)
+      << slurp(log);
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir / "eval.json"));
+  EXPECT_EQ(j.at("images").get<int>(), 2);
+  for (const char* k : {"ggn", "pgn", "rgn", "dsgd"}) {
+    const double a = j.at("accuracy").at(k).get<double>();
+    EXPECT_TRUE(a >= 0 && a <= 1) << k << " " << a;
+  }
+  EXPECT_GT(j.at("ms_per_image").get<double>(), 0);
+  EXPECT_EQ(j.at("config").get<std::string>(), "cpu-small");
+
+  // Predictions made from the ground truth score 1; the same rectangles moved off the bar score 0.
+  const Dataset val = datasetSplit(readDataset(data), "val");
+  Predictions truth, shifted;
+  for (const auto& s : val.samples) {
+    truth[s.id] = {s.positives.front()};
+    GraspRect g = s.positives.front();
+    g.x += 3 * std::max(g.width, g.height);  // no overlap left
+    shifted[s.id] = {g};
+  }
+  writePredictions(dir / "truth.jsonl", truth);
+  writePredictions(dir / "shifted.jsonl", shifted);
+  for (const auto& [file, expected] : {std::pair{"truth", 1.0}, {"shifted", 0.0}}) {
+    ASSERT_EQ(graspbench("eval --predictions " + (dir / (std::string(file) + ".jsonl")).string() + d +
+                             " --split val --out " + (dir / "p.json").string(), log), 0) << slurp(log);
+    const nlohmann::json p = nlohmann::json::parse(slurp(dir / "p.json"));
+    EXPECT_EQ(p.at("images").get<int>(), 2);
+    EXPECT_DOUBLE_EQ(p.at("accuracy").at("predictions").get<double>(), expected) << file;
+    EXPECT_EQ(p.at("missing").get<int>(), 0);
+  }
+
+  // Two epochs from the command line: the model file, a CSV row per epoch and the checkpoint.
+  ASSERT_EQ(graspbench("train" + d + " --config cpu-small --epochs 2 --batch 2 --limit 2 --threads 1 --out " + (dir / "t.dsgd").string(), log), 0)
+      << slurp(log);
+  EXPECT_NO_THROW(DsgdModel::load((dir / "t.dsgd").string()));
+  std::ifstream csv(dir / "t.dsgd.csv");
+  int rows = 0;
+  for (std::string l; std::getline(csv, l);) ++rows;
+  EXPECT_EQ(rows, 3);
+  EXPECT_TRUE(fs::exists(dir / "t.dsgd.ckpt" / "state.json"));
 }
 
 }  // namespace
