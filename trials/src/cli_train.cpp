@@ -17,7 +17,7 @@ void addTrainCommand(CLI::App& app) {
 #ifdef GRASPBENCH_HAVE_TORCH
   struct Args {
     std::string data, config = "cpu-small", out, split = "train", val_split = "val";
-    int epochs = 0, batch = 8, threads = 0, limit = 0, stop_after = 0;
+    int epochs = 0, batch = 8, threads = 0, limit = 0, stop_after = 0, input_size = 0;
     unsigned long long seed = 0;
     double rotation = 180;
     bool resume = false;
@@ -28,6 +28,8 @@ void addTrainCommand(CLI::App& app) {
   auto* t = app.add_subcommand("train", "Train a DSGD model on a grasp dataset (writes MODEL, MODEL.csv, MODEL.ckpt/)");
   t->add_option("--data", a->data, "Dataset root (Cornell or Jacquard layout with splits.json)")->required();
   t->add_option("--config", a->config, "Configuration: " + names)->capture_default_str();
+  t->add_option("--input-size", a->input_size, "Override the configuration's input side, px (multiple of 32; 0 = keep)")
+      ->capture_default_str();
   t->add_option("--epochs", a->epochs, "Total epochs (>= 1)")->required();
   t->add_option("--out", a->out, "Model file to write when training ends")->required();
   t->add_flag("--resume", a->resume, "Continue from MODEL.ckpt/ with the same settings");
@@ -46,6 +48,14 @@ void addTrainCommand(CLI::App& app) {
       o.config = DsgdConfig::named(a->config);
     } catch (const std::invalid_argument& e) {
       throw UsageError(std::string("--config: ") + e.what());
+    }
+    if (a->input_size != 0) {
+      o.config.input_size = a->input_size;
+      try {
+        o.config.validate("--input-size");
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(e.what());
+      }
     }
     if (a->epochs < 1) throw UsageError("--epochs: expected >= 1, got " + std::to_string(a->epochs));
     if (a->batch < 1) throw UsageError("--batch: expected >= 1, got " + std::to_string(a->batch));
