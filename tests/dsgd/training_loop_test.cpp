@@ -13,6 +13,7 @@
 #include <sys/wait.h>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "dsgd/test_util.hpp"
@@ -41,7 +42,7 @@ DsgdSample barScene(double cx, double cy, double length, double breadth, double 
 }
 
 /// A Cornell tree of `n` bar images with splits "train" (first n − n_val) and "val" and a camera.json.
-fs::path writeBarDataset(const std::string& name, int n, int n_val, unsigned long long seed) {
+fs::path writeBarDataset(const std::string& name, int n, int n_val, unsigned long long seed, bool masks = false) {
   const fs::path root = testing_dsgd::tempPath(name);
   fs::remove_all(root);
   std::mt19937_64 rng(seed);
@@ -55,6 +56,7 @@ fs::path writeBarDataset(const std::string& name, int n, int n_val, unsigned lon
       writer.add(100 + i, s.image.rgb, s.image.depth, testCamera(), s.grasps, {}, "bar" + std::to_string(i));
       char id[16];
       std::snprintf(id, sizeof id, "pcd%04d", 100 + i);
+      if (masks) cv::imwrite((root / "01" / (std::string(id) + "mask.png")).string(), s.object_mask * 255);
       splits.ids[i < n - n_val ? "train" : "val"].push_back(id);
     }
     writer.finish();
@@ -161,7 +163,7 @@ TEST(DsgdTrainingLoop, RotationMovesTheBarAndItsRectanglesTogether) {
 }
 
 TEST(DsgdTrainingLoop, LossesFallAndTheCsvHasOneRowPerEpoch) {
-  const fs::path data = writeBarDataset("loop_data", 8, 2, 4);
+  const fs::path data = writeBarDataset("loop_data", 8, 2, 4, /*masks=*/true);
   const fs::path out = testing_dsgd::tempPath("loop_out/model.dsgd");
   fs::remove_all(out.parent_path());
   DsgdTrainRunOptions o = tinyRun(data, out, 12);
@@ -169,6 +171,7 @@ TEST(DsgdTrainingLoop, LossesFallAndTheCsvHasOneRowPerEpoch) {
   const DsgdTrainRunResult r = trainDsgd(o);
   ASSERT_TRUE(r.finished);
   ASSERT_EQ(r.epochs.size(), 12u);
+  EXPECT_EQ(r.images_with_masks, 6u);
   auto total = [](const DsgdLosses& l) { return l.ggpn + l.gen + l.rgn + l.pgn; };
   const double first = total(r.epochs[0].loss) + total(r.epochs[1].loss), last = total(r.epochs[10].loss) + total(r.epochs[11].loss);
   EXPECT_LT(last, 0.9 * first) << "first two epochs " << first << ", last two " << last;

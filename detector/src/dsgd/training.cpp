@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <numbers>
 #include <numeric>
@@ -17,6 +18,7 @@
 #include <thread>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "dsgd/preprocess.hpp"
@@ -89,7 +91,7 @@ void setThreads(int threads) {
 
 /// A training image at the scale where the network's square crop needs no resizing: the shorter side
 /// becomes input_size. Grasps follow the same pixel-centre mapping x' = (x + 0.5)·s − 0.5.
-DsgdSample scaledSample(const RgbdImage& image, const std::vector<GraspRect>& positives, int input_size) {
+DsgdSample scaledSample(const RgbdImage& image, const std::vector<GraspRect>& positives, const cv::Mat& mask, int input_size) {
   const int w = image.rgb.cols, h = image.rgb.rows;
   const double scale = double(std::min(w, h)) / input_size;  // original pixels per scaled pixel
   const int w2 = std::max(input_size, int(std::lround(w / scale))), h2 = std::max(input_size, int(std::lround(h / scale)));
@@ -97,10 +99,25 @@ DsgdSample scaledSample(const RgbdImage& image, const std::vector<GraspRect>& po
   s.image.intrinsics = image.intrinsics;
   cv::resize(image.rgb, s.image.rgb, {w2, h2}, 0, 0, scale > 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
   cv::resize(image.depth, s.image.depth, {w2, h2}, 0, 0, cv::INTER_NEAREST);
+  if (!mask.empty()) cv::resize(mask, s.object_mask, {w2, h2}, 0, 0, cv::INTER_NEAREST);
   const double sx = double(w2) / w, sy = double(h2) / h;
   const cv::Matx23d m(sx, 0, 0.5 * sx - 0.5, 0, sy, 0.5 * sy - 0.5);
   for (const auto& g : positives) s.grasps.push_back(transformRect(g, m));
   return s;
+}
+
+/// The objects' mask written beside a Cornell sample (`pcdNNNNmask.png`, nonzero on objects) when present
+/// and of the image's size, for the RGN's segmentation loss; empty otherwise (the loss is then left out).
+cv::Mat sampleMask(const GraspSample& sample, const cv::Size& size, const std::function<void(const std::string&)>& say) {
+  const fs::path file = sample.rgb_path.parent_path() / (sample.id + "mask.png");
+  if (!fs::exists(file)) return {};
+  cv::Mat m = cv::imread(file.string(), cv::IMREAD_GRAYSCALE);
+  if (m.empty() || m.size() != size) {
+    say("note: " + file.string() + ": unreadable or not " + std::to_string(size.width) + "x" + std::to_string(size.height) +
+        "; no segmentation target for this image");
+    return {};
+  }
+  return m > 0;
 }
 
 /// Grasps whose centre lies inside the centred input_size square the trainer crops (scale 1).
@@ -427,9 +444,11 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& o) {
     const auto t_load = Clock::now();
     std::vector<DsgdSample> cache;
     std::vector<std::size_t> cache_index;  // position in `train` (seeds the augmentation)
-    std::size_t dropped = 0;
+    std::size_t dropped = 0, masks = 0;
     for (std::size_t i = 0; i < train.size(); ++i) {
-      DsgdSample smp = scaledSample(train.loadImage(i, intr), train.samples[i].positives, s);
+      const RgbdImage img = train.loadImage(i, intr);
+      DsgdSample smp = scaledSample(img, train.samples[i].positives, sampleMask(train.samples[i], img.rgb.size(), say), s);
+      masks += !smp.object_mask.empty();
       smp.grasps = inView(smp.grasps, smp.image.rgb.cols, smp.image.rgb.rows, s);
       if (smp.grasps.empty()) {
         ++dropped;
@@ -438,12 +457,13 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& o) {
       cache.push_back(std::move(smp));
       cache_index.push_back(i);
     }
+    result.images_with_masks = masks;
     if (dropped) say("note: " + std::to_string(dropped) + " training images have no positive rectangle inside the network's centre crop; skipped");
     if (cache.empty()) throw std::invalid_argument(o.data.string() + ": split '" + o.split + "': no image has a positive rectangle inside the centre crop");
     std::vector<CachedView> views;
     if (val) views = cacheViews(*val, intr, s);
-    say("loaded " + std::to_string(cache.size()) + " training and " + std::to_string(views.size()) + " validation images in " +
-        duration(secondsSince(t_load)));
+    say("loaded " + std::to_string(cache.size()) + " training images (" + std::to_string(masks) + " with object masks) and " +
+        std::to_string(views.size()) + " validation images in " + duration(secondsSince(t_load)));
     DsgdOptions inference = o.inference;
     inference.threads = o.threads;
 

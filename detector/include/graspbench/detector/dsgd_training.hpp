@@ -105,9 +105,14 @@ struct DsgdTrainRunResult {
   std::vector<DsgdEpochRecord> epochs;  ///< Every epoch so far, including those before a resume.
   std::filesystem::path model, csv, checkpoint;
   bool finished = false;                ///< All epochs done and the model file written.
+  /// Training images that had an object mask (`pcdNNNNmask.png`) for the segmentation loss (0 when no
+  /// epoch ran in this call).
+  std::size_t images_with_masks = 0;
 };
 
-/// Trains a model (or resumes one) as described in docs/training.md. Writes `<out>.ckpt/` after every
+/// Trains a model (or resumes one) as described in docs/training.md. Object masks written beside Cornell
+/// samples as `pcdNNNNmask.png` (nonzero on objects, as `graspbench datagen` writes them) feed the RGPN's
+/// segmentation loss. Writes `<out>.ckpt/` after every
 /// epoch and `<out>.csv`; writes `out` when the last epoch is done. Throws std::invalid_argument for bad
 /// options or inputs (missing data folder, no samples, unknown split, epochs < 1, a checkpoint that does
 /// not match), naming the option or file.
