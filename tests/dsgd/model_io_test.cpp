@@ -138,3 +138,24 @@ TEST(DsgdModelFileMissing, NamesThePath) {
 
 }  // namespace
 }  // namespace graspbench
+
+TEST(DsgdConfigCrop, StoredInTheConfigurationAndOptionalInOlderFiles) {
+  graspbench::DsgdConfig c = graspbench::DsgdConfig::named("cpu-small");
+  c.crop_fraction = 2.0 / 3.0;
+  EXPECT_EQ(graspbench::DsgdConfig::fromJson(c.toJson()), c);
+  // A 640×480 image: two thirds of the shorter side is a 320 px square.
+  EXPECT_EQ(graspbench::dsgdCropSide(c, 640, 480), 320);
+  // Files written before the key existed crop the largest square.
+  auto j = nlohmann::json::parse(c.toJson());
+  j.erase("crop_fraction");
+  const graspbench::DsgdConfig old = graspbench::DsgdConfig::fromJson(j.dump());
+  EXPECT_DOUBLE_EQ(old.crop_fraction, 1.0);
+  EXPECT_EQ(graspbench::dsgdCropSide(old, 640, 480), 480);
+  j["crop_fraction"] = 0.0;
+  try {
+    graspbench::DsgdConfig::fromJson(j.dump(), "m.dsgd");
+    FAIL() << "crop_fraction 0 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("crop_fraction"), std::string::npos) << e.what();
+  }
+}

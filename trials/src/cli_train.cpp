@@ -18,6 +18,7 @@ void addTrainCommand(CLI::App& app) {
   struct Args {
     std::string data, config = "cpu-small", out, split = "train", val_split = "val";
     int epochs = 0, batch = 8, threads = 0, limit = 0, stop_after = 0, input_size = 0;
+    double crop_fraction = 1.0;
     unsigned long long seed = 0;
     double rotation = 180;
     bool resume = false;
@@ -29,6 +30,9 @@ void addTrainCommand(CLI::App& app) {
   t->add_option("--data", a->data, "Dataset root (Cornell or Jacquard layout with splits.json)")->required();
   t->add_option("--config", a->config, "Configuration: " + names)->capture_default_str();
   t->add_option("--input-size", a->input_size, "Override the configuration's input side, px (multiple of 32; 0 = keep)")
+      ->capture_default_str();
+  t->add_option("--crop-fraction", a->crop_fraction,
+                "Side of the centred square cut from each image, as a fraction of its shorter side (1 = largest)")
       ->capture_default_str();
   t->add_option("--epochs", a->epochs, "Total epochs (>= 1)")->required();
   t->add_option("--out", a->out, "Model file to write when training ends")->required();
@@ -56,6 +60,12 @@ void addTrainCommand(CLI::App& app) {
       } catch (const std::invalid_argument& e) {
         throw UsageError(e.what());
       }
+    }
+    o.config.crop_fraction = a->crop_fraction;
+    try {
+      o.config.validate("--crop-fraction");
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
     }
     if (a->epochs < 1) throw UsageError("--epochs: expected >= 1, got " + std::to_string(a->epochs));
     if (a->batch < 1) throw UsageError("--batch: expected >= 1, got " + std::to_string(a->batch));

@@ -95,6 +95,7 @@ DsgdConfig DsgdConfig::named(const std::string& name) {
 void DsgdConfig::validate(const std::string& where) const {
   if (input_size < 32 || input_size > 2048 || input_size % 32 != 0)
     bad(where, "input_size", "a multiple of 32 in 32..2048", std::to_string(input_size));
+  if (!(crop_fraction > 0.05 && crop_fraction <= 1.0)) bad(where, "crop_fraction", "in (0.05, 1]", std::to_string(crop_fraction));
   checkSpec(ggn, where, "ggn");
   checkSpec(pgn, where, "pgn");
   checkSpec(rgn, where, "rgn");
@@ -127,6 +128,7 @@ void DsgdConfig::validate(const std::string& where) const {
 std::string DsgdConfig::toJson() const {
   nlohmann::json j = {{"name", name},
                       {"input_size", input_size},
+                      {"crop_fraction", crop_fraction},
                       {"ggn", specJson(ggn)},
                       {"pgn", specJson(pgn)},
                       {"rgn", specJson(rgn)},
@@ -154,13 +156,15 @@ DsgdConfig DsgdConfig::fromJson(const std::string& text, const std::string& wher
     throw std::invalid_argument(where + ": invalid JSON: " + e.what());
   }
   rejectUnknown(j,
-                {"name", "input_size", "ggn", "pgn", "rgn", "bottleneck", "compression", "angle_bins", "regions",
+                {"name", "input_size", "crop_fraction", "ggn", "pgn", "rgn", "bottleneck", "compression", "angle_bins", "regions",
                  "roi_size", "roi_sampling", "srn_channels", "seg_channels", "anchor_scales", "anchor_ratios",
                  "pgn_up_channels", "mean", "stdev"},
                 where);
   DsgdConfig c;
   c.name = get<std::string>(j, "name", where);
   c.input_size = get<int>(j, "input_size", where);
+  // Optional: model files written before the crop was configurable used the largest square.
+  if (j.contains("crop_fraction")) c.crop_fraction = get<double>(j, "crop_fraction", where);
   if (!j.contains("ggn") || !j.contains("pgn") || !j.contains("rgn"))
     throw std::invalid_argument(where + ": ggn/pgn/rgn: missing");
   c.ggn = specFromJson(j.at("ggn"), where + ": ggn");
@@ -181,6 +185,10 @@ DsgdConfig DsgdConfig::fromJson(const std::string& text, const std::string& wher
   c.stdev = get<std::array<float, 3>>(j, "stdev", where);
   c.validate(where);
   return c;
+}
+
+int dsgdCropSide(const DsgdConfig& config, int width, int height) {
+  return std::max(1, static_cast<int>(std::lround(config.crop_fraction * std::min(width, height))));
 }
 
 std::string selectDsgdBranch(const std::vector<GraspRect>& ggn, const std::vector<GraspRect>& pgn,

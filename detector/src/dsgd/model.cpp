@@ -429,7 +429,8 @@ DsgdDetector::DsgdDetector(DsgdModel model, DsgdOptions options) : model_(std::m
 DsgdResult DsgdDetector::detectAll(const RgbdImage& image) {
   const int s = model_.config().input_size;
   const cv::Mat rgd = makeRgdImage(image.rgb, image.depth);
-  const CropTransform t = squareCrop(rgd.cols, rgd.rows, s, options_.crop_size);
+  const CropTransform t =
+      squareCrop(rgd.cols, rgd.rows, s, options_.crop_size.value_or(dsgdCropSide(model_.config(), rgd.cols, rgd.rows)));
   DsgdResult r = model_.inferRgd(applyCrop(rgd, t, s), options_);
   for (auto* list : {&r.ggn, &r.pgn, &r.rgn})
     for (auto& g : *list) g = t.toOriginal(g);
@@ -485,7 +486,7 @@ struct DsgdTrainer::Impl {
       } catch (const std::invalid_argument& e) {
         throw std::invalid_argument(where + ": " + e.what());
       }
-      const CropTransform t = squareCrop(img.cols, img.rows, s, std::nullopt);
+      const CropTransform t = squareCrop(img.cols, img.rows, s, dsgdCropSide(model.config(), img.cols, img.rows));
       rgd.push_back(applyCrop(img, t, s));
       std::vector<GraspRect> gts;
       for (const auto& g : smp.grasps) {
@@ -581,8 +582,20 @@ struct DsgdTrainer::Impl {
         th.push_back(tensor(mt).squeeze(0).to(torch::kLong));
       }
       auto p = net->pgn->forward(b.x);
-      t.pgn = regLoss(torch::sigmoid(p.xy), torch::stack(xy).to(dev)) + regLoss(p.w, torch::stack(w).to(dev)) +
-              regLoss(p.h, torch::stack(h).to(dev)) + clsLoss(p.theta, torch::stack(th).to(dev));
+      // M_xy: class-balanced binary cross-entropy. The relative L2 of the sigmoid map (the paper's L_reg)
+      // settles on a flat map at the positive-pixel fraction (measured: 0.038 everywhere after 3 epochs on
+      // 449 images) because a few percent of the pixels are positive; weighting positives by the
+      // negative/positive ratio makes the peaks learnable in a CPU budget.
+      // M_w, M_h: L_reg over the positive pixels only (the maps mean nothing elsewhere, as M_θ's ignored
+      // labels already say); regressing them to 0 off the grasps shrank every decoded rectangle.
+      auto target_xy = torch::stack(xy).to(dev);
+      auto positive = target_xy.gt(0.5).to(torch::kFloat32);
+      const double n_pos = std::max(1.0, positive.sum().item<double>());
+      const double pos_weight = std::clamp((double(positive.numel()) - n_pos) / n_pos, 1.0, 1e4);
+      auto bce = torch::nn::functional::binary_cross_entropy_with_logits(
+          p.xy, target_xy, torch::nn::functional::BinaryCrossEntropyWithLogitsFuncOptions().pos_weight(torch::full({1}, pos_weight, p.xy.options())));
+      t.pgn = bce + regLoss(p.w * positive, torch::stack(w).to(dev)) + regLoss(p.h * positive, torch::stack(h).to(dev)) +
+              clsLoss(p.theta, torch::stack(th).to(dev));
     }
     // ---- RGN: SRN over sampled anchors, RGPN over sampled regions.
     {

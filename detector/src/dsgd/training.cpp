@@ -89,11 +89,13 @@ void setThreads(int threads) {
   dsgd::limitBlasThreads();
 }
 
-/// A training image at the scale where the network's square crop needs no resizing: the shorter side
-/// becomes input_size. Grasps follow the same pixel-centre mapping x' = (x + 0.5)·s − 0.5.
-DsgdSample scaledSample(const RgbdImage& image, const std::vector<GraspRect>& positives, const cv::Mat& mask, int input_size) {
+/// A training image at the scale where the network's square crop needs no resizing: the crop (the
+/// configuration's crop_fraction of the shorter side) becomes input_size; the rest of the image is kept so
+/// that rotations bring real pixels into the crop. Grasps follow the same pixel-centre mapping x' = (x + 0.5)·s − 0.5.
+DsgdSample scaledSample(const RgbdImage& image, const std::vector<GraspRect>& positives, const cv::Mat& mask, int input_size,
+                        double crop_fraction) {
   const int w = image.rgb.cols, h = image.rgb.rows;
-  const double scale = double(std::min(w, h)) / input_size;  // original pixels per scaled pixel
+  const double scale = crop_fraction * std::min(w, h) / input_size;  // original pixels per scaled pixel
   const int w2 = std::max(input_size, int(std::lround(w / scale))), h2 = std::max(input_size, int(std::lround(h / scale)));
   DsgdSample s;
   s.image.intrinsics = image.intrinsics;
@@ -137,13 +139,14 @@ struct CachedView {
   std::vector<GraspRect> positives;  // image pixels
 };
 
-std::vector<CachedView> cacheViews(const Dataset& d, const CameraIntrinsics& intr, int input_size) {
+std::vector<CachedView> cacheViews(const Dataset& d, const CameraIntrinsics& intr, const DsgdConfig& config) {
+  const int input_size = config.input_size;
   std::vector<CachedView> out;
   for (std::size_t i = 0; i < d.size(); ++i) {
     const RgbdImage img = d.loadImage(i, intr);
     const cv::Mat rgd = makeRgdImage(img.rgb, img.depth);
     CachedView v;
-    v.crop = dsgd::squareCrop(rgd.cols, rgd.rows, input_size, std::nullopt);
+    v.crop = dsgd::squareCrop(rgd.cols, rgd.rows, input_size, dsgdCropSide(config, rgd.cols, rgd.rows));
     v.rgd = dsgd::applyCrop(rgd, v.crop, input_size);
     v.positives = d.samples[i].positives;
     out.push_back(std::move(v));
@@ -447,7 +450,8 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& o) {
     std::size_t dropped = 0, masks = 0;
     for (std::size_t i = 0; i < train.size(); ++i) {
       const RgbdImage img = train.loadImage(i, intr);
-      DsgdSample smp = scaledSample(img, train.samples[i].positives, sampleMask(train.samples[i], img.rgb.size(), say), s);
+      DsgdSample smp = scaledSample(img, train.samples[i].positives, sampleMask(train.samples[i], img.rgb.size(), say), s,
+                                    model->config().crop_fraction);
       masks += !smp.object_mask.empty();
       smp.grasps = inView(smp.grasps, smp.image.rgb.cols, smp.image.rgb.rows, s);
       if (smp.grasps.empty()) {
@@ -461,7 +465,7 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& o) {
     if (dropped) say("note: " + std::to_string(dropped) + " training images have no positive rectangle inside the network's centre crop; skipped");
     if (cache.empty()) throw std::invalid_argument(o.data.string() + ": split '" + o.split + "': no image has a positive rectangle inside the centre crop");
     std::vector<CachedView> views;
-    if (val) views = cacheViews(*val, intr, s);
+    if (val) views = cacheViews(*val, intr, model->config());
     say("loaded " + std::to_string(cache.size()) + " training images (" + std::to_string(masks) + " with object masks) and " +
         std::to_string(views.size()) + " validation images in " + duration(secondsSince(t_load)));
     DsgdOptions inference = o.inference;

@@ -33,6 +33,11 @@ struct DenseNetSpec {
 struct DsgdConfig {
   std::string name = "dsgd-lite";   ///< Configuration name (informational once built).
   int input_size = 224;             ///< Side of the square network input, pixels (multiple of 32).
+  /// Side of the centred square cut from the camera image before it is resized to input_size, as a
+  /// fraction of the image's shorter side (1 = the largest centred square). A tabletop scene whose objects
+  /// lie near the image centre keeps more detail per object with a smaller crop; training and inference
+  /// use the same value, which the model file stores. DsgdOptions::crop_size overrides it at inference.
+  double crop_fraction = 1.0;
   DenseNetSpec ggn;                 ///< GGPN's network; the GEN uses the same spec with its own weights.
   DenseNetSpec pgn;                 ///< PGN's network (head = dense block 7).
   DenseNetSpec rgn;                 ///< RGN's network (head = dense block 4, run on ROI features).
@@ -75,7 +80,7 @@ struct DsgdOptions {
   int pgn_peak_radius = 0;      ///< Peak suppression radius in network pixels; 0 = input_size / 32.
   int rgn_candidates = 20;      ///< Most RGN grasps returned (highest ρ_r among the k regions).
   /// Side of the centred square cropped from the camera image before resizing to input_size, pixels;
-  /// unset = the largest centred square.
+  /// unset = the model's DsgdConfig::crop_fraction of the image's shorter side.
   std::optional<int> crop_size;
   bool allow_cuda = true;  ///< Run on CUDA when torch::cuda::is_available().
 };
@@ -95,6 +100,9 @@ struct DsgdResult {
 /// list is empty the best remaining grasp of the other branches is returned.
 std::string selectDsgdBranch(const std::vector<GraspRect>& ggn, const std::vector<GraspRect>& pgn,
                              const std::vector<GraspRect>& rgn, double rgn_threshold, double pgn_threshold);
+
+/// The side of the centred square a model with `config` crops from a width × height image, pixels.
+int dsgdCropSide(const DsgdConfig& config, int width, int height);
 
 /// Converts an RGB-D image to the network's RGD input: RGB with the blue channel replaced by depth
 /// min–max normalised to 0–255 over valid (> 0) pixels; missing depth becomes 255 (far). H×W CV_8UC3.
