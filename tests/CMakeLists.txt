@@ -36,3 +36,19 @@ add_test(NAME trials.regression_check
          COMMAND graspbench check ${CMAKE_BINARY_DIR}/test_output/regression/summary.json
                  --baseline ${CMAKE_SOURCE_DIR}/tests/trials/data/regression_baseline_analytic40.json)
 set_tests_properties(trials.regression_check PROPERTIES FIXTURES_REQUIRED trials_regression)
+
+# The same gate for the shipped DSGD model (assets/models, docs/training.md): perception, selection and execution
+# end to end, so a change that silently degrades the model's grasps fails `make test`.
+set(GRASPBENCH_SHIPPED_MODEL ${CMAKE_SOURCE_DIR}/assets/models/dsgd-cpu-small.dsgd)
+if(TARGET graspbench_dsgd AND EXISTS ${GRASPBENCH_SHIPPED_MODEL})
+  add_test(NAME trials.dsgd_regression_run
+           COMMAND graspbench trials --scene ${CMAKE_SOURCE_DIR}/scenes/default.yaml --detector dsgd
+                   --model ${GRASPBENCH_SHIPPED_MODEL} --trials 40 --seed 1 --jobs 2 --no-thumbnails --overwrite
+                   --out ${CMAKE_BINARY_DIR}/test_output/dsgd_regression)
+  set_tests_properties(trials.dsgd_regression_run PROPERTIES FIXTURES_SETUP dsgd_regression TIMEOUT 900
+                       ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+  add_test(NAME trials.dsgd_regression_check
+           COMMAND graspbench check ${CMAKE_BINARY_DIR}/test_output/dsgd_regression/summary.json
+                   --baseline ${CMAKE_SOURCE_DIR}/tests/trials/data/regression_baseline_dsgd40.json)
+  set_tests_properties(trials.dsgd_regression_check PROPERTIES FIXTURES_REQUIRED dsgd_regression)
+endif()

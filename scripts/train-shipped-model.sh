@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# The recipe of the DSGD model graspbench ships (assets/models/dsgd-cpu-small.dsgd): physics-labelled data from
+# the training objects (plus a test split from the held-out objects), training with the paper's schedule,
+# evaluation on the held-out split. docs/training.md records the wall times measured on a 2-core machine.
+#   scripts/train-shipped-model.sh [BUILD] [WORK]    (WORK: where the dataset and checkpoints go)
+set -euo pipefail
+BUILD=${1:-build}
+WORK=${2:-out/shipped-model}
+BIN="$BUILD/graspbench"
+EPOCHS=${EPOCHS:-30}
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE}
+mkdir -p "$WORK"
+start=$SECONDS
+if [ ! -f "$WORK/data/datagen.json" ]; then
+  "$BIN" datagen --scene scenes/train_single.yaml --images 500 --test-scene scenes/default.yaml --test-images 100 \
+      --seed 1 --grasps-per-object 12 --jobs "$(nproc)" --out "$WORK/data"
+fi
+echo "datagen: $((SECONDS - start)) s"
+t=$SECONDS
+resume=()
+[ -f "$WORK/dsgd-cpu-small.dsgd.ckpt/state.json" ] && resume=(--resume)
+"$BIN" train --data "$WORK/data" --config cpu-small --epochs "$EPOCHS" --batch 8 --seed 0 --threads "$(nproc)" \
+    --out "$WORK/dsgd-cpu-small.dsgd" "${resume[@]}"
+echo "train: $((SECONDS - t)) s"
+"$BIN" eval --model "$WORK/dsgd-cpu-small.dsgd" --data "$WORK/data" --split test --threads 1 --out "$WORK/eval-test.json"
+echo "recipe: $((SECONDS - start)) s in all"
+echo "copy $WORK/dsgd-cpu-small.dsgd to assets/models/ to ship it"
