@@ -20,7 +20,7 @@ t=$SECONDS
 resume=()
 [ -f "$WORK/dsgd-cpu-small.dsgd.ckpt/state.json" ] && resume=(--resume)
 "$BIN" train --data "$WORK/data" --config cpu-small --epochs "$EPOCHS" --batch 8 --seed 0 --threads "$(nproc)" \
-    --out "$WORK/dsgd-cpu-small.dsgd" "${resume[@]}"
+    --crop-fraction 0.6667 --out "$WORK/dsgd-cpu-small.dsgd" "${resume[@]}"
 echo "train: $((SECONDS - t)) s"
 "$BIN" eval --model "$WORK/dsgd-cpu-small.dsgd" --data "$WORK/data" --split test --threads 1 --out "$WORK/eval-test.json"
 echo "recipe: $((SECONDS - start)) s in all"
