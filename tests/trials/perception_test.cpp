@@ -36,7 +36,11 @@ TEST(RectToPose, KnownPixelMapsToTheExpectedWorldPointYawAndOpening) {
   const sim::PinholeCamera cam = topDownCamera();
   GraspRect r;
   r.x = 400, r.y = 300, r.width = 28.515, r.height = 10, r.angle = 0;  // 28.515 px at 0.80 m = 40 mm
-  const RectPose rp = rectToPose(r, cam, boxDepth(), 0.4, workspace());
+  // The mapping alone: the 50 mm opening is narrower than the 57.5 mm box, which the pad check would widen
+  // (tested below).
+  RectToPoseOptions mapping;
+  mapping.check_pad_clearance = false;
+  const RectPose rp = rectToPose(r, cam, boxDepth(), 0.4, workspace(), mapping);
   ASSERT_TRUE(rp.pose) << toString(rp.rejection);
   // Depth images are float32: 0.8f differs from 0.8 by 1.2e-8 m.
   constexpr double tol = 1e-7;
@@ -57,12 +61,12 @@ TEST(RectToPose, KnownPixelMapsToTheExpectedWorldPointYawAndOpening) {
 
   // Image +v (θ = 90°) is world −x: yaw ±180°.
   r.angle = kPi / 2;
-  const RectPose down = rectToPose(r, cam, boxDepth(), 0.4, workspace());
+  const RectPose down = rectToPose(r, cam, boxDepth(), 0.4, workspace(), mapping);
   ASSERT_TRUE(down.pose);
   EXPECT_NEAR(std::abs(down.pose->yaw), kPi, 1e-9);
   // 45° in the image: between −y and −x, i.e. −135°.
   r.angle = kPi / 4;
-  EXPECT_NEAR(rectToPose(r, cam, boxDepth(), 0.4, workspace()).pose->yaw, -3 * kPi / 4, 1e-9);
+  EXPECT_NEAR(rectToPose(r, cam, boxDepth(), 0.4, workspace(), mapping).pose->yaw, -3 * kPi / 4, 1e-9);
 }
 
 TEST(RectToPose, OpeningIsClampedToTheStrokeAndTheTcpStaysAboveTheTable) {
@@ -91,11 +95,56 @@ TEST(RectToPose, OpeningIsClampedToTheStrokeAndTheTcpStaysAboveTheTable) {
   o.grasp_depth = 0.03;
   o.opening_margin = 0.0;
   o.max_opening = 0.1;
+  o.check_pad_clearance = false;
   r.x = 400, r.y = 300, r.width = 28.515;
   const RectPose deep = rectToPose(r, cam, boxDepth(), 0.4, workspace(), o);
   ASSERT_TRUE(deep.pose);
   EXPECT_NEAR(deep.pose->position.z(), 0.42, 1e-7);
   EXPECT_NEAR(deep.pose->opening, 0.040, 1e-6);
+}
+
+TEST(RectToPose, PadClearanceWidensTheOpeningUntilThePadsClearTheBox) {
+  const sim::PinholeCamera cam = topDownCamera();
+  // The box top spans 41 px at 0.80 m: 57.5 mm, i.e. 28.8 mm either side of its centre.
+  GraspRect r;
+  r.x = 400, r.y = 300, r.width = 28.515, r.height = 10, r.angle = 0;  // 40 mm + 10 mm margin = 50 mm
+  const RectPose rp = rectToPose(r, cam, boxDepth(), 0.4, workspace());
+  ASSERT_TRUE(rp.pose) << toString(rp.rejection);
+  // 50 and 55 mm put the pads' inner faces (±25, ±27.5 mm) over the box; 60 mm (±30 mm) clears it.
+  EXPECT_NEAR(rp.pose->opening, 0.060, 1e-9);
+  EXPECT_NEAR(rp.pose->position.z(), 0.435, 1e-7);  // the depth is kept when widening suffices
+}
+
+TEST(RectToPose, PadsBlockedAtEveryOpeningAndDepthRejectTheRectangle) {
+  const sim::PinholeCamera cam = topDownCamera();
+  // A 100 mm wide box top (depth 0.80, 5 cm above the table): no opening of the 80 mm stroke goes around it.
+  cv::Mat d(480, 640, CV_32FC1, cv::Scalar(0.85f));
+  const int half = static_cast<int>(std::lround(0.05 * 570.3 / 0.80));
+  d(cv::Rect(400 - half, 300 - half, 2 * half + 1, 2 * half + 1)).setTo(0.80f);
+  GraspRect r;
+  r.x = 400, r.y = 300, r.width = 28.515, r.height = 10, r.angle = 0;
+  const RectPose rp = rectToPose(r, cam, d, 0.4, workspace());
+  EXPECT_FALSE(rp.pose);
+  EXPECT_EQ(rp.rejection, PoseRejection::PadsBlocked);
+}
+
+TEST(RectToPose, LedgesBesideTheObjectMakeTheGraspShallower) {
+  const sim::PinholeCamera cam = topDownCamera();
+  // The 57.5 mm box (top z = 0.45, depth 0.80) between two 56 mm wide ledges 16 mm lower (depth 0.816).
+  cv::Mat d = boxDepth();
+  d(cv::Rect(340, 280, 40, 41)).setTo(0.816f);
+  d(cv::Rect(421, 280, 40, 41)).setTo(0.816f);
+  GraspRect r;
+  r.x = 400, r.y = 300, r.width = 28.515, r.height = 10, r.angle = 0;
+  RectToPoseOptions o;
+  o.max_opening = 0.060;  // no opening of this stroke reaches beyond the ledges
+  const RectPose rp = rectToPose(r, cam, d, 0.4, workspace(), o);
+  ASSERT_TRUE(rp.pose) << toString(rp.rejection);
+  // Pads reach 10 mm beyond the TCP (2 mm tolerance): at 15 and 10 mm below the top their edges (z 0.425,
+  // 0.430) would hit the ledges (z 0.434); 5 mm (edge at 0.435) clears them.
+  EXPECT_NEAR(rp.pose->position.z(), 0.445, 1e-7);
+  EXPECT_GE(rp.pose->opening, 0.055 - 1e-9);  // and the pads clear the box itself
+  EXPECT_LE(rp.pose->opening, 0.060 + 1e-9);
 }
 
 TEST(RectToPose, MedianDepthSkipsMissingPixelsAndOutliers) {
