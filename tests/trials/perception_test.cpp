@@ -147,6 +147,27 @@ TEST(RectToPose, LedgesBesideTheObjectMakeTheGraspShallower) {
   EXPECT_LE(rp.pose->opening, 0.060 + 1e-9);
 }
 
+TEST(RectToPose, TheHandIsRaisedOverATallNeighbour) {
+  const sim::PinholeCamera cam = topDownCamera();
+  // A 10 cm tall box (top z = 0.50, depth 0.75, 41 px = 54 mm) and a rectangle on the table 60 px (89 mm)
+  // beside it, closing towards it: the 200 mm hand would sweep over the box.
+  cv::Mat d(480, 640, CV_32FC1, cv::Scalar(0.85f));
+  d(cv::Rect(380, 280, 41, 41)).setTo(0.75f);
+  GraspRect r;
+  r.x = 400, r.y = 360, r.width = 28.515, r.height = 10, r.angle = kPi / 2;
+  RectToPoseOptions off;
+  off.check_hand_clearance = false;
+  const RectPose low = rectToPose(r, cam, d, 0.4, workspace(), off);
+  ASSERT_TRUE(low.pose) << toString(low.rejection);
+  EXPECT_NEAR(low.pose->position.z(), 0.414, 1e-7);  // table top + 14 mm
+  const RectPose raised = rectToPose(r, cam, d, 0.4, workspace());
+  ASSERT_TRUE(raised.pose) << toString(raised.rejection);
+  // The hand's underside (53.4 mm behind the TCP) 2 mm over the box top: TCP at 0.50 + 0.002 − 0.0534.
+  EXPECT_NEAR(raised.pose->position.z(), 0.4486, 1e-6);
+  EXPECT_NEAR(raised.pose->position.x(), low.pose->position.x(), 1e-12);
+  EXPECT_NEAR(raised.pose->position.y(), low.pose->position.y(), 1e-12);
+}
+
 TEST(RectToPose, MedianDepthSkipsMissingPixelsAndOutliers) {
   cv::Mat d = boxDepth();
   // Around (400, 300): the centre and eight more pixels missing, two speckles far off.

@@ -114,6 +114,30 @@ bool padsClear(const sim::GraspPose& pose, const sim::PinholeCamera& camera, con
   return true;
 }
 
+/// How far (m, along −approach) the TCP of `pose` must rise for the hand's underside to clear every surface
+/// seen under its footprint in `depth`; 0 when it already does.
+double handRaise(const sim::GraspPose& pose, const sim::PinholeCamera& camera, const cv::Mat& depth,
+                 const RectToPoseOptions& o) {
+  const Eigen::Matrix3d axes = pose.orientation();
+  const Eigen::Vector3d jaw = axes.col(0), closing = axes.col(1), approach = axes.col(2);
+  const Eigen::Isometry3d camera_from_world = camera.world_from_camera.inverse();
+  double raise = 0;
+  for (int a = -2; a <= 2; ++a)
+    for (int b = -10; b <= 10; ++b) {
+      const Eigen::Vector3d q = pose.position - o.hand_standoff * approach + (a / 4.0) * o.hand_length * jaw +
+                                (b / 20.0) * o.hand_width * closing;
+      const auto px = camera.project(q);
+      if (!px) continue;
+      const int u = static_cast<int>(std::lround(px->x())), v = static_cast<int>(std::lround(px->y()));
+      if (u < 0 || v < 0 || u >= depth.cols || v >= depth.rows) continue;
+      const float surface = depth.at<float>(v, u);
+      if (!(std::isfinite(surface) && surface > 0)) continue;
+      const double underside = (camera_from_world * q).z();
+      raise = std::max(raise, underside - surface + o.clearance_tolerance);
+    }
+  return raise;
+}
+
 }  // namespace
 
 RectPose rectToPose(const GraspRect& rect, const sim::PinholeCamera& camera, const cv::Mat& depth,
@@ -148,6 +172,7 @@ RectPose rectToPose(const GraspRect& rect, const sim::PinholeCamera& camera, con
     out.rejection = PoseRejection::OutsideWorkspace;
     return out;
   }
+  if (o.check_hand_clearance) pose.position -= handRaise(pose, camera, depth, o) * pose.approach;
   if (o.check_pad_clearance) {
     // Wider first (the rectangle's width may understate the object's), then shallower: a rim or a handle
     // may leave room for the pads only near its top.

@@ -67,6 +67,14 @@ struct RectToPoseOptions {
   double widen_step = 0.005;         ///< m, step of the widened opening and of the shallower grasp depths
   /// When no opening clears the pads at grasp_depth, shallower grasps are tried down to this depth, m.
   double min_grasp_depth = 0.005;
+  /// Check in the depth image that the hand (the body the fingers hang from) stays above every surface
+  /// under it: the TCP is raised along −approach until the hand's underside, `hand_standoff` behind the
+  /// TCP, clears the highest surface in its `hand_length` × `hand_width` footprint by clearance_tolerance.
+  /// A rectangle centred over a mug's floor thus grasps the mug's wall instead of driving the hand into the rim.
+  bool check_hand_clearance = true;
+  double hand_standoff = 0.0534;  ///< m from the TCP to the hand's underside (arm7: 103.4 − 50 mm)
+  double hand_length = 0.06;      ///< m, the hand's extent along the jaw
+  double hand_width = 0.20;       ///< m, the hand's extent along the closing direction
 };
 
 /// Why a rectangle did not give a pose (reported as "unreachable" when no candidate is left).
