@@ -26,18 +26,11 @@ void runDatagenCommand(const DatagenArgs& a) {
   if (!std::regex_match(a.shard, m, shard_re)) throw UsageError("--shard: expected i/n (e.g. 0/2), got '" + a.shard + "'");
   o.shard_index = std::stoi(m[1]);
   o.shard_count = std::stoi(m[2]);
-  if (o.shard_count < 1 || o.shard_index >= o.shard_count)
-    throw UsageError("--shard: expected 0 <= i < n, got '" + a.shard + "'");
-  if (o.images < 0) throw UsageError("--images: expected >= 0, got " + std::to_string(o.images));
-  if (o.test_images < 0) throw UsageError("--test-images: expected >= 0, got " + std::to_string(o.test_images));
-  if (o.images + o.test_images <= 0) throw UsageError("--images and --test-images: nothing to make (both 0)");
-  if (o.images + o.test_images > 10000)
-    throw UsageError("--images + --test-images: the Cornell layout numbers at most 10000 images");
-  if (o.test_images > 0 && a.test_scene.empty()) throw UsageError("--test-images needs --test-scene");
-  if (o.grasps_per_object < 1) throw UsageError("--grasps-per-object: expected >= 1");
-  if (!(o.perturbed_fraction >= 0 && o.perturbed_fraction <= 1)) throw UsageError("--perturbed: expected in [0, 1]");
-  if (!(o.val_fraction >= 0 && o.val_fraction < 1)) throw UsageError("--val-fraction: expected in [0, 1)");
-  if (o.jobs < 1) throw UsageError("--jobs: expected >= 1, got " + std::to_string(o.jobs));
+  try {  // before the scenes load (seconds)
+    trials::validateDatagenOptions(o, !a.test_scene.empty());
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
 
   const sim::Scene train = loadSceneOrThrow(a.scene);
   std::optional<sim::Scene> test;

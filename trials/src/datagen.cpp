@@ -95,13 +95,15 @@ void writeJsonAtomically(const fs::path& file, const json& j) {
   fs::rename(tmp, file);
 }
 
-void validate(const DatagenOptions& o, const sim::Scene* test_scene) {
+}  // namespace
+
+void validateDatagenOptions(const DatagenOptions& o, bool has_test_scene) {
   auto fail = [](const std::string& what) { throw std::invalid_argument("datagen: " + what); };
   if (o.images < 0 || o.test_images < 0 || o.images + o.test_images <= 0)
     fail("expected images + test_images > 0, got " + std::to_string(o.images) + " + " + std::to_string(o.test_images));
   if (o.images + o.test_images > 10000) fail("Cornell numbering holds at most 10000 images, asked for " +
                                              std::to_string(o.images + o.test_images));
-  if (o.test_images > 0 && !test_scene) fail("test_images > 0 needs a test scene");
+  if (o.test_images > 0 && !has_test_scene) fail("test_images > 0 needs a test scene");
   if (o.grasps_per_object < 1) fail("grasps_per_object: expected >= 1, got " + std::to_string(o.grasps_per_object));
   if (!(o.perturbed_fraction >= 0 && o.perturbed_fraction <= 1))
     fail("perturbed_fraction: expected in [0, 1], got " + std::to_string(o.perturbed_fraction));
@@ -110,8 +112,6 @@ void validate(const DatagenOptions& o, const sim::Scene* test_scene) {
     fail("shard: expected 0 <= index < count, got " + std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count));
   if (o.jobs < 1) fail("jobs: expected >= 1, got " + std::to_string(o.jobs));
 }
-
-}  // namespace
 
 int GeneratedImage::tested() const {
   return static_cast<int>(std::count_if(grasps.begin(), grasps.end(), [](const TestedGrasp& g) { return g.executable; }));
@@ -187,7 +187,7 @@ GeneratedImage generateImage(const sim::Scene& scene, const sim::FreeGripper& gr
 
 DatagenSummary runDatagen(const sim::Scene& train_scene, const sim::Scene* test_scene, const fs::path& out,
                           const DatagenOptions& o, std::ostream* progress, bool progress_tty) {
-  validate(o, test_scene);
+  validateDatagenOptions(o, test_scene != nullptr);
   const fs::path shard_dir = out / shardFolder(o.shard_index, o.shard_count);
   fs::create_directories(shard_dir);
   std::vector<int> numbers;

@@ -89,6 +89,18 @@ std::optional<double> robustDepth(const cv::Mat& depth, double u, double v, int 
 
 namespace {
 
+/// The depth image's value where world point `q` projects, or nothing when it falls outside the image or
+/// the pixel has no valid depth.
+std::optional<float> surfaceDepthAt(const sim::PinholeCamera& camera, const cv::Mat& depth, const Eigen::Vector3d& q) {
+  const auto px = camera.project(q);
+  if (!px) return std::nullopt;
+  const int u = static_cast<int>(std::lround(px->x())), v = static_cast<int>(std::lround(px->y()));
+  if (u < 0 || v < 0 || u >= depth.cols || v >= depth.rows) return std::nullopt;
+  const float surface = depth.at<float>(v, u);
+  if (!(std::isfinite(surface) && surface > 0)) return std::nullopt;
+  return surface;
+}
+
 /// Whether both pads of `pose` can descend to it: every sampled point of each pad's footprint (a
 /// thickness × length slab just outside the opening) sees, in `depth`, a surface no higher than the pad's
 /// lower edge. Missing depth counts as clear (it is mostly at silhouette edges, beyond the surface).
@@ -102,14 +114,10 @@ bool padsClear(const sim::GraspPose& pose, const sim::PinholeCamera& camera, con
       for (double j : {-0.5, -0.25, 0.0, 0.25, 0.5}) {
         const Eigen::Vector3d q = pose.position + side * (0.5 * pose.opening + t * o.pad_thickness) * closing +
                                   j * o.pad_length * jaw;
-        const auto px = camera.project(q);
-        if (!px) continue;
-        const int u = static_cast<int>(std::lround(px->x())), v = static_cast<int>(std::lround(px->y()));
-        if (u < 0 || v < 0 || u >= depth.cols || v >= depth.rows) continue;
-        const float surface = depth.at<float>(v, u);
-        if (!(std::isfinite(surface) && surface > 0)) continue;
+        const auto surface = surfaceDepthAt(camera, depth, q);
+        if (!surface) continue;
         const double pad_edge = (camera_from_world * (q + o.pad_reach * approach)).z();
-        if (surface < pad_edge - o.clearance_tolerance) return false;
+        if (*surface < pad_edge - o.clearance_tolerance) return false;
       }
   return true;
 }
@@ -126,14 +134,10 @@ double handRaise(const sim::GraspPose& pose, const sim::PinholeCamera& camera, c
     for (int b = -10; b <= 10; ++b) {
       const Eigen::Vector3d q = pose.position - o.hand_standoff * approach + (a / 4.0) * o.hand_length * jaw +
                                 (b / 20.0) * o.hand_width * closing;
-      const auto px = camera.project(q);
-      if (!px) continue;
-      const int u = static_cast<int>(std::lround(px->x())), v = static_cast<int>(std::lround(px->y()));
-      if (u < 0 || v < 0 || u >= depth.cols || v >= depth.rows) continue;
-      const float surface = depth.at<float>(v, u);
-      if (!(std::isfinite(surface) && surface > 0)) continue;
+      const auto surface = surfaceDepthAt(camera, depth, q);
+      if (!surface) continue;
       const double underside = (camera_from_world * q).z();
-      raise = std::max(raise, underside - surface + o.clearance_tolerance);
+      raise = std::max(raise, underside - *surface + o.clearance_tolerance);
     }
   return raise;
 }

@@ -63,6 +63,10 @@ struct GeneratedImage {
   int positives() const;
 };
 
+/// Throws std::invalid_argument naming the option and value when `options` cannot be run (nothing to make,
+/// more than Cornell's 10000 images, test images without a test scene, a bad shard, fraction or count).
+void validateDatagenOptions(const DatagenOptions& options, bool has_test_scene);
+
 /// Which split image `number` belongs to (deterministic in seed and number alone).
 std::string datagenSplit(const DatagenOptions& options, int number);
 
