@@ -55,5 +55,41 @@ TEST(DsgdLoss, AngleBinsCoverHalfTurn) {
   }
 }
 
+TEST(DsgdLoss, AngleDistributionIsCircularGaussianOverBins) {
+  const double pi = std::numbers::pi;
+  // Bin 25 (0 rad), σ = 2 bins: neighbours at ±1 bin carry exp(−1/8) of the peak, ±2 bins exp(−1/2).
+  const auto p = dsgd_loss::angleDistribution(0.0, 50, 2.0);
+  double sum = 0;
+  for (float v : p) sum += v;
+  EXPECT_NEAR(sum, 1.0, 1e-6);
+  EXPECT_NEAR(p[24] / p[25], std::exp(-1.0 / 8), 1e-6);
+  EXPECT_NEAR(p[27] / p[25], std::exp(-0.5), 1e-6);
+  EXPECT_FLOAT_EQ(p[24], p[26]);
+  // Bin 0 (just above −90°): its neighbour below is bin 49 (just below +90°, the same direction).
+  const auto q = dsgd_loss::angleDistribution(-pi / 2 + 0.01, 50, 2.0);
+  EXPECT_FLOAT_EQ(q[49], q[1]);
+  EXPECT_NEAR(q[48] / q[0], std::exp(-0.5), 1e-6);
+  EXPECT_LT(q[25], 1e-20);  // the perpendicular direction: 25 bins = 12.5 σ away
+  // σ = 0: one-hot, and the soft cross-entropy is then the hard one.
+  const auto h = dsgd_loss::angleDistribution(0.3, 50, 0.0);
+  EXPECT_EQ(h[size_t(dsgd_loss::angleBin(0.3, 50))], 1.0f);
+  std::vector<float> logits(50, 0.0f);
+  logits[7] = 2.0f;
+  EXPECT_NEAR(dsgd_loss::softClassification(logits, dsgd_loss::angleDistribution(dsgd_loss::binAngle(7, 50), 50, 0.0)),
+              dsgd_loss::classification(logits, 7), 1e-6);
+  EXPECT_THROW(dsgd_loss::angleDistribution(0.0, 1, 2.0), std::invalid_argument);
+  EXPECT_THROW(dsgd_loss::angleDistribution(0.0, 50, -1.0), std::invalid_argument);
+}
+
+TEST(DsgdLoss, SoftClassificationIsCrossEntropyAgainstADistribution) {
+  // Logits (0, ln 3): p = (1/4, 3/4); target (1/2, 1/2): −(ln ¼ + ln ¾)/2.
+  EXPECT_NEAR(dsgd_loss::softClassification({0.0f, float(std::log(3.0))}, {0.5f, 0.5f}),
+              -(std::log(0.25) + std::log(0.75)) / 2, 1e-6);
+  // It is smallest when the prediction equals the target (Gibbs' inequality): then it is the target's entropy.
+  EXPECT_NEAR(dsgd_loss::softClassification({float(std::log(0.25)), float(std::log(0.75))}, {0.25f, 0.75f}),
+              -(0.25 * std::log(0.25) + 0.75 * std::log(0.75)), 1e-6);
+  EXPECT_THROW(dsgd_loss::softClassification({0, 0}, {1}), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace graspbench

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -289,13 +290,27 @@ TEST(DsgdTrainingLoop, TrainAndEvalCommands) {
 
   // A freshly initialised model file evaluated per branch: Table II's keys, accuracies in [0, 1].
   ASSERT_EQ(graspbench("model create --config cpu-small --out " + (dir / "m.dsgd").string(), log), 0) << slurp(log);
-  ASSERT_EQ(graspbench("eval --model " + (dir / "m.dsgd").string() + d + " --split val --threads 1 --out " + (dir / "eval.json").string(), log), 0)
+  ASSERT_EQ(graspbench("eval --model " + (dir / "m.dsgd").string() + d + " --split val --threads 1 --out " + (dir / "eval.json").string() +
+                           " --per-image " + (dir / "per_image.jsonl").string(), log), 0)
       << slurp(log);
   const nlohmann::json j = nlohmann::json::parse(slurp(dir / "eval.json"));
   EXPECT_EQ(j.at("images").get<int>(), 2);
+  // One line per image; each branch's accuracy is the mean of its per-image verdicts.
+  std::map<std::string, int> correct;
+  int lines = 0;
+  {
+    std::ifstream in(dir / "per_image.jsonl");
+    for (std::string line; std::getline(in, line); ++lines) {
+      const auto r = nlohmann::json::parse(line);
+      for (const char* k : {"ggn", "pgn", "rgn", "dsgd"}) correct[k] += r.at("correct").at(k).get<bool>();
+      EXPECT_TRUE(r.at("id").is_string());
+    }
+  }
+  EXPECT_EQ(lines, 2);
   for (const char* k : {"ggn", "pgn", "rgn", "dsgd"}) {
     const double a = j.at("accuracy").at(k).get<double>();
     EXPECT_TRUE(a >= 0 && a <= 1) << k << " " << a;
+    EXPECT_DOUBLE_EQ(a, correct[k] / 2.0) << k;
   }
   EXPECT_GT(j.at("ms_per_image").get<double>(), 0);
   EXPECT_EQ(j.at("config").get<std::string>(), "cpu-small");

@@ -101,6 +101,7 @@ TEST(Datagen, ShardsCombineIntoOneCornellDataset) {
   o.images = 2;
   o.test_images = 1;
   o.grasps_per_object = 3;
+  o.test_grasps_per_object = 5;  // denser labels on the test image
   o.perturbed_fraction = 0.0;
   o.shard_count = 2;
   o.shard_index = 0;
@@ -117,7 +118,7 @@ TEST(Datagen, ShardsCombineIntoOneCornellDataset) {
   EXPECT_EQ(data.samples[2].id, "pcd0002");
   for (const auto& s : data.samples) {
     EXPECT_EQ(s.object, "cube_1kg");
-    EXPECT_EQ(s.positives.size() + s.negatives.size(), 3u);
+    EXPECT_EQ(s.positives.size() + s.negatives.size(), s.id == "pcd0002" ? 5u : 3u) << s.id;
   }
   const Splits splits = readSplits(out / "splits.json");
   ASSERT_TRUE(splits.ids.count("test"));
@@ -125,6 +126,7 @@ TEST(Datagen, ShardsCombineIntoOneCornellDataset) {
   std::ifstream in(out / "datagen.json");
   const auto summary = nlohmann::json::parse(in);
   EXPECT_EQ(summary["images_made"], 3);
+  EXPECT_EQ(summary["test_grasps_per_object"], 5);
   EXPECT_GT(summary["grasps_tested_per_second"].get<double>(), 0.0);
   // The depth written is range; converted back to axial it matches the table plane under the camera (0.85 m).
   const CameraIntrinsics k{320, 240, 285.15, 285.15, 159.5, 119.5};
@@ -141,4 +143,7 @@ TEST(Datagen, RejectsBadOptions) {
   o.shard_index = 2;
   o.shard_count = 2;
   EXPECT_THROW(trials::runDatagen(scene, nullptr, testing::TempDir(), o), std::invalid_argument);
+  o = smallOptions();
+  o.test_grasps_per_object = -1;
+  EXPECT_THROW(trials::validateDatagenOptions(o, false), std::invalid_argument);
 }

@@ -76,6 +76,9 @@ void addDatagenCommand(CLI::App& app) {
   c->add_option("--jobs", a->options.jobs, "Worker threads")->capture_default_str();
   c->add_option("--grasps-per-object", a->options.grasps_per_object, "Candidates tested per object and image")
       ->capture_default_str();
+  c->add_option("--test-grasps-per-object", a->options.test_grasps_per_object,
+                 "Candidates tested per object in test images (0 = --grasps-per-object)")
+      ->capture_default_str();
   c->add_option("--perturbed", a->options.perturbed_fraction, "Share of perturbed (mostly failing) candidates")
       ->capture_default_str();
   c->add_option("--val-fraction", a->options.val_fraction, "Share of training-scene images held out as val")

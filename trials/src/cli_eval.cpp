@@ -4,6 +4,8 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <numbers>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -19,7 +21,7 @@ namespace graspbench::cli {
 namespace {
 
 struct EvalArgs {
-  std::string model, predictions, data, split = "test", out, metric = "exact";
+  std::string model, predictions, data, split = "test", out, per_image, metric = "exact";
   int threads = 0;
   double rgn_threshold = DsgdOptions{}.rgn_threshold, pgn_threshold = DsgdOptions{}.pgn_threshold;
 };
@@ -71,6 +73,27 @@ void writeJson(const std::string& out, const nlohmann::json& j) {
   f << j.dump(2) << "\n";
   if (!f) throw UsageError(out + ": --out: write failed");
 }
+
+#ifdef GRASPBENCH_HAVE_TORCH
+nlohmann::json rectJson(const std::optional<GraspRect>& g) {
+  if (!g) return nullptr;
+  return {{"x", g->x}, {"y", g->y}, {"w", g->width}, {"h", g->height}, {"angle_deg", g->angle * 180 / std::numbers::pi},
+          {"confidence", g->confidence}};
+}
+
+/// One JSON line per image: each branch's top grasp, whether it is correct, and the selection.
+void writePerImage(const std::string& path, const std::vector<DsgdImageOutcome>& outcomes) {
+  std::ofstream f(path);
+  if (!f) throw UsageError(path + ": --per-image: cannot open for writing");
+  for (const auto& o : outcomes) {
+    const nlohmann::json line = {{"id", o.id}, {"positives", o.positives}, {"selected", o.selected_branch},
+                                 {"correct", {{"ggn", o.ggn_correct}, {"pgn", o.pgn_correct}, {"rgn", o.rgn_correct}, {"dsgd", o.dsgd_correct}}},
+                                 {"ggn", rectJson(o.ggn)}, {"pgn", rectJson(o.pgn)}, {"rgn", rectJson(o.rgn)}};
+    f << line.dump() << "\n";
+  }
+  if (!f) throw UsageError(path + ": --per-image: write failed");
+}
+#endif
 
 void runEval(const EvalArgs& a) {
   MetricOptions metric;
@@ -149,6 +172,7 @@ void runEval(const EvalArgs& a) {
               r.selected.count("pgn") ? r.selected.at("pgn") : 0, r.selected.count("rgn") ? r.selected.at("rgn") : 0,
               r.ms_per_image);
   writeJson(a.out, j);
+  if (!a.per_image.empty()) writePerImage(a.per_image, r.per_image);
 #else
   throw UsageError("eval --model: this build has no libtorch (DSGD); --predictions works");
 #endif
@@ -165,6 +189,7 @@ void addEvalCommand(CLI::App& app) {
   e->add_option("--data", a->data, "Dataset root")->required();
   e->add_option("--split", a->split, "Split in splits.json ('all' = every image)")->capture_default_str();
   e->add_option("--out", a->out, "JSON file to write");
+  e->add_option("--per-image", a->per_image, "JSON lines file: each image's top grasp per branch and whether it is correct (--model only)");
   e->add_option("--threads", a->threads, "Intra-op threads (0 = all cores)")->capture_default_str();
   e->add_option("--metric", a->metric, "IoU: exact or rasterised")->capture_default_str();
   e->add_option("--rgn-threshold", a->rgn_threshold, "DSGD selection: RGN confidence threshold")->capture_default_str();

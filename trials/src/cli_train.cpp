@@ -21,6 +21,7 @@ void addTrainCommand(CLI::App& app) {
     double crop_fraction = 1.0;
     unsigned long long seed = 0;
     double rotation = 180;
+    double angle_sigma = DsgdTrainRunOptions{}.angle_label_sigma_bins;
     bool resume = false;
   };
   auto a = std::make_shared<Args>();
@@ -45,6 +46,9 @@ void addTrainCommand(CLI::App& app) {
   auto* limit = t->add_option("--limit", a->limit, "Use at most N images of each split (the first by id)");
   auto* stop = t->add_option("--stop-after", a->stop_after, "Stop after N epochs in total, leaving a resumable checkpoint");
   t->add_option("--rotation", a->rotation, "Augmentation: uniform random rotation in [-X, X) degrees (0 = none)")
+      ->capture_default_str();
+  t->add_option("--angle-sigma", a->angle_sigma,
+                "Orientation labels: circular Gaussian of this sigma in angle bins (0 = one-hot, the paper's)")
       ->capture_default_str();
   t->callback([a, limit, stop] {
     DsgdTrainRunOptions o;
@@ -88,6 +92,9 @@ void addTrainCommand(CLI::App& app) {
     o.split = a->split;
     o.val_split = a->val_split == "none" ? "" : a->val_split;
     o.rotation_max_deg = a->rotation;
+    if (!(a->angle_sigma >= 0 && a->angle_sigma <= 50))
+      throw UsageError("--angle-sigma: expected in [0, 50] bins, got " + std::to_string(a->angle_sigma));
+    o.angle_label_sigma_bins = a->angle_sigma;
     // Training allocates and frees the same large activation buffers every step; glibc serves blocks
     // above its mmap threshold with fresh mappings that the kernel must zero each time (measured: about
     // half the wall time of a cpu-small epoch in system time). Keeping them on the heap avoids that.

@@ -105,6 +105,8 @@ void validateDatagenOptions(const DatagenOptions& o, bool has_test_scene) {
                                              std::to_string(o.images + o.test_images));
   if (o.test_images > 0 && !has_test_scene) fail("test_images > 0 needs a test scene");
   if (o.grasps_per_object < 1) fail("grasps_per_object: expected >= 1, got " + std::to_string(o.grasps_per_object));
+  if (o.test_grasps_per_object < 0)
+    fail("test_grasps_per_object: expected >= 0 (0 = grasps_per_object), got " + std::to_string(o.test_grasps_per_object));
   if (!(o.perturbed_fraction >= 0 && o.perturbed_fraction <= 1))
     fail("perturbed_fraction: expected in [0, 1], got " + std::to_string(o.perturbed_fraction));
   if (!(o.val_fraction >= 0 && o.val_fraction < 1)) fail("val_fraction: expected in [0, 1), got " + std::to_string(o.val_fraction));
@@ -144,7 +146,8 @@ GeneratedImage generateImage(const sim::Scene& scene, const sim::FreeGripper& gr
   for (int i = 0; i < world.objectCount(); ++i) img.object_names.push_back(world.objectAsset(i).spec.name);
   const sim::PinholeCamera& camera = img.frame.camera;
 
-  const int perturbed = static_cast<int>(std::lround(o.grasps_per_object * o.perturbed_fraction));
+  const int per_object = o.graspsPerObject(number);
+  const int perturbed = static_cast<int>(std::lround(per_object * o.perturbed_fraction));
   for (int target = 0; target < world.objectCount(); ++target) {
     if (world.object(target).removed) continue;
     std::vector<sim::GraspPose> pool =
@@ -152,12 +155,12 @@ GeneratedImage generateImage(const sim::Scene& scene, const sim::FreeGripper& gr
     if (pool.empty()) continue;
     // Antipodal candidates drawn without replacement (a partial Fisher–Yates shuffle), then perturbed copies.
     std::vector<std::pair<sim::GraspPose, bool>> drawn;
-    const int antipodal = std::min<int>(o.grasps_per_object - perturbed, static_cast<int>(pool.size()));
+    const int antipodal = std::min<int>(per_object - perturbed, static_cast<int>(pool.size()));
     for (int k = 0; k < antipodal; ++k) {
       std::swap(pool[static_cast<std::size_t>(k)], pool[static_cast<std::size_t>(k) + pick(candidate_rng, pool.size() - k)]);
       drawn.emplace_back(pool[static_cast<std::size_t>(k)], false);
     }
-    for (int k = 0; k < o.grasps_per_object - antipodal; ++k)
+    for (int k = 0; k < per_object - antipodal; ++k)
       drawn.emplace_back(perturb(pool[pick(candidate_rng, pool.size())], candidate_rng), true);
 
     for (const auto& [candidate, is_perturbed] : drawn) {
@@ -285,6 +288,7 @@ DatagenSummary runDatagen(const sim::Scene& train_scene, const sim::Scene* test_
   }
   json shard = {{"shard_index", o.shard_index}, {"shard_count", o.shard_count}, {"seed", o.seed},
                 {"images", o.images}, {"test_images", o.test_images}, {"grasps_per_object", o.grasps_per_object},
+                {"test_grasps_per_object", o.graspsPerObject(o.images)},
                 {"perturbed_fraction", o.perturbed_fraction}, {"val_fraction", o.val_fraction},
                 {"jobs", o.jobs}, {"train_scene", train_scene.path}, {"train_scene_hash", train_scene.contentHash()},
                 {"test_scene", test_scene ? test_scene->path : ""},

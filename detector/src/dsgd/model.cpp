@@ -85,10 +85,22 @@ torch::Tensor rectTargets(const std::vector<GraspRect>& rects, int s) {
   return torch::tensor(v).view({int64_t(rects.size()), 4});
 }
 
-torch::Tensor angleTargets(const std::vector<GraspRect>& rects, int bins) {
-  std::vector<int64_t> v;
-  for (const auto& r : rects) v.push_back(dsgd_loss::angleBin(r.angle, bins));
-  return torch::tensor(v, torch::kLong);
+/// [G, bins] orientation targets of rectangles.
+torch::Tensor angleTargets(const std::vector<GraspRect>& rects, int bins, double sigma) {
+  std::vector<float> v;
+  for (const auto& r : rects) {
+    const auto p = dsgd_loss::angleDistribution(r.angle, bins, sigma);
+    v.insert(v.end(), p.begin(), p.end());
+  }
+  return torch::tensor(v).view({int64_t(rects.size()), bins});
+}
+
+/// Cross-entropy against target distributions over dim 1 ([N, C] or [N, C, H, W]), averaged over the rows
+/// (or pixels) where `weight` ([N] or [N, H, W]; all ones when undefined) is nonzero.
+torch::Tensor softClsLoss(const torch::Tensor& logits, const torch::Tensor& target, const torch::Tensor& weight = {}) {
+  auto per = -(target * torch::log_softmax(logits, 1)).sum(1);
+  if (!weight.defined()) return per.mean();
+  return (per * weight).sum() / weight.sum().clamp_min(1.0);
 }
 
 }  // namespace
@@ -104,6 +116,26 @@ int angleBin(double angle, int bins) {
 
 double binAngle(int bin, int bins) { return -std::numbers::pi / 2 + (bin + 0.5) * std::numbers::pi / bins; }
 
+std::vector<float> angleDistribution(double angle, int bins, double sigma) {
+  if (bins < 2) throw std::invalid_argument("dsgd_loss::angleDistribution: bins: expected >= 2, got " + std::to_string(bins));
+  if (!(sigma >= 0 && std::isfinite(sigma)))
+    throw std::invalid_argument("dsgd_loss::angleDistribution: sigma: expected a finite value >= 0, got " + std::to_string(sigma));
+  const int centre = angleBin(angle, bins);
+  std::vector<float> p(size_t(bins), 0.0f);
+  if (sigma == 0) {
+    p[size_t(centre)] = 1.0f;
+    return p;
+  }
+  double sum = 0;
+  for (int b = 0; b < bins; ++b) {
+    const int d = std::min(std::abs(b - centre), bins - std::abs(b - centre));
+    const double v = std::exp(-0.5 * (d / sigma) * (d / sigma));
+    p[size_t(b)] = float(v), sum += v;
+  }
+  for (auto& v : p) v = float(v / sum);
+  return p;
+}
+
 static torch::Tensor row(const std::vector<float>& v) { return torch::tensor(v).view({1, int64_t(v.size())}); }
 
 double regression(const std::vector<float>& pred, const std::vector<float>& target) {
@@ -118,6 +150,13 @@ double classification(const std::vector<float>& logits, int label) {
     throw std::invalid_argument("dsgd_loss::classification: label: expected 0.." + std::to_string(int(logits.size()) - 1) +
                                 ", got " + std::to_string(label));
   return clsLoss(row(logits), torch::tensor(std::vector<int64_t>{label}, torch::kLong)).item<double>();
+}
+
+double softClassification(const std::vector<float>& logits, const std::vector<float>& target) {
+  if (logits.size() != target.size() || logits.empty())
+    throw std::invalid_argument("dsgd_loss::softClassification: expected equal non-empty sizes, got " + std::to_string(logits.size()) +
+                                " and " + std::to_string(target.size()));
+  return softClsLoss(row(logits), row(target)).item<double>();
 }
 
 double segmentation(const std::vector<float>& logits, const std::vector<float>& target) {
@@ -467,6 +506,7 @@ struct DsgdTrainer::Impl {
   struct Batch {
     torch::Tensor x;                            // [B, 3, S, S]
     std::vector<std::vector<GraspRect>> gts;    // network pixels
+    std::vector<std::vector<GraspRect>> negs;   // known failures, network pixels (may be empty)
     torch::Tensor masks;                        // [B, 1, S, S] float 0/1
     std::vector<bool> has_mask;
   };
@@ -495,6 +535,12 @@ struct DsgdTrainer::Impl {
       }
       if (gts.empty()) throw std::invalid_argument(where + ": grasps: none with its centre inside the network input");
       b.gts.push_back(gts);
+      std::vector<GraspRect> negs;
+      for (const auto& g : smp.negatives) {
+        GraspRect n = t.toNetwork(g);
+        if (n.x >= 0 && n.y >= 0 && n.x < s && n.y < s && n.width > 0 && n.height > 0) negs.push_back(n);
+      }
+      b.negs.push_back(std::move(negs));
       cv::Mat m(s, s, CV_32FC1, cv::Scalar(0));
       const bool has = !smp.object_mask.empty();
       if (has) {
@@ -543,18 +589,21 @@ struct DsgdTrainer::Impl {
         chosen.push_back(b.gts[size_t(i)][size_t(d.argmin().item<int64_t>())]);
       }
       t.ggpn = (1 - opt.lambda1) * regLoss(g[0], rectTargets(chosen, s).to(dev)) +
-               opt.lambda1 * clsLoss(g[1], angleTargets(chosen, bins).to(dev));
+               opt.lambda1 * softClsLoss(g[1], angleTargets(chosen, bins, opt.angle_label_sigma_bins).to(dev));
     }
-    // ---- GEN: a ground-truth rectangle (valid) and the same one turned by 90° ± 15° (invalid).
+    // ---- GEN: a ground-truth rectangle (valid) and a known failure of the same image (invalid); without
+    // one, the positive turned by 90° ± 15°, which is only mostly invalid (a ball takes either).
     {
       std::vector<GraspRect> rects;
       std::vector<int64_t> rows, labels;
       std::uniform_real_distribution<double> jitter(-std::numbers::pi / 12, std::numbers::pi / 12);
       for (int64_t i = 0; i < nb; ++i) {
         const auto& gts = b.gts[size_t(i)];
+        const auto& negs = b.negs[size_t(i)];
         GraspRect pos = gts[std::uniform_int_distribution<size_t>(0, gts.size() - 1)(rng)];
         GraspRect neg = pos;
-        neg.angle += std::numbers::pi / 2 + jitter(rng);
+        if (!negs.empty()) neg = negs[std::uniform_int_distribution<size_t>(0, negs.size() - 1)(rng)];
+        else neg.angle += std::numbers::pi / 2 + jitter(rng);
         rects.push_back(pos), rects.push_back(neg);
         rows.push_back(i), rows.push_back(i);
         labels.push_back(1), labels.push_back(0);
@@ -566,20 +615,25 @@ struct DsgdTrainer::Impl {
     {
       std::vector<torch::Tensor> xy, w, h, th;
       for (int64_t i = 0; i < nb; ++i) {
-        cv::Mat mxy(s, s, CV_32FC1, cv::Scalar(0)), mw = mxy.clone(), mh = mxy.clone(), mt(s, s, CV_32FC1, cv::Scalar(-1));
+        cv::Mat mxy(s, s, CV_32FC1, cv::Scalar(0)), mw = mxy.clone(), mh = mxy.clone();
+        auto theta = torch::zeros({bins, s, s});  // summed orientation distributions of the covering rectangles
         for (const auto& g : b.gts[size_t(i)]) {
           GraspRect core = g;
           core.width = std::max(1.0, g.width / 3.0);
           std::vector<cv::Point> pts;
           for (const auto& p : core.corners()) pts.emplace_back(int(std::lround(p[0] * 16)), int(std::lround(p[1] * 16)));
+          cv::Mat cover(s, s, CV_8UC1, cv::Scalar(0));
+          cv::fillConvexPoly(cover, pts, cv::Scalar(1), cv::LINE_8, 4);
           cv::fillConvexPoly(mxy, pts, cv::Scalar(1.0), cv::LINE_8, 4);
           cv::fillConvexPoly(mw, pts, cv::Scalar(g.width / s), cv::LINE_8, 4);
           cv::fillConvexPoly(mh, pts, cv::Scalar(g.height / s), cv::LINE_8, 4);
-          cv::fillConvexPoly(mt, pts, cv::Scalar(dsgd_loss::angleBin(g.angle, bins)), cv::LINE_8, 4);
+          auto c = torch::from_blob(cover.data, {1, s, s}, torch::kUInt8).to(torch::kFloat32);
+          auto d = torch::tensor(dsgd_loss::angleDistribution(g.angle, bins, opt.angle_label_sigma_bins)).view({bins, 1, 1});
+          theta += d * c;
         }
         auto tensor = [&](const cv::Mat& m) { return torch::from_blob(m.data, {1, s, s}, torch::kFloat32).clone(); };
         xy.push_back(tensor(mxy)), w.push_back(tensor(mw)), h.push_back(tensor(mh));
-        th.push_back(tensor(mt).squeeze(0).to(torch::kLong));
+        th.push_back(theta / theta.sum(0, true).clamp_min(1e-12));
       }
       auto p = net->pgn->forward(b.x);
       // M_xy: class-balanced binary cross-entropy. The relative L2 of the sigmoid map (the paper's L_reg)
@@ -594,8 +648,9 @@ struct DsgdTrainer::Impl {
       const double pos_weight = std::clamp((double(positive.numel()) - n_pos) / n_pos, 1.0, 1e4);
       auto bce = torch::nn::functional::binary_cross_entropy_with_logits(
           p.xy, target_xy, torch::nn::functional::BinaryCrossEntropyWithLogitsFuncOptions().pos_weight(torch::full({1}, pos_weight, p.xy.options())));
+      // M_θ: only pixels some rectangle covers carry an orientation.
       t.pgn = bce + regLoss(p.w * positive, torch::stack(w).to(dev)) + regLoss(p.h * positive, torch::stack(h).to(dev)) +
-              clsLoss(p.theta, torch::stack(th).to(dev));
+              softClsLoss(p.theta, torch::stack(th).to(dev), positive.squeeze(1));
     }
     // ---- RGN: SRN over sampled anchors, RGPN over sampled regions.
     {
@@ -665,7 +720,7 @@ struct DsgdTrainer::Impl {
         for (int64_t r : rpos) matched.push_back(gts[size_t(rmatch_c[r].item<int64_t>())]);
         if (!matched.empty()) {
           roi_gt_rect.push_back(rectTargets(matched, s));
-          roi_gt_theta.push_back(angleTargets(matched, bins));
+          roi_gt_theta.push_back(angleTargets(matched, bins, opt.angle_label_sigma_bins));
         }
         for (size_t k = 0; k < chosen.size(); ++k) roi_is_pos.push_back(k < rpos.size() ? 1 : 0);
         roi_has_mask.push_back(torch::full({int64_t(rpos.size())}, b.has_mask[size_t(i)] ? 1 : 0, torch::kLong));
@@ -680,7 +735,7 @@ struct DsgdTrainer::Impl {
       auto pos_rois = all_rois.index_select(0, pidx);
       auto pred_rect = regionGrasp(pos_rois.narrow(1, 1, 4), out.box.index_select(0, pidx).select(1, 1)) / double(s);
       t.rgpn = regLoss(pred_rect, torch::cat(roi_gt_rect).to(dev)) +
-               opt.lambda3 * clsLoss(out.theta.index_select(0, pidx).select(1, 1), torch::cat(roi_gt_theta).to(dev)) +
+               opt.lambda3 * softClsLoss(out.theta.index_select(0, pidx).select(1, 1), torch::cat(roi_gt_theta).to(dev)) +
                opt.lambda3 * clsLoss(out.rho, torch::cat(roi_lbl).to(dev));
       auto with_mask = torch::nonzero(torch::cat(roi_has_mask)).flatten().to(dev);
       if (with_mask.size(0) > 0) {
@@ -707,6 +762,9 @@ struct DsgdTrainer::Impl {
 
 DsgdTrainer::DsgdTrainer(DsgdModel& model, DsgdTrainOptions options) {
   if (!(options.learning_rate > 0)) throw std::invalid_argument("dsgd training: learning_rate: expected > 0, got " + std::to_string(options.learning_rate));
+  if (!(options.angle_label_sigma_bins >= 0 && std::isfinite(options.angle_label_sigma_bins)))
+    throw std::invalid_argument("dsgd training: angle_label_sigma_bins: expected a finite value >= 0, got " +
+                                std::to_string(options.angle_label_sigma_bins));
   if (options.srn_anchors_per_image < 2) throw std::invalid_argument("dsgd training: srn_anchors_per_image: expected >= 2");
   if (options.rgpn_rois_per_image < 2) throw std::invalid_argument("dsgd training: rgpn_rois_per_image: expected >= 2");
   impl_ = std::make_unique<Impl>(model, options);

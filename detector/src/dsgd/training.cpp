@@ -64,13 +64,20 @@ struct Tally {
   std::size_t images = 0, ggn = 0, pgn = 0, rgn = 0, dsgd = 0;
   std::map<std::string, int> selected;
   double seconds = 0;
+  std::vector<DsgdImageOutcome> per_image;
 
-  void add(const DsgdResult& r, const std::vector<GraspRect>& gt, const MetricOptions& m) {
+  void add(const std::string& id, const DsgdResult& r, const std::vector<GraspRect>& gt, const MetricOptions& m) {
     auto top = [&](const std::vector<GraspRect>& list) { return !list.empty() && graspCorrect(list.front(), gt, m); };
+    auto first = [](const std::vector<GraspRect>& list) { return list.empty() ? std::nullopt : std::optional(list.front()); };
+    DsgdImageOutcome o;
+    o.id = id, o.positives = gt.size(), o.selected_branch = r.selected_branch;
+    o.ggn = first(r.ggn), o.pgn = first(r.pgn), o.rgn = first(r.rgn);
+    o.ggn_correct = top(r.ggn), o.pgn_correct = top(r.pgn), o.rgn_correct = top(r.rgn);
+    o.dsgd_correct = !r.selected_branch.empty() && graspCorrect(r.selected, gt, m);
     ++images;
-    ggn += top(r.ggn), pgn += top(r.pgn), rgn += top(r.rgn);
-    dsgd += !r.selected_branch.empty() && graspCorrect(r.selected, gt, m);
+    ggn += o.ggn_correct, pgn += o.pgn_correct, rgn += o.rgn_correct, dsgd += o.dsgd_correct;
     ++selected[r.selected_branch];
+    per_image.push_back(std::move(o));
   }
 
   DsgdAccuracy accuracy() const {
@@ -79,6 +86,7 @@ struct Tally {
     const double n = std::max<std::size_t>(1, images);
     a.ggn = ggn / n, a.pgn = pgn / n, a.rgn = rgn / n, a.dsgd = dsgd / n;
     a.selected = selected;
+    a.per_image = per_image;
     a.ms_per_image = images ? 1000.0 * seconds / double(images) : 0.0;
     return a;
   }
@@ -92,8 +100,8 @@ void setThreads(int threads) {
 /// A training image at the scale where the network's square crop needs no resizing: the crop (the
 /// configuration's crop_fraction of the shorter side) becomes input_size; the rest of the image is kept so
 /// that rotations bring real pixels into the crop. Grasps follow the same pixel-centre mapping x' = (x + 0.5)·s − 0.5.
-DsgdSample scaledSample(const RgbdImage& image, const std::vector<GraspRect>& positives, const cv::Mat& mask, int input_size,
-                        double crop_fraction) {
+DsgdSample scaledSample(const RgbdImage& image, const std::vector<GraspRect>& positives, const std::vector<GraspRect>& negatives,
+                        const cv::Mat& mask, int input_size, double crop_fraction) {
   const int w = image.rgb.cols, h = image.rgb.rows;
   const double scale = crop_fraction * std::min(w, h) / input_size;  // original pixels per scaled pixel
   const int w2 = std::max(input_size, int(std::lround(w / scale))), h2 = std::max(input_size, int(std::lround(h / scale)));
@@ -105,6 +113,7 @@ DsgdSample scaledSample(const RgbdImage& image, const std::vector<GraspRect>& po
   const double sx = double(w2) / w, sy = double(h2) / h;
   const cv::Matx23d m(sx, 0, 0.5 * sx - 0.5, 0, sy, 0.5 * sy - 0.5);
   for (const auto& g : positives) s.grasps.push_back(transformRect(g, m));
+  for (const auto& g : negatives) s.negatives.push_back(transformRect(g, m));
   return s;
 }
 
@@ -137,6 +146,7 @@ struct CachedView {
   cv::Mat rgd;
   dsgd::CropTransform crop;
   std::vector<GraspRect> positives;  // image pixels
+  std::string id;
 };
 
 std::vector<CachedView> cacheViews(const Dataset& d, const CameraIntrinsics& intr, const DsgdConfig& config) {
@@ -149,6 +159,7 @@ std::vector<CachedView> cacheViews(const Dataset& d, const CameraIntrinsics& int
     v.crop = dsgd::squareCrop(rgd.cols, rgd.rows, input_size, dsgdCropSide(config, rgd.cols, rgd.rows));
     v.rgd = dsgd::applyCrop(rgd, v.crop, input_size);
     v.positives = d.samples[i].positives;
+    v.id = d.samples[i].id;
     out.push_back(std::move(v));
   }
   return out;
@@ -163,7 +174,7 @@ DsgdAccuracy scoreViews(DsgdModel& model, const std::vector<CachedView>& views, 
       for (auto& g : *list) g = v.crop.toOriginal(g);
     if (!r.selected_branch.empty()) r.selected = v.crop.toOriginal(r.selected);
     tally.seconds += secondsSince(t0);
-    tally.add(r, v.positives, m);
+    tally.add(v.id, r, v.positives, m);
   }
   return tally.accuracy();
 }
@@ -212,6 +223,7 @@ nlohmann::json runSettings(const DsgdTrainRunOptions& o, const std::string& trai
           {"learning_rate", o.learning_rate},
           {"weight_decay", o.weight_decay},
           {"rotation_max_deg", o.rotation_max_deg},
+          {"angle_label_sigma_bins", o.angle_label_sigma_bins},
           {"train_ids_fnv1a64", train_ids_hash}};
 }
 
@@ -270,6 +282,7 @@ DsgdSample rotateSample(const DsgdSample& s, double angle) {
   if (!s.object_mask.empty())
     cv::warpAffine(s.object_mask, out.object_mask, m, {w, h}, cv::INTER_NEAREST, cv::BORDER_CONSTANT, cv::Scalar(0));
   for (const auto& g : s.grasps) out.grasps.push_back(transformRect(g, m));
+  for (const auto& g : s.negatives) out.negatives.push_back(transformRect(g, m));
   return out;
 }
 
@@ -429,7 +442,10 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& o) {
       throw std::invalid_argument(ckpt.string() + ": a checkpoint exists; pass --resume to continue it or remove the folder");
     model.emplace(DsgdModel::create(o.config, o.seed));
   }
-  DsgdTrainer trainer(*model, {.learning_rate = o.learning_rate, .weight_decay = o.weight_decay, .seed = o.seed});
+  DsgdTrainer trainer(*model, {.learning_rate = o.learning_rate,
+                               .weight_decay = o.weight_decay,
+                               .angle_label_sigma_bins = o.angle_label_sigma_bins,
+                               .seed = o.seed});
   if (o.resume) {
     try {
       trainer.loadState((ckpt / state.at("trainer").get<std::string>()).string());
@@ -450,10 +466,11 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& o) {
     std::size_t dropped = 0, masks = 0;
     for (std::size_t i = 0; i < train.size(); ++i) {
       const RgbdImage img = train.loadImage(i, intr);
-      DsgdSample smp = scaledSample(img, train.samples[i].positives, sampleMask(train.samples[i], img.rgb.size(), say), s,
-                                    model->config().crop_fraction);
+      DsgdSample smp = scaledSample(img, train.samples[i].positives, train.samples[i].negatives,
+                                    sampleMask(train.samples[i], img.rgb.size(), say), s, model->config().crop_fraction);
       masks += !smp.object_mask.empty();
       smp.grasps = inView(smp.grasps, smp.image.rgb.cols, smp.image.rgb.rows, s);
+      smp.negatives = inView(smp.negatives, smp.image.rgb.cols, smp.image.rgb.rows, s);
       if (smp.grasps.empty()) {
         ++dropped;
         continue;
@@ -490,6 +507,7 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& o) {
           const DsgdSample& base = cache[order[k]];
           DsgdSample r = rotateSample(base, augmentationAngle(o.seed, epoch, cache_index[order[k]], max_angle));
           r.grasps = inView(r.grasps, r.image.rgb.cols, r.image.rgb.rows, s);
+          r.negatives = inView(r.negatives, r.image.rgb.cols, r.image.rgb.rows, s);
           batch.push_back(r.grasps.empty() ? base : std::move(r));  // rotated out of view: use the original
         }
         const DsgdLosses l = trainer.step(batch);
@@ -569,7 +587,7 @@ DsgdAccuracy evaluateDsgd(DsgdModel model, const Dataset& dataset, const CameraI
     const auto t0 = Clock::now();
     const DsgdResult r = detector.detectAll(image);
     tally.seconds += secondsSince(t0);
-    tally.add(r, dataset.samples[i].positives, metric);
+    tally.add(dataset.samples[i].id, r, dataset.samples[i].positives, metric);
   }
   return tally.accuracy();
 }

@@ -112,6 +112,9 @@ cv::Mat makeRgdImage(const cv::Mat& rgb, const cv::Mat& depth_m);
 struct DsgdSample {
   RgbdImage image;
   std::vector<GraspRect> grasps;  ///< Positive rectangles (at least one).
+  /// Rectangles known to fail (Cornell's cneg; physics failures from datagen): the GEN's invalid
+  /// examples. Where an image has none, a positive turned by 90° ± 15° stands in.
+  std::vector<GraspRect> negatives;
   cv::Mat object_mask;            ///< H×W CV_8UC1, nonzero on objects; empty = no segmentation loss.
 };
 
@@ -135,6 +138,11 @@ struct DsgdTrainOptions {
   double srn_positive_iou = 0.5;   ///< Anchor ↔ ground-truth box IoU making an anchor positive.
   double srn_negative_iou = 0.3;   ///< Below this IoU an anchor is negative.
   double rgpn_positive_iou = 0.5;  ///< ROI ↔ grasp box IoU making a region graspable.
+  /// Orientation targets of GGPN, PGN and RGPN: a circular Gaussian of this σ (in bins) centred on the
+  /// rectangle's bin, so that a neighbouring bin costs less than the opposite one; where several
+  /// rectangles cover one PGN pixel their distributions are summed. 0 = one-hot (the paper's labels).
+  /// One-hot labels over 50 bins left the PGN's M_θ near chance (its peaks fell on 3 bins).
+  double angle_label_sigma_bins = 2.0;
   unsigned long long seed = 0;     ///< Seeds anchor/ROI sampling and GEN negatives.
 };
 
@@ -241,6 +249,12 @@ double ggpn(const std::vector<float>& box, const std::vector<float>& box_target,
 int angleBin(double angle, int bins = 50);
 /// Centre angle of a bin.
 double binAngle(int bin, int bins = 50);
+/// Orientation target of a closing direction: a circular Gaussian of σ bins around angleBin(angle)
+/// (bins 0 and bins−1 are neighbours, as 0° and 180° are the same direction), summing to 1; one-hot
+/// when σ = 0. Throws std::invalid_argument for bins < 2 or σ < 0.
+std::vector<float> angleDistribution(double angle, int bins = 50, double sigma = 2.0);
+/// Cross-entropy of softmax(logits) against a target distribution of the same size, −Σ t·log p.
+double softClassification(const std::vector<float>& logits, const std::vector<float>& target);
 }  // namespace dsgd_loss
 
 }  // namespace graspbench

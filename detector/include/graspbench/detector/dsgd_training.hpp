@@ -73,10 +73,22 @@ struct DsgdTrainRunOptions {
   double learning_rate = 0.01;     ///< Base ADAM step size (divided by 10 at 50% and 75% of the epochs).
   double weight_decay = 5e-4;      ///< L2 decay on weights and biases.
   double rotation_max_deg = 180;   ///< Augmentation: uniform rotation in [−max, max) degrees; 0 = none.
+  /// Orientation labels' σ in bins (DsgdTrainOptions::angle_label_sigma_bins); 0 = one-hot.
+  double angle_label_sigma_bins = DsgdTrainOptions{}.angle_label_sigma_bins;
   MetricOptions metric;            ///< Validation metric.
   DsgdOptions inference;           ///< Validation inference (thresholds); threads are set from `threads`.
   std::ostream* log = nullptr;     ///< Per-epoch lines (and a progress bar on a terminal) go here.
   bool log_tty = false;            ///< `log` is a terminal: redraw a progress bar within each epoch.
+};
+
+/// What one image got from each branch: the top grasp of every branch (unset when the branch proposed
+/// none) and whether it matches a positive rectangle, and the switched selection.
+struct DsgdImageOutcome {
+  std::string id;                       ///< Sample id of the dataset.
+  std::optional<GraspRect> ggn, pgn, rgn;
+  bool ggn_correct = false, pgn_correct = false, rgn_correct = false, dsgd_correct = false;
+  std::string selected_branch;          ///< "rgn", "pgn", "ggn" or "" (nothing proposed).
+  std::size_t positives = 0;            ///< Positive rectangles of the image.
 };
 
 /// Validation accuracy of one model on a list of images, per branch, by the rectangle metric.
@@ -85,6 +97,7 @@ struct DsgdAccuracy {
   double ggn = 0, pgn = 0, rgn = 0, dsgd = 0;  ///< Fractions in [0, 1] (top grasp of each branch; the selection).
   std::map<std::string, int> selected;          ///< How often DSGD selected each branch ("ggn", "pgn", "rgn", "").
   double ms_per_image = 0;                      ///< Inference wall time incl. pre/post-processing.
+  std::vector<DsgdImageOutcome> per_image;      ///< One entry per image, in dataset order.
 };
 
 /// One row of `<out>.csv`.

@@ -26,6 +26,12 @@ struct DatagenOptions {
   int test_images = 0;       ///< images of the test scene (split "test"), numbered images … images+test_images−1
   std::uint64_t seed = 1;    ///< every draw of image N comes from sim::trialRng(seed, N, "datagen.<purpose>")
   int grasps_per_object = 16;       ///< candidates tested per object and image
+  /// Candidates per object in test images; 0 = grasps_per_object. Denser test labels cover more of the
+  /// grasps that work, so that the rectangle metric rejects fewer correct predictions for lack of a match.
+  int test_grasps_per_object = 0;
+  int graspsPerObject(int number) const {
+    return number >= images && test_grasps_per_object > 0 ? test_grasps_per_object : grasps_per_object;
+  }
   /// Share of the candidates that are perturbed copies of antipodal ones (closing direction turned by
   /// 30–90°, or the centre moved 15–30 mm): plausible-looking grasps that mostly fail, i.e. negatives.
   double perturbed_fraction = 0.25;
