@@ -57,7 +57,8 @@ TEST(DsgdDetector, MapsGraspsBackToCameraPixels) {
   for (size_t i = 1; i < all.rgn.size(); ++i) EXPECT_GE(all.rgn[i - 1].confidence, all.rgn[i].confidence);
   for (size_t i = 1; i < all.pgn.size(); ++i) EXPECT_GE(all.pgn[i - 1].confidence, all.pgn[i].confidence);
   EXPECT_EQ(all.selected_branch,
-            selectDsgdBranch(all.ggn, all.pgn, all.rgn, options.rgn_threshold, options.pgn_threshold));
+            selectDsgdBranch(all.ggn, all.pgn, all.rgn, options.rgn_threshold.value_or(DsgdConfig{}.rgn_threshold),
+                             options.pgn_threshold.value_or(DsgdConfig{}.pgn_threshold)));
 
   // detect(): the selection first, then every other candidate by confidence.
   const auto ranked = detector.detect(scene.image);

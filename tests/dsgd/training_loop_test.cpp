@@ -96,6 +96,43 @@ std::vector<std::string> splitCsv(const std::string& line) {
   return out;
 }
 
+TEST(DsgdTrainingLoop, CalibratedThresholdsSelectTheBranchThatIsRight) {
+  auto outcome = [](double rgn_conf, bool rgn_ok, double pgn_conf, bool pgn_ok) {
+    DsgdImageOutcome o;
+    GraspRect g;
+    g.confidence = 0.5;
+    o.ggn = g;
+    g.confidence = rgn_conf, o.rgn = g, o.rgn_correct = rgn_ok;
+    g.confidence = pgn_conf, o.pgn = g, o.pgn_correct = pgn_ok;
+    return o;
+  };
+  // With the paper's 0.95 / 0.90 image 2 falls through to a wrong PGN grasp: 3 of 4. The RGN is right
+  // down to confidence 0.80 and wrong at 0.60, so any δ_rgn in [0.60, 0.80) gets all 4; the nearest to
+  // 0.95 on the 0.01 grid is 0.79, and δ_pgn stays at 0.90.
+  const std::vector<DsgdImageOutcome> images = {outcome(0.97, true, 0.99, false), outcome(0.80, true, 0.95, false),
+                                                outcome(0.60, false, 0.93, true), outcome(0.97, true, 0.50, false)};
+  const DsgdThresholdChoice c = calibrateDsgdThresholds(images);
+  EXPECT_DOUBLE_EQ(c.paper_accuracy, 0.75);
+  EXPECT_DOUBLE_EQ(c.accuracy, 1.0);
+  EXPECT_NEAR(c.rgn_threshold, 0.79, 1e-9);
+  EXPECT_NEAR(c.pgn_threshold, 0.90, 1e-9);
+  EXPECT_EQ(c.images, 4u);
+  // Nothing to gain: the paper's thresholds are kept.
+  const DsgdThresholdChoice same = calibrateDsgdThresholds({outcome(0.97, true, 0.99, false)});
+  EXPECT_DOUBLE_EQ(same.rgn_threshold, 0.95);
+  EXPECT_DOUBLE_EQ(same.pgn_threshold, 0.90);
+  EXPECT_THROW(calibrateDsgdThresholds(images, 0.0), std::invalid_argument);
+  // A model file stores them.
+  auto model = DsgdModel::create(DsgdConfig::named("cpu-small"), 1);
+  model.setSelectionThresholds(c.rgn_threshold, c.pgn_threshold);
+  const fs::path file = fs::path(testing::TempDir()) / "calibrated.dsgd";
+  model.save(file.string());
+  const DsgdModel loaded = DsgdModel::load(file.string());
+  EXPECT_NEAR(loaded.config().rgn_threshold, 0.79, 1e-9);
+  EXPECT_NEAR(loaded.config().pgn_threshold, 0.90, 1e-9);
+  EXPECT_THROW(model.setSelectionThresholds(1.5, 0.9), std::invalid_argument);
+}
+
 TEST(DsgdTrainingLoop, LearningRateDropsTenfoldAtHalfAndThreeQuarters) {
   EXPECT_DOUBLE_EQ(dsgdLearningRate(0, 100), 0.01);
   EXPECT_DOUBLE_EQ(dsgdLearningRate(49, 100), 0.01);   // 49%

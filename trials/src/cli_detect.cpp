@@ -20,7 +20,7 @@ namespace {
 struct DetectArgs {
   std::string model, rgb, depth, camera, out;
   int threads = 0;
-  double rgn_threshold = 0.95, pgn_threshold = 0.90;
+  std::optional<double> rgn_threshold, pgn_threshold;  // unset: the model's
   int crop_size = 0;  // 0 = the largest centred square
 };
 
@@ -107,6 +107,8 @@ void runDetect(const DetectArgs& a) {
     }
   }();
   const std::string config_name = model.config().name;
+  const double rgn_threshold = a.rgn_threshold.value_or(model.config().rgn_threshold);
+  const double pgn_threshold = a.pgn_threshold.value_or(model.config().pgn_threshold);
   DsgdOptions options;
   options.threads = a.threads;
   options.rgn_threshold = a.rgn_threshold;
@@ -137,7 +139,7 @@ void runDetect(const DetectArgs& a) {
   j["model"] = a.model;
   j["config"] = config_name;
   j["image"] = {{"rgb", a.rgb}, {"depth", a.depth}, {"width", rgb.cols}, {"height", rgb.rows}};
-  j["thresholds"] = {{"rgn", a.rgn_threshold}, {"pgn", a.pgn_threshold}};
+  j["thresholds"] = {{"rgn", rgn_threshold}, {"pgn", pgn_threshold}};
   j["selected_branch"] = result.selected_branch;
   j["detect_ms"] = ms;
   j["grasps"] = nlohmann::json::array();
@@ -191,9 +193,9 @@ void addDetectCommand(CLI::App& app) {
   cmd->add_option("--camera", args->camera, "camera.json as written by `graspbench render` (optional)");
   cmd->add_option("--out", args->out, "Output directory")->required();
   cmd->add_option("--threads", args->threads, "Intra-op threads (0 = all cores)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--rgn-threshold", args->rgn_threshold, "δ_rgn: select the RGN grasp above this confidence")
+  cmd->add_option("--rgn-threshold", args->rgn_threshold, "δ_rgn: select the RGN grasp above this confidence (default: the model's)")
       ->check(CLI::Range(0.0, 1.0));
-  cmd->add_option("--pgn-threshold", args->pgn_threshold, "δ_pgn: else the PGN grasp above this confidence")
+  cmd->add_option("--pgn-threshold", args->pgn_threshold, "δ_pgn: else the PGN grasp above this confidence (default: the model's)")
       ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--crop-size", args->crop_size, "Side of the centred square crop, pixels (0 = the largest)")
       ->check(CLI::NonNegativeNumber);

@@ -23,7 +23,7 @@ namespace {
 struct EvalArgs {
   std::string model, predictions, data, split = "test", out, per_image, metric = "exact";
   int threads = 0;
-  double rgn_threshold = DsgdOptions{}.rgn_threshold, pgn_threshold = DsgdOptions{}.pgn_threshold;
+  std::optional<double> rgn_threshold, pgn_threshold;  // unset: the model's
 };
 
 std::string fileHash(const std::string& path) {
@@ -136,8 +136,8 @@ void runEval(const EvalArgs& a) {
   DsgdOptions o;
   o.threads = a.threads;
   o.rgn_threshold = a.rgn_threshold, o.pgn_threshold = a.pgn_threshold;
-  if (!(o.rgn_threshold >= 0 && o.rgn_threshold <= 1)) throw UsageError("--rgn-threshold: expected in [0, 1]");
-  if (!(o.pgn_threshold >= 0 && o.pgn_threshold <= 1)) throw UsageError("--pgn-threshold: expected in [0, 1]");
+  if (o.rgn_threshold && !(*o.rgn_threshold >= 0 && *o.rgn_threshold <= 1)) throw UsageError("--rgn-threshold: expected in [0, 1]");
+  if (o.pgn_threshold && !(*o.pgn_threshold >= 0 && *o.pgn_threshold <= 1)) throw UsageError("--pgn-threshold: expected in [0, 1]");
   std::string note;
   CameraIntrinsics intr;
   try {
@@ -147,6 +147,8 @@ void runEval(const EvalArgs& a) {
   }
   if (!note.empty()) std::cerr << "note: " << note << "\n";
   const std::string config = model->config().name;
+  const double rgn_threshold = o.rgn_threshold.value_or(model->config().rgn_threshold);
+  const double pgn_threshold = o.pgn_threshold.value_or(model->config().pgn_threshold);
   const int input = model->config().input_size;
   DsgdAccuracy r;
   try {
@@ -159,8 +161,8 @@ void runEval(const EvalArgs& a) {
   j["config"] = config;
   j["input_size"] = input;
   j["threads"] = a.threads;
-  j["rgn_threshold"] = o.rgn_threshold;
-  j["pgn_threshold"] = o.pgn_threshold;
+  j["rgn_threshold"] = rgn_threshold;
+  j["pgn_threshold"] = pgn_threshold;
   j["accuracy"] = {{"ggn", r.ggn}, {"pgn", r.pgn}, {"rgn", r.rgn}, {"dsgd", r.dsgd}};
   j["selected"] = r.selected;
   j["ms_per_image"] = r.ms_per_image;
@@ -192,8 +194,8 @@ void addEvalCommand(CLI::App& app) {
   e->add_option("--per-image", a->per_image, "JSON lines file: each image's top grasp per branch and whether it is correct (--model only)");
   e->add_option("--threads", a->threads, "Intra-op threads (0 = all cores)")->capture_default_str();
   e->add_option("--metric", a->metric, "IoU: exact or rasterised")->capture_default_str();
-  e->add_option("--rgn-threshold", a->rgn_threshold, "DSGD selection: RGN confidence threshold")->capture_default_str();
-  e->add_option("--pgn-threshold", a->pgn_threshold, "DSGD selection: PGN confidence threshold")->capture_default_str();
+  e->add_option("--rgn-threshold", a->rgn_threshold, "DSGD selection: RGN confidence threshold (default: the model's)");
+  e->add_option("--pgn-threshold", a->pgn_threshold, "DSGD selection: PGN confidence threshold (default: the model's)");
   e->callback([a] { runEval(*a); });
 }
 

@@ -45,7 +45,9 @@ void addModelCommand(CLI::App& app) {
     try {
       const DsgdModel m = DsgdModel::load(args->file);
       std::cout << args->file << ": configuration " << m.config().name << ", input " << m.config().input_size << " px, "
-                << m.parameterCount() << " parameters\n";
+                << m.parameterCount() << " parameters\n"
+                << "crop fraction " << m.config().crop_fraction << ", selection thresholds rgn " << m.config().rgn_threshold
+                << " pgn " << m.config().pgn_threshold << "\n";
     } catch (const std::exception& e) {
       throw UsageError(e.what());
     }

@@ -22,7 +22,7 @@ void addTrainCommand(CLI::App& app) {
     unsigned long long seed = 0;
     double rotation = 180;
     double angle_sigma = DsgdTrainRunOptions{}.angle_label_sigma_bins;
-    bool resume = false;
+    bool resume = false, paper_thresholds = false;
   };
   auto a = std::make_shared<Args>();
   std::string names;
@@ -50,6 +50,8 @@ void addTrainCommand(CLI::App& app) {
   t->add_option("--angle-sigma", a->angle_sigma,
                 "Orientation labels: circular Gaussian of this sigma in angle bins (0 = one-hot, the paper's)")
       ->capture_default_str();
+  t->add_flag("--paper-thresholds", a->paper_thresholds,
+              "Keep the paper's selection thresholds (0.95 / 0.90) instead of calibrating them on the validation split");
   t->callback([a, limit, stop] {
     DsgdTrainRunOptions o;
     try {
@@ -95,6 +97,7 @@ void addTrainCommand(CLI::App& app) {
     if (!(a->angle_sigma >= 0 && a->angle_sigma <= 50))
       throw UsageError("--angle-sigma: expected in [0, 50] bins, got " + std::to_string(a->angle_sigma));
     o.angle_label_sigma_bins = a->angle_sigma;
+    o.calibrate_thresholds = !a->paper_thresholds;
     // Training allocates and frees the same large activation buffers every step; glibc serves blocks
     // above its mmap threshold with fresh mappings that the kernel must zero each time (measured: about
     // half the wall time of a cpu-small epoch in system time). Keeping them on the heap avoids that.

@@ -83,7 +83,7 @@ DsgdConfig DsgdConfig::named(const std::string& name) {
     c.ggn = c.pgn = c.rgn = spec(12, 2, 3, 4, 2);
     c.srn_channels = 64;
     c.seg_channels = 32;
-    c.pgn_up_channels = {48, 32, 16, 16};
+    c.pgn_up_channels = {64, 48, 32, 32};  // M_θ's 50 bins are read from the last layer
   } else {
     std::string known;
     for (const auto& n : names()) known += " " + n;
@@ -115,6 +115,8 @@ void DsgdConfig::validate(const std::string& where) const {
   for (size_t i = 0; i < anchor_ratios.size(); ++i)
     if (!(anchor_ratios[i] > 0.0 && anchor_ratios[i] < 100.0))
       bad(where, "anchor_ratios[" + std::to_string(i) + "]", "in (0, 100)", std::to_string(anchor_ratios[i]));
+  if (!(rgn_threshold >= 0 && rgn_threshold <= 1)) bad(where, "rgn_threshold", "in [0, 1]", std::to_string(rgn_threshold));
+  if (!(pgn_threshold >= 0 && pgn_threshold <= 1)) bad(where, "pgn_threshold", "in [0, 1]", std::to_string(pgn_threshold));
   if (pgn_up_channels.size() != 4)
     bad(where, "pgn_up_channels", "4 entries (stride 16 -> 1)", std::to_string(pgn_up_channels.size()) + " entries");
   for (size_t i = 0; i < pgn_up_channels.size(); ++i)
@@ -144,7 +146,9 @@ std::string DsgdConfig::toJson() const {
                       {"anchor_ratios", anchor_ratios},
                       {"pgn_up_channels", pgn_up_channels},
                       {"mean", mean},
-                      {"stdev", stdev}};
+                      {"stdev", stdev},
+                      {"rgn_threshold", rgn_threshold},
+                      {"pgn_threshold", pgn_threshold}};
   return j.dump();
 }
 
@@ -158,7 +162,7 @@ DsgdConfig DsgdConfig::fromJson(const std::string& text, const std::string& wher
   rejectUnknown(j,
                 {"name", "input_size", "crop_fraction", "ggn", "pgn", "rgn", "bottleneck", "compression", "angle_bins", "regions",
                  "roi_size", "roi_sampling", "srn_channels", "seg_channels", "anchor_scales", "anchor_ratios",
-                 "pgn_up_channels", "mean", "stdev"},
+                 "pgn_up_channels", "mean", "stdev", "rgn_threshold", "pgn_threshold"},
                 where);
   DsgdConfig c;
   c.name = get<std::string>(j, "name", where);
@@ -183,6 +187,9 @@ DsgdConfig DsgdConfig::fromJson(const std::string& text, const std::string& wher
   c.pgn_up_channels = get<std::vector<int>>(j, "pgn_up_channels", where);
   c.mean = get<std::array<float, 3>>(j, "mean", where);
   c.stdev = get<std::array<float, 3>>(j, "stdev", where);
+  // Optional: model files written before calibration carry the paper's thresholds.
+  if (j.contains("rgn_threshold")) c.rgn_threshold = get<double>(j, "rgn_threshold", where);
+  if (j.contains("pgn_threshold")) c.pgn_threshold = get<double>(j, "pgn_threshold", where);
   c.validate(where);
   return c;
 }

@@ -208,6 +208,13 @@ DsgdModel DsgdModel::create(const DsgdConfig& config, unsigned long long seed) {
 
 const DsgdConfig& DsgdModel::config() const { return impl_->config; }
 
+void DsgdModel::setSelectionThresholds(double rgn_threshold, double pgn_threshold) {
+  DsgdConfig c = impl_->config;
+  c.rgn_threshold = rgn_threshold, c.pgn_threshold = pgn_threshold;
+  c.validate("dsgd model");
+  impl_->config = c;
+}
+
 std::int64_t DsgdModel::parameterCount(const std::string& part) const {
   torch::nn::Module* m = impl_->net.get();
   if (part == "ggpn") m = impl_->net->ggpn.get();
@@ -427,7 +434,8 @@ DsgdResult DsgdModel::Impl::infer(const torch::Tensor& x, const DsgdOptions& o) 
     if (int(res.rgn.size()) > o.rgn_candidates) res.rgn.resize(size_t(std::max(0, o.rgn_candidates)));
   }
 
-  res.selected_branch = selectDsgdBranch(res.ggn, res.pgn, res.rgn, o.rgn_threshold, o.pgn_threshold);
+  res.selected_branch = selectDsgdBranch(res.ggn, res.pgn, res.rgn, o.rgn_threshold.value_or(config.rgn_threshold),
+                                         o.pgn_threshold.value_or(config.pgn_threshold));
   if (res.selected_branch == "rgn") res.selected = res.rgn.front();
   else if (res.selected_branch == "pgn") res.selected = res.pgn.front();
   else if (res.selected_branch == "ggn") res.selected = res.ggn.front();
@@ -453,10 +461,9 @@ double DsgdModel::timeBaseForwardMs(int repeats) {
 
 // ================================================================ detector
 DsgdDetector::DsgdDetector(DsgdModel model, DsgdOptions options) : model_(std::move(model)), options_(options) {
-  if (!(options_.rgn_threshold >= 0 && options_.rgn_threshold <= 1))
-    throw std::invalid_argument("dsgd: rgn_threshold: expected in [0, 1], got " + std::to_string(options_.rgn_threshold));
-  if (!(options_.pgn_threshold >= 0 && options_.pgn_threshold <= 1))
-    throw std::invalid_argument("dsgd: pgn_threshold: expected in [0, 1], got " + std::to_string(options_.pgn_threshold));
+  for (const auto& [name, value] : {std::pair{"rgn_threshold", options_.rgn_threshold}, {"pgn_threshold", options_.pgn_threshold}})
+    if (value && !(*value >= 0 && *value <= 1))
+      throw std::invalid_argument(std::string("dsgd: ") + name + ": expected in [0, 1], got " + std::to_string(*value));
   if (options_.pgn_candidates < 1) throw std::invalid_argument("dsgd: pgn_candidates: expected >= 1, got " + std::to_string(options_.pgn_candidates));
   if (options_.rgn_candidates < 1) throw std::invalid_argument("dsgd: rgn_candidates: expected >= 1, got " + std::to_string(options_.rgn_candidates));
   const int threads = options_.threads > 0 ? options_.threads : int(std::max(1u, std::thread::hardware_concurrency()));
@@ -898,8 +905,8 @@ void registerTorchDetectors() {
             if (c.model_path.empty()) throw std::invalid_argument("dsgd: model_path: required (a DSGD model file)");
             rejectUnknownParams(c, {"rgn_threshold", "pgn_threshold", "crop_size", "pgn_candidates", "rgn_candidates"}, "dsgd");
             DsgdOptions o;
-            o.rgn_threshold = paramDouble(c, "rgn_threshold", o.rgn_threshold);
-            o.pgn_threshold = paramDouble(c, "pgn_threshold", o.pgn_threshold);
+            if (c.params.count("rgn_threshold")) o.rgn_threshold = paramDouble(c, "rgn_threshold", 0.0);
+            if (c.params.count("pgn_threshold")) o.pgn_threshold = paramDouble(c, "pgn_threshold", 0.0);
             if (c.params.count("crop_size")) o.crop_size = paramInt(c, "crop_size", 0);
             o.pgn_candidates = paramInt(c, "pgn_candidates", o.pgn_candidates);
             o.rgn_candidates = paramInt(c, "rgn_candidates", o.rgn_candidates);

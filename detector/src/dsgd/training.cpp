@@ -458,6 +458,7 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& o) {
   if (start_epoch >= end_epoch) {
     say("nothing to do: the checkpoint has " + std::to_string(start_epoch) + " epochs");
   }
+  std::vector<CachedView> views;  // validation images, network input
   if (start_epoch < end_epoch) {
     // Preload: decode every image once; training images at the scale of the network's crop.
     const auto t_load = Clock::now();
@@ -481,7 +482,6 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& o) {
     result.images_with_masks = masks;
     if (dropped) say("note: " + std::to_string(dropped) + " training images have no positive rectangle inside the network's centre crop; skipped");
     if (cache.empty()) throw std::invalid_argument(o.data.string() + ": split '" + o.split + "': no image has a positive rectangle inside the centre crop");
-    std::vector<CachedView> views;
     if (val) views = cacheViews(*val, intr, model->config());
     say("loaded " + std::to_string(cache.size()) + " training images (" + std::to_string(masks) + " with object masks) and " +
         std::to_string(views.size()) + " validation images in " + duration(secondsSince(t_load)));
@@ -569,12 +569,55 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& o) {
   }
   const int done = result.epochs.empty() ? 0 : result.epochs.back().epoch;
   if (done >= o.epochs) {
+    if (val && o.calibrate_thresholds) {
+      if (views.empty()) views = cacheViews(*val, intr, model->config());
+      DsgdOptions inference = o.inference;
+      inference.threads = o.threads;
+      const DsgdThresholdChoice c = calibrateDsgdThresholds(scoreViews(*model, views, inference, o.metric).per_image);
+      model->setSelectionThresholds(c.rgn_threshold, c.pgn_threshold);
+      result.thresholds = c;
+      char line[256];
+      std::snprintf(line, sizeof line, "selection thresholds on %zu validation images: rgn %.2f, pgn %.2f (dsgd %.3f; %.3f with the paper's 0.95 / 0.90)",
+                    c.images, c.rgn_threshold, c.pgn_threshold, c.accuracy, c.paper_accuracy);
+      say(line);
+    }
     const fs::path tmp = o.out.string() + ".tmp";
     model->save(tmp.string());
     fs::rename(tmp, o.out);
     result.finished = true;
   }
   return result;
+}
+
+// ================================================================ selection thresholds
+DsgdThresholdChoice calibrateDsgdThresholds(const std::vector<DsgdImageOutcome>& images, double step) {
+  if (!(step > 0 && step <= 1)) throw std::invalid_argument("calibrateDsgdThresholds: step: expected in (0, 1], got " + std::to_string(step));
+  auto one = [](const std::optional<GraspRect>& g) { return g ? std::vector<GraspRect>{*g} : std::vector<GraspRect>{}; };
+  auto accuracy = [&](double dr, double dp) {
+    std::size_t correct = 0;
+    for (const auto& o : images) {
+      const std::string b = selectDsgdBranch(one(o.ggn), one(o.pgn), one(o.rgn), dr, dp);
+      correct += (b == "rgn" && o.rgn_correct) || (b == "pgn" && o.pgn_correct) || (b == "ggn" && o.ggn_correct);
+    }
+    return images.empty() ? 0.0 : double(correct) / double(images.size());
+  };
+  const DsgdConfig paper;
+  DsgdThresholdChoice best;
+  best.images = images.size();
+  best.paper_accuracy = best.accuracy = accuracy(paper.rgn_threshold, paper.pgn_threshold);
+  best.rgn_threshold = paper.rgn_threshold, best.pgn_threshold = paper.pgn_threshold;
+  const int n = int(std::floor(1.0 / step + 1e-9));
+  double best_distance = 0;
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) {
+      const double dr = std::min(1.0, i * step), dp = std::min(1.0, j * step);
+      const double a = accuracy(dr, dp);
+      const double distance = std::abs(dr - paper.rgn_threshold) + std::abs(dp - paper.pgn_threshold);
+      if (a > best.accuracy + 1e-12 || (std::abs(a - best.accuracy) <= 1e-12 && distance < best_distance - 1e-12)) {
+        best.accuracy = a, best.rgn_threshold = dr, best.pgn_threshold = dp, best_distance = distance;
+      }
+    }
+  return best;
 }
 
 // ================================================================ evaluation

@@ -57,6 +57,10 @@ struct DsgdConfig {
   std::vector<int> pgn_up_channels{256, 128, 64, 32};
   std::array<float, 3> mean{0.485f, 0.456f, 0.406f};  ///< Input normalisation, per RGD channel in [0, 1].
   std::array<float, 3> stdev{0.229f, 0.224f, 0.225f};  ///< Input normalisation, per RGD channel.
+  /// δ_rgn and δ_pgn of the confidence-switched selection this model was made for: the paper's 0.95 and
+  /// 0.90 unless training calibrated them on validation images (docs/training.md). DsgdOptions overrides them.
+  double rgn_threshold = 0.95;
+  double pgn_threshold = 0.90;
 
   /// The paper's Table III configurations ("dsgd-lite", "dsgd-a", "dsgd-b", "dsgd-c") and "cpu-small",
   /// the configuration of the shipped CPU model. Throws std::invalid_argument listing the known names.
@@ -73,8 +77,11 @@ struct DsgdConfig {
 
 /// Inference options.
 struct DsgdOptions {
-  double rgn_threshold = 0.95;  ///< δ_rgn: the best RGN grasp is selected if its confidence exceeds this.
-  double pgn_threshold = 0.90;  ///< δ_pgn: otherwise the best PGN grasp if its confidence exceeds this.
+  /// δ_rgn: the best RGN grasp is selected if its confidence exceeds this; unset = the model's
+  /// (DsgdConfig::rgn_threshold).
+  std::optional<double> rgn_threshold;
+  /// δ_pgn: otherwise the best PGN grasp if its confidence exceeds this; unset = the model's.
+  std::optional<double> pgn_threshold;
   int threads = 0;              ///< Intra-op threads; 0 = all hardware cores.
   int pgn_candidates = 20;      ///< Most PGN peaks returned (local maxima of M_xy).
   int pgn_peak_radius = 0;      ///< Peak suppression radius in network pixels; 0 = input_size / 32.
@@ -165,6 +172,9 @@ class DsgdModel {
   ~DsgdModel();
 
   const DsgdConfig& config() const;
+  /// Sets the δ_rgn, δ_pgn stored with the model (DsgdConfig::rgn_threshold, pgn_threshold). Throws
+  /// std::invalid_argument for a value outside [0, 1].
+  void setSelectionThresholds(double rgn_threshold, double pgn_threshold);
   /// Trainable parameters; `part` = "" (all), "ggpn", "gen", "pgn" or "rgn".
   std::int64_t parameterCount(const std::string& part = "") const;
   /// Multiply–accumulate count of one forward pass of each base network (stem + blocks 1–3, incl.

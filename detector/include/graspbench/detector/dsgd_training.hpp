@@ -73,6 +73,9 @@ struct DsgdTrainRunOptions {
   double learning_rate = 0.01;     ///< Base ADAM step size (divided by 10 at 50% and 75% of the epochs).
   double weight_decay = 5e-4;      ///< L2 decay on weights and biases.
   double rotation_max_deg = 180;   ///< Augmentation: uniform rotation in [−max, max) degrees; 0 = none.
+  /// When the last epoch is done, set the model's δ_rgn and δ_pgn to those that maximise DSGD accuracy on
+  /// the validation split (calibrateDsgdThresholds); false, or no validation split, keeps the paper's.
+  bool calibrate_thresholds = true;
   /// Orientation labels' σ in bins (DsgdTrainOptions::angle_label_sigma_bins); 0 = one-hot.
   double angle_label_sigma_bins = DsgdTrainOptions{}.angle_label_sigma_bins;
   MetricOptions metric;            ///< Validation metric.
@@ -100,6 +103,20 @@ struct DsgdAccuracy {
   std::vector<DsgdImageOutcome> per_image;      ///< One entry per image, in dataset order.
 };
 
+/// Selection thresholds chosen on a set of images.
+struct DsgdThresholdChoice {
+  double rgn_threshold = 0.95, pgn_threshold = 0.90;
+  double accuracy = 0;        ///< DSGD accuracy on the images with the chosen thresholds, in [0, 1].
+  double paper_accuracy = 0;  ///< The same with the paper's 0.95 / 0.90.
+  std::size_t images = 0;
+};
+
+/// The δ_rgn, δ_pgn on a grid of `step` over [0, 1] that maximise the switched selection's accuracy over
+/// `images` (each branch's top grasp and verdict, as evaluateDsgd records them); among equally good pairs the
+/// one nearest (L1) to the paper's (0.95, 0.90). The selection rule is selectDsgdBranch's. Throws
+/// std::invalid_argument for a step outside (0, 1].
+DsgdThresholdChoice calibrateDsgdThresholds(const std::vector<DsgdImageOutcome>& images, double step = 0.01);
+
 /// One row of `<out>.csv`.
 struct DsgdEpochRecord {
   int epoch = 0;                 ///< 1-based.
@@ -121,6 +138,8 @@ struct DsgdTrainRunResult {
   /// Training images that had an object mask (`pcdNNNNmask.png`) for the segmentation loss (0 when no
   /// epoch ran in this call).
   std::size_t images_with_masks = 0;
+  /// The thresholds stored in the model when it was written with calibration (unset otherwise).
+  std::optional<DsgdThresholdChoice> thresholds;
 };
 
 /// Trains a model (or resumes one) as described in docs/training.md. Object masks written beside Cornell
