@@ -12,8 +12,8 @@ export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE}
 mkdir -p "$WORK"
 start=$SECONDS
 if [ ! -f "$WORK/data/datagen.json" ]; then
-  "$BIN" datagen --scene scenes/train_single.yaml --images 500 --test-scene scenes/default.yaml --test-images 100 \
-      --seed 1 --grasps-per-object 12 --jobs "$(nproc)" --out "$WORK/data"
+  "$BIN" datagen --scene scenes/train_single.yaml --images 900 --test-scene scenes/default.yaml --test-images 100 \
+      --seed 1 --grasps-per-object 12 --test-grasps-per-object 32 --jobs "$(nproc)" --out "$WORK/data"
 fi
 echo "datagen: $((SECONDS - start)) s"
 t=$SECONDS
