@@ -170,6 +170,15 @@ TEST(Runner, BadOptionsNameTheOption) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("no-such-detector"), std::string::npos) << e.what();
   }
+  // A parameter the detector rejects fails before the run folder is written, so the same folder takes
+  // the corrected run without --overwrite.
+  o = oracleRun(freshDir("bad_param"), 1);
+  o.detector = "analytic";
+  o.detector_params["no_such_key"] = "1";
+  EXPECT_THROW(runTrials(cubeScene(), o), std::invalid_argument);
+  EXPECT_FALSE(fs::exists(fs::path(o.out_dir) / "trials.jsonl"));
+  o.detector_params.clear();
+  EXPECT_NO_THROW(runTrials(cubeScene(), o));
   EXPECT_THROW(SelectionPolicy::parse("random-above:1.5"), std::invalid_argument);
   EXPECT_THROW(SelectionPolicy::parse("best"), std::invalid_argument);
   EXPECT_EQ(SelectionPolicy::parse("random-above:0.9").toString(), "random-above:0.9");

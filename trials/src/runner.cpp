@@ -253,6 +253,21 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
   topt.clutter = prov.clutter;
 
   if (o.resume && o.overwrite) throw std::invalid_argument("--resume and --overwrite exclude each other");
+
+  // One detector per worker; the first is made before anything is written, so that a bad model or
+  // parameter fails without leaving an empty run folder behind (which a rerun would then refuse).
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  auto makeDetector = [&](int jobs) {
+    DetectorConfig cfg;
+    cfg.model_path = o.model_path;
+    cfg.threads = std::max(1, cores / jobs);
+    cfg.seed = o.seed;
+    cfg.params = o.detector_params;
+    return DetectorRegistry::instance().create(o.detector, cfg);
+  };
+  std::vector<std::unique_ptr<Detector>> detectors;
+  detectors.push_back(makeDetector(std::max(1, std::min(o.jobs, o.trials))));
+
   fs::create_directories(o.out_dir);
   const fs::path dir(o.out_dir);
   const fs::path records = dir / "trials.jsonl";
@@ -304,18 +319,9 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
   std::ofstream out(records, std::ios::app | std::ios::binary);
   if (!out) throw std::runtime_error(records.string() + ": cannot open for appending");
 
-  // One detector per worker, created here so that a bad model or parameter fails before any trial.
   const int jobs = std::max(1, std::min<int>(o.jobs, static_cast<int>(todo.size())));
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::vector<std::unique_ptr<Detector>> detectors;
-  for (int w = 0; w < jobs; ++w) {
-    DetectorConfig cfg;
-    cfg.model_path = o.model_path;
-    cfg.threads = std::max(1, cores / jobs);
-    cfg.seed = o.seed;
-    cfg.params = o.detector_params;
-    detectors.push_back(DetectorRegistry::instance().create(o.detector, cfg));
-  }
+  if (jobs != std::max(1, std::min(o.jobs, o.trials))) detectors.front() = makeDetector(jobs);  // a resume left fewer trials
+  while (static_cast<int>(detectors.size()) < jobs) detectors.push_back(makeDetector(jobs));
   const bool ground_truth = detectors.empty() ? false : detectors.front()->usesGroundTruth();
 
   std::mutex write_mutex;
