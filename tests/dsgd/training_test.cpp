@@ -1,5 +1,7 @@
-// About 50 optimisation steps on a tiny synthetic set lower every branch's loss.
+// A tiny synthetic set: about 50 optimisation steps lower every branch's loss, and the PGN learns bar orientations.
 #include <gtest/gtest.h>
+
+#include <numbers>
 
 #include "dsgd/test_util.hpp"
 #include "graspbench/detector/dsgd.hpp"
@@ -27,6 +29,24 @@ TEST(DsgdTraining, FiftyStepsLowerEveryBranchLoss) {
     EXPECT_TRUE(std::isfinite(last)) << name;
   }
   EXPECT_NEAR(history.back().rgn, history.back().srn + history.back().rgpn, 1e-9);
+}
+
+TEST(DsgdTraining, PixelNetworkLearnsTheOrientationOfBars) {
+  // Three bars, at 0°, 45° and 90°, each grasped across its breadth: after training on them the PGN's most
+  // confident pixel must close across each bar, i.e. M_θ carries the orientation (and is decoded at the peak).
+  auto model = DsgdModel::create(testing_dsgd::tinyConfig(), 11);
+  DsgdTrainer trainer(model, {.learning_rate = 0.01, .seed = 2});
+  const std::vector<DsgdSample> data = {testing_dsgd::blockScene(64, 64, 32, 32, 40, 12, 0.0),
+                                        testing_dsgd::blockScene(64, 64, 32, 32, 40, 12, std::numbers::pi / 4),
+                                        testing_dsgd::blockScene(64, 64, 32, 32, 40, 12, std::numbers::pi / 2)};
+  for (int i = 0; i < 300; ++i) trainer.step(data);
+  for (const auto& s : data) {
+    const DsgdResult r = model.inferRgd(makeRgdImage(s.image.rgb, s.image.depth), {.threads = 1});
+    ASSERT_FALSE(r.pgn.empty());
+    EXPECT_LT(angleDifference(r.pgn.front().angle, s.grasps.front().angle), 2 * std::numbers::pi / 50)  // two 3.6° bins
+        << "bar grasped at " << s.grasps.front().angle * 180 / std::numbers::pi << " deg, PGN closes at "
+        << r.pgn.front().angle * 180 / std::numbers::pi << " deg";
+  }
 }
 
 TEST(DsgdTraining, RejectsSamplesWithoutGraspsInView) {
