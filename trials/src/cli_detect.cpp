@@ -107,12 +107,11 @@ void runDetect(const DetectArgs& a) {
     }
   }();
   const std::string config_name = model.config().name;
-  const double rgn_threshold = a.rgn_threshold.value_or(model.config().rgn_threshold);
-  const double pgn_threshold = a.pgn_threshold.value_or(model.config().pgn_threshold);
   DsgdOptions options;
   options.threads = a.threads;
   options.rgn_threshold = a.rgn_threshold;
   options.pgn_threshold = a.pgn_threshold;
+  const auto [rgn_threshold, pgn_threshold] = dsgdSelectionThresholds(model.config(), options);
   if (a.crop_size > 0) options.crop_size = a.crop_size;
   DsgdResult result;
   std::vector<GraspRect> ranked;

@@ -147,8 +147,7 @@ void runEval(const EvalArgs& a) {
   }
   if (!note.empty()) std::cerr << "note: " << note << "\n";
   const std::string config = model->config().name;
-  const double rgn_threshold = o.rgn_threshold.value_or(model->config().rgn_threshold);
-  const double pgn_threshold = o.pgn_threshold.value_or(model->config().pgn_threshold);
+  const auto [rgn_threshold, pgn_threshold] = dsgdSelectionThresholds(model->config(), o);
   const int input = model->config().input_size;
   DsgdAccuracy r;
   try {

@@ -194,6 +194,10 @@ DsgdConfig DsgdConfig::fromJson(const std::string& text, const std::string& wher
   return c;
 }
 
+std::pair<double, double> dsgdSelectionThresholds(const DsgdConfig& config, const DsgdOptions& options) {
+  return {options.rgn_threshold.value_or(config.rgn_threshold), options.pgn_threshold.value_or(config.pgn_threshold)};
+}
+
 int dsgdCropSide(const DsgdConfig& config, int width, int height) {
   return std::max(1, static_cast<int>(std::lround(config.crop_fraction * std::min(width, height))));
 }

@@ -434,8 +434,8 @@ DsgdResult DsgdModel::Impl::infer(const torch::Tensor& x, const DsgdOptions& o) 
     if (int(res.rgn.size()) > o.rgn_candidates) res.rgn.resize(size_t(std::max(0, o.rgn_candidates)));
   }
 
-  res.selected_branch = selectDsgdBranch(res.ggn, res.pgn, res.rgn, o.rgn_threshold.value_or(config.rgn_threshold),
-                                         o.pgn_threshold.value_or(config.pgn_threshold));
+  const auto [rgn_threshold, pgn_threshold] = dsgdSelectionThresholds(config, o);
+  res.selected_branch = selectDsgdBranch(res.ggn, res.pgn, res.rgn, rgn_threshold, pgn_threshold);
   if (res.selected_branch == "rgn") res.selected = res.rgn.front();
   else if (res.selected_branch == "pgn") res.selected = res.pgn.front();
   else if (res.selected_branch == "ggn") res.selected = res.ggn.front();
@@ -535,19 +535,19 @@ struct DsgdTrainer::Impl {
       }
       const CropTransform t = squareCrop(img.cols, img.rows, s, dsgdCropSide(model.config(), img.cols, img.rows));
       rgd.push_back(applyCrop(img, t, s));
-      std::vector<GraspRect> gts;
-      for (const auto& g : smp.grasps) {
-        GraspRect n = t.toNetwork(g);
-        if (n.x >= 0 && n.y >= 0 && n.x < s && n.y < s && n.width > 0 && n.height > 0) gts.push_back(n);
-      }
+      // Rectangles in network pixels, those whose centre falls inside the input.
+      auto inNetwork = [&](const std::vector<GraspRect>& rects) {
+        std::vector<GraspRect> out;
+        for (const auto& g : rects) {
+          GraspRect n = t.toNetwork(g);
+          if (n.x >= 0 && n.y >= 0 && n.x < s && n.y < s && n.width > 0 && n.height > 0) out.push_back(n);
+        }
+        return out;
+      };
+      std::vector<GraspRect> gts = inNetwork(smp.grasps);
       if (gts.empty()) throw std::invalid_argument(where + ": grasps: none with its centre inside the network input");
-      b.gts.push_back(gts);
-      std::vector<GraspRect> negs;
-      for (const auto& g : smp.negatives) {
-        GraspRect n = t.toNetwork(g);
-        if (n.x >= 0 && n.y >= 0 && n.x < s && n.y < s && n.width > 0 && n.height > 0) negs.push_back(n);
-      }
-      b.negs.push_back(std::move(negs));
+      b.gts.push_back(std::move(gts));
+      b.negs.push_back(inNetwork(smp.negatives));
       cv::Mat m(s, s, CV_32FC1, cv::Scalar(0));
       const bool has = !smp.object_mask.empty();
       if (has) {

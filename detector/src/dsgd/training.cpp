@@ -592,11 +592,18 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& o) {
 // ================================================================ selection thresholds
 DsgdThresholdChoice calibrateDsgdThresholds(const std::vector<DsgdImageOutcome>& images, double step) {
   if (!(step > 0 && step <= 1)) throw std::invalid_argument("calibrateDsgdThresholds: step: expected in (0, 1], got " + std::to_string(step));
+  // Each image's top grasps as the one-element lists selectDsgdBranch takes, built once for the whole grid.
   auto one = [](const std::optional<GraspRect>& g) { return g ? std::vector<GraspRect>{*g} : std::vector<GraspRect>{}; };
+  struct Tops {
+    std::vector<GraspRect> ggn, pgn, rgn;
+  };
+  std::vector<Tops> tops;
+  for (const auto& o : images) tops.push_back({one(o.ggn), one(o.pgn), one(o.rgn)});
   auto accuracy = [&](double dr, double dp) {
     std::size_t correct = 0;
-    for (const auto& o : images) {
-      const std::string b = selectDsgdBranch(one(o.ggn), one(o.pgn), one(o.rgn), dr, dp);
+    for (std::size_t k = 0; k < images.size(); ++k) {
+      const DsgdImageOutcome& o = images[k];
+      const std::string b = selectDsgdBranch(tops[k].ggn, tops[k].pgn, tops[k].rgn, dr, dp);
       correct += (b == "rgn" && o.rgn_correct) || (b == "pgn" && o.pgn_correct) || (b == "ggn" && o.ggn_correct);
     }
     return images.empty() ? 0.0 : double(correct) / double(images.size());

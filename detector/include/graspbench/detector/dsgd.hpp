@@ -108,6 +108,9 @@ struct DsgdResult {
 std::string selectDsgdBranch(const std::vector<GraspRect>& ggn, const std::vector<GraspRect>& pgn,
                              const std::vector<GraspRect>& rgn, double rgn_threshold, double pgn_threshold);
 
+/// The δ_rgn, δ_pgn in effect: those of `options` where set, else the model's (`config`).
+std::pair<double, double> dsgdSelectionThresholds(const DsgdConfig& config, const DsgdOptions& options);
+
 /// The side of the centred square a model with `config` crops from a width × height image, pixels.
 int dsgdCropSide(const DsgdConfig& config, int width, int height);
 
