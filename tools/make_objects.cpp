@@ -96,13 +96,14 @@ struct Mesh {
     return *this;
   }
   /// Shifts the mesh so the bounding box's x/y centre is at the origin and its lowest point at z = 0.
-  Mesh& to_bottom_centre() {
+  Mesh& to_bottom_centre() { return translate(bottom_centre_offset()); }
+  Vector3d bottom_centre_offset() const {
     Vector3d lo = p.front(), hi = p.front();
     for (const auto& v : p) {
       lo = lo.cwiseMin(v);
       hi = hi.cwiseMax(v);
     }
-    return translate(Vector3d(-(lo.x() + hi.x()) / 2, -(lo.y() + hi.y()) / 2, -lo.z()));
+    return Vector3d(-(lo.x() + hi.x()) / 2, -(lo.y() + hi.y()) / 2, -lo.z());
   }
 };
 
@@ -209,9 +210,15 @@ Mesh box(const Vector3d& lo, const Vector3d& size) {
 
 /// Tube swept along a centre line (points c, at least 2), with cross-section radii (ra along the
 /// frame's normal, rb along its binormal) per centre point, `sides` points around, and flat caps.
-/// `wobble(alpha)` scales the radius around the section (1 for a round tube).
-Mesh sweep(const std::vector<Vector3d>& c, const std::vector<double>& ra, const std::vector<double>& rb, int sides,
-           const std::function<double(double)>& wobble = [](double) { return 1.0; }) {
+/// `wobble(alpha)` scales the radius around the section (1 for a round tube). sweep_rings gives the rings
+/// alone, so collision parts can be cut from the same tube.
+struct SweepRings {
+  std::vector<std::vector<Vector3d>> ring, ring_n;  ///< positions and normals, one ring per centre point
+  std::vector<Vector3d> t;                          ///< unit tangents
+};
+
+SweepRings sweep_rings(const std::vector<Vector3d>& c, const std::vector<double>& ra, const std::vector<double>& rb,
+                       int sides, const std::function<double(double)>& wobble) {
   const std::size_t K = c.size();
   std::vector<Vector3d> t(K);
   for (std::size_t k = 0; k < K; ++k) {
@@ -221,7 +228,6 @@ Mesh sweep(const std::vector<Vector3d>& c, const std::vector<double>& ra, const 
   // Parallel-transported frame: no twist along the tube.
   Vector3d nk = std::abs(t[0].z()) < 0.9 ? t[0].cross(Vector3d::UnitZ()).cross(t[0]).normalized()
                                           : t[0].cross(Vector3d::UnitX()).cross(t[0]).normalized();
-  Mesh mesh;
   std::vector<std::vector<Vector3d>> ring(K, std::vector<Vector3d>(sides));
   std::vector<std::vector<Vector3d>> ring_n(K, std::vector<Vector3d>(sides));
   for (std::size_t k = 0; k < K; ++k) {
@@ -235,6 +241,14 @@ Mesh sweep(const std::vector<Vector3d>& c, const std::vector<double>& ra, const 
       ring_n[k][j] = (rb[k] * std::cos(al) * nk + ra[k] * std::sin(al) * bk).normalized();
     }
   }
+  return {ring, ring_n, t};
+}
+
+Mesh sweep(const std::vector<Vector3d>& c, const std::vector<double>& ra, const std::vector<double>& rb, int sides,
+           const std::function<double(double)>& wobble = [](double) { return 1.0; }) {
+  const std::size_t K = c.size();
+  const auto [ring, ring_n, t] = sweep_rings(c, ra, rb, sides, wobble);
+  Mesh mesh;
   std::vector<std::vector<std::uint32_t>> id(K, std::vector<std::uint32_t>(sides));
   for (std::size_t k = 0; k < K; ++k)
     for (int j = 0; j < sides; ++j) id[k][j] = mesh.add(ring[k][j], ring_n[k][j]);
@@ -260,19 +274,24 @@ Mesh sweep(const std::vector<Vector3d>& c, const std::vector<double>& ra, const 
   return mesh;
 }
 
+/// Point j of ring i of a flat torus (major radius R, tube radius r) and its normal.
+std::pair<Vector3d, Vector3d> torus_point(double R, double r, int major, int minor, int i, int j) {
+  const double u = 2 * kPi * i / major;
+  const double v = 2 * kPi * j / minor;
+  const Vector3d nr(std::cos(v) * std::cos(u), std::cos(v) * std::sin(u), std::sin(v));
+  const Vector3d pos(R * std::cos(u), R * std::sin(u), 0);
+  return {pos + r * nr, nr};
+}
+
 /// Torus lying flat: major radius R (centre of the tube), tube radius r, centred at the origin.
 Mesh torus(double R, double r, int major, int minor) {
   Mesh mesh;
   std::vector<std::uint32_t> id(major * minor);
-  for (int i = 0; i < major; ++i) {
-    const double u = 2 * kPi * i / major;
+  for (int i = 0; i < major; ++i)
     for (int j = 0; j < minor; ++j) {
-      const double v = 2 * kPi * j / minor;
-      const Vector3d nr(std::cos(v) * std::cos(u), std::cos(v) * std::sin(u), std::sin(v));
-      const Vector3d pos(R * std::cos(u), R * std::sin(u), 0);
-      id[i * minor + j] = mesh.add(pos + r * nr, nr);
+      const auto [pos, nr] = torus_point(R, r, major, minor, i, j);
+      id[i * minor + j] = mesh.add(pos, nr);
     }
-  }
   for (int i = 0; i < major; ++i)
     for (int j = 0; j < minor; ++j) {
       const int i1 = (i + 1) % major, j1 = (j + 1) % minor;
@@ -291,6 +310,91 @@ Mesh sphere(double R, int rings, int segments) {
     prof.push_back({i == 0 || i == rings ? 0.0 : R * std::cos(th), R * std::sin(th), false});
   }
   return lathe(prof, segments);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Convex collision parts. The harness takes the convex hull of each part, so a part only has to be a
+// closed mesh whose hull is the piece of the object it stands for; concave objects list theirs
+// explicitly because automatic decomposition fills an L's inner corner and a mug's cavity.
+// ---------------------------------------------------------------------------------------------
+
+/// Closed mesh through `rings` (at least 2 loops of equal size), with flat caps fanned from the end
+/// rings' centroids, wound outward whichever way the rings run. Normals point away from the centroid
+/// (collision parts are never shaded).
+Mesh loft(const std::vector<std::vector<Vector3d>>& rings) {
+  if (rings.size() < 2 || rings.front().size() < 3) throw std::logic_error("loft: needs 2 rings of 3 points");
+  Vector3d centroid = Vector3d::Zero();
+  for (const auto& r : rings)
+    for (const auto& v : r) centroid += v;
+  centroid /= static_cast<double>(rings.size() * rings.front().size());
+  Mesh mesh;
+  const std::size_t K = rings.size(), S = rings.front().size();
+  std::vector<std::vector<std::uint32_t>> id(K, std::vector<std::uint32_t>(S));
+  for (std::size_t k = 0; k < K; ++k)
+    for (std::size_t j = 0; j < S; ++j) id[k][j] = mesh.add(rings[k][j], rings[k][j] - centroid);
+  for (std::size_t k = 0; k + 1 < K; ++k)
+    for (std::size_t j = 0; j < S; ++j) {
+      const std::size_t q = (j + 1) % S;
+      mesh.tri(id[k][j], id[k][q], id[k + 1][q]);
+      mesh.tri(id[k][j], id[k + 1][q], id[k + 1][j]);
+    }
+  for (int end = 0; end < 2; ++end) {
+    const std::size_t k = end == 0 ? 0 : K - 1;
+    Vector3d c = Vector3d::Zero();
+    for (const auto& v : rings[k]) c += v;
+    c /= static_cast<double>(S);
+    const auto centre = mesh.add(c, c - centroid);
+    for (std::size_t j = 0; j < S; ++j) {
+      const std::size_t q = (j + 1) % S;
+      if (end == 0) mesh.tri(centre, id[k][q], id[k][j]);
+      else mesh.tri(centre, id[k][j], id[k][q]);
+    }
+  }
+  double v = 0;
+  for (const auto& t : mesh.f) v += mesh.p[t[0]].dot(mesh.p[t[1]].cross(mesh.p[t[2]]));
+  if (v < 0)
+    for (auto& t : mesh.f) std::swap(t[1], t[2]);
+  return mesh;
+}
+
+/// A convex (r, z) polygon turned about +z through the lathe angles 2 pi j / segments, j = j0 .. j1.
+Mesh revolved_sector(const std::vector<Vector2d>& polygon, int segments, int j0, int j1) {
+  std::vector<std::vector<Vector3d>> rings;
+  for (int j = j0; j <= j1; ++j) {
+    const double phi = 2 * kPi * j / segments;
+    std::vector<Vector3d> ring;
+    for (const auto& q : polygon) ring.emplace_back(q.x() * std::cos(phi), q.x() * std::sin(phi), q.y());
+    rings.push_back(std::move(ring));
+  }
+  return loft(rings);
+}
+
+/// Parts of a thick-walled surface of revolution: the wall polygon chain (outer[i], outer[i+span],
+/// inner[i+span], inner[i]) cut into sectors of `sector` lathe segments.
+std::vector<Mesh> revolved_wall(const std::vector<Vector2d>& outer, const std::vector<Vector2d>& inner, int span,
+                                int segments, int sector) {
+  std::vector<Mesh> parts;
+  for (std::size_t i = 0; i + 1 < outer.size(); i += span) {
+    const std::size_t e = std::min(outer.size() - 1, i + span);
+    std::vector<Vector2d> poly(outer.begin() + i, outer.begin() + e + 1);
+    poly.push_back(inner[e]);
+    poly.push_back(inner[i]);
+    for (int j = 0; j < segments; j += sector) parts.push_back(revolved_sector(poly, segments, j, j + sector));
+  }
+  return parts;
+}
+
+/// Parts of a tube given by its rings: consecutive runs of `span` segments (the last run may be shorter).
+/// With `closed`, ring K-1 joins ring 0 (a torus).
+std::vector<Mesh> tube_parts(const std::vector<std::vector<Vector3d>>& rings, int span, bool closed) {
+  std::vector<Mesh> parts;
+  const std::size_t K = rings.size(), segments = closed ? K : K - 1;
+  for (std::size_t k = 0; k < segments; k += span) {
+    std::vector<std::vector<Vector3d>> run;
+    for (std::size_t i = k; i <= std::min(segments, k + span); ++i) run.push_back(rings[i % K]);
+    parts.push_back(loft(run));
+  }
+  return parts;
 }
 
 Eigen::Isometry3d rotation(const Vector3d& axis, double angle) {
@@ -313,7 +417,8 @@ struct Built {
   double spinning_friction = 0;
   double restitution = 0.05;
   Vector3d color{0.5, 0.5, 0.5};
-  bool concave = false;  ///< convex_decomposition if true, convex_hull otherwise
+  bool concave = false;      ///< convex_decomposition if true (and no parts), convex_hull otherwise
+  std::vector<Mesh> parts;   ///< convex collision parts (collision: convex_parts) when not empty
 };
 
 struct Spec {
@@ -405,6 +510,15 @@ Built make_bowl(Rng& rng, double d0, double d1) {
   }
   prof.back().r = 0.0;
   b.mesh = lathe(prof, 36);
+  // Parts: a cone under the inner bottom, then the wall (profile points 1..9 outside, 10..18 inside) in
+  // bands of two profile steps and sectors of 20 degrees.
+  std::vector<Vector2d> outer, inner;
+  for (int i = 1; i <= n + 1; ++i) outer.emplace_back(prof[i].r, prof[i].z);
+  for (int i = 2 * n + 2; i >= n + 2; --i) inner.emplace_back(prof[i].r, prof[i].z);
+  b.parts.push_back(lathe({{0, 0}, {rf, 0}, {inner[1].x(), inner[1].y()}, {0, tb}}, 36));
+  inner[0] = inner[1];  // the first band ends at the cone's top edge, off the axis
+  auto wall = revolved_wall(outer, inner, 2, 36, 2);
+  b.parts.insert(b.parts.end(), wall.begin(), wall.end());
   b.mass = mass_from(b.mesh, 2300);  // stoneware
   b.friction = 0.5;
   b.concave = true;
@@ -429,6 +543,11 @@ Built make_mug(Rng& rng) {
   std::vector<double> rt(rr.size(), tr * 1.25);  // a little wider across than along the loop
   body.append(sweep(cl, rr, rt, 12));
   b.mesh = body;
+  // Parts: the base, the wall in sectors of 18 degrees, the handle in runs of two segments.
+  b.parts.push_back(lathe({{0, 0}, {R - c, 0}, {R, c}, {R, tb}, {0, tb}}, 40));
+  for (auto& p : revolved_wall({{R, tb}, {R, H}}, {{R - w, tb}, {R - w, H}}, 1, 40, 2)) b.parts.push_back(p);
+  for (auto& p : tube_parts(sweep_rings(cl, rr, rt, 12, [](double) { return 1.0; }).ring, 2, false))
+    b.parts.push_back(p);
   b.mass = std::clamp(round_to(volume(b.mesh) * 2300, 0.005), 0.05, 1.0);
   b.friction = 0.5;
   b.concave = true;
@@ -495,6 +614,7 @@ Built make_lshape(Rng& rng) {
   // Counter-clockwise outline starting at the reflex corner, fanned from it.
   const std::vector<Vector2d> poly{{w, w}, {w, c}, {0, c}, {0, 0}, {a, 0}, {a, w}};
   b.mesh = extrude(poly, {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 5}}, 0, h);
+  b.parts = {box(Vector3d(0, 0, 0), Vector3d(a, w, h)), box(Vector3d(0, w, 0), Vector3d(w, c - w, h))};
   b.mass = mass_from(b.mesh, 650);  // wood
   b.friction = 0.6;
   b.concave = true;
@@ -506,6 +626,10 @@ Built make_torus(Rng& rng) {
   Built b;
   const double D = uniform(rng, 55, 67) * kMm, r = uniform(rng, 7, 11) * kMm;
   b.mesh = torus(D / 2 - r, r, 36, 16);
+  std::vector<std::vector<Vector3d>> rings(36, std::vector<Vector3d>(16));
+  for (int i = 0; i < 36; ++i)
+    for (int j = 0; j < 16; ++j) rings[i][j] = torus_point(D / 2 - r, r, 36, 16, i, j).first;
+  b.parts = tube_parts(rings, 2, true);  // 18 pieces of 20 degrees
   b.mass = mass_from(b.mesh, 1100);  // rubber ring
   b.friction = 0.8;
   b.rolling_friction = 0.002;
@@ -698,6 +822,48 @@ std::unique_ptr<aiScene> to_scene(const Mesh& m, const std::string& name, const 
   return scene;
 }
 
+/// A scene with one node and one mesh per collision part (named part_0, part_1, ...), so a reader that keeps
+/// meshes apart sees each part on its own. Normals are left out: collision parts are never shaded.
+std::unique_ptr<aiScene> parts_scene(const std::vector<Mesh>& parts, const std::string& name) {
+  auto scene = std::make_unique<aiScene>();
+  scene->mRootNode = new aiNode(name + "_collision");
+  auto* mat = new aiMaterial();
+  const aiString mat_name(name + "_collision_material");
+  mat->AddProperty(&mat_name, AI_MATKEY_NAME);
+  scene->mNumMaterials = 1;
+  scene->mMaterials = new aiMaterial*[1]{mat};
+  const auto n = static_cast<unsigned int>(parts.size());
+  scene->mNumMeshes = n;
+  scene->mMeshes = new aiMesh*[n];
+  scene->mRootNode->mNumChildren = n;
+  scene->mRootNode->mChildren = new aiNode*[n];
+  for (unsigned int k = 0; k < n; ++k) {
+    const Mesh& m = parts[k];
+    auto* mesh = new aiMesh();
+    mesh->mName = aiString("part_" + std::to_string(k));
+    mesh->mMaterialIndex = 0;
+    mesh->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+    mesh->mNumVertices = static_cast<unsigned int>(m.p.size());
+    mesh->mVertices = new aiVector3D[m.p.size()];
+    for (std::size_t i = 0; i < m.p.size(); ++i)
+      mesh->mVertices[i] = aiVector3D(static_cast<float>(m.p[i].x()), static_cast<float>(m.p[i].y()),
+                                      static_cast<float>(m.p[i].z()));
+    mesh->mNumFaces = static_cast<unsigned int>(m.f.size());
+    mesh->mFaces = new aiFace[m.f.size()];
+    for (std::size_t i = 0; i < m.f.size(); ++i) {
+      mesh->mFaces[i].mNumIndices = 3;
+      mesh->mFaces[i].mIndices = new unsigned int[3]{m.f[i][0], m.f[i][1], m.f[i][2]};
+    }
+    scene->mMeshes[k] = mesh;
+    auto* node = new aiNode("part_" + std::to_string(k));
+    node->mParent = scene->mRootNode;
+    node->mNumMeshes = 1;
+    node->mMeshes = new unsigned int[1]{k};
+    scene->mRootNode->mChildren[k] = node;
+  }
+  return scene;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Self-check on the file as read back (what the harness will load).
 // ---------------------------------------------------------------------------------------------
@@ -718,6 +884,39 @@ struct CheckError : std::runtime_error {
 };
 
 [[noreturn]] void fail(const std::string& file, const std::string& what) { throw CheckError(file + ": " + what); }
+
+/// Reads a collision file back as the harness does (meshes kept apart) and checks it has `expected` parts,
+/// each a closed, outward surface: every edge used once in each direction, positive volume.
+void check_parts_file(const fs::path& file, std::size_t expected) {
+  const std::string fname = file.string();
+  Assimp::Importer importer;
+  const aiScene* sc = importer.ReadFile(fname, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+  if (!sc || !sc->mRootNode) fail(fname, std::string("assimp cannot read it back: ") + importer.GetErrorString());
+  if (sc->mNumMeshes != expected)
+    fail(fname, "has " + std::to_string(sc->mNumMeshes) + " meshes, expected " + std::to_string(expected) + " parts");
+  for (unsigned mi = 0; mi < sc->mNumMeshes; ++mi) {
+    const aiMesh* m = sc->mMeshes[mi];
+    std::map<std::array<float, 3>, std::uint32_t> weld;
+    std::vector<std::uint32_t> id(m->mNumVertices);
+    for (unsigned i = 0; i < m->mNumVertices; ++i)
+      id[i] = weld.emplace(std::array<float, 3>{m->mVertices[i].x, m->mVertices[i].y, m->mVertices[i].z},
+                           static_cast<std::uint32_t>(weld.size())).first->second;
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
+    double v = 0;
+    for (unsigned f = 0; f < m->mNumFaces; ++f) {
+      const aiFace& face = m->mFaces[f];
+      if (face.mNumIndices != 3) fail(fname, "part " + std::to_string(mi) + " has a non-triangle face");
+      for (int e = 0; e < 3; ++e) ++edges[{id[face.mIndices[e]], id[face.mIndices[(e + 1) % 3]]}];
+      const aiVector3D &a = m->mVertices[face.mIndices[0]], &b = m->mVertices[face.mIndices[1]],
+                       &c = m->mVertices[face.mIndices[2]];
+      v += (a ^ b) * c;  // ^ is the cross product, * the dot product
+    }
+    for (const auto& [e, count] : edges)
+      if (count != 1 || edges.count({e.second, e.first}) != 1 || edges.at({e.second, e.first}) != 1)
+        fail(fname, "part " + std::to_string(mi) + " is not a closed, consistently wound surface");
+    if (!(v > 0)) fail(fname, "part " + std::to_string(mi) + " is wound inward or encloses no volume");
+  }
+}
 
 /// Narrowest horizontal width of a point set: rotating-calipers minimum over the convex hull's edges.
 double min_caliper_width(const std::vector<cv::Point2f>& pts) {
@@ -962,8 +1161,8 @@ void check_object(const std::string& fname, const Spec& spec, const Built& b, co
 // ---------------------------------------------------------------------------------------------
 // Object asset YAML.
 // ---------------------------------------------------------------------------------------------
-void write_yaml(const fs::path& file, const std::string& name, const std::string& mesh_file, const Spec& spec,
-                const Built& b, std::uint64_t seed) {
+void write_yaml(const fs::path& file, const std::string& name, const std::string& mesh_file,
+                const std::string& collision_file, const Spec& spec, const Built& b, std::uint64_t seed) {
   YAML::Emitter e;
   e.SetDoublePrecision(6);
   e << YAML::Comment("Generated by make_objects --seed " + std::to_string(seed) + " (family " + spec.family +
@@ -980,7 +1179,12 @@ void write_yaml(const fs::path& file, const std::string& name, const std::string
   e << YAML::Key << "color" << YAML::Value << YAML::Flow << YAML::BeginSeq;
   for (int i = 0; i < 3; ++i) e << round_to(b.color[i], 0.01);
   e << YAML::EndSeq;
-  e << YAML::Key << "collision" << YAML::Value << (b.concave ? "convex_decomposition" : "convex_hull");
+  if (!collision_file.empty()) {
+    e << YAML::Key << "collision" << YAML::Value << "convex_parts";
+    e << YAML::Key << "collision_mesh" << YAML::Value << collision_file;
+  } else {
+    e << YAML::Key << "collision" << YAML::Value << (b.concave ? "convex_decomposition" : "convex_hull");
+  }
   e << YAML::Key << "tags" << YAML::Value << YAML::Flow << YAML::BeginSeq << spec.family
     << (spec.fit == Fit::fits ? "fits" : "too_wide") << YAML::EndSeq;
   e << YAML::EndMap;
@@ -999,8 +1203,12 @@ void check_yaml(const fs::path& file, const std::string& name, const Built& b) {
                                              "collision",    "tags"};
   for (const auto& kv : y) {
     const auto k = kv.first.as<std::string>();
-    if (std::find(keys.begin(), keys.end(), k) == keys.end()) fail(f, "unexpected key '" + k + "'");
+    if (std::find(keys.begin(), keys.end(), k) == keys.end() && k != "collision_mesh")
+      fail(f, "unexpected key '" + k + "'");
   }
+  if ((y["collision"].as<std::string>() == "convex_parts") != !b.parts.empty() ||
+      (y["collision_mesh"] && !fs::exists(file.parent_path() / y["collision_mesh"].as<std::string>())))
+    fail(f, "collision: convex_parts must name an existing collision_mesh exactly when the object has parts");
   for (const auto& k : keys)
     if (!y[k]) fail(f, "missing key '" + k + "'");
   if (y["name"].as<std::string>() != name) fail(f, "name: expected " + name + ", got " + y["name"].as<std::string>());
@@ -1189,7 +1397,9 @@ int main(int argc, char** argv) {
                        static_cast<std::uint32_t>(i)};
       Rng rng(ss);
       Built b = spec.build(rng);
-      b.mesh.to_bottom_centre();
+      const Vector3d offset = b.mesh.bottom_centre_offset();
+      b.mesh.translate(offset);
+      for (auto& part : b.parts) part.translate(offset);
       for (int k = 0; k < 3; ++k) b.color[k] = round_to(b.color[k], 0.01);  // same colour in mesh and YAML
 
       std::ostringstream nm;
@@ -1207,7 +1417,16 @@ int main(int argc, char** argv) {
 
       const Measured m = check_mesh_file(mesh_path);
       check_object(mesh_path.string(), spec, b, m);
-      write_yaml(dir / (name + ".yaml"), name, mesh_file, spec, b, seed);
+      std::string collision_file;
+      if (!b.parts.empty()) {
+        // OBJ keeps the parts apart as groups, whatever the render mesh's format.
+        collision_file = name + "_collision.obj";
+        const auto parts = parts_scene(b.parts, name);
+        if (exporter.Export(parts.get(), "objnomtl", (dir / collision_file).string()) != aiReturn_SUCCESS)
+          throw std::runtime_error((dir / collision_file).string() + ": assimp export failed: " + exporter.GetErrorString());
+        check_parts_file(dir / collision_file, b.parts.size());
+      }
+      write_yaml(dir / (name + ".yaml"), name, mesh_file, collision_file, spec, b, seed);
       check_yaml(dir / (name + ".yaml"), name, b);
 
       const Vector3d size = m.hi - m.lo;

@@ -21,62 +21,107 @@ Eigen::AlignedBox3d TriangleMesh::bounds() const {
   return box;
 }
 
-TriangleMesh loadMesh(const std::string& path, double scale) {
+namespace {
+
+/// Reads `path` with assimp; `flags` on top of triangulation and vertex welding.
+const aiScene* readScene(Assimp::Importer& importer, const std::string& path, double scale, unsigned flags) {
   if (!fs::exists(path)) throw std::runtime_error(path + ": mesh file not found");
   if (!(scale > 0) || !std::isfinite(scale))
     throw std::runtime_error(path + ": scale must be a finite number > 0, got " + std::to_string(scale));
-  Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices |
-                aiProcess_GenSmoothNormals | aiProcess_SortByPType);
+      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |
+                aiProcess_SortByPType | flags);
   if (!scene || !scene->mRootNode)
     throw std::runtime_error(path + ": cannot read mesh: " + importer.GetErrorString());
+  return scene;
+}
 
-  TriangleMesh mesh;
-  mesh.source = path;
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    const aiMesh* sub = scene->mMeshes[m];
-    if (!(sub->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
-    const int base = static_cast<int>(mesh.vertices.size());
-    for (unsigned i = 0; i < sub->mNumVertices; ++i) {
-      const aiVector3D& p = sub->mVertices[i];
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-        throw std::runtime_error(path + ": vertex " + std::to_string(i) + " of mesh " + std::to_string(m) +
-                                 " is not finite (NaN or infinity)");
-      mesh.vertices.emplace_back(scale * p.x, scale * p.y, scale * p.z);
-      if (sub->HasNormals()) {
-        Eigen::Vector3d n(sub->mNormals[i].x, sub->mNormals[i].y, sub->mNormals[i].z);
-        mesh.normals.push_back(n.allFinite() && n.norm() > 0 ? n.normalized() : Eigen::Vector3d::UnitZ());
-      } else {
-        mesh.normals.push_back(Eigen::Vector3d::UnitZ());
-      }
-      if (sub->HasTextureCoords(0)) mesh.texcoords.emplace_back(sub->mTextureCoords[0][i].x, sub->mTextureCoords[0][i].y);
+/// Appends sub-mesh `m` of the scene to `mesh`, its vertices mapped through `transform` and scaled.
+void appendSubMesh(const aiScene* scene, unsigned m, const aiMatrix4x4& transform, double scale,
+                   const std::string& path, TriangleMesh& mesh) {
+  const aiMesh* sub = scene->mMeshes[m];
+  if (!(sub->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) return;
+  aiMatrix3x3 normal_transform(transform);
+  normal_transform.Inverse().Transpose();
+  const int base = static_cast<int>(mesh.vertices.size());
+  for (unsigned i = 0; i < sub->mNumVertices; ++i) {
+    const aiVector3D p = transform * sub->mVertices[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      throw std::runtime_error(path + ": vertex " + std::to_string(i) + " of mesh " + std::to_string(m) +
+                               " is not finite (NaN or infinity)");
+    mesh.vertices.emplace_back(scale * p.x, scale * p.y, scale * p.z);
+    if (sub->HasNormals()) {
+      const aiVector3D q = normal_transform * sub->mNormals[i];
+      Eigen::Vector3d n(q.x, q.y, q.z);
+      mesh.normals.push_back(n.allFinite() && n.norm() > 0 ? n.normalized() : Eigen::Vector3d::UnitZ());
+    } else {
+      mesh.normals.push_back(Eigen::Vector3d::UnitZ());
     }
-    for (unsigned f = 0; f < sub->mNumFaces; ++f) {
-      const aiFace& face = sub->mFaces[f];
-      if (face.mNumIndices != 3) continue;
-      mesh.triangles.emplace_back(base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]);
-    }
-    if (sub->mMaterialIndex < scene->mNumMaterials) {
-      const aiMaterial* material = scene->mMaterials[sub->mMaterialIndex];
-      aiColor3D diffuse;
-      aiString material_name;
-      material->Get(AI_MATKEY_NAME, material_name);
-      // assimp invents a default material for files without one (unnamed for PLY); that is not the file's colour.
-      const bool invented = material_name.length == 0 || std::string(material_name.C_Str()) == AI_DEFAULT_MATERIAL_NAME;
-      if (!invented && !mesh.material_color && material->Get(AI_MATKEY_COLOR_DIFFUSE, diffuse) == AI_SUCCESS)
-        mesh.material_color = Eigen::Vector3d(diffuse.r, diffuse.g, diffuse.b);
-      aiString texture;
-      if (mesh.texture_path.empty() && material->GetTexture(aiTextureType_DIFFUSE, 0, &texture) == AI_SUCCESS) {
-        fs::path tex = fs::path(path).parent_path() / texture.C_Str();
-        if (fs::exists(tex)) mesh.texture_path = fs::absolute(tex).string();
-      }
+    if (sub->HasTextureCoords(0)) mesh.texcoords.emplace_back(sub->mTextureCoords[0][i].x, sub->mTextureCoords[0][i].y);
+  }
+  for (unsigned f = 0; f < sub->mNumFaces; ++f) {
+    const aiFace& face = sub->mFaces[f];
+    if (face.mNumIndices != 3) continue;
+    mesh.triangles.emplace_back(base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]);
+  }
+  if (sub->mMaterialIndex < scene->mNumMaterials) {
+    const aiMaterial* material = scene->mMaterials[sub->mMaterialIndex];
+    aiColor3D diffuse;
+    aiString material_name;
+    material->Get(AI_MATKEY_NAME, material_name);
+    // assimp invents a default material for files without one (unnamed for PLY); that is not the file's colour.
+    const bool invented = material_name.length == 0 || std::string(material_name.C_Str()) == AI_DEFAULT_MATERIAL_NAME;
+    if (!invented && !mesh.material_color && material->Get(AI_MATKEY_COLOR_DIFFUSE, diffuse) == AI_SUCCESS)
+      mesh.material_color = Eigen::Vector3d(diffuse.r, diffuse.g, diffuse.b);
+    aiString texture;
+    if (mesh.texture_path.empty() && material->GetTexture(aiTextureType_DIFFUSE, 0, &texture) == AI_SUCCESS) {
+      fs::path tex = fs::path(path).parent_path() / texture.C_Str();
+      if (fs::exists(tex)) mesh.texture_path = fs::absolute(tex).string();
     }
   }
+}
+
+void finishMesh(TriangleMesh& mesh, const std::string& what) {
   // Texture coordinates are kept only when every vertex has them.
   if (mesh.texcoords.size() != mesh.vertices.size()) mesh.texcoords.clear();
-  if (mesh.triangles.empty()) throw std::runtime_error(path + ": mesh has no triangles");
+  if (mesh.triangles.empty()) throw std::runtime_error(what + " has no triangles");
+}
+
+/// Depth-first over the node graph, so every mesh gets its node's accumulated transform.
+void collectParts(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent, double scale,
+                  const std::string& path, std::vector<TriangleMesh>& parts) {
+  const aiMatrix4x4 transform = parent * node->mTransformation;
+  for (unsigned k = 0; k < node->mNumMeshes; ++k) {
+    TriangleMesh part;
+    part.source = path + " (mesh '" + std::string(scene->mMeshes[node->mMeshes[k]]->mName.C_Str()) + "')";
+    appendSubMesh(scene, node->mMeshes[k], transform, scale, path, part);
+    if (part.triangles.empty()) continue;  // points or lines only
+    finishMesh(part, part.source);
+    parts.push_back(std::move(part));
+  }
+  for (unsigned c = 0; c < node->mNumChildren; ++c) collectParts(scene, node->mChildren[c], transform, scale, path, parts);
+}
+
+}  // namespace
+
+TriangleMesh loadMesh(const std::string& path, double scale) {
+  Assimp::Importer importer;
+  const aiScene* scene = readScene(importer, path, scale, aiProcess_PreTransformVertices);
+  TriangleMesh mesh;
+  mesh.source = path;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) appendSubMesh(scene, m, aiMatrix4x4(), scale, path, mesh);
+  finishMesh(mesh, path + ": mesh");
   return mesh;
+}
+
+std::vector<TriangleMesh> loadMeshParts(const std::string& path, double scale) {
+  Assimp::Importer importer;
+  // No PreTransformVertices here: it merges meshes that share a material, and each mesh is one part.
+  const aiScene* scene = readScene(importer, path, scale, 0);
+  std::vector<TriangleMesh> parts;
+  collectParts(scene, scene->mRootNode, aiMatrix4x4(), scale, path, parts);
+  if (parts.empty()) throw std::runtime_error(path + ": mesh has no triangles");
+  return parts;
 }
 
 MassProperties computeMassProperties(const TriangleMesh& mesh) {

@@ -26,7 +26,7 @@ ObjectSpec loadObjectSpec(const std::string& yaml_path) {
     throw InputError(r.diagnostics());
   }
   r.checkKeys(*root, "", {"name", "mesh", "scale", "mass", "density", "friction", "rolling_friction",
-                          "spinning_friction", "restitution", "color", "collision", "tags"});
+                          "spinning_friction", "restitution", "color", "collision", "collision_mesh", "tags"});
   spec.name = r.scalar<std::string>(*root, "", "name", false, "a string").value_or(fs::path(yaml_path).stem().string());
   if (auto mesh = r.scalar<std::string>(*root, "", "mesh", true, "a mesh file path")) {
     fs::path p = fs::path(yaml_path).parent_path() / *mesh;
@@ -45,10 +45,24 @@ ObjectSpec loadObjectSpec(const std::string& yaml_path) {
   spec.color = r.vector<3>(*root, "", "color", spec.color);
   if (spec.color.minCoeff() < 0 || spec.color.maxCoeff() > 1)
     r.error("color", (*root)["color"], "expected RGB components in [0, 1]");
-  if (auto c = r.scalar<std::string>(*root, "", "collision", false, "convex_hull or convex_decomposition")) {
+  const std::string collision_models = "convex_hull, convex_decomposition or convex_parts";
+  if (auto c = r.scalar<std::string>(*root, "", "collision", false, collision_models.c_str())) {
     if (*c == "convex_hull") spec.collision = CollisionModel::ConvexHull;
     else if (*c == "convex_decomposition") spec.collision = CollisionModel::ConvexDecomposition;
-    else r.error("collision", (*root)["collision"], "expected convex_hull or convex_decomposition, got '" + *c + "'");
+    else if (*c == "convex_parts") spec.collision = CollisionModel::ConvexParts;
+    else r.error("collision", (*root)["collision"], "expected " + collision_models + ", got '" + *c + "'");
+  }
+  if (auto file = r.scalar<std::string>(*root, "", "collision_mesh", false, "a mesh file path")) {
+    if (spec.collision != CollisionModel::ConvexParts) {
+      r.error("collision_mesh", (*root)["collision_mesh"], "only used with collision: convex_parts");
+    } else {
+      spec.collision_mesh_path = fs::absolute(fs::path(yaml_path).parent_path() / *file).lexically_normal().string();
+      if (!fs::exists(spec.collision_mesh_path))
+        r.error("collision_mesh", (*root)["collision_mesh"], "collision mesh file not found: " + spec.collision_mesh_path);
+    }
+  } else if (spec.collision == CollisionModel::ConvexParts) {
+    r.error("collision_mesh", (*root)["collision"], "missing: collision: convex_parts needs collision_mesh, a file "
+                                                     "whose meshes are the convex parts");
   }
   if (const YAML::Node tags = (*root)["tags"]) {
     if (!tags.IsSequence()) r.error("tags", tags, "expected a list of strings");
@@ -146,6 +160,30 @@ std::vector<ConvexPiece> cachedDecomposition(const ObjectSpec& spec, const Trian
   return pieces;
 }
 
+/// The hulls of the collision mesh's meshes, in the body frame. `mesh` is already in the body frame; a part
+/// reaching well past its bounds means the collision file does not belong to the mesh (units, offset).
+std::vector<ConvexPiece> authoredParts(const ObjectSpec& spec, const TriangleMesh& mesh, const Eigen::Vector3d& com) {
+  const Eigen::AlignedBox3d bounds = mesh.bounds();
+  const double tolerance = std::max(0.002, 0.02 * bounds.sizes().maxCoeff());
+  std::vector<ConvexPiece> pieces;
+  for (TriangleMesh& part : loadMeshParts(spec.collision_mesh_path, spec.scale)) {
+    for (auto& v : part.vertices) v -= com;
+    ConvexPiece hull = convexHull(part);
+    for (const auto& v : hull) {
+      const double outside = (bounds.min() - v).cwiseMax(v - bounds.max()).maxCoeff();
+      if (outside > tolerance) {
+        std::ostringstream msg;
+        msg << part.source << ": collision part " << pieces.size() << " reaches " << outside * 1e3
+            << " mm outside the bounding box of " << spec.mesh_path << " (tolerance " << tolerance * 1e3
+            << " mm); the collision mesh must share the mesh's units and origin";
+        throw std::runtime_error(msg.str());
+      }
+    }
+    pieces.push_back(std::move(hull));
+  }
+  return pieces;
+}
+
 }  // namespace
 
 bool ObjectAsset::hasTag(const std::string& tag) const {
@@ -163,8 +201,11 @@ ObjectAsset loadObjectAsset(const std::string& yaml_path) {
   asset.mesh_offset = props.center_of_mass;
   for (auto& v : mesh.vertices) v -= props.center_of_mass;
   asset.extent = mesh.bounds().sizes();
-  if (asset.spec.collision == CollisionModel::ConvexDecomposition) asset.collision_pieces = cachedDecomposition(asset.spec, mesh);
-  else asset.collision_pieces = {convexHull(mesh)};
+  switch (asset.spec.collision) {
+    case CollisionModel::ConvexDecomposition: asset.collision_pieces = cachedDecomposition(asset.spec, mesh); break;
+    case CollisionModel::ConvexParts: asset.collision_pieces = authoredParts(asset.spec, mesh, props.center_of_mass); break;
+    case CollisionModel::ConvexHull: asset.collision_pieces = {convexHull(mesh)}; break;
+  }
   if (!asset.spec.mesh_path.empty() && !mesh.material_color) mesh.material_color = asset.spec.color;
   asset.mesh = std::move(mesh);
   return asset;

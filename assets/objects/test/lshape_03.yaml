@@ -8,5 +8,6 @@ rolling_friction: 0
 spinning_friction: 0
 restitution: 0.05
 color: [0.23, 0.73, 0.48]
-collision: convex_decomposition
+collision: convex_parts
+collision_mesh: lshape_03_collision.obj
 tags: [lshape, fits]

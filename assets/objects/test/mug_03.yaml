@@ -8,5 +8,6 @@ rolling_friction: 0
 spinning_friction: 0
 restitution: 0.05
 color: [0.98, 0.46, 0.28]
-collision: convex_decomposition
+collision: convex_parts
+collision_mesh: mug_03_collision.obj
 tags: [mug, fits]

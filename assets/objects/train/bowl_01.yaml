@@ -8,5 +8,6 @@ rolling_friction: 0
 spinning_friction: 0
 restitution: 0.05
 color: [0.75, 0.74, 0.6]
-collision: convex_decomposition
+collision: convex_parts
+collision_mesh: bowl_01_collision.obj
 tags: [bowl, fits]

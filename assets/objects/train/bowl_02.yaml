@@ -8,5 +8,6 @@ rolling_friction: 0
 spinning_friction: 0
 restitution: 0.05
 color: [0.89, 0.78, 0.64]
-collision: convex_decomposition
+collision: convex_parts
+collision_mesh: bowl_02_collision.obj
 tags: [bowl, fits]

@@ -8,5 +8,6 @@ rolling_friction: 0
 spinning_friction: 0
 restitution: 0.05
 color: [0.77, 0.82, 0.83]
-collision: convex_decomposition
+collision: convex_parts
+collision_mesh: bowl_03_collision.obj
 tags: [bowl, too_wide]

@@ -8,5 +8,6 @@ rolling_friction: 0
 spinning_friction: 0
 restitution: 0.05
 color: [0.28, 0.63, 0.23]
-collision: convex_decomposition
+collision: convex_parts
+collision_mesh: lshape_01_collision.obj
 tags: [lshape, fits]

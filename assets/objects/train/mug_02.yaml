@@ -8,5 +8,6 @@ rolling_friction: 0
 spinning_friction: 0
 restitution: 0.05
 color: [0.73, 0.36, 0.24]
-collision: convex_decomposition
+collision: convex_parts
+collision_mesh: mug_02_collision.obj
 tags: [mug, fits]

@@ -8,5 +8,6 @@ rolling_friction: 0.002
 spinning_friction: 0
 restitution: 0.05
 color: [0.32, 0.44, 0.88]
-collision: convex_decomposition
+collision: convex_parts
+collision_mesh: torus_01_collision.obj
 tags: [torus, fits]

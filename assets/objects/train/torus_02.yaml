@@ -8,5 +8,6 @@ rolling_friction: 0.002
 spinning_friction: 0
 restitution: 0.05
 color: [0.28, 0.48, 0.89]
-collision: convex_decomposition
+collision: convex_parts
+collision_mesh: torus_02_collision.obj
 tags: [torus, fits]

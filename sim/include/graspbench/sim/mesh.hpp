@@ -27,6 +27,10 @@ struct TriangleMesh {
 /// or has a non-finite vertex.
 TriangleMesh loadMesh(const std::string& path, double scale = 1.0);
 
+/// Loads every mesh of a file as its own TriangleMesh (an OBJ's `o`/`g` groups, the meshes of a glTF or
+/// Collada scene), node transforms applied, in the file's node order. Same errors as loadMesh.
+std::vector<TriangleMesh> loadMeshParts(const std::string& path, double scale = 1.0);
+
 /// Volume, centre of mass and inertia of a closed mesh of uniform density (signed tetrahedra, so
 /// concave meshes are exact). A mesh wound inside-out is accepted and flipped.
 struct MassProperties {

@@ -11,7 +11,9 @@
 
 namespace graspbench::sim {
 
-enum class CollisionModel { ConvexHull, ConvexDecomposition };
+/// How an object collides: the hull of its mesh, an automatic decomposition of the mesh (HACD, cached), or
+/// convex parts given by the asset's author in a separate collision mesh (one convex part per mesh in it).
+enum class CollisionModel { ConvexHull, ConvexDecomposition, ConvexParts };
 
 /// What an object's YAML file says.
 struct ObjectSpec {
@@ -27,6 +29,7 @@ struct ObjectSpec {
   double restitution = 0.0;
   Eigen::Vector3d color{0.7, 0.7, 0.7};   ///< RGB in [0, 1], used when the mesh has no material colour
   CollisionModel collision = CollisionModel::ConvexHull;
+  std::string collision_mesh_path;        ///< absolute; set exactly when collision is ConvexParts
   std::vector<std::string> tags;
 };
 
