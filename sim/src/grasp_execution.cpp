@@ -315,7 +315,11 @@ std::vector<std::vector<Eigen::Vector2d>> sectionPolygons(const std::vector<std:
   return polygons;
 }
 
-/// Solid chords of the line origin + t·d through the union of convex polygons, sorted, overlaps merged.
+/// Pieces closer than this along a line count as touching: authored parts share faces, and Bullet's hull
+/// computer moves vertices by a few micrometres, which would otherwise split one solid wall into slivers.
+constexpr double kChordJoinGap = 2e-4;
+
+/// Solid chords of the line origin + t·d through the union of convex polygons, sorted, touching ones merged.
 std::vector<Chord> lineChords(const std::vector<std::vector<Eigen::Vector2d>>& polygons, const Eigen::Vector2d& origin,
                               const Eigen::Vector2d& d) {
   std::vector<Chord> chords;
@@ -349,7 +353,7 @@ std::vector<Chord> lineChords(const std::vector<std::vector<Eigen::Vector2d>>& p
   std::sort(chords.begin(), chords.end(), [](const Chord& a, const Chord& b) { return a.lo < b.lo; });
   std::vector<Chord> merged;
   for (const Chord& c : chords) {
-    if (!merged.empty() && c.lo <= merged.back().hi + 1e-6) {
+    if (!merged.empty() && c.lo <= merged.back().hi + kChordJoinGap) {
       if (c.hi > merged.back().hi) {
         merged.back().hi = c.hi;
         merged.back().cos_hi = c.cos_hi;
@@ -429,9 +433,15 @@ std::vector<GraspPose> geometricGraspCandidates(const TrialWorld& world, int tar
       const Eigen::Vector2d d(std::cos(a), std::sin(a)), n(-std::sin(a), std::cos(a));
       for (double s = -0.15; s <= 0.15; s += o.offset_step) {
         const Eigen::Vector2d origin = com + s * n;
-        for (const Chord& c : lineChords(section, origin, d)) {
+        const std::vector<Chord> chords = lineChords(section, origin, d);
+        // The jaws close on the outer ends of a run of chords: one solid stretch, or several with gaps
+        // between (across a bowl's or a mug's cavity, through a torus's hole, over an L's inner corner).
+        for (size_t first = 0; first < chords.size(); ++first)
+        for (size_t last = first; last < chords.size(); ++last) {
+          const Chord c{chords[first].lo, chords[last].hi, chords[first].cos_lo, chords[last].cos_hi};
           const double width = c.hi - c.lo;
-          if (width + kMinMargin > kStroke || width < 0.005) continue;
+          if (width + kMinMargin > kStroke) break;
+          if (width < 0.005) continue;
           // Antipodal: both contact normals within the friction cone's half-angle of the closing line.
           if (c.cos_lo < cos_cone || c.cos_hi < cos_cone) continue;
           const Eigen::Vector2d centre = origin + 0.5 * (c.lo + c.hi) * d;

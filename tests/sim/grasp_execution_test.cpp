@@ -1,6 +1,8 @@
 // Grasp execution: a geometric pick succeeds end to end, and the grip obeys Coulomb friction.
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "graspbench/sim/grasp_execution.hpp"
 
 using namespace graspbench::sim;
@@ -69,4 +71,43 @@ TEST(GraspExecution, FrictionLimitedHoldFollowsCoulomb) {
   const ExecutionReport weak = hold(slipping);
   EXPECT_FALSE(weak.held) << "F = " << slipping << " N should slip";
   EXPECT_EQ(weak.reason, FailureReason::SlippedDuringHold) << toString(weak.reason) << ": " << weak.detail;
+}
+
+// Objects with authored convex parts (collision: convex_parts): the planner closes on the outer ends of
+// chords across a bowl's and a mug's cavity and a torus's hole, and the arm picks each of them.
+TEST(GraspExecution, GeometricGraspsSpanCavitiesOfAuthoredParts) {
+  const std::string src = GRASPBENCH_SOURCE_DIR;
+  const std::vector<std::string> names{"bowl_01", "mug_01", "torus_01", "lshape_01"};
+  std::string yaml = "name: parts_scene\nphysics: {timestep: 0.004166666666666667, solver_iterations: 150, gravity: [0, 0, -9.81]}\n"
+                     "robot:\n  urdf: " + src + "/assets/robots/arm7/arm7.urdf\n"
+                     "  base_pose: {position: [0.0, 0.0, 0.4], rpy: [0, 0, 0]}\n"
+                     "  home: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]\n"
+                     "table: {size: [0.8, 1.0, 0.05], position: [0.55, 0.0, 0.375], friction: 0.8}\n"
+                     "workspace: {min: [0.25, -0.35, 0.35], max: [0.85, 0.35, 1.2]}\n"
+                     "objects:\n  pool:\n";
+  for (const auto& n : names) yaml += "    - " + src + "/assets/objects/train/" + n + ".yaml\n";
+  yaml += "  count: 1\nplacement: {region: {min: [0.5, -0.05], max: [0.6, 0.05]}, yaw: [0, 0], drop_height: 0.0, settle_time: 0.5}\nseed: 1\n";
+  const std::string file = ::testing::TempDir() + "/graspbench_parts_scene.yaml";
+  std::ofstream(file) << yaml;
+  const Scene scene = Scene::load(file);
+  ASSERT_EQ(scene.object_files.size(), names.size());
+  for (size_t k = 0; k < scene.object_files.size(); ++k) {
+    TrialWorld world(scene);
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() = Eigen::Vector3d(0.55, 0.0, scene.table.topZ() + 0.12);
+    const int i = world.addObject(int(k), pose);
+    world.stepFor(1.5);
+    const ObjectAsset& asset = world.objectAsset(i);
+    ASSERT_EQ(asset.spec.collision, CollisionModel::ConvexParts) << asset.spec.name;
+    GraspCandidateOptions options;
+    options.max_candidates = 5;
+    const auto candidates = geometricGraspCandidates(world, i, options);
+    ASSERT_FALSE(candidates.empty()) << asset.spec.name;
+    if (asset.spec.name == "bowl_01") {
+      // Ø 58-66 mm: the only grasps that fit the 80 mm stroke are across the whole bowl.
+      EXPECT_GT(candidates.front().opening, 0.9 * std::min(asset.extent.x(), asset.extent.y())) << asset.spec.name;
+    }
+    const ExecutionReport r = executeGrasp(world, i, candidates.front());
+    EXPECT_TRUE(r.success) << asset.spec.name << ": " << toString(r.reason) << ": " << r.detail;
+  }
 }
