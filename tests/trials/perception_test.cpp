@@ -162,8 +162,9 @@ TEST(RectToPose, TheHandIsRaisedOverATallNeighbour) {
   EXPECT_NEAR(low.pose->position.z(), 0.414, 1e-7);  // table top + 14 mm
   const RectPose raised = rectToPose(r, cam, d, 0.4, workspace());
   ASSERT_TRUE(raised.pose) << toString(raised.rejection);
-  // The hand's underside (53.4 mm behind the TCP) 2 mm over the box top: TCP at 0.50 + 0.002 − 0.0534.
-  EXPECT_NEAR(raised.pose->position.z(), 0.4486, 1e-6);
+  // The hand's underside (53.4 mm behind the TCP) hand_clearance (6 mm) over the box top: TCP at
+  // 0.50 + 0.006 − 0.0534.
+  EXPECT_NEAR(raised.pose->position.z(), 0.4526, 1e-6);
   EXPECT_NEAR(raised.pose->position.x(), low.pose->position.x(), 1e-12);
   EXPECT_NEAR(raised.pose->position.y(), low.pose->position.y(), 1e-12);
 }

@@ -22,6 +22,8 @@ void addTrainCommand(CLI::App& app) {
     unsigned long long seed = 0;
     double rotation = 180;
     double angle_sigma = DsgdTrainRunOptions{}.angle_label_sigma_bins;
+    double learning_rate = DsgdTrainRunOptions{}.learning_rate;
+    double weight_decay = DsgdTrainRunOptions{}.weight_decay;
     bool resume = false, paper_thresholds = false;
   };
   auto a = std::make_shared<Args>();
@@ -50,6 +52,9 @@ void addTrainCommand(CLI::App& app) {
   t->add_option("--angle-sigma", a->angle_sigma,
                 "Orientation labels: circular Gaussian of this sigma in angle bins (0 = one-hot, the paper's)")
       ->capture_default_str();
+  t->add_option("--lr", a->learning_rate, "Base ADAM step size (divided by 10 at 50% and 75% of the epochs)")
+      ->capture_default_str();
+  t->add_option("--weight-decay", a->weight_decay, "L2 decay on weights and biases")->capture_default_str();
   t->add_flag("--paper-thresholds", a->paper_thresholds,
               "Keep the paper's selection thresholds (0.95 / 0.90) instead of calibrating them on the validation split");
   t->callback([a, limit, stop] {
@@ -97,6 +102,12 @@ void addTrainCommand(CLI::App& app) {
     if (!(a->angle_sigma >= 0 && a->angle_sigma <= 50))
       throw UsageError("--angle-sigma: expected in [0, 50] bins, got " + std::to_string(a->angle_sigma));
     o.angle_label_sigma_bins = a->angle_sigma;
+    if (!(a->learning_rate > 0 && a->learning_rate <= 1))
+      throw UsageError("--lr: expected in (0, 1], got " + std::to_string(a->learning_rate));
+    if (!(a->weight_decay >= 0 && a->weight_decay <= 1))
+      throw UsageError("--weight-decay: expected in [0, 1], got " + std::to_string(a->weight_decay));
+    o.learning_rate = a->learning_rate;
+    o.weight_decay = a->weight_decay;
     o.calibrate_thresholds = !a->paper_thresholds;
     // Training allocates and frees the same large activation buffers every step; glibc serves blocks
     // above its mmap threshold with fresh mappings that the kernel must zero each time (measured: about

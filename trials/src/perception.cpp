@@ -137,7 +137,7 @@ double handRaise(const sim::GraspPose& pose, const sim::PinholeCamera& camera, c
       const auto surface = surfaceDepthAt(camera, depth, q);
       if (!surface) continue;
       const double underside = (camera_from_world * q).z();
-      raise = std::max(raise, underside - *surface + o.clearance_tolerance);
+      raise = std::max(raise, underside - *surface + o.hand_clearance);
     }
   return raise;
 }

@@ -69,9 +69,13 @@ struct RectToPoseOptions {
   double min_grasp_depth = 0.005;
   /// Check in the depth image that the hand (the body the fingers hang from) stays above every surface
   /// under it: the TCP is raised along −approach until the hand's underside, `hand_standoff` behind the
-  /// TCP, clears the highest surface in its `hand_length` × `hand_width` footprint by clearance_tolerance.
+  /// TCP, clears the highest surface in its `hand_length` × `hand_width` footprint by `hand_clearance`.
   /// A rectangle centred over a mug's floor thus grasps the mug's wall instead of driving the hand into the rim.
   bool check_hand_clearance = true;
+  /// m the hand's underside stays above the highest surface seen under it. Larger than the pads' tolerance:
+  /// the depth noise and a 1 mm contact threshold left a 2 mm gap touching a mug's rim (a replayed grasp hit
+  /// the rim at that height and held 9 mm higher).
+  double hand_clearance = 0.006;
   double hand_standoff = 0.0534;  ///< m from the TCP to the hand's underside (arm7: 103.4 − 50 mm)
   double hand_length = 0.06;      ///< m, the hand's extent along the jaw
   double hand_width = 0.20;       ///< m, the hand's extent along the closing direction
