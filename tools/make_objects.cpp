@@ -782,6 +782,31 @@ std::vector<Spec> object_set() {
 // Export through assimp.
 // ---------------------------------------------------------------------------------------------
 
+/// One mesh with material 0, its arrays allocated with new[] as ~aiMesh expects; normals only when asked.
+aiMesh* to_ai_mesh(const Mesh& m, const std::string& name, bool with_normals) {
+  auto* mesh = new aiMesh();
+  mesh->mName = aiString(name);
+  mesh->mMaterialIndex = 0;
+  mesh->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+  mesh->mNumVertices = static_cast<unsigned int>(m.p.size());
+  mesh->mVertices = new aiVector3D[m.p.size()];
+  if (with_normals) mesh->mNormals = new aiVector3D[m.p.size()];
+  for (std::size_t i = 0; i < m.p.size(); ++i) {
+    mesh->mVertices[i] = aiVector3D(static_cast<float>(m.p[i].x()), static_cast<float>(m.p[i].y()),
+                                    static_cast<float>(m.p[i].z()));
+    if (with_normals)
+      mesh->mNormals[i] = aiVector3D(static_cast<float>(m.n[i].x()), static_cast<float>(m.n[i].y()),
+                                     static_cast<float>(m.n[i].z()));
+  }
+  mesh->mNumFaces = static_cast<unsigned int>(m.f.size());
+  mesh->mFaces = new aiFace[m.f.size()];
+  for (std::size_t i = 0; i < m.f.size(); ++i) {
+    mesh->mFaces[i].mNumIndices = 3;
+    mesh->mFaces[i].mIndices = new unsigned int[3]{m.f[i][0], m.f[i][1], m.f[i][2]};
+  }
+  return mesh;
+}
+
 /// Builds a one-mesh aiScene. Arrays are allocated with new[] because ~aiScene/~aiMesh/~aiNode
 /// release them with delete[].
 std::unique_ptr<aiScene> to_scene(const Mesh& m, const std::string& name, const Vector3d& color) {
@@ -798,25 +823,7 @@ std::unique_ptr<aiScene> to_scene(const Mesh& m, const std::string& name, const 
   scene->mNumMaterials = 1;
   scene->mMaterials = new aiMaterial*[1]{mat};
 
-  auto* mesh = new aiMesh();
-  mesh->mName = aiString(name);
-  mesh->mMaterialIndex = 0;
-  mesh->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
-  mesh->mNumVertices = static_cast<unsigned int>(m.p.size());
-  mesh->mVertices = new aiVector3D[m.p.size()];
-  mesh->mNormals = new aiVector3D[m.p.size()];
-  for (std::size_t i = 0; i < m.p.size(); ++i) {
-    mesh->mVertices[i] = aiVector3D(static_cast<float>(m.p[i].x()), static_cast<float>(m.p[i].y()),
-                                    static_cast<float>(m.p[i].z()));
-    mesh->mNormals[i] = aiVector3D(static_cast<float>(m.n[i].x()), static_cast<float>(m.n[i].y()),
-                                   static_cast<float>(m.n[i].z()));
-  }
-  mesh->mNumFaces = static_cast<unsigned int>(m.f.size());
-  mesh->mFaces = new aiFace[m.f.size()];
-  for (std::size_t i = 0; i < m.f.size(); ++i) {
-    mesh->mFaces[i].mNumIndices = 3;
-    mesh->mFaces[i].mIndices = new unsigned int[3]{m.f[i][0], m.f[i][1], m.f[i][2]};
-  }
+  aiMesh* mesh = to_ai_mesh(m, name, true);
   scene->mNumMeshes = 1;
   scene->mMeshes = new aiMesh*[1]{mesh};
   return scene;
@@ -839,21 +846,7 @@ std::unique_ptr<aiScene> parts_scene(const std::vector<Mesh>& parts, const std::
   scene->mRootNode->mChildren = new aiNode*[n];
   for (unsigned int k = 0; k < n; ++k) {
     const Mesh& m = parts[k];
-    auto* mesh = new aiMesh();
-    mesh->mName = aiString("part_" + std::to_string(k));
-    mesh->mMaterialIndex = 0;
-    mesh->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
-    mesh->mNumVertices = static_cast<unsigned int>(m.p.size());
-    mesh->mVertices = new aiVector3D[m.p.size()];
-    for (std::size_t i = 0; i < m.p.size(); ++i)
-      mesh->mVertices[i] = aiVector3D(static_cast<float>(m.p[i].x()), static_cast<float>(m.p[i].y()),
-                                      static_cast<float>(m.p[i].z()));
-    mesh->mNumFaces = static_cast<unsigned int>(m.f.size());
-    mesh->mFaces = new aiFace[m.f.size()];
-    for (std::size_t i = 0; i < m.f.size(); ++i) {
-      mesh->mFaces[i].mNumIndices = 3;
-      mesh->mFaces[i].mIndices = new unsigned int[3]{m.f[i][0], m.f[i][1], m.f[i][2]};
-    }
+    aiMesh* mesh = to_ai_mesh(m, "part_" + std::to_string(k), false);
     scene->mMeshes[k] = mesh;
     auto* node = new aiNode("part_" + std::to_string(k));
     node->mParent = scene->mRootNode;
