@@ -1,5 +1,6 @@
 // Physics-labelled data generation: labels agree with the arm's execution, rectangles lie on the object,
-// shards combine into one readable Cornell dataset, and the same seed gives the same labels.
+// shards combine into one readable Cornell dataset equal to an unsharded run's, and the same seed gives the
+// same labels.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -132,6 +133,27 @@ TEST(Datagen, ShardsCombineIntoOneCornellDataset) {
   const CameraIntrinsics k{320, 240, 285.15, 285.15, 159.5, 119.5};
   const cv::Mat axial = data.loadAxialDepth(0, k);
   EXPECT_NEAR(axial.at<float>(5, 5), 0.85, 1e-3);
+
+  // One unsharded run labels every image exactly as the two shards did: an image's draws depend only on
+  // the seed and its number, so the recipe may be run in shards.
+  const fs::path single_out = fs::path(testing::TempDir()) / "datagen_single";
+  fs::remove_all(single_out);
+  o.shard_count = 1;
+  o.shard_index = 0;
+  EXPECT_TRUE(trials::runDatagen(scene, &scene, single_out, o).combined);
+  const Dataset single = readCornell(single_out);
+  ASSERT_EQ(single.size(), data.size());
+  auto same = [](const std::vector<GraspRect>& a, const std::vector<GraspRect>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (a[i].x != b[i].x || a[i].y != b[i].y || a[i].angle != b[i].angle || a[i].width != b[i].width) return false;
+    return true;
+  };
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    EXPECT_EQ(single.samples[i].id, data.samples[i].id);
+    EXPECT_TRUE(same(single.samples[i].positives, data.samples[i].positives)) << data.samples[i].id;
+    EXPECT_TRUE(same(single.samples[i].negatives, data.samples[i].negatives)) << data.samples[i].id;
+  }
 }
 
 TEST(Datagen, RejectsBadOptions) {
