@@ -47,7 +47,7 @@ TEST(DsgdDetector, MapsGraspsBackToCameraPixels) {
     EXPECT_NEAR(a.y, (n.y + 0.5) * scale - 0.5, 1e-6);
     EXPECT_NEAR(a.width, n.width * scale, 1e-6);
     EXPECT_NEAR(a.height, n.height * scale, 1e-6);
-    EXPECT_DOUBLE_EQ(a.angle, n.angle);
+    EXPECT_LT(angleDifference(a.angle, n.angle), 1e-6);  // float noise in the regressed (cos 2θ, sin 2θ)
     EXPECT_DOUBLE_EQ(a.confidence, n.confidence);
     EXPECT_EQ(a.branch, n.branch);
   };

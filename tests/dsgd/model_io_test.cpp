@@ -79,6 +79,24 @@ TEST_F(DsgdModelFile, SaveThenLoadGivesIdenticalOutputs) {
   EXPECT_FALSE(expected_.rgn.empty());
 }
 
+TEST(DsgdModelFileBins, ThePapersOrientationBinsRoundTripToo) {
+  auto config = testing_dsgd::tinyConfig();
+  config.pgn_orientation = "bins";
+  auto model = DsgdModel::create(config, 7);
+  DsgdTrainer trainer(model, {.learning_rate = 0.01, .seed = 3});
+  auto data = testing_dsgd::blockScenes(2, 64, 64, 5);
+  for (int i = 0; i < 3; ++i) trainer.step(data);
+  const std::string path = tempPath("model_io_bins.dsgd");
+  model.save(path);
+  auto loaded = DsgdModel::load(path);
+  std::filesystem::remove(path);
+  EXPECT_EQ(loaded.config(), config);
+  const DsgdOptions o{.pgn_candidates = 5, .rgn_candidates = 5};
+  const auto expected = model.inferRgd(testRgd(64), o);
+  ASSERT_FALSE(expected.pgn.empty());
+  expectSameGrasps(loaded.inferRgd(testRgd(64), o).pgn, expected.pgn);
+}
+
 TEST_F(DsgdModelFile, TruncatedFileIsRejected) {
   const std::string data = readFile(path_);
   writeFile(path_, data.substr(0, data.size() - 100));
@@ -138,6 +156,26 @@ TEST(DsgdModelFileMissing, NamesThePath) {
 
 }  // namespace
 }  // namespace graspbench
+
+TEST(DsgdConfigPgnOrientation, StoredInTheConfigurationAndBinsInOlderFiles) {
+  graspbench::DsgdConfig c = graspbench::DsgdConfig::named("cpu-small");
+  EXPECT_EQ(c.pgn_orientation, "vector");
+  EXPECT_EQ(graspbench::DsgdConfig::named("dsgd-a").pgn_orientation, "bins");  // the paper's M_θ
+  EXPECT_EQ(graspbench::DsgdConfig::fromJson(c.toJson()), c);
+  auto j = nlohmann::json::parse(c.toJson());
+  j.erase("pgn_orientation");
+  EXPECT_EQ(graspbench::DsgdConfig::fromJson(j.dump()).pgn_orientation, "bins");
+  j["pgn_orientation"] = "degrees";
+  try {
+    graspbench::DsgdConfig::fromJson(j.dump(), "m.dsgd");
+    FAIL() << "pgn_orientation 'degrees' accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("m.dsgd"), std::string::npos) << what;
+    EXPECT_NE(what.find("pgn_orientation"), std::string::npos) << what;
+    EXPECT_NE(what.find("degrees"), std::string::npos) << what;
+  }
+}
 
 TEST(DsgdConfigCrop, StoredInTheConfigurationAndOptionalInOlderFiles) {
   graspbench::DsgdConfig c = graspbench::DsgdConfig::named("cpu-small");

@@ -20,7 +20,13 @@ void expectShapes(DsgdModel& model, int batch, int s) {
   EXPECT_EQ(shapes.at("pgn.xy"), (Shape{b, 1, s, s}));
   EXPECT_EQ(shapes.at("pgn.w"), (Shape{b, 1, s, s}));
   EXPECT_EQ(shapes.at("pgn.h"), (Shape{b, 1, s, s}));
-  EXPECT_EQ(shapes.at("pgn.theta"), (Shape{b, bins, s, s}));
+  if (c.pgn_orientation == "bins") {
+    EXPECT_EQ(shapes.at("pgn.theta"), (Shape{b, bins, s, s}));
+    EXPECT_EQ(shapes.count("pgn.theta_vector"), 0u);
+  } else {
+    EXPECT_EQ(shapes.at("pgn.theta_vector"), (Shape{b, 2, s, s}));
+    EXPECT_EQ(shapes.count("pgn.theta"), 0u);
+  }
   EXPECT_EQ(shapes.at("srn.scores"), (Shape{b, cells * anchors, 2}));
   EXPECT_EQ(shapes.at("srn.deltas"), (Shape{b, cells * anchors, 4}));
   const int64_t k = shapes.at("rgpn.rho")[0];
@@ -48,9 +54,14 @@ TEST(DsgdNetworks, EveryConfigurationHasTheExpectedOutputShapes) {
 }
 
 TEST(DsgdNetworks, BatchedShapesAtConfiguredSize) {
-  auto model = DsgdModel::create(testing_dsgd::tinyConfig(), 2);
-  expectShapes(model, 2, 64);
-  expectShapes(model, 1, 96);
+  for (const char* orientation : {"bins", "vector"}) {
+    SCOPED_TRACE(orientation);
+    auto config = testing_dsgd::tinyConfig();
+    config.pgn_orientation = orientation;
+    auto model = DsgdModel::create(config, 2);
+    expectShapes(model, 2, 64);
+    expectShapes(model, 1, 96);
+  }
 }
 
 TEST(DsgdNetworks, TableIIIGrowthAndBlocks) {

@@ -31,10 +31,14 @@ TEST(DsgdTraining, FiftyStepsLowerEveryBranchLoss) {
   EXPECT_NEAR(history.back().rgn, history.back().srn + history.back().rgpn, 1e-9);
 }
 
-TEST(DsgdTraining, PixelNetworkLearnsTheOrientationOfBars) {
+class PgnOrientation : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(PgnOrientation, PixelNetworkLearnsTheOrientationOfBars) {
   // Three bars, at 0°, 45° and 90°, each grasped across its breadth: after training on them the PGN's most
   // confident pixel must close across each bar, i.e. M_θ carries the orientation (and is decoded at the peak).
-  auto model = DsgdModel::create(testing_dsgd::tinyConfig(), 11);
+  auto config = testing_dsgd::tinyConfig();
+  config.pgn_orientation = GetParam();
+  auto model = DsgdModel::create(config, 11);
   DsgdTrainer trainer(model, {.learning_rate = 0.01, .seed = 2});
   const std::vector<DsgdSample> data = {testing_dsgd::blockScene(64, 64, 32, 32, 40, 12, 0.0),
                                         testing_dsgd::blockScene(64, 64, 32, 32, 40, 12, std::numbers::pi / 4),
@@ -43,11 +47,14 @@ TEST(DsgdTraining, PixelNetworkLearnsTheOrientationOfBars) {
   for (const auto& s : data) {
     const DsgdResult r = model.inferRgd(makeRgdImage(s.image.rgb, s.image.depth), {.threads = 1});
     ASSERT_FALSE(r.pgn.empty());
-    EXPECT_LT(angleDifference(r.pgn.front().angle, s.grasps.front().angle), 2 * std::numbers::pi / 50)  // two 3.6° bins
+    // Two 3.6° bins for the classes; 10° for the regressed vector (7.5° off on the 45° bar after 300 steps).
+    const double tolerance = config.pgn_orientation == "bins" ? 2 * std::numbers::pi / 50 : 10 * std::numbers::pi / 180;
+    EXPECT_LT(angleDifference(r.pgn.front().angle, s.grasps.front().angle), tolerance)
         << "bar grasped at " << s.grasps.front().angle * 180 / std::numbers::pi << " deg, PGN closes at "
         << r.pgn.front().angle * 180 / std::numbers::pi << " deg";
   }
 }
+INSTANTIATE_TEST_SUITE_P(BinsAndVector, PgnOrientation, ::testing::Values("bins", "vector"));
 
 TEST(DsgdTraining, RejectsSamplesWithoutGraspsInView) {
   auto model = DsgdModel::create(testing_dsgd::tinyConfig(), 1);

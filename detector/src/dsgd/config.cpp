@@ -83,7 +83,8 @@ DsgdConfig DsgdConfig::named(const std::string& name) {
     c.ggn = c.pgn = c.rgn = spec(12, 2, 3, 4, 2);
     c.srn_channels = 64;
     c.seg_channels = 32;
-    c.pgn_up_channels = {64, 48, 32, 32};  // M_θ's 50 bins are read from the last layer
+    c.pgn_up_channels = {64, 48, 32, 32};
+    c.pgn_orientation = "vector";
   } else {
     std::string known;
     for (const auto& n : names()) known += " " + n;
@@ -121,6 +122,7 @@ void DsgdConfig::validate(const std::string& where) const {
     bad(where, "pgn_up_channels", "4 entries (stride 16 -> 1)", std::to_string(pgn_up_channels.size()) + " entries");
   for (size_t i = 0; i < pgn_up_channels.size(); ++i)
     if (pgn_up_channels[i] < 1) bad(where, "pgn_up_channels[" + std::to_string(i) + "]", "> 0", std::to_string(pgn_up_channels[i]));
+  if (pgn_orientation != "bins" && pgn_orientation != "vector") bad(where, "pgn_orientation", "\"bins\" or \"vector\"", "\"" + pgn_orientation + "\"");
   for (int i = 0; i < 3; ++i) {
     if (!(stdev[i] > 0.0f) || !std::isfinite(stdev[i])) bad(where, "stdev[" + std::to_string(i) + "]", "> 0", std::to_string(stdev[i]));
     if (!std::isfinite(mean[i])) bad(where, "mean[" + std::to_string(i) + "]", "a finite number", std::to_string(mean[i]));
@@ -145,6 +147,7 @@ std::string DsgdConfig::toJson() const {
                       {"anchor_scales", anchor_scales},
                       {"anchor_ratios", anchor_ratios},
                       {"pgn_up_channels", pgn_up_channels},
+                      {"pgn_orientation", pgn_orientation},
                       {"mean", mean},
                       {"stdev", stdev},
                       {"rgn_threshold", rgn_threshold},
@@ -162,7 +165,7 @@ DsgdConfig DsgdConfig::fromJson(const std::string& text, const std::string& wher
   rejectUnknown(j,
                 {"name", "input_size", "crop_fraction", "ggn", "pgn", "rgn", "bottleneck", "compression", "angle_bins", "regions",
                  "roi_size", "roi_sampling", "srn_channels", "seg_channels", "anchor_scales", "anchor_ratios",
-                 "pgn_up_channels", "mean", "stdev", "rgn_threshold", "pgn_threshold"},
+                 "pgn_up_channels", "pgn_orientation", "mean", "stdev", "rgn_threshold", "pgn_threshold"},
                 where);
   DsgdConfig c;
   c.name = get<std::string>(j, "name", where);
@@ -185,6 +188,8 @@ DsgdConfig DsgdConfig::fromJson(const std::string& text, const std::string& wher
   c.anchor_scales = get<std::vector<double>>(j, "anchor_scales", where);
   c.anchor_ratios = get<std::vector<double>>(j, "anchor_ratios", where);
   c.pgn_up_channels = get<std::vector<int>>(j, "pgn_up_channels", where);
+  // Optional: model files written before the vector head existed use the paper's bins.
+  if (j.contains("pgn_orientation")) c.pgn_orientation = get<std::string>(j, "pgn_orientation", where);
   c.mean = get<std::array<float, 3>>(j, "mean", where);
   c.stdev = get<std::array<float, 3>>(j, "stdev", where);
   // Optional: model files written before calibration carry the paper's thresholds.

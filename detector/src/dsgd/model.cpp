@@ -353,7 +353,9 @@ std::map<std::string, std::vector<std::int64_t>> DsgdModel::outputShapes(int bat
   put("ggpn.theta", g[1]);
   put("gen.rho", net->gen->forward(x)[0]);
   auto p = net->pgn->forward(x);
-  put("pgn.xy", p.xy), put("pgn.w", p.w), put("pgn.h", p.h), put("pgn.theta", p.theta);
+  put("pgn.xy", p.xy), put("pgn.w", p.w), put("pgn.h", p.h);
+  if (p.theta.defined()) put("pgn.theta", p.theta);
+  if (p.theta_vector.defined()) put("pgn.theta_vector", p.theta_vector);
   auto f = net->rgn->base(x);
   auto srn = net->rgn->srn(f);
   put("srn.scores", srn.scores), put("srn.deltas", srn.deltas);
@@ -396,7 +398,9 @@ DsgdResult DsgdModel::Impl::infer(const torch::Tensor& x, const DsgdOptions& o) 
   auto [vals, idx] = peaks.topk(n_peaks);
   vals = vals.cpu(), idx = idx.cpu();
   auto mw = p.w[0][0].cpu(), mh = p.h[0][0].cpu();
-  auto mt = p.theta[0].argmax(0).cpu();
+  torch::Tensor mt, mv;  // M_θ's bin per pixel, or its (cos 2θ, sin 2θ)
+  if (p.theta.defined()) mt = p.theta[0].argmax(0).cpu();
+  else mv = p.theta_vector[0].cpu();
   for (int64_t i = 0; i < n_peaks; ++i) {
     const float v = vals[i].item<float>();
     if (!(v > 0.0f)) break;
@@ -405,7 +409,8 @@ DsgdResult DsgdModel::Impl::infer(const torch::Tensor& x, const DsgdOptions& o) 
     g2.x = double(c), g2.y = double(r);
     g2.width = std::abs(mw[r][c].item<double>()) * s;
     g2.height = std::abs(mh[r][c].item<double>()) * s;
-    g2.angle = dsgd_loss::binAngle(int(mt[r][c].item<int64_t>()), bins);
+    g2.angle = mt.defined() ? dsgd_loss::binAngle(int(mt[r][c].item<int64_t>()), bins)
+                            : normalizeAngle(0.5 * std::atan2(mv[1][r][c].item<double>(), mv[0][r][c].item<double>()));
     g2.confidence = v;
     g2.branch = "pgn";
     res.pgn.push_back(g2);
@@ -620,10 +625,12 @@ struct DsgdTrainer::Impl {
     }
     // ---- PGN: maps with the central third (along the opening) of each rectangle positive.
     {
-      std::vector<torch::Tensor> xy, w, h, th;
+      std::vector<torch::Tensor> xy, w, h, th, vec;
+      const bool vector = c.pgn_orientation == "vector";
       for (int64_t i = 0; i < nb; ++i) {
         cv::Mat mxy(s, s, CV_32FC1, cv::Scalar(0)), mw = mxy.clone(), mh = mxy.clone();
-        auto theta = torch::zeros({bins, s, s});  // summed orientation distributions of the covering rectangles
+        // Summed over the covering rectangles: orientation distributions ("bins") or (cos 2θ, sin 2θ, 1) ("vector").
+        auto theta = vector ? torch::zeros({3, s, s}) : torch::zeros({bins, s, s});
         for (const auto& g : b.gts[size_t(i)]) {
           GraspRect core = g;
           core.width = std::max(1.0, g.width / 3.0);
@@ -635,12 +642,14 @@ struct DsgdTrainer::Impl {
           cv::fillConvexPoly(mw, pts, cv::Scalar(g.width / s), cv::LINE_8, 4);
           cv::fillConvexPoly(mh, pts, cv::Scalar(g.height / s), cv::LINE_8, 4);
           auto c = torch::from_blob(cover.data, {1, s, s}, torch::kUInt8).to(torch::kFloat32);
-          auto d = torch::tensor(dsgd_loss::angleDistribution(g.angle, bins, opt.angle_label_sigma_bins)).view({bins, 1, 1});
+          auto d = vector ? torch::tensor({float(std::cos(2 * g.angle)), float(std::sin(2 * g.angle)), 1.0f}).view({3, 1, 1})
+                          : torch::tensor(dsgd_loss::angleDistribution(g.angle, bins, opt.angle_label_sigma_bins)).view({bins, 1, 1});
           theta += d * c;
         }
         auto tensor = [&](const cv::Mat& m) { return torch::from_blob(m.data, {1, s, s}, torch::kFloat32).clone(); };
         xy.push_back(tensor(mxy)), w.push_back(tensor(mw)), h.push_back(tensor(mh));
-        th.push_back(theta / theta.sum(0, true).clamp_min(1e-12));
+        if (vector) th.push_back(theta.narrow(0, 0, 2) / theta.narrow(0, 2, 1).clamp_min(1.0));  // mean direction
+        else th.push_back(theta / theta.sum(0, true).clamp_min(1e-12));
       }
       auto p = net->pgn->forward(b.x);
       // M_xy: class-balanced binary cross-entropy. The relative L2 of the sigmoid map (the paper's L_reg)
@@ -655,9 +664,11 @@ struct DsgdTrainer::Impl {
       const double pos_weight = std::clamp((double(positive.numel()) - n_pos) / n_pos, 1.0, 1e4);
       auto bce = torch::nn::functional::binary_cross_entropy_with_logits(
           p.xy, target_xy, torch::nn::functional::BinaryCrossEntropyWithLogitsFuncOptions().pos_weight(torch::full({1}, pos_weight, p.xy.options())));
-      // M_θ: only pixels some rectangle covers carry an orientation.
-      t.pgn = bce + regLoss(p.w * positive, torch::stack(w).to(dev)) + regLoss(p.h * positive, torch::stack(h).to(dev)) +
-              softClsLoss(p.theta, torch::stack(th).to(dev), positive.squeeze(1));
+      // M_θ: only pixels some rectangle covers carry an orientation. The vector's target is the mean of the
+      // covering rectangles' (cos 2θ, sin 2θ): shorter where they disagree (a round rim), zero for a cross.
+      auto theta_term = vector ? ((p.theta_vector - torch::stack(th).to(dev)).pow(2).sum(1) * positive.squeeze(1)).sum() / n_pos
+                               : softClsLoss(p.theta, torch::stack(th).to(dev), positive.squeeze(1));
+      t.pgn = bce + regLoss(p.w * positive, torch::stack(w).to(dev)) + regLoss(p.h * positive, torch::stack(h).to(dev)) + theta_term;
     }
     // ---- RGN: SRN over sampled anchors, RGPN over sampled regions.
     {

@@ -144,26 +144,45 @@ std::vector<torch::Tensor> GlobalNetImpl::forward(const torch::Tensor& x) {
 }
 
 // ---------------------------------------------------------------- PGN
+namespace {
+/// Stride-2 transposed convolutions from `in` channels at stride 16 back to stride 1.
+torch::nn::Sequential upsamplingPath(int in, const std::vector<int>& channels) {
+  torch::nn::Sequential path;
+  for (int ch : channels) {
+    path->push_back(torch::nn::ConvTranspose2d(torch::nn::ConvTranspose2dOptions(in, ch, 4).stride(2).padding(1).bias(false)));
+    path->push_back(torch::nn::BatchNorm2d(ch));
+    path->push_back(torch::nn::ReLU());
+    in = ch;
+  }
+  return path;
+}
+}  // namespace
+
 PgnImpl::PgnImpl(const DsgdConfig& c) : bins(c.angle_bins) {
   base = register_module("base", BaseNet(c.pgn, c.bottleneck, c.compression));
   head = register_module("head", HeadNet(base->out_channels, c.pgn, c.bottleneck, c.compression, false));
-  up = register_module("up", torch::nn::Sequential());
-  int in = head->out_channels;
-  for (int ch : c.pgn_up_channels) {
-    up->push_back(torch::nn::ConvTranspose2d(torch::nn::ConvTranspose2dOptions(in, ch, 4).stride(2).padding(1).bias(false)));
-    up->push_back(torch::nn::BatchNorm2d(ch));
-    up->push_back(torch::nn::ReLU());
-    in = ch;
-  }
-  out = register_module("out", conv(in, 3 + c.angle_bins, 1, 1, 0, true));
+  up = register_module("up", upsamplingPath(head->out_channels, c.pgn_up_channels));
+  const bool vector = c.pgn_orientation == "vector";
+  out = register_module("out", conv(c.pgn_up_channels.back(), vector ? 3 : 3 + c.angle_bins, 1, 1, 0, true));
   initHead(*head);
   initHead(*up);
   initHead(*out);
+  if (vector) {
+    // M_θ on its own path: sharing the last layer with M_xy, M_w and M_h, its gradient loses to theirs.
+    theta_up = register_module("theta_up", upsamplingPath(head->out_channels, c.pgn_up_channels));
+    theta_out = register_module("theta_out", conv(c.pgn_up_channels.back(), 2, 1, 1, 0, true));
+    initHead(*theta_up);
+    initHead(*theta_out);
+  }
 }
 
 PgnOutputs PgnImpl::forward(const torch::Tensor& x) {
-  auto y = out(up->forward(head(base(x))));
-  return {y.narrow(1, 0, 1), y.narrow(1, 1, 1), y.narrow(1, 2, 1), y.narrow(1, 3, bins)};
+  auto f = head(base(x));
+  auto y = out(up->forward(f));
+  PgnOutputs o{y.narrow(1, 0, 1), y.narrow(1, 1, 1), y.narrow(1, 2, 1), {}, {}};
+  if (theta_out) o.theta_vector = theta_out(theta_up->forward(f));
+  else o.theta = y.narrow(1, 3, bins);
+  return o;
 }
 
 // ---------------------------------------------------------------- RGN

@@ -80,10 +80,13 @@ TORCH_MODULE(GlobalNet);
 struct PgnOutputs {
   torch::Tensor xy;     ///< [B, 1, S, S] logits of grasp-position confidence.
   torch::Tensor w, h;   ///< [B, 1, S, S] width / height as fractions of S.
-  torch::Tensor theta;  ///< [B, N_θ, S, S] angle-bin logits.
+  torch::Tensor theta;  ///< [B, N_θ, S, S] angle-bin logits ("bins" orientation; undefined otherwise).
+  /// [B, 2, S, S] (cos 2θ, sin 2θ) ("vector" orientation; undefined otherwise).
+  torch::Tensor theta_vector;
 };
 
-/// PGN: base + dense block 7 + four stride-2 transposed convolutions back to S×S + a 1×1 conv.
+/// PGN: base + dense block 7 + four stride-2 transposed convolutions back to S×S + a 1×1 conv; with the
+/// "vector" orientation a second such path and 1×1 conv give (cos 2θ, sin 2θ).
 struct PgnImpl : torch::nn::Module {
   explicit PgnImpl(const DsgdConfig& c);
   PgnOutputs forward(const torch::Tensor& x);
@@ -91,6 +94,8 @@ struct PgnImpl : torch::nn::Module {
   HeadNet head{nullptr};
   torch::nn::Sequential up;
   torch::nn::Conv2d out{nullptr};
+  torch::nn::Sequential theta_up{nullptr};  ///< "vector" orientation only: M_θ's own upsampling path.
+  torch::nn::Conv2d theta_out{nullptr};
   int bins = 50;
 };
 TORCH_MODULE(Pgn);

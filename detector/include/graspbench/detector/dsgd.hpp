@@ -55,6 +55,11 @@ struct DsgdConfig {
   std::vector<double> anchor_ratios{0.5, 1.0, 2.0};
   /// Channels of the PGN's upsampling layers (each doubles resolution; 4 layers reach stride 1).
   std::vector<int> pgn_up_channels{256, 128, 64, 32};
+  /// How the PGN predicts orientation. "bins": M_θ as N_θ class logits read from the layer that also gives
+  /// M_xy, M_w and M_h (the paper's). "vector": (cos 2θ, sin 2θ) regressed at every pixel by an upsampling
+  /// path of its own (same channels), because under rotation augmentation the shared bins settle on one
+  /// class everywhere (docs/training.md). Model files without the key are "bins".
+  std::string pgn_orientation = "bins";
   std::array<float, 3> mean{0.485f, 0.456f, 0.406f};  ///< Input normalisation, per RGD channel in [0, 1].
   std::array<float, 3> stdev{0.229f, 0.224f, 0.225f};  ///< Input normalisation, per RGD channel.
   /// δ_rgn and δ_pgn of the confidence-switched selection this model was made for: the paper's 0.95 and
