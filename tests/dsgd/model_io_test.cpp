@@ -79,14 +79,14 @@ TEST_F(DsgdModelFile, SaveThenLoadGivesIdenticalOutputs) {
   EXPECT_FALSE(expected_.rgn.empty());
 }
 
-TEST(DsgdModelFileBins, ThePapersOrientationBinsRoundTripToo) {
+TEST(DsgdModelFileVector, TheVectorOrientationRoundTripsToo) {
   auto config = testing_dsgd::tinyConfig();
-  config.pgn_orientation = "bins";
+  config.pgn_orientation = "vector";
   auto model = DsgdModel::create(config, 7);
   DsgdTrainer trainer(model, {.learning_rate = 0.01, .seed = 3});
   auto data = testing_dsgd::blockScenes(2, 64, 64, 5);
   for (int i = 0; i < 3; ++i) trainer.step(data);
-  const std::string path = tempPath("model_io_bins.dsgd");
+  const std::string path = tempPath("model_io_vector.dsgd");
   model.save(path);
   auto loaded = DsgdModel::load(path);
   std::filesystem::remove(path);
@@ -159,8 +159,8 @@ TEST(DsgdModelFileMissing, NamesThePath) {
 
 TEST(DsgdConfigPgnOrientation, StoredInTheConfigurationAndBinsInOlderFiles) {
   graspbench::DsgdConfig c = graspbench::DsgdConfig::named("cpu-small");
-  EXPECT_EQ(c.pgn_orientation, "vector");
-  EXPECT_EQ(graspbench::DsgdConfig::named("dsgd-a").pgn_orientation, "bins");  // the paper's M_θ
+  EXPECT_EQ(c.pgn_orientation, "bins");  // the paper's M_θ
+  c.pgn_orientation = "vector";
   EXPECT_EQ(graspbench::DsgdConfig::fromJson(c.toJson()), c);
   auto j = nlohmann::json::parse(c.toJson());
   j.erase("pgn_orientation");

@@ -324,6 +324,9 @@ TEST(DsgdTrainingLoop, TrainAndEvalCommands) {
   EXPECT_NE(slurp(log).find("nosuch"), std::string::npos) << slurp(log);
   EXPECT_EQ(graspbench("train --data " + (dir / "missing").string() + " --epochs 1 --out " + (dir / "m.dsgd").string(), log), 2);
   EXPECT_NE(slurp(log).find("missing"), std::string::npos) << slurp(log);
+  EXPECT_EQ(graspbench("train" + d + " --pgn-orientation degrees --epochs 1 --out " + (dir / "m.dsgd").string(), log), 2);
+  EXPECT_NE(slurp(log).find("--pgn-orientation"), std::string::npos) << slurp(log);
+  EXPECT_NE(slurp(log).find("degrees"), std::string::npos) << slurp(log);
 
   // A freshly initialised model file evaluated per branch: Table II's keys, accuracies in [0, 1].
   ASSERT_EQ(graspbench("model create --config cpu-small --out " + (dir / "m.dsgd").string(), log), 0) << slurp(log);
@@ -375,7 +378,12 @@ TEST(DsgdTrainingLoop, TrainAndEvalCommands) {
   // Two epochs from the command line: the model file, a CSV row per epoch and the checkpoint.
   ASSERT_EQ(graspbench("train" + d + " --config cpu-small --epochs 2 --batch 2 --limit 2 --threads 1 --out " + (dir / "t.dsgd").string(), log), 0)
       << slurp(log);
-  EXPECT_NO_THROW(DsgdModel::load((dir / "t.dsgd").string()));
+  EXPECT_EQ(DsgdModel::load((dir / "t.dsgd").string()).config().pgn_orientation, "bins");
+  // The same with the vector orientation: it is stored in the model file.
+  ASSERT_EQ(graspbench("train" + d + " --config cpu-small --pgn-orientation vector --epochs 1 --batch 2 --limit 2 --threads 1 --out " +
+                           (dir / "v.dsgd").string(), log), 0)
+      << slurp(log);
+  EXPECT_EQ(DsgdModel::load((dir / "v.dsgd").string()).config().pgn_orientation, "vector");
   std::ifstream csv(dir / "t.dsgd.csv");
   int rows = 0;
   for (std::string l; std::getline(csv, l);) ++rows;

@@ -16,7 +16,7 @@ namespace graspbench::cli {
 void addTrainCommand(CLI::App& app) {
 #ifdef GRASPBENCH_HAVE_TORCH
   struct Args {
-    std::string data, config = "cpu-small", out, split = "train", val_split = "val";
+    std::string data, config = "cpu-small", out, split = "train", val_split = "val", pgn_orientation;
     int epochs = 0, batch = 8, threads = 0, limit = 0, stop_after = 0, input_size = 0;
     double crop_fraction = 1.0;
     unsigned long long seed = 0;
@@ -37,6 +37,9 @@ void addTrainCommand(CLI::App& app) {
   t->add_option("--crop-fraction", a->crop_fraction,
                 "Side of the centred square cut from each image, as a fraction of its shorter side (1 = largest)")
       ->capture_default_str();
+  t->add_option("--pgn-orientation", a->pgn_orientation,
+                "PGN orientation output: bins (the paper's M_theta) or vector ((cos 2theta, sin 2theta) on its own path); "
+                "default: the configuration's");
   t->add_option("--epochs", a->epochs, "Total epochs (>= 1)")->required();
   t->add_option("--out", a->out, "Model file to write when training ends")->required();
   t->add_flag("--resume", a->resume, "Continue from MODEL.ckpt/ with the same settings");
@@ -77,6 +80,11 @@ void addTrainCommand(CLI::App& app) {
       o.config.validate("--crop-fraction");
     } catch (const std::invalid_argument& e) {
       throw UsageError(e.what());
+    }
+    if (!a->pgn_orientation.empty()) {
+      if (a->pgn_orientation != "bins" && a->pgn_orientation != "vector")
+        throw UsageError("--pgn-orientation: expected bins or vector, got '" + a->pgn_orientation + "'");
+      o.config.pgn_orientation = a->pgn_orientation;
     }
     if (a->epochs < 1) throw UsageError("--epochs: expected >= 1, got " + std::to_string(a->epochs));
     if (a->batch < 1) throw UsageError("--batch: expected >= 1, got " + std::to_string(a->batch));

@@ -84,7 +84,6 @@ DsgdConfig DsgdConfig::named(const std::string& name) {
     c.srn_channels = 64;
     c.seg_channels = 32;
     c.pgn_up_channels = {64, 48, 32, 32};
-    c.pgn_orientation = "vector";
   } else {
     std::string known;
     for (const auto& n : names()) known += " " + n;

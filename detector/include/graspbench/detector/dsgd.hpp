@@ -58,7 +58,8 @@ struct DsgdConfig {
   /// How the PGN predicts orientation. "bins": M_θ as N_θ class logits read from the layer that also gives
   /// M_xy, M_w and M_h (the paper's). "vector": (cos 2θ, sin 2θ) regressed at every pixel by an upsampling
   /// path of its own (same channels), because under rotation augmentation the shared bins settle on one
-  /// class everywhere (docs/training.md). Model files without the key are "bins".
+  /// class everywhere (docs/training.md). Model files without the key are "bins"; every named
+  /// configuration uses "bins" (`graspbench train --pgn-orientation vector` chooses the vector).
   std::string pgn_orientation = "bins";
   std::array<float, 3> mean{0.485f, 0.456f, 0.406f};  ///< Input normalisation, per RGD channel in [0, 1].
   std::array<float, 3> stdev{0.229f, 0.224f, 0.225f};  ///< Input normalisation, per RGD channel.
