@@ -625,7 +625,7 @@ struct DsgdTrainer::Impl {
     }
     // ---- PGN: maps with the central third (along the opening) of each rectangle positive.
     {
-      std::vector<torch::Tensor> xy, w, h, th, vec;
+      std::vector<torch::Tensor> xy, w, h, th;
       const bool vector = c.pgn_orientation == "vector";
       for (int64_t i = 0; i < nb; ++i) {
         cv::Mat mxy(s, s, CV_32FC1, cv::Scalar(0)), mw = mxy.clone(), mh = mxy.clone();
