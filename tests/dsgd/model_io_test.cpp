@@ -50,15 +50,21 @@ void expectSameGrasps(const std::vector<GraspRect>& a, const std::vector<GraspRe
   }
 }
 
+/// A model of `config` after a few training steps, which move batch-norm statistics and weights away from
+/// their initial values.
+DsgdModel slightlyTrained(const DsgdConfig& config) {
+  auto model = DsgdModel::create(config, 7);
+  DsgdTrainer trainer(model, {.learning_rate = 0.01, .seed = 3});
+  auto data = testing_dsgd::blockScenes(2, 64, 64, 5);
+  for (int i = 0; i < 3; ++i) trainer.step(data);
+  return model;
+}
+
 class DsgdModelFile : public ::testing::Test {
  protected:
   void SetUp() override {
     path_ = tempPath("model_io.dsgd");
-    auto model = DsgdModel::create(testing_dsgd::tinyConfig(), 7);
-    // A few training steps move batch-norm statistics and weights away from their initial values.
-    DsgdTrainer trainer(model, {.learning_rate = 0.01, .seed = 3});
-    auto data = testing_dsgd::blockScenes(2, 64, 64, 5);
-    for (int i = 0; i < 3; ++i) trainer.step(data);
+    auto model = slightlyTrained(testing_dsgd::tinyConfig());
     expected_ = model.inferRgd(testRgd(64), {.pgn_candidates = 5, .rgn_candidates = 5});
     model.save(path_);
   }
@@ -82,10 +88,7 @@ TEST_F(DsgdModelFile, SaveThenLoadGivesIdenticalOutputs) {
 TEST(DsgdModelFileVector, TheVectorOrientationRoundTripsToo) {
   auto config = testing_dsgd::tinyConfig();
   config.pgn_orientation = "vector";
-  auto model = DsgdModel::create(config, 7);
-  DsgdTrainer trainer(model, {.learning_rate = 0.01, .seed = 3});
-  auto data = testing_dsgd::blockScenes(2, 64, 64, 5);
-  for (int i = 0; i < 3; ++i) trainer.step(data);
+  auto model = slightlyTrained(config);
   const std::string path = tempPath("model_io_vector.dsgd");
   model.save(path);
   auto loaded = DsgdModel::load(path);

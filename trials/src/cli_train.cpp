@@ -82,9 +82,12 @@ void addTrainCommand(CLI::App& app) {
       throw UsageError(e.what());
     }
     if (!a->pgn_orientation.empty()) {
-      if (a->pgn_orientation != "bins" && a->pgn_orientation != "vector")
-        throw UsageError("--pgn-orientation: expected bins or vector, got '" + a->pgn_orientation + "'");
       o.config.pgn_orientation = a->pgn_orientation;
+      try {
+        o.config.validate("--pgn-orientation");
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(e.what());
+      }
     }
     if (a->epochs < 1) throw UsageError("--epochs: expected >= 1, got " + std::to_string(a->epochs));
     if (a->batch < 1) throw UsageError("--batch: expected >= 1, got " + std::to_string(a->batch));
