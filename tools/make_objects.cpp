@@ -1,5 +1,5 @@
 // make_objects: generates the procedural household object set (meshes + object asset YAML),
-// split into train/ and test/, and checks every written mesh by reading it back with assimp.
+// split into train/, test/ and val/, and checks every written mesh by reading it back with assimp.
 //
 //   build/tools/make_objects --out assets/objects [--seed 7]
 //
@@ -423,7 +423,7 @@ struct Built {
 
 struct Spec {
   std::string family;
-  std::string split;   ///< "train" or "test"
+  std::string split;   ///< "train", "test" or "val"
   std::string format;  ///< assimp export id: obj, stl, ply
   Fit fit;
   std::function<Built(Rng&)> build;
@@ -775,6 +775,22 @@ std::vector<Spec> object_set() {
       {"ball", "test", "ply", F::too_wide, big_ball},
       {"spray", "test", "obj", F::fits, make_spray},
       {"screwdriver", "test", "ply", F::fits, make_screwdriver},
+      // val: one more object of every family for calibrating a detector on objects it did not train on, so
+      // test stays untouched. Appended last because object i is drawn from seed_seq{seed, i}: the objects
+      // above keep their shapes.
+      {"box", "val", "obj", F::fits, block},
+      {"can", "val", "obj", F::fits, can},
+      {"bottle", "val", "obj", F::fits, make_bottle},
+      {"bowl", "val", "obj", F::fits, small_bowl},
+      {"mug", "val", "obj", F::fits, make_mug},
+      {"banana", "val", "obj", F::fits, make_banana},
+      {"hammer", "val", "obj", F::fits, make_hammer},
+      {"lshape", "val", "obj", F::fits, make_lshape},
+      {"torus", "val", "obj", F::fits, make_torus},
+      {"wedge", "val", "obj", F::fits, make_wedge},
+      {"ball", "val", "obj", F::fits, ball},
+      {"spray", "val", "obj", F::fits, make_spray},
+      {"screwdriver", "val", "obj", F::fits, make_screwdriver},
   };
 }
 
@@ -1351,7 +1367,7 @@ int self_test() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Generates the procedural household object set (meshes + object YAML, train/test split)"};
+  CLI::App app{"Generates the procedural household object set (meshes + object YAML, train/test/val split)"};
   std::string out_dir = "assets/objects";
   std::uint64_t seed = 7;
   std::vector<std::string> check;

@@ -258,6 +258,31 @@ TEST(DsgdTrainingLoop, LossesFallAndTheCsvHasOneRowPerEpoch) {
   // Validation in the loop scores the same model the same way as evaluateDsgd (same crop and metric).
   EXPECT_DOUBLE_EQ(acc.dsgd, r.epochs.back().val->dsgd);
   EXPECT_DOUBLE_EQ(acc.ggn, r.epochs.back().val->ggn);
+
+  // Calibration, on the 8 images relabelled with one branch's own top grasps: that branch alone is right on
+  // every image, so the calibrated thresholds must make DSGD pick it everywhere (100%), and the detector
+  // run on the image files with the stored thresholds must score the same.
+  const Dataset all = readDataset(data);
+  const DsgdAccuracy tops = evaluateDsgd(DsgdModel::load(out.string()), all, testCamera(), {.threads = 1});
+  for (const std::string branch : {"rgn", "ggn"}) {
+    Dataset relabelled = all;
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      const auto& top = branch == "rgn" ? tops.per_image[i].rgn : tops.per_image[i].ggn;
+      ASSERT_TRUE(top.has_value()) << branch << " image " << i;
+      relabelled.samples[i].positives = {*top};
+    }
+    DsgdModel calibrated = DsgdModel::load(out.string());
+    const DsgdCalibration c = calibrateDsgdModel(calibrated, relabelled, testCamera(), {.threads = 1});
+    EXPECT_EQ(c.choice.images, 8u);
+    EXPECT_DOUBLE_EQ(branch == "rgn" ? c.branches.rgn : c.branches.ggn, 1.0) << branch;
+    EXPECT_DOUBLE_EQ(c.choice.accuracy, 1.0) << branch;
+    EXPECT_DOUBLE_EQ(calibrated.config().rgn_threshold, c.choice.rgn_threshold);
+    EXPECT_DOUBLE_EQ(calibrated.config().pgn_threshold, c.choice.pgn_threshold);
+    const DsgdAccuracy after = evaluateDsgd(std::move(calibrated), relabelled, testCamera(), {.threads = 1});
+    EXPECT_DOUBLE_EQ(after.dsgd, 1.0) << branch << ": thresholds " << c.choice.rgn_threshold << " / " << c.choice.pgn_threshold;
+  }
+  DsgdModel again = DsgdModel::load(out.string());
+  EXPECT_THROW(calibrateDsgdModel(again, Dataset{}, testCamera()), std::invalid_argument);
 }
 
 TEST(DsgdTrainingLoop, ResumedRunEqualsAStraightRun) {
@@ -379,6 +404,25 @@ TEST(DsgdTrainingLoop, TrainAndEvalCommands) {
   ASSERT_EQ(graspbench("train" + d + " --config cpu-small --epochs 2 --batch 2 --limit 2 --threads 1 --out " + (dir / "t.dsgd").string(), log), 0)
       << slurp(log);
   EXPECT_EQ(DsgdModel::load((dir / "t.dsgd").string()).config().pgn_orientation, "bins");
+  // Calibrated in place on every image: eval then reports the stored thresholds and a DSGD accuracy no
+  // lower than any branch's.
+  const std::string t = (dir / "t.dsgd").string(), c = (dir / "c.dsgd").string();
+  fs::copy_file(t, c);
+  ASSERT_EQ(graspbench("model calibrate --model " + c + d + " --split all --threads 1 --out " + c, log), 0) << slurp(log);
+  EXPECT_NE(slurp(log).find("selection thresholds: rgn"), std::string::npos) << slurp(log);
+  ASSERT_EQ(graspbench("eval --model " + c + d + " --split all --threads 1 --out " + (dir / "c.json").string(), log), 0) << slurp(log);
+  const nlohmann::json ce = nlohmann::json::parse(slurp(dir / "c.json"));
+  const DsgdModel cm = DsgdModel::load(c);
+  EXPECT_DOUBLE_EQ(ce.at("rgn_threshold").get<double>(), cm.config().rgn_threshold);
+  EXPECT_DOUBLE_EQ(ce.at("pgn_threshold").get<double>(), cm.config().pgn_threshold);
+  for (const char* k : {"ggn", "pgn", "rgn"})
+    EXPECT_GE(ce.at("accuracy").at("dsgd").get<double>(), ce.at("accuracy").at(k).get<double>()) << k;
+  EXPECT_EQ(graspbench("model calibrate --model " + c + d + " --split nosuch --out " + c, log), 2);
+  EXPECT_NE(slurp(log).find("nosuch"), std::string::npos) << slurp(log);
+  EXPECT_EQ(graspbench("model calibrate --model " + (dir / "none.dsgd").string() + d + " --out " + c, log), 2);
+  EXPECT_NE(slurp(log).find("none.dsgd"), std::string::npos) << slurp(log);
+  EXPECT_EQ(graspbench("model calibrate --model " + c + d + " --metric pixels --out " + c, log), 2);
+  EXPECT_NE(slurp(log).find("--metric"), std::string::npos) << slurp(log);
   // The same with the vector orientation: it is stored in the model file.
   ASSERT_EQ(graspbench("train" + d + " --config cpu-small --pgn-orientation vector --epochs 1 --batch 2 --limit 2 --threads 1 --out " +
                            (dir / "v.dsgd").string(), log), 0)

@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 
 #include "graspbench/sim/scene.hpp"
 
@@ -49,6 +51,22 @@ TEST(Scene, EveryShippedSceneIsValid) {
     EXPECT_TRUE(Scene::validate(e.path().string()).empty()) << e.path();
   }
   EXPECT_GE(count, 2);
+}
+
+TEST(Scene, TrainValAndTestScenesDrawFromDisjointObjectSets) {
+  // Calibrating on val must not see a training or a test object: the pools share no file and no object name.
+  std::map<std::string, std::set<std::string>> names;
+  for (const std::string split : {"train", "val", "default"}) {
+    const Scene scene = Scene::load(kSource + "/scenes/" + (split == "default" ? "default" : split + "_single") + ".yaml");
+    for (const auto& o : scene.objects) names[split].insert(o->spec.name);
+    for (const auto& file : scene.object_files)
+      EXPECT_NE(file.find(split == "default" ? "/objects/test/" : "/objects/" + split + "/"), std::string::npos) << file;
+  }
+  EXPECT_EQ(names["train"].size(), 24u);
+  EXPECT_EQ(names["val"].size(), 13u);
+  EXPECT_EQ(names["default"].size(), 14u);
+  for (const auto& [a, b] : {std::pair{"train", "val"}, {"train", "default"}, {"val", "default"}})
+    for (const auto& n : names[a]) EXPECT_EQ(names[b].count(n), 0u) << n << " is in both " << a << " and " << b;
 }
 
 TEST(Scene, DefaultSceneUsesTheHeldOutObjectsAndAKinectCamera) {

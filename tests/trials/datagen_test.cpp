@@ -47,8 +47,9 @@ TEST(Datagen, PositivesAreConfirmedByTheArmWhenReplayed) {
     // An antipodal positive's centre is on the cube in the instance mask (a perturbed one, moved up to 30 mm
     // along the jaw, may hold the cube by its edge with its centre beside it).
     const int u = static_cast<int>(std::lround(g.rect.x)), v = static_cast<int>(std::lround(g.rect.y));
-    if (!g.perturbed)
+    if (!g.perturbed) {
       EXPECT_EQ(img.frame.mask.at<uint16_t>(v, u), sim::mask_id::kFirstObject) << "rect centre " << u << "," << v;
+    }
     // The same grasp executed by the arm, on the cube where datagen saw it.
     sim::TrialWorld world(scene);
     world.addObject(img.objects[0].asset_index, img.objects[0].pose);
@@ -74,7 +75,9 @@ TEST(Datagen, PerturbedCandidatesAcrossTheCubeAreMostlyNegatives) {
   for (const auto& g : img.grasps) {
     EXPECT_TRUE(g.perturbed);
     failures += !g.success;
-    if (!g.success) EXPECT_NE(g.reason, "none");
+    if (!g.success) {
+      EXPECT_NE(g.reason, "none");
+    }
   }
   // Turned 30–90° off a face normal, or moved 15–30 mm off the centre of a 50 mm cube: most cannot hold.
   EXPECT_GE(failures, 3);
@@ -168,4 +171,22 @@ TEST(Datagen, RejectsBadOptions) {
   o = smallOptions();
   o.test_grasps_per_object = -1;
   EXPECT_THROW(trials::validateDatagenOptions(o, false), std::invalid_argument);
+  o = smallOptions();
+  o.val_fraction = 1.01;
+  EXPECT_THROW(trials::validateDatagenOptions(o, false), std::invalid_argument);
+}
+
+TEST(Datagen, ValFractionOnePutsEveryTrainingSceneImageInVal) {
+  // A calibration set (scenes/val_single.yaml with --val-fraction 1) is all val; test images stay test.
+  trials::DatagenOptions o = smallOptions();
+  o.images = 200, o.test_images = 3, o.val_fraction = 1;
+  EXPECT_NO_THROW(trials::validateDatagenOptions(o, true));
+  for (int n = 0; n < o.images; ++n) EXPECT_EQ(trials::datagenSplit(o, n), "val") << n;
+  for (int n = o.images; n < o.images + o.test_images; ++n) EXPECT_EQ(trials::datagenSplit(o, n), "test") << n;
+  // At 0.1 about a tenth goes to val (binomial, 200 draws: 20 ± 4.2).
+  o.val_fraction = 0.1;
+  int val = 0;
+  for (int n = 0; n < o.images; ++n) val += trials::datagenSplit(o, n) == "val";
+  EXPECT_GT(val, 5);
+  EXPECT_LT(val, 40);
 }

@@ -5,6 +5,8 @@
 #include <string>
 
 #include "cli.hpp"
+#include "graspbench/detector/dataset.hpp"
+#include "graspbench/detector/metric.hpp"
 #include "graspbench/sim/scene.hpp"
 
 namespace graspbench::cli {
@@ -23,5 +25,12 @@ inline sim::Scene loadSceneOrThrow(const std::string& path) {
 
 /// Creates `dir` (and parents) and checks that a file can be written into it.
 void ensureWritableDirectory(const std::string& dir);
+
+/// The dataset at `root` restricted to `split` of its splits.json; "all" = every image (the only choice
+/// without splits.json). Every problem becomes a UsageError naming --data or --split and the file.
+Dataset loadSplit(const std::string& root, const std::string& split);
+
+/// `--metric`: "exact" or "rasterised" (docs/training.md); anything else is a UsageError.
+MetricOptions parseMetric(const std::string& name);
 
 }  // namespace graspbench::cli

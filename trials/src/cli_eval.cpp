@@ -3,15 +3,16 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <iterator>
 #include <numbers>
 #include <optional>
 
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
+#include "cli_common.hpp"
 #include "graspbench/detector/dsgd.hpp"
 #include "graspbench/detector/predictions.hpp"
+#include "graspbench/trials/runner.hpp"
 
 #ifdef GRASPBENCH_HAVE_TORCH
 #include "graspbench/detector/dsgd_training.hpp"
@@ -25,46 +26,6 @@ struct EvalArgs {
   int threads = 0;
   std::optional<double> rgn_threshold, pgn_threshold;  // unset: the model's
 };
-
-std::string fileHash(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::uint64_t h = 1469598103934665603ull;
-  for (std::istreambuf_iterator<char> it(in), end; it != end; ++it) h = (h ^ static_cast<unsigned char>(*it)) * 1099511628211ull;
-  char b[20];
-  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
-  return b;
-}
-
-/// The split's samples; "all" = every image. Without splits.json only "all" works.
-Dataset loadSplit(const std::string& root, const std::string& split) {
-  if (!std::filesystem::is_directory(root)) throw UsageError(root + ": --data: no such folder");
-  Dataset all;
-  try {
-    all = readDataset(root);
-  } catch (const std::runtime_error& e) {
-    throw UsageError(root + ": --data: " + e.what());
-  }
-  if (split == "all") return all;
-  const auto file = std::filesystem::path(root) / "splits.json";
-  if (!std::filesystem::exists(file)) throw UsageError(file.string() + ": not found (needed for --split " + split + "; --split all uses every image)");
-  Splits s;
-  try {
-    s = readSplits(file);
-  } catch (const std::runtime_error& e) {
-    throw UsageError(e.what());
-  }
-  auto it = s.ids.find(split);
-  if (it == s.ids.end()) {
-    std::string known;
-    for (const auto& [name, ids] : s.ids) known += (known.empty() ? "" : ", ") + name;
-    throw UsageError(file.string() + ": --split: '" + split + "' not found (known: " + known + ", or all)");
-  }
-  try {
-    return all.subset(it->second);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(file.string() + ": split '" + split + "': " + e.what());
-  }
-}
 
 void writeJson(const std::string& out, const nlohmann::json& j) {
   if (out.empty()) return;
@@ -96,10 +57,7 @@ void writePerImage(const std::string& path, const std::vector<DsgdImageOutcome>&
 #endif
 
 void runEval(const EvalArgs& a) {
-  MetricOptions metric;
-  if (a.metric == "exact") metric.mode = IouMode::kExact;
-  else if (a.metric == "rasterised") metric.mode = IouMode::kRasterised;
-  else throw UsageError("--metric: expected exact or rasterised, got '" + a.metric + "'");
+  const MetricOptions metric = parseMetric(a.metric);
   if (a.model.empty() == a.predictions.empty()) throw UsageError("eval: give exactly one of --model FILE and --predictions FILE");
   const Dataset d = loadSplit(a.data, a.split);
   if (d.samples.empty()) throw UsageError(a.data + ": split '" + a.split + "': no samples");
@@ -156,7 +114,7 @@ void runEval(const EvalArgs& a) {
     throw UsageError(e.what());
   }
   j["model"] = a.model;
-  j["model_fnv1a64"] = fileHash(a.model);
+  j["model_fnv1a64"] = trials::fileHash(a.model);
   j["config"] = config;
   j["input_size"] = input;
   j["threads"] = a.threads;

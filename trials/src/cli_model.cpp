@@ -1,10 +1,14 @@
-// graspbench model create|info: DSGD model files without writing code.
+// graspbench model create|info|calibrate: DSGD model files without writing code.
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "cli.hpp"
+#include "cli_common.hpp"
 
 #ifdef GRASPBENCH_HAVE_TORCH
 #include "graspbench/detector/dsgd.hpp"
+#include "graspbench/detector/dsgd_training.hpp"
 #endif
 
 namespace graspbench::cli {
@@ -14,8 +18,9 @@ void addModelCommand(CLI::App& app) {
   auto* model = app.add_subcommand("model", "DSGD model files");
   model->require_subcommand(1);
   struct Args {
-    std::string config = "cpu-small", out, file;
+    std::string config = "cpu-small", out, file, data, split = "val", metric = "exact";
     unsigned long long seed = 0;
+    int threads = 0;
   };
   auto args = std::make_shared<Args>();
   std::string names;
@@ -51,6 +56,48 @@ void addModelCommand(CLI::App& app) {
     } catch (const std::exception& e) {
       throw UsageError(e.what());
     }
+  });
+  auto* calibrate = model->add_subcommand(
+      "calibrate", "Set a model's selection thresholds to those that maximise DSGD's accuracy on a dataset's split");
+  calibrate->add_option("--model", args->file, "Model file to calibrate")->required();
+  calibrate->add_option("--data", args->data, "Dataset root (Cornell or Jacquard layout)")->required();
+  calibrate->add_option("--split", args->split, "Split in splits.json ('all' = every image)")->capture_default_str();
+  calibrate->add_option("--out", args->out, "Model file to write (may be --model itself)")->required();
+  calibrate->add_option("--threads", args->threads, "Intra-op threads (0 = all cores)")->capture_default_str();
+  calibrate->add_option("--metric", args->metric, "IoU: exact or rasterised")->capture_default_str();
+  calibrate->callback([args] {
+    const MetricOptions metric = parseMetric(args->metric);
+    if (args->threads < 0) throw UsageError("--threads: expected >= 0, got " + std::to_string(args->threads));
+    if (!std::filesystem::is_regular_file(args->file)) throw UsageError(args->file + ": --model: no such file");
+    const Dataset images = loadSplit(args->data, args->split);
+    if (images.samples.empty()) throw UsageError(args->data + ": split '" + args->split + "': no samples");
+    std::string note;
+    CameraIntrinsics intrinsics;
+    try {
+      intrinsics = readDatasetCamera(args->data, &note);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+    if (!note.empty()) std::cerr << "note: " << note << "\n";
+    DsgdCalibration c;
+    try {
+      DsgdModel m = DsgdModel::load(args->file);
+      DsgdOptions options;
+      options.threads = args->threads;
+      c = calibrateDsgdModel(m, images, intrinsics, options, metric);
+      // Written beside the target and renamed, so --out may be --model and a failed write leaves it intact.
+      const std::string tmp = args->out + ".tmp";
+      m.save(tmp);
+      std::filesystem::rename(tmp, args->out);
+    } catch (const std::exception& e) {
+      throw UsageError(e.what());
+    }
+    const DsgdAccuracy& b = c.branches;
+    std::printf("%s/%s: %zu images, %s metric; alone: ggn %.1f%%, pgn %.1f%%, rgn %.1f%%\n", args->data.c_str(),
+                args->split.c_str(), b.images, args->metric.c_str(), 100 * b.ggn, 100 * b.pgn, 100 * b.rgn);
+    std::printf("selection thresholds: rgn %.2f, pgn %.2f (dsgd %.1f%%; %.1f%% with the paper's 0.95 / 0.90)\n",
+                c.choice.rgn_threshold, c.choice.pgn_threshold, 100 * c.choice.accuracy, 100 * c.choice.paper_accuracy);
+    std::printf("wrote %s\n", args->out.c_str());
   });
 #else
   (void)app;

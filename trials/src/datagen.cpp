@@ -109,7 +109,7 @@ void validateDatagenOptions(const DatagenOptions& o, bool has_test_scene) {
     fail("test_grasps_per_object: expected >= 0 (0 = grasps_per_object), got " + std::to_string(o.test_grasps_per_object));
   if (!(o.perturbed_fraction >= 0 && o.perturbed_fraction <= 1))
     fail("perturbed_fraction: expected in [0, 1], got " + std::to_string(o.perturbed_fraction));
-  if (!(o.val_fraction >= 0 && o.val_fraction < 1)) fail("val_fraction: expected in [0, 1), got " + std::to_string(o.val_fraction));
+  if (!(o.val_fraction >= 0 && o.val_fraction <= 1)) fail("val_fraction: expected in [0, 1], got " + std::to_string(o.val_fraction));
   if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count)
     fail("shard: expected 0 <= index < count, got " + std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count));
   if (o.jobs < 1) fail("jobs: expected >= 1, got " + std::to_string(o.jobs));

@@ -179,6 +179,16 @@ DsgdAccuracy scoreViews(DsgdModel& model, const std::vector<CachedView>& views, 
   return tally.accuracy();
 }
 
+/// Scores the views and stores in the model the thresholds that maximise DSGD's accuracy on them.
+DsgdCalibration calibrateOnViews(DsgdModel& model, const std::vector<CachedView>& views, const DsgdOptions& o,
+                                 const MetricOptions& m) {
+  DsgdCalibration c;
+  c.branches = scoreViews(model, views, o, m);
+  c.choice = calibrateDsgdThresholds(c.branches.per_image);
+  model.setSelectionThresholds(c.choice.rgn_threshold, c.choice.pgn_threshold);
+  return c;
+}
+
 nlohmann::json toJson(const DsgdEpochRecord& r) {
   nlohmann::json j = {{"epoch", r.epoch},
                       {"learning_rate", r.learning_rate},
@@ -573,8 +583,7 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& o) {
       if (views.empty()) views = cacheViews(*val, intr, model->config());
       DsgdOptions inference = o.inference;
       inference.threads = o.threads;
-      const DsgdThresholdChoice c = calibrateDsgdThresholds(scoreViews(*model, views, inference, o.metric).per_image);
-      model->setSelectionThresholds(c.rgn_threshold, c.pgn_threshold);
+      const DsgdThresholdChoice c = calibrateOnViews(*model, views, inference, o.metric).choice;
       result.thresholds = c;
       char line[256];
       std::snprintf(line, sizeof line, "selection thresholds on %zu validation images: rgn %.2f, pgn %.2f (dsgd %.3f; %.3f with the paper's 0.95 / 0.90)",
@@ -625,6 +634,12 @@ DsgdThresholdChoice calibrateDsgdThresholds(const std::vector<DsgdImageOutcome>&
       }
     }
   return best;
+}
+
+DsgdCalibration calibrateDsgdModel(DsgdModel& model, const Dataset& images, const CameraIntrinsics& intrinsics,
+                                   const DsgdOptions& options, const MetricOptions& metric) {
+  if (images.size() == 0) throw std::invalid_argument("calibrateDsgdModel: expected at least one image, got none");
+  return calibrateOnViews(model, cacheViews(images, intrinsics, model.config()), options, metric);
 }
 
 // ================================================================ evaluation

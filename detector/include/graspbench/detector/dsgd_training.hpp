@@ -117,6 +117,19 @@ struct DsgdThresholdChoice {
 /// std::invalid_argument for a step outside (0, 1].
 DsgdThresholdChoice calibrateDsgdThresholds(const std::vector<DsgdImageOutcome>& images, double step = 0.01);
 
+/// A model's thresholds chosen on a set of images, and what each branch scored there.
+struct DsgdCalibration {
+  DsgdThresholdChoice choice;
+  DsgdAccuracy branches;  ///< Each branch alone and DSGD with the thresholds in the options (or the model's before).
+};
+
+/// Runs `model` on every image of `images` (as training's validation does: RGD, centre crop, the four
+/// networks), picks δ_rgn, δ_pgn by calibrateDsgdThresholds and stores them in `model`. `graspbench train`
+/// does this on its validation split; `graspbench model calibrate` on any dataset, such as images of objects
+/// the model did not train on. Throws std::invalid_argument for an empty dataset.
+DsgdCalibration calibrateDsgdModel(DsgdModel& model, const Dataset& images, const CameraIntrinsics& intrinsics,
+                                   const DsgdOptions& options = {}, const MetricOptions& metric = {});
+
 /// One row of `<out>.csv`.
 struct DsgdEpochRecord {
   int epoch = 0;                 ///< 1-based.

@@ -35,7 +35,7 @@ struct DatagenOptions {
   /// Share of the candidates that are perturbed copies of antipodal ones (closing direction turned by
   /// 30–90°, or the centre moved 15–30 mm): plausible-looking grasps that mostly fail, i.e. negatives.
   double perturbed_fraction = 0.25;
-  double val_fraction = 0.1;        ///< training-scene images drawn into "val" (each with this probability)
+  double val_fraction = 0.1;        ///< training-scene images drawn into "val" (each with this probability; 1 = all)
   int shard_index = 0;              ///< this process makes the images N with N % shard_count == shard_index
   int shard_count = 1;
   int jobs = 1;                     ///< worker threads (one renderer each)
