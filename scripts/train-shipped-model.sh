@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The recipe of the DSGD model graspbench ships (assets/models/dsgd-cpu-small.dsgd): physics-labelled data from
 # the training objects (plus a test split from the held-out objects), training with the paper's schedule,
+# selection thresholds calibrated on images of the val objects (trained on by no network, absent from test),
 # evaluation on the held-out split. docs/training.md records the wall times measured on a 2-core machine.
 #   scripts/train-shipped-model.sh [BUILD] [WORK]    (WORK: where the dataset and checkpoints go)
 set -euo pipefail
@@ -22,6 +23,14 @@ resume=()
 "$BIN" train --data "$WORK/data" --config cpu-small --epochs "$EPOCHS" --batch 8 --seed 0 --threads "$(nproc)" \
     --crop-fraction 0.6667 --out "$WORK/dsgd-cpu-small.dsgd" "${resume[@]}"
 echo "train: $((SECONDS - t)) s"
+t=$SECONDS
+if [ ! -f "$WORK/calibration/datagen.json" ]; then
+  "$BIN" datagen --scene scenes/val_single.yaml --images 300 --val-fraction 1 --seed 1 --grasps-per-object 32 \
+      --jobs "$(nproc)" --out "$WORK/calibration"
+fi
+"$BIN" model calibrate --model "$WORK/dsgd-cpu-small.dsgd" --data "$WORK/calibration" --split val --threads "$(nproc)" \
+    --out "$WORK/dsgd-cpu-small.dsgd"
+echo "calibration: $((SECONDS - t)) s"
 "$BIN" eval --model "$WORK/dsgd-cpu-small.dsgd" --data "$WORK/data" --split test --threads 1 --out "$WORK/eval-test.json"
 echo "recipe: $((SECONDS - start)) s in all"
 echo "copy $WORK/dsgd-cpu-small.dsgd to assets/models/ to ship it"

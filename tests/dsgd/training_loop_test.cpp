@@ -111,17 +111,50 @@ TEST(DsgdTrainingLoop, CalibratedThresholdsSelectTheBranchThatIsRight) {
   // 0.95 on the 0.01 grid is 0.79, and δ_pgn stays at 0.90.
   const std::vector<DsgdImageOutcome> images = {outcome(0.97, true, 0.99, false), outcome(0.80, true, 0.95, false),
                                                 outcome(0.60, false, 0.93, true), outcome(0.97, true, 0.50, false)};
-  const DsgdThresholdChoice c = calibrateDsgdThresholds(images);
+  const DsgdThresholdChoice c = calibrateDsgdThresholds(images, 0.01, /*significance=*/1.0);
   EXPECT_DOUBLE_EQ(c.paper_accuracy, 0.75);
   EXPECT_DOUBLE_EQ(c.accuracy, 1.0);
   EXPECT_NEAR(c.rgn_threshold, 0.79, 1e-9);
   EXPECT_NEAR(c.pgn_threshold, 0.90, 1e-9);
   EXPECT_EQ(c.images, 4u);
-  // Nothing to gain: the paper's thresholds are kept.
+  EXPECT_TRUE(c.switching);
+  // Against the RGN alone (3 of 4) that switch gains one image and loses none: p = 1/2, so at the default
+  // significance of 0.05 the RGN alone is kept (δ_rgn = 0: whenever it proposes a grasp).
+  const DsgdThresholdChoice plain = calibrateDsgdThresholds(images);
+  EXPECT_FALSE(plain.switching);
+  EXPECT_EQ(plain.best_branch, "rgn");
+  EXPECT_DOUBLE_EQ(plain.best_branch_accuracy, 0.75);
+  EXPECT_DOUBLE_EQ(plain.switching_accuracy, 1.0);
+  EXPECT_EQ(plain.switching_gains, 1);
+  EXPECT_EQ(plain.switching_losses, 0);
+  EXPECT_DOUBLE_EQ(plain.sign_test_p, 0.5);
+  EXPECT_DOUBLE_EQ(plain.rgn_threshold, 0.0);
+  EXPECT_DOUBLE_EQ(plain.pgn_threshold, 0.90);
+  EXPECT_DOUBLE_EQ(plain.accuracy, 0.75);
+  // Five images where only the RGN is right (confident) and five where only the PGN is (the RGN less so):
+  // each alone gets 5 of 10, switching all 10. Five gains, no loss: p = 1/32 < 0.05, switching is kept.
+  std::vector<DsgdImageOutcome> halves;
+  for (int i = 0; i < 5; ++i) halves.push_back(outcome(0.97, true, 0.50, false)), halves.push_back(outcome(0.60, false, 0.95, true));
+  const DsgdThresholdChoice both = calibrateDsgdThresholds(halves);
+  EXPECT_TRUE(both.switching);
+  EXPECT_EQ(both.switching_gains, 5);
+  EXPECT_NEAR(both.sign_test_p, 1.0 / 32, 1e-12);
+  EXPECT_DOUBLE_EQ(both.accuracy, 1.0);
+  EXPECT_GE(both.rgn_threshold, 0.60);
+  EXPECT_LT(both.rgn_threshold, 0.97);
+  EXPECT_LT(both.pgn_threshold, 0.95);
+  // When the PGN alone is best, its thresholds select it on every image.
+  const DsgdThresholdChoice pgn = calibrateDsgdThresholds({outcome(0.97, false, 0.2, true), outcome(0.97, false, 0.3, true)});
+  EXPECT_EQ(pgn.best_branch, "pgn");
+  EXPECT_DOUBLE_EQ(pgn.accuracy, 1.0);
+  EXPECT_DOUBLE_EQ(pgn.rgn_threshold, 1.0);
+  EXPECT_DOUBLE_EQ(pgn.pgn_threshold, 0.0);
+  // Nothing to gain: the RGN alone.
   const DsgdThresholdChoice same = calibrateDsgdThresholds({outcome(0.97, true, 0.99, false)});
-  EXPECT_DOUBLE_EQ(same.rgn_threshold, 0.95);
+  EXPECT_DOUBLE_EQ(same.rgn_threshold, 0.0);
   EXPECT_DOUBLE_EQ(same.pgn_threshold, 0.90);
   EXPECT_THROW(calibrateDsgdThresholds(images, 0.0), std::invalid_argument);
+  EXPECT_THROW(calibrateDsgdThresholds(images, 0.01, 1.5), std::invalid_argument);
   // A model file stores them.
   auto model = DsgdModel::create(DsgdConfig::named("cpu-small"), 1);
   model.setSelectionThresholds(c.rgn_threshold, c.pgn_threshold);
@@ -243,12 +276,18 @@ TEST(DsgdTrainingLoop, LossesFallAndTheCsvHasOneRowPerEpoch) {
     EXPECT_NEAR(std::stod(f[3]), r.epochs[size_t(i - 1)].loss.ggpn, 1e-5);
     EXPECT_EQ(f[9], "2");
   }
-  // The final model is an ordinary model file of the configuration trained.
+  // The final model is an ordinary model file of the configuration trained, with the thresholds calibrated
+  // on the validation split.
   const DsgdModel m = DsgdModel::load(out.string());
-  EXPECT_EQ(m.config(), testing_dsgd::tinyConfig());
+  ASSERT_TRUE(r.thresholds.has_value());
+  DsgdConfig trained = testing_dsgd::tinyConfig();
+  trained.rgn_threshold = r.thresholds->rgn_threshold, trained.pgn_threshold = r.thresholds->pgn_threshold;
+  EXPECT_EQ(m.config(), trained);
+  DsgdOptions one_thread;
+  one_thread.threads = 1;
   // Evaluation of the model file: one count per image, accuracies are fractions of two images.
   const Dataset val = datasetSplit(readDataset(data), "val");
-  const DsgdAccuracy acc = evaluateDsgd(DsgdModel::load(out.string()), val, testCamera(), {.threads = 1});
+  const DsgdAccuracy acc = evaluateDsgd(DsgdModel::load(out.string()), val, testCamera(), one_thread);
   EXPECT_EQ(acc.images, 2u);
   for (double a : {acc.ggn, acc.pgn, acc.rgn, acc.dsgd}) EXPECT_TRUE(a == 0 || a == 0.5 || a == 1) << a;
   int selections = 0;
@@ -263,7 +302,7 @@ TEST(DsgdTrainingLoop, LossesFallAndTheCsvHasOneRowPerEpoch) {
   // every image, so the calibrated thresholds must make DSGD pick it everywhere (100%), and the detector
   // run on the image files with the stored thresholds must score the same.
   const Dataset all = readDataset(data);
-  const DsgdAccuracy tops = evaluateDsgd(DsgdModel::load(out.string()), all, testCamera(), {.threads = 1});
+  const DsgdAccuracy tops = evaluateDsgd(DsgdModel::load(out.string()), all, testCamera(), one_thread);
   for (const std::string branch : {"rgn", "ggn"}) {
     Dataset relabelled = all;
     for (std::size_t i = 0; i < all.size(); ++i) {
@@ -272,13 +311,14 @@ TEST(DsgdTrainingLoop, LossesFallAndTheCsvHasOneRowPerEpoch) {
       relabelled.samples[i].positives = {*top};
     }
     DsgdModel calibrated = DsgdModel::load(out.string());
-    const DsgdCalibration c = calibrateDsgdModel(calibrated, relabelled, testCamera(), {.threads = 1});
+    const DsgdCalibration c = calibrateDsgdModel(calibrated, relabelled, testCamera(), one_thread);
     EXPECT_EQ(c.choice.images, 8u);
     EXPECT_DOUBLE_EQ(branch == "rgn" ? c.branches.rgn : c.branches.ggn, 1.0) << branch;
     EXPECT_DOUBLE_EQ(c.choice.accuracy, 1.0) << branch;
+    EXPECT_EQ(c.choice.best_branch, branch);
     EXPECT_DOUBLE_EQ(calibrated.config().rgn_threshold, c.choice.rgn_threshold);
     EXPECT_DOUBLE_EQ(calibrated.config().pgn_threshold, c.choice.pgn_threshold);
-    const DsgdAccuracy after = evaluateDsgd(std::move(calibrated), relabelled, testCamera(), {.threads = 1});
+    const DsgdAccuracy after = evaluateDsgd(std::move(calibrated), relabelled, testCamera(), one_thread);
     EXPECT_DOUBLE_EQ(after.dsgd, 1.0) << branch << ": thresholds " << c.choice.rgn_threshold << " / " << c.choice.pgn_threshold;
   }
   DsgdModel again = DsgdModel::load(out.string());

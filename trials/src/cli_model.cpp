@@ -21,6 +21,7 @@ void addModelCommand(CLI::App& app) {
     std::string config = "cpu-small", out, file, data, split = "val", metric = "exact";
     unsigned long long seed = 0;
     int threads = 0;
+    double significance = 0.05;
   };
   auto args = std::make_shared<Args>();
   std::string names;
@@ -65,9 +66,14 @@ void addModelCommand(CLI::App& app) {
   calibrate->add_option("--out", args->out, "Model file to write (may be --model itself)")->required();
   calibrate->add_option("--threads", args->threads, "Intra-op threads (0 = all cores)")->capture_default_str();
   calibrate->add_option("--metric", args->metric, "IoU: exact or rasterised")->capture_default_str();
+  calibrate->add_option("--significance", args->significance,
+                        "Keep switching only if a sign test against the best branch alone gives p below this")
+      ->capture_default_str();
   calibrate->callback([args] {
     const MetricOptions metric = parseMetric(args->metric);
     if (args->threads < 0) throw UsageError("--threads: expected >= 0, got " + std::to_string(args->threads));
+    if (!(args->significance >= 0 && args->significance <= 1))
+      throw UsageError("--significance: expected in [0, 1], got " + std::to_string(args->significance));
     if (!std::filesystem::is_regular_file(args->file)) throw UsageError(args->file + ": --model: no such file");
     const Dataset images = loadSplit(args->data, args->split);
     if (images.samples.empty()) throw UsageError(args->data + ": split '" + args->split + "': no samples");
@@ -84,7 +90,7 @@ void addModelCommand(CLI::App& app) {
       DsgdModel m = DsgdModel::load(args->file);
       DsgdOptions options;
       options.threads = args->threads;
-      c = calibrateDsgdModel(m, images, intrinsics, options, metric);
+      c = calibrateDsgdModel(m, images, intrinsics, options, metric, args->significance);
       // Written beside the target and renamed, so --out may be --model and a failed write leaves it intact.
       const std::string tmp = args->out + ".tmp";
       m.save(tmp);
@@ -95,8 +101,7 @@ void addModelCommand(CLI::App& app) {
     const DsgdAccuracy& b = c.branches;
     std::printf("%s/%s: %zu images, %s metric; alone: ggn %.1f%%, pgn %.1f%%, rgn %.1f%%\n", args->data.c_str(),
                 args->split.c_str(), b.images, args->metric.c_str(), 100 * b.ggn, 100 * b.pgn, 100 * b.rgn);
-    std::printf("selection thresholds: rgn %.2f, pgn %.2f (dsgd %.1f%%; %.1f%% with the paper's 0.95 / 0.90)\n",
-                c.choice.rgn_threshold, c.choice.pgn_threshold, 100 * c.choice.accuracy, 100 * c.choice.paper_accuracy);
+    std::printf("%s\n", describeDsgdThresholdChoice(c.choice).c_str());
     std::printf("wrote %s\n", args->out.c_str());
   });
 #else

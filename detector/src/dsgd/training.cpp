@@ -181,10 +181,10 @@ DsgdAccuracy scoreViews(DsgdModel& model, const std::vector<CachedView>& views, 
 
 /// Scores the views and stores in the model the thresholds that maximise DSGD's accuracy on them.
 DsgdCalibration calibrateOnViews(DsgdModel& model, const std::vector<CachedView>& views, const DsgdOptions& o,
-                                 const MetricOptions& m) {
+                                 const MetricOptions& m, double significance) {
   DsgdCalibration c;
   c.branches = scoreViews(model, views, o, m);
-  c.choice = calibrateDsgdThresholds(c.branches.per_image);
+  c.choice = calibrateDsgdThresholds(c.branches.per_image, 0.01, significance);
   model.setSelectionThresholds(c.choice.rgn_threshold, c.choice.pgn_threshold);
   return c;
 }
@@ -583,12 +583,9 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& o) {
       if (views.empty()) views = cacheViews(*val, intr, model->config());
       DsgdOptions inference = o.inference;
       inference.threads = o.threads;
-      const DsgdThresholdChoice c = calibrateOnViews(*model, views, inference, o.metric).choice;
+      const DsgdThresholdChoice c = calibrateOnViews(*model, views, inference, o.metric, 0.05).choice;
       result.thresholds = c;
-      char line[256];
-      std::snprintf(line, sizeof line, "selection thresholds on %zu validation images: rgn %.2f, pgn %.2f (dsgd %.3f; %.3f with the paper's 0.95 / 0.90)",
-                    c.images, c.rgn_threshold, c.pgn_threshold, c.accuracy, c.paper_accuracy);
-      say(line);
+      say("on " + std::to_string(c.images) + " validation images, " + describeDsgdThresholdChoice(c));
     }
     const fs::path tmp = o.out.string() + ".tmp";
     model->save(tmp.string());
@@ -599,8 +596,22 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& o) {
 }
 
 // ================================================================ selection thresholds
-DsgdThresholdChoice calibrateDsgdThresholds(const std::vector<DsgdImageOutcome>& images, double step) {
+std::string describeDsgdThresholdChoice(const DsgdThresholdChoice& c) {
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "selection thresholds: rgn %.2f, pgn %.2f (dsgd %.1f%%). Best switching %.1f%% (%.1f%% with the paper's "
+                "0.95 / 0.90), %s alone %.1f%%: switching right on %d images where the %s is wrong and wrong on %d, "
+                "sign test p = %.3f, %s",
+                c.rgn_threshold, c.pgn_threshold, 100 * c.accuracy, 100 * c.switching_accuracy, 100 * c.paper_accuracy,
+                c.best_branch.c_str(), 100 * c.best_branch_accuracy, c.switching_gains, c.best_branch.c_str(),
+                c.switching_losses, c.sign_test_p, c.switching ? "switching kept" : ("not significant, so the " + c.best_branch + " alone").c_str());
+  return line;
+}
+
+DsgdThresholdChoice calibrateDsgdThresholds(const std::vector<DsgdImageOutcome>& images, double step, double significance) {
   if (!(step > 0 && step <= 1)) throw std::invalid_argument("calibrateDsgdThresholds: step: expected in (0, 1], got " + std::to_string(step));
+  if (!(significance >= 0 && significance <= 1))
+    throw std::invalid_argument("calibrateDsgdThresholds: significance: expected in [0, 1], got " + std::to_string(significance));
   // Each image's top grasps as the one-element lists selectDsgdBranch takes, built once for the whole grid.
   auto one = [](const std::optional<GraspRect>& g) { return g ? std::vector<GraspRect>{*g} : std::vector<GraspRect>{}; };
   struct Tops {
@@ -608,13 +619,14 @@ DsgdThresholdChoice calibrateDsgdThresholds(const std::vector<DsgdImageOutcome>&
   };
   std::vector<Tops> tops;
   for (const auto& o : images) tops.push_back({one(o.ggn), one(o.pgn), one(o.rgn)});
+  auto right = [&](std::size_t k, double dr, double dp) {
+    const DsgdImageOutcome& o = images[k];
+    const std::string b = selectDsgdBranch(tops[k].ggn, tops[k].pgn, tops[k].rgn, dr, dp);
+    return (b == "rgn" && o.rgn_correct) || (b == "pgn" && o.pgn_correct) || (b == "ggn" && o.ggn_correct);
+  };
   auto accuracy = [&](double dr, double dp) {
     std::size_t correct = 0;
-    for (std::size_t k = 0; k < images.size(); ++k) {
-      const DsgdImageOutcome& o = images[k];
-      const std::string b = selectDsgdBranch(tops[k].ggn, tops[k].pgn, tops[k].rgn, dr, dp);
-      correct += (b == "rgn" && o.rgn_correct) || (b == "pgn" && o.pgn_correct) || (b == "ggn" && o.ggn_correct);
-    }
+    for (std::size_t k = 0; k < images.size(); ++k) correct += right(k, dr, dp);
     return images.empty() ? 0.0 : double(correct) / double(images.size());
   };
   const DsgdConfig paper;
@@ -633,13 +645,45 @@ DsgdThresholdChoice calibrateDsgdThresholds(const std::vector<DsgdImageOutcome>&
         best.accuracy = a, best.rgn_threshold = dr, best.pgn_threshold = dp, best_distance = distance;
       }
     }
+  best.switching_accuracy = best.accuracy;
+
+  // The best branch alone, as thresholds: RGN whenever it proposes a grasp, PGN whenever it does, or the GGN.
+  // Ties prefer the RGN, then the PGN.
+  struct Single {
+    const char* name;
+    double dr, dp;
+  };
+  const Single singles[] = {{"rgn", 0.0, paper.pgn_threshold}, {"pgn", 1.0, 0.0}, {"ggn", 1.0, 1.0}};
+  const Single* single = &singles[0];
+  for (const Single& c : singles)
+    if (accuracy(c.dr, c.dp) > accuracy(single->dr, single->dp) + 1e-12) single = &c;
+  best.best_branch = single->name;
+  best.best_branch_accuracy = accuracy(single->dr, single->dp);
+  // Switching is kept only when it beats that branch on significantly more images than it loses (one-sided sign
+  // test): on a few hundred images the best grid point is otherwise mostly noise, and a noisy switch away from
+  // the strongest branch costs more on new objects than it gains (docs/training.md).
+  for (std::size_t k = 0; k < images.size(); ++k) {
+    const bool s = right(k, best.rgn_threshold, best.pgn_threshold), b = right(k, single->dr, single->dp);
+    best.switching_gains += s && !b;
+    best.switching_losses += b && !s;
+  }
+  const int trials = best.switching_gains + best.switching_losses;
+  double p = trials == 0 ? 1.0 : 0.0;  // P(X >= gains) for X ~ Binomial(trials, 1/2)
+  for (int x = best.switching_gains; trials > 0 && x <= trials; ++x)
+    p += std::exp(std::lgamma(trials + 1.0) - std::lgamma(x + 1.0) - std::lgamma(trials - x + 1.0) - trials * std::log(2.0));
+  best.sign_test_p = std::min(1.0, p);
+  best.switching = best.sign_test_p < significance;
+  if (!best.switching) {
+    best.rgn_threshold = single->dr, best.pgn_threshold = single->dp;
+    best.accuracy = best.best_branch_accuracy;
+  }
   return best;
 }
 
 DsgdCalibration calibrateDsgdModel(DsgdModel& model, const Dataset& images, const CameraIntrinsics& intrinsics,
-                                   const DsgdOptions& options, const MetricOptions& metric) {
+                                   const DsgdOptions& options, const MetricOptions& metric, double significance) {
   if (images.size() == 0) throw std::invalid_argument("calibrateDsgdModel: expected at least one image, got none");
-  return calibrateOnViews(model, cacheViews(images, intrinsics, model.config()), options, metric);
+  return calibrateOnViews(model, cacheViews(images, intrinsics, model.config()), options, metric, significance);
 }
 
 // ================================================================ evaluation

@@ -64,7 +64,7 @@ struct DsgdConfig {
   std::array<float, 3> mean{0.485f, 0.456f, 0.406f};  ///< Input normalisation, per RGD channel in [0, 1].
   std::array<float, 3> stdev{0.229f, 0.224f, 0.225f};  ///< Input normalisation, per RGD channel.
   /// δ_rgn and δ_pgn of the confidence-switched selection this model was made for: the paper's 0.95 and
-  /// 0.90 unless training calibrated them on validation images (docs/training.md). DsgdOptions overrides them.
+  /// 0.90 unless training or `model calibrate` calibrated them (docs/training.md). DsgdOptions overrides them.
   double rgn_threshold = 0.95;
   double pgn_threshold = 0.90;
 

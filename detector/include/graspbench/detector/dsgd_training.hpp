@@ -73,8 +73,8 @@ struct DsgdTrainRunOptions {
   double learning_rate = 0.01;     ///< Base ADAM step size (divided by 10 at 50% and 75% of the epochs).
   double weight_decay = 5e-4;      ///< L2 decay on weights and biases.
   double rotation_max_deg = 180;   ///< Augmentation: uniform rotation in [−max, max) degrees; 0 = none.
-  /// When the last epoch is done, set the model's δ_rgn and δ_pgn to those that maximise DSGD accuracy on
-  /// the validation split (calibrateDsgdThresholds); false, or no validation split, keeps the paper's.
+  /// When the last epoch is done, set the model's δ_rgn and δ_pgn by calibrateDsgdThresholds on the
+  /// validation split (significance 0.05); false, or no validation split, keeps the paper's.
   bool calibrate_thresholds = true;
   /// Orientation labels' σ in bins (DsgdTrainOptions::angle_label_sigma_bins); 0 = one-hot.
   double angle_label_sigma_bins = DsgdTrainOptions{}.angle_label_sigma_bins;
@@ -106,16 +106,30 @@ struct DsgdAccuracy {
 /// Selection thresholds chosen on a set of images.
 struct DsgdThresholdChoice {
   double rgn_threshold = 0.95, pgn_threshold = 0.90;
-  double accuracy = 0;        ///< DSGD accuracy on the images with the chosen thresholds, in [0, 1].
-  double paper_accuracy = 0;  ///< The same with the paper's 0.95 / 0.90.
+  double accuracy = 0;            ///< DSGD accuracy on the images with the chosen thresholds, in [0, 1].
+  double paper_accuracy = 0;      ///< The same with the paper's 0.95 / 0.90.
+  double switching_accuracy = 0;  ///< The best grid pair's accuracy (whether or not it was kept).
+  std::string best_branch;        ///< "rgn", "pgn" or "ggn": the most accurate branch alone (ties: rgn, pgn).
+  double best_branch_accuracy = 0;
+  /// Images the best grid pair gets right and the best branch alone wrong, and the reverse.
+  int switching_gains = 0, switching_losses = 0;
+  double sign_test_p = 1;         ///< One-sided sign test of gains against losses.
+  bool switching = false;         ///< The best grid pair was kept (p < significance); else the best branch alone.
   std::size_t images = 0;
 };
 
-/// The δ_rgn, δ_pgn on a grid of `step` over [0, 1] that maximise the switched selection's accuracy over
-/// `images` (each branch's top grasp and verdict, as evaluateDsgd records them); among equally good pairs the
-/// one nearest (L1) to the paper's (0.95, 0.90). The selection rule is selectDsgdBranch's. Throws
-/// std::invalid_argument for a step outside (0, 1].
-DsgdThresholdChoice calibrateDsgdThresholds(const std::vector<DsgdImageOutcome>& images, double step = 0.01);
+/// Chooses δ_rgn, δ_pgn on `images` (each branch's top grasp and verdict, as evaluateDsgd records them), in
+/// two steps. First the pair on a grid of `step` over [0, 1] that maximises the switched selection's
+/// accuracy; among equally good pairs the one nearest (L1) to the paper's (0.95, 0.90). Then that pair is
+/// compared with the most accurate branch alone, image by image: it is kept only when a one-sided sign test
+/// of the images it gains against those it loses gives p < `significance`; otherwise the thresholds select
+/// that branch (RGN: δ_rgn = 0 and δ_pgn = 0.90; PGN: 1 and 0; GGN: 1 and 1). The selection rule is
+/// selectDsgdBranch's. Throws std::invalid_argument for a step outside (0, 1] or a significance outside [0, 1].
+DsgdThresholdChoice calibrateDsgdThresholds(const std::vector<DsgdImageOutcome>& images, double step = 0.01,
+                                            double significance = 0.05);
+
+/// One line saying what the calibration chose and why (thresholds, accuracies, sign test).
+std::string describeDsgdThresholdChoice(const DsgdThresholdChoice& choice);
 
 /// A model's thresholds chosen on a set of images, and what each branch scored there.
 struct DsgdCalibration {
@@ -124,11 +138,12 @@ struct DsgdCalibration {
 };
 
 /// Runs `model` on every image of `images` (as training's validation does: RGD, centre crop, the four
-/// networks), picks δ_rgn, δ_pgn by calibrateDsgdThresholds and stores them in `model`. `graspbench train`
+/// networks), picks δ_rgn, δ_pgn by calibrateDsgdThresholds (0.01 grid, `significance`) and stores them in `model`. `graspbench train`
 /// does this on its validation split; `graspbench model calibrate` on any dataset, such as images of objects
 /// the model did not train on. Throws std::invalid_argument for an empty dataset.
 DsgdCalibration calibrateDsgdModel(DsgdModel& model, const Dataset& images, const CameraIntrinsics& intrinsics,
-                                   const DsgdOptions& options = {}, const MetricOptions& metric = {});
+                                   const DsgdOptions& options = {}, const MetricOptions& metric = {},
+                                   double significance = 0.05);
 
 /// One row of `<out>.csv`.
 struct DsgdEpochRecord {
