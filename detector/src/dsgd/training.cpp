@@ -179,7 +179,7 @@ DsgdAccuracy scoreViews(DsgdModel& model, const std::vector<CachedView>& views, 
   return tally.accuracy();
 }
 
-/// Scores the views and stores in the model the thresholds that maximise DSGD's accuracy on them.
+/// Scores the views and stores in the model the thresholds calibrateDsgdThresholds chooses on them.
 DsgdCalibration calibrateOnViews(DsgdModel& model, const std::vector<CachedView>& views, const DsgdOptions& o,
                                  const MetricOptions& m, double significance) {
   DsgdCalibration c;
