@@ -149,7 +149,9 @@ TEST(Datagen, ShardsCombineIntoOneCornellDataset) {
   auto same = [](const std::vector<GraspRect>& a, const std::vector<GraspRect>& b) {
     if (a.size() != b.size()) return false;
     for (std::size_t i = 0; i < a.size(); ++i)
-      if (a[i].x != b[i].x || a[i].y != b[i].y || a[i].angle != b[i].angle || a[i].width != b[i].width) return false;
+      if (a[i].x != b[i].x || a[i].y != b[i].y || a[i].angle != b[i].angle || a[i].width != b[i].width ||
+          a[i].height != b[i].height)
+        return false;
     return true;
   };
   for (std::size_t i = 0; i < data.size(); ++i) {
