@@ -63,7 +63,8 @@ DsgdModel slightlyTrained(const DsgdConfig& config) {
 class DsgdModelFile : public ::testing::Test {
  protected:
   void SetUp() override {
-    path_ = tempPath("model_io.dsgd");
+    // One file per test: ctest runs the fixture's tests as parallel processes.
+    path_ = tempPath(std::string("model_io_") + ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".dsgd");
     auto model = slightlyTrained(testing_dsgd::tinyConfig());
     expected_ = model.inferRgd(testRgd(64), {.pgn_candidates = 5, .rgn_candidates = 5});
     model.save(path_);
