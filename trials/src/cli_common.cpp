@@ -1,8 +1,13 @@
 #include "cli_common.hpp"
 
 #include <fstream>
+#include <iostream>
 
 #include "graspbench/detector/dataset.hpp"
+
+#ifdef GRASPBENCH_HAVE_TORCH
+#include "graspbench/detector/dsgd_training.hpp"
+#endif
 
 namespace graspbench::cli {
 
@@ -55,5 +60,19 @@ MetricOptions parseMetric(const std::string& name) {
   else throw UsageError("--metric: expected exact or rasterised, got '" + name + "'");
   return metric;
 }
+
+#ifdef GRASPBENCH_HAVE_TORCH
+CameraIntrinsics loadDatasetCamera(const std::string& root) {
+  std::string note;
+  CameraIntrinsics intrinsics;
+  try {
+    intrinsics = readDatasetCamera(root, &note);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  if (!note.empty()) std::cerr << "note: " << note << "\n";
+  return intrinsics;
+}
+#endif
 
 }  // namespace graspbench::cli

@@ -33,4 +33,10 @@ Dataset loadSplit(const std::string& root, const std::string& split);
 /// `--metric`: "exact" or "rasterised" (docs/training.md); anything else is a UsageError.
 MetricOptions parseMetric(const std::string& name);
 
+#ifdef GRASPBENCH_HAVE_TORCH
+/// The intrinsics in the dataset's camera.json (readDatasetCamera). A note about a missing file goes to stderr;
+/// a malformed file becomes a UsageError.
+CameraIntrinsics loadDatasetCamera(const std::string& root);
+#endif
+
 }  // namespace graspbench::cli

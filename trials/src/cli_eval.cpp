@@ -96,14 +96,7 @@ void runEval(const EvalArgs& a) {
   o.rgn_threshold = a.rgn_threshold, o.pgn_threshold = a.pgn_threshold;
   if (o.rgn_threshold && !(*o.rgn_threshold >= 0 && *o.rgn_threshold <= 1)) throw UsageError("--rgn-threshold: expected in [0, 1]");
   if (o.pgn_threshold && !(*o.pgn_threshold >= 0 && *o.pgn_threshold <= 1)) throw UsageError("--pgn-threshold: expected in [0, 1]");
-  std::string note;
-  CameraIntrinsics intr;
-  try {
-    intr = readDatasetCamera(a.data, &note);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
-  if (!note.empty()) std::cerr << "note: " << note << "\n";
+  const CameraIntrinsics intr = loadDatasetCamera(a.data);
   const std::string config = model->config().name;
   const auto [rgn_threshold, pgn_threshold] = dsgdSelectionThresholds(model->config(), o);
   const int input = model->config().input_size;

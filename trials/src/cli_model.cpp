@@ -77,14 +77,7 @@ void addModelCommand(CLI::App& app) {
     if (!std::filesystem::is_regular_file(args->file)) throw UsageError(args->file + ": --model: no such file");
     const Dataset images = loadSplit(args->data, args->split);
     if (images.samples.empty()) throw UsageError(args->data + ": split '" + args->split + "': no samples");
-    std::string note;
-    CameraIntrinsics intrinsics;
-    try {
-      intrinsics = readDatasetCamera(args->data, &note);
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(e.what());
-    }
-    if (!note.empty()) std::cerr << "note: " << note << "\n";
+    const CameraIntrinsics intrinsics = loadDatasetCamera(args->data);
     DsgdCalibration c;
     try {
       DsgdModel m = DsgdModel::load(args->file);
