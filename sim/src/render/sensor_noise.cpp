@@ -1,21 +1,61 @@
 #include "graspbench/sim/sensor_noise.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
-#include <vector>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include "graspbench/sim/rng.hpp"
+
 namespace graspbench::sim {
+
 namespace {
 
 [[noreturn]] void fail(const std::string& key, const std::string& expected, double got) {
   std::ostringstream s;
   s << "depth noise: " << key << ": expected " << expected << ", got " << got;
   throw std::invalid_argument(s.str());
+}
+
+/// Φ⁻¹(p) of the standard normal: a rational first guess (Abramowitz & Stegun 26.2.23, |error| < 4.5e-4) polished
+/// by two Newton steps on erfc, which leaves it at double precision for the p the table below asks for.
+double normalQuantile(double p) {
+  const double q = p < 0.5 ? p : 1.0 - p;
+  const double t = std::sqrt(-2.0 * std::log(q));
+  double x = t - (2.515517 + 0.802853 * t + 0.010328 * t * t) / (1.0 + 1.432788 * t + 0.189269 * t * t + 0.001308 * t * t * t);
+  if (p < 0.5) x = -x;
+  for (int k = 0; k < 2; ++k) {
+    const double cdf = 0.5 * std::erfc(-x / std::sqrt(2.0));
+    const double pdf = std::exp(-0.5 * x * x) / std::sqrt(2.0 * M_PI);
+    x -= (cdf - p) / pdf;
+  }
+  return x;
+}
+
+/// The noise model's Gaussian draws come from 16-bit uniforms: entry i is Φ⁻¹((i + ½) / 65536), so a lookup is a
+/// standard normal quantised to 65536 equiprobable levels (|value| ≤ 4.17, variance 0.9998). One table lookup per
+/// draw instead of a transcendental call is what keeps a 640×480 frame within a few milliseconds.
+const std::array<float, 65536>& normalTable() {
+  static const std::array<float, 65536> table = [] {
+    std::array<float, 65536> t{};
+    for (size_t i = 0; i < t.size() / 2; ++i) {
+      const float x = static_cast<float>(normalQuantile((static_cast<double>(i) + 0.5) / 65536.0));
+      t[i] = x;
+      t[t.size() - 1 - i] = -x;  // exactly symmetric: the noise has no bias
+    }
+    return t;
+  }();
+  return table;
+}
+
+/// 64 random bits for pixel `index` of a frame: SplitMix64's finaliser over a seed and the index. Counter-based,
+/// so a pixel's draws depend only on the frame's seed and its position, never on the order pixels are visited.
+inline std::uint64_t pixelBits(std::uint64_t seed, std::uint64_t index) {
+  return mixSeed(seed ^ (index * 0xd1b54a32d192ed03ULL));
 }
 
 }  // namespace
@@ -52,84 +92,74 @@ void applyDepthNoise(Frame& frame, const DepthNoiseOptions& options, std::mt1993
     throw std::invalid_argument("depth noise: frame.depth: expected a non-empty CV_32FC1 image, got OpenCV type " +
                                 std::to_string(frame.depth.type()));
   const int rows = frame.depth.rows, cols = frame.depth.cols;
-  cv::Mat depth = frame.depth.clone();
+  const cv::Mat clean = frame.depth.isContinuous() ? frame.depth : frame.depth.clone();
+  // One draw from the caller's generator seeds the whole frame; each pixel's 64 bits (pixelBits) hold four 16-bit
+  // uniforms: [0] the hole draw, [1] and [2] the lateral offsets along u and v, [3] the axial noise.
+  const std::uint64_t seed = rng();
+  const std::array<float, 65536>& gauss = normalTable();
 
   // 1. Holes along depth discontinuities (judged on the noise-free depth; a missing neighbour counts as a jump).
   cv::Mat holes = cv::Mat::zeros(rows, cols, CV_8UC1);
   if (options.discontinuity_relative_jump) {
     const float rel = static_cast<float>(*options.discontinuity_relative_jump);
     for (int v = 0; v < rows; ++v) {
-      const float* row = depth.ptr<float>(v);
+      const float* up = clean.ptr<float>(std::max(v - 1, 0));
+      const float* row = clean.ptr<float>(v);
+      const float* down = clean.ptr<float>(std::min(v + 1, rows - 1));
       uint8_t* hole = holes.ptr<uint8_t>(v);
       for (int u = 0; u < cols; ++u) {
         const float z = row[u];
         if (z <= 0.f) continue;
         const float limit = rel * z;
-        auto jump = [&](int uu, int vv) {
-          if (uu < 0 || vv < 0 || uu >= cols || vv >= rows) return false;
-          const float zn = depth.at<float>(vv, uu);
-          return zn <= 0.f || std::abs(zn - z) > limit;
-        };
-        if (jump(u - 1, v) || jump(u + 1, v) || jump(u, v - 1) || jump(u, v + 1)) hole[u] = 255;
+        // Outside the image is no neighbour (clamping to the pixel itself never counts as a jump).
+        auto jump = [&](float zn) { return zn <= 0.f || std::abs(zn - z) > limit; };
+        if (jump(row[std::max(u - 1, 0)]) || jump(row[std::min(u + 1, cols - 1)]) || jump(up[u]) || jump(down[u]))
+          hole[u] = 255;
       }
     }
     if (options.discontinuity_dilation_px > 0) {
       const int k = 2 * options.discontinuity_dilation_px + 1;
       cv::dilate(holes, holes, cv::getStructuringElement(cv::MORPH_RECT, {k, k}));
     }
-    std::bernoulli_distribution drop(options.discontinuity_drop_probability);
-    for (int v = 0; v < rows; ++v) {
-      uint8_t* hole = holes.ptr<uint8_t>(v);
-      for (int u = 0; u < cols; ++u)
-        if (hole[u] && !drop(rng)) hole[u] = 0;
-    }
-  }
-
-  // 2. Lateral jitter: each pixel takes the depth at an offset of round(N(0, σ)) pixels per axis, clamped at the
-  // border. The rounded Gaussian is sampled by inverting its cumulative table (|offset| <= 6σ) with one 32-bit
-  // uniform per axis, both taken from one 64-bit draw: the same distribution as rounding normal draws, ~10× faster.
-  if (options.lateral_sigma_px > 0) {
-    const double sigma = options.lateral_sigma_px;
-    const int reach = static_cast<int>(std::ceil(6.0 * sigma));
-    std::vector<double> cdf;  // cdf[i] = P(offset <= i - reach)
-    for (int k = -reach; k <= reach; ++k) cdf.push_back(0.5 * std::erfc(-(k + 0.5) / (sigma * std::sqrt(2.0))));
-    cdf.back() = 1.0;
-    auto offset = [&](uint32_t bits) {
-      const double u = bits * 0x1p-32;
-      return static_cast<int>(std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin()) - reach;
-    };
-    cv::Mat shifted(rows, cols, CV_32FC1);
-    for (int v = 0; v < rows; ++v) {
-      float* out = shifted.ptr<float>(v);
-      for (int u = 0; u < cols; ++u) {
-        const uint64_t bits = rng();
-        const int su = std::clamp(u + offset(static_cast<uint32_t>(bits)), 0, cols - 1);
-        const int sv = std::clamp(v + offset(static_cast<uint32_t>(bits >> 32)), 0, rows - 1);
-        out[u] = depth.at<float>(sv, su);
+    if (options.discontinuity_drop_probability < 1.0) {
+      // Dropped when the 16-bit uniform falls below p·65536: probability p, to within 1/65536.
+      const auto keep_from = static_cast<std::uint32_t>(std::lround(options.discontinuity_drop_probability * 65536.0));
+      for (int v = 0; v < rows; ++v) {
+        uint8_t* hole = holes.ptr<uint8_t>(v);
+        for (int u = 0; u < cols; ++u)
+          if (hole[u] && (pixelBits(seed, std::uint64_t(v) * cols + u) & 0xffff) >= keep_from) hole[u] = 0;
       }
     }
-    depth = shifted;
   }
-  depth.setTo(0.f, holes);
 
-  // 3.–5. Axial noise, disparity quantisation and range limits, per valid pixel.
-  std::normal_distribution<double> unit(0.0, 1.0);
+  // 2.–5. Per output pixel: lateral jitter (the depth of the pixel at an offset of round(N(0, σ)) pixels per axis,
+  // clamped at the border), the discontinuity holes, then axial noise, disparity quantisation and range limits.
+  cv::Mat depth(rows, cols, CV_32FC1);
+  const float lateral = static_cast<float>(options.lateral_sigma_px);
   const double fx_b = options.disparity_step_px ? frame.camera.fx * options.baseline_m : 0.0;
+  const double step = options.disparity_step_px.value_or(1.0);
   for (int v = 0; v < rows; ++v) {
-    float* row = depth.ptr<float>(v);
+    const uint8_t* hole = holes.ptr<uint8_t>(v);
+    float* out = depth.ptr<float>(v);
     for (int u = 0; u < cols; ++u) {
-      double z = row[u];
-      if (z <= 0.0) continue;
-      z += axialDepthSigma(options, z) * unit(rng);
-      if (options.disparity_step_px && z > 0.0) {
-        const double step = *options.disparity_step_px;
-        const double disparity = std::round(fx_b / z / step) * step;
-        z = disparity > 0.0 ? fx_b / disparity : 0.0;
+      const std::uint64_t bits = pixelBits(seed, std::uint64_t(v) * cols + u);
+      int su = u, sv = v;
+      if (lateral > 0.f) {
+        su = std::clamp(u + static_cast<int>(std::lround(lateral * gauss[(bits >> 16) & 0xffff])), 0, cols - 1);
+        sv = std::clamp(v + static_cast<int>(std::lround(lateral * gauss[(bits >> 32) & 0xffff])), 0, rows - 1);
       }
-      if (z <= 0.0 || (options.min_range_m && z < *options.min_range_m) ||
-          (options.max_range_m && z > *options.max_range_m))
-        z = 0.0;
-      row[u] = static_cast<float>(z);
+      double z = hole[u] ? 0.0 : clean.ptr<float>(sv)[su];
+      if (z > 0.0) {
+        z += axialDepthSigma(options, z) * gauss[bits >> 48];
+        if (options.disparity_step_px && z > 0.0) {
+          const double disparity = std::round(fx_b / z / step) * step;
+          z = disparity > 0.0 ? fx_b / disparity : 0.0;
+        }
+        if (z <= 0.0 || (options.min_range_m && z < *options.min_range_m) ||
+            (options.max_range_m && z > *options.max_range_m))
+          z = 0.0;
+      }
+      out[u] = static_cast<float>(z);
     }
   }
   frame.depth = depth;

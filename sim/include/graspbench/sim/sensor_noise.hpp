@@ -52,8 +52,10 @@ struct DepthNoiseOptions {
 /// The axial σ (metres) of the model at depth z (metres).
 double axialDepthSigma(const DepthNoiseOptions& options, double z_m);
 
-/// Applies the model to frame.depth in place (CV_32FC1, metres, 0 = missing; missing pixels stay missing), drawing
-/// every random number from `rng`, so equal seeds give equal frames. Uses frame.camera.fx for the disparity.
+/// Applies the model to frame.depth in place (CV_32FC1, metres, 0 = missing; missing pixels stay missing). Takes
+/// exactly one 64-bit draw from `rng` (none when disabled) and derives every pixel's draws from it and the pixel's
+/// position with integer arithmetic only, so equal seeds give equal frames on any platform. Gaussian draws are a
+/// standard normal quantised to 65536 equiprobable levels. Uses frame.camera.fx for the disparity.
 void applyDepthNoise(Frame& frame, const DepthNoiseOptions& options, std::mt19937_64& rng);
 
 }  // namespace graspbench::sim
