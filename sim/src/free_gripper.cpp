@@ -253,8 +253,8 @@ FreeGripperResult FreeGripper::test(const std::vector<ObjectState>& objects, int
 
   // ---- Close under the force limit (the URDF's finger effort is the hardware limit), the hand holding still.
   robot.closeFingers(std::min(o.grip_force, finger.effort), o.close_speed);
-  for (double t = 0; t < o.close_time - 1e-9; t += dt)
-    if (auto f = step({})) return fail(f->reason, f->detail + " (close)", w);
+  if (!stepWhileFingersClose(w, o.close_time, o.close_rest_speed, o.close_rest_time))
+    return fail(FailureReason::PhysicsUnstable, "non-finite or absurd velocities (close)", w);
   result.after_close = w.fingerContact(target);
   if (!result.after_close.both(o.contact_force_threshold))
     return fail(FailureReason::NoContact,

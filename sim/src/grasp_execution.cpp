@@ -71,37 +71,63 @@ class Executor {
   Executor(TrialWorld& world, int target, const ExecutionOptions& options)
       : world_(world), robot_(world.robot()), target_(target), o_(options) {}
 
-  /// Joint-space move with a smooth (cosine) profile, then waits for the arm to arrive.
+  /// Joint-space move with a cosine time scaling, as short as the joint bounds allow, then waits for the arm to arrive.
   std::optional<Failure> moveJoints(const Eigen::VectorXd& goal, const std::function<std::optional<Failure>()>& watch = {}) {
     const Eigen::VectorXd start = robot_.armPositions();
-    const double span = (goal - start).cwiseAbs().maxCoeff();
-    const double duration = std::max(0.2, 1.5 * span / o_.joint_speed);  // cosine peak speed = π/2 × mean
-    const double dt = world_.scene().physics.timestep;
-    const int steps = static_cast<int>(std::ceil(duration / dt));
-    for (int k = 1; k <= steps; ++k) {
-      const double s = 0.5 - 0.5 * std::cos(M_PI * k / steps);
-      const double ds = 0.5 * M_PI / steps * std::sin(M_PI * k / steps) / dt;
-      robot_.setArmTargets(start + s * (goal - start), ds * (goal - start));
-      if (auto f = stepAndCheck(watch)) return f;
-    }
-    return settle(goal, watch);
+    return timeScaled(jointSpanDuration(goal - start), [&](double s) { return Eigen::VectorXd(start + s * (goal - start)); },
+                      [&](double) { return Eigen::VectorXd(goal - start); }, goal, watch);
   }
 
-  /// Straight-line TCP move through pre-solved joint waypoints at the Cartesian speed.
+  /// Straight-line TCP move through pre-solved joint waypoints (piecewise linear in joint space), with a cosine
+  /// time scaling bounded by the Cartesian speed and acceleration and by every joint's bounds on every segment.
   std::optional<Failure> followPath(const std::vector<Eigen::VectorXd>& path, double length,
                                     const std::function<std::optional<Failure>()>& watch = {}) {
     if (path.size() < 2) return std::nullopt;
-    const double dt = world_.scene().physics.timestep;
-    const double segment_time = length / (path.size() - 1) / o_.cartesian_speed;
-    const int steps = std::max(1, static_cast<int>(std::ceil(segment_time / dt)));
-    for (size_t w = 1; w < path.size(); ++w) {
-      const Eigen::VectorXd velocity = (path[w] - path[w - 1]) / (steps * dt);
-      for (int k = 1; k <= steps; ++k) {
-        robot_.setArmTargets(path[w - 1] + (path[w] - path[w - 1]) * (double(k) / steps), velocity);
-        if (auto f = stepAndCheck(watch)) return f;
-      }
+    const int segments = static_cast<int>(path.size()) - 1;
+    // dq/ds on each segment (s in [0, 1] along the path); the steepest bounds the time scaling like a joint span.
+    Eigen::VectorXd steepest = Eigen::VectorXd::Zero(path[0].size());
+    for (int w = 0; w < segments; ++w) steepest = steepest.cwiseMax(((path[w + 1] - path[w]) * segments).cwiseAbs());
+    const double duration = std::max({jointSpanDuration(steepest), M_PI_2 * length / o_.cartesian_speed,
+                                      M_PI * std::sqrt(length / (2 * o_.cartesian_acceleration))});
+    auto segment = [&](double s) { return std::min(segments - 1, static_cast<int>(s * segments)); };
+    return timeScaled(
+        duration,
+        [&](double s) {
+          const int w = segment(s);
+          return Eigen::VectorXd(path[w] + (s * segments - w) * (path[w + 1] - path[w]));
+        },
+        [&](double s) {
+          const int w = segment(s);
+          return Eigen::VectorXd((path[w + 1] - path[w]) * segments);
+        },
+        path.back(), watch);
+  }
+
+  /// Shortest duration of a cosine-scaled move over joint displacements `span` (or a path's dq/ds): its peak
+  /// speed π/2·|Δq|/T and peak acceleration π²/2·|Δq|/T² stay within each joint's bounds.
+  double jointSpanDuration(const Eigen::VectorXd& span) const {
+    double duration = 0.05;
+    for (Eigen::Index i = 0; i < span.size(); ++i) {
+      const double d = std::abs(span[i]);
+      const double v = o_.joint_velocity_scale * robot_.armVelocityLimits()[i];
+      duration = std::max({duration, M_PI_2 * d / v, M_PI * std::sqrt(d / (2 * o_.joint_acceleration))});
     }
-    return settle(path.back(), watch);
+    return duration;
+  }
+
+  /// Tracks q(s(t)) with s(t) = ½ − ½cos(πt/T), feeding forward q'(s)·ṡ, then settles on `goal`.
+  template <class Position, class Tangent>
+  std::optional<Failure> timeScaled(double duration, Position position, Tangent tangent, const Eigen::VectorXd& goal,
+                                    const std::function<std::optional<Failure>()>& watch) {
+    const double dt = world_.scene().physics.timestep;
+    const int steps = std::max(1, static_cast<int>(std::ceil(duration / dt)));
+    for (int k = 1; k <= steps; ++k) {
+      const double s = 0.5 - 0.5 * std::cos(M_PI * k / steps);
+      const double ds = 0.5 * M_PI / (steps * dt) * std::sin(M_PI * k / steps);
+      robot_.setArmTargets(position(s), tangent(s) * ds);
+      if (auto f = stepAndCheck(watch)) return f;
+    }
+    return settle(goal, watch);
   }
 
   std::optional<Failure> settle(const Eigen::VectorXd& goal, const std::function<std::optional<Failure>()>& watch) {
@@ -160,6 +186,20 @@ bool solvePath(const ArmKinematics& kin, const Eigen::Isometry3d& base_from_worl
 }
 
 }  // namespace
+
+bool stepWhileFingersClose(TrialWorld& world, double max_seconds, double rest_speed, double rest_time) {
+  const double dt = world.scene().physics.timestep;
+  double still_for = 0;
+  bool moved = false;  // the fingers start at rest: only a stop after they have moved ends the close
+  for (double t = 0; t < max_seconds - 1e-9 && still_for < rest_time - 1e-9; t += dt) {
+    world.step();
+    if (world.unstable()) return false;
+    const bool still = world.robot().fingerSpeed() < rest_speed;
+    moved |= !still;
+    still_for = moved && still ? still_for + dt : 0.0;
+  }
+  return true;
+}
 
 ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& grasp, const ExecutionOptions& o) {
   ExecutionReport report;
@@ -228,7 +268,8 @@ ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& gra
   // The URDF's finger effort is the hardware limit; the option may ask for less, never more.
   const double finger_effort = robot.model().joints[robot.model().jointIndex(scene.robot.finger_joints[0])].effort;
   robot.closeFingers(std::min(o.grip_force, finger_effort), o.close_speed);
-  if (auto f = ex.wait(o.close_time)) return fail(f->reason, f->detail);
+  if (!stepWhileFingersClose(world, o.close_time, o.close_rest_speed, o.close_rest_time))
+    return fail(FailureReason::PhysicsUnstable, "non-finite or absurd velocities");
   report.after_close = world.fingerContact(target);
   report.sim_close = world.time() - t0;
   report.contact = report.after_close.both(o.contact_force_threshold);

@@ -209,7 +209,7 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
   }
 
   if (YAML::Node n = r.map(root, "", "placement", false); n.IsMap()) {
-    r.checkKeys(n, "placement", {"region", "yaw", "drop_height", "settle_time", "min_separation"});
+    r.checkKeys(n, "placement", {"region", "yaw", "drop_height", "settle_time", "rest_speed", "rest_time", "min_separation"});
     PlacementSettings& p = s.placement;
     if (YAML::Node region = r.map(n, "placement", "region", false); region.IsMap()) {
       r.checkKeys(region, "placement.region", {"min", "max"});
@@ -225,6 +225,8 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
     }
     p.drop_height = r.number(n, "placement", "drop_height", p.drop_height, false, 0.0, false, 1.0);
     p.settle_time = r.number(n, "placement", "settle_time", p.settle_time, false, 0.0, false, 30.0);
+    p.rest_speed = r.number(n, "placement", "rest_speed", p.rest_speed, false, 0.0, false, 1.0);
+    p.rest_time = r.number(n, "placement", "rest_time", p.rest_time, false, 0.0, false, 30.0);
     p.min_separation = r.number(n, "placement", "min_separation", p.min_separation, false, 0.0);
   }
   return s;

@@ -159,6 +159,10 @@ void Robot::closeFingers(double max_force_n, double speed_mps) {
   }
 }
 
+double Robot::fingerSpeed() const {
+  return std::max(std::abs(body_->getJointVel(finger_links_[0])), std::abs(body_->getJointVel(finger_links_[1])));
+}
+
 double Robot::fingerOpening() const { return body_->getJointPos(finger_links_[0]) + body_->getJointPos(finger_links_[1]); }
 
 Eigen::Isometry3d Robot::linkPose(int link) const {
@@ -299,7 +303,14 @@ void TrialWorld::buildRobot() {
     }
     if (i == 0) body->setBaseCollider(collider.get());
     else body->getLink(i - 1).m_collider = collider.get();
-    w.addCollisionObject(collider.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
+    if (i == 0) {
+      // The base is fixed: contacts between it and the static table could never move anything, yet the bolted-down
+      // base plate touches the table top every step and its contact rows cost solver iterations. Objects still hit it.
+      w.addCollisionObject(collider.get(), btBroadphaseProxy::DefaultFilter,
+                           btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+    } else {
+      w.addCollisionObject(collider.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
+    }
     r.all_colliders_.push_back(collider.get());
     if (i - 1 == finger_joint[0]) r.left_colliders_.push_back(collider.get());
     if (i - 1 == finger_joint[1]) r.right_colliders_.push_back(collider.get());
@@ -338,6 +349,8 @@ void TrialWorld::buildRobot() {
   }
   r.arm_links_ = links;
   r.arm_motors_ = motors;
+  r.arm_velocity_limits_.resize(static_cast<Eigen::Index>(links.size()));
+  for (size_t i = 0; i < links.size(); ++i) r.arm_velocity_limits_[Eigen::Index(i)] = m.joints[links[i]].velocity;
   for (int f = 0; f < 2; ++f) {
     r.finger_links_[f] = finger_joint[f];
     for (auto& c : bt_->constraints)
@@ -416,7 +429,26 @@ void TrialWorld::placeObjects(std::mt19937_64& rng) {
     pose.translation() = Eigen::Vector3d(xy.x(), xy.y(), scene_.table.topZ() + p.drop_height - box.min().z());
     addObject(asset_index, pose);
   }
-  stepFor(p.settle_time);
+  settle(p.settle_time, p.rest_speed, p.rest_time);
+}
+
+double TrialWorld::settle(double max_seconds, double rest_speed, double rest_time) {
+  const double start = time_, dt = scene_.physics.timestep;
+  const int steps = static_cast<int>(std::ceil(max_seconds / dt - 1e-9));
+  double resting_for = 0;
+  for (int k = 0; k < steps; ++k) {
+    step();
+    if (!(rest_speed > 0)) continue;
+    bool resting = true;
+    for (const auto& o : objects_) {
+      if (o.removed) continue;
+      const double v = o.body->getLinearVelocity().length(), w = o.body->getAngularVelocity().length();
+      resting = resting && v < rest_speed && 0.05 * w < rest_speed;
+    }
+    resting_for = resting ? resting_for + dt : 0.0;
+    if (resting_for >= rest_time - 1e-9) break;
+  }
+  return time_ - start;
 }
 
 void TrialWorld::removeObject(int i) {

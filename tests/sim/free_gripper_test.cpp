@@ -74,10 +74,13 @@ TEST(FreeGripper, GeometricGraspLiftsAndHoldsTheCube) {
   // The hand lifts along −approach = +z by lift_height; the cube goes with it.
   EXPECT_GE(r.object_rise, o.lift_height - 0.01);
   EXPECT_LE(r.object_rise, o.lift_height + 0.01);
-  // Descent, close, lift, hold: at least the commanded durations, and not much more.
-  const double planned = 1.5 * o.start_distance / o.approach_speed + o.close_time + 1.5 * o.lift_height / o.lift_speed + o.hold_time;
-  EXPECT_GE(r.sim_seconds, planned - 0.05);
-  EXPECT_LE(r.sim_seconds, planned + 2 * o.settle_time + 0.05);
+  // Descent, close, lift, hold: at least the commanded durations, and not much more. Closing ends once the
+  // fingers rest: after the 10 mm each finger travels at close_speed, and well before close_time.
+  const double moves = 1.5 * o.start_distance / o.approach_speed + 1.5 * o.lift_height / o.lift_speed + o.hold_time;
+  const double travel = 0.5 * (c.grasp.opening - 0.05) / o.close_speed;
+  EXPECT_GE(r.sim_seconds, moves + travel - 0.05);
+  EXPECT_LE(r.sim_seconds, moves + travel + o.close_rest_time + 0.15 + 2 * o.settle_time);
+  EXPECT_LT(r.sim_seconds, moves + o.close_time);
 }
 
 TEST(FreeGripper, OpeningNarrowerThanTheCubeCollidesOnApproach) {

@@ -32,7 +32,9 @@ struct FreeGripperOptions {
   double approach_speed = 0.20;         ///< m/s while descending (cosine profile lasting 1.5 × distance / speed: peak ≈ 1.05 × speed)
   double grip_force = 70.0;             ///< N per finger (capped at the URDF's finger effort)
   double close_speed = 0.05;            ///< m/s per finger
-  double close_time = 1.0;              ///< s allowed for the fingers to close and settle
+  double close_time = 1.0;              ///< s allowed for the fingers to close and settle, at most
+  double close_rest_speed = 0.002;      ///< m/s: closing ends once both fingers are slower than this ...
+  double close_rest_time = 0.05;        ///< s ... for this long (as ExecutionOptions)
   double contact_force_threshold = 1.0; ///< N per finger for "force contact"
   double lift_height = 0.20;            ///< m lifted along −approach after closing (as the arm lifts, so labels agree)
   double lift_speed = 0.20;             ///< m/s (same profile as the descent: no jerk on the held object)

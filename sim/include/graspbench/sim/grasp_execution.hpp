@@ -44,12 +44,20 @@ const std::array<FailureReason, 9>& allFailureReasons();
 
 struct ExecutionOptions {
   double pregrasp_distance = 0.10;   ///< m behind the grasp along the approach
-  double joint_speed = 1.0;          ///< rad/s, peak joint speed of free moves
-  double cartesian_speed = 0.10;     ///< m/s, descent and lift
+  /// Free moves and straight-line moves use a cosine (half-sine velocity) time scaling whose duration is the least
+  /// that keeps every joint within these bounds (docs/trials.md compares them with a Panda's published limits).
+  double joint_velocity_scale = 0.8;     ///< peak joint speed as a fraction of each joint's URDF velocity limit
+  double joint_acceleration = 6.0;       ///< rad/s², peak joint acceleration of every arm joint
+  double cartesian_speed = 0.25;         ///< m/s, peak TCP speed of the descent and the lift
+  double cartesian_acceleration = 1.5;   ///< m/s², peak TCP acceleration of the descent and the lift
   double waypoint_spacing = 0.01;    ///< m between IK waypoints of straight-line moves
   double grip_force = 70.0;          ///< N per finger while closing and holding (capped at the URDF's finger effort)
   double close_speed = 0.05;         ///< m/s per finger while closing
-  double close_time = 1.0;           ///< s allowed for the fingers to close and settle
+  /// s allowed for the fingers to close and settle; closing ends earlier, once both fingers have stood still
+  /// (below close_rest_speed) for close_rest_time, since nothing changes after that.
+  double close_time = 1.0;
+  double close_rest_speed = 0.002;   ///< m/s per finger
+  double close_rest_time = 0.05;     ///< s
   double contact_force_threshold = 1.0;  ///< N, per finger, for "force contact"
   double lift_height = 0.20;         ///< m above the grasp position
   double hold_time = 3.0;            ///< s held in the air with contact kept
@@ -75,6 +83,11 @@ struct ExecutionReport {
   /// Simulated seconds per stage: approach (to pre-grasp and descent), close, lift+hold, removal.
   double sim_approach = 0, sim_close = 0, sim_hold = 0, sim_removal = 0;
 };
+
+/// Steps `world` while the fingers close, for at most `max_seconds`, ending once both fingers have stood still
+/// (slower than `rest_speed`, m/s) for `rest_time` after they first moved: after that nothing changes but the
+/// clock. Returns false as soon as the world is unstable.
+bool stepWhileFingersClose(TrialWorld& world, double max_seconds, double rest_speed, double rest_time);
 
 /// Plans the waypoints with IK (fails fast with Unreachable) and executes the grasp on object `target`.
 /// Checks world.unstable() throughout; never throws for physics trouble.

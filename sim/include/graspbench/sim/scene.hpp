@@ -20,7 +20,7 @@ namespace graspbench::sim {
 
 struct PhysicsSettings {
   double timestep = 1.0 / 240.0;       ///< s
-  int solver_iterations = 150;         ///< sequential-impulse iterations per step
+  int solver_iterations = 150;         ///< sequential-impulse iterations per step (docs/trials.md: why not fewer)
   Eigen::Vector3d gravity{0, 0, -9.81};  ///< m/s²
 };
 
@@ -56,7 +56,11 @@ struct PlacementSettings {
   double yaw_min = -3.14159265358979;       ///< rad
   double yaw_max = 3.14159265358979;
   double drop_height = 0.02;                ///< gap between the object's lowest point and the table, m
-  double settle_time = 1.0;                 ///< s of simulation after dropping
+  double settle_time = 1.0;                 ///< s of simulation after dropping, at most
+  /// Settling ends earlier, once every object has moved slower than rest_speed (its centre, and ω times 5 cm
+  /// for its rotation) for rest_time; 0 always simulates the whole settle_time.
+  double rest_speed = 0.005;                ///< m/s
+  double rest_time = 0.1;                   ///< s
   double min_separation = 0.02;             ///< m between objects' bounding circles (clutter)
 };
 

@@ -47,6 +47,8 @@ class Robot {
   int armDof() const { return kinematics_->dof(); }
   Eigen::VectorXd armPositions() const;
   Eigen::VectorXd armVelocities() const;
+  /// The URDF's velocity limit of each arm dof, in chain order, rad/s.
+  const Eigen::VectorXd& armVelocityLimits() const { return arm_velocity_limits_; }
   /// Position targets for the arm motors (rad), with feed-forward velocities (rad/s).
   void setArmTargets(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot);
   /// Teleports the arm and fingers (no dynamics); motors target the new posture.
@@ -56,6 +58,8 @@ class Robot {
   /// Fingers close at `speed` (m/s) pushing with at most `max_force` (N) each: a force-limited grip.
   void closeFingers(double max_force_n, double speed_mps);
   double fingerOpening() const;  ///< m, distance between the pads' inner faces
+  /// The faster of the two fingers' joint speeds, m/s.
+  double fingerSpeed() const;
   /// TCP pose in the world (from Bullet's link state).
   Eigen::Isometry3d tcpPose() const;
   /// Link frame (URDF link frame, not the COM frame) of model link `link` in the world.
@@ -76,6 +80,7 @@ class Robot {
   std::unique_ptr<ArmKinematics> kinematics_;
   btMultiBody* body_ = nullptr;
   std::vector<int> arm_links_;          ///< multibody link index of each arm dof
+  Eigen::VectorXd arm_velocity_limits_;
   int finger_links_[2] = {-1, -1};
   std::vector<Eigen::Isometry3d> com_from_link_;  ///< per model link: COM frame <- link frame
   std::vector<const btCollisionObject*> left_colliders_, right_colliders_, all_colliders_;
@@ -117,6 +122,10 @@ class TrialWorld {
   /// Advances the simulation by n steps of the scene's timestep.
   void step(int n = 1);
   void stepFor(double seconds) { step(static_cast<int>(std::ceil(seconds / scene_.physics.timestep - 1e-9))); }
+  /// Steps for at most `max_seconds`, stopping once every present object has been slower than `rest_speed`
+  /// (m/s; its angular speed counts as the speed of a point 5 cm from its centre) for `rest_time` seconds.
+  /// rest_speed <= 0 steps the whole time. Returns the simulated seconds.
+  double settle(double max_seconds, double rest_speed, double rest_time);
   double time() const { return time_; }
   /// True once any body has a non-finite or absurd (> 50 m/s) velocity.
   bool unstable() const;
