@@ -20,6 +20,6 @@ if(GRASPBENCH_BUILD_TESTS AND TARGET make_objects)
   enable_testing()
   add_test(NAME make_objects.self_test COMMAND make_objects --self-test)
   add_test(NAME make_objects.reproduces_assets
-           COMMAND sh -c "rm -rf objects_regen && '$<TARGET_FILE:make_objects>' --out objects_regen > /dev/null && diff -r objects_regen '${PROJECT_SOURCE_DIR}/assets/objects'"
-           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/reproduces_assets.sh $<TARGET_FILE:make_objects>
+                   ${PROJECT_SOURCE_DIR}/assets/objects ${CMAKE_CURRENT_BINARY_DIR}/objects_regen)
 endif()

@@ -107,8 +107,7 @@ std::string decompositionKey(const ObjectSpec& spec, const DecompositionOptions&
   return buf;
 }
 
-std::optional<std::vector<ConvexPiece>> readPieces(const fs::path& file) {
-  std::ifstream in(file);
+std::optional<std::vector<ConvexPiece>> readPieces(std::istream& in) {
   std::string magic;
   size_t count = 0;
   if (!(in >> magic >> count) || magic != "graspbench-hulls-v1" || count == 0 || count > 100000) return std::nullopt;
@@ -123,6 +122,23 @@ std::optional<std::vector<ConvexPiece>> readPieces(const fs::path& file) {
   return pieces;
 }
 
+std::optional<std::vector<ConvexPiece>> readPieces(const fs::path& file) {
+  std::ifstream in(file);
+  return readPieces(in);
+}
+
+void writePieces(std::ostream& out, const std::vector<ConvexPiece>& pieces) {
+  out << "graspbench-hulls-v1 " << pieces.size() << "\n";
+  char buf[96];
+  for (const auto& piece : pieces) {
+    out << piece.size() << "\n";
+    for (const auto& v : piece) {
+      std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g\n", v.x(), v.y(), v.z());  // exact round trip
+      out << buf;
+    }
+  }
+}
+
 void writePieces(const fs::path& file, const std::vector<ConvexPiece>& pieces) {
   std::error_code ec;
   fs::create_directories(file.parent_path(), ec);
@@ -132,27 +148,30 @@ void writePieces(const fs::path& file, const std::vector<ConvexPiece>& pieces) {
   {
     std::ofstream out(tmp_name.str());
     if (!out) return;
-    out << "graspbench-hulls-v1 " << pieces.size() << "\n";
-    char buf[96];
-    for (const auto& piece : pieces) {
-      out << piece.size() << "\n";
-      for (const auto& v : piece) {
-        std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g\n", v.x(), v.y(), v.z());  // exact round trip
-        out << buf;
-      }
-    }
+    writePieces(out, pieces);
     if (!out) return;
   }
   fs::rename(tmp_name.str(), file, ec);  // atomic: parallel loaders never see half a file
   if (ec) fs::remove(tmp_name.str(), ec);
 }
 
+/// The decomposition shipped beside the mesh (`<mesh file>.hulls`, docs/objects.md) when its key line says it
+/// was made from these mesh bytes with these options; otherwise nothing (a stale file is ignored, not an error).
+std::optional<std::vector<ConvexPiece>> shippedPieces(const ObjectSpec& spec, const std::string& key) {
+  std::ifstream in(shippedDecompositionPath(spec));
+  std::string word, found;
+  if (!(in >> word >> found) || word != "key" || found != key) return std::nullopt;
+  return readPieces(in);
+}
+
 std::vector<ConvexPiece> cachedDecomposition(const ObjectSpec& spec, const TriangleMesh& mesh) {
   const DecompositionOptions options;
+  const std::string key = decompositionKey(spec, options);
+  if (auto pieces = shippedPieces(spec, key)) return *pieces;
   const auto dir = cacheDirectory();
   fs::path file;
   if (dir) {
-    file = *dir / ("hacd-" + decompositionKey(spec, options) + ".txt");
+    file = *dir / ("hacd-" + key + ".txt");
     if (auto pieces = readPieces(file)) return *pieces;
   }
   auto pieces = convexDecomposition(mesh, options);
@@ -185,6 +204,23 @@ std::vector<ConvexPiece> authoredParts(const ObjectSpec& spec, const TriangleMes
 }
 
 }  // namespace
+
+std::string shippedDecompositionPath(const ObjectSpec& spec) { return spec.mesh_path + ".hulls"; }
+
+bool writeShippedDecomposition(const ObjectAsset& asset) {
+  if (asset.spec.collision != CollisionModel::ConvexDecomposition) return false;
+  const std::string path = shippedDecompositionPath(asset.spec);
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw std::runtime_error(tmp + ": cannot write");
+    out << "key " << decompositionKey(asset.spec, DecompositionOptions{}) << "\n";
+    writePieces(out, asset.collision_pieces);
+    if (!out) throw std::runtime_error(tmp + ": write failed");
+  }
+  fs::rename(tmp, path);
+  return true;
+}
 
 bool ObjectAsset::hasTag(const std::string& tag) const {
   return std::find(spec.tags.begin(), spec.tags.end(), tag) != spec.tags.end();

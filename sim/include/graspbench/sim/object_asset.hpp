@@ -51,6 +51,15 @@ struct ObjectAsset {
 };
 
 /// Loads the spec, its mesh and builds the collision pieces. Throws InputError/runtime_error naming the files.
+/// A `convex_decomposition` object takes its pieces from, in order: the decomposition shipped beside its mesh
+/// (shippedDecompositionPath) when that file's key matches the mesh bytes and options, the user's cache
+/// folder, or HACD (seconds per mesh), whose result then goes into the cache.
 ObjectAsset loadObjectAsset(const std::string& yaml_path);
+
+/// `<mesh file>.hulls`: a decomposition shipped with the asset, so a fresh machine need not run HACD.
+std::string shippedDecompositionPath(const ObjectSpec& spec);
+/// Writes the asset's pieces to shippedDecompositionPath (atomically) for a `convex_decomposition` object and
+/// returns true; returns false, writing nothing, for other collision models. Throws std::runtime_error on I/O.
+bool writeShippedDecomposition(const ObjectAsset& asset);
 
 }  // namespace graspbench::sim
