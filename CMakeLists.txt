@@ -25,6 +25,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
+add_subdirectory(common)
 add_subdirectory(sim)
 add_subdirectory(detector)
 add_subdirectory(trials)

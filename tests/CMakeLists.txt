@@ -18,6 +18,7 @@ function(graspbench_add_tests dir library)
   endforeach()
 endfunction()
 
+graspbench_add_tests(common graspbench_common)
 graspbench_add_tests(sim/render graspbench_render)
 graspbench_add_tests(sim graspbench_sim)
 graspbench_add_tests(detector graspbench_detector)
@@ -52,3 +53,6 @@ if(TARGET graspbench_dsgd AND EXISTS ${GRASPBENCH_SHIPPED_MODEL})
                    --baseline ${CMAKE_SOURCE_DIR}/tests/trials/data/regression_baseline_dsgd40.json)
   set_tests_properties(trials.dsgd_regression_check PROPERTIES FIXTURES_REQUIRED dsgd_regression)
 endif()
+
+# The build-info script test runs the same CMake that configured the build.
+target_compile_definitions(common_build_info_test PRIVATE GRASPBENCH_CMAKE_COMMAND="${CMAKE_COMMAND}")
