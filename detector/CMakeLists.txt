@@ -4,8 +4,7 @@ file(GLOB DETECTOR_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c
 add_library(graspbench_detector STATIC ${DETECTOR_SOURCES})
 target_include_directories(graspbench_detector PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                                PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(graspbench_detector PUBLIC ${OpenCV_LIBS} Eigen3::Eigen
-                                          PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(graspbench_detector PUBLIC graspbench_common ${OpenCV_LIBS} Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_include_directories(graspbench_detector SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 # graspbench_dsgd: DSGD and the TorchScript detector, training and evaluation. The only target that

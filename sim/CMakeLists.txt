@@ -7,7 +7,7 @@ add_library(graspbench_render STATIC ${RENDER_SOURCES})
 target_include_directories(graspbench_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(graspbench_render SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(graspbench_render PUBLIC Eigen3::Eigen ${OpenCV_LIBS}
+target_link_libraries(graspbench_render PUBLIC graspbench_common Eigen3::Eigen ${OpenCV_LIBS}
                                         PUBLIC nlohmann_json::nlohmann_json PRIVATE PkgConfig::OSMESA)
 
 # graspbench_sim: scenes, assets, the Bullet world, the robot, kinematics and grasp execution.

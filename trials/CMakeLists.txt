@@ -5,7 +5,7 @@ list(FILTER TRIALS_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
 add_library(graspbench_trials STATIC ${TRIALS_SOURCES})
 target_include_directories(graspbench_trials PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(graspbench_trials PUBLIC graspbench_sim graspbench_detector Threads::Threads
+target_link_libraries(graspbench_trials PUBLIC graspbench_sim graspbench_detector graspbench_build_info Threads::Threads
                                         PRIVATE nlohmann_json::nlohmann_json)
 if(TARGET graspbench_dsgd)
   target_link_libraries(graspbench_trials PUBLIC graspbench_dsgd)

@@ -11,7 +11,7 @@
 #include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>
 
-#include "params.hpp"
+#include "graspbench/detector/params.hpp"
 
 namespace graspbench {
 namespace {
@@ -43,7 +43,7 @@ void checkImage(const RgbdImage& image, const std::string& who) {
 
 AnalyticOptions AnalyticOptions::fromParams(const std::map<std::string, std::string>& params) {
   AnalyticOptions o;
-  detail::ParamReader r("analytic", params);
+  ParamReader r("analytic", params);
   r.number("min_height", o.min_height, 1e-4, 1.0);
   r.number("max_opening", o.max_opening, 1e-3, 1.0);
   r.number("margin", o.margin, 0.0, 0.5);
@@ -72,7 +72,7 @@ AnalyticOptions AnalyticOptions::fromParams(const std::map<std::string, std::str
 
 OracleOptions OracleOptions::fromParams(const std::map<std::string, std::string>& params) {
   OracleOptions o;
-  detail::ParamReader r("oracle", params);
+  ParamReader r("oracle", params);
   r.number("max_opening", o.max_opening, 1e-3, 1.0);
   r.number("margin", o.margin, 0.0, 0.5);
   r.number("finger_pad", o.finger_pad, 1e-3, 0.5);
@@ -83,7 +83,7 @@ OracleOptions OracleOptions::fromParams(const std::map<std::string, std::string>
 
 RandomOptions RandomOptions::fromParams(const std::map<std::string, std::string>& params) {
   RandomOptions o;
-  detail::ParamReader r("random", params);
+  ParamReader r("random", params);
   r.integer("count", o.count, 1, 100000);
   r.number("min_opening", o.min_opening, 0.0, 1.0);
   r.number("max_opening", o.max_opening, 1e-4, 1.0);

@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "graspbench/detector/grasp_rect_json.hpp"
+
 namespace graspbench {
 
 void writePredictions(const std::filesystem::path& file, const Predictions& predictions) {
@@ -13,9 +15,7 @@ void writePredictions(const std::filesystem::path& file, const Predictions& pred
   if (!out) throw std::runtime_error(file.string() + ": cannot open for writing");
   for (const auto& [id, grasps] : predictions) {
     nlohmann::json line{{"id", id}, {"grasps", nlohmann::json::array()}};
-    for (const auto& g : grasps)
-      line["grasps"].push_back({{"x", g.x}, {"y", g.y}, {"width", g.width}, {"height", g.height},
-                                {"angle", g.angle}, {"confidence", g.confidence}});
+    for (const auto& g : grasps) line["grasps"].push_back(graspRectToJson(g));
     out << line.dump() << '\n';
   }
   if (!out) throw std::runtime_error(file.string() + ": write failed");
@@ -42,26 +42,11 @@ Predictions readPredictions(const std::filesystem::path& file) {
     const std::string id = j["id"].get<std::string>();
     std::vector<GraspRect> grasps;
     for (std::size_t i = 0; i < j["grasps"].size(); ++i) {
-      const auto& g = j["grasps"][i];
-      const std::string key = "grasps[" + std::to_string(i) + "].";
-      const auto num = [&](const char* name, bool required) {
-        if (!g.is_object()) throw std::runtime_error(where + "grasps[" + std::to_string(i) + "]: expected an object");
-        if (!g.contains(name)) {
-          if (required) throw std::runtime_error(where + key + name + ": missing");
-          return 0.0;
-        }
-        if (!g[name].is_number()) throw std::runtime_error(where + key + name + ": expected a number, got " + g[name].dump());
-        return g[name].get<double>();
-      };
-      GraspRect r;
-      r.x = num("x", true);
-      r.y = num("y", true);
-      r.width = num("width", true);
-      r.height = num("height", true);
-      r.angle = num("angle", true);
-      r.confidence = num("confidence", false);
-      if (g.contains("branch") && g["branch"].is_string()) r.branch = g["branch"].get<std::string>();
-      grasps.push_back(r);
+      try {
+        grasps.push_back(graspRectFromJson(j["grasps"][i], "grasps[" + std::to_string(i) + "]"));
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(where + e.what());
+      }
     }
     if (!out.emplace(id, std::move(grasps)).second) throw std::runtime_error(where + "id: '" + id + "' repeated");
   }

@@ -10,6 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "graspbench/common/random.hpp"
+
 namespace graspbench::sim {
 namespace {
 
@@ -262,10 +264,9 @@ IkResult ArmKinematics::inverse(const Eigen::Isometry3d& target, const Eigen::Ve
   };
 
   bool done = attempt(best.q);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int r = 0; r < options.restarts && !done; ++r) {
     Eigen::VectorXd q0(n);
-    for (int k = 0; k < n; ++k) q0[k] = lower_[k] + unit(rng) * (upper_[k] - lower_[k]);
+    for (int k = 0; k < n; ++k) q0[k] = random::uniform(rng, lower_[k], upper_[k]);
     done = attempt(q0);
   }
   best.iterations = total_iterations;

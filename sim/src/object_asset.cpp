@@ -6,8 +6,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <thread>
 
+#include "graspbench/common/atomic_file.hpp"
+#include "graspbench/common/fnv1a.hpp"
 #include "yaml_reader.hpp"
 
 namespace graspbench::sim {
@@ -88,23 +89,12 @@ std::optional<fs::path> cacheDirectory() {
 
 /// FNV-1a over the mesh file's bytes and everything else the decomposition depends on.
 std::string decompositionKey(const ObjectSpec& spec, const DecompositionOptions& o) {
-  std::uint64_t h = 1469598103934665603ULL;
-  auto add = [&h](const void* data, size_t n) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ULL;
-  };
+  Fnv1a64 h;
   std::ifstream in(spec.mesh_path, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  add(bytes.data(), bytes.size());
+  h.add(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
   const int version = 1;
-  add(&version, sizeof version);
-  add(&spec.scale, sizeof spec.scale);
-  add(&o.min_clusters, sizeof o.min_clusters);
-  add(&o.concavity, sizeof o.concavity);
-  add(&o.max_vertices_per_hull, sizeof o.max_vertices_per_hull);
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  h.addValue(version).addValue(spec.scale).addValue(o.min_clusters).addValue(o.concavity).addValue(o.max_vertices_per_hull);
+  return h.hex();
 }
 
 std::optional<std::vector<ConvexPiece>> readPieces(const fs::path& file) {
@@ -127,24 +117,21 @@ void writePieces(const fs::path& file, const std::vector<ConvexPiece>& pieces) {
   std::error_code ec;
   fs::create_directories(file.parent_path(), ec);
   if (ec) return;  // no cache, not an error
-  std::ostringstream tmp_name;
-  tmp_name << file.string() << ".tmp" << std::this_thread::get_id();
-  {
-    std::ofstream out(tmp_name.str());
-    if (!out) return;
-    out << "graspbench-hulls-v1 " << pieces.size() << "\n";
-    char buf[96];
-    for (const auto& piece : pieces) {
-      out << piece.size() << "\n";
-      for (const auto& v : piece) {
-        std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g\n", v.x(), v.y(), v.z());  // exact round trip
-        out << buf;
-      }
+  std::ostringstream text;
+  text << "graspbench-hulls-v1 " << pieces.size() << "\n";
+  char buf[96];
+  for (const auto& piece : pieces) {
+    text << piece.size() << "\n";
+    for (const auto& v : piece) {
+      std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g\n", v.x(), v.y(), v.z());  // exact round trip
+      text << buf;
     }
-    if (!out) return;
   }
-  fs::rename(tmp_name.str(), file, ec);  // atomic: parallel loaders never see half a file
-  if (ec) fs::remove(tmp_name.str(), ec);
+  try {
+    writeFileAtomically(file, text.str());  // parallel loaders never see half a file
+  } catch (const std::exception&) {
+    // No cache, not an error: the decomposition is recomputed next time.
+  }
 }
 
 std::vector<ConvexPiece> cachedDecomposition(const ObjectSpec& spec, const TriangleMesh& mesh) {

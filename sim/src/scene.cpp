@@ -1,14 +1,17 @@
 #include "graspbench/sim/scene.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fnmatch.h>
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <set>
 #include <sstream>
 
+#include "graspbench/common/fnv1a.hpp"
 #include "yaml_reader.hpp"
 
 namespace graspbench::sim {
@@ -336,17 +339,86 @@ std::vector<Diagnostic> Scene::validate(const std::string& path) {
   }
 }
 
-std::string Scene::contentHash() const {
-  std::ifstream in(path, std::ios::binary);
-  std::uint64_t h = 1469598103934665603ULL;
-  char c;
-  while (in.get(c)) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 1099511628211ULL;
+namespace {
+
+/// The files a mesh file pulls in when it is loaded: an OBJ's material libraries (`mtllib`) and the textures
+/// those name (`map_*`), resolved relative to the file that names them; missing ones are skipped (the loader
+/// warns about them, and their absence is then part of the state hashed).
+std::vector<std::string> meshDependencies(const std::string& mesh) {
+  std::vector<std::string> out;
+  const auto lowerExtension = [](const fs::path& p) {
+    std::string e = p.extension().string();
+    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return e;
+  };
+  const auto referenced = [](const fs::path& file, const std::string& prefix, bool all_words) {
+    std::vector<std::string> names;
+    std::ifstream in(file);
+    for (std::string line; std::getline(in, line);) {
+      std::istringstream words(line);
+      std::string keyword;
+      if (!(words >> keyword) || keyword.rfind(prefix, 0) != 0) continue;
+      std::vector<std::string> rest;
+      for (std::string w; words >> w;) rest.push_back(w);
+      if (rest.empty()) continue;
+      if (all_words) names.insert(names.end(), rest.begin(), rest.end());
+      else names.push_back(rest.back());  // map_Kd [-options ...] file
+    }
+    for (auto& n : names) n = (file.parent_path() / n).lexically_normal().string();
+    return names;
+  };
+  if (lowerExtension(mesh) != ".obj") return out;
+  for (const std::string& mtl : referenced(mesh, "mtllib", true)) {
+    if (!fs::is_regular_file(mtl)) continue;
+    out.push_back(mtl);
+    for (const std::string& texture : referenced(mtl, "map_", false))
+      if (fs::is_regular_file(texture)) out.push_back(texture);
   }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  return out;
+}
+
+}  // namespace
+
+std::string Scene::contentHash() const {
+  Fnv1a64 h;
+  h.add("graspbench-scene-hash-v2");
+  for (const fs::path& file : loadedFiles()) {
+    // Each file's size goes in before its bytes, so no two different file sets can share a byte stream.
+    std::error_code ec;
+    const auto size = fs::file_size(file, ec);
+    if (ec) throw std::runtime_error(file.string() + ": cannot read the file to hash it");
+    h.add(std::to_string(size) + ":");
+    addFileBytes(h, file);
+  }
+  return h.hex();
+}
+
+std::vector<std::filesystem::path> Scene::loadedFiles() const {
+  std::vector<fs::path> files;
+  std::set<fs::path> seen;
+  const auto add = [&](const std::string& file) {
+    if (!file.empty() && seen.insert(file).second) files.emplace_back(file);
+  };
+  const auto addMesh = [&](const std::string& mesh) {
+    add(mesh);
+    for (const std::string& dependency : meshDependencies(mesh)) add(dependency);
+  };
+  add(path);
+  if (robot_model) {
+    add(robot_model->source_path);
+    for (const Link& link : robot_model->links)
+      for (const auto* geometries : {&link.collisions, &link.visuals})
+        for (const Geometry& g : *geometries)
+          if (g.type == Geometry::Type::Mesh) addMesh(g.mesh_path);
+  } else {
+    add(robot.urdf);
+  }
+  for (const auto& object : objects) {
+    add(object->spec.yaml_path);
+    addMesh(object->spec.mesh_path);
+    add(object->spec.collision_mesh_path);
+  }
+  return files;
 }
 
 }  // namespace graspbench::sim

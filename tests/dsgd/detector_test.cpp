@@ -99,6 +99,12 @@ TEST(DsgdDetector, RegisteredWithTheRegistry) {
   ASSERT_FALSE(grasps.empty());
   config.params["pgn_threshold"] = "high";
   EXPECT_THROW(reg.create("dsgd", config), std::invalid_argument);
+  config.params["pgn_threshold"] = "1.5";  // a threshold on a confidence in [0, 1]
+  EXPECT_THROW(reg.create("dsgd", config), std::invalid_argument);
+  config.params["pgn_threshold"] = "0.5";
+  config.params["rgn_candidates"] = "0";
+  EXPECT_THROW(reg.create("dsgd", config), std::invalid_argument);
+  config.params.erase("rgn_candidates");
   config.params.clear();
   config.params["colour"] = "red";
   EXPECT_THROW(reg.create("dsgd", config), std::invalid_argument);

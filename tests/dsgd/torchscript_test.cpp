@@ -115,6 +115,12 @@ TEST(TorchScriptDetector, BadFilesAndOutputsAreReported) {
   bad.params.clear();
   bad.params["input_size"] = "big";
   EXPECT_THROW(torchScriptOptionsFromParams(bad), std::invalid_argument);
+  bad.params["input_size"] = "4";  // below the 8 pixels the detector accepts: caught when reading params
+  EXPECT_THROW(torchScriptOptionsFromParams(bad), std::invalid_argument);
+  bad.params = {{"angle_sign", "0.5"}};
+  EXPECT_THROW(torchScriptOptionsFromParams(bad), std::invalid_argument);
+  bad.params = {{"min_quality", "2"}};
+  EXPECT_THROW(torchScriptOptionsFromParams(bad), std::invalid_argument);
 }
 
 }  // namespace

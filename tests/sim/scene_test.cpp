@@ -9,6 +9,8 @@
 
 #include "graspbench/sim/scene.hpp"
 
+#include "test_scratch.hpp"
+
 using namespace graspbench::sim;
 namespace fs = std::filesystem;
 
@@ -20,9 +22,7 @@ const std::string kSource = GRASPBENCH_SOURCE_DIR;
 class BadInput : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / ("graspbench_scene_test_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = scratch_.path();
     fs::copy_file(kSource + "/tests/data/objects/cube_50mm.obj", dir_ / "cube.obj");
   }
   void write(const std::string& name, const std::string& text) { std::ofstream(dir_ / name) << text; }
@@ -36,6 +36,7 @@ class BadInput : public ::testing::Test {
     for (const auto& x : d) out += x.str() + "\n";
     return out;
   }
+  graspbench_test::ScratchDir scratch_;
   fs::path dir_;
 };
 
@@ -149,4 +150,36 @@ TEST_F(BadInput, BadCameraIsRejectedAtLoad) {
 TEST_F(BadInput, EveryProblemIsReportedNotOnlyTheFirst) {
   const auto d = Scene::validate(sceneWith(kGoodObject, "physics:\n  timestep: 0\n  solver_iterations: -3\nplacement:\n  settle: 1\n"));
   EXPECT_EQ(d.size(), 3u) << all(d);
+}
+
+TEST_F(BadInput, ContentHashCoversEveryFileTheSceneLoads) {
+  // A robot with a mesh visual, and an object whose OBJ names a material library: every file the scene pulls
+  // in must move the hash that `trials --resume` compares, not only the scene file.
+  std::ifstream arm(kSource + "/assets/robots/arm7/arm7.urdf");
+  std::string urdf((std::istreambuf_iterator<char>(arm)), std::istreambuf_iterator<char>());
+  const std::string base = "<link name=\"base\">";
+  ASSERT_NE(urdf.find(base), std::string::npos);
+  urdf.insert(urdf.find(base) + base.size(),
+              "<visual><geometry><mesh filename=\"part.obj\"/></geometry></visual>");
+  write("arm.urdf", urdf);
+  fs::copy_file(dir_ / "cube.obj", dir_ / "part.obj");
+  std::ifstream cube(dir_ / "cube.obj");
+  write("cube.obj", "mtllib cube.mtl\n" + std::string((std::istreambuf_iterator<char>(cube)), std::istreambuf_iterator<char>()));
+  write("cube.mtl", "newmtl blue\nKd 0.1 0.2 0.9\n");
+  write("object.yaml", kGoodObject);
+  write("scene.yaml", "robot:\n  urdf: arm.urdf\nobjects:\n  pool: [object.yaml]\n");
+  const std::string scene_file = (dir_ / "scene.yaml").string();
+
+  const Scene scene = Scene::load(scene_file);
+  std::set<std::string> names;
+  for (const auto& f : scene.loadedFiles()) names.insert(f.filename().string());
+  EXPECT_EQ(names, (std::set<std::string>{"scene.yaml", "arm.urdf", "part.obj", "object.yaml", "cube.obj", "cube.mtl"}));
+
+  std::set<std::string> hashes{scene.contentHash()};
+  EXPECT_EQ(Scene::load(scene_file).contentHash(), scene.contentHash());  // unchanged files, same hash
+  for (const char* file : {"scene.yaml", "arm.urdf", "part.obj", "object.yaml", "cube.obj", "cube.mtl"}) {
+    // A comment: the file still loads the same way, only its bytes differ.
+    std::ofstream(dir_ / file, std::ios::app) << (fs::path(file).extension() == ".urdf" ? "\n<!-- changed -->\n" : "\n# changed\n");
+    EXPECT_TRUE(hashes.insert(Scene::load(scene_file).contentHash()).second) << file << " did not change the hash";
+  }
 }

@@ -12,6 +12,7 @@
 
 #include "cli.hpp"
 #include "graspbench/detector/dsgd.hpp"
+#include "graspbench/detector/grasp_rect_json.hpp"
 #include "graspbench/sim/frame_io.hpp"
 
 namespace graspbench::cli {
@@ -24,10 +25,6 @@ struct DetectArgs {
   int crop_size = 0;  // 0 = the largest centred square
 };
 
-nlohmann::json graspJson(const GraspRect& g) {
-  return {{"x", g.x}, {"y", g.y}, {"width", g.width}, {"height", g.height}, {"angle", g.angle},
-          {"confidence", g.confidence}, {"branch", g.branch}};
-}
 
 cv::Mat readRgb(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw UsageError(path + ": --rgb: no such file");
@@ -143,14 +140,14 @@ void runDetect(const DetectArgs& a) {
   j["detect_ms"] = ms;
   j["grasps"] = nlohmann::json::array();
   for (size_t i = 0; i < ranked.size(); ++i) {
-    auto g = graspJson(ranked[i]);
+    auto g = graspRectToJson(ranked[i]);
     g["rank"] = i;
     g["selected"] = (i == 0 && !result.selected_branch.empty());
     j["grasps"].push_back(g);
   }
   for (const auto& [name, list] : {std::pair{"ggn", &result.ggn}, {"pgn", &result.pgn}, {"rgn", &result.rgn}}) {
     j["branches"][name] = nlohmann::json::array();
-    for (const auto& g : *list) j["branches"][name].push_back(graspJson(g));
+    for (const auto& g : *list) j["branches"][name].push_back(graspRectToJson(g));
   }
   const std::string json_path = (std::filesystem::path(a.out) / "grasps.json").string();
   std::ofstream out(json_path);

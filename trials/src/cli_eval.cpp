@@ -12,6 +12,8 @@
 #include "cli_common.hpp"
 #include "graspbench/detector/dsgd.hpp"
 #include "graspbench/detector/predictions.hpp"
+#include "graspbench/common/fnv1a.hpp"
+#include "graspbench/detector/grasp_rect_json.hpp"
 #include "graspbench/trials/runner.hpp"
 
 #ifdef GRASPBENCH_HAVE_TORCH
@@ -36,11 +38,7 @@ void writeJson(const std::string& out, const nlohmann::json& j) {
 }
 
 #ifdef GRASPBENCH_HAVE_TORCH
-nlohmann::json rectJson(const std::optional<GraspRect>& g) {
-  if (!g) return nullptr;
-  return {{"x", g->x}, {"y", g->y}, {"w", g->width}, {"h", g->height}, {"angle_deg", g->angle * 180 / std::numbers::pi},
-          {"confidence", g->confidence}};
-}
+nlohmann::json rectJson(const std::optional<GraspRect>& g) { return g ? graspRectToJson(*g) : nullptr; }
 
 /// One JSON line per image: each branch's top grasp, whether it is correct, and the selection.
 void writePerImage(const std::string& path, const std::vector<DsgdImageOutcome>& outcomes) {
@@ -107,7 +105,7 @@ void runEval(const EvalArgs& a) {
     throw UsageError(e.what());
   }
   j["model"] = a.model;
-  j["model_fnv1a64"] = trials::fileHash(a.model);
+  j["model_fnv1a64"] = fileFnv1a64(a.model);
   j["config"] = config;
   j["input_size"] = input;
   j["threads"] = a.threads;

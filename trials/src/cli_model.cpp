@@ -7,6 +7,7 @@
 #include "cli_common.hpp"
 
 #ifdef GRASPBENCH_HAVE_TORCH
+#include "graspbench/common/atomic_file.hpp"
 #include "graspbench/detector/dsgd.hpp"
 #include "graspbench/detector/dsgd_training.hpp"
 #endif
@@ -85,9 +86,7 @@ void addModelCommand(CLI::App& app) {
       options.threads = args->threads;
       c = calibrateDsgdModel(m, images, intrinsics, options, metric, args->significance);
       // Written beside the target and renamed, so --out may be --model and a failed write leaves it intact.
-      const std::string tmp = args->out + ".tmp";
-      m.save(tmp);
-      std::filesystem::rename(tmp, args->out);
+      replaceFileAtomically(args->out, [&](const std::filesystem::path& tmp) { m.save(tmp.string()); });
     } catch (const std::exception& e) {
       throw UsageError(e.what());
     }

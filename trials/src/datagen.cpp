@@ -14,7 +14,11 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "graspbench/common/atomic_file.hpp"
+#include "graspbench/common/build_info.hpp"
+#include "graspbench/common/random.hpp"
 #include "graspbench/detector/dataset.hpp"
+#include "graspbench/detector/grasp_rect_json.hpp"
 #include "graspbench/sim/rng.hpp"
 #include "graspbench/trials/runner.hpp"
 #include "progress.hpp"
@@ -37,8 +41,7 @@ std::string sampleId(int number) {
   return buf;
 }
 
-/// Uniform integer in [0, n) from raw draws (std::uniform_int_distribution is implementation-defined).
-std::size_t pick(std::mt19937_64& rng, std::size_t n) { return static_cast<std::size_t>(rng() % n); }
+using random::uniformIndex;
 
 /// Candidates that look alike to the camera (same centre within 3 px, angle within 10°, width within 4 px)
 /// are one rectangle for the dataset; the first (best-scored) one stands for them.
@@ -62,7 +65,7 @@ std::vector<sim::GraspPose> distinctInImage(const std::vector<sim::GraspPose>& p
 sim::GraspPose perturb(const sim::GraspPose& g, std::mt19937_64& rng) {
   sim::GraspPose p = g;
   const double sign = (rng() & 1) ? 1.0 : -1.0;
-  const int kind = static_cast<int>(pick(rng, 3));
+  const int kind = static_cast<int>(uniformIndex(rng, 3));
   if (kind == 0) {
     p.yaw += sign * sim::uniform(rng, 30.0, 90.0) * M_PI / 180.0;
   } else {
@@ -80,20 +83,7 @@ json poseJson(const sim::GraspPose& p) {
           {"opening", p.opening}};
 }
 
-json rectJson(const GraspRect& r) {
-  return {{"x", r.x}, {"y", r.y}, {"angle", r.angle}, {"width", r.width}, {"height", r.height}};
-}
-
-void writeJsonAtomically(const fs::path& file, const json& j) {
-  const fs::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error(tmp.string() + ": cannot write");
-    out << j.dump(2) << "\n";
-    if (!out) throw std::runtime_error(tmp.string() + ": write failed");
-  }
-  fs::rename(tmp, file);
-}
+void writeJsonAtomically(const fs::path& file, const json& j) { writeFileAtomically(file, j.dump(2) + "\n"); }
 
 }  // namespace
 
@@ -157,11 +147,11 @@ GeneratedImage generateImage(const sim::Scene& scene, const sim::FreeGripper& gr
     std::vector<std::pair<sim::GraspPose, bool>> drawn;
     const int antipodal = std::min<int>(per_object - perturbed, static_cast<int>(pool.size()));
     for (int k = 0; k < antipodal; ++k) {
-      std::swap(pool[static_cast<std::size_t>(k)], pool[static_cast<std::size_t>(k) + pick(candidate_rng, pool.size() - k)]);
+      std::swap(pool[static_cast<std::size_t>(k)], pool[static_cast<std::size_t>(k) + uniformIndex(candidate_rng, pool.size() - k)]);
       drawn.emplace_back(pool[static_cast<std::size_t>(k)], false);
     }
     for (int k = 0; k < per_object - antipodal; ++k)
-      drawn.emplace_back(perturb(pool[pick(candidate_rng, pool.size())], candidate_rng), true);
+      drawn.emplace_back(perturb(pool[uniformIndex(candidate_rng, pool.size())], candidate_rng), true);
 
     for (const auto& [candidate, is_perturbed] : drawn) {
       TestedGrasp t;
@@ -225,7 +215,7 @@ DatagenSummary runDatagen(const sim::Scene& train_scene, const sim::Scene* test_
         json grasps = json::array();
         for (const TestedGrasp& g : img.grasps) {
           (g.success ? positives : negatives).push_back(g.rect);
-          json jg = {{"rect", rectJson(g.rect)}, {"object", img.object_names.at(static_cast<std::size_t>(g.object))},
+          json jg = {{"rect", graspRectToJson(g.rect)}, {"object", img.object_names.at(static_cast<std::size_t>(g.object))},
                      {"object_index", g.object}, {"perturbed", g.perturbed}, {"executable", g.executable},
                      {"success", g.success}, {"reason", g.reason}};
           if (g.executable) jg["pose"] = poseJson(g.pose);
@@ -292,7 +282,7 @@ DatagenSummary runDatagen(const sim::Scene& train_scene, const sim::Scene* test_
                 {"perturbed_fraction", o.perturbed_fraction}, {"val_fraction", o.val_fraction},
                 {"jobs", o.jobs}, {"train_scene", train_scene.path}, {"train_scene_hash", train_scene.contentHash()},
                 {"test_scene", test_scene ? test_scene->path : ""},
-                {"test_scene_hash", test_scene ? test_scene->contentHash() : ""}, {"git_commit", gitCommit()},
+                {"test_scene_hash", test_scene ? test_scene->contentHash() : ""}, {"git_commit", buildGitDescription()},
                 {"made", summary.images}, {"tested", summary.tested}, {"positives", summary.positives},
                 {"not_executable", summary.not_executable}, {"failure_reasons", summary.reasons},
                 {"wall_seconds", summary.wall_seconds}, {"tested_per_second", summary.tested_per_second},

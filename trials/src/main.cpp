@@ -4,10 +4,13 @@
 #include <iostream>
 
 #include "cli.hpp"
+#include "graspbench/common/build_info.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"graspbench: physics-simulated benchmark for robotic grasp detection"};
-  app.set_version_flag("--version", GRASPBENCH_VERSION);
+  // The commit is the one this binary was built from (fixed at build time), "-dirty" when tracked files differed.
+  app.set_version_flag("--version", std::string("graspbench ") + GRASPBENCH_VERSION + " commit " +
+                                        graspbench::buildGitDescription());
   app.require_subcommand(1);
   graspbench::cli::addSceneCommand(app);
   graspbench::cli::addPickCommand(app);

@@ -18,6 +18,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "graspbench/common/build_info.hpp"
+#include "graspbench/common/fnv1a.hpp"
+#include "graspbench/detector/grasp_rect_json.hpp"
 #include "graspbench/sim/rng.hpp"
 #include "progress.hpp"
 #include "report.hpp"
@@ -37,10 +40,6 @@ namespace {
 
 json vec3(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 json forces(const sim::FingerContact& c) { return json::array({c.left_n, c.right_n}); }
-json rectJson(const GraspRect& g) {
-  return {{"x", g.x}, {"y", g.y}, {"width", g.width}, {"height", g.height}, {"angle", g.angle},
-          {"confidence", g.confidence}, {"branch", g.branch}};
-}
 
 json attemptJson(const Attempt& a, const TrialResult& r) {
   json j;
@@ -53,7 +52,7 @@ json attemptJson(const Attempt& a, const TrialResult& r) {
   j["detail"] = a.detail;
   if (a.chosen && a.pose) {
     j["grasp"] = {{"candidate", *a.chosen},
-                  {"rect", rectJson(a.candidates[size_t(*a.chosen)])},
+                  {"rect", graspRectToJson(a.candidates[size_t(*a.chosen)])},
                   {"pose", {{"position", vec3(a.pose->position)}, {"approach", vec3(a.pose->approach)},
                             {"yaw", a.pose->yaw}, {"opening", a.pose->opening}}}};
   } else {
@@ -116,36 +115,6 @@ void registerAvailableDetectors() {
 #ifdef GRASPBENCH_TRIALS_TORCH
   registerTorchDetectors();
 #endif
-}
-
-std::string fileHash(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot read the file to hash it");
-  std::uint64_t h = 1469598103934665603ULL;
-  char buf[1 << 16];
-  while (in) {
-    in.read(buf, sizeof buf);
-    for (std::streamsize i = 0; i < in.gcount(); ++i) h = (h ^ static_cast<unsigned char>(buf[i])) * 1099511628211ULL;
-  }
-  char out[17];
-  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
-  return out;
-}
-
-std::string gitCommit() {
-#ifdef GRASPBENCH_SOURCE_DIR
-  // The commit, with "-dirty" when tracked files differ from it (results then depend on uncommitted code).
-  const std::string cmd = std::string("git -C '") + GRASPBENCH_SOURCE_DIR + "' describe --always --dirty --abbrev=40 2>/dev/null";
-  if (FILE* p = popen(cmd.c_str(), "r")) {
-    char buf[128] = {0};
-    const bool got = std::fgets(buf, sizeof buf, p) != nullptr;
-    const int rc = pclose(p);
-    std::string s = got ? std::string(buf) : "";
-    while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
-    if (rc == 0 && s.size() >= 40) return s;
-  }
-#endif
-  return "unknown";
 }
 
 std::string recordLine(const TrialResult& r, const Provenance& p) {
@@ -241,8 +210,8 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
   prov.scene_hash = scene.contentHash();
   prov.detector = o.detector;
   prov.model_path = o.model_path;
-  prov.model_hash = o.model_path.empty() ? "" : fileHash(o.model_path);
-  prov.git_commit = gitCommit();
+  prov.model_hash = o.model_path.empty() ? "" : fileFnv1a64(o.model_path);
+  prov.git_commit = buildGitDescription();
   prov.policy = o.trial.policy.toString();
   prov.clutter = o.clutter.value_or(scene.object_count_max > 1);
   prov.seed = o.seed;

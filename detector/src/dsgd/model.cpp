@@ -19,6 +19,9 @@
 #include "dsgd/networks.hpp"
 #include "dsgd/preprocess.hpp"
 #include "graspbench/detector/dsgd.hpp"
+#include "graspbench/common/fnv1a.hpp"
+#include "graspbench/common/random.hpp"
+#include "graspbench/detector/params.hpp"
 #include "graspbench/detector/torch_detectors.hpp"
 
 namespace graspbench {
@@ -29,21 +32,6 @@ namespace {
 
 constexpr const char* kMagic = "GRASPBENCH-DSGD";
 constexpr int kFormatVersion = 1;
-
-std::uint64_t fnv1a64(const char* data, size_t n) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (size_t i = 0; i < n; ++i) {
-    h ^= static_cast<unsigned char>(data[i]);
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
-std::string hex64(std::uint64_t v) {
-  std::ostringstream s;
-  s << std::hex << std::setw(16) << std::setfill('0') << v;
-  return s.str();
-}
 
 std::string shapeString(const torch::Tensor& t) {
   std::ostringstream s;
@@ -242,7 +230,7 @@ void DsgdModel::save(const std::string& path) const {
   nlohmann::json header = {{"format_version", kFormatVersion},
                            {"config", nlohmann::json::parse(impl_->config.toJson())},
                            {"weights_bytes", bytes.size()},
-                           {"weights_fnv1a64", hex64(fnv1a64(bytes.data(), bytes.size()))}};
+                           {"weights_fnv1a64", hex64(fnv1a64(std::string_view(bytes.data(), bytes.size())))}};
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) throw std::runtime_error(path + ": cannot open for writing");
   out << kMagic << '\n' << header.dump() << '\n';
@@ -287,7 +275,7 @@ DsgdModel DsgdModel::load(const std::string& path) {
                              std::to_string(bytes.size()));
   if (bytes.size() > expected)
     throw std::runtime_error(path + ": " + std::to_string(bytes.size() - expected) + " unexpected bytes after the weights");
-  const std::string hash = hex64(fnv1a64(bytes.data(), bytes.size()));
+  const std::string hash = hex64(fnv1a64(std::string_view(bytes.data(), bytes.size())));
   if (hash != header["weights_fnv1a64"].get<std::string>())
     throw std::runtime_error(path + ": corrupt: weights checksum mismatch (header says " +
                              header["weights_fnv1a64"].get<std::string>() + ", data hashes to " + hash + ")");
@@ -608,14 +596,13 @@ struct DsgdTrainer::Impl {
     {
       std::vector<GraspRect> rects;
       std::vector<int64_t> rows, labels;
-      std::uniform_real_distribution<double> jitter(-std::numbers::pi / 12, std::numbers::pi / 12);
       for (int64_t i = 0; i < nb; ++i) {
         const auto& gts = b.gts[size_t(i)];
         const auto& negs = b.negs[size_t(i)];
-        GraspRect pos = gts[std::uniform_int_distribution<size_t>(0, gts.size() - 1)(rng)];
+        GraspRect pos = gts[random::uniformIndex(rng, gts.size())];
         GraspRect neg = pos;
-        if (!negs.empty()) neg = negs[std::uniform_int_distribution<size_t>(0, negs.size() - 1)(rng)];
-        else neg.angle += std::numbers::pi / 2 + jitter(rng);
+        if (!negs.empty()) neg = negs[random::uniformIndex(rng, negs.size())];
+        else neg.angle += std::numbers::pi / 2 + random::uniform(rng, -std::numbers::pi / 12, std::numbers::pi / 12);
         rects.push_back(pos), rects.push_back(neg);
         rows.push_back(i), rows.push_back(i);
         labels.push_back(1), labels.push_back(0);
@@ -862,49 +849,36 @@ void saveTorchScriptModule(const std::string& path, const std::string& forward_s
 }
 
 // ================================================================ registration
-namespace {
-double paramDouble(const DetectorConfig& c, const std::string& key, double fallback) {
-  auto it = c.params.find(key);
-  if (it == c.params.end()) return fallback;
-  try {
-    size_t used = 0;
-    double v = std::stod(it->second, &used);
-    if (used != it->second.size()) throw std::invalid_argument("trailing");
-    return v;
-  } catch (const std::exception&) {
-    throw std::invalid_argument("detector params: " + key + ": expected a number, got '" + it->second + "'");
-  }
-}
-int paramInt(const DetectorConfig& c, const std::string& key, int fallback) {
-  const double v = paramDouble(c, key, fallback);
-  if (v != std::floor(v)) throw std::invalid_argument("detector params: " + key + ": expected an integer, got '" + c.params.at(key) + "'");
-  return int(v);
-}
-void rejectUnknownParams(const DetectorConfig& c, const std::vector<std::string>& known, const std::string& detector) {
-  for (const auto& [k, v] : c.params)
-    if (std::find(known.begin(), known.end(), k) == known.end()) {
-      std::string list;
-      for (const auto& n : known) list += " " + n;
-      throw std::invalid_argument(detector + ": params: unknown key '" + k + "' (known:" + list + ")");
-    }
-}
-}  // namespace
-
 TorchScriptOptions torchScriptOptionsFromParams(const DetectorConfig& c) {
-  rejectUnknownParams(c, {"input", "input_size", "crop_size", "width_scale", "jaw_ratio", "angle_sign", "blur_sigma",
-                          "peak_radius", "min_quality", "max_grasps"},
-                      "torchscript");
   TorchScriptOptions o;
-  if (auto it = c.params.find("input"); it != c.params.end()) o.input = it->second;
-  o.input_size = paramInt(c, "input_size", o.input_size);
-  if (c.params.count("crop_size")) o.crop_size = paramInt(c, "crop_size", 0);
-  o.width_scale = paramDouble(c, "width_scale", o.width_scale);
-  o.jaw_ratio = paramDouble(c, "jaw_ratio", o.jaw_ratio);
-  o.angle_sign = paramDouble(c, "angle_sign", o.angle_sign);
-  o.blur_sigma = paramDouble(c, "blur_sigma", o.blur_sigma);
-  o.peak_radius = paramInt(c, "peak_radius", o.peak_radius);
-  o.min_quality = paramDouble(c, "min_quality", o.min_quality);
-  o.max_grasps = paramInt(c, "max_grasps", o.max_grasps);
+  ParamReader r("torchscript", c.params);
+  r.choice("input", o.input, {"depth", "rgbd", "rgb"});
+  r.integer("input_size", o.input_size, 8, 4096);
+  r.integer("crop_size", o.crop_size, 1, 1 << 16);
+  r.number("width_scale", o.width_scale, 1e-6, 1e6);
+  r.number("jaw_ratio", o.jaw_ratio, 1e-3, 100.0);
+  r.number("angle_sign", o.angle_sign, -1.0, 1.0);
+  r.number("blur_sigma", o.blur_sigma, 0.0, 100.0);
+  r.integer("peak_radius", o.peak_radius, 0, 4096);
+  r.number("min_quality", o.min_quality, 0.0, 1.0);
+  r.integer("max_grasps", o.max_grasps, 1, 100000);
+  r.finish();
+  if (o.angle_sign != 1.0 && o.angle_sign != -1.0)
+    throw std::invalid_argument("detector 'torchscript': params.angle_sign: expected 1 or -1, got " +
+                                c.params.at("angle_sign"));
+  o.threads = c.threads;
+  return o;
+}
+
+DsgdOptions dsgdOptionsFromParams(const DetectorConfig& c) {
+  DsgdOptions o;
+  ParamReader r("dsgd", c.params);
+  r.number("rgn_threshold", o.rgn_threshold, 0.0, 1.0);
+  r.number("pgn_threshold", o.pgn_threshold, 0.0, 1.0);
+  r.integer("crop_size", o.crop_size, 1, 1 << 16);
+  r.integer("pgn_candidates", o.pgn_candidates, 1, 100000);
+  r.integer("rgn_candidates", o.rgn_candidates, 1, 100000);
+  r.finish();
   o.threads = c.threads;
   return o;
 }
@@ -914,14 +888,7 @@ void registerTorchDetectors() {
   reg.add("dsgd", "DSGD: DenseNet global/pixel/region grasp networks with confidence-switched selection (model_path = .dsgd file)",
           [](const DetectorConfig& c) -> std::unique_ptr<Detector> {
             if (c.model_path.empty()) throw std::invalid_argument("dsgd: model_path: required (a DSGD model file)");
-            rejectUnknownParams(c, {"rgn_threshold", "pgn_threshold", "crop_size", "pgn_candidates", "rgn_candidates"}, "dsgd");
-            DsgdOptions o;
-            if (c.params.count("rgn_threshold")) o.rgn_threshold = paramDouble(c, "rgn_threshold", 0.0);
-            if (c.params.count("pgn_threshold")) o.pgn_threshold = paramDouble(c, "pgn_threshold", 0.0);
-            if (c.params.count("crop_size")) o.crop_size = paramInt(c, "crop_size", 0);
-            o.pgn_candidates = paramInt(c, "pgn_candidates", o.pgn_candidates);
-            o.rgn_candidates = paramInt(c, "rgn_candidates", o.rgn_candidates);
-            o.threads = c.threads;
+            const DsgdOptions o = dsgdOptionsFromParams(c);
             return std::make_unique<DsgdDetector>(DsgdModel::load(c.model_path), o);
           });
   reg.add("torchscript", "TorchScript model predicting quality/cos2θ/sin2θ/width maps (GG-CNN, GR-ConvNet exports)",

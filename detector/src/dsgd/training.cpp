@@ -22,6 +22,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "dsgd/preprocess.hpp"
+#include "graspbench/common/atomic_file.hpp"
+#include "graspbench/common/camera_file.hpp"
+#include "graspbench/common/fnv1a.hpp"
+#include "graspbench/common/random.hpp"
 
 namespace graspbench {
 namespace fs = std::filesystem;
@@ -33,31 +37,6 @@ constexpr const char* kCheckpointFormat = "graspbench-dsgd-checkpoint";
 constexpr int kCheckpointVersion = 1;
 
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-std::uint64_t fnv1a64(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
-
-std::string hex64(std::uint64_t v) {
-  std::ostringstream s;
-  s << std::hex << std::setw(16) << std::setfill('0') << v;
-  return s.str();
-}
-
-/// Writes `text` to `path` through a temporary file and a rename, so a reader never sees half a file.
-void writeAtomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(tmp.string() + ": cannot open for writing");
-    out << text;
-    out.close();
-    if (!out) throw std::runtime_error(tmp.string() + ": write failed");
-  }
-  fs::rename(tmp, path);
-}
 
 /// Top grasp of each branch and the selection, scored against the positives.
 struct Tally {
@@ -301,7 +280,7 @@ double augmentationAngle(unsigned long long seed, int epoch, std::size_t index, 
   std::seed_seq seq{std::uint32_t(seed), std::uint32_t(seed >> 32), std::uint32_t(epoch), std::uint32_t(index),
                     std::uint32_t(std::uint64_t(index) >> 32), 0x726f74u /* "rot" */};
   std::mt19937_64 rng(seq);
-  return std::uniform_real_distribution<double>(-max_angle, max_angle)(rng);
+  return random::uniform(rng, -max_angle, max_angle);
 }
 
 CameraIntrinsics readDatasetCamera(const fs::path& root, std::string* note) {
@@ -312,23 +291,9 @@ CameraIntrinsics readDatasetCamera(const fs::path& root, std::string* note) {
       *note = file.string() + ": not found; using the Kinect intrinsics fx = fy = 570.3, cx = 319.5, cy = 239.5, 640x480";
     return c;
   }
-  std::ifstream in(file);
-  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) throw std::invalid_argument(file.string() + ": expected a JSON object");
-  auto num = [&](const char* key, double& dst, bool positive) {
-    if (!j.contains(key)) return;
-    if (!j[key].is_number()) throw std::invalid_argument(file.string() + ": " + key + ": expected a number, got " + j[key].dump());
-    const double v = j[key].get<double>();
-    if (positive && !(v > 0)) throw std::invalid_argument(file.string() + ": " + key + ": expected > 0, got " + j[key].dump());
-    dst = v;
-  };
-  double w = c.width, h = c.height;
-  num("fx", c.fx, true), num("fy", c.fy, true), num("cx", c.cx, false), num("cy", c.cy, false);
-  num("width", w, true), num("height", h, true);
-  c.width = int(w), c.height = int(h);
-  for (const auto& [k, v] : j.items())
-    if (k != "fx" && k != "fy" && k != "cx" && k != "cy" && k != "width" && k != "height")
-      throw std::invalid_argument(file.string() + ": unknown key '" + k + "' (known: fx, fy, cx, cy, width, height)");
+  // The format `render` writes; a dataset's file may give only some of the intrinsics (the rest: Kinect's).
+  const CameraFile f = readCameraFile(file, {.require_intrinsics = false});
+  c.width = f.width, c.height = f.height, c.fx = f.fx, c.fy = f.fy, c.cx = f.cx, c.cy = f.cy;
   return c;
 }
 
@@ -509,7 +474,7 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& o) {
       std::iota(order.begin(), order.end(), 0);
       std::seed_seq seq{std::uint32_t(o.seed), std::uint32_t(o.seed >> 32), std::uint32_t(epoch), 0x6f7264u /* "ord" */};
       std::mt19937_64 shuffle_rng(seq);
-      std::shuffle(order.begin(), order.end(), shuffle_rng);
+      random::shuffle(order.begin(), order.end(), shuffle_rng);
       const std::size_t batches = (order.size() + size_t(o.batch) - 1) / size_t(o.batch);
       for (std::size_t b = 0; b < batches; ++b) {
         std::vector<DsgdSample> batch;
@@ -554,13 +519,13 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& o) {
       const std::string old_model = state.value("model", ""), old_trainer = state.value("trainer", "");
       state = {{"format", kCheckpointFormat}, {"version", kCheckpointVersion}, {"epoch", rec.epoch}, {"epochs", o.epochs},
                {"settings", settings},        {"model", model_name},          {"trainer", trainer_name}, {"history", history}};
-      writeAtomically(state_file, state.dump(1) + "\n");
+      writeFileAtomically(state_file, state.dump(1) + "\n");
       std::error_code ec;
       if (!old_model.empty() && old_model != model_name) fs::remove(ckpt / old_model, ec);
       if (!old_trainer.empty() && old_trainer != trainer_name) fs::remove(ckpt / old_trainer, ec);
       std::string table = dsgdEpochCsvHeader() + "\n";
       for (const auto& r : result.epochs) table += dsgdEpochCsvRow(r) + "\n";
-      writeAtomically(csv, table);
+      writeFileAtomically(csv, table);
 
       if (log) {
         char line[512];
@@ -587,9 +552,7 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& o) {
       result.thresholds = c;
       say("on " + std::to_string(c.images) + " validation images, " + describeDsgdThresholdChoice(c));
     }
-    const fs::path tmp = o.out.string() + ".tmp";
-    model->save(tmp.string());
-    fs::rename(tmp, o.out);
+    replaceFileAtomically(o.out, [&](const fs::path& tmp) { model->save(tmp.string()); });
     result.finished = true;
   }
   return result;

@@ -1,5 +1,8 @@
 #include "graspbench/sim/frame_io.hpp"
 
+#include "graspbench/common/camera_file.hpp"
+
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -11,30 +14,6 @@
 namespace graspbench::sim {
 namespace fs = std::filesystem;
 namespace {
-
-constexpr const char* kConvention =
-    "pinhole, no distortion; pixel (u, v) centre at integers, u right, v down; camera frame x right, y down, "
-    "z forward; depth in metres along z; world_from_camera maps camera-frame points to the world, row-major";
-constexpr double kDepthPngScale = 0.001;  // metres per depth.png unit
-
-[[noreturn]] void badKey(const std::string& source, const std::string& key, const std::string& expected,
-                         const nlohmann::json& got) {
-  throw std::invalid_argument(source + ": " + key + ": expected " + expected + ", got " + got.dump());
-}
-
-double number(const nlohmann::json& j, const std::string& source, const std::string& key) {
-  if (!j.contains(key)) throw std::invalid_argument(source + ": " + key + ": missing");
-  const nlohmann::json& v = j.at(key);
-  if (!v.is_number()) badKey(source, key, "a number", v);
-  return v.get<double>();
-}
-
-int integer(const nlohmann::json& j, const std::string& source, const std::string& key) {
-  if (!j.contains(key)) throw std::invalid_argument(source + ": " + key + ": missing");
-  const nlohmann::json& v = j.at(key);
-  if (!v.is_number_integer()) badKey(source, key, "an integer", v);
-  return v.get<int>();
-}
 
 void writeImage(const fs::path& path, const cv::Mat& image) {
   bool ok = false;
@@ -71,53 +50,22 @@ void checkImage(const cv::Mat& image, int type, const PinholeCamera& camera, con
 }  // namespace
 
 nlohmann::json cameraToJson(const PinholeCamera& c) {
-  nlohmann::json pose = nlohmann::json::array();
-  for (int r = 0; r < 4; ++r) {
-    nlohmann::json row = nlohmann::json::array();
-    for (int k = 0; k < 4; ++k) row.push_back(c.world_from_camera.matrix()(r, k));
-    pose.push_back(row);
-  }
-  return {{"width", c.width},   {"height", c.height}, {"fx", c.fx},         {"fy", c.fy},
-          {"cx", c.cx},         {"cy", c.cy},         {"near_m", c.near_m}, {"far_m", c.far_m},
-          {"world_from_camera", pose}, {"depth_png_scale_m", kDepthPngScale}, {"convention", kConvention}};
+  CameraFile f{.width = c.width, .height = c.height, .fx = c.fx, .fy = c.fy, .cx = c.cx, .cy = c.cy,
+               .near_m = c.near_m, .far_m = c.far_m, .world_from_camera = std::array<std::array<double, 4>, 4>{}};
+  for (int r = 0; r < 4; ++r)
+    for (int k = 0; k < 4; ++k) (*f.world_from_camera)[r][k] = c.world_from_camera.matrix()(r, k);
+  return cameraFileToJson(f);
 }
 
 PinholeCamera cameraFromJson(const nlohmann::json& j, const std::string& source) {
-  if (!j.is_object()) badKey(source, "(top level)", "an object", j);
-  static const std::set<std::string> known = {"width", "height", "fx", "fy", "cx", "cy", "near_m", "far_m",
-                                              "world_from_camera", "depth_png_scale_m", "convention"};
-  for (const auto& [key, value] : j.items())
-    if (!known.count(key)) throw std::invalid_argument(source + ": " + key + ": unknown key");
+  const CameraFile f = cameraFileFromJson(j, source);
   PinholeCamera c;
-  c.width = integer(j, source, "width");
-  c.height = integer(j, source, "height");
-  c.fx = number(j, source, "fx");
-  c.fy = number(j, source, "fy");
-  c.cx = number(j, source, "cx");
-  c.cy = number(j, source, "cy");
-  if (j.contains("near_m")) c.near_m = number(j, source, "near_m");
-  if (j.contains("far_m")) c.far_m = number(j, source, "far_m");
-  if (j.contains("depth_png_scale_m")) {
-    const double scale = number(j, source, "depth_png_scale_m");
-    if (scale != kDepthPngScale) badKey(source, "depth_png_scale_m", "0.001", j.at("depth_png_scale_m"));
-  }
-  if (j.contains("world_from_camera")) {
-    const nlohmann::json& m = j.at("world_from_camera");
-    if (!m.is_array() || m.size() != 4) badKey(source, "world_from_camera", "4 rows of 4 numbers", m);
-    Eigen::Matrix4d pose;
-    for (int r = 0; r < 4; ++r) {
-      const nlohmann::json& row = m.at(r);
-      if (!row.is_array() || row.size() != 4)
-        badKey(source, "world_from_camera[" + std::to_string(r) + "]", "4 numbers", row);
-      for (int k = 0; k < 4; ++k) {
-        if (!row.at(k).is_number())
-          badKey(source, "world_from_camera[" + std::to_string(r) + "][" + std::to_string(k) + "]", "a number",
-                 row.at(k));
-        pose(r, k) = row.at(k).get<double>();
-      }
-    }
-    c.world_from_camera.matrix() = pose;
-  }
+  c.width = f.width, c.height = f.height, c.fx = f.fx, c.fy = f.fy, c.cx = f.cx, c.cy = f.cy;
+  if (f.near_m) c.near_m = *f.near_m;
+  if (f.far_m) c.far_m = *f.far_m;
+  if (f.world_from_camera)
+    for (int r = 0; r < 4; ++r)
+      for (int k = 0; k < 4; ++k) c.world_from_camera.matrix()(r, k) = (*f.world_from_camera)[r][k];
   try {
     c.validate();
   } catch (const std::invalid_argument& e) {
@@ -155,7 +103,7 @@ void writeFrameSet(const std::string& dir, const Frame& frame) {
   writeImage(root / "rgb.png", bgr);
   cv::Mat depth_mm;
   // convertTo rounds to nearest and saturates to [0, 65535]; NaN or negative become 0.
-  frame.depth.convertTo(depth_mm, CV_16UC1, 1.0 / kDepthPngScale);
+  frame.depth.convertTo(depth_mm, CV_16UC1, 1.0 / kDepthPngScaleM);
   writeImage(root / "depth.png", depth_mm);
   writeImage(root / "depth.tiff", frame.depth);
   if (!frame.mask.empty()) writeImage(root / "mask.png", frame.mask);
@@ -187,7 +135,7 @@ Frame readFrameSet(const std::string& dir) {
     frame.depth = readImage(root / "depth.tiff", cv::IMREAD_UNCHANGED, CV_32FC1, frame.camera);
   } else if (fs::exists(root / "depth.png")) {
     const cv::Mat mm = readImage(root / "depth.png", cv::IMREAD_UNCHANGED, CV_16UC1, frame.camera);
-    mm.convertTo(frame.depth, CV_32FC1, kDepthPngScale);
+    mm.convertTo(frame.depth, CV_32FC1, kDepthPngScaleM);
   } else {
     throw std::runtime_error((root / "depth.tiff").string() + " and " + (root / "depth.png").string() +
                              ": both missing");

@@ -98,6 +98,11 @@ struct DsgdOptions {
   bool allow_cuda = true;  ///< Run on CUDA when torch::cuda::is_available().
 };
 
+/// DsgdOptions from DetectorConfig::params (keys rgn_threshold, pgn_threshold in [0, 1]; crop_size in
+/// [1, 65536]; pgn_candidates, rgn_candidates in [1, 100000]) and DetectorConfig::threads. An unknown key, or
+/// a value that does not parse or lies outside its range, throws std::invalid_argument naming key and value.
+DsgdOptions dsgdOptionsFromParams(const DetectorConfig& config);
+
 /// What each branch proposes for one image, in original image pixels, each list ranked by confidence.
 struct DsgdResult {
   std::vector<GraspRect> ggn;  ///< One global grasp; confidence = ρ_g from the GEN.

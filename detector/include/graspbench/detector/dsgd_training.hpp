@@ -44,9 +44,10 @@ DsgdSample rotateSample(const DsgdSample& sample, double angle);
 /// std::mt19937_64 seeded with (seed, epoch, index), so it does not depend on batch order or threads.
 double augmentationAngle(unsigned long long seed, int epoch, std::size_t index, double max_angle);
 
-/// Camera intrinsics of a dataset: `root/camera.json` ({"fx","fy","cx","cy","width","height"}) when present,
-/// else the Kinect defaults of CameraIntrinsics (and `*note` says so when note is given). Throws
-/// std::invalid_argument naming the file and key on a malformed file.
+/// Camera intrinsics of a dataset: `root/camera.json` when present, else the Kinect defaults of CameraIntrinsics
+/// (and `*note` says so when note is given). The file is read by readCameraFile() (graspbench/common/camera_file.hpp),
+/// so a camera.json written by `graspbench render` is accepted too; intrinsics it omits keep the Kinect defaults.
+/// Throws std::invalid_argument naming the file and key on a malformed file.
 CameraIntrinsics readDatasetCamera(const std::filesystem::path& root, std::string* note = nullptr);
 
 /// The samples of one split: `root/splits.json`'s list named `split`, or every sample for "all". Throws

@@ -34,8 +34,10 @@ struct TorchScriptOptions {
   int threads = 0;            ///< Intra-op threads; 0 = all cores.
 };
 
-/// Builds TorchScriptOptions from DetectorConfig::params (keys = field names); bad values throw
-/// std::invalid_argument naming the key and value.
+/// Builds TorchScriptOptions from DetectorConfig::params (keys = field names: input one of depth, rgbd, rgb;
+/// input_size in [8, 4096]; crop_size in [1, 65536]; width_scale in [1e-6, 1e6]; jaw_ratio in [1e-3, 100];
+/// angle_sign 1 or -1; blur_sigma in [0, 100]; peak_radius in [0, 4096]; min_quality in [0, 1]; max_grasps
+/// in [1, 100000]); an unknown key or a bad value throws std::invalid_argument naming the key and value.
 TorchScriptOptions torchScriptOptionsFromParams(const DetectorConfig& config);
 
 /// Runs a TorchScript model whose forward(x) returns (quality, cos 2θ, sin 2θ, width) as a tuple or

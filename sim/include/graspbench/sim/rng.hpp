@@ -1,10 +1,15 @@
 #pragma once
 // Every random draw in graspbench comes from a generator seeded by (run seed, trial index, purpose), so a
 // trial can be re-run alone from its record and results do not depend on how trials are spread over jobs.
+// The variates themselves come from graspbench/common/random.hpp, whose outputs do not depend on the
+// standard library.
 
 #include <cstdint>
 #include <random>
 #include <string_view>
+
+#include "graspbench/common/fnv1a.hpp"
+#include "graspbench/common/random.hpp"
 
 namespace graspbench::sim {
 
@@ -16,11 +21,7 @@ constexpr std::uint64_t mixSeed(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-constexpr std::uint64_t hashPurpose(std::string_view purpose) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (char c : purpose) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ULL;
-  return h;
-}
+constexpr std::uint64_t hashPurpose(std::string_view purpose) { return fnv1a64(purpose); }
 
 /// The seed of one purpose ("placement", "detector", "noise", ...) of one trial of a run.
 constexpr std::uint64_t trialSeed(std::uint64_t run_seed, std::uint64_t trial_index, std::string_view purpose) {
@@ -31,16 +32,10 @@ inline std::mt19937_64 trialRng(std::uint64_t run_seed, std::uint64_t trial_inde
   return std::mt19937_64(trialSeed(run_seed, trial_index, purpose));
 }
 
-/// Uniform double in [lo, hi) computed from raw 64-bit draws: std::uniform_real_distribution's output is
-/// implementation-defined, this is not.
-inline double uniform(std::mt19937_64& rng, double lo, double hi) {
-  const double u = static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0);
-  return lo + (hi - lo) * u;
-}
-/// Uniform integer in [lo, hi].
-inline int uniformInt(std::mt19937_64& rng, int lo, int hi) {
-  const std::uint64_t span = static_cast<std::uint64_t>(hi - lo) + 1;
-  return lo + static_cast<int>(rng() % span);
-}
+using random::bernoulli;
+using random::normal;
+using random::standardNormal;
+using random::uniform;
+using random::uniformInt;
 
 }  // namespace graspbench::sim

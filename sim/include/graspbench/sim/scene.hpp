@@ -3,6 +3,7 @@
 // A Scene is loaded once per process (meshes parsed, hulls computed, URDF read) and is immutable;
 // each trial builds its own TrialWorld from it.
 
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -83,8 +84,15 @@ struct Scene {
   static Scene load(const std::string& path);
   /// Every problem in the file and the files it refers to; empty when valid. Never throws for bad input.
   static std::vector<Diagnostic> validate(const std::string& path);
-  /// sha256-free content hash (FNV-1a 64 of the scene file's bytes) as 16 hex digits, for provenance.
+  /// Content hash of everything the scene loads, as 16 hex digits (FNV-1a 64 over loadedFiles(), each file's
+  /// size then its bytes): a run resumed with `--resume` must see the same scene, objects, meshes and robot.
+  /// Paths do not enter it, so a moved checkout keeps its hashes. Throws std::runtime_error naming a file that
+  /// can no longer be read.
   std::string contentHash() const;
+  /// The files the scene was built from, in a fixed order without repeats: the scene file, the robot URDF and
+  /// its mesh files, then per pool object its YAML, its mesh (with an OBJ's material libraries and textures)
+  /// and its collision-parts file.
+  std::vector<std::filesystem::path> loadedFiles() const;
 };
 
 }  // namespace graspbench::sim

@@ -42,8 +42,8 @@ struct RunOptions {
 /// Provenance written into every record.
 struct Provenance {
   std::string scene_path, scene_name, scene_hash;  ///< Scene::contentHash()
-  std::string detector, model_path, model_hash;    ///< model_hash: FNV-1a 64 of the file, "" without a model
-  std::string git_commit;                          ///< gitCommit(); "unknown" when it cannot be found
+  std::string detector, model_path, model_hash;    ///< model_hash: fileFnv1a64() of the file, "" without a model
+  std::string git_commit;                          ///< buildGitDescription(): the commit built from, "-dirty" appended when tracked files differed; "unknown" outside git
   std::string policy;
   bool clutter = false;
   double grasp_depth = 0, opening_margin = 0;  ///< RectToPoseOptions of the run, m
@@ -71,13 +71,6 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& options);
 
 /// Registers the baselines and, when built with libtorch, `dsgd` and `torchscript`. Idempotent.
 void registerAvailableDetectors();
-
-/// FNV-1a 64 of a file's bytes as 16 hex digits; throws std::runtime_error naming the file if it cannot be read.
-std::string fileHash(const std::string& path);
-
-/// The source tree's commit (`git describe --always --dirty --abbrev=40`: 40 hex digits, "-dirty" appended
-/// when tracked files have uncommitted changes), or "unknown" without git.
-std::string gitCommit();
 
 /// The record of one trial as one line of JSON (no newline).
 std::string recordLine(const TrialResult& result, const Provenance& provenance);

@@ -1,14 +1,20 @@
 #pragma once
-// Reads DetectorConfig::params into typed options; every key must be known, every value must parse.
+/// \file params.hpp
+/// The one reader of DetectorConfig::params (text key/value pairs from `--param k=v` or a scene) into a
+/// detector's typed options: every key must be known, every value must parse and lie in its documented range,
+/// and errors name the detector, the key and the value, e.g.
+/// "detector 'dsgd': params.pgn_threshold: expected a value in [0, 1], got 'high'".
 
 #include <charconv>
+#include <initializer_list>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
-namespace graspbench::detail {
+namespace graspbench {
 
 class ParamReader {
  public:
@@ -39,6 +45,36 @@ class ParamReader {
     if (v < min || v > max)
       fail(key, *text, "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
     value = v;
+  }
+
+  /// Sets an optional number (unset by default: the detector decides) when `key` is present.
+  void number(const std::string& key, std::optional<double>& value, double min, double max) {
+    const bool present = params_.count(key) != 0;
+    double v = 0.0;
+    number(key, v, min, max);
+    if (present) value = v;
+  }
+
+  void integer(const std::string& key, std::optional<int>& value, int min, int max) {
+    const bool present = params_.count(key) != 0;
+    int v = 0;
+    integer(key, v, min, max);
+    if (present) value = v;
+  }
+
+  /// Overwrites `value` when `key` is present; the text must be one of `allowed`.
+  void choice(const std::string& key, std::string& value, std::initializer_list<const char*> allowed) {
+    const std::string* text = find(key);
+    if (!text) return;
+    std::string list;
+    for (const char* a : allowed) {
+      if (*text == a) {
+        value = *text;
+        return;
+      }
+      list += (list.empty() ? "" : ", ") + std::string(a);
+    }
+    fail(key, *text, "expected one of " + list);
   }
 
   void boolean(const std::string& key, bool& value) {
@@ -75,4 +111,4 @@ class ParamReader {
   std::set<std::string> used_;
 };
 
-}  // namespace graspbench::detail
+}  // namespace graspbench
