@@ -9,6 +9,8 @@
 
 #include "graspbench/detector/predictions.hpp"
 
+#include "test_scratch.hpp"
+
 namespace fs = std::filesystem;
 
 namespace graspbench {
@@ -16,12 +18,6 @@ namespace {
 
 const CameraIntrinsics kSmall{64, 48, 60.0, 62.0, 31.5, 23.5};
 
-fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::path(testing::TempDir()) / ("graspbench_dataset_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 cv::Mat makeRgb(int seed) {
   cv::Mat rgb(48, 64, CV_8UC3);
@@ -67,7 +63,8 @@ const std::vector<GraspRect> kPos = {rect(30.25, 20.5, 18.125, 7.5, 0.3), rect(1
 const std::vector<GraspRect> kNeg = {rect(5.5, 6.5, 9.0, 4.0, 1.0)};
 
 TEST(Cornell, WriteReadRoundTrip) {
-  const fs::path root = freshDir("cornell");
+  const graspbench_test::ScratchDir scratch("cornell");
+  const fs::path root = scratch.path();
   {
     CornellWriter w(root);
     w.add(100, makeRgb(0), makeDepth(0), kSmall, kPos, kNeg, "mug");
@@ -108,7 +105,8 @@ TEST(Cornell, WriteReadRoundTrip) {
 
 TEST(Cornell, OpeningIsTheFirstEdgeOfEachBlock) {
   // Public loaders read |p1 - p0| as the gripper opening; check the bytes we write follow that.
-  const fs::path root = freshDir("cornell_order");
+  const graspbench_test::ScratchDir scratch("cornell_order");
+  const fs::path root = scratch.path();
   writeCornellRectangles(root / "r.txt", {rect(50, 40, 30, 10, 0.0)});
   std::ifstream in(root / "r.txt");
   double x[4], y[4];
@@ -119,7 +117,8 @@ TEST(Cornell, OpeningIsTheFirstEdgeOfEachBlock) {
 }
 
 TEST(Cornell, DepthFromThePointCloudWhenTheTiffIsMissing) {
-  const fs::path root = freshDir("cornell_pcd");
+  const graspbench_test::ScratchDir scratch("cornell_pcd");
+  const fs::path root = scratch.path();
   {
     CornellWriter w(root);
     w.add(300, makeRgb(3), makeDepth(3), kSmall, kPos, {}, "box");
@@ -145,7 +144,8 @@ TEST(Cornell, DepthFromThePointCloudWhenTheTiffIsMissing) {
 }
 
 TEST(Cornell, MalformedAndNanRectangles) {
-  const fs::path root = freshDir("cornell_bad");
+  const graspbench_test::ScratchDir scratch("cornell_bad");
+  const fs::path root = scratch.path();
   const fs::path file = root / "pcd0001cpos.txt";
   {
     std::ofstream out(file);
@@ -174,7 +174,8 @@ TEST(Cornell, MalformedAndNanRectangles) {
 }
 
 TEST(Cornell, BadPointCloudAndMissingImagesAreReported) {
-  const fs::path root = freshDir("cornell_bad_pcd");
+  const graspbench_test::ScratchDir scratch("cornell_bad_pcd");
+  const fs::path root = scratch.path();
   const fs::path cloud = root / "pcd0001.txt";
   {
     std::ofstream out(cloud);
@@ -206,7 +207,8 @@ TEST(Cornell, BadPointCloudAndMissingImagesAreReported) {
 }
 
 TEST(Jacquard, WriteReadRoundTrip) {
-  const fs::path root = freshDir("jacquard");
+  const graspbench_test::ScratchDir scratch("jacquard");
+  const fs::path root = scratch.path();
   const std::vector<GraspRect> g0 = {rect(30.5, 20.25, 25.0, 9.0, 0.7), rect(28.0, 22.0, 15.0, 9.0, -0.4)};
   const std::vector<GraspRect> g1 = {rect(10.0, 11.0, 12.0, 6.0, 1.5)};
   writeJacquardSample(root, "1a2b3c", 0, makeRgb(0), makeDepth(0), g0);
@@ -285,7 +287,8 @@ TEST(Splits, ReproducibleDisjointAndComplete) {
     }
   EXPECT_EQ(split_of_object.size(), 12u);
 
-  const fs::path file = freshDir("splits") / "splits.json";
+  const graspbench_test::ScratchDir scratch("splits");
+  const fs::path file = scratch.path() / "splits.json";
   writeSplits(file, o);
   const Splits back = readSplits(file);
   EXPECT_EQ(back.ids, o.ids);
@@ -308,7 +311,8 @@ TEST(Predictions, RoundTripAndEvaluate) {
   p["pcd0001"] = {rect(300, 80, 60, 20, 0.2, 0.9), rect(100, 80, 60, 20, 0.2, 0.1)};  // top one misses
   p["pcd0002"] = {rect(104, 83, 60, 20, 0.2 + 0.4, 0.5)};                             // 23 degrees off: hit
   p["other"] = {rect(1, 1, 1, 1, 0)};                                                 // not in the dataset
-  const fs::path file = freshDir("pred") / "predictions.jsonl";
+  const graspbench_test::ScratchDir scratch("pred");
+  const fs::path file = scratch.path() / "predictions.jsonl";
   writePredictions(file, p);
   const Predictions back = readPredictions(file);
   ASSERT_EQ(back.size(), 4u);

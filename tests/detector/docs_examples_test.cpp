@@ -12,6 +12,8 @@
 #include "graspbench/detector/metric.hpp"
 #include "graspbench/detector/predictions.hpp"
 
+#include "test_scratch.hpp"
+
 namespace fs = std::filesystem;
 using namespace graspbench;
 
@@ -78,8 +80,8 @@ TEST(DocsExamples, DetectorsMd) {
 }
 
 TEST(DocsExamples, DatasetsMd) {
-  const fs::path root = fs::path(testing::TempDir()) / "graspbench_docs_cornell";
-  fs::remove_all(root);
+  const graspbench_test::ScratchDir scratch;
+  const fs::path root = scratch / "cornell";
 
   // --- docs/datasets.md: writing a Cornell tree
   const RgbdImage image = exampleImage();

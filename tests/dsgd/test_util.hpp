@@ -10,6 +10,8 @@
 
 #include "graspbench/detector/dsgd.hpp"
 
+#include "test_scratch.hpp"
+
 namespace graspbench::testing_dsgd {
 
 /// A configuration small enough to train for a few steps in seconds.
@@ -62,7 +64,11 @@ inline std::vector<DsgdSample> blockScenes(int n, int w, int h, unsigned long lo
   return out;
 }
 
-/// A unique path under the test temp dir.
-inline std::string tempPath(const std::string& name) { return ::testing::TempDir() + "/graspbench_dsgd_" + name; }
+/// A path inside this process's scratch folder (unique per process, so parallel ctest processes never share a
+/// file; removed with everything in it when the process exits).
+inline std::string tempPath(const std::string& name) {
+  static const graspbench_test::ScratchDir dir("dsgd");
+  return (dir / name).string();
+}
 
 }  // namespace graspbench::testing_dsgd

@@ -158,7 +158,7 @@ TEST(DsgdTrainingLoop, CalibratedThresholdsSelectTheBranchThatIsRight) {
   // A model file stores them.
   auto model = DsgdModel::create(DsgdConfig::named("cpu-small"), 1);
   model.setSelectionThresholds(c.rgn_threshold, c.pgn_threshold);
-  const fs::path file = fs::path(testing::TempDir()) / "calibrated.dsgd";
+  const fs::path file = testing_dsgd::tempPath("calibrated.dsgd");
   model.save(file.string());
   const DsgdModel loaded = DsgdModel::load(file.string());
   EXPECT_NEAR(loaded.config().rgn_threshold, 0.79, 1e-9);

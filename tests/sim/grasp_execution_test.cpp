@@ -5,6 +5,8 @@
 
 #include "graspbench/sim/grasp_execution.hpp"
 
+#include "test_scratch.hpp"
+
 using namespace graspbench::sim;
 
 namespace {
@@ -87,7 +89,8 @@ TEST(GraspExecution, GeometricGraspsSpanCavitiesOfAuthoredParts) {
                      "objects:\n  pool:\n";
   for (const auto& n : names) yaml += "    - " + src + "/assets/objects/train/" + n + ".yaml\n";
   yaml += "  count: 1\nplacement: {region: {min: [0.5, -0.05], max: [0.6, 0.05]}, yaw: [0, 0], drop_height: 0.0, settle_time: 0.5}\nseed: 1\n";
-  const std::string file = ::testing::TempDir() + "/graspbench_parts_scene.yaml";
+  const graspbench_test::ScratchDir scratch;
+  const std::string file = (scratch / "parts_scene.yaml").string();
   std::ofstream(file) << yaml;
   const Scene scene = Scene::load(file);
   ASSERT_EQ(scene.object_files.size(), names.size());

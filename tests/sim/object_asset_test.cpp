@@ -12,12 +12,14 @@
 
 #include "graspbench/sim/object_asset.hpp"
 
+#include "test_scratch.hpp"
+
 using namespace graspbench::sim;
 namespace fs = std::filesystem;
 
 TEST(ObjectAsset, DecompositionCacheRoundTripsExactly) {
-  const fs::path cache = fs::path(::testing::TempDir()) / "graspbench_hull_cache_test";
-  fs::remove_all(cache);
+  const graspbench_test::ScratchDir scratch;
+  const fs::path cache = scratch / "cache";
   setenv("GRASPBENCH_CACHE_DIR", cache.c_str(), 1);
   const std::string banana = std::string(GRASPBENCH_SOURCE_DIR) + "/assets/objects/train/banana_01.yaml";
   const ObjectAsset computed = loadObjectAsset(banana);
@@ -39,8 +41,8 @@ TEST(ObjectAsset, DecompositionCacheRoundTripsExactly) {
 }
 
 TEST(ObjectAsset, MassFromDensityTimesVolume) {
-  const fs::path dir = fs::path(::testing::TempDir()) / "graspbench_density_test";
-  fs::create_directories(dir);
+  const graspbench_test::ScratchDir scratch;
+  const fs::path dir = scratch.path();
   fs::copy_file(std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/objects/cube_50mm.obj", dir / "cube.obj",
                 fs::copy_options::overwrite_existing);
   std::ofstream(dir / "cube.yaml") << "mesh: cube.obj\ndensity: 800\nfriction: 0.6\n";
@@ -159,8 +161,8 @@ TEST(ObjectAsset, AuthoredPartsCoverTheBowlAndTorusWithinAFewPercent) {
 }
 
 TEST(ObjectAsset, ConvexPartsNeedACollisionMeshInTheMeshsUnits) {
-  const fs::path dir = fs::path(::testing::TempDir()) / "graspbench_parts_test";
-  fs::create_directories(dir);
+  const graspbench_test::ScratchDir scratch;
+  const fs::path dir = scratch.path();
   const std::string cube = std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/objects/cube_50mm.obj";
   fs::copy_file(cube, dir / "cube.obj", fs::copy_options::overwrite_existing);
   auto message = [&](const std::string& yaml) -> std::string {

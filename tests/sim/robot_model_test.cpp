@@ -9,6 +9,8 @@
 #include <map>
 #include <string>
 
+#include "test_scratch.hpp"
+
 namespace gs = graspbench::sim;
 namespace fs = std::filesystem;
 
@@ -67,8 +69,7 @@ Eigen::Matrix3d solidInertia(const gs::Geometry& g, double m) {
 }
 
 std::string writeTemp(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::path(testing::TempDir()) / "robot_model_test";
-  fs::create_directories(dir);
+  static const graspbench_test::ScratchDir dir;  // one per process, removed at exit
   const fs::path p = dir / name;
   std::ofstream(p) << text;
   return p.string();

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "test_scratch.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -34,9 +36,7 @@ Result run(const std::string& args) {
 class CliBadInput : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / ("graspbench_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = scratch_.path();
     fs::copy_file(kSource + "/tests/data/objects/cube_50mm.obj", dir_ / "cube.obj");
   }
   std::string scene(const std::string& object_yaml, const std::string& urdf = kSource + "/assets/robots/arm7/arm7.urdf") {
@@ -44,6 +44,7 @@ class CliBadInput : public ::testing::Test {
     std::ofstream(dir_ / "scene.yaml") << "robot:\n  urdf: " << urdf << "\nobjects:\n  pool: [object.yaml]\n";
     return (dir_ / "scene.yaml").string();
   }
+  graspbench_test::ScratchDir scratch_;
   fs::path dir_;
 };
 

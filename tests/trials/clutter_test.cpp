@@ -11,6 +11,8 @@
 
 #include "graspbench/trials/runner.hpp"
 
+#include "test_scratch.hpp"
+
 using namespace graspbench;
 using namespace graspbench::trials;
 namespace fs = std::filesystem;
@@ -37,9 +39,8 @@ TEST(Clutter, OracleClearsTwoCubesOneAttemptEach) {
 
 TEST(Clutter, RunnerReportsAttemptsAndPercentCleared) {
   const sim::Scene scene = sim::Scene::load(std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/two_cubes_camera.yaml");
-  // Per process: ctest runs tests in parallel processes.
-  const fs::path dir = fs::path(GRASPBENCH_BINARY_DIR) / "test_output" / "trials" / ("clutter_" + std::to_string(getpid()));
-  fs::remove_all(dir);
+  const graspbench_test::ScratchDir scratch;
+  const fs::path dir = scratch / "run";
   RunOptions o;
   o.detector = "oracle";
   o.trials = 1;

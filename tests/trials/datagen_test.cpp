@@ -12,6 +12,8 @@
 #include "graspbench/sim/grasp_execution.hpp"
 #include "graspbench/trials/datagen.hpp"
 
+#include "test_scratch.hpp"
+
 using namespace graspbench;
 namespace fs = std::filesystem;
 
@@ -98,8 +100,8 @@ TEST(Datagen, SameSeedSameLabels) {
 }
 
 TEST(Datagen, ShardsCombineIntoOneCornellDataset) {
-  const fs::path out = fs::path(testing::TempDir()) / "datagen_shards";
-  fs::remove_all(out);
+  const graspbench_test::ScratchDir scratch;
+  const fs::path out = scratch / "shards";
   const sim::Scene& scene = cubeScene();
   trials::DatagenOptions o = smallOptions();
   o.images = 2;
@@ -139,8 +141,7 @@ TEST(Datagen, ShardsCombineIntoOneCornellDataset) {
 
   // One unsharded run labels every image exactly as the two shards did: an image's draws depend only on
   // the seed and its number, so the recipe may be run in shards.
-  const fs::path single_out = fs::path(testing::TempDir()) / "datagen_single";
-  fs::remove_all(single_out);
+  const fs::path single_out = scratch / "single";
   o.shard_count = 1;
   o.shard_index = 0;
   EXPECT_TRUE(trials::runDatagen(scene, &scene, single_out, o).combined);
@@ -163,13 +164,14 @@ TEST(Datagen, ShardsCombineIntoOneCornellDataset) {
 
 TEST(Datagen, RejectsBadOptions) {
   const sim::Scene& scene = cubeScene();
+  const graspbench_test::ScratchDir scratch;
   trials::DatagenOptions o = smallOptions();
   o.test_images = 1;
-  EXPECT_THROW(trials::runDatagen(scene, nullptr, testing::TempDir(), o), std::invalid_argument);
+  EXPECT_THROW(trials::runDatagen(scene, nullptr, scratch.path(), o), std::invalid_argument);
   o = smallOptions();
   o.shard_index = 2;
   o.shard_count = 2;
-  EXPECT_THROW(trials::runDatagen(scene, nullptr, testing::TempDir(), o), std::invalid_argument);
+  EXPECT_THROW(trials::runDatagen(scene, nullptr, scratch.path(), o), std::invalid_argument);
   o = smallOptions();
   o.test_grasps_per_object = -1;
   EXPECT_THROW(trials::validateDatagenOptions(o, false), std::invalid_argument);

@@ -14,6 +14,8 @@
 
 #include "graspbench/trials/runner.hpp"
 
+#include "test_scratch.hpp"
+
 using namespace graspbench;
 using namespace graspbench::trials;
 namespace fs = std::filesystem;
@@ -27,8 +29,10 @@ const sim::Scene& cubeScene() {
 }
 
 fs::path freshDir(const std::string& name) {
-  // ctest runs each test in its own process, in parallel: folders are per process so runs never collide.
-  const fs::path d = fs::path(GRASPBENCH_BINARY_DIR) / "test_output" / "trials" / (name + "_" + std::to_string(getpid()));
+  // ctest runs each test in its own process, in parallel: the scratch folder is per process (removed at exit),
+  // so runs never collide.
+  static const graspbench_test::ScratchDir scratch("runs");
+  const fs::path d = scratch / name;
   fs::remove_all(d);
   return d;
 }

@@ -8,16 +8,15 @@
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 
+#include "test_scratch.hpp"
+
 using namespace graspbench::sim;
 namespace fs = std::filesystem;
 
 namespace {
 
-fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::path(testing::TempDir()) / ("graspbench_frame_io_" + name);
-  fs::remove_all(dir);
-  return dir;
-}
+/// A path for a frame set that does not exist yet, inside `scratch` (writeFrameSet creates it).
+fs::path frameDir(const graspbench_test::ScratchDir& scratch) { return scratch / "frame"; }
 
 Frame syntheticFrame() {
   Frame f;
@@ -59,7 +58,8 @@ std::string errorOf(const std::string& dir) {
 
 TEST(FrameIo, RoundTripKeepsEveryImageAndTheCamera) {
   const Frame f = syntheticFrame();
-  const fs::path dir = freshDir("roundtrip");
+  const graspbench_test::ScratchDir scratch("roundtrip");
+  const fs::path dir = frameDir(scratch);
   writeFrameSet(dir.string(), f);
   for (const char* name : {"rgb.png", "depth.png", "depth.tiff", "mask.png", "camera.json", "depth_preview.png"})
     EXPECT_TRUE(fs::exists(dir / name)) << name;
@@ -87,7 +87,8 @@ TEST(FrameIo, RoundTripKeepsEveryImageAndTheCamera) {
 
 TEST(FrameIo, FallsBackToMillimetrePngAndOptionalMask) {
   const Frame f = syntheticFrame();
-  const fs::path dir = freshDir("png_depth");
+  const graspbench_test::ScratchDir scratch("png_depth");
+  const fs::path dir = frameDir(scratch);
   writeFrameSet(dir.string(), f);
   fs::remove(dir / "depth.tiff");
   fs::remove(dir / "mask.png");
@@ -131,7 +132,8 @@ TEST(FrameIo, CameraJsonKeysAndErrors) {
 }
 
 TEST(FrameIo, ReadErrorsNameTheFile) {
-  const fs::path dir = freshDir("errors");
+  const graspbench_test::ScratchDir scratch("errors");
+  const fs::path dir = frameDir(scratch);
   EXPECT_NE(errorOf(dir.string()).find((dir / "camera.json").string()), std::string::npos);
 
   writeFrameSet(dir.string(), syntheticFrame());
@@ -149,5 +151,6 @@ TEST(FrameIo, ReadErrorsNameTheFile) {
 TEST(FrameIo, WriteRejectsMismatchedImages) {
   Frame f = syntheticFrame();
   f.depth = cv::Mat(48, 64, CV_16UC1, cv::Scalar(0));
-  EXPECT_THROW(writeFrameSet(freshDir("bad_write").string(), f), std::invalid_argument);
+  const graspbench_test::ScratchDir scratch;
+  EXPECT_THROW(writeFrameSet(frameDir(scratch).string(), f), std::invalid_argument);
 }
