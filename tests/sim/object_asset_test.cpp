@@ -12,25 +12,43 @@
 
 #include "graspbench/sim/object_asset.hpp"
 
+#include "test_scratch.hpp"
+
 using namespace graspbench::sim;
 namespace fs = std::filesystem;
 
+namespace {
+
+/// A copy of a shipped convex_decomposition object (YAML and mesh) in `dir`, without its shipped decomposition.
+std::string copyWithoutShippedHulls(const fs::path& dir, const std::string& name) {
+  const fs::path from = fs::path(GRASPBENCH_SOURCE_DIR) / "assets/objects/train";
+  fs::copy_file(from / (name + ".yaml"), dir / (name + ".yaml"));
+  fs::copy_file(from / (name + ".obj"), dir / (name + ".obj"));
+  if (fs::exists(from / (name + ".mtl"))) fs::copy_file(from / (name + ".mtl"), dir / (name + ".mtl"));
+  return (dir / (name + ".yaml")).string();
+}
+
+void expectSamePieces(const ObjectAsset& a, const ObjectAsset& b) {
+  ASSERT_EQ(a.collision_pieces.size(), b.collision_pieces.size());
+  for (size_t p = 0; p < a.collision_pieces.size(); ++p) {
+    ASSERT_EQ(a.collision_pieces[p].size(), b.collision_pieces[p].size());
+    for (size_t v = 0; v < a.collision_pieces[p].size(); ++v)
+      EXPECT_EQ(a.collision_pieces[p][v], b.collision_pieces[p][v]);  // bitwise, not approximately
+  }
+}
+
+}  // namespace
+
 TEST(ObjectAsset, DecompositionCacheRoundTripsExactly) {
-  const fs::path cache = fs::path(::testing::TempDir()) / "graspbench_hull_cache_test";
-  fs::remove_all(cache);
+  const graspbench_test::ScratchDir scratch;
+  const fs::path cache = scratch / "cache";
   setenv("GRASPBENCH_CACHE_DIR", cache.c_str(), 1);
-  const std::string banana = std::string(GRASPBENCH_SOURCE_DIR) + "/assets/objects/train/banana_01.yaml";
+  const std::string banana = copyWithoutShippedHulls(scratch.path(), "banana_01");
   const ObjectAsset computed = loadObjectAsset(banana);
   ASSERT_EQ(computed.spec.collision, CollisionModel::ConvexDecomposition);
   ASSERT_GT(computed.collision_pieces.size(), 1u);  // a banana is concave: several pieces
   ASSERT_EQ(std::distance(fs::directory_iterator(cache), fs::directory_iterator()), 1);
-  const ObjectAsset cached = loadObjectAsset(banana);
-  ASSERT_EQ(cached.collision_pieces.size(), computed.collision_pieces.size());
-  for (size_t p = 0; p < cached.collision_pieces.size(); ++p) {
-    ASSERT_EQ(cached.collision_pieces[p].size(), computed.collision_pieces[p].size());
-    for (size_t v = 0; v < cached.collision_pieces[p].size(); ++v)
-      EXPECT_EQ(cached.collision_pieces[p][v], computed.collision_pieces[p][v]);  // bitwise, not approximately
-  }
+  expectSamePieces(loadObjectAsset(banana), computed);
   // A damaged cache file is recomputed, not trusted.
   for (const auto& e : fs::directory_iterator(cache)) std::ofstream(e.path()) << "graspbench-hulls-v1 3\n7\n0 0 nan\n";
   const ObjectAsset recomputed = loadObjectAsset(banana);
@@ -38,9 +56,39 @@ TEST(ObjectAsset, DecompositionCacheRoundTripsExactly) {
   unsetenv("GRASPBENCH_CACHE_DIR");
 }
 
+// Every shipped convex_decomposition object loads its pieces from <mesh>.hulls without running HACD (nothing is
+// written to an empty cache), and they are bitwise what HACD computes; a file whose key does not match the mesh
+// is ignored, and one whose key matches is trusted as it stands.
+TEST(ObjectAsset, ShippedDecompositionIsUsedOnlyWhenItsKeyMatches) {
+  const graspbench_test::ScratchDir scratch;
+  const fs::path cache = scratch / "cache";
+  setenv("GRASPBENCH_CACHE_DIR", cache.c_str(), 1);
+  const std::string shipped_yaml = std::string(GRASPBENCH_SOURCE_DIR) + "/assets/objects/train/banana_01.yaml";
+  const ObjectAsset shipped = loadObjectAsset(shipped_yaml);
+  ASSERT_TRUE(fs::exists(shippedDecompositionPath(shipped.spec)));
+  EXPECT_FALSE(fs::exists(cache)) << "a shipped decomposition must not need HACD or the cache";
+
+  const std::string copy = copyWithoutShippedHulls(scratch.path(), "banana_01");
+  const ObjectAsset computed = loadObjectAsset(copy);  // HACD, then cached
+  expectSamePieces(shipped, computed);
+
+  // A key that matches is trusted: write the computed pieces with one vertex moved, and they load as written.
+  ObjectAsset edited = computed;
+  edited.collision_pieces[0][0].x() += 0.001;
+  ASSERT_TRUE(writeShippedDecomposition(edited));
+  fs::remove_all(cache);
+  expectSamePieces(loadObjectAsset(copy), edited);
+
+  // A key from other mesh bytes is ignored: the pieces are HACD's again.
+  std::ofstream(scratch / "banana_01.obj", std::ios::app) << "# one more comment line changes the mesh bytes\n";
+  const ObjectAsset stale = loadObjectAsset(copy);
+  EXPECT_NE(stale.collision_pieces[0][0].x(), edited.collision_pieces[0][0].x());
+  unsetenv("GRASPBENCH_CACHE_DIR");
+}
+
 TEST(ObjectAsset, MassFromDensityTimesVolume) {
-  const fs::path dir = fs::path(::testing::TempDir()) / "graspbench_density_test";
-  fs::create_directories(dir);
+  const graspbench_test::ScratchDir scratch;
+  const fs::path dir = scratch.path();
   fs::copy_file(std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/objects/cube_50mm.obj", dir / "cube.obj",
                 fs::copy_options::overwrite_existing);
   std::ofstream(dir / "cube.yaml") << "mesh: cube.obj\ndensity: 800\nfriction: 0.6\n";
@@ -159,8 +207,8 @@ TEST(ObjectAsset, AuthoredPartsCoverTheBowlAndTorusWithinAFewPercent) {
 }
 
 TEST(ObjectAsset, ConvexPartsNeedACollisionMeshInTheMeshsUnits) {
-  const fs::path dir = fs::path(::testing::TempDir()) / "graspbench_parts_test";
-  fs::create_directories(dir);
+  const graspbench_test::ScratchDir scratch;
+  const fs::path dir = scratch.path();
   const std::string cube = std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/objects/cube_50mm.obj";
   fs::copy_file(cube, dir / "cube.obj", fs::copy_options::overwrite_existing);
   auto message = [&](const std::string& yaml) -> std::string {
