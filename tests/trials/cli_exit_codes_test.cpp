@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -85,4 +87,25 @@ TEST(Cli, MissingSceneAndBadArgumentsExitTwo) {
   EXPECT_EQ(run("pick --scene " + kSource + "/scenes/default.yaml --count 0").code, 2);
   EXPECT_EQ(run("no-such-command").code, 2);
   EXPECT_EQ(run("--help").code, 0);
+}
+
+TEST(Cli, BadShardsAndMergeInputsExitTwoNamingTheProblem) {
+  const std::string scene = " --scene " + kSource + "/scenes/default.yaml --trials 4 --out " + ::testing::TempDir() + "/gb_cli_shard";
+  struct Case {
+    std::string args, expect;
+  };
+  const std::vector<Case> cases = {
+      {"trials" + scene + " --shard 4/4", "--shard: expected i/n with 0 <= i < n, got 4/4"},
+      {"trials" + scene + " --shard 1-4", "--shard: expected i/n (e.g. 0/2), got '1-4'"},
+      {"trials" + scene + " --shard 0/5", "more shards than the 4 trials"},
+      {"merge --out " + ::testing::TempDir() + "/gb_cli_merge /nonexistent/shard-0-of-2", "/nonexistent/shard-0-of-2: shard folder not found"},
+      {"merge --out " + ::testing::TempDir() + "/gb_cli_merge", "give the shard folders"},
+      {"merge --datagen /nonexistent/data", "/nonexistent/data: --datagen: no such folder"},
+      {"merge --datagen " + kSource + "/scenes", "no shard-i-of-n folders"},
+  };
+  for (const Case& c : cases) {
+    const Result r = run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << "\n" << r.output;
+  }
 }

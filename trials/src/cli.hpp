@@ -23,5 +23,6 @@ void addDatagenCommand(CLI::App& app);  // datagen
 void addTrainCommand(CLI::App& app);    // train
 void addEvalCommand(CLI::App& app);     // eval
 void addModelCommand(CLI::App& app);    // model create, model info
+void addMergeCommand(CLI::App& app);    // merge
 
 }  // namespace graspbench::cli

@@ -1,7 +1,9 @@
 #include "cli_common.hpp"
 
+#include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <regex>
 
 #include "graspbench/detector/dataset.hpp"
 
@@ -10,6 +12,24 @@
 #endif
 
 namespace graspbench::cli {
+
+std::pair<int, int> parseShard(const std::string& text) {
+  std::smatch m;
+  static const std::regex shard_re(R"((\d{1,9})/(\d{1,9}))");
+  if (!std::regex_match(text, m, shard_re)) throw UsageError("--shard: expected i/n (e.g. 0/2), got '" + text + "'");
+  return {std::stoi(m[1]), std::stoi(m[2])};
+}
+
+void printOutcome(const trials::RunResult& r, const std::string& detector, const std::string& scene_name, bool clutter) {
+  std::printf("%s on %s: %d of %d %s successful (%.1f%%, Wilson 95%% [%.1f%%, %.1f%%])\n", detector.c_str(), scene_name.c_str(),
+              r.successes, r.attempts, clutter ? "grasp attempts" : "trials", 100 * r.success_rate, 100 * r.wilson95.first,
+              100 * r.wilson95.second);
+  if (clutter) std::printf("percent cleared: %.1f%% over %d rounds\n", r.percent_cleared, r.trials);
+  std::printf("failure reasons:");
+  for (const auto& [k, v] : r.reasons)
+    if (v) std::printf(" %s %d", k.c_str(), v);
+  std::printf("\n");
+}
 
 void ensureWritableDirectory(const std::string& dir) {
   std::error_code ec;

@@ -3,11 +3,13 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 
 #include "cli.hpp"
 #include "graspbench/detector/dataset.hpp"
 #include "graspbench/detector/metric.hpp"
 #include "graspbench/sim/scene.hpp"
+#include "graspbench/trials/runner.hpp"
 
 namespace graspbench::cli {
 
@@ -22,6 +24,14 @@ inline sim::Scene loadSceneOrThrow(const std::string& path) {
     throw UsageError(e.what());
   }
 }
+
+/// `--shard i/n` as (i, n); anything but two unsigned integers with a slash is a UsageError. The range
+/// (0 <= i < n) is checked by the command that uses it.
+std::pair<int, int> parseShard(const std::string& text);
+
+/// The lines `trials` and `merge` end with: successes with the Wilson interval, percent cleared (clutter),
+/// failure reasons.
+void printOutcome(const trials::RunResult& r, const std::string& detector, const std::string& scene_name, bool clutter);
 
 /// Creates `dir` (and parents) and checks that a file can be written into it.
 void ensureWritableDirectory(const std::string& dir);

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <iostream>
 #include <optional>
-#include <regex>
+#include <tuple>
 
 #include "cli_common.hpp"
 #include "graspbench/trials/datagen.hpp"
@@ -21,11 +21,7 @@ struct DatagenArgs {
 
 void runDatagenCommand(const DatagenArgs& a) {
   trials::DatagenOptions o = a.options;
-  std::smatch m;
-  const std::regex shard_re(R"((\d+)/(\d+))");
-  if (!std::regex_match(a.shard, m, shard_re)) throw UsageError("--shard: expected i/n (e.g. 0/2), got '" + a.shard + "'");
-  o.shard_index = std::stoi(m[1]);
-  o.shard_count = std::stoi(m[2]);
+  std::tie(o.shard_index, o.shard_count) = parseShard(a.shard);
   try {  // before the scenes load (seconds)
     trials::validateDatagenOptions(o, !a.test_scene.empty());
   } catch (const std::invalid_argument& e) {

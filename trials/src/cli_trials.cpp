@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -15,7 +16,7 @@ namespace graspbench::cli {
 namespace {
 
 struct TrialsArgs {
-  std::string scene, detector = "analytic", model, out, policy = "most-confident";
+  std::string scene, detector = "analytic", model, out, policy = "most-confident", shard = "0/1";
   std::vector<std::string> params;
   int trials = 200, jobs = 1;
   unsigned long long seed = 1;
@@ -29,6 +30,12 @@ void runTrialsCommand(const TrialsArgs& a, bool seed_given) {
   if (a.jobs <= 0) throw UsageError("--jobs: expected > 0, got " + std::to_string(a.jobs));
   if (a.clutter && a.single) throw UsageError("--clutter and --single exclude each other");
   trials::RunOptions o;
+  std::tie(o.shard_index, o.shard_count) = parseShard(a.shard);
+  try {  // before the scene loads (seconds)
+    trials::shardTrials(a.trials, o.shard_index, o.shard_count);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
   try {
     o.trial.policy = trials::SelectionPolicy::parse(a.policy);
   } catch (const std::invalid_argument& e) {
@@ -76,14 +83,11 @@ void runTrialsCommand(const TrialsArgs& a, bool seed_given) {
   }
   std::ifstream in(r.summary_path);
   const nlohmann::json s = nlohmann::json::parse(in);
-  std::printf("%s on %s: %d of %d %s successful (%.1f%%, Wilson 95%% [%.1f%%, %.1f%%])\n", a.detector.c_str(),
-              scene.name.c_str(), r.successes, r.attempts, s.value("clutter", false) ? "grasp attempts" : "trials",
-              100 * r.success_rate, 100 * r.wilson95.first, 100 * r.wilson95.second);
-  if (s.value("clutter", false)) std::printf("percent cleared: %.1f%% over %d rounds\n", r.percent_cleared, r.trials);
-  std::printf("failure reasons:");
-  for (const auto& [k, v] : r.reasons)
-    if (v) std::printf(" %s %d", k.c_str(), v);
-  std::printf("\nran %d trials (%d resumed) in %.1f s wall; stages: reset %.0f%%, render %.0f%%, detect %.0f%%, execute %.0f%%; "
+  if (o.shard_count > 1)
+    std::printf("shard %d/%d: trials t with t mod %d = %d (%d of %d)\n", o.shard_index, o.shard_count, o.shard_count, o.shard_index,
+                r.trials, a.trials);
+  printOutcome(r, a.detector, scene.name, s.value("clutter", false));
+  std::printf("ran %d trials (%d resumed) in %.1f s wall; stages: reset %.0f%%, render %.0f%%, detect %.0f%%, execute %.0f%%; "
               "physics %.2fx real time\n",
               r.ran, r.trials - r.ran, r.wall_seconds, 100 * s["stage_share"].value("reset", 0.0),
               100 * s["stage_share"].value("render", 0.0), 100 * s["stage_share"].value("detect", 0.0),
@@ -121,6 +125,8 @@ void addTrialsCommand(CLI::App& app) {
   t->add_option("--model", args->model, "Model file for learned detectors");
   t->add_option("--param", args->params, "Detector option key=value (repeatable)");
   t->add_option("--trials", args->trials, "Number of trials (> 0)")->capture_default_str();
+  t->add_option("--shard", args->shard, "Run only the trials t with t mod n == i (i/n); `graspbench merge` joins the shards")
+      ->capture_default_str();
   auto* seed_opt = t->add_option("--seed", args->seed, "Run seed (default: the scene's seed)");
   t->add_option("--jobs", args->jobs, "Worker threads; results do not depend on it")->capture_default_str();
   t->add_option("--out", args->out, "Output folder")->required();

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   graspbench::cli::addDatagenCommand(app);
   graspbench::cli::addTrainCommand(app);
   graspbench::cli::addEvalCommand(app);
+  graspbench::cli::addMergeCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

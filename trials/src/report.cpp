@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "graspbench/sim/grasp_execution.hpp"
 #include "graspbench/trials/stats.hpp"
@@ -132,6 +135,43 @@ json summarize(const std::vector<json>& records, const Provenance& p, bool groun
   return s;
 }
 
+RunResult writeSummaryAndReport(const std::filesystem::path& dir, const std::vector<std::string>& lines, const Provenance& p,
+                                bool ground_truth, double wall_seconds, bool thumbnails, const json& extra) {
+  std::vector<json> recs;
+  std::set<int> seen;
+  for (const std::string& line : lines) {
+    json j = json::parse(line);
+    if (seen.insert(j["trial"].get<int>()).second) recs.push_back(std::move(j));
+  }
+  std::sort(recs.begin(), recs.end(), [](const json& a, const json& b) { return a["trial"].get<int>() < b["trial"].get<int>(); });
+
+  json summary = summarize(recs, p, ground_truth, wall_seconds);
+  for (const auto& [k, v] : extra.items()) summary[k] = v;
+  RunResult res;
+  res.trials = static_cast<int>(recs.size());
+  res.wall_seconds = wall_seconds;
+  res.successes = summary["successes"].get<int>();
+  res.attempts = summary.value("attempts", res.trials);
+  res.success_rate = summary["success_rate"].get<double>();
+  res.wilson95 = {summary["wilson95"][0].get<double>(), summary["wilson95"][1].get<double>()};
+  for (auto& [k, v] : summary["reasons"].items()) res.reasons[k] = v.get<int>();
+  res.percent_cleared = summary.value("percent_cleared", 0.0);
+  res.records_path = (dir / "trials.jsonl").string();
+  res.summary_path = (dir / "summary.json").string();
+  res.report_path = (dir / "report.html").string();
+  {
+    std::ofstream s(res.summary_path);
+    s << summary.dump(2) << '\n';
+    if (!s) throw std::runtime_error(res.summary_path + ": write failed");
+  }
+  {
+    std::ofstream h(res.report_path);
+    h << reportHtml(summary, recs, thumbnails);
+    if (!h) throw std::runtime_error(res.report_path + ": write failed");
+  }
+  return res;
+}
+
 std::string reportHtml(const json& s, const std::vector<json>& records, bool thumbnails) {
   std::ostringstream h;
   const bool clutter = s.value("clutter", false);
@@ -157,7 +197,21 @@ std::string reportHtml(const json& s, const std::vector<json>& records, bool thu
   row("scene", s["scene"].value("path", "") + " (hash " + s["scene"].value("hash", "") + ")");
   if (!s.value("model", std::string()).empty()) row("model", s.value("model", "") + " (hash " + s.value("model_hash", "") + ")");
   row("git commit", s.value("git_commit", ""));
-  row("wall time", num(s.value("wall_seconds", 0.0), 1) + " s (this invocation)");
+  if (s.contains("merge")) {  // graspbench merge: the shards ran elsewhere
+    const json& m = s["merge"];
+    row("merged from", std::to_string(m.value("shards", json::array()).size()) + " shard folders");
+    if (m.value("partial", false))
+      row("missing trials", m.value("missing_ranges", std::string()) + " (" + std::to_string(m["missing"].size()) + " of " +
+                                std::to_string(s["shard"].value("run_trials", 0)) + ")");
+    row("wall time", num(s.value("wall_seconds", 0.0), 1) + " s (the longest shard; " + num(m.value("wall_seconds_sum", 0.0), 1) +
+                         " s summed over the shards)");
+  } else {
+    row("wall time", num(s.value("wall_seconds", 0.0), 1) + " s (this invocation)");
+  }
+  if (const json sh = s.value("shard", json::object()); sh.value("count", 1) > 1)
+    row("shard", std::to_string(sh.value("index", 0)) + "/" + std::to_string(sh.value("count", 1)) + " of " +
+                     std::to_string(sh.value("run_trials", 0)) + " trials (indices t with t mod " + std::to_string(sh.value("count", 1)) +
+                     " = " + std::to_string(sh.value("index", 0)) + ")");
   const json sh = s["stage_share"];
   row("time per stage", "reset " + num(100 * sh.value("reset", 0.0), 1) + "%, render " + num(100 * sh.value("render", 0.0), 1) +
                             "%, detect " + num(100 * sh.value("detect", 0.0), 1) + "%, execute " +

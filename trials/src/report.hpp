@@ -1,6 +1,7 @@
 #pragma once
 // summary.json and report.html from the trial records (internal to the runner).
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,13 @@ namespace graspbench::trials {
 /// per-object figures, stage time shares and the physics real-time factor.
 nlohmann::json summarize(const std::vector<nlohmann::json>& records, const Provenance& provenance, bool ground_truth,
                          double wall_seconds);
+
+/// The one place the run's files are made from its record lines, for `trials` and `merge` alike: parses them
+/// (the first record of a trial index is kept), sorts them by trial, and writes DIR/summary.json (summarize()
+/// plus the keys of `extra`, which may replace its keys) and DIR/report.html. Returns the figures with `ran` = 0.
+RunResult writeSummaryAndReport(const std::filesystem::path& dir, const std::vector<std::string>& lines,
+                                const Provenance& provenance, bool ground_truth, double wall_seconds, bool thumbnails,
+                                const nlohmann::json& extra = nlohmann::json::object());
 
 /// A self-contained HTML page (inline CSS and SVG, thumbnails referenced relative to the page).
 std::string reportHtml(const nlohmann::json& summary, const std::vector<nlohmann::json>& records, bool thumbnails);

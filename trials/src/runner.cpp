@@ -223,9 +223,23 @@ std::vector<std::string> readRecordLines(const std::string& path, std::uintmax_t
   return lines;
 }
 
+std::vector<int> shardTrials(int trials, int index, int count) {
+  if (trials <= 0) throw std::invalid_argument("--trials: expected > 0, got " + std::to_string(trials));
+  if (count < 1 || index < 0 || index >= count)
+    throw std::invalid_argument("--shard: expected i/n with 0 <= i < n, got " + std::to_string(index) + "/" + std::to_string(count));
+  if (count > trials)
+    throw std::invalid_argument("--shard: " + std::to_string(index) + "/" + std::to_string(count) + ": more shards than the " +
+                                std::to_string(trials) + " trials (--trials); some shards would be empty");
+  std::vector<int> out;
+  for (int t = index; t < trials; t += count) out.push_back(t);
+  return out;
+}
+
 RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
   const auto t_start = Clock::now();
   if (o.trials <= 0) throw std::invalid_argument("--trials: expected > 0, got " + std::to_string(o.trials));
+  const std::vector<int> shard = shardTrials(o.trials, o.shard_index, o.shard_count);
+  const std::string shard_name = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
   if (o.jobs <= 0) throw std::invalid_argument("--jobs: expected > 0, got " + std::to_string(o.jobs));
   if (o.out_dir.empty()) throw std::invalid_argument("--out: expected a folder, got an empty path");
   registerAvailableDetectors();
@@ -266,7 +280,7 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
     return DetectorRegistry::instance().create(o.detector, cfg);
   };
   std::vector<std::unique_ptr<Detector>> detectors;
-  detectors.push_back(makeDetector(std::max(1, std::min(o.jobs, o.trials))));
+  detectors.push_back(makeDetector(std::max(1, std::min(o.jobs, static_cast<int>(shard.size())))));
 
   fs::create_directories(o.out_dir);
   const fs::path dir(o.out_dir);
@@ -284,6 +298,7 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
       throw std::invalid_argument(records.string() + ": exists; pass --resume to continue that run, --overwrite to replace it, or choose another --out");
     std::uintmax_t valid = 0;
     const auto lines = readRecordLines(records.string(), &valid);
+    const json want_prov = provenanceJson(prov);
     int line_no = 0;
     for (const std::string& line : lines) {
       ++line_no;
@@ -294,12 +309,7 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
           throw std::invalid_argument(records.string() + ": line " + std::to_string(line_no) + ": provenance." + key + ": expected " +
                                       want.dump() + " for this run, got " + p.value(key, json()).dump());
       };
-      expect("scene_hash", prov.scene_hash);
-      expect("detector", prov.detector);
-      expect("model_hash", prov.model_hash);
-      expect("policy", prov.policy);
-      expect("clutter", prov.clutter);
-      expect("pose", provenanceJson(prov)["pose"]);
+      for (const char* key : kRunIdentityKeys) expect(key, want_prov[key]);
       if (j.value("seed", json()) != json(o.seed))
         throw std::invalid_argument(records.string() + ": line " + std::to_string(line_no) + ": seed: expected " +
                                     std::to_string(o.seed) + " for this run, got " + j.value("seed", json()).dump());
@@ -307,27 +317,32 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
       if (t < 0 || t >= o.trials)
         throw std::invalid_argument(records.string() + ": line " + std::to_string(line_no) + ": trial: expected 0.." +
                                     std::to_string(o.trials - 1) + " (--trials " + std::to_string(o.trials) + "), got " + std::to_string(t));
+      if (t % o.shard_count != o.shard_index)
+        throw std::invalid_argument(records.string() + ": line " + std::to_string(line_no) + ": trial " + std::to_string(t) +
+                                    " is not in --shard " + shard_name + " (trial mod " + std::to_string(o.shard_count) +
+                                    " == " + std::to_string(o.shard_index) + "); that folder holds another shard");
       done.insert(t);
     }
     fs::resize_file(records, valid);  // drops a cut-off last line
   }
 
   std::vector<int> todo;
-  for (int i = 0; i < o.trials; ++i)
+  for (int i : shard)
     if (!done.count(i)) todo.push_back(i);
+  const int shard_size = static_cast<int>(shard.size());
 
   std::ofstream out(records, std::ios::app | std::ios::binary);
   if (!out) throw std::runtime_error(records.string() + ": cannot open for appending");
 
   const int jobs = std::max(1, std::min<int>(o.jobs, static_cast<int>(todo.size())));
-  if (jobs != std::max(1, std::min(o.jobs, o.trials))) detectors.front() = makeDetector(jobs);  // a resume left fewer trials
+  if (jobs != std::max(1, std::min(o.jobs, shard_size))) detectors.front() = makeDetector(jobs);  // a resume left fewer trials
   while (static_cast<int>(detectors.size()) < jobs) detectors.push_back(makeDetector(jobs));
   const bool ground_truth = detectors.empty() ? false : detectors.front()->usesGroundTruth();
 
   std::mutex write_mutex;
   std::atomic<size_t> next{0};
   std::exception_ptr failure;
-  cli::ProgressBar progress(o.progress, o.progress_tty, "trials", o.trials, static_cast<int>(done.size()));
+  cli::ProgressBar progress(o.progress, o.progress_tty, "trials", shard_size, static_cast<int>(done.size()));
   int run_successes = 0, run_done = 0;
   auto worker = [&](int w) {
     try {
@@ -362,39 +377,10 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
   if (failure) std::rethrow_exception(failure);
 
   // Everything in trials.jsonl (earlier runs included) makes the summary and the report.
-  const auto lines = readRecordLines(records.string());
-  std::vector<json> recs;
-  std::set<int> seen;
-  for (const std::string& line : lines) {
-    json j = json::parse(line);
-    if (seen.insert(j["trial"].get<int>()).second) recs.push_back(std::move(j));
-  }
-  std::sort(recs.begin(), recs.end(), [](const json& a, const json& b) { return a["trial"].get<int>() < b["trial"].get<int>(); });
-
-  RunResult res;
-  res.trials = static_cast<int>(recs.size());
+  const double wall = std::chrono::duration<double>(Clock::now() - t_start).count();
+  const json extra = {{"shard", {{"index", o.shard_index}, {"count", o.shard_count}, {"run_trials", o.trials}}}};
+  RunResult res = writeSummaryAndReport(dir, readRecordLines(records.string()), prov, ground_truth, wall, o.thumbnails, extra);
   res.ran = static_cast<int>(todo.size());
-  res.wall_seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
-  const json summary = summarize(recs, prov, ground_truth, res.wall_seconds);
-  res.successes = summary["successes"].get<int>();
-  res.attempts = summary.value("attempts", res.trials);
-  res.success_rate = summary["success_rate"].get<double>();
-  res.wilson95 = {summary["wilson95"][0].get<double>(), summary["wilson95"][1].get<double>()};
-  for (auto& [k, v] : summary["reasons"].items()) res.reasons[k] = v.get<int>();
-  res.percent_cleared = summary.value("percent_cleared", 0.0);
-  res.records_path = records.string();
-  res.summary_path = (dir / "summary.json").string();
-  res.report_path = (dir / "report.html").string();
-  {
-    std::ofstream s(res.summary_path);
-    s << summary.dump(2) << '\n';
-    if (!s) throw std::runtime_error(res.summary_path + ": write failed");
-  }
-  {
-    std::ofstream h(res.report_path);
-    h << reportHtml(summary, recs, o.thumbnails);
-    if (!h) throw std::runtime_error(res.report_path + ": write failed");
-  }
   return res;
 }
 

@@ -3,6 +3,7 @@
 // one JSON line per trial appended to DIR/trials.jsonl as it ends, resumable, then DIR/summary.json and
 // DIR/report.html with a thumbnail per trial under DIR/thumbs/.
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -21,6 +22,10 @@ struct RunOptions {
   std::string model_path;                     ///< model file for learned detectors; empty for baselines
   std::map<std::string, std::string> detector_params;  ///< DetectorConfig::params
   int trials = 200;                           ///< trial indices 0 .. trials-1 (> 0)
+  /// Run only shard `shard_index` of `shard_count`: the indices of shardTrials(trials, shard_index, shard_count).
+  /// 0/1 (the default) is the whole run. Outcomes do not depend on it; summary.json records it as `shard`.
+  int shard_index = 0;
+  int shard_count = 1;
   std::uint64_t seed = 1;                     ///< run seed
   int jobs = 1;                               ///< worker threads (> 0), each with its own detector and renderer
   std::string out_dir;                        ///< created if missing
@@ -51,6 +56,10 @@ struct Provenance {
   std::uint64_t seed = 0;
 };
 
+/// The record provenance keys that, with the record's `seed`, make records part of one run: --resume and
+/// merge refuse records that differ in any of them (scene path, model path and git commit may differ).
+inline constexpr std::array<const char*, 6> kRunIdentityKeys = {"scene_hash", "detector", "model_hash", "policy", "clutter", "pose"};
+
 /// What the run ended with (the same figures as summary.json).
 struct RunResult {
   int trials = 0;               ///< distinct trials in trials.jsonl (== RunOptions::trials after a full run)
@@ -64,6 +73,12 @@ struct RunResult {
   double wall_seconds = 0;      ///< this call
   std::string summary_path, report_path, records_path;
 };
+
+/// The trial indices of shard `index` of `count` over 0 .. trials-1: those with t mod count == index,
+/// ascending (interleaved, so every shard draws from the whole run; the same rule as datagen's images). The
+/// `count` shards partition 0 .. trials-1. Throws std::invalid_argument naming --shard unless
+/// 0 <= index < count <= trials (an empty shard is more likely a mistake than a plan).
+std::vector<int> shardTrials(int trials, int index, int count);
 
 /// Runs the batch. Throws std::invalid_argument for bad options (naming the option and value) or a resumed
 /// trials.jsonl that does not match this run (naming the file, line and key), std::runtime_error for I/O errors.
