@@ -18,6 +18,8 @@ PACKAGES=(
   libcli11-dev
   libgtest-dev libgmock-dev
   libbenchmark-dev
+  # tests/slurm: a single-node Slurm cluster on localhost (docs/scaling.md); jq compares its records
+  slurmctld slurmd slurm-client munge jq
 )
 
 missing=()

@@ -52,3 +52,12 @@ if(TARGET graspbench_dsgd AND EXISTS ${GRASPBENCH_SHIPPED_MODEL})
                    --baseline ${CMAKE_SOURCE_DIR}/tests/trials/data/regression_baseline_dsgd40.json)
   set_tests_properties(trials.dsgd_regression_check PROPERTIES FIXTURES_REQUIRED dsgd_regression)
 endif()
+
+# Sharded trials through a real single-node Slurm cluster (docs/scaling.md): a 4-task array of the regression
+# gate's 40 trials, merged, must equal the gate's unsharded run record for record. Skipped (exit 77) with the
+# reason when Slurm cannot start here, e.g. without root.
+add_test(NAME slurm.cluster
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tests/slurm/slurm_cluster_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}
+                 ${CMAKE_BINARY_DIR}/test_output/regression)
+set_tests_properties(slurm.cluster PROPERTIES FIXTURES_REQUIRED trials_regression SKIP_RETURN_CODE 77 TIMEOUT 900
+                     LABELS slurm)
