@@ -67,8 +67,12 @@ if [ -z "$ref" ] || [ ! -f "$ref/trials.jsonl" ] || [ "$(jq -s length "$ref/tria
   "$build/graspbench" trials --scene "$src/scenes/default.yaml" --detector analytic --trials $n_trials --seed 1 --jobs 2 \
     --no-thumbnails --out "$ref" > "$work/whole.log" 2>&1 || { tail -n 20 "$work/whole.log" >&2; fail "the unsharded run failed"; }
 fi
-# Records by trial without what depends on the machine: wall times, and the scene's path (its hash stays).
-norm() { jq -s -c 'sort_by(.trial)[] | del(.wall_seconds, .times.reset, .times.render, .times.detect, .times.execute, .provenance.scene)' "$1"; }
+# Records by trial without what depends on the machine and the moment: wall times, the scene's path (its hash
+# stays) and the commit (read from the source tree when a run starts: "-dirty" once a file is edited meanwhile).
+norm() {
+  jq -s -c 'sort_by(.trial)[] | del(.wall_seconds, .times.reset, .times.render, .times.detect, .times.execute,
+                                     .provenance.scene, .provenance.git_commit)' "$1"
+}
 if ! diff <(norm "$ref/trials.jsonl") <(norm "$merged/trials.jsonl") > "$work/diff.txt"; then
   head -c 4000 "$work/diff.txt" >&2
   fail "merged records differ from the unsharded run's in $ref"
