@@ -1,5 +1,7 @@
 #include "graspbench/trials/runner.hpp"
 
+#include <sched.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -101,6 +103,15 @@ cv::Mat thumbnail(const Attempt& a, int width) {
     return small;
   }
   return bgr;
+}
+
+/// The CPUs this process may run on: a Slurm task's or a container's share when its affinity is set, where
+/// hardware_concurrency() would count the whole node and oversubscribe it with one thread per core per task.
+int usableCores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return CPU_COUNT(&set);
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 std::string thumbName(int trial) {
@@ -270,7 +281,7 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
 
   // One detector per worker; the first is made before anything is written, so that a bad model or
   // parameter fails without leaving an empty run folder behind (which a rerun would then refuse).
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int cores = usableCores();
   auto makeDetector = [&](int jobs) {
     DetectorConfig cfg;
     cfg.model_path = o.model_path;
