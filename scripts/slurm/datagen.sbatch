@@ -10,6 +10,8 @@
 #SBATCH --job-name=graspbench-datagen
 #SBATCH --cpus-per-task=1
 set -euo pipefail
+# libgomp's spinning idle threads starve the other tasks on a node (libtorch detectors); see the Makefile.
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE}
 
 if [ -z "${SLURM_ARRAY_TASK_ID:-}" ]; then
   echo "datagen.sbatch: not an array task; submit with sbatch --array=0-<n-1>" >&2
