@@ -5,6 +5,7 @@
 
 #include "graspbench/sim/grasp_execution.hpp"
 #include "graspbench/sim/rng.hpp"
+#include "graspbench/sim/world_renderer.hpp"
 
 using namespace graspbench::sim;
 
@@ -27,6 +28,24 @@ void BM_StepDefaultScene(benchmark::State& state) {
   state.counters["cores"] = std::thread::hardware_concurrency();
 }
 BENCHMARK(BM_StepDefaultScene)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+// The frame a trial renders: the default scene (arm, table, one object) through WorldRenderer, with the sensor
+// noise model on (arg 1) or off (arg 0). Real time is the frame's latency; CPU time sums llvmpipe's threads.
+void BM_RenderDefaultSceneFrame(benchmark::State& state) {
+  Scene scene = defaultScene();
+  scene.noise.enabled = state.range(0) != 0;
+  TrialWorld world(scene);
+  auto rng = trialRng(1, 0, "placement");
+  world.placeObjects(rng);
+  WorldRenderer renderer(scene);
+  auto noise = trialRng(1, 0, "noise");
+  for (auto _ : state) {
+    Frame frame = renderer.render(world, noise);
+    benchmark::DoNotOptimize(frame.depth.data);
+  }
+  state.counters["cores"] = std::thread::hardware_concurrency();
+}
+BENCHMARK(BM_RenderDefaultSceneFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
 // A whole scripted pick (placement, settle, approach, close, lift, 3 s hold, removal), per seeded placement.
 void BM_GeometricPick(benchmark::State& state) {

@@ -1,6 +1,7 @@
 // Trial throughput: N trials of the default scene with the analytic detector, by number of jobs.
 // Counters: trials per second of wall time, the physics real-time factor and the share of wall time per
 // stage (reset, render, detect, execute), read back from the run's summary.json.
+// Datagen throughput: physics-tested grasps per second of wall time for images of the training scene.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -8,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "graspbench/trials/datagen.hpp"
 #include "graspbench/trials/runner.hpp"
 
 namespace {
@@ -40,7 +42,26 @@ void BM_AnalyticTrials(benchmark::State& state) {
     state.counters[std::string("share_") + stage] = s["stage_share"][stage].get<double>();
 }
 
+void BM_Datagen(benchmark::State& state) {
+  static const graspbench::sim::Scene scene =
+      graspbench::sim::Scene::load(std::string(GRASPBENCH_SOURCE_DIR) + "/scenes/train_single.yaml");
+  const auto dir = std::filesystem::temp_directory_path() / "graspbench_datagen_bench";
+  graspbench::trials::DatagenOptions o;
+  o.images = static_cast<int>(state.range(0));
+  o.jobs = static_cast<int>(state.range(1));
+  o.seed = 1;
+  graspbench::trials::DatagenSummary r;
+  for (auto _ : state) {
+    std::filesystem::remove_all(dir);
+    r = graspbench::trials::runDatagen(scene, nullptr, dir, o);
+  }
+  std::filesystem::remove_all(dir);
+  state.counters["grasps_tested"] = static_cast<double>(r.tested);
+  state.counters["grasps_tested_per_s"] = r.tested_per_second;
+}
+
 }  // namespace
 
+BENCHMARK(BM_Datagen)->Args({8, 2})->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK(BM_AnalyticTrials)->Args({20, 1})->Args({20, 2})->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK_MAIN();
