@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "graspbench/sim/rng.hpp"
 
@@ -135,7 +136,11 @@ void applyDepthNoise(Frame& frame, const DepthNoiseOptions& options, std::mt1993
   // 2.–5. Per output pixel: lateral jitter (the depth of the pixel at an offset of round(N(0, σ)) pixels per axis,
   // clamped at the border), the discontinuity holes, then axial noise, disparity quantisation and range limits.
   cv::Mat depth(rows, cols, CV_32FC1);
-  const float lateral = static_cast<float>(options.lateral_sigma_px);
+  // round(σ·N(0, 1)) for every 16-bit uniform, once per frame: the per-pixel offset is then one lookup.
+  const bool lateral = options.lateral_sigma_px > 0;
+  std::vector<int> offset(lateral ? gauss.size() : 0);
+  for (size_t i = 0; i < offset.size(); ++i)
+    offset[i] = static_cast<int>(std::lround(options.lateral_sigma_px * gauss[i]));
   const double fx_b = options.disparity_step_px ? frame.camera.fx * options.baseline_m : 0.0;
   const double step = options.disparity_step_px.value_or(1.0);
   for (int v = 0; v < rows; ++v) {
@@ -144,9 +149,9 @@ void applyDepthNoise(Frame& frame, const DepthNoiseOptions& options, std::mt1993
     for (int u = 0; u < cols; ++u) {
       const std::uint64_t bits = pixelBits(seed, std::uint64_t(v) * cols + u);
       int su = u, sv = v;
-      if (lateral > 0.f) {
-        su = std::clamp(u + static_cast<int>(std::lround(lateral * gauss[(bits >> 16) & 0xffff])), 0, cols - 1);
-        sv = std::clamp(v + static_cast<int>(std::lround(lateral * gauss[(bits >> 32) & 0xffff])), 0, rows - 1);
+      if (lateral) {
+        su = std::clamp(u + offset[(bits >> 16) & 0xffff], 0, cols - 1);
+        sv = std::clamp(v + offset[(bits >> 32) & 0xffff], 0, rows - 1);
       }
       double z = hole[u] ? 0.0 : clean.ptr<float>(sv)[su];
       if (z > 0.0) {
