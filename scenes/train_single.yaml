@@ -3,7 +3,7 @@
 name: train_single
 physics:
   timestep: 0.004166666666666667   # s (1/240)
-  solver_iterations: 150
+  solver_iterations: 50
   gravity: [0, 0, -9.81]
 robot:
   urdf: ../assets/robots/arm7/arm7.urdf

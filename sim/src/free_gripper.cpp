@@ -255,6 +255,7 @@ FreeGripperResult FreeGripper::test(const std::vector<ObjectState>& objects, int
   robot.closeFingers(std::min(o.grip_force, finger.effort), o.close_speed);
   if (!stepWhileFingersClose(w, o.close_time, o.close_rest_speed, o.close_rest_time))
     return fail(FailureReason::PhysicsUnstable, "non-finite or absurd velocities (close)", w);
+  robot.holdFingersWithForce(std::min(o.grip_force, finger.effort));
   result.after_close = w.fingerContact(target);
   if (!result.after_close.both(o.contact_force_threshold))
     return fail(FailureReason::NoContact,

@@ -270,6 +270,7 @@ ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& gra
   robot.closeFingers(std::min(o.grip_force, finger_effort), o.close_speed);
   if (!stepWhileFingersClose(world, o.close_time, o.close_rest_speed, o.close_rest_time))
     return fail(FailureReason::PhysicsUnstable, "non-finite or absurd velocities");
+  robot.holdFingersWithForce(std::min(o.grip_force, finger_effort));
   report.after_close = world.fingerContact(target);
   report.sim_close = world.time() - t0;
   report.contact = report.after_close.both(o.contact_force_threshold);

@@ -140,6 +140,7 @@ void Robot::resetPosture(const Eigen::VectorXd& q, double opening_m) {
 }
 
 void Robot::setFingerOpening(double opening_m) {
+  finger_hold_force_ = 0;
   for (int k = 0; k < 2; ++k) {
     auto* motor = static_cast<btMultiBodyJointMotor*>(finger_motors_[k]);
     const auto& joint = model_->joints[finger_links_[k]];
@@ -150,7 +151,13 @@ void Robot::setFingerOpening(double opening_m) {
   }
 }
 
+void Robot::holdFingersWithForce(double force_n) {
+  for (int k = 0; k < 2; ++k) static_cast<btMultiBodyJointMotor*>(finger_motors_[k])->setMaxAppliedImpulse(0);
+  finger_hold_force_ = force_n;
+}
+
 void Robot::closeFingers(double max_force_n, double speed_mps) {
+  finger_hold_force_ = 0;
   for (int k = 0; k < 2; ++k) {
     auto* motor = static_cast<btMultiBodyJointMotor*>(finger_motors_[k]);
     motor->setPositionTarget(0, 0);  // pure velocity control: push until the force limit balances contact
@@ -476,6 +483,8 @@ double TrialWorld::objectBottomZ(int i) const {
 void TrialWorld::step(int n) {
   const btScalar dt = btScalar(scene_.physics.timestep);
   for (int k = 0; k < n; ++k) {
+    if (robot_.finger_hold_force_ > 0)  // forces are cleared after every step: apply it before each one
+      for (int f : robot_.finger_links_) robot_.body_->addJointTorque(f, btScalar(-robot_.finger_hold_force_));
     bt_->world->stepSimulation(dt, 0, dt);
     time_ += scene_.physics.timestep;
   }

@@ -80,7 +80,7 @@ TEST(GraspExecution, FrictionLimitedHoldFollowsCoulomb) {
 TEST(GraspExecution, GeometricGraspsSpanCavitiesOfAuthoredParts) {
   const std::string src = GRASPBENCH_SOURCE_DIR;
   const std::vector<std::string> names{"bowl_01", "mug_01", "torus_01", "lshape_01"};
-  std::string yaml = "name: parts_scene\nphysics: {timestep: 0.004166666666666667, solver_iterations: 150, gravity: [0, 0, -9.81]}\n"
+  std::string yaml = "name: parts_scene\nphysics: {timestep: 0.004166666666666667, solver_iterations: 50, gravity: [0, 0, -9.81]}\n"
                      "robot:\n  urdf: " + src + "/assets/robots/arm7/arm7.urdf\n"
                      "  base_pose: {position: [0.0, 0.0, 0.4], rpy: [0, 0, 0]}\n"
                      "  home: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]\n"

@@ -24,9 +24,11 @@ TEST(GroundTruthGrasps, CubeGraspProjectsOntoTheCube) {
   ASSERT_TRUE(centre);
   EXPECT_NEAR(r.x, centre->x(), 1e-9);
   EXPECT_NEAR(r.y, centre->y(), 1e-9);
-  // ... which is over the cube's centre (the cube is axis-aligned, so the grasp is centred on it).
-  EXPECT_NEAR(g.position.x(), 0.55, 2e-3);
-  EXPECT_NEAR(g.position.y(), 0.02, 2e-3);
+  // ... which is over the cube's centre (the cube is axis-aligned, so the grasp is centred on it), to within
+  // half the planner's 4 mm offset step: its closing lines straddle the centre at ±2 mm. 0.5 mm more for the
+  // cube's settling.
+  EXPECT_NEAR(g.position.x(), 0.55, 2.5e-3);
+  EXPECT_NEAR(g.position.y(), 0.02, 2.5e-3);
   // Width: the opening less the margin rectToPose adds back, at the grasp point's depth.
   const double z = (scene.camera.world_from_camera.inverse() * g.position).z();
   EXPECT_NEAR(r.width, (g.opening - margin) * scene.camera.fx / z, 1e-6);

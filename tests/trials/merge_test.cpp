@@ -3,7 +3,6 @@
 // messages that name the key, both values and both places; --allow-partial records what is missing.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -17,6 +16,8 @@
 #include "graspbench/trials/merge.hpp"
 #include "graspbench/trials/runner.hpp"
 
+#include "run_fixtures.hpp"
+
 using namespace graspbench::trials;
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -24,9 +25,7 @@ using nlohmann::json;
 namespace {
 
 fs::path testRoot() {
-  const fs::path d = fs::path(GRASPBENCH_BINARY_DIR) / "test_output" / "merge" /
-                     (std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" + std::to_string(getpid()));
-  return d;
+  return graspbench_test::freshRunDir(::testing::UnitTest::GetInstance()->current_test_info()->name());
 }
 
 /// A record as the runner writes it (the keys summarize() reads); successes on even trials.

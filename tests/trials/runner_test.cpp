@@ -14,7 +14,7 @@
 
 #include "graspbench/trials/runner.hpp"
 
-#include "test_scratch.hpp"
+#include "run_fixtures.hpp"
 
 using namespace graspbench;
 using namespace graspbench::trials;
@@ -23,19 +23,9 @@ using nlohmann::json;
 
 namespace {
 
-const sim::Scene& cubeScene() {
-  static const sim::Scene scene = sim::Scene::load(std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/cube_scene_camera.yaml");
-  return scene;
-}
+const sim::Scene& cubeScene() { return graspbench_test::cubeCameraScene(); }
 
-fs::path freshDir(const std::string& name) {
-  // ctest runs each test in its own process, in parallel: the scratch folder is per process (removed at exit),
-  // so runs never collide.
-  static const graspbench_test::ScratchDir scratch("runs");
-  const fs::path d = scratch / name;
-  fs::remove_all(d);
-  return d;
-}
+fs::path freshDir(const std::string& name) { return graspbench_test::freshRunDir(name); }
 
 RunOptions oracleRun(const fs::path& dir, int jobs) {
   RunOptions o;

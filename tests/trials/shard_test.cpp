@@ -2,7 +2,6 @@
 // records of those indices, the shards merge back into the unsharded run, and --resume keeps to its shard.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -17,6 +16,8 @@
 #include "graspbench/trials/merge.hpp"
 #include "graspbench/trials/runner.hpp"
 
+#include "run_fixtures.hpp"
+
 using namespace graspbench;
 using namespace graspbench::trials;
 namespace fs = std::filesystem;
@@ -24,17 +25,9 @@ using nlohmann::json;
 
 namespace {
 
-const sim::Scene& cubeScene() {
-  static const sim::Scene scene = sim::Scene::load(std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/cube_scene_camera.yaml");
-  return scene;
-}
+const sim::Scene& cubeScene() { return graspbench_test::cubeCameraScene(); }
 
-fs::path freshDir(const std::string& name) {
-  // ctest runs each test in its own process, in parallel: folders are per process so runs never collide.
-  const fs::path d = fs::path(GRASPBENCH_BINARY_DIR) / "test_output" / "shard" / (name + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  return d;
-}
+fs::path freshDir(const std::string& name) { return graspbench_test::freshRunDir(name); }
 
 RunOptions oracleRun(const fs::path& dir, int trials, int shard_index, int shard_count) {
   RunOptions o;

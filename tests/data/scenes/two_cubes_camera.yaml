@@ -2,7 +2,7 @@
 name: two_cubes
 physics:
   timestep: 0.004166666666666667
-  solver_iterations: 150
+  solver_iterations: 50
   gravity: [0, 0, -9.81]
 robot:
   urdf: ../../../assets/robots/arm7/arm7.urdf

@@ -21,7 +21,7 @@ namespace graspbench::sim {
 
 struct PhysicsSettings {
   double timestep = 1.0 / 240.0;       ///< s
-  int solver_iterations = 150;         ///< sequential-impulse iterations per step (docs/trials.md: why not fewer)
+  int solver_iterations = 50;          ///< sequential-impulse iterations per step (docs/trials.md: why 50 suffice)
   Eigen::Vector3d gravity{0, 0, -9.81};  ///< m/s²
 };
 

@@ -57,6 +57,9 @@ class Robot {
   void setFingerOpening(double opening_m);
   /// Fingers close at `speed` (m/s) pushing with at most `max_force` (N) each: a force-limited grip.
   void closeFingers(double max_force_n, double speed_mps);
+  /// Fingers press with exactly `force_n` (N) each, as a joint force applied every step instead of a motor: the
+  /// grip of a force-controlled gripper once it has closed, exact whatever the solver's iteration count.
+  void holdFingersWithForce(double force_n);
   double fingerOpening() const;  ///< m, distance between the pads' inner faces
   /// The faster of the two fingers' joint speeds, m/s.
   double fingerSpeed() const;
@@ -87,6 +90,7 @@ class Robot {
   std::vector<void*> arm_motors_, finger_motors_;  ///< btMultiBodyJointMotor*
   std::vector<double> arm_max_impulse_;
   double finger_max_impulse_ = 0;
+  double finger_hold_force_ = 0;        ///< N per finger applied each step by holdFingersWithForce; 0 = motors
   double timestep_ = 1.0 / 240.0;
   int tcp_link_ = -1;
   int arm_base_link_ = 0;

@@ -1,0 +1,26 @@
+#pragma once
+// Shared by the runner, shard and merge tests: the cube scene with a camera, and per-process output folders.
+#include <filesystem>
+#include <string>
+
+#include "graspbench/sim/scene.hpp"
+#include "test_scratch.hpp"
+
+namespace graspbench_test {
+
+inline const graspbench::sim::Scene& cubeCameraScene() {
+  static const graspbench::sim::Scene scene =
+      graspbench::sim::Scene::load(std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/cube_scene_camera.yaml");
+  return scene;
+}
+
+/// An empty folder `name` for one run. ctest runs each test in its own process, in parallel: the scratch folder
+/// is per process (removed at exit), so runs never collide and nothing is left behind.
+inline std::filesystem::path freshRunDir(const std::string& name) {
+  static const ScratchDir scratch("runs");
+  const std::filesystem::path d = scratch / name;
+  std::filesystem::remove_all(d);
+  return d;
+}
+
+}  // namespace graspbench_test
