@@ -26,9 +26,10 @@ void printOutcome(const trials::RunResult& r, const std::string& detector, const
               100 * r.wilson95.second);
   if (clutter) std::printf("percent cleared: %.1f%% over %d rounds\n", r.percent_cleared, r.trials);
   std::printf("failure reasons:");
+  bool any = false;
   for (const auto& [k, v] : r.reasons)
-    if (v) std::printf(" %s %d", k.c_str(), v);
-  std::printf("\n");
+    if (v) std::printf(" %s %d", k.c_str(), v), any = true;
+  std::printf("%s\n", any ? "" : " none");
 }
 
 void ensureWritableDirectory(const std::string& dir) {
