@@ -27,7 +27,7 @@ std::string generate(const fs::path& source, const fs::path& out) {
 }
 
 TEST(BuildInfo, OutsideGitTheCommitIsUnknown) {
-  graspbench::graspbench_test::ScratchDir dir;
+  graspbench_test::ScratchDir dir;
   fs::create_directories(dir / "src");
   const std::string text = generate(dir / "src", dir / "build_info.cpp");
   EXPECT_NE(text.find("return \"unknown\";"), std::string::npos) << text;
@@ -36,7 +36,7 @@ TEST(BuildInfo, OutsideGitTheCommitIsUnknown) {
 
 TEST(BuildInfo, InsideGitTheCommitAndDirtyFlagAreRecorded) {
   if (sh("git --version") != 0) GTEST_SKIP() << "git not installed";
-  graspbench::graspbench_test::ScratchDir dir;
+  graspbench_test::ScratchDir dir;
   const fs::path repo = dir / "repo";
   fs::create_directories(repo / "tarball");
   std::ofstream(repo / "a.txt") << "one\n";
