@@ -19,6 +19,7 @@
 #include "dsgd/networks.hpp"
 #include "dsgd/preprocess.hpp"
 #include "graspbench/detector/dsgd.hpp"
+#include "graspbench/detector/dsgd_model_file.hpp"
 #include "graspbench/common/fnv1a.hpp"
 #include "graspbench/common/random.hpp"
 #include "graspbench/detector/params.hpp"
@@ -29,9 +30,6 @@ using namespace dsgd;
 using torch::indexing::Slice;
 
 namespace {
-
-constexpr const char* kMagic = "GRASPBENCH-DSGD";
-constexpr int kFormatVersion = 1;
 
 std::string shapeString(const torch::Tensor& t) {
   std::ostringstream s;
@@ -227,58 +225,18 @@ void DsgdModel::save(const std::string& path) const {
   for (const auto& p : impl_->net->named_parameters(true)) weights.insert(p.key(), p.value().detach().cpu());
   for (const auto& b : impl_->net->named_buffers(true)) weights.insert(b.key(), b.value().detach().cpu());
   const std::vector<char> bytes = torch::pickle_save(c10::IValue(weights));
-  nlohmann::json header = {{"format_version", kFormatVersion},
-                           {"config", nlohmann::json::parse(impl_->config.toJson())},
-                           {"weights_bytes", bytes.size()},
-                           {"weights_fnv1a64", hex64(fnv1a64(std::string_view(bytes.data(), bytes.size())))}};
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) throw std::runtime_error(path + ": cannot open for writing");
-  out << kMagic << '\n' << header.dump() << '\n';
+  out << kDsgdModelMagic << '\n' << dsgdModelFileHeader(impl_->config, bytes) << '\n';
   out.write(bytes.data(), std::streamsize(bytes.size()));
   out.close();
   if (!out) throw std::runtime_error(path + ": write failed");
 }
 
 DsgdModel DsgdModel::load(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open DSGD model file");
-  std::string magic, header_line;
-  std::getline(in, magic);
-  if (magic != kMagic)
-    throw std::runtime_error(path + ": not a DSGD model file (expected first line '" + kMagic + "', got '" +
-                             magic.substr(0, 40) + "')");
-  if (!std::getline(in, header_line)) throw std::runtime_error(path + ": truncated: header line missing");
-  nlohmann::json header;
-  try {
-    header = nlohmann::json::parse(header_line);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(path + ": header: invalid JSON (" + e.what() + ")");
-  }
-  if (!header.is_object()) throw std::runtime_error(path + ": header: expected a JSON object");
-  for (const char* key : {"format_version", "config", "weights_bytes", "weights_fnv1a64"})
-    if (!header.contains(key)) throw std::runtime_error(path + ": header: " + key + ": missing");
-  if (!header["format_version"].is_number_integer() || header["format_version"].get<int>() != kFormatVersion)
-    throw std::runtime_error(path + ": header: format_version: expected " + std::to_string(kFormatVersion) + ", got " +
-                             header["format_version"].dump());
-  DsgdConfig config;
-  try {
-    config = DsgdConfig::fromJson(header["config"].dump(), path + ": config");
-  } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(e.what());
-  }
-  if (!header["weights_bytes"].is_number_unsigned() || !header["weights_fnv1a64"].is_string())
-    throw std::runtime_error(path + ": header: weights_bytes/weights_fnv1a64: wrong type");
-  const auto expected = header["weights_bytes"].get<std::uint64_t>();
-  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (bytes.size() < expected)
-    throw std::runtime_error(path + ": truncated: expected " + std::to_string(expected) + " weight bytes, found " +
-                             std::to_string(bytes.size()));
-  if (bytes.size() > expected)
-    throw std::runtime_error(path + ": " + std::to_string(bytes.size() - expected) + " unexpected bytes after the weights");
-  const std::string hash = hex64(fnv1a64(std::string_view(bytes.data(), bytes.size())));
-  if (hash != header["weights_fnv1a64"].get<std::string>())
-    throw std::runtime_error(path + ": corrupt: weights checksum mismatch (header says " +
-                             header["weights_fnv1a64"].get<std::string>() + ", data hashes to " + hash + ")");
+  DsgdModelFile file = readDsgdModelFile(path);
+  const DsgdConfig& config = file.config;
+  const std::vector<char>& bytes = file.weights;
   c10::IValue value;
   try {
     value = torch::pickle_load(bytes);

@@ -1,0 +1,26 @@
+// Reason codes: each FailureReason has one code, and parsing a code gives the reason back (trial records are
+// written with codes and read back as the enum).
+#include "graspbench/sim/failure_reason.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+using namespace graspbench::sim;
+
+TEST(FailureReason, EveryCodeIsUniqueAndParsesBack) {
+  std::set<std::string> codes;
+  for (FailureReason r : allFailureReasons()) {
+    const std::string code = toString(r);
+    EXPECT_TRUE(codes.insert(code).second) << code;
+    ASSERT_TRUE(parseFailureReason(code).has_value()) << code;
+    EXPECT_EQ(*parseFailureReason(code), r) << code;
+  }
+  EXPECT_EQ(toString(FailureReason::None), "none");
+  EXPECT_EQ(toString(FailureReason::Error), "error");
+}
+
+TEST(FailureReason, OtherTextIsNoReason) {
+  for (const char* text : {"", "unknown", "Error", "no grasp", "timeout "})
+    EXPECT_FALSE(parseFailureReason(text).has_value()) << text;
+}
