@@ -35,29 +35,6 @@ Eigen::Isometry3d GraspPose::tcpPose() const {
   return t;
 }
 
-std::string toString(FailureReason reason) {
-  switch (reason) {
-    case FailureReason::None: return "none";
-    case FailureReason::NoGrasp: return "no_grasp";
-    case FailureReason::Unreachable: return "unreachable";
-    case FailureReason::CollisionOnApproach: return "collision_on_approach";
-    case FailureReason::NoContact: return "no_contact";
-    case FailureReason::SlippedDuringHold: return "slipped_during_hold";
-    case FailureReason::DroppedDuringRemoval: return "dropped_during_removal";
-    case FailureReason::PhysicsUnstable: return "physics_unstable";
-    case FailureReason::Timeout: return "timeout";
-  }
-  return "unknown";
-}
-
-const std::array<FailureReason, 9>& allFailureReasons() {
-  static const std::array<FailureReason, 9> all = {
-      FailureReason::None,        FailureReason::NoGrasp,           FailureReason::Unreachable,
-      FailureReason::CollisionOnApproach, FailureReason::NoContact, FailureReason::SlippedDuringHold,
-      FailureReason::DroppedDuringRemoval, FailureReason::PhysicsUnstable, FailureReason::Timeout};
-  return all;
-}
-
 namespace {
 
 struct Failure {

@@ -27,9 +27,9 @@ TEST(Clutter, OracleClearsTwoCubesOneAttemptEach) {
   o.clutter = true;
   const TrialResult r = runTrial(scene, *detector, renderer, 5, 0, o);
   ASSERT_EQ(r.objects_placed, 2);
-  ASSERT_EQ(r.attempts.size(), 2u) << r.attempts.back().reason << ": " << r.attempts.back().detail;
-  EXPECT_TRUE(r.attempts[0].success) << r.attempts[0].reason << ": " << r.attempts[0].detail;
-  EXPECT_TRUE(r.attempts[1].success) << r.attempts[1].reason << ": " << r.attempts[1].detail;
+  ASSERT_EQ(r.attempts.size(), 2u) << sim::toString(r.attempts.back().reason) << ": " << r.attempts.back().detail;
+  EXPECT_TRUE(r.attempts[0].success) << sim::toString(r.attempts[0].reason) << ": " << r.attempts[0].detail;
+  EXPECT_TRUE(r.attempts[1].success) << sim::toString(r.attempts[1].reason) << ": " << r.attempts[1].detail;
   EXPECT_EQ(r.cleared, 2);
   // Each attempt took a different cube: the first left the world before the second was seen.
   EXPECT_NE(r.attempts[0].target, r.attempts[1].target);

@@ -45,13 +45,20 @@ std::vector<const json*> attemptsOf(const json& rec) {
   return out;
 }
 
+/// An attempt's "reason" code as the enum (a record without one counts as an error). Throws
+/// std::invalid_argument naming the trial and the code when the code is not one of sim::allFailureReasons().
+sim::FailureReason recordedReason(const json& attempt, const json& record) {
+  const std::string code = attempt.value("reason", sim::toString(sim::FailureReason::Error));
+  if (auto reason = sim::parseFailureReason(code)) return *reason;
+  throw std::invalid_argument("trial " + record.value("trial", json()).dump() + ": reason: unknown code '" + code + "'");
+}
+
 }  // namespace
 
 json summarize(const std::vector<json>& records, const Provenance& p, bool ground_truth, double wall_seconds) {
   json reasons = json::object();
   for (sim::FailureReason r : sim::allFailureReasons())
     if (r != sim::FailureReason::None) reasons[sim::toString(r)] = 0;
-  reasons[kErrorReason] = 0;
   std::map<std::string, std::pair<int, int>> per_object, per_tag;  // name -> (attempts, successes)
   int attempts = 0, successes = 0, tried = 0, placed = 0, cleared = 0, rounds_cleared = 0;
   double t_reset = 0, t_render = 0, t_detect = 0, t_execute = 0, sim_exec = 0, sim_reset = 0, trial_wall = 0;
@@ -61,7 +68,10 @@ json summarize(const std::vector<json>& records, const Provenance& p, bool groun
       ++attempts;
       const bool ok = a->value("outcome", "") == "success";
       successes += ok;
-      if (!ok) reasons[a->value("reason", std::string("error"))] = reasons.value(a->value("reason", std::string("error")), 0) + 1;
+      if (!ok) {
+        const std::string code = sim::toString(recordedReason(*a, rec));
+        reasons[code] = reasons.value(code, 0) + 1;
+      }
       std::string obj = a->value("object", "");
       if (obj.empty()) obj = "(none)";
       auto& po = per_object[obj];

@@ -48,7 +48,7 @@ json attemptJson(const Attempt& a, const TrialResult& r) {
   for (size_t i = 0; i < r.placed.size(); ++i)
     if (r.placed[i] == a.object && i < r.placed_tags.size()) j["object_tags"] = r.placed_tags[i];
   j["outcome"] = a.success ? "success" : "failure";
-  j["reason"] = a.reason;
+  j["reason"] = sim::toString(a.reason);
   j["detail"] = a.detail;
   if (a.chosen && a.pose) {
     j["grasp"] = {{"candidate", *a.chosen},
@@ -135,7 +135,8 @@ std::string recordLine(const TrialResult& r, const Provenance& p) {
     for (auto& [k, v] : a.items()) j[k] = v;
   } else {
     int successes = 0;
-    std::string last_reason = "none", last_detail;
+    sim::FailureReason last_reason = sim::FailureReason::None;
+    std::string last_detail;
     json attempts = json::array();
     for (const Attempt& a : r.attempts) {
       attempts.push_back(attemptJson(a, r));
@@ -145,7 +146,7 @@ std::string recordLine(const TrialResult& r, const Provenance& p) {
     const bool all = r.cleared == r.objects_placed && r.objects_placed > 0;
     j["object"] = r.placed.empty() ? "" : r.placed.front();
     j["outcome"] = all ? "success" : "failure";  // a round succeeds when the table is cleared
-    j["reason"] = all ? "none" : last_reason;
+    j["reason"] = sim::toString(all ? sim::FailureReason::None : last_reason);
     j["detail"] = last_detail;
     j["attempts"] = attempts;
     j["grasp_successes"] = successes;
@@ -272,6 +273,14 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
       if (j.value("seed", json()) != json(o.seed))
         throw std::invalid_argument(records.string() + ": line " + std::to_string(line_no) + ": seed: expected " +
                                     std::to_string(o.seed) + " for this run, got " + j.value("seed", json()).dump());
+      // Reason codes become sim::FailureReason again when the summary counts them: refuse unknown ones here.
+      const json attempts = j.contains("attempts") ? j["attempts"] : json::array({j});
+      for (const json& attempt : attempts) {
+        const json code = attempt.is_object() ? attempt.value("reason", json()) : json();
+        if (!code.is_string() || !sim::parseFailureReason(code.get<std::string>()))
+          throw std::invalid_argument(records.string() + ": line " + std::to_string(line_no) +
+                                      ": reason: expected a reason code (docs/trials.md), got " + code.dump());
+      }
       const int t = j["trial"].get<int>();
       if (t < 0 || t >= o.trials)
         throw std::invalid_argument(records.string() + ": line " + std::to_string(line_no) + ": trial: expected 0.." +

@@ -76,7 +76,7 @@ void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector
   a.candidates = detector.detect(image);
   a.times.detect = since(t);
   if (a.candidates.empty()) {
-    a.reason = sim::toString(sim::FailureReason::NoGrasp);
+    a.reason = sim::FailureReason::NoGrasp;
     a.detail = "the detector returned no candidate";
     return;
   }
@@ -96,7 +96,7 @@ void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector
   const std::vector<int> order = candidateOrder(a.candidates, poses, o.policy, policy_rng);
   if (order.empty()) {
     a.times.execute = since(t);
-    a.reason = sim::toString(sim::FailureReason::NoGrasp);
+    a.reason = sim::FailureReason::NoGrasp;
     a.detail = "no candidate with confidence above " + std::to_string(o.policy.threshold) + " inside the workspace";
     return;
   }
@@ -126,7 +126,7 @@ void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector
     a.target = target;
     a.object = world.objectAsset(target).spec.name;
     a.success = report.success;
-    a.reason = report.success ? "none" : sim::toString(report.reason);
+    a.reason = report.success ? sim::FailureReason::None : report.reason;
     a.detail = report.detail;
     a.times.execute_sim = report.sim_approach + report.sim_close + report.sim_hold + report.sim_removal;
     a.execution = std::move(report);
@@ -136,7 +136,7 @@ void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector
   a.times.execute = since(t);
   // Unreachable when some candidate was a real grasp the arm cannot make; no_grasp when none was a grasp
   // the gripper could make anywhere (too wide, no depth).
-  a.reason = sim::toString(any_unreachable ? sim::FailureReason::Unreachable : sim::FailureReason::NoGrasp);
+  a.reason = any_unreachable ? sim::FailureReason::Unreachable : sim::FailureReason::NoGrasp;
   a.detail = "none of " + std::to_string(a.candidates_tried) + " candidates is executable (last: " + last_skip + ")";
 }
 
@@ -198,14 +198,14 @@ TrialResult runTrial(const sim::Scene& scene, Detector& detector, sim::WorldRend
       r.placed_tags.push_back(world->objectAsset(i).spec.tags);
     }
     if (world->unstable()) {
-      first.reason = sim::toString(sim::FailureReason::PhysicsUnstable);
+      first.reason = sim::FailureReason::PhysicsUnstable;
       first.detail = "the simulation blew up while the objects settled";
       r.attempts.push_back(std::move(first));
       r.wall_seconds = since(t_start);
       return r;
     }
   } catch (const std::exception& e) {
-    first.reason = kErrorReason;
+    first.reason = sim::FailureReason::Error;
     first.detail = std::string("while placing the objects: ") + e.what();
     r.attempts.push_back(std::move(first));
     r.wall_seconds = since(t_start);
@@ -222,11 +222,11 @@ TrialResult runTrial(const sim::Scene& scene, Detector& detector, sim::WorldRend
       attempt(scene, *world, detector, renderer, noise_rng, policy_rng, detector_seed, o, a);
     } catch (const std::exception& e) {
       a.success = false;
-      a.reason = kErrorReason;
+      a.reason = sim::FailureReason::Error;
       a.detail = e.what();
     }
     const bool success = a.success;
-    const bool fatal = a.reason == kErrorReason || a.reason == sim::toString(sim::FailureReason::PhysicsUnstable);
+    const bool fatal = a.reason == sim::FailureReason::Error || a.reason == sim::FailureReason::PhysicsUnstable;
     if (success) ++r.cleared;
     consecutive_failures = success ? 0 : consecutive_failures + 1;
     const int target = a.target;
@@ -250,7 +250,7 @@ TrialResult runTrial(const sim::Scene& scene, Detector& detector, sim::WorldRend
       world->stepFor(o.between_attempts_settle);
     } catch (const std::exception& e) {
       Attempt err;
-      err.reason = kErrorReason;
+      err.reason = sim::FailureReason::Error;
       err.detail = std::string("while resetting between attempts: ") + e.what();
       r.attempts.push_back(std::move(err));
       break;
@@ -259,7 +259,7 @@ TrialResult runTrial(const sim::Scene& scene, Detector& detector, sim::WorldRend
     r.attempts.back().times.reset_sim += world->time() - sim_before;
     if (world->unstable()) {
       Attempt u;
-      u.reason = sim::toString(sim::FailureReason::PhysicsUnstable);
+      u.reason = sim::FailureReason::PhysicsUnstable;
       u.detail = "the simulation blew up while resetting between attempts";
       r.attempts.push_back(std::move(u));
       break;

@@ -10,6 +10,7 @@
 
 #include <Eigen/Geometry>
 
+#include "graspbench/sim/failure_reason.hpp"
 #include "graspbench/sim/world.hpp"
 
 namespace graspbench::sim {
@@ -25,22 +26,6 @@ struct GraspPose {
   Eigen::Matrix3d orientation() const;
   Eigen::Isometry3d tcpPose() const;
 };
-
-/// Why a grasp failed. Exactly one per failed trial; "none" for a success.
-enum class FailureReason {
-  None,
-  NoGrasp,                 ///< the detector returned no candidate (set by the trial runner)
-  Unreachable,             ///< no IK solution for a waypoint, or outside the workspace
-  CollisionOnApproach,     ///< the arm hit something, or shoved the object, before closing
-  NoContact,               ///< after closing, not both fingers press on the object
-  SlippedDuringHold,       ///< contact lost or object dropped while lifting or during the hold
-  DroppedDuringRemoval,    ///< lost while carrying it out of the workspace
-  PhysicsUnstable,         ///< the simulation blew up (non-finite or absurd velocities)
-  Timeout,                 ///< a motion did not converge in its time budget
-};
-std::string toString(FailureReason reason);
-/// All reason codes, in declaration order (for reports).
-const std::array<FailureReason, 9>& allFailureReasons();
 
 struct ExecutionOptions {
   double pregrasp_distance = 0.10;   ///< m behind the grasp along the approach

@@ -48,9 +48,6 @@ struct TrialOptions {
   double between_attempts_settle = 0.5;
 };
 
-/// The reason codes of trials.jsonl: sim::toString() of each FailureReason, plus "error".
-inline constexpr const char* kErrorReason = "error";
-
 /// Wall-clock (and simulated) seconds spent in each stage of one attempt.
 struct StageTimes {
   double reset = 0;         ///< s wall: world construction, placement and settling (first attempt only)
@@ -64,8 +61,8 @@ struct StageTimes {
 /// One grasp attempt: what was seen, chosen, executed and how it ended.
 struct Attempt {
   bool success = false;
-  std::string reason = "none";     ///< "none" on success, else one reason code
-  std::string detail;              ///< a sentence on what happened (or the exception's message for "error")
+  sim::FailureReason reason = sim::FailureReason::None;  ///< None on success; written as its code (sim::toString)
+  std::string detail;              ///< a sentence on what happened (or the exception's message for Error)
   int target = -1;                 ///< world object index of the target (nearest to the grasp point), -1 if none
   std::string object;              ///< the target's object name, empty if none
   std::vector<GraspRect> candidates;  ///< all rectangles the detector returned, in its order
@@ -95,7 +92,7 @@ struct TrialResult {
 /// Runs trial `trial_index` of a run with seed `run_seed`. Every random draw comes from
 /// sim::trialRng(run_seed, trial_index, purpose) for purposes "placement", "noise", "detector", "policy", so
 /// the result depends only on those two numbers (not on the thread or the other trials). An exception inside
-/// the trial is caught and recorded as reason "error" with its message; physics trouble is "physics_unstable".
+/// the trial is caught and recorded as FailureReason::Error with its message; physics trouble is PhysicsUnstable.
 TrialResult runTrial(const sim::Scene& scene, Detector& detector, sim::WorldRenderer& renderer,
                      std::uint64_t run_seed, int trial_index, const TrialOptions& options = {});
 
