@@ -22,10 +22,14 @@ namespace fs = std::filesystem;
 namespace graspbench {
 namespace {
 
+// The whitespace of std::isspace and of stream extraction: a line trim() leaves non-empty has a token for
+// splitBy(' ') (a lone vertical tab or form feed once gave an empty token list that was indexed).
+constexpr const char* kWhitespace = " \t\r\n\v\f";
+
 std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
+  const auto b = s.find_first_not_of(kWhitespace);
   if (b == std::string::npos) return {};
-  return s.substr(b, s.find_last_not_of(" \t\r\n") - b + 1);
+  return s.substr(b, s.find_last_not_of(kWhitespace) - b + 1);
 }
 
 // Parses a whole token as a double ("nan" and "NaN" included); false when it is not a number.

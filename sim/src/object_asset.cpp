@@ -15,7 +15,9 @@ namespace graspbench::sim {
 namespace fs = std::filesystem;
 using detail::YamlReader;
 
-ObjectSpec loadObjectSpec(const std::string& yaml_path) {
+namespace {
+
+ObjectSpec parseObjectSpec(const std::string& yaml_path) {
   std::vector<Diagnostic> diagnostics;
   auto root = detail::parseYamlFile(yaml_path, diagnostics);
   if (!root) throw InputError(diagnostics);
@@ -32,7 +34,7 @@ ObjectSpec loadObjectSpec(const std::string& yaml_path) {
   if (auto mesh = r.scalar<std::string>(*root, "", "mesh", true, "a mesh file path")) {
     fs::path p = fs::path(yaml_path).parent_path() / *mesh;
     spec.mesh_path = fs::absolute(p).lexically_normal().string();
-    if (!fs::exists(spec.mesh_path)) r.error("mesh", (*root)["mesh"], "mesh file not found: " + spec.mesh_path);
+    if (!detail::pathExists(spec.mesh_path)) r.error("mesh", (*root)["mesh"], "mesh file not found: " + spec.mesh_path);
   }
   spec.scale = r.number(*root, "", "scale", 1.0, false, 0.0, true);
   if ((*root)["mass"]) spec.mass = r.number(*root, "", "mass", 0.0, false, 0.0, true);
@@ -58,7 +60,7 @@ ObjectSpec loadObjectSpec(const std::string& yaml_path) {
       r.error("collision_mesh", (*root)["collision_mesh"], "only used with collision: convex_parts");
     } else {
       spec.collision_mesh_path = fs::absolute(fs::path(yaml_path).parent_path() / *file).lexically_normal().string();
-      if (!fs::exists(spec.collision_mesh_path))
+      if (!detail::pathExists(spec.collision_mesh_path))
         r.error("collision_mesh", (*root)["collision_mesh"], "collision mesh file not found: " + spec.collision_mesh_path);
     }
   } else if (spec.collision == CollisionModel::ConvexParts) {
@@ -68,12 +70,25 @@ ObjectSpec loadObjectSpec(const std::string& yaml_path) {
   if (const YAML::Node tags = (*root)["tags"]) {
     if (!tags.IsSequence()) r.error("tags", tags, "expected a list of strings");
     else
-      for (const auto& t : tags) spec.tags.push_back(t.as<std::string>());
+      for (std::size_t i = 0; i < tags.size(); ++i) {
+        if (!tags[i].IsScalar()) r.error("tags[" + std::to_string(i) + "]", tags[i], "expected a tag name");
+        else spec.tags.push_back(tags[i].as<std::string>());
+      }
   }
   // A negative mass (or any invalid value) has been reported above; the mass may not be left unset.
   if ((*root)["mass"] && spec.mass && *spec.mass <= 0) spec.mass.reset();
   if (!r.ok()) throw InputError(r.diagnostics());
   return spec;
+}
+
+}  // namespace
+
+ObjectSpec loadObjectSpec(const std::string& yaml_path) {
+  try {
+    return parseObjectSpec(yaml_path);
+  } catch (const YAML::Exception& e) {
+    throw InputError({detail::diagnosticOf(yaml_path, e)});
+  }
 }
 
 namespace {

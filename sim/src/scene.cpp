@@ -41,16 +41,16 @@ std::vector<std::string> expandPoolEntry(const fs::path& base, const std::string
   fs::path p = base / entry;
   std::vector<std::string> out;
   if (entry.find_first_of("*?[") == std::string::npos) {
-    if (fs::is_directory(p)) {
+    if (detail::isDirectory(p)) {
       for (const auto& e : fs::directory_iterator(p))
         if (e.path().extension() == ".yaml") out.push_back(fs::absolute(e.path()).lexically_normal().string());
-    } else if (fs::exists(p)) {
+    } else if (detail::pathExists(p)) {
       out.push_back(fs::absolute(p).lexically_normal().string());
     }
   } else {
     const fs::path dir = p.parent_path();
     const std::string pattern = p.filename().string();
-    if (fs::is_directory(dir))
+    if (detail::isDirectory(dir))
       for (const auto& e : fs::directory_iterator(dir))
         if (fnmatch(pattern.c_str(), e.path().filename().c_str(), 0) == 0)
           out.push_back(fs::absolute(e.path()).lexically_normal().string());
@@ -83,7 +83,7 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
     r.checkKeys(n, "robot", {"urdf", "base_pose", "home", "arm_base_link", "tcp_link", "finger_joints"});
     if (auto urdf = r.scalar<std::string>(n, "robot", "urdf", true, "a URDF file path")) {
       s.robot.urdf = fs::absolute(base / *urdf).lexically_normal().string();
-      if (!fs::exists(s.robot.urdf)) r.error("robot.urdf", n["urdf"], "file not found: " + s.robot.urdf);
+      if (!detail::pathExists(s.robot.urdf)) r.error("robot.urdf", n["urdf"], "file not found: " + s.robot.urdf);
     }
     s.robot.base_pose = poseFromYaml(r, n, "robot", "base_pose");
     if (n["home"]) {
@@ -93,7 +93,8 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
     s.robot.arm_base_link = r.scalar<std::string>(n, "robot", "arm_base_link", false, "a link name").value_or(s.robot.arm_base_link);
     s.robot.tcp_link = r.scalar<std::string>(n, "robot", "tcp_link", false, "a link name").value_or(s.robot.tcp_link);
     if (YAML::Node f = n["finger_joints"]) {
-      if (!f.IsSequence() || f.size() != 2) r.error("robot.finger_joints", f, "expected a list of two joint names");
+      if (!f.IsSequence() || f.size() != 2 || !f[0].IsScalar() || !f[1].IsScalar())
+        r.error("robot.finger_joints", f, "expected a list of two joint names");
       else s.robot.finger_joints = {f[0].as<std::string>(), f[1].as<std::string>()};
     }
   }
@@ -301,9 +302,14 @@ std::vector<Diagnostic> parseAndLoad(const std::string& path, Scene& out) {
   auto root = detail::parseYamlFile(path, diagnostics);
   if (!root) return diagnostics;
   YamlReader r(path);
-  out = parseScene(path, r, *root);
+  try {
+    out = parseScene(path, r, *root);
+  } catch (const YAML::Exception& e) {
+    r.diagnostics().push_back(detail::diagnosticOf(path, e));
+    return r.diagnostics();
+  }
   diagnostics = r.diagnostics();
-  if (!out.robot.urdf.empty() && fs::exists(out.robot.urdf)) loadAssets(out, diagnostics);
+  if (!out.robot.urdf.empty() && detail::pathExists(out.robot.urdf)) loadAssets(out, diagnostics);
   else if (diagnostics.empty()) diagnostics.push_back({path, "robot.urdf", 0, "no robot URDF given"});
   if (out.robot_model && out.robot.home.size() > 0) {
     // The home posture must match the arm's joint count; checked against the model's movable arm joints.

@@ -3,6 +3,7 @@
 // Unknown keys are errors (a misspelt option must never be silently ignored).
 
 #include <cmath>
+#include <filesystem>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -39,6 +40,11 @@ class YamlReader {
   void checkKeys(const YAML::Node& map, const std::string& path, const std::set<std::string>& allowed) {
     if (!map.IsMap()) return;
     for (const auto& kv : map) {
+      // YAML allows any node as a key ("? [a, b]: 1"); only plain names can be known keys.
+      if (!kv.first.IsScalar()) {
+        error(path.empty() ? "(key)" : path + ".(key)", kv.first, "expected a key name, got a list or mapping");
+        continue;
+      }
       const std::string key = kv.first.as<std::string>();
       if (!allowed.count(key)) {
         std::string known;
@@ -172,6 +178,18 @@ class YamlReader {
   std::vector<Diagnostic> diagnostics_;
 };
 
+/// Whether `path` names something, or a folder. A path the system cannot look up (a name longer than NAME_MAX,
+/// a component that is a file) counts as absent: the caller reports "not found" with the path, where the
+/// throwing std::filesystem overloads would escape the loader as filesystem_error.
+inline bool pathExists(const std::filesystem::path& path) {
+  std::error_code ec;
+  return std::filesystem::exists(path, ec);
+}
+inline bool isDirectory(const std::filesystem::path& path) {
+  std::error_code ec;
+  return std::filesystem::is_directory(path, ec);
+}
+
 /// Parses a YAML file; a syntax error becomes a diagnostic with its line.
 inline std::optional<YAML::Node> parseYamlFile(const std::string& path, std::vector<Diagnostic>& diagnostics) {
   try {
@@ -182,6 +200,12 @@ inline std::optional<YAML::Node> parseYamlFile(const std::string& path, std::vec
     diagnostics.push_back({path, "", e.mark.line + 1, "malformed YAML: " + e.msg});
   }
   return std::nullopt;
+}
+
+/// A yaml-cpp conversion error that a reader did not turn into a diagnostic itself, as one (so that loaders
+/// throw only InputError, naming the file and line).
+inline Diagnostic diagnosticOf(const std::string& path, const YAML::Exception& e) {
+  return {path, "", e.mark.line >= 0 ? e.mark.line + 1 : 0, "unexpected YAML value: " + e.msg};
 }
 
 }  // namespace graspbench::sim::detail

@@ -109,6 +109,43 @@ TEST_F(BadInput, UnknownKeyIsAnErrorWithItsPath) {
   EXPECT_NE(d[0].message.find("unknown key"), std::string::npos);
 }
 
+// Found by tests/fuzz/scene_fuzz and object_fuzz: yaml-cpp's conversion errors escaped Scene::load() and
+// loadObjectSpec() instead of becoming diagnostics.
+TEST_F(BadInput, NonScalarKeysAndListItemsAreDiagnosticsNotExceptions) {
+  const std::string scene = sceneWith("mesh: cube.obj\nmass: 0.5\ntags: [box, {a: 1}]\n", "table:\n  ? [x]: 1\n");
+  const auto d = Scene::validate(scene);
+  ASSERT_EQ(d.size(), 2u) << all(d);
+  EXPECT_EQ(d[0].key, "table.(key)");
+  EXPECT_EQ(d[0].line, 6);
+  EXPECT_EQ(d[1].key, "tags[1]");
+  EXPECT_EQ(d[1].line, 3);
+  EXPECT_THROW(Scene::load(scene), InputError);
+  write("scene2.yaml", "robot:\n  urdf: " + kSource + "/assets/robots/arm7/arm7.urdf\n  finger_joints: [{a: 1}, b]\n"
+                       "objects:\n  pool: [object.yaml]\n");
+  const auto d2 = Scene::validate((dir_ / "scene2.yaml").string());
+  ASSERT_FALSE(d2.empty());
+  EXPECT_EQ(d2[0].key, "robot.finger_joints") << all(d2);
+  EXPECT_THROW(Scene::load((dir_ / "scene2.yaml").string()), InputError);
+}
+
+// A name longer than NAME_MAX made std::filesystem::exists throw out of validate(), which promises not to.
+TEST_F(BadInput, OverlongFileNamesAreNotFoundNotExceptions) {
+  const std::string name(300, 'a');
+  write("object.yaml", "mesh: " + name + ".obj\nmass: 0.5\n");
+  write("scene.yaml", "robot:\n  urdf: " + name + ".urdf\nobjects:\n  pool: [object.yaml, " + name + ".yaml]\n");
+  const auto d = Scene::validate((dir_ / "scene.yaml").string());
+  ASSERT_EQ(d.size(), 2u) << all(d);
+  EXPECT_EQ(d[0].key, "robot.urdf");
+  EXPECT_NE(d[0].message.find("file not found"), std::string::npos) << all(d);
+  EXPECT_EQ(d[1].key, "objects.pool[1]");
+  EXPECT_THROW(Scene::load((dir_ / "scene.yaml").string()), InputError);
+  write("scene.yaml", "robot:\n  urdf: " + kSource + "/assets/robots/arm7/arm7.urdf\nobjects:\n  pool: [object.yaml]\n");
+  const auto m = Scene::validate((dir_ / "scene.yaml").string());
+  ASSERT_EQ(m.size(), 1u) << all(m);
+  EXPECT_EQ(m[0].key, "mesh");
+  EXPECT_NE(m[0].message.find("mesh file not found"), std::string::npos) << all(m);
+}
+
 TEST_F(BadInput, NegativeMassSaysWhatWasExpected) {
   const auto d = Scene::validate(sceneWith("mesh: cube.obj\nmass: -1\n"));
   ASSERT_FALSE(d.empty());
