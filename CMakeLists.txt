@@ -15,6 +15,24 @@ option(GRASPBENCH_WITH_TORCH "Build the libtorch detectors (DSGD, TorchScript)" 
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# Sanitizer build (`make test-sanitize`, docs/hardening.md): every graspbench target with AddressSanitizer and
+# UndefinedBehaviorSanitizer. Undefined behaviour aborts (no recovery), so a report fails the test that hit it.
+option(GRASPBENCH_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+# Fuzzing build (`make fuzz`, clang only): the libraries get libFuzzer coverage instrumentation plus ASan and
+# UBSan; tests/fuzz adds one libFuzzer program per parser. Debian's libraries stay uninstrumented.
+option(GRASPBENCH_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
+if(GRASPBENCH_SANITIZE OR GRASPBENCH_FUZZ)
+  set(GRASPBENCH_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_options(${GRASPBENCH_SANITIZER_FLAGS})
+  add_link_options(${GRASPBENCH_SANITIZER_FLAGS})
+endif()
+if(GRASPBENCH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GRASPBENCH_FUZZ needs clang (CC=clang CXX=clang++), got ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # Where shipped data lives; programs use it to find default assets.
 set(GRASPBENCH_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
@@ -34,6 +52,9 @@ add_subdirectory(tools)
 if(GRASPBENCH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(GRASPBENCH_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(GRASPBENCH_BUILD_BENCH)
   add_subdirectory(bench)

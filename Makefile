@@ -6,7 +6,11 @@ CMAKE_FLAGS ?=
 # other threads (a DSGD frame took seconds instead of ~50 ms). It is read when libgomp loads, so it is set here.
 export OMP_WAIT_POLICY ?= PASSIVE
 
-.PHONY: deps configure build trials test bench clean
+# make fuzz: seconds per fuzz target; FUZZ_TARGETS: a subset (default all). docs/hardening.md.
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS ?=
+
+.PHONY: deps configure build trials test test-sanitize fuzz bench clean
 
 deps:
 	@bash scripts/install-deps.sh
@@ -23,8 +27,16 @@ trials: build
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
+# The ctest suite built with AddressSanitizer + UndefinedBehaviorSanitizer in build-sanitize/ (docs/hardening.md).
+test-sanitize: deps
+	@JOBS=$(JOBS) bash scripts/test-sanitize.sh build-sanitize
+
+# libFuzzer targets of every parser, built with clang in build-fuzz/, FUZZ_SECONDS each (docs/hardening.md).
+fuzz: deps
+	@JOBS=$(JOBS) FUZZ_SECONDS=$(FUZZ_SECONDS) bash scripts/fuzz.sh $(FUZZ_TARGETS)
+
 bench: build
 	@bash scripts/bench.sh $(BUILD)
 
 clean:
-	@rm -rf $(BUILD)
+	@rm -rf $(BUILD) build-sanitize build-fuzz

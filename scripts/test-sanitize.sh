@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# `make test-sanitize`: builds every target with AddressSanitizer and UndefinedBehaviorSanitizer (gcc, -O1 with
+# debug info) into build-sanitize/ and runs the ctest suite there, less the tests docs/hardening.md lists.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD="${1:-build-sanitize}"
+JOBS="${JOBS:-$(nproc)}"
+source scripts/sanitizer-env.sh
+
+cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" \
+      -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" \
+      -DGRASPBENCH_SANITIZE=ON -DGRASPBENCH_BUILD_BENCH=OFF > "$BUILD.configure.log" 2>&1 \
+  || { cat "$BUILD.configure.log"; exit 1; }
+cmake --build "$BUILD" -j "$JOBS"
+# Left out, each several minutes under the sanitizers and covered by `make test` (docs/hardening.md says why).
+EXCLUDE="${SANITIZE_EXCLUDE:-}"
+cd "$BUILD"
+if [ -n "$EXCLUDE" ]; then
+  ctest --output-on-failure -j "$JOBS" -E "$EXCLUDE"
+else
+  ctest --output-on-failure -j "$JOBS"
+fi
