@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # `make test-sanitize`: builds every target with AddressSanitizer and UndefinedBehaviorSanitizer (gcc, -O1 with
-# debug info) into build-sanitize/ and runs the ctest suite there, less the tests docs/hardening.md lists.
+# debug info) into build-sanitize/ and runs the whole ctest suite there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD="${1:-build-sanitize}"
@@ -12,7 +12,8 @@ cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWI
       -DGRASPBENCH_SANITIZE=ON -DGRASPBENCH_BUILD_BENCH=OFF > "$BUILD.configure.log" 2>&1 \
   || { cat "$BUILD.configure.log"; exit 1; }
 cmake --build "$BUILD" -j "$JOBS"
-# Left out, each several minutes under the sanitizers and covered by `make test` (docs/hardening.md says why).
+# SANITIZE_EXCLUDE: a ctest -E regular expression of tests to leave out. None by default: the whole suite, the
+# 40-trial regression gates and DSGD training included, fits (docs/hardening.md has the times).
 EXCLUDE="${SANITIZE_EXCLUDE:-}"
 cd "$BUILD"
 if [ -n "$EXCLUDE" ]; then
