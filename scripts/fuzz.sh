@@ -38,8 +38,9 @@ for t in "${TARGETS[@]}"; do
       continue
     fi
   fi
-  # New inputs go to the scratch corpus (first folder); the committed seeds are only read.
-  if "$program" "$work/corpus" "tests/fuzz/corpus/$t" -max_total_time="$SECONDS_PER_TARGET" -timeout=60 \
+  # New inputs go to the scratch corpus (first folder); the committed seeds are only read. The timeout is per
+  # input and generous: with an empty decomposition cache a scene seed computes HACD for every concave object.
+  if "$program" "$work/corpus" "tests/fuzz/corpus/$t" -max_total_time="$SECONDS_PER_TARGET" -timeout=300 \
        -rss_limit_mb=4096 -print_final_stats=1 -artifact_prefix="$work/artifacts/" > "$log" 2>&1; then
     status=ok
   else
