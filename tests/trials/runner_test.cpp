@@ -157,6 +157,28 @@ TEST(Runner, ResumeAfterACutOffLastLineEndsWithExactlyNDistinctTrials) {
   EXPECT_EQ(again.trials, 4);
 }
 
+// Records are read back as sim::FailureReason: a reason that is not a code is refused, naming the line.
+TEST(Runner, ResumeRefusesARecordWhoseReasonIsNotACode) {
+  referenceRun();
+  const fs::path dir = freshDir("resume_reason");
+  fs::create_directories(dir);
+  std::ifstream in(referenceDir() / "trials.jsonl");
+  std::string l1, l2;
+  std::getline(in, l1), std::getline(in, l2);
+  nlohmann::json bad = nlohmann::json::parse(l2);
+  bad["reason"] = "slipped";
+  std::ofstream(dir / "trials.jsonl") << l1 << '\n' << bad.dump() << '\n';
+  RunOptions o = oracleRun(dir, 2);
+  o.resume = true;
+  try {
+    runTrials(cubeScene(), o);
+    FAIL() << "expected an exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("line 2: reason: expected a reason code (docs/trials.md), got \"slipped\""),
+              std::string::npos) << e.what();
+  }
+}
+
 TEST(Runner, BadOptionsNameTheOption) {
   RunOptions o = oracleRun(freshDir("bad"), 1);
   o.trials = 0;
