@@ -20,6 +20,8 @@ PACKAGES=(
   libbenchmark-dev
   # tests/slurm: a single-node Slurm cluster on localhost (docs/scaling.md); jq compares its records
   slurmctld slurmd slurm-client munge jq
+  # make fuzz and make test-sanitize (docs/hardening.md)
+  clang libclang-rt-14-dev
 )
 
 missing=()
