@@ -1,10 +1,10 @@
 # graspbench_common: the pieces every library shares (content hashing, atomic file replacement, portable random
-# variates, the camera.json format). The lowest target: it depends on no other graspbench library, so both
+# variates, the camera.json format, the worker pool). The lowest target: it depends on no other graspbench library, so both
 # sim and detector use it without detector ever seeing sim.
 file(GLOB COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(graspbench_common STATIC ${COMMON_SOURCES})
 target_include_directories(graspbench_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(graspbench_common PUBLIC nlohmann_json::nlohmann_json)
+target_link_libraries(graspbench_common PUBLIC nlohmann_json::nlohmann_json Threads::Threads)
 
 # graspbench_build_info: the commit and dirty flag of the sources, regenerated at every build (not only at
 # configure time), so a binary cannot report the commit of a later checkout. Kept apart from graspbench_common

@@ -117,7 +117,7 @@ TEST_F(Merge, JoinsShardsInTrialOrderWithTheWholeRunsSummary) {
   EXPECT_TRUE(r.missing.empty());
   EXPECT_EQ(r.run.trials, n);
   EXPECT_EQ(r.run.successes, 4);  // trials 0, 2, 4, 6
-  EXPECT_EQ(r.run.reasons.at("slipped_during_hold"), 3);
+  EXPECT_EQ(r.run.reasons.at(graspbench::sim::FailureReason::SlippedDuringHold), 3);
   EXPECT_EQ(r.git_commits, std::vector<std::string>{std::string(40, 'c')});
 
   const json s = mergedSummary();

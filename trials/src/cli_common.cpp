@@ -28,7 +28,7 @@ void printOutcome(const trials::RunResult& r, const std::string& detector, const
   std::printf("failure reasons:");
   bool any = false;
   for (const auto& [k, v] : r.reasons)
-    if (v) std::printf(" %s %d", k.c_str(), v), any = true;
+    if (v) std::printf(" %s %d", sim::toString(k).c_str(), v), any = true;
   std::printf("%s\n", any ? "" : " none");
 }
 

@@ -46,7 +46,7 @@ void runDatagenCommand(const DatagenArgs& a) {
               s.tested ? 100.0 * double(s.positives) / double(s.tested) : 0.0, s.not_executable);
   if (!s.reasons.empty()) {
     std::printf("failure reasons:");
-    for (const auto& [reason, count] : s.reasons) std::printf(" %s %ld", reason.c_str(), count);
+    for (const auto& [reason, count] : s.reasons) std::printf(" %s %ld", sim::toString(reason).c_str(), count);
     std::printf("\n");
   }
   if (s.combined) std::printf("dataset complete: %s (objects.json, splits.json, camera.json, datagen.json)\n", a.out.c_str());

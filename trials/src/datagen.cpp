@@ -15,6 +15,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "graspbench/common/atomic_file.hpp"
+#include "graspbench/common/worker_pool.hpp"
 #include "graspbench/common/build_info.hpp"
 #include "graspbench/common/random.hpp"
 #include "graspbench/detector/dataset.hpp"
@@ -85,6 +86,13 @@ json poseJson(const sim::GraspPose& p) {
 
 void writeJsonAtomically(const fs::path& file, const json& j) { writeFileAtomically(file, j.dump(2) + "\n"); }
 
+/// Failure counts keyed by reason code, as shard.json stores them.
+json reasonCounts(const std::map<sim::FailureReason, long>& counts) {
+  json j = json::object();
+  for (const auto& [reason, count] : counts) j[sim::toString(reason)] = count;
+  return j;
+}
+
 }  // namespace
 
 void validateDatagenOptions(const DatagenOptions& o, bool has_test_scene) {
@@ -103,6 +111,10 @@ void validateDatagenOptions(const DatagenOptions& o, bool has_test_scene) {
   if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count)
     fail("shard: expected 0 <= index < count, got " + std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count));
   if (o.jobs < 1) fail("jobs: expected >= 1, got " + std::to_string(o.jobs));
+}
+
+std::string TestedGrasp::reasonCode() const {
+  return executable ? sim::toString(reason) : "not_executable: " + toString(rejection);
 }
 
 int GeneratedImage::tested() const {
@@ -163,13 +175,13 @@ GeneratedImage generateImage(const sim::Scene& scene, const sim::FreeGripper& gr
       t.rect.branch = "datagen";
       const RectPose rp = rectToPose(t.rect, camera, img.frame.depth, scene.table.topZ(), scene.workspace, o.pose);
       if (!rp.pose) {
-        t.reason = "not_executable: " + toString(rp.rejection);
+        t.rejection = rp.rejection;
       } else {
         t.executable = true;
         t.pose = *rp.pose;
         const sim::FreeGripperResult res = gripper.test(img.objects, target, t.pose, o.gripper);
         t.success = res.success;
-        t.reason = sim::toString(res.reason);
+        t.reason = res.reason;
       }
       img.grasps.push_back(std::move(t));
     }
@@ -195,19 +207,19 @@ DatagenSummary runDatagen(const sim::Scene& train_scene, const sim::Scene* test_
   std::map<int, json> records;  // written sorted by image number, so the file does not depend on --jobs
   DatagenSummary summary;
   cli::ProgressBar bar(progress, progress_tty, "images", static_cast<int>(numbers.size()));
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
   const auto t0 = Clock::now();
 
-  auto worker = [&]() {
-    try {
-      // One OSMesa context per thread and scene.
-      std::unique_ptr<sim::WorldRenderer> train_renderer, test_renderer;
-      for (std::size_t i; (i = next++) < numbers.size();) {
+  // One OSMesa context per thread and scene, made when the thread first renders that scene.
+  struct Renderers {
+    std::unique_ptr<sim::WorldRenderer> train, test;
+  };
+  forEachOnWorkers(
+      o.jobs, numbers.size(), [](int) { return Renderers{}; },
+      [&](Renderers& renderers, int, std::size_t i) {
         const int number = numbers[i];
         const bool is_test = number >= o.images;
         const sim::Scene& scene = is_test ? *test_scene : train_scene;
-        auto& renderer = is_test ? test_renderer : train_renderer;
+        auto& renderer = is_test ? renderers.test : renderers.train;
         if (!renderer) renderer = std::make_unique<sim::WorldRenderer>(scene);
         GeneratedImage img = generateImage(scene, is_test ? *test_gripper : train_gripper, *renderer, o, number);
 
@@ -217,7 +229,7 @@ DatagenSummary runDatagen(const sim::Scene& train_scene, const sim::Scene* test_
           (g.success ? positives : negatives).push_back(g.rect);
           json jg = {{"rect", graspRectToJson(g.rect)}, {"object", img.object_names.at(static_cast<std::size_t>(g.object))},
                      {"object_index", g.object}, {"perturbed", g.perturbed}, {"executable", g.executable},
-                     {"success", g.success}, {"reason", g.reason}};
+                     {"success", g.success}, {"reason", g.reasonCode()}};
           if (g.executable) jg["pose"] = poseJson(g.pose);
           grasps.push_back(std::move(jg));
         }
@@ -255,18 +267,7 @@ DatagenSummary runDatagen(const sim::Scene& train_scene, const sim::Scene* test_
           else if (!g.success) summary.reasons[g.reason]++;
         }
         bar.update("grasps tested " + std::to_string(summary.tested) + ", positive " + std::to_string(summary.positives));
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (!failure) failure = std::current_exception();
-      next = numbers.size();
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int j = 0; j < std::min<int>(o.jobs, static_cast<int>(std::max<std::size_t>(1, numbers.size()))); ++j)
-    threads.emplace_back(worker);
-  for (auto& t : threads) t.join();
-  if (failure) std::rethrow_exception(failure);
+      });
   writer.finish();
 
   summary.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -284,7 +285,7 @@ DatagenSummary runDatagen(const sim::Scene& train_scene, const sim::Scene* test_
                 {"test_scene", test_scene ? test_scene->path : ""},
                 {"test_scene_hash", test_scene ? test_scene->contentHash() : ""}, {"git_commit", buildGitDescription()},
                 {"made", summary.images}, {"tested", summary.tested}, {"positives", summary.positives},
-                {"not_executable", summary.not_executable}, {"failure_reasons", summary.reasons},
+                {"not_executable", summary.not_executable}, {"failure_reasons", reasonCounts(summary.reasons)},
                 {"wall_seconds", summary.wall_seconds}, {"tested_per_second", summary.tested_per_second},
                 {"camera", {{"width", train_scene.camera.width}, {"height", train_scene.camera.height},
                             {"fx", train_scene.camera.fx}, {"fy", train_scene.camera.fy},

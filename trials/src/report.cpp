@@ -164,7 +164,7 @@ RunResult writeSummaryAndReport(const std::filesystem::path& dir, const std::vec
   res.attempts = summary.value("attempts", res.trials);
   res.success_rate = summary["success_rate"].get<double>();
   res.wilson95 = {summary["wilson95"][0].get<double>(), summary["wilson95"][1].get<double>()};
-  for (auto& [k, v] : summary["reasons"].items()) res.reasons[k] = v.get<int>();
+  for (auto& [k, v] : summary["reasons"].items()) res.reasons[sim::parseFailureReason(k).value()] = v.get<int>();
   res.percent_cleared = summary.value("percent_cleared", 0.0);
   res.records_path = (dir / "trials.jsonl").string();
   res.summary_path = (dir / "summary.json").string();

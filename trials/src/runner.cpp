@@ -3,7 +3,6 @@
 #include <sched.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -22,6 +21,7 @@
 
 #include "graspbench/common/build_info.hpp"
 #include "graspbench/common/fnv1a.hpp"
+#include "graspbench/common/worker_pool.hpp"
 #include "graspbench/detector/grasp_rect_json.hpp"
 #include "graspbench/sim/rng.hpp"
 #include "progress.hpp"
@@ -329,19 +329,13 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
   const bool ground_truth = detectors.empty() ? false : detectors.front()->usesGroundTruth();
 
   std::mutex write_mutex;
-  std::atomic<size_t> next{0};
-  std::exception_ptr failure;
   cli::ProgressBar progress(o.progress, o.progress_tty, "trials", shard_size, static_cast<int>(done.size()));
   int run_successes = 0, run_done = 0;
-  auto worker = [&](int w) {
-    try {
-      sim::WorldRenderer renderer(scene);  // an OSMesa context per thread
-      for (size_t k = next++; k < todo.size(); k = next++) {
-        {
-          std::lock_guard<std::mutex> lock(write_mutex);
-          if (failure) return;
-        }
-        const TrialResult r = runTrial(scene, *detectors[size_t(w)], renderer, o.seed, todo[k], topt);
+  // Records are appended as trials finish, in any order: the summary sorts them by trial.
+  forEachOnWorkers(
+      jobs, todo.size(), [&](int) { return std::make_unique<sim::WorldRenderer>(scene); },  // an OSMesa context per thread
+      [&](std::unique_ptr<sim::WorldRenderer>& renderer, int w, std::size_t k) {
+        const TrialResult r = runTrial(scene, *detectors[size_t(w)], *renderer, o.seed, todo[k], topt);
         if (o.thumbnails) {
           const cv::Mat thumb = thumbnail(r.attempts.front(), o.thumbnail_width);
           if (!thumb.empty() && !cv::imwrite((dir / thumbName(r.trial)).string(), thumb, {cv::IMWRITE_JPEG_QUALITY, 85}))
@@ -353,17 +347,8 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
         if (!out) throw std::runtime_error(records.string() + ": write failed");
         run_successes += prov.clutter ? r.cleared == r.objects_placed : r.success();
         progress.update("success " + std::to_string(run_successes) + "/" + std::to_string(++run_done));
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(write_mutex);
-      if (!failure) failure = std::current_exception();
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int w = 0; w < jobs && !todo.empty(); ++w) threads.emplace_back(worker, w);
-  for (auto& t : threads) t.join();
+      });
   out.close();
-  if (failure) std::rethrow_exception(failure);
 
   // Everything in trials.jsonl (earlier runs included) makes the summary and the report.
   const double wall = std::chrono::duration<double>(Clock::now() - t_start).count();

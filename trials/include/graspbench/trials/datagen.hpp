@@ -53,7 +53,10 @@ struct TestedGrasp {
   bool executable = false;   ///< rectToPose gave a pose (else: not tested, written as a negative)
   sim::GraspPose pose;       ///< the executed pose (valid when executable)
   bool success = false;
-  std::string reason;        ///< "none", a sim::FailureReason code, or "not_executable: <why>"
+  sim::FailureReason reason = sim::FailureReason::None;  ///< why the physical test failed (None: success or untested)
+  PoseRejection rejection = PoseRejection::None;         ///< why rectToPose gave no pose (when not executable)
+  /// The "reason" written to grasps.jsonl: "none", a sim::FailureReason code, or "not_executable: <why>".
+  std::string reasonCode() const;
 };
 
 /// One generated image and its labels.
@@ -88,7 +91,7 @@ struct DatagenSummary {
   long not_executable = 0;        ///< candidates rectToPose rejected (negatives, not tested)
   double wall_seconds = 0;
   double tested_per_second = 0;   ///< tested / wall_seconds
-  std::map<std::string, long> reasons;  ///< failures of the tested candidates by reason
+  std::map<sim::FailureReason, long> reasons;  ///< failures of the tested candidates by reason
   bool combined = false;          ///< this process found every shard finished and wrote the dataset's root files
 };
 

@@ -68,7 +68,7 @@ struct RunResult {
   int attempts = 0;             ///< grasp attempts (== trials for single-object scenes)
   double success_rate = 0;      ///< successes / attempts
   std::pair<double, double> wilson95{0, 1};
-  std::map<std::string, int> reasons;  ///< count per failure reason code
+  std::map<sim::FailureReason, int> reasons;  ///< count per failure reason (every reason but None, zeros included)
   double percent_cleared = 0;   ///< clutter: objects removed / objects placed, %
   double wall_seconds = 0;      ///< this call
   std::string summary_path, report_path, records_path;
