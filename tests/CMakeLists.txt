@@ -38,6 +38,13 @@ add_test(NAME trials.regression_check
                  --baseline ${CMAKE_SOURCE_DIR}/tests/trials/data/regression_baseline_analytic40.json)
 set_tests_properties(trials.regression_check PROPERTIES FIXTURES_REQUIRED trials_regression)
 
+# docs/compare.md's worked example, its command as written there (into a fresh folder of the build tree).
+set(GRASPBENCH_COMPARE_EXAMPLE_OUT ${CMAKE_BINARY_DIR}/test_output/compare_example)
+add_test(NAME docs.compare_example
+         COMMAND sh -c "rm -rf '${GRASPBENCH_COMPARE_EXAMPLE_OUT}' && \"$0\" compare --detectors analytic,random,oracle --scenes '${CMAKE_SOURCE_DIR}/scenes/default.yaml' --trials 20 --jobs 2 --out '${GRASPBENCH_COMPARE_EXAMPLE_OUT}' && test -s '${GRASPBENCH_COMPARE_EXAMPLE_OUT}/comparison.html' && grep -q 'oracle (ground truth: upper bound)' '${GRASPBENCH_COMPARE_EXAMPLE_OUT}/comparison.md'"
+                 $<TARGET_FILE:graspbench>)
+set_tests_properties(docs.compare_example PROPERTIES TIMEOUT 600)
+
 # The same gate for the shipped DSGD model (assets/models, docs/training.md): perception, selection and execution
 # end to end, so a change that silently degrades the model's grasps fails `make test`.
 set(GRASPBENCH_SHIPPED_MODEL ${CMAKE_SOURCE_DIR}/assets/models/dsgd-cpu-small.dsgd)

@@ -110,3 +110,26 @@ TEST(Cli, BadShardsAndMergeInputsExitTwoNamingTheProblem) {
     EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << "\n" << r.output;
   }
 }
+
+TEST(Cli, BadCompareInputsExitTwoNamingTheProblem) {
+  const graspbench_test::ScratchDir scratch("cli_compare");
+  const std::string out = " --out " + (scratch / "out").string();
+  struct Case {
+    std::string args, expect;
+  };
+  const std::vector<Case> cases = {
+      {"compare" + out, "give run folders (DIR or LABEL=DIR) or --detectors with --scenes"},
+      {"compare" + out + " /nonexistent/run", "/nonexistent/run/summary.json: no such file"},
+      {"compare" + out + " --detectors analytic", "--detectors needs --scenes"},
+      {"compare" + out + " --detectors nosuch --scenes " + kSource + "/scenes/default.yaml", "unknown detector 'nosuch'"},
+      {"compare" + out + " --detectors analytic --scenes " + kSource + "/scenes/default.yaml --model dsgd=/nonexistent.dsgd",
+       "/nonexistent.dsgd: --model dsgd: no such file"},
+      {"compare" + out + " --detectors analytic --scenes " + kSource + "/scenes/default.yaml --trials 0", "--trials: expected > 0, got 0"},
+      {"compare" + out + " " + kSource + "/scenes --alpha 1.5", "--alpha: expected (0, 1), got 1.5"},
+  };
+  for (const Case& c : cases) {
+    const Result r = run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << "\n" << r.output;
+  }
+}

@@ -25,10 +25,6 @@ using nlohmann::json;
 
 namespace {
 
-const sim::Scene& cubeScene() { return graspbench_test::cubeCameraScene(); }
-
-fs::path freshDir(const std::string& name) { return graspbench_test::freshRunDir(name); }
-
 RunOptions oracleRun(const fs::path& dir, int trials, int shard_index, int shard_count) {
   RunOptions o;
   o.detector = "oracle";
@@ -100,8 +96,8 @@ TEST(ShardTrials, BadShardsNameTheOption) {
 
 TEST(ShardedRun, ShardRecordsEqualTheUnshardedRunAndMergeBackIntoIt) {
   const int n = 4;
-  const fs::path whole = freshDir("whole");
-  runTrials(cubeScene(), oracleRun(whole, n, 0, 1));
+  const fs::path whole = graspbench_test::freshRunDir("whole");
+  runTrials(graspbench_test::cubeCameraScene(), oracleRun(whole, n, 0, 1));
   const auto ref = outcomes(whole / "trials.jsonl");
   ASSERT_EQ(ref.size(), size_t(n));
   EXPECT_EQ(readJson(whole / "summary.json")["shard"], (json{{"index", 0}, {"count", 1}, {"run_trials", n}}));
@@ -109,8 +105,8 @@ TEST(ShardedRun, ShardRecordsEqualTheUnshardedRunAndMergeBackIntoIt) {
   // Three shards of four trials: {0, 3}, {1}, {2}.
   std::vector<std::string> dirs;
   for (int i = 0; i < 3; ++i) {
-    const fs::path d = freshDir("shard" + std::to_string(i));
-    const RunResult r = runTrials(cubeScene(), oracleRun(d, n, i, 3));
+    const fs::path d = graspbench_test::freshRunDir("shard" + std::to_string(i));
+    const RunResult r = runTrials(graspbench_test::cubeCameraScene(), oracleRun(d, n, i, 3));
     EXPECT_EQ(r.trials, i == 0 ? 2 : 1);
     const auto got = outcomes(d / "trials.jsonl");
     for (const auto& [t, j] : got) {
@@ -125,7 +121,7 @@ TEST(ShardedRun, ShardRecordsEqualTheUnshardedRunAndMergeBackIntoIt) {
 
   MergeOptions m;
   m.shard_dirs = {dirs[2], dirs[0], dirs[1]};  // the order given does not matter
-  m.out_dir = freshDir("merged").string();
+  m.out_dir = graspbench_test::freshRunDir("merged").string();
   const MergeResult res = mergeRuns(m);
   EXPECT_TRUE(res.missing.empty());
   EXPECT_EQ(res.run_trials, n);
@@ -147,8 +143,8 @@ TEST(ShardedRun, ShardRecordsEqualTheUnshardedRunAndMergeBackIntoIt) {
 
 TEST(ShardedRun, ResumeContinuesItsShardAndRefusesAnother) {
   const int n = 4;
-  const fs::path d = freshDir("resume");
-  runTrials(cubeScene(), oracleRun(d, n, 0, 2));  // trials 0 and 2
+  const fs::path d = graspbench_test::freshRunDir("resume");
+  runTrials(graspbench_test::cubeCameraScene(), oracleRun(d, n, 0, 2));  // trials 0 and 2
   const auto full = outcomes(d / "trials.jsonl");
   ASSERT_EQ(full.size(), 2u);
   // Killed while writing its second record: the first line and half of the second.
@@ -161,7 +157,7 @@ TEST(ShardedRun, ResumeContinuesItsShardAndRefusesAnother) {
   RunOptions o = oracleRun(d, n, 1, 2);
   o.resume = true;
   try {
-    runTrials(cubeScene(), o);
+    runTrials(graspbench_test::cubeCameraScene(), o);
     FAIL() << "resuming shard 0/2's folder as shard 1/2 should be refused";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("line 1: trial " + std::to_string(json::parse(l1)["trial"].get<int>()) +
@@ -170,7 +166,7 @@ TEST(ShardedRun, ResumeContinuesItsShardAndRefusesAnother) {
         << e.what();
   }
   o.shard_index = 0;
-  const RunResult r = runTrials(cubeScene(), o);
+  const RunResult r = runTrials(graspbench_test::cubeCameraScene(), o);
   EXPECT_EQ(r.ran, 1);  // the cut-off trial
   EXPECT_EQ(r.trials, 2);
   const auto got = outcomes(d / "trials.jsonl");

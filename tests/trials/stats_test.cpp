@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <stdexcept>
+#include <vector>
 
 #include "graspbench/trials/stats.hpp"
 
@@ -75,4 +76,34 @@ TEST(Check, MinimumRateDecision) {
   EXPECT_EQ(r.explanation.find("not significantly"), std::string::npos);
   EXPECT_THROW(checkAgainstMinimum(3, 4, 1.5), std::invalid_argument);
   EXPECT_THROW(checkAgainstMinimum(0, 0, 0.5), std::invalid_argument);
+}
+
+TEST(TwoProportion, MatchesHandComputedValues) {
+  // 45/50 vs 35/50: pooled 0.8, se = sqrt(0.8 · 0.2 · 2/50) = 0.08, z = 0.2 / 0.08 = 2.5, p = 2Φ(−2.5) = 0.012419.
+  EXPECT_NEAR(twoProportionZ(45, 50, 35, 50), 2.5, 1e-12);
+  EXPECT_NEAR(twoProportionPValue(45, 50, 35, 50), 0.0124193, 1e-6);
+  // Symmetric in the order of the runs, up to the sign of z.
+  EXPECT_NEAR(twoProportionZ(35, 50, 45, 50), -2.5, 1e-12);
+  EXPECT_NEAR(twoProportionPValue(35, 50, 45, 50), 0.0124193, 1e-6);
+  // Equal rates, and rates that agree exactly at 0 or 1: nothing to reject.
+  EXPECT_DOUBLE_EQ(twoProportionPValue(20, 40, 10, 20), 1.0);
+  EXPECT_DOUBLE_EQ(twoProportionPValue(40, 40, 20, 20), 1.0);
+  EXPECT_DOUBLE_EQ(twoProportionPValue(0, 40, 0, 20), 1.0);
+  EXPECT_THROW(twoProportionZ(5, 4, 1, 2), std::invalid_argument);
+  EXPECT_THROW(twoProportionZ(0, 0, 1, 2), std::invalid_argument);
+}
+
+TEST(Holm, StepDownAdjustmentInInputOrder) {
+  // Sorted 0.005, 0.01, 0.03, 0.04 with m = 4: 4·0.005 = 0.02, 3·0.01 = 0.03, 2·0.03 = 0.06, max(0.06, 1·0.04) = 0.06.
+  const std::vector<double> adjusted = holmAdjust({0.01, 0.04, 0.03, 0.005});
+  ASSERT_EQ(adjusted.size(), 4u);
+  EXPECT_NEAR(adjusted[0], 0.03, 1e-12);
+  EXPECT_NEAR(adjusted[1], 0.06, 1e-12);
+  EXPECT_NEAR(adjusted[2], 0.06, 1e-12);
+  EXPECT_NEAR(adjusted[3], 0.02, 1e-12);
+  // Capped at 1; a single test is not adjusted; an empty family stays empty.
+  EXPECT_DOUBLE_EQ(holmAdjust({0.5, 0.6})[0], 1.0);
+  EXPECT_DOUBLE_EQ(holmAdjust({0.02})[0], 0.02);
+  EXPECT_TRUE(holmAdjust({}).empty());
+  EXPECT_THROW(holmAdjust({0.1, 1.5}), std::invalid_argument);
 }

@@ -24,5 +24,6 @@ void addTrainCommand(CLI::App& app);    // train
 void addEvalCommand(CLI::App& app);     // eval
 void addModelCommand(CLI::App& app);    // model create, model info
 void addMergeCommand(CLI::App& app);    // merge
+void addCompareCommand(CLI::App& app);  // compare
 
 }  // namespace graspbench::cli

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   graspbench::cli::addTrainCommand(app);
   graspbench::cli::addEvalCommand(app);
   graspbench::cli::addMergeCommand(app);
+  graspbench::cli::addCompareCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -45,6 +45,36 @@ double binomialCdf(int k, int n, double p) {
   return std::min(1.0, sum);
 }
 
+double twoProportionZ(int s1, int n1, int s2, int n2) {
+  checkCounts(s1, n1, "first run");
+  checkCounts(s2, n2, "second run");
+  if (n1 == 0 || n2 == 0) throw std::invalid_argument("two-proportion test: both runs need at least one trial");
+  const double pooled = double(s1 + s2) / (n1 + n2);
+  const double se = std::sqrt(pooled * (1 - pooled) * (1.0 / n1 + 1.0 / n2));
+  return se > 0 ? (double(s1) / n1 - double(s2) / n2) / se : 0.0;
+}
+
+double twoProportionPValue(int s1, int n1, int s2, int n2) {
+  const double z = twoProportionZ(s1, n1, s2, n2);
+  return std::min(1.0, 2 * normalCdf(-std::abs(z)));
+}
+
+std::vector<double> holmAdjust(const std::vector<double>& p) {
+  for (double v : p)
+    if (!(v >= 0 && v <= 1)) throw std::invalid_argument("Holm adjustment: p-value: expected [0, 1], got " + std::to_string(v));
+  std::vector<std::size_t> order(p.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p[a] < p[b]; });
+  std::vector<double> adjusted(p.size());
+  double running = 0;
+  const std::size_t m = p.size();
+  for (std::size_t j = 0; j < m; ++j) {
+    running = std::max(running, std::min(1.0, static_cast<double>(m - j) * p[order[j]]));
+    adjusted[order[j]] = running;
+  }
+  return adjusted;
+}
+
 CheckResult checkAgainstBaseline(int s1, int n1, int s0, int n0, double alpha) {
   checkCounts(s1, n1, "checked run");
   checkCounts(s0, n0, "baseline");
@@ -54,15 +84,9 @@ CheckResult checkAgainstBaseline(int s1, int n1, int s0, int n0, double alpha) {
   r.method = "two-proportion z-test (pooled, one-sided)";
   r.rate = double(s1) / n1;
   r.reference = double(s0) / n0;
-  const double pooled = double(s1 + s0) / (n1 + n0);
-  const double se = std::sqrt(pooled * (1 - pooled) * (1.0 / n1 + 1.0 / n0));
-  if (se > 0) {
-    r.statistic = (r.rate - r.reference) / se;
-    r.p_value = normalCdf(r.statistic);
-  } else {
-    r.statistic = 0;
-    r.p_value = 1;
-  }
+  r.statistic = twoProportionZ(s1, n1, s0, n0);
+  const bool rates_agree_exactly = s1 + s0 == 0 || s1 + s0 == n1 + n0;  // no variance: nothing to test
+  r.p_value = rates_agree_exactly ? 1.0 : normalCdf(r.statistic);
   r.regression = r.p_value < alpha;
   r.explanation = fmt("success rate %.4f vs baseline %.4f: z = %.3f, one-sided p = %.4f", r.rate, r.reference, r.statistic,
                       r.p_value) +

@@ -4,6 +4,7 @@
 
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace graspbench::trials {
 
@@ -16,6 +17,19 @@ double normalCdf(double x);
 
 /// P(K <= k) for K ~ Binomial(n, p), summed exactly in log space.
 double binomialCdf(int k, int n, double p);
+
+/// The pooled two-proportion z statistic of s1/n1 against s2/n2: z = (p1 − p2) / sqrt(p̂(1 − p̂)(1/n1 + 1/n2)),
+/// p̂ = (s1 + s2) / (n1 + n2); 0 when p̂ is 0 or 1 (both runs agree exactly). Throws std::invalid_argument for
+/// counts outside 0 <= s <= n or an empty run.
+double twoProportionZ(int s1, int n1, int s2, int n2);
+
+/// Two-sided p-value of the pooled two-proportion z-test, 2·Φ(−|z|): H0 p1 = p2.
+double twoProportionPValue(int s1, int n1, int s2, int n2);
+
+/// Holm's step-down adjustment of a family of p-values (controls the family-wise error rate): sorted ascending,
+/// the i-th smallest (i = 0 ..) becomes min(1, max over j <= i of (m − j)·p_(j)). Returned in the input order.
+/// Throws std::invalid_argument for a p-value outside [0, 1].
+std::vector<double> holmAdjust(const std::vector<double>& p_values);
 
 /// The decision of the regression gate.
 struct CheckResult {
