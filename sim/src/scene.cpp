@@ -213,8 +213,15 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
   }
 
   if (YAML::Node n = r.map(root, "", "placement", false); n.IsMap()) {
-    r.checkKeys(n, "placement", {"region", "yaw", "drop_height", "settle_time", "rest_speed", "rest_time", "min_separation"});
+    r.checkKeys(n, "placement", {"mode", "region", "yaw", "drop_height", "settle_time", "rest_speed", "rest_time",
+                                 "min_separation", "pile_wall_height"});
     PlacementSettings& p = s.placement;
+    if (auto mode = r.scalar<std::string>(n, "placement", "mode", false, "scatter, packed or pile")) {
+      if (*mode == "scatter") p.mode = PlacementMode::Scatter;
+      else if (*mode == "packed") p.mode = PlacementMode::Packed;
+      else if (*mode == "pile") p.mode = PlacementMode::Pile;
+      else r.error("placement.mode", n["mode"], "expected scatter, packed or pile, got '" + *mode + "'");
+    }
     if (YAML::Node region = r.map(n, "placement", "region", false); region.IsMap()) {
       r.checkKeys(region, "placement.region", {"min", "max"});
       p.region_min = r.vector<2>(region, "placement.region", "min", p.region_min, true);
@@ -232,6 +239,7 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
     p.rest_speed = r.number(n, "placement", "rest_speed", p.rest_speed, false, 0.0, false, 1.0);
     p.rest_time = r.number(n, "placement", "rest_time", p.rest_time, false, 0.0, false, 30.0);
     p.min_separation = r.number(n, "placement", "min_separation", p.min_separation, false, 0.0);
+    p.pile_wall_height = r.number(n, "placement", "pile_wall_height", p.pile_wall_height, false, 0.0, true, 2.0);
   }
   return s;
 }

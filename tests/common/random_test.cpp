@@ -110,5 +110,24 @@ TEST(Random, ShuffleIsAPermutationWithUniformPositions) {
   for (int c : first_slot) EXPECT_NEAR(c, 4000, 250);  // σ ≈ 57
 }
 
+TEST(Random, UniformQuaternionsAreUnitAndCoverTheSphereEvenly) {
+  std::mt19937_64 rng(9);
+  constexpr int kDraws = 40000;
+  double mean_z = 0, mean_abs_z = 0, mean_w = 0;
+  for (int k = 0; k < kDraws; ++k) {
+    const auto [w, x, y, z] = uniformQuaternion(rng);
+    ASSERT_NEAR(w * w + x * x + y * y + z * z, 1.0, 1e-12);
+    // z component of the rotated z axis: uniform on [-1, 1] for a uniform rotation (Archimedes).
+    const double zz = 1 - 2 * (x * x + y * y);
+    mean_z += zz / kDraws;
+    mean_abs_z += std::abs(zz) / kDraws;
+    mean_w += std::abs(w) / kDraws;
+  }
+  EXPECT_NEAR(mean_z, 0.0, 0.015);      // σ of the mean ≈ 0.0029
+  EXPECT_NEAR(mean_abs_z, 0.5, 0.01);   // σ ≈ 0.0014
+  // w of a uniform point on S³ has density (2/π)√(1 − w²): E|w| = 4/(3π) = 0.4244.
+  EXPECT_NEAR(mean_w, 4 / (3 * 3.14159265358979), 0.01);
+}
+
 }  // namespace
 }  // namespace graspbench::random

@@ -192,8 +192,10 @@ TrialResult runTrial(const sim::Scene& scene, Detector& detector, sim::WorldRend
     world->placeObjects(placement_rng);
     first.times.reset = since(t);
     first.times.reset_sim = world->time();
-    r.objects_placed = world->objectCount();
+    // Objects that fell off the table while settling (a pile's walls gone) are out of the world: not placed.
+    r.objects_placed = presentCount(*world);
     for (int i = 0; i < world->objectCount(); ++i) {
+      if (world->object(i).removed) continue;
       r.placed.push_back(world->objectAsset(i).spec.name);
       r.placed_tags.push_back(world->objectAsset(i).spec.tags);
     }
@@ -231,7 +233,9 @@ TrialResult runTrial(const sim::Scene& scene, Detector& detector, sim::WorldRend
     consecutive_failures = success ? 0 : consecutive_failures + 1;
     const int target = a.target;
     r.attempts.push_back(std::move(a));
-    if (!o.clutter || fatal || consecutive_failures >= o.max_consecutive_failures) break;
+    // A round ends (VGN's rules) when the detector finds no grasp or after max_consecutive_failures in a row.
+    const bool no_grasp = r.attempts.back().reason == sim::FailureReason::NoGrasp;
+    if (!o.clutter || fatal || no_grasp || consecutive_failures >= o.max_consecutive_failures) break;
 
     // Next attempt: the grasped object leaves the world, the arm goes home with open fingers, objects that
     // fell off the table or left the workspace are taken out (they count as not cleared), the rest settles.

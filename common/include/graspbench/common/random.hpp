@@ -6,6 +6,7 @@
 /// library. standardNormal() also calls std::log and std::sqrt: sqrt is exact under IEEE 754; log is what the
 /// platform's libm gives (correctly rounded for these arguments in glibc, not guaranteed by the standard).
 
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -46,6 +47,15 @@ inline double normal(std::mt19937_64& rng, double mean, double sigma) { return m
 
 /// True with probability `p` (one draw; p <= 0 never, p >= 1 always).
 inline bool bernoulli(std::mt19937_64& rng, double p) { return unit(rng) < p; }
+
+/// A rotation drawn uniformly from SO(3) by Shoemake's method: three uniforms u1, u2, u3 give the unit quaternion
+/// (w, x, y, z) = (√u1 cos 2πu3, √(1−u1) sin 2πu2, √(1−u1) cos 2πu2, √u1 sin 2πu3).
+inline std::array<double, 4> uniformQuaternion(std::mt19937_64& rng) {
+  constexpr double kTwoPi = 6.283185307179586;
+  const double u1 = unit(rng), u2 = unit(rng), u3 = unit(rng);
+  const double a = std::sqrt(1.0 - u1), b = std::sqrt(u1);
+  return {b * std::cos(kTwoPi * u3), a * std::sin(kTwoPi * u2), a * std::cos(kTwoPi * u2), b * std::sin(kTwoPi * u3)};
+}
 
 /// Fisher–Yates shuffle of [first, last) with uniformIndex(): std::shuffle's order is implementation-defined.
 template <class RandomIt>

@@ -36,6 +36,9 @@ using random::bernoulli;
 using random::normal;
 using random::standardNormal;
 using random::uniform;
+using random::uniformIndex;
+using random::uniformQuaternion;
+using random::unit;
 using random::uniformInt;
 
 }  // namespace graspbench::sim

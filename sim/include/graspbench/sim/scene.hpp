@@ -51,8 +51,16 @@ struct Workspace {
   }
 };
 
+/// How the objects of a trial are put on the table (docs/scenes.md, docs/trials.md).
+enum class PlacementMode {
+  Scatter,  ///< "scatter": apart from each other at random positions and yaws in the region (min_separation)
+  Packed,   ///< "packed" (VGN): standing upright as authored, side by side, each next to one already placed
+  Pile,     ///< "pile" (VGN): dropped in random orientations into a box around the region, whose walls are then removed
+};
+
 struct PlacementSettings {
-  Eigen::Vector2d region_min{0.45, -0.12};  ///< xy of object centres, m
+  PlacementMode mode = PlacementMode::Scatter;
+  Eigen::Vector2d region_min{0.45, -0.12};  ///< xy of object centres (pile: the box's inner footprint), m
   Eigen::Vector2d region_max{0.65, 0.12};
   double yaw_min = -3.14159265358979;       ///< rad
   double yaw_max = 3.14159265358979;
@@ -62,7 +70,8 @@ struct PlacementSettings {
   /// for its rotation) for rest_time; 0 always simulates the whole settle_time.
   double rest_speed = 0.005;                ///< m/s
   double rest_time = 0.1;                   ///< s
-  double min_separation = 0.02;             ///< m between objects' bounding circles (clutter)
+  double min_separation = 0.02;             ///< m between objects' bounding circles (scatter, packed)
+  double pile_wall_height = 0.25;           ///< pile: height of the box's walls above the table, m
 };
 
 struct Scene {

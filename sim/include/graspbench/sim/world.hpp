@@ -122,6 +122,8 @@ class TrialWorld {
   Eigen::Vector3d objectLinearVelocity(int i) const;
   /// Lowest point of object i's collision geometry in the world, m.
   double objectBottomZ(int i) const;
+  /// Highest point of object i's collision shape (world z, m).
+  double objectTopZ(int i) const;
 
   /// Advances the simulation by n steps of the scene's timestep.
   void step(int n = 1);
@@ -145,6 +147,13 @@ class TrialWorld {
  private:
   struct Bullet;
   void buildRobot();
+  /// Scatter and packed placement: `count` objects standing as authored, apart by min_separation; an object
+  /// for which no free spot is found in 100 draws is left out rather than put into another one.
+  void placeStanding(std::mt19937_64& rng, int count, bool packed);
+  /// Pile placement: `count` objects in random orientations dropped one at a time into a walled box over the
+  /// region, each settling before the next; then the walls go and the pile settles again. Objects that end up
+  /// off the table or outside the workspace are removed (PlacedObject::removed).
+  void placePile(std::mt19937_64& rng, int count);
   const Scene& scene_;
   std::unique_ptr<Bullet> bt_;
   Robot robot_;

@@ -39,7 +39,8 @@ struct TrialOptions {
   SelectionPolicy policy;
   /// Most candidates considered per attempt (rejected and unreachable ones included); unset = all of them.
   std::optional<int> max_candidates;
-  /// Clutter round: attempts continue until the table is clear or this many consecutive failures.
+  /// Clutter round: attempts continue until the table is clear, the detector finds no grasp, or this many
+  /// consecutive failures (VGN's protocol: 2).
   bool clutter = false;
   int max_consecutive_failures = 2;
   /// Clutter round: most attempts; unset = twice the number of placed objects.
