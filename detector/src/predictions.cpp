@@ -21,6 +21,22 @@ void writePredictions(const std::filesystem::path& file, const Predictions& pred
   if (!out) throw std::runtime_error(file.string() + ": write failed");
 }
 
+PredictionLine parsePredictionLine(const std::string& line) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(line);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string("invalid JSON: ") + e.what());
+  }
+  if (!j.is_object() || !j.contains("id") || !j["id"].is_string()) throw std::invalid_argument("id: expected a string");
+  if (!j.contains("grasps") || !j["grasps"].is_array()) throw std::invalid_argument("grasps: expected an array");
+  PredictionLine out;
+  out.id = j["id"].get<std::string>();
+  for (std::size_t i = 0; i < j["grasps"].size(); ++i)
+    out.grasps.push_back(graspRectFromJson(j["grasps"][i], "grasps[" + std::to_string(i) + "]"));
+  return out;
+}
+
 Predictions readPredictions(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw std::runtime_error(file.string() + ": cannot open");
@@ -30,25 +46,14 @@ Predictions readPredictions(const std::filesystem::path& file) {
     ++line_no;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     const std::string where = file.string() + ":" + std::to_string(line_no) + ": ";
-    nlohmann::json j;
+    PredictionLine parsed;
     try {
-      j = nlohmann::json::parse(line);
-    } catch (const nlohmann::json::exception& e) {
-      throw std::runtime_error(where + "invalid JSON: " + e.what());
+      parsed = parsePredictionLine(line);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(where + e.what());
     }
-    if (!j.is_object() || !j.contains("id") || !j["id"].is_string())
-      throw std::runtime_error(where + "id: expected a string");
-    if (!j.contains("grasps") || !j["grasps"].is_array()) throw std::runtime_error(where + "grasps: expected an array");
-    const std::string id = j["id"].get<std::string>();
-    std::vector<GraspRect> grasps;
-    for (std::size_t i = 0; i < j["grasps"].size(); ++i) {
-      try {
-        grasps.push_back(graspRectFromJson(j["grasps"][i], "grasps[" + std::to_string(i) + "]"));
-      } catch (const std::invalid_argument& e) {
-        throw std::runtime_error(where + e.what());
-      }
-    }
-    if (!out.emplace(id, std::move(grasps)).second) throw std::runtime_error(where + "id: '" + id + "' repeated");
+    if (!out.emplace(parsed.id, std::move(parsed.grasps)).second)
+      throw std::runtime_error(where + "id: '" + parsed.id + "' repeated");
   }
   return out;
 }

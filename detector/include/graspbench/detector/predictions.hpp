@@ -23,6 +23,17 @@ using Predictions = std::map<std::string, std::vector<GraspRect>>;
 /// Writes one JSON line per image, in id order.
 void writePredictions(const std::filesystem::path& file, const Predictions& predictions);
 
+/// One line of a predictions file: its image id and ranked grasps.
+struct PredictionLine {
+  std::string id;
+  std::vector<GraspRect> grasps;
+};
+
+/// Parses one line of the form above (also an external detector's reply, exec_detector.hpp). Throws
+/// std::invalid_argument naming the key and what was expected ("invalid JSON: ...", "id: expected a string",
+/// "grasps: expected an array", "grasps[1].width: missing"); the caller prefixes where the line came from.
+PredictionLine parsePredictionLine(const std::string& line);
+
 /// Reads a predictions file; throws std::runtime_error naming the file, line and key on malformed input
 /// (invalid JSON, a missing or non-numeric field, a repeated id).
 Predictions readPredictions(const std::filesystem::path& file);
