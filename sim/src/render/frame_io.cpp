@@ -1,6 +1,7 @@
 #include "graspbench/sim/frame_io.hpp"
 
 #include "graspbench/common/camera_file.hpp"
+#include "graspbench/common/image_file.hpp"
 
 #include <array>
 #include <filesystem>
@@ -14,16 +15,6 @@
 namespace graspbench::sim {
 namespace fs = std::filesystem;
 namespace {
-
-void writeImage(const fs::path& path, const cv::Mat& image) {
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path.string(), image);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(path.string() + ": cannot write: " + e.what());
-  }
-  if (!ok) throw std::runtime_error(path.string() + ": cannot write");
-}
 
 cv::Mat readImage(const fs::path& path, int flags, int expected_type, const PinholeCamera& camera) {
   if (!fs::exists(path)) throw std::runtime_error(path.string() + ": missing");
@@ -98,16 +89,14 @@ void writeFrameSet(const std::string& dir, const Frame& frame) {
   fs::create_directories(root, ec);
   if (ec) throw std::runtime_error(dir + ": cannot create folder: " + ec.message());
 
-  cv::Mat bgr;
-  cv::cvtColor(frame.rgb, bgr, cv::COLOR_RGB2BGR);
-  writeImage(root / "rgb.png", bgr);
+  writeRgbImageFile(root / "rgb.png", frame.rgb);
   cv::Mat depth_mm;
   // convertTo rounds to nearest and saturates to [0, 65535]; NaN or negative become 0.
   frame.depth.convertTo(depth_mm, CV_16UC1, 1.0 / kDepthPngScaleM);
-  writeImage(root / "depth.png", depth_mm);
-  writeImage(root / "depth.tiff", frame.depth);
-  if (!frame.mask.empty()) writeImage(root / "mask.png", frame.mask);
-  writeImage(root / "depth_preview.png", depthPreview(frame.depth));
+  writeImageFile(root / "depth.png", depth_mm);
+  writeImageFile(root / "depth.tiff", frame.depth);
+  if (!frame.mask.empty()) writeImageFile(root / "mask.png", frame.mask);
+  writeImageFile(root / "depth_preview.png", depthPreview(frame.depth));
 
   const fs::path json_path = root / "camera.json";
   std::ofstream out(json_path);
