@@ -14,16 +14,17 @@ std::string toString(FailureReason reason) {
     case FailureReason::PhysicsUnstable: return "physics_unstable";
     case FailureReason::Timeout: return "timeout";
     case FailureReason::Error: return "error";
+    case FailureReason::DetectorError: return "detector_error";
   }
   return "unknown";
 }
 
-const std::array<FailureReason, 10>& allFailureReasons() {
-  static const std::array<FailureReason, 10> all = {
+const std::array<FailureReason, 11>& allFailureReasons() {
+  static const std::array<FailureReason, 11> all = {
       FailureReason::None,        FailureReason::NoGrasp,           FailureReason::Unreachable,
       FailureReason::CollisionOnApproach, FailureReason::NoContact, FailureReason::SlippedDuringHold,
       FailureReason::DroppedDuringRemoval, FailureReason::PhysicsUnstable, FailureReason::Timeout,
-      FailureReason::Error};
+      FailureReason::Error,       FailureReason::DetectorError};
   return all;
 }
 

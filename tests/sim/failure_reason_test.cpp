@@ -18,6 +18,7 @@ TEST(FailureReason, EveryCodeIsUniqueAndParsesBack) {
   }
   EXPECT_EQ(toString(FailureReason::None), "none");
   EXPECT_EQ(toString(FailureReason::Error), "error");
+  EXPECT_EQ(toString(FailureReason::DetectorError), "detector_error");
 }
 
 TEST(FailureReason, OtherTextIsNoReason) {

@@ -220,13 +220,19 @@ TrialResult runTrial(const sim::Scene& scene, Detector& detector, sim::WorldRend
     const std::uint64_t detector_seed = k == 0 ? r.detector_seed : sim::mixSeed(r.detector_seed + static_cast<std::uint64_t>(k));
     try {
       attempt(scene, *world, detector, renderer, noise_rng, policy_rng, detector_seed, o, a);
+    } catch (const DetectorFailure& e) {
+      a.success = false;
+      a.reason = sim::FailureReason::DetectorError;
+      a.detail = e.what();
     } catch (const std::exception& e) {
       a.success = false;
       a.reason = sim::FailureReason::Error;
       a.detail = e.what();
     }
     const bool success = a.success;
-    const bool fatal = a.reason == sim::FailureReason::Error || a.reason == sim::FailureReason::PhysicsUnstable;
+    // A failed detector ends a clutter round too: its next frame (the next trial) restarts it.
+    const bool fatal = a.reason == sim::FailureReason::Error || a.reason == sim::FailureReason::DetectorError ||
+                       a.reason == sim::FailureReason::PhysicsUnstable;
     if (success) ++r.cleared;
     consecutive_failures = success ? 0 : consecutive_failures + 1;
     const int target = a.target;

@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -50,10 +51,19 @@ struct DetectorConfig {
   std::map<std::string, std::string> params;  ///< Free-form options ("key" -> "value").
 };
 
+/// Thrown by Detector::detect() when the detector itself failed on this frame (an external detector process
+/// crashed, hung past its timeout or replied garbage), as opposed to bad input or a bug. The trial runner
+/// records the trial as `detector_error` with the message and the run goes on; any other exception is `error`.
+class DetectorFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class Detector {
  public:
   virtual ~Detector() = default;
-  /// Returns candidates ranked by descending confidence. Must not keep references to `image`.
+  /// Returns candidates ranked by descending confidence. Must not keep references to `image`. Throws
+  /// DetectorFailure when the detector failed on this frame.
   virtual std::vector<GraspRect> detect(const RgbdImage& image) = 0;
   /// Re-seeds per-trial randomness; deterministic detectors ignore it.
   virtual void reseed(unsigned long long seed) {}

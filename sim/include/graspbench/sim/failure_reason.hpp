@@ -21,13 +21,15 @@ enum class FailureReason {
   PhysicsUnstable,         ///< the simulation blew up (non-finite or absurd velocities)
   Timeout,                 ///< a motion did not converge in its time budget
   Error,                   ///< an exception inside the trial (set by the trial runner; its message is the detail)
+  DetectorError,           ///< the detector failed on the frame: an external detector crashed, hung or replied
+                           ///< garbage (set by the trial runner from DetectorFailure; its message is the detail)
 };
 
-/// The reason's code in files: "none", "no_grasp", ..., "timeout", "error".
+/// The reason's code in files: "none", "no_grasp", ..., "timeout", "error", "detector_error".
 std::string toString(FailureReason reason);
 /// The reason whose code is `code`; nullopt for any other text.
 std::optional<FailureReason> parseFailureReason(std::string_view code);
 /// All reasons, in declaration order (for reports).
-const std::array<FailureReason, 10>& allFailureReasons();
+const std::array<FailureReason, 11>& allFailureReasons();
 
 }  // namespace graspbench::sim

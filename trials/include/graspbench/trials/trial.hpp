@@ -92,7 +92,8 @@ struct TrialResult {
 /// Runs trial `trial_index` of a run with seed `run_seed`. Every random draw comes from
 /// sim::trialRng(run_seed, trial_index, purpose) for purposes "placement", "noise", "detector", "policy", so
 /// the result depends only on those two numbers (not on the thread or the other trials). An exception inside
-/// the trial is caught and recorded as FailureReason::Error with its message; physics trouble is PhysicsUnstable.
+/// the trial is caught and recorded as FailureReason::Error with its message (DetectorFailure as DetectorError);
+/// physics trouble is PhysicsUnstable.
 TrialResult runTrial(const sim::Scene& scene, Detector& detector, sim::WorldRenderer& renderer,
                      std::uint64_t run_seed, int trial_index, const TrialOptions& options = {});
 
