@@ -11,6 +11,7 @@
 #include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>
 
+#include "graspbench/detector/exec_detector.hpp"
 #include "graspbench/detector/params.hpp"
 
 namespace graspbench {
@@ -490,6 +491,8 @@ void registerBuiltinDetectors() {
     registry.add("random", "uniformly random rectangles (lower bound)", [](const DetectorConfig& config) {
       return std::make_unique<RandomDetector>(RandomOptions::fromParams(config.params), config.seed);
     });
+    registry.add("exec", "an external program spoken to in JSON lines (params.command; docs/bring-your-own.md)",
+                 [](const DetectorConfig& config) { return makeExecDetector(execDetectorOptions(config)); });
   });
 }
 

@@ -121,7 +121,7 @@ void addTrialsCommand(CLI::App& app) {
   auto args = std::make_shared<TrialsArgs>();
   auto* t = app.add_subcommand("trials", "Run seeded grasp trials with a detector and write trials.jsonl, summary.json, report.html");
   t->add_option("--scene", args->scene, "Scene YAML file")->required();
-  t->add_option("--detector", args->detector, "Detector name (analytic, oracle, random, dsgd, ...)")->capture_default_str();
+  t->add_option("--detector", args->detector, "Detector name (analytic, oracle, random, exec, dsgd, ...)")->capture_default_str();
   t->add_option("--model", args->model, "Model file for learned detectors");
   t->add_option("--param", args->params, "Detector option key=value (repeatable)");
   t->add_option("--trials", args->trials, "Number of trials (> 0)")->capture_default_str();

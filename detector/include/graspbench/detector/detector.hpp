@@ -89,8 +89,8 @@ class DetectorRegistry {
   std::map<std::string, std::pair<std::string, DetectorFactory>> entries_;
 };
 
-/// Registers `analytic`, `oracle` and `random` (baselines.hpp); later calls do nothing. Registration is
-/// explicit because static-library linking drops unreferenced self-registering objects.
+/// Registers `analytic`, `oracle` and `random` (baselines.hpp) and `exec` (exec_detector.hpp); later calls do
+/// nothing. Registration is explicit because static-library linking drops unreferenced self-registering objects.
 void registerBuiltinDetectors();
 
 }  // namespace graspbench

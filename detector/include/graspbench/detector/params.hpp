@@ -77,6 +77,11 @@ class ParamReader {
     fail(key, *text, "expected one of " + list);
   }
 
+  /// Overwrites `value` with the text when `key` is present (any text; the caller checks its meaning).
+  void text(const std::string& key, std::string& value) {
+    if (const std::string* t = find(key)) value = *t;
+  }
+
   void boolean(const std::string& key, bool& value) {
     const std::string* text = find(key);
     if (!text) return;
