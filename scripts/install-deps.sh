@@ -22,6 +22,8 @@ PACKAGES=(
   slurmctld slurmd slurm-client munge jq
   # make fuzz and make test-sanitize (docs/hardening.md)
   clang libclang-rt-14-dev
+  # the example external detector tools/detectors/depth_peak_detector.py and its test (docs/bring-your-own.md)
+  python3 python3-numpy python3-opencv
 )
 
 missing=()

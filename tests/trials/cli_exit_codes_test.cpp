@@ -1,39 +1,21 @@
 // The graspbench program's contract for bad input: a message naming the file and problem, exit code 2.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
 #include "test_scratch.hpp"
+#include "trials/cli_run.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
 const std::string kSource = GRASPBENCH_SOURCE_DIR;
-const std::string kProgram = std::string(GRASPBENCH_BINARY_DIR) + "/graspbench";
-
-struct Result {
-  int code = -1;
-  std::string output;
-};
-
-Result run(const std::string& args) {
-  Result r;
-  FILE* pipe = popen((kProgram + " " + args + " 2>&1").c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) r.output.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using Result = graspbench_test::CliResult;
+const auto run = graspbench_test::runGraspbench;
 
 class CliBadInput : public ::testing::Test {
  protected:
