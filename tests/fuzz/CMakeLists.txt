@@ -9,6 +9,7 @@ set(GRASPBENCH_FUZZ_TARGETS
   cornell_fuzz:graspbench_detector
   jacquard_fuzz:graspbench_detector
   predictions_fuzz:graspbench_detector
+  exec_reply_fuzz:graspbench_detector
   camera_fuzz:graspbench_common)
 add_custom_target(fuzz_targets)
 foreach(entry ${GRASPBENCH_FUZZ_TARGETS})
