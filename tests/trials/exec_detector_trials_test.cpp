@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "graspbench/detector/exec_detector.hpp"
 #include "test_scratch.hpp"
 #include "trials/cli_run.hpp"
 
@@ -36,6 +37,31 @@ std::vector<json> records(const fs::path& dir) {
 }
 
 }  // namespace
+
+TEST(ExecDetectorTrials, PythonExampleAnswersARequestByHand) {
+  // docs/bring-your-own.md: one exchange with a frame that `render` wrote.
+  graspbench_test::ScratchDir dir;
+  const CliResult rendered = runGraspbench("render --scene " + kSource + "/scenes/default.yaml --seed 1 --out " + dir.str());
+  ASSERT_EQ(rendered.code, 0) << rendered.output;
+  const json request = {{"id", "1"}, {"rgb", (dir / "rgb.png").string()}, {"depth", (dir / "depth.tiff").string()},
+                        {"camera", (dir / "camera.json").string()}};
+  const CliResult r = graspbench_test::runCommand("echo '" + request.dump() + "' | " + kPython + " " + kSource +
+                                                  "/tools/detectors/depth_peak_detector.py");
+  ASSERT_EQ(r.code, 0) << r.output;
+  ASSERT_FALSE(r.output.empty());
+  EXPECT_EQ(r.output.back(), '\n');
+  EXPECT_EQ(r.output.find('\n'), r.output.size() - 1);  // exactly one line
+  const std::vector<graspbench::GraspRect> grasps = graspbench::parseExecReply(r.output.substr(0, r.output.size() - 1), "1");
+  ASSERT_FALSE(grasps.empty());
+  // The object stands about 0.85 m below the camera (fx 570.3): no rectangle opens wider than the 80 mm stroke.
+  for (std::size_t i = 0; i < grasps.size(); ++i) {
+    EXPECT_EQ(grasps[i].branch, "depth_peak");
+    EXPECT_LE(grasps[i].width, 0.08 * 570.3 / 0.7);
+    if (i > 0) {
+      EXPECT_LE(grasps[i].confidence, grasps[i - 1].confidence);  // best first
+    }
+  }
+}
 
 TEST(ExecDetectorTrials, PythonExampleDrivesRealTrials) {
   // The command of docs/bring-your-own.md's worked example.
