@@ -13,6 +13,7 @@ PACKAGES=(
   libtorch-dev
   libopenblas0-pthread
   liburdfdom-dev
+  libtinyxml-dev
   libyaml-cpp-dev
   nlohmann-json3-dev
   libcli11-dev

@@ -16,6 +16,8 @@ target_link_libraries(graspbench_render PUBLIC graspbench_common Eigen3::Eigen $
 find_package(Bullet REQUIRED CONFIGS BulletConfig-float64.cmake)
 find_package(urdfdom REQUIRED)
 find_package(assimp REQUIRED)
+# TinyXML, the XML parser urdfdom is built on: URDF objects' <contact> element, which urdfdom skips.
+pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
 file(GLOB SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(graspbench_sim STATIC ${SIM_SOURCES})
 target_include_directories(graspbench_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
@@ -27,4 +29,4 @@ target_link_libraries(graspbench_sim
   PUBLIC graspbench_render Eigen3::Eigen yaml-cpp
          BulletDynamics-float64 BulletCollision-float64 LinearMath-float64 HACD-float64
          ${urdfdom_LIBRARIES}
-  PRIVATE assimp::assimp nlohmann_json::nlohmann_json)
+  PRIVATE assimp::assimp nlohmann_json::nlohmann_json PkgConfig::TINYXML)

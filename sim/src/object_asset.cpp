@@ -222,6 +222,7 @@ bool ObjectAsset::hasTag(const std::string& tag) const {
 }
 
 ObjectAsset loadObjectAsset(const std::string& yaml_path) {
+  if (isUrdfFile(yaml_path)) return loadUrdfObjectAsset(yaml_path);
   ObjectAsset asset;
   asset.spec = loadObjectSpec(yaml_path);
   TriangleMesh mesh = loadMesh(asset.spec.mesh_path, asset.spec.scale);

@@ -36,14 +36,20 @@ Eigen::Isometry3d poseFromYaml(YamlReader& r, const YAML::Node& parent, const st
   return pose;
 }
 
-/// Expands one pool entry: a YAML file, a folder (all *.yaml in it) or a glob on the file name.
+/// Whether a folder pool entry picks up `file`: object YAML and URDF files, never a URDF's tags sidecar.
+bool isObjectFileInFolder(const fs::path& file) {
+  return !isTagsSidecar(file.string()) && (file.extension() == ".yaml" || isUrdfFile(file.string()));
+}
+
+/// Expands one pool entry: a file, a folder (all *.yaml and *.urdf in it) or a glob on the file name. Tags
+/// sidecars (*.tags.yaml) belong to their URDF and are never objects, so folders and globs skip them.
 std::vector<std::string> expandPoolEntry(const fs::path& base, const std::string& entry) {
   fs::path p = base / entry;
   std::vector<std::string> out;
   if (entry.find_first_of("*?[") == std::string::npos) {
     if (detail::isDirectory(p)) {
       for (const auto& e : fs::directory_iterator(p))
-        if (e.path().extension() == ".yaml") out.push_back(fs::absolute(e.path()).lexically_normal().string());
+        if (isObjectFileInFolder(e.path())) out.push_back(fs::absolute(e.path()).lexically_normal().string());
     } else if (detail::pathExists(p)) {
       out.push_back(fs::absolute(p).lexically_normal().string());
     }
@@ -52,11 +58,64 @@ std::vector<std::string> expandPoolEntry(const fs::path& base, const std::string
     const std::string pattern = p.filename().string();
     if (detail::isDirectory(dir))
       for (const auto& e : fs::directory_iterator(dir))
-        if (fnmatch(pattern.c_str(), e.path().filename().c_str(), 0) == 0)
+        if (fnmatch(pattern.c_str(), e.path().filename().c_str(), 0) == 0 && !isTagsSidecar(e.path().string()))
           out.push_back(fs::absolute(e.path()).lexically_normal().string());
   }
   std::sort(out.begin(), out.end());
   return out;
+}
+
+/// A list of tag names at `node` (key path `key`); problems go to `r`.
+std::vector<std::string> tagList(YamlReader& r, const YAML::Node& node, const std::string& key) {
+  std::vector<std::string> tags;
+  if (!node.IsSequence()) {
+    r.error(key, node, "expected a list of tag names");
+    return tags;
+  }
+  for (size_t i = 0; i < node.size(); ++i) {
+    if (!node[i].IsScalar() || node[i].Scalar().empty())
+      r.error(key + "[" + std::to_string(i) + "]", node[i], "expected a tag name");
+    else tags.push_back(node[i].as<std::string>());
+  }
+  return tags;
+}
+
+/// One objects.pool entry: a file, folder or glob (a string), or {urdf: file, folder or glob, tags: [...]}, whose
+/// URDF objects get those tags on top of their sidecar's.
+void addPoolEntry(Scene& s, YamlReader& r, const fs::path& base, const YAML::Node& entry, const std::string& key) {
+  if (entry.IsMap()) {
+    r.checkKeys(entry, key, {"urdf", "tags"});
+    const auto urdf = r.scalar<std::string>(entry, key, "urdf", true, "a URDF file, folder or glob");
+    std::vector<std::string> tags;
+    if (entry["tags"]) tags = tagList(r, entry["tags"], key + ".tags");
+    if (!urdf) return;
+    const bool one_file = urdf->find_first_of("*?[") == std::string::npos && !detail::isDirectory(base / *urdf);
+    std::vector<std::string> files;
+    for (const std::string& f : expandPoolEntry(base, *urdf)) {
+      if (isUrdfFile(f)) files.push_back(f);
+      else if (one_file) r.error(key + ".urdf", entry["urdf"], "expected a URDF file (.urdf), got " + f);
+    }
+    if (files.empty() && !(one_file && detail::pathExists(base / *urdf)))
+      r.error(key + ".urdf", entry["urdf"], "matches no URDF file: " + (base / *urdf).string());
+    for (const std::string& f : files) {
+      s.object_files.push_back(f);
+      auto& extra = s.pool_tags[f];
+      for (const auto& t : tags)
+        if (std::find(extra.begin(), extra.end(), t) == extra.end()) extra.push_back(t);
+    }
+    return;
+  }
+  if (!entry.IsScalar()) {
+    r.error(key, entry, "expected a file path, folder or glob, or {urdf: ..., tags: [...]}");
+    return;
+  }
+  const std::string text = entry.as<std::string>();
+  auto files = expandPoolEntry(base, text);
+  if (files.empty()) r.error(key, entry, "matches no object file: " + (base / text).string());
+  for (const std::string& f : files) {
+    if (isTagsSidecar(f)) r.error(key, entry, f + " is a URDF object's tags sidecar, not an object: name its .urdf file");
+    else s.object_files.push_back(f);
+  }
 }
 
 /// Parses the scene file itself (no assets loaded). Problems are collected in `r`.
@@ -171,29 +230,12 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
 
   if (YAML::Node n = r.map(root, "", "objects", true); n.IsMap()) {
     r.checkKeys(n, "objects", {"pool", "count", "require_tags"});
-    if (YAML::Node tags = n["require_tags"]) {
-      if (!tags.IsSequence()) r.error("objects.require_tags", tags, "expected a list of tag names");
-      else
-        for (size_t i = 0; i < tags.size(); ++i) {
-          if (!tags[i].IsScalar() || tags[i].as<std::string>().empty())
-            r.error("objects.require_tags[" + std::to_string(i) + "]", tags[i], "expected a tag name");
-          else s.require_tags.push_back(tags[i].as<std::string>());
-        }
-    }
+    if (YAML::Node tags = n["require_tags"]) s.require_tags = tagList(r, tags, "objects.require_tags");
     YAML::Node pool = n["pool"];
     if (!pool) r.error("objects.pool", n, "missing required key (expected a list of object files, folders or globs)");
     else {
-      if (pool.IsScalar()) pool = YAML::Node(std::vector<std::string>{pool.as<std::string>()});
-      for (size_t i = 0; i < pool.size(); ++i) {
-        const std::string key = "objects.pool[" + std::to_string(i) + "]";
-        if (!pool[i].IsScalar()) {
-          r.error(key, pool[i], "expected a file path, folder or glob");
-          continue;
-        }
-        auto files = expandPoolEntry(base, pool[i].as<std::string>());
-        if (files.empty()) r.error(key, pool[i], "matches no object file: " + (base / pool[i].as<std::string>()).string());
-        s.object_files.insert(s.object_files.end(), files.begin(), files.end());
-      }
+      if (!pool.IsSequence()) pool = YAML::Node(std::vector<YAML::Node>{pool});
+      for (size_t i = 0; i < pool.size(); ++i) addPoolEntry(s, r, base, pool[i], "objects.pool[" + std::to_string(i) + "]");
       std::sort(s.object_files.begin(), s.object_files.end());
       s.object_files.erase(std::unique(s.object_files.begin(), s.object_files.end()), s.object_files.end());
     }
@@ -236,18 +278,29 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
   return s;
 }
 
-/// Object assets are shared between scenes in one process (a test or a datagen run loads several).
-std::shared_ptr<const ObjectAsset> cachedObjectAsset(const std::string& file) {
+/// Object assets are shared between scenes in one process (a test or a datagen run loads several). An asset with
+/// tags added by a pool entry is a copy of the file's asset, cached under the file and those tags.
+std::shared_ptr<const ObjectAsset> cachedObjectAsset(const std::string& file, const std::vector<std::string>& extra_tags) {
   static std::mutex mutex;
   static std::map<std::string, std::shared_ptr<const ObjectAsset>> cache;
+  std::string key = file;
+  for (const auto& t : extra_tags) key += "\n" + t;
   {
     std::lock_guard<std::mutex> lock(mutex);
-    auto it = cache.find(file);
+    auto it = cache.find(key);
     if (it != cache.end()) return it->second;
   }
-  auto asset = std::make_shared<const ObjectAsset>(loadObjectAsset(file));
+  std::shared_ptr<const ObjectAsset> asset;
+  if (extra_tags.empty()) {
+    asset = std::make_shared<const ObjectAsset>(loadObjectAsset(file));
+  } else {
+    ObjectAsset tagged = *cachedObjectAsset(file, {});
+    for (const auto& t : extra_tags)
+      if (!tagged.hasTag(t)) tagged.spec.tags.push_back(t);
+    asset = std::make_shared<const ObjectAsset>(std::move(tagged));
+  }
   std::lock_guard<std::mutex> lock(mutex);
-  return cache.emplace(file, asset).first->second;
+  return cache.emplace(key, asset).first->second;
 }
 
 /// Loads the URDF and objects, appending problems to `diagnostics`.
@@ -277,7 +330,8 @@ void loadAssets(Scene& s, std::vector<Diagnostic>& diagnostics) {
   std::vector<std::string> kept_files;
   for (const auto& file : s.object_files) {
     try {
-      auto asset = cachedObjectAsset(file);
+      const auto extra = s.pool_tags.find(file);
+      auto asset = cachedObjectAsset(file, extra == s.pool_tags.end() ? std::vector<std::string>{} : extra->second);
       // The pool keeps only objects carrying every required tag (e.g. "fits": graspable within the stroke).
       const bool keep = std::all_of(s.require_tags.begin(), s.require_tags.end(),
                                     [&](const std::string& t) { return asset->hasTag(t); });
@@ -422,9 +476,17 @@ std::vector<std::filesystem::path> Scene::loadedFiles() const {
     add(robot.urdf);
   }
   for (const auto& object : objects) {
-    add(object->spec.yaml_path);
-    addMesh(object->spec.mesh_path);
-    add(object->spec.collision_mesh_path);
+    const ObjectSpec& spec = object->spec;
+    if (spec.format == ObjectFormat::Urdf) {
+      add(spec.urdf_path);
+      // Looked up again rather than taken from the (cached) spec: a sidecar written since still changes the hash.
+      if (const std::string sidecar = urdfTagsSidecarPath(spec.urdf_path); detail::pathExists(sidecar)) add(sidecar);
+      for (const std::string& mesh : spec.urdf_mesh_paths) addMesh(mesh);
+      continue;
+    }
+    add(spec.yaml_path);
+    addMesh(spec.mesh_path);
+    add(spec.collision_mesh_path);
   }
   return files;
 }

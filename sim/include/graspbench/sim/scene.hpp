@@ -4,6 +4,7 @@
 // each trial builds its own TrialWorld from it.
 
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -77,7 +78,9 @@ struct Scene {
   PlacementSettings placement;
   int object_count_min = 1, object_count_max = 1;
   unsigned long long seed = 1;              ///< default run seed
-  std::vector<std::string> object_files;    ///< resolved object YAML files of the pool, sorted (after require_tags)
+  std::vector<std::string> object_files;    ///< resolved object files (YAML or URDF) of the pool, sorted (after require_tags)
+  /// Tags that pool entries of the form {urdf: ..., tags: [...]} add to those URDF files' own (sidecar) tags.
+  std::map<std::string, std::vector<std::string>> pool_tags;
   std::vector<std::string> require_tags;    ///< pool objects must carry every one of these tags (empty: all kept)
 
   // Loaded, immutable assets.
@@ -95,7 +98,8 @@ struct Scene {
   std::string contentHash() const;
   /// The files the scene was built from, in a fixed order without repeats: the scene file, the robot URDF and
   /// its mesh files, then per pool object its YAML, its mesh (with an OBJ's material libraries and textures)
-  /// and its collision-parts file.
+  /// and its collision-parts file, or, for a URDF object, the URDF, its tags sidecar and every mesh it names
+  /// (with their material libraries and textures).
   std::vector<std::filesystem::path> loadedFiles() const;
 };
 

@@ -1,0 +1,2 @@
+# Tags of step_block.urdf, which a scene's objects.require_tags selects on (docs/objects.md).
+tags: [block, fits]
