@@ -1,0 +1,151 @@
+// A URDF object set used in trials (tests/data/scenes/urdf_objects.yaml, docs/bring-your-own.md): the real
+// `graspbench trials` grasps it, each trial's object rests on the table at the height its URDF geometry implies,
+// and the Bullet bodies carry the URDF's mass, inertia and pybullet contact coefficients.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <string>
+
+#include <BulletDynamics/Dynamics/btRigidBody.h>
+#include <Eigen/Eigenvalues>
+#include <nlohmann/json.hpp>
+
+#include "graspbench/sim/rng.hpp"
+#include "graspbench/sim/scene.hpp"
+#include "graspbench/sim/world.hpp"
+
+#include "test_scratch.hpp"
+
+using namespace graspbench::sim;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kSource = GRASPBENCH_SOURCE_DIR;
+const std::string kScene = kSource + "/tests/data/scenes/urdf_objects.yaml";
+const std::string kProgram = std::string(GRASPBENCH_BINARY_DIR) + "/graspbench";
+constexpr int kTrials = 9;
+constexpr std::uint64_t kSeed = 5;  // the scene's seed
+
+const Scene& urdfScene() {
+  static const Scene scene = Scene::load(kScene);
+  return scene;
+}
+
+/// Height of each object's centre of mass above the table when it rests in its natural pose, from its geometry:
+/// the link origin is on the bottom face (step block, soap bar) or the cylinder's centre (can).
+const std::map<std::string, double> kRestingComHeight = {
+    {"step_block", 0.02071429}, {"soap_bar", 0.0125}, {"can", 0.05}};
+
+struct ProgramRun {
+  int code = -1;
+  std::string output;
+};
+
+ProgramRun runProgram(const std::string& args) {
+  ProgramRun r;
+  FILE* pipe = popen((kProgram + " " + args + " 2>&1").c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf;
+  while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) r.output.append(buf.data(), n);
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+}  // namespace
+
+TEST(UrdfObjectTrials, BulletBodiesCarryTheUrdfMassInertiaAndContactCoefficients) {
+  const Scene& scene = urdfScene();
+  for (int k = 0; k < static_cast<int>(scene.objects.size()); ++k) {
+    const ObjectAsset& asset = *scene.objects[k];
+    TrialWorld world(scene);
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() = Eigen::Vector3d(0.55, 0.0, 0.6);
+    const int i = world.addObject(k, pose);
+    const btRigidBody& body = *world.object(i).body;
+    const std::string& name = asset.spec.name;
+    EXPECT_DOUBLE_EQ(1.0 / body.getInvMass(), *asset.spec.mass) << name;
+    EXPECT_EQ(body.getFriction(), asset.spec.friction) << name;
+    EXPECT_EQ(body.getRollingFriction(), asset.spec.rolling_friction) << name;
+    EXPECT_EQ(body.getSpinningFriction(), asset.spec.spinning_friction) << name;
+    EXPECT_EQ(body.getRestitution(), asset.spec.restitution) << name;
+    // Bullet keeps the principal moments: those of the URDF tensor (the step block's has a product ixz).
+    Eigen::Vector3d principal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(asset.inertia).eigenvalues();
+    const btVector3 local = body.getLocalInertia();
+    Eigen::Vector3d bullet(local.x(), local.y(), local.z());
+    std::sort(principal.data(), principal.data() + 3);
+    std::sort(bullet.data(), bullet.data() + 3);
+    EXPECT_LT((principal - bullet).cwiseAbs().maxCoeff(), 1e-15) << name << ": " << bullet.transpose();
+  }
+  // The values of the files themselves (tests/data/objects/urdf_set).
+  std::map<std::string, const ObjectAsset*> by_name;
+  for (const auto& o : scene.objects) by_name[o->spec.name] = o.get();
+  ASSERT_EQ(by_name.size(), 3u);
+  EXPECT_EQ(*by_name.at("soap_bar")->spec.mass, 0.12);
+  EXPECT_EQ(by_name.at("soap_bar")->spec.friction, 0.9);
+  EXPECT_EQ(by_name.at("soap_bar")->spec.rolling_friction, 0.001);
+  EXPECT_EQ(by_name.at("soap_bar")->spec.spinning_friction, 0.002);
+  EXPECT_EQ(by_name.at("soap_bar")->spec.restitution, 0.05);
+  EXPECT_EQ(*by_name.at("can")->spec.mass, 0.25);
+  EXPECT_EQ(by_name.at("can")->spec.friction, 0.5);  // no <contact>: pybullet's default
+  EXPECT_EQ(*by_name.at("step_block")->spec.mass, 0.1);
+}
+
+TEST(UrdfObjectTrials, TrialsGraspTheSetAndEachObjectRestsAtItsGeometricHeight) {
+  const graspbench_test::ScratchDir out("urdf-trials");
+  const ProgramRun run = runProgram("trials --scene " + kScene + " --detector analytic --trials " + std::to_string(kTrials) +
+                             " --seed " + std::to_string(kSeed) + " --jobs 1 --no-thumbnails --out " + out.path().string());
+  ASSERT_EQ(run.code, 0) << run.output;
+
+  std::map<int, nlohmann::json> records;
+  std::ifstream lines(out / "trials.jsonl");
+  for (std::string line; std::getline(lines, line);) {
+    const auto r = nlohmann::json::parse(line);
+    records[r.at("trial").get<int>()] = r;
+  }
+  ASSERT_EQ(records.size(), static_cast<size_t>(kTrials));
+  const std::map<std::string, std::vector<std::string>> expected_tags = {
+      {"step_block", {"block", "fits"}}, {"soap_bar", {"soap", "fits"}}, {"can", {"can", "fits"}}};
+  std::map<std::string, int> seen, successes;
+  for (const auto& [t, r] : records) {
+    const std::string object = r.at("object").get<std::string>();
+    ++seen[object];
+    if (r.at("outcome") == "success") ++successes[object];
+    ASSERT_TRUE(expected_tags.count(object)) << object;
+    EXPECT_EQ(r.at("object_tags").get<std::vector<std::string>>(), expected_tags.at(object)) << object;
+    EXPECT_EQ(r.at("provenance").at("scene_hash").get<std::string>(), urdfScene().contentHash());
+  }
+  EXPECT_EQ(seen.size(), 3u) << "every object of the set is drawn in " << kTrials << " trials";
+  int total = 0;
+  for (const auto& [object, n] : successes) total += n;
+  // Measured: 9 of 9 (docs/bring-your-own.md). Required: two thirds, and every object grasped at least once.
+  EXPECT_GE(total, 6) << run.output;
+  for (const auto& [object, n] : seen) EXPECT_GE(successes[object], 1) << object << " was never grasped";
+
+  // Each trial's placement again, from its seed (what runTrial does): the object it placed is the record's, and
+  // it rests upright on the table, its COM at the height the geometry implies plus the 1 mm collision margin of
+  // the hulls (measured: within 1 um of that, for all three objects).
+  const Scene& scene = urdfScene();
+  for (const auto& [t, r] : records) {
+    TrialWorld world(scene);
+    std::mt19937_64 rng = trialRng(kSeed, static_cast<std::uint64_t>(t), "placement");
+    world.placeObjects(rng);
+    ASSERT_EQ(world.objectCount(), 1);
+    const std::string name = world.objectAsset(0).spec.name;
+    EXPECT_EQ(r.at("objects_placed").at(0).get<std::string>(), name) << "trial " << t;
+    const Eigen::Isometry3d pose = world.objectPose(0);
+    const double above_table = pose.translation().z() - scene.table.topZ();
+    EXPECT_NEAR(above_table, kRestingComHeight.at(name) + 0.001, 0.1e-3) << "trial " << t << " " << name;
+    EXPECT_NEAR(world.objectBottomZ(0), scene.table.topZ() + 0.001, 0.1e-3) << "trial " << t << " " << name;
+    EXPECT_GT(pose.linear()(2, 2), 0.9999) << "trial " << t << " " << name << " is not upright";
+    EXPECT_TRUE(world.onTable(0)) << "trial " << t;
+  }
+}
