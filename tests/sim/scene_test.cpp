@@ -6,6 +6,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include "graspbench/sim/scene.hpp"
 
@@ -54,18 +55,37 @@ TEST(Scene, EveryShippedSceneIsValid) {
   EXPECT_GE(count, 2);
 }
 
+/// The generated objects of each split that carry `fits`, from assets/objects/manifest.csv (make_objects writes it).
+static std::map<std::string, std::set<std::string>> generatedFitsObjects() {
+  std::map<std::string, std::set<std::string>> out;
+  std::ifstream csv(kSource + "/assets/objects/manifest.csv");
+  std::string line;
+  std::getline(csv, line);  // header: name,split,...,class
+  while (std::getline(csv, line)) {
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    if (cells.size() > 2 && cells.back() == "fits") out[cells[1]].insert(cells[0]);
+  }
+  return out;
+}
+
 TEST(Scene, TrainValAndTestScenesDrawFromDisjointObjectSets) {
   // Calibrating on val must not see a training or a test object: the pools share no file and no object name.
+  // Each pool holds every generated `fits` object of its split; objects a user adds beside them may join it.
+  const auto generated = generatedFitsObjects();
+  EXPECT_EQ(generated.at("train").size(), 24u);
+  EXPECT_EQ(generated.at("val").size(), 13u);
+  EXPECT_EQ(generated.at("test").size(), 14u);
   std::map<std::string, std::set<std::string>> names;
   for (const std::string split : {"train", "val", "default"}) {
     const Scene scene = Scene::load(kSource + "/scenes/" + (split == "default" ? "default" : split + "_single") + ".yaml");
     for (const auto& o : scene.objects) names[split].insert(o->spec.name);
     for (const auto& file : scene.object_files)
       EXPECT_NE(file.find(split == "default" ? "/objects/test/" : "/objects/" + split + "/"), std::string::npos) << file;
+    for (const auto& n : generated.at(split == "default" ? "test" : split))
+      EXPECT_EQ(names[split].count(n), 1u) << n << " is missing from the " << split << " scene";
   }
-  EXPECT_EQ(names["train"].size(), 24u);
-  EXPECT_EQ(names["val"].size(), 13u);
-  EXPECT_EQ(names["default"].size(), 14u);
   for (const auto& [a, b] : {std::pair{"train", "val"}, {"train", "default"}, {"val", "default"}})
     for (const auto& n : names[a]) EXPECT_EQ(names[b].count(n), 0u) << n << " is in both " << a << " and " << b;
 }
