@@ -415,7 +415,6 @@ ObjectAsset loadUrdfObjectAsset(const std::string& urdf_path) {
   if (collisions_xml.empty())
     problems.add(link_key, link_xml->Row(), "missing <collision> (expected at least one: the object must collide)");
   const ContactValues contact = readContact(link_xml, link_key, problems);
-  problems.raiseIfAny();
 
   // Values through urdfdom, as for robots: origins, inertial, geometry, mesh paths relative to the URDF.
   RobotModel model;
@@ -429,14 +428,19 @@ ObjectAsset loadUrdfObjectAsset(const std::string& urdf_path) {
   }
   const Link& link = model.links.at(0);
   const Inertial& inertial = link.inertial;
-  const TiXmlElement* mass_xml = inertial_xml->FirstChildElement("mass");
-  if (!(inertial.mass > 0) || !std::isfinite(inertial.mass))
+  const Eigen::Matrix3d& I = inertial.inertia;
+  if (!inertial_xml) {
+    // Reported above.
+  } else if (const TiXmlElement* mass_xml = inertial_xml->FirstChildElement("mass");
+             !(inertial.mass > 0) || !std::isfinite(inertial.mass)) {
     problems.add(link_key + " <inertial><mass>", mass_xml ? mass_xml->Row() : inertial_xml->Row(),
                  "value: expected a mass > 0 kg, got " + num(inertial.mass) + " (mass 0 is static in pybullet)");
-  const Eigen::Matrix3d& I = inertial.inertia;
-  const TiXmlElement* inertia_xml = inertial_xml->FirstChildElement("inertia");
-  const int inertia_line = inertia_xml ? inertia_xml->Row() : inertial_xml->Row();
-  if (!I.allFinite()) {
+  }
+  const TiXmlElement* inertia_xml = inertial_xml ? inertial_xml->FirstChildElement("inertia") : nullptr;
+  const int inertia_line = inertia_xml ? inertia_xml->Row() : 0;
+  if (!inertial_xml) {
+    // Reported above.
+  } else if (!I.allFinite()) {
     problems.add(link_key + " <inertial><inertia>", inertia_line, "expected finite entries");
   } else {
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I);

@@ -291,6 +291,12 @@ TEST_F(UrdfFiles, EveryProblemIsReportedAndUrdfdomsOwnErrorsKeepTheFile) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.diagnostics().size(), 4u) << all(e);  // no inertial, no collision, two contact values
   }
+  try {
+    loadUrdfObjectAsset(urdf("    <inertial><mass value=\"0\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial>\n"));
+    FAIL() << "loaded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.diagnostics().size(), 2u) << all(e);  // no collision, and mass 0
+  }
   const Diagnostic missing_mesh = firstProblem(urdf(basics("    <visual><geometry><mesh filename=\"nowhere.obj\"/></geometry></visual>\n")));
   EXPECT_EQ(missing_mesh.file, (dir_ / "thing.urdf").string());
   EXPECT_NE(missing_mesh.message.find("nowhere.obj"), std::string::npos) << missing_mesh.str();
