@@ -1,6 +1,7 @@
-// A URDF object set used in trials (tests/data/scenes/urdf_objects.yaml, docs/bring-your-own.md): the real
-// `graspbench trials` grasps it, each trial's object rests on the table at the height its URDF geometry implies,
-// and the Bullet bodies carry the URDF's mass, inertia and pybullet contact coefficients.
+// A URDF object set used in trials (tests/data/scenes/urdf_objects.yaml): the worked example of
+// docs/bring-your-own.md, run as written; the real `graspbench trials` grasps the set, each trial's object rests on
+// the table at the height its URDF geometry implies, and the Bullet bodies carry the URDF's mass, inertia and
+// pybullet contact coefficients.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -9,9 +10,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <BulletDynamics/Dynamics/btRigidBody.h>
 #include <Eigen/Eigenvalues>
@@ -31,8 +35,8 @@ namespace {
 const std::string kSource = GRASPBENCH_SOURCE_DIR;
 const std::string kScene = kSource + "/tests/data/scenes/urdf_objects.yaml";
 const std::string kProgram = std::string(GRASPBENCH_BINARY_DIR) + "/graspbench";
-constexpr int kTrials = 9;
-constexpr std::uint64_t kSeed = 5;  // the scene's seed
+constexpr int kTrials = 9;          // as in the documented command
+constexpr std::uint64_t kSeed = 5;  // the scene's seed, which the documented command uses
 
 const Scene& urdfScene() {
   static const Scene scene = Scene::load(kScene);
@@ -49,9 +53,10 @@ struct ProgramRun {
   std::string output;
 };
 
-ProgramRun runProgram(const std::string& args) {
+/// Runs a shell command line in the source folder (the documented commands use paths relative to it).
+ProgramRun runInSource(const std::string& command) {
   ProgramRun r;
-  FILE* pipe = popen((kProgram + " " + args + " 2>&1").c_str(), "r");
+  FILE* pipe = popen(("cd '" + kSource + "' && " + command + " 2>&1").c_str(), "r");
   if (!pipe) return r;
   std::array<char, 4096> buf;
   while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) r.output.append(buf.data(), n);
@@ -60,7 +65,74 @@ ProgramRun runProgram(const std::string& args) {
   return r;
 }
 
+std::string fileText(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+struct CodeBlock {
+  std::string language, text;
+};
+
+/// The fenced code blocks of docs/bring-your-own.md's URDF object section, in order.
+std::vector<CodeBlock> documentedBlocks() {
+  const std::string doc = fileText(kSource + "/docs/bring-your-own.md");
+  const std::string heading = "## Your own objects: URDF object sets\n";
+  const size_t start = doc.find(heading);
+  if (start == std::string::npos) return {};
+  const size_t end = doc.find("\n## ", start + heading.size());
+  std::istringstream section(doc.substr(start, end == std::string::npos ? std::string::npos : end - start));
+  std::vector<CodeBlock> blocks;
+  bool inside = false;
+  for (std::string line; std::getline(section, line);) {
+    if (line.rfind("```", 0) == 0) {
+      if (!inside) blocks.push_back({line.substr(3), ""});
+      inside = !inside;
+    } else if (inside) {
+      blocks.back().text += line + "\n";
+    }
+  }
+  return blocks;
+}
+
+/// The documented command that starts with `build/graspbench <verb> `, lines ending in a backslash joined.
+std::string documentedCommand(const std::string& sh, const std::string& verb) {
+  std::vector<std::string> commands;
+  std::string current;
+  std::istringstream lines(sh);
+  for (std::string line; std::getline(lines, line);) {
+    const bool continued = !line.empty() && line.back() == '\\';
+    if (continued) line.pop_back();
+    if (!current.empty()) line.erase(0, line.find_first_not_of(' '));
+    current += line;
+    if (!continued) {
+      commands.push_back(current);
+      current.clear();
+    }
+  }
+  for (const auto& c : commands)
+    if (c.rfind("build/graspbench " + verb + " ", 0) == 0) return c;
+  return "";
+}
+
 }  // namespace
+
+TEST(UrdfObjectTrials, DocumentedFilesAreTheTestSet) {
+  const auto blocks = documentedBlocks();
+  ASSERT_GE(blocks.size(), 5u) << "docs/bring-your-own.md has no URDF object section with its five blocks";
+  EXPECT_EQ(blocks[0].language, "xml");
+  EXPECT_EQ(blocks[0].text, fileText(kSource + "/tests/data/objects/urdf_set/soap_bar.urdf"));
+  EXPECT_EQ(blocks[1].language, "yaml");
+  EXPECT_EQ(blocks[1].text, fileText(kSource + "/tests/data/objects/urdf_set/soap_bar.tags.yaml"));
+  EXPECT_EQ(blocks[2].language, "yaml");
+  EXPECT_NE(fileText(kScene).find(blocks[2].text), std::string::npos) << "not in " << kScene << ":\n" << blocks[2].text;
+  EXPECT_EQ(blocks[3].language, "sh");
+  EXPECT_EQ(urdfScene().seed, kSeed);
+  const ProgramRun validate = runInSource(documentedCommand(blocks[3].text, "scene").replace(0, 16, kProgram));
+  EXPECT_EQ(validate.code, 0) << validate.output;
+  EXPECT_NE(validate.output.find("tests/data/scenes/urdf_objects.yaml: valid"), std::string::npos) << validate.output;
+  EXPECT_EQ(blocks[4].text.rfind("analytic on urdf_objects: ", 0), 0u) << blocks[4].text;
+}
 
 TEST(UrdfObjectTrials, BulletBodiesCarryTheUrdfMassInertiaAndContactCoefficients) {
   const Scene& scene = urdfScene();
@@ -100,10 +172,20 @@ TEST(UrdfObjectTrials, BulletBodiesCarryTheUrdfMassInertiaAndContactCoefficients
 }
 
 TEST(UrdfObjectTrials, TrialsGraspTheSetAndEachObjectRestsAtItsGeometricHeight) {
+  // The documented command, run as written except for the program's path and the output folder.
+  const auto blocks = documentedBlocks();
+  ASSERT_GE(blocks.size(), 4u);
+  std::string command = documentedCommand(blocks[3].text, "trials");
+  const std::string documented_out = "--out /tmp/gb-urdf";
+  ASSERT_EQ(command.rfind("build/graspbench trials ", 0), 0u) << blocks[3].text;
+  ASSERT_NE(command.find(documented_out), std::string::npos) << command;
+  ASSERT_NE(command.find("--trials " + std::to_string(kTrials) + " "), std::string::npos) << command;
   const graspbench_test::ScratchDir out("urdf-trials");
-  const ProgramRun run = runProgram("trials --scene " + kScene + " --detector analytic --trials " + std::to_string(kTrials) +
-                             " --seed " + std::to_string(kSeed) + " --jobs 1 --no-thumbnails --out " + out.path().string());
-  ASSERT_EQ(run.code, 0) << run.output;
+  command.replace(command.find(documented_out), documented_out.size(), "--out '" + out.path().string() + "'");
+  command.replace(0, 16, kProgram);
+  const ProgramRun run = runInSource(command);
+  ASSERT_EQ(run.code, 0) << command << "\n" << run.output;
+  EXPECT_NE(run.output.find("analytic on urdf_objects: "), std::string::npos) << run.output;
 
   std::map<int, nlohmann::json> records;
   std::ifstream lines(out / "trials.jsonl");
