@@ -17,6 +17,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "graspbench/sim/object_asset.hpp"
 #include "graspbench/sim/robot_model.hpp"
@@ -356,6 +357,19 @@ bool visualHasColor(const TiXmlElement* robot, const TiXmlElement* visual) {
   return false;
 }
 
+/// What is wrong with a geometry's numbers, or empty: every length finite and within kMaxLength (Bullet's hull
+/// computation and the solver need sane magnitudes; urdfdom accepts "inf" and "1e300").
+constexpr double kMaxLength = 100.0;  // m
+std::string badNumbers(const Geometry& g) {
+  const auto sane = [](const auto& v) { return v.allFinite() && v.cwiseAbs().maxCoeff() <= kMaxLength; };
+  if (!sane(g.origin.translation())) return "<origin xyz>: expected finite values within +-100 m";
+  if (!g.origin.linear().allFinite()) return "<origin rpy>: expected finite angles";
+  if (!sane(g.box_size) || !sane(Eigen::Vector2d(g.radius, g.length)))
+    return "size: expected finite lengths within 100 m";
+  if (!sane(g.mesh_scale)) return "<mesh scale>: expected finite factors within 100";
+  return "";
+}
+
 }  // namespace
 
 bool isUrdfFile(const std::string& path) { return lowercase(fs::path(path).extension().string()) == ".urdf"; }
@@ -429,6 +443,17 @@ ObjectAsset loadUrdfObjectAsset(const std::string& urdf_path) {
   const Link& link = model.links.at(0);
   const Inertial& inertial = link.inertial;
   const Eigen::Matrix3d& I = inertial.inertia;
+  const auto rowOf = [&](const std::vector<const TiXmlElement*>& elements, size_t k) {
+    return k < elements.size() ? elements[k]->Row() : link_xml->Row();
+  };
+  const auto visuals_xml = childElements(link_xml, "visual");
+  for (const auto& [list, xml, tag] : {std::tuple{&link.visuals, &visuals_xml, " <visual>"},
+                                       std::tuple{&link.collisions, &collisions_xml, " <collision>"}})
+    for (size_t k = 0; k < list->size(); ++k)
+      if (const std::string bad = badNumbers((*list)[k]); !bad.empty()) problems.add(link_key + tag, rowOf(*xml, k), bad);
+  if (inertial_xml && (!inertial.origin.matrix().allFinite() ||
+                       inertial.origin.translation().cwiseAbs().maxCoeff() > kMaxLength))
+    problems.add(link_key + " <inertial><origin>", inertial_xml->Row(), "expected finite values within +-100 m");
   if (!inertial_xml) {
     // Reported above.
   } else if (const TiXmlElement* mass_xml = inertial_xml->FirstChildElement("mass");
@@ -489,7 +514,6 @@ ObjectAsset loadUrdfObjectAsset(const std::string& urdf_path) {
 
   // Visual: every <visual> (or, with none, every <collision>) merged into one mesh. A <material> colour wins
   // over the mesh file's own, as in pybullet; the first visual that has one colours the object.
-  const auto visuals_xml = childElements(link_xml, "visual");
   const bool draw_collisions = link.visuals.empty();
   const std::vector<Geometry>& drawn = draw_collisions ? link.collisions : link.visuals;
   TriangleMesh mesh;
@@ -500,7 +524,7 @@ ObjectAsset loadUrdfObjectAsset(const std::string& urdf_path) {
       appendMesh(mesh, geometryMesh(drawn[k], path + ": " + where));
     } catch (const std::exception& e) {
       problems.add(link_key + (draw_collisions ? " <collision>" : " <visual>"),
-                   (draw_collisions ? collisions_xml : visuals_xml).at(k)->Row(), e.what());
+                   rowOf(draw_collisions ? collisions_xml : visuals_xml, k), e.what());
     }
     if (!draw_collisions && !urdf_color && k < visuals_xml.size() && visualHasColor(robot, visuals_xml[k]))
       urdf_color = drawn[k].rgba.head<3>();
@@ -536,7 +560,7 @@ ObjectAsset loadUrdfObjectAsset(const std::string& urdf_path) {
         asset.collision_pieces.push_back(exactHull(part));
       }
     } catch (const std::exception& e) {
-      problems.add(link_key + " <collision>", collisions_xml.at(k)->Row(), e.what());
+      problems.add(link_key + " <collision>", rowOf(collisions_xml, k), e.what());
     }
   }
   problems.raiseIfAny();

@@ -274,6 +274,9 @@ TEST_F(UrdfFiles, ErrorsNameTheElementItsLineAndWhatWasExpected) {
       {"    <inertial>\n      <mass value=\"1\"/>\n      <inertia ixx=\"1e-4\" ixy=\"2e-4\" ixz=\"0\" iyy=\"1e-4\" iyz=\"0\" izz=\"1e-4\"/>\n"
        "    </inertial>\n    <collision><geometry><box size=\"0.1 0.1 0.1\"/></geometry></collision>\n",
        "link 'thing' <inertial><inertia>", "expected a positive definite tensor, got principal moments -0.0001", 6},
+      {"    <inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial>\n"
+       "    <collision><geometry><box size=\"1e300 0.1 0.1\"/></geometry></collision>\n",
+       "link 'thing' <collision>", "size: expected finite lengths within 100 m", 5},
   };
   for (const Case& c : cases) {
     const Diagnostic d = firstProblem(urdf(c.body));
