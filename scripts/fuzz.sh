@@ -10,7 +10,7 @@ SECONDS_PER_TARGET="${FUZZ_SECONDS:-60}"
 JOBS="${JOBS:-$(nproc)}"
 source scripts/sanitizer-env.sh
 
-ALL_TARGETS=(scene object urdf dsgd_model cornell jacquard predictions camera)
+ALL_TARGETS=(scene object urdf urdf_object dsgd_model cornell jacquard predictions camera)
 TARGETS=("$@")
 [ ${#TARGETS[@]} -eq 0 ] && TARGETS=("${ALL_TARGETS[@]}")
 

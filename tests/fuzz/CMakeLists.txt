@@ -5,6 +5,7 @@ set(GRASPBENCH_FUZZ_TARGETS
   scene_fuzz:graspbench_sim
   object_fuzz:graspbench_sim
   urdf_fuzz:graspbench_sim
+  urdf_object_fuzz:graspbench_sim
   dsgd_model_fuzz:graspbench_detector
   cornell_fuzz:graspbench_detector
   jacquard_fuzz:graspbench_detector
