@@ -222,6 +222,20 @@ TEST_F(UrdfFiles, MeshScaleIsPerAxisAndAMirroringScaleKeepsTheMeshOutward) {
   }
 }
 
+TEST_F(UrdfFiles, ObjGroupsWrittenWithGAreConvexPartsToo) {
+  // The step block's collision mesh with `g` instead of `o` groups (both forms occur in decomposition outputs).
+  std::ifstream in(kSet / "step_block_collision.obj");
+  std::string obj, line;
+  while (std::getline(in, line)) obj += (line.rfind("o ", 0) == 0 ? "g " + line.substr(2) : line) + "\n";
+  write("parts.obj", obj);
+  const ObjectAsset a = loadUrdfObjectAsset(urdf(
+      "    <inertial><mass value=\"0.1\"/><inertia ixx=\"1e-4\" ixy=\"0\" ixz=\"0\" iyy=\"1e-4\" iyz=\"0\" izz=\"1e-4\"/></inertial>\n"
+      "    <collision><geometry><mesh filename=\"parts.obj\"/></geometry></collision>\n"));
+  ASSERT_EQ(a.collision_pieces.size(), 2u);
+  expectBox(boundsOf(a.collision_pieces[0]), {-0.04, -0.02, 0}, {0.04, 0.02, 0.02}, 1e-7);
+  expectBox(boundsOf(a.collision_pieces[1]), {0, -0.02, 0.02}, {0.04, 0.02, 0.05}, 1e-7);
+}
+
 TEST_F(UrdfFiles, SpherePrimitiveLiesOnItsRadius) {
   const ObjectAsset a = loadUrdfObjectAsset(urdf(
       "    <inertial><mass value=\"0.1\"/><inertia ixx=\"1e-5\" ixy=\"0\" ixz=\"0\" iyy=\"1e-5\" iyz=\"0\" izz=\"1e-5\"/></inertial>\n"
