@@ -4,9 +4,7 @@
 // pybullet contact coefficients.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -25,6 +23,7 @@
 #include "graspbench/sim/scene.hpp"
 #include "graspbench/sim/world.hpp"
 
+#include "cli_run.hpp"
 #include "test_scratch.hpp"
 
 using namespace graspbench::sim;
@@ -48,21 +47,9 @@ const Scene& urdfScene() {
 const std::map<std::string, double> kRestingComHeight = {
     {"step_block", 0.02071429}, {"soap_bar", 0.0125}, {"can", 0.05}};
 
-struct ProgramRun {
-  int code = -1;
-  std::string output;
-};
-
 /// Runs a shell command line in the source folder (the documented commands use paths relative to it).
-ProgramRun runInSource(const std::string& command) {
-  ProgramRun r;
-  FILE* pipe = popen(("cd '" + kSource + "' && " + command + " 2>&1").c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) r.output.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+graspbench_test::CliResult runInSource(const std::string& command) {
+  return graspbench_test::runCommand("cd '" + kSource + "' && " + command + " 2>&1");
 }
 
 std::string fileText(const std::string& path) {
@@ -128,7 +115,7 @@ TEST(UrdfObjectTrials, DocumentedFilesAreTheTestSet) {
   EXPECT_NE(fileText(kScene).find(blocks[2].text), std::string::npos) << "not in " << kScene << ":\n" << blocks[2].text;
   EXPECT_EQ(blocks[3].language, "sh");
   EXPECT_EQ(urdfScene().seed, kSeed);
-  const ProgramRun validate = runInSource(documentedCommand(blocks[3].text, "scene").replace(0, 16, kProgram));
+  const graspbench_test::CliResult validate = runInSource(documentedCommand(blocks[3].text, "scene").replace(0, 16, kProgram));
   EXPECT_EQ(validate.code, 0) << validate.output;
   EXPECT_NE(validate.output.find("tests/data/scenes/urdf_objects.yaml: valid"), std::string::npos) << validate.output;
   EXPECT_EQ(blocks[4].text.rfind("analytic on urdf_objects: ", 0), 0u) << blocks[4].text;
@@ -183,7 +170,7 @@ TEST(UrdfObjectTrials, TrialsGraspTheSetAndEachObjectRestsAtItsGeometricHeight) 
   const graspbench_test::ScratchDir out("urdf-trials");
   command.replace(command.find(documented_out), documented_out.size(), "--out '" + out.path().string() + "'");
   command.replace(0, 16, kProgram);
-  const ProgramRun run = runInSource(command);
+  const graspbench_test::CliResult run = runInSource(command);
   ASSERT_EQ(run.code, 0) << command << "\n" << run.output;
   EXPECT_NE(run.output.find("analytic on urdf_objects: "), std::string::npos) << run.output;
 

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "graspbench/trials/stats.hpp"
+#include "html_escape.hpp"
 
 namespace graspbench::trials {
 using nlohmann::json;
@@ -33,19 +34,7 @@ std::string pValue(double p) {
   return num(p, 4);
 }
 
-std::string esc(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
-    }
-  }
-  return o;
-}
+std::string esc(const std::string& s) { return htmlEscape(s); }
 
 /// A markdown table cell: pipes would end the cell.
 std::string cell(const std::string& s) {

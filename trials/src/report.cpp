@@ -12,25 +12,14 @@
 #include "graspbench/sim/grasp_execution.hpp"
 #include "graspbench/trials/stats.hpp"
 #include "graspbench/trials/trial.hpp"
+#include "html_escape.hpp"
 
 namespace graspbench::trials {
 using nlohmann::json;
 
 namespace {
 
-std::string esc(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
-    }
-  }
-  return o;
-}
+std::string esc(const std::string& s) { return htmlEscape(s); }
 
 std::string num(double v, int digits = 3) {
   char buf[64];
