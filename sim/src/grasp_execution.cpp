@@ -234,6 +234,12 @@ ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& gra
   auto approach_failure = [&](const Failure& f) {
     if (f.reason == FailureReason::Timeout && world.robotTouches(target, true))
       return fail(FailureReason::CollisionOnApproach, "the fingers landed on the object");
+    // In clutter the hand may come down on a neighbour instead: that stall is a collision too.
+    if (f.reason == FailureReason::Timeout)
+      for (int i = 0; i < world.objectCount(); ++i)
+        if (i != target && !world.object(i).removed && world.robotTouches(i, true))
+          return fail(FailureReason::CollisionOnApproach,
+                      "the hand landed on " + world.objectAsset(i).spec.name + ", a neighbour of the target");
     return fail(f.reason, f.detail + " (approach)");
   };
   if (auto f = ex.moveJoints(pre.q, approach_watch)) return approach_failure(*f);
