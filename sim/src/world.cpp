@@ -412,6 +412,7 @@ int TrialWorld::addObject(int asset_index, const Eigen::Isometry3d& world_from_o
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kFallenBelowTable = 0.5;  ///< m below the table top at which a falling object is taken out
 
 Eigen::Matrix3d uniformRotation(std::mt19937_64& rng) {
   const auto [w, x, y, z] = uniformQuaternion(rng);
@@ -591,6 +592,11 @@ void TrialWorld::step(int n) {
       for (int f : robot_.finger_links_) robot_.body_->addJointTorque(f, btScalar(-robot_.finger_hold_force_));
     bt_->world->stepSimulation(dt, 0, dt);
     time_ += scene_.physics.timestep;
+    // There is no floor: an object that fell off the table would fall for ever and, at 50 m/s, look like a
+    // solver blow-up. Half a metre below the table top it is out of the experiment.
+    for (int i = 0; i < objectCount(); ++i)
+      if (!objects_[i].removed && objects_[i].body->getWorldTransform().getOrigin().z() < scene_.table.topZ() - kFallenBelowTable)
+        removeObject(i);
   }
 }
 
