@@ -73,7 +73,9 @@ TEST(Cli, MissingSceneAndBadArgumentsExitTwo) {
 }
 
 TEST(Cli, BadShardsAndMergeInputsExitTwoNamingTheProblem) {
-  const std::string scene = " --scene " + kSource + "/scenes/default.yaml --trials 4 --out " + ::testing::TempDir() + "/gb_cli_shard";
+  const graspbench_test::ScratchDir scratch("cli_shard");
+  const std::string merged = (scratch / "merged").string();
+  const std::string scene = " --scene " + kSource + "/scenes/default.yaml --trials 4 --out " + (scratch / "shard").string();
   struct Case {
     std::string args, expect;
   };
@@ -81,8 +83,8 @@ TEST(Cli, BadShardsAndMergeInputsExitTwoNamingTheProblem) {
       {"trials" + scene + " --shard 4/4", "--shard: expected i/n with 0 <= i < n, got 4/4"},
       {"trials" + scene + " --shard 1-4", "--shard: expected i/n (e.g. 0/2), got '1-4'"},
       {"trials" + scene + " --shard 0/5", "more shards than the 4 trials"},
-      {"merge --out " + ::testing::TempDir() + "/gb_cli_merge /nonexistent/shard-0-of-2", "/nonexistent/shard-0-of-2: shard folder not found"},
-      {"merge --out " + ::testing::TempDir() + "/gb_cli_merge", "give the shard folders"},
+      {"merge --out " + merged + " /nonexistent/shard-0-of-2", "/nonexistent/shard-0-of-2: shard folder not found"},
+      {"merge --out " + merged, "give the shard folders"},
       {"merge --datagen /nonexistent/data", "/nonexistent/data: --datagen: no such folder"},
       {"merge --datagen " + kSource + "/scenes", "no shard-i-of-n folders"},
   };
