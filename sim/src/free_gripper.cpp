@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "grasp_watch.hpp"
+
 namespace graspbench::sim {
 
 std::vector<ObjectState> objectStates(const TrialWorld& world) {
@@ -61,8 +63,11 @@ RobotModel handModel(const Scene& scene) {
       break;
     }
   int tcp = -1;
+  Eigen::Isometry3d tcp_link_from_frame = Eigen::Isometry3d::Identity();  // non-identity for a merged TCP frame
   try {
-    tcp = arm.linkIndex(scene.robot.tcp_link);
+    const LinkFrame f = arm.frame(scene.robot.tcp_link);
+    tcp = f.link;
+    tcp_link_from_frame = f.link_from_frame;
   } catch (const std::exception&) {
     throw std::invalid_argument(where + ": no TCP link '" + scene.robot.tcp_link + "'");
   }
@@ -72,8 +77,8 @@ RobotModel handModel(const Scene& scene) {
                                 "' is not below the link that holds both finger joints ('" + arm.links[hand].name + "')");
   if (hand == 0) throw std::invalid_argument(where + ": the finger joints hang from the root link; there is no hand to cut off");
 
-  // hand link <- TCP link at the joints' zero positions.
-  Eigen::Isometry3d hand_from_tcp = Eigen::Isometry3d::Identity();
+  // hand link <- TCP frame at the joints' zero positions.
+  Eigen::Isometry3d hand_from_tcp = tcp_link_from_frame;
   for (int link = tcp; link != hand; link = arm.joints[link - 1].parent_link) {
     if (arm.joints[link - 1].type != JointType::Fixed)
       throw std::invalid_argument(where + ": joint '" + arm.joints[link - 1].name +
@@ -118,8 +123,15 @@ RobotModel handModel(const Scene& scene) {
         throw std::invalid_argument(where + ": the hand already has a joint called '" + kApproachJoint + "'");
     }
     j.child_link = old_to_new[l];
+    if (j.mimic) j.mimic->joint = -1;  // re-pointed below, once every joint has its new index
     m.joints.push_back(j);
   }
+  for (size_t k = 1; k < m.joints.size(); ++k)  // joints[0] is the approach joint
+    if (const Joint& original = arm.joints[arm.jointIndex(m.joints[k].name)]; original.mimic)
+      m.joints[k].mimic->joint = m.jointIndex(arm.joints[original.mimic->joint].name);
+  // Frames merged into the hand's links stay findable (the TCP may be one).
+  for (const LinkFrame& f : arm.merged_frames)
+    if (old_to_new[f.link] >= 0) m.merged_frames.push_back(LinkFrame{f.name, old_to_new[f.link], f.link_from_frame});
   return m;
 }
 
@@ -141,6 +153,7 @@ FreeGripper::FreeGripper(const Scene& scene) : impl_(std::make_unique<Impl>()) {
   s.robot.arm_base_link = kMountLink;
   s.robot.home = Eigen::VectorXd::Zero(1);
   s.robot.base_pose = Eigen::Isometry3d::Identity();
+  s.gripper = GripperModel::fromRobot(*s.robot_model, s.robot);  // the same numbers, indices into the hand model
   impl_->hand_scene = std::move(s);
 }
 
@@ -197,10 +210,8 @@ FreeGripperResult FreeGripper::test(const std::vector<ObjectState>& objects, int
   scene.robot.base_pose = start;
   TrialWorld w(scene);
   Robot& robot = w.robot();
-  const RobotModel& model = robot.model();
-  const Joint& finger = model.joints[model.jointIndex(scene.robot.finger_joints[0])];
-  const double max_opening = 2 * finger.upper;
-  robot.resetPosture(Eigen::VectorXd::Zero(1), std::clamp(grasp.opening, 0.0, max_opening));
+  const GripperModel& gripper = robot.gripper();
+  robot.resetPosture(Eigen::VectorXd::Zero(1), std::clamp(grasp.opening, 0.0, gripper.max_opening));
   for (const ObjectState& s : objects) w.addObject(s.asset_index, s.pose);
 
   const double dt = scene.physics.timestep;
@@ -243,46 +254,26 @@ FreeGripperResult FreeGripper::test(const std::vector<ObjectState>& objects, int
 
   // ---- Approach: before closing only the fingers may touch the target, and it may not be shoved far.
   const Eigen::Vector3d object_start = w.objectPose(target).translation();
+  detail::GraspWatch watch(w, target, o);
   auto approach_watch = [&]() -> std::optional<Failure> {
-    if (w.robotTouches(target, false)) return Failure{FailureReason::CollisionOnApproach, "the hand hit the object"};
-    if ((w.objectPose(target).translation() - object_start).norm() > o.shove_tolerance)
-      return Failure{FailureReason::CollisionOnApproach, "the object was pushed before the fingers closed"};
+    if (auto f = watch.approach("hand")) return Failure{f->reason, f->detail};
     return std::nullopt;
   };
   if (auto f = move(o.start_distance, o.approach_speed, approach_watch, true)) return fail(f->reason, f->detail + " (approach)", w);
 
-  // ---- Close under the force limit (the URDF's finger effort is the hardware limit), the hand holding still.
-  robot.closeFingers(std::min(o.grip_force, finger.effort), o.close_speed);
-  if (!stepWhileFingersClose(w, o.close_time, o.close_rest_speed, o.close_rest_time))
-    return fail(FailureReason::PhysicsUnstable, "non-finite or absurd velocities (close)", w);
-  robot.holdFingersWithForce(std::min(o.grip_force, finger.effort));
-  result.after_close = w.fingerContact(target);
-  if (!result.after_close.both(o.contact_force_threshold))
-    return fail(FailureReason::NoContact,
-                "after closing the fingers press with " + std::to_string(result.after_close.left_n) + " N and " +
-                    std::to_string(result.after_close.right_n) + " N",
-                w);
+  // ---- Close under the force limit, the hand holding still.
+  if (auto f = watch.close(result.after_close))
+    return fail(f->reason, f->detail + (f->reason == FailureReason::PhysicsUnstable ? " (close)" : ""), w);
 
   // ---- Lift and hold: contact kept (brief solver chatter allowed), the object up and not sliding.
-  double lost_for = 0;
   auto contact_watch = [&]() -> std::optional<Failure> {
-    if (w.fingerContact(target).both(o.contact_force_threshold)) lost_for = 0;
-    else lost_for += dt;
-    if (lost_for > o.contact_loss_grace) return Failure{FailureReason::SlippedDuringHold, "finger contact lost"};
+    if (auto f = watch.contact(FailureReason::SlippedDuringHold)) return Failure{f->reason, f->detail};
     return std::nullopt;
   };
   if (auto f = move(o.start_distance - o.lift_height, o.lift_speed, contact_watch, false)) return fail(f->reason, f->detail + " (lift)", w);
-  const double table_top = scene.table.topZ();
-  if (!(w.objectBottomZ(target) > table_top + o.clearance && !w.onTable(target)))
-    return fail(FailureReason::SlippedDuringHold, "the object did not leave the table", w);
-  const Eigen::Vector3d tcp_to_object = w.objectPose(target).translation() - robot.tcpPose().translation();
+  if (!watch.startHold()) return fail(FailureReason::SlippedDuringHold, "the object did not leave the table", w);
   auto hold_watch = [&]() -> std::optional<Failure> {
-    if (auto f = contact_watch()) return f;
-    // Pivoting a little about the pads is still holding; sliding through them or touching down is not.
-    const Eigen::Vector3d now = w.objectPose(target).translation() - robot.tcpPose().translation();
-    if ((now - tcp_to_object).norm() > o.hold_slip_tolerance) return Failure{FailureReason::SlippedDuringHold, "the object slid in the gripper"};
-    if (w.objectBottomZ(target) < table_top + o.clearance)
-      return Failure{FailureReason::SlippedDuringHold, "the object came back down to the table"};
+    if (auto f = watch.hold()) return Failure{f->reason, f->detail};
     return std::nullopt;
   };
   for (double t = 0; t < o.hold_time - 1e-9; t += dt)

@@ -13,6 +13,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "grasp_watch.hpp"
+
 namespace graspbench::sim {
 
 Eigen::Matrix3d GraspPose::orientation() const {
@@ -183,7 +185,6 @@ ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& gra
   Robot& robot = world.robot();
   const ArmKinematics& kin = robot.kinematics();
   const Scene& scene = world.scene();
-  const double dt = scene.physics.timestep;
   auto fail = [&](FailureReason reason, const std::string& detail) {
     report.success = false;
     report.reason = reason;
@@ -218,18 +219,16 @@ ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& gra
   if (!carry.success) return fail(FailureReason::Unreachable, "no IK solution for the removal pose");
 
   Executor ex(world, target, o);
-  const Eigen::Vector3d object_start = world.objectPose(target).translation();
+  detail::GraspWatch watch(world, target, o);
   // Before closing: only the fingers may touch the object, and it may not be shoved far.
   auto approach_watch = [&]() -> std::optional<Failure> {
-    if (world.robotTouches(target, false)) return Failure{FailureReason::CollisionOnApproach, "the hand or arm hit the object"};
-    if ((world.objectPose(target).translation() - object_start).norm() > o.shove_tolerance)
-      return Failure{FailureReason::CollisionOnApproach, "the object was pushed before the fingers closed"};
+    if (auto f = watch.approach("hand or arm")) return Failure{f->reason, f->detail};
     return std::nullopt;
   };
 
   // ---- Approach: free move to the pre-grasp with the fingers open, then the straight descent.
   double t0 = world.time();
-  robot.setFingerOpening(std::clamp(grasp.opening, 0.0, 0.08));
+  robot.setFingerOpening(std::clamp(grasp.opening, 0.0, robot.gripper().max_opening));
   // A descent that stalls with the fingers on something has collided, not timed out.
   auto approach_failure = [&](const Failure& f) {
     if (f.reason == FailureReason::Timeout && world.robotTouches(target, true))
@@ -242,44 +241,25 @@ ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& gra
 
   // ---- Close under the force limit.
   t0 = world.time();
-  // The URDF's finger effort is the hardware limit; the option may ask for less, never more.
-  const double finger_effort = robot.model().joints[robot.model().jointIndex(scene.robot.finger_joints[0])].effort;
-  robot.closeFingers(std::min(o.grip_force, finger_effort), o.close_speed);
-  if (!stepWhileFingersClose(world, o.close_time, o.close_rest_speed, o.close_rest_time))
-    return fail(FailureReason::PhysicsUnstable, "non-finite or absurd velocities");
-  robot.holdFingersWithForce(std::min(o.grip_force, finger_effort));
-  report.after_close = world.fingerContact(target);
+  const auto closed = watch.close(report.after_close);
   report.sim_close = world.time() - t0;
-  report.contact = report.after_close.both(o.contact_force_threshold);
-  if (!report.contact)
-    return fail(FailureReason::NoContact, "after closing the fingers press with " + std::to_string(report.after_close.left_n) +
-                                              " N and " + std::to_string(report.after_close.right_n) + " N");
+  report.contact = !closed;
+  if (closed) return fail(closed->reason, closed->detail);
 
   // ---- Lift and hold: contact must be kept (brief solver chatter allowed) and the object must stay up.
   t0 = world.time();
-  double lost_for = 0;
   auto contact_watch = [&](FailureReason reason) {
     return [&, reason]() -> std::optional<Failure> {
-      if (world.fingerContact(target).both(o.contact_force_threshold)) lost_for = 0;
-      else lost_for += dt;
-      if (lost_for > o.contact_loss_grace) return Failure{reason, "finger contact lost"};
+      if (auto f = watch.contact(reason)) return Failure{f->reason, f->detail};
       return std::nullopt;
     };
   };
   if (auto f = ex.followPath(lift, o.lift_height, contact_watch(FailureReason::SlippedDuringHold)))
     return fail(f->reason, f->detail + " (lift)");
-  const double table_top = scene.table.topZ();
-  report.lifted = world.objectBottomZ(target) > table_top + o.clearance && !world.onTable(target);
+  report.lifted = watch.startHold();
   if (!report.lifted) return fail(FailureReason::SlippedDuringHold, "the object did not leave the table");
-  const Eigen::Vector3d tcp_to_object = world.objectPose(target).translation() - robot.tcpPose().translation();
-  auto hold_watch = [&, base_watch = contact_watch(FailureReason::SlippedDuringHold)]() -> std::optional<Failure> {
-    if (auto f = base_watch()) return f;
-    // Pivoting a little about the pads is still holding; sliding through them or touching down is not.
-    const Eigen::Vector3d now = world.objectPose(target).translation() - robot.tcpPose().translation();
-    if ((now - tcp_to_object).norm() > o.hold_slip_tolerance)
-      return Failure{FailureReason::SlippedDuringHold, "the object slid in the gripper"};
-    if (world.objectBottomZ(target) < table_top + o.clearance)
-      return Failure{FailureReason::SlippedDuringHold, "the object came back down to the table"};
+  auto hold_watch = [&]() -> std::optional<Failure> {
+    if (auto f = watch.hold()) return Failure{f->reason, f->detail};
     return std::nullopt;
   };
   if (auto f = ex.wait(o.hold_time, hold_watch)) return fail(f->reason, f->detail);
@@ -418,16 +398,20 @@ std::vector<GraspPose> geometricGraspCandidates(const TrialWorld& world, int tar
   }
   const Eigen::Vector2d com = pose.translation().head<2>();
   const double table_top = world.scene().table.topZ();
-  constexpr double kStroke = 0.08;
-  constexpr double kPadThickness = 0.008;
-  constexpr double kPadHalfHeight = 0.010;  // pads reach 10 mm below the TCP
-  constexpr double kPadHalfWidth = 0.009;   // and 10 mm either side of the closing line
-  constexpr double kMinMargin = 0.008;      // opening beyond the object's width, m, when the stroke allows no more
+  // The gripper as read from the URDF (Scene::gripper).
+  const GripperModel& gripper = world.scene().gripper;
+  const double stroke = gripper.max_opening;
+  const double pad_thickness = gripper.pad_thickness;
+  const double pad_reach = gripper.pad_reach;  // the pads' lower edge below the TCP
+  // The pad-clearance lines run 1 mm inside the pad's side edges.
+  const double pad_half_width = std::round((0.5 * gripper.pad_length - 0.001) * 1e6) / 1e6;
   const double cos_cone = std::cos(o.friction_cone_deg * M_PI / 180.0);
-  // Heights the hand can use: the pads' lower edge clear of the table, the hand's underside (45 mm over the
-  // TCP, with 5 mm to spare) clear of the object's top. High grasps first.
-  const double z_low = std::max(table_top + 0.014, top - 0.045);
-  const double z_high = std::max(z_low, top - 0.012);
+  // Heights the hand can use: the pads' lower edge (with table_clearance to spare) clear of the table, and the
+  // TCP at most max_depth_below_top under the object's top, less where the hand's underside (5 mm to spare)
+  // would meet it first. High grasps first.
+  const double max_depth = std::min(o.max_depth_below_top, gripper.hand_standoff - 0.005);
+  const double z_low = std::max(table_top + std::round((pad_reach + o.table_clearance) * 1e6) / 1e6, top - max_depth);
+  const double z_high = std::max(z_low, top - o.min_depth_below_top);
   std::vector<double> heights;
   for (double z = z_high; z >= z_low - 1e-9; z -= o.height_step) heights.push_back(z);
 
@@ -459,14 +443,14 @@ std::vector<GraspPose> geometricGraspCandidates(const TrialWorld& world, int tar
         for (size_t last = first; last < chords.size(); ++last) {
           const Chord c{chords[first].lo, chords[last].hi, chords[first].cos_lo, chords[last].cos_hi};
           const double width = c.hi - c.lo;
-          if (width + kMinMargin > kStroke) break;
+          if (width + o.min_margin > stroke) break;
           if (width < 0.005) continue;
           // Antipodal: both contact normals within the friction cone's half-angle of the closing line.
           if (c.cos_lo < cos_cone || c.cos_hi < cos_cone) continue;
           const Eigen::Vector2d centre = origin + 0.5 * (c.lo + c.hi) * d;
           // Near the centre of mass (less torque on the grip), high on the object, and not too thin.
           const double score = (centre - com).norm() + 0.3 * (z_high - z) + 0.5 * std::max(0.0, 0.025 - width);
-          candidates.push_back({score, z, a, std::min(kStroke, width + o.margin), centre, d, n});
+          candidates.push_back({score, z, a, std::min(stroke, width + o.margin), centre, d, n});
         }
       }
     }
@@ -477,9 +461,9 @@ std::vector<GraspPose> geometricGraspCandidates(const TrialWorld& world, int tar
   // under a pad (between its inner and outer face) anywhere across the pad's width. Checked in score order
   // and only until max_candidates are found: that check costs more than the enumeration.
   auto padsClear = [&](const Candidate& c) {
-    const double inner = 0.5 * c.opening - 0.0005, outer = 0.5 * c.opening + kPadThickness + 0.002;
-    for (double z = c.z - kPadHalfHeight; z < top; z += 0.004)
-      for (double s : {-kPadHalfWidth, 0.0, kPadHalfWidth})
+    const double inner = 0.5 * c.opening - 0.0005, outer = 0.5 * c.opening + pad_thickness + 0.002;
+    for (double z = c.z - pad_reach; z < top; z += 0.004)
+      for (double s : {-pad_half_width, 0.0, pad_half_width})
         for (const Chord& ch : lineChords(sectionAt(z), c.centre + s * c.n, c.d))
           // A chord overlapping either pad's slab [inner, outer] (on both sides of the centre) blocks it.
           if ((ch.hi > inner && ch.lo < outer) || (ch.lo < -inner && ch.hi > -outer)) return false;

@@ -50,8 +50,9 @@ std::string vecText(const Eigen::VectorXd& v) {
 }  // namespace
 
 ArmKinematics::ArmKinematics(const RobotModel& model, const std::string& base_link, const std::string& tip_link) {
-  const int base = model.linkIndex(base_link);
-  const int tip = model.linkIndex(tip_link);
+  // Either end may be a massless link merged into its parent (RobotModel::frame()).
+  const LinkFrame base_frame = model.frame(base_link), tip_frame = model.frame(tip_link);
+  const int base = base_frame.link, tip = tip_frame.link;
   description_ = model.source_path + ": chain '" + base_link + "' -> '" + tip_link + "'";
 
   // Walk up from the tip; joints[k] attaches links[k + 1].
@@ -65,8 +66,8 @@ ArmKinematics::ArmKinematics(const RobotModel& model, const std::string& base_li
   std::reverse(path.begin(), path.end());
 
   chain_links_.push_back(base);
-  anchors_.push_back(Anchor{});
-  Eigen::Isometry3d acc = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d acc = base_frame.link_from_frame.inverse();  // base frame <- its host link
+  anchors_.push_back(Anchor{-1, acc});
   int anchor = -1;
   std::vector<double> lo, hi;
   for (int j : path) {
@@ -83,6 +84,11 @@ ArmKinematics::ArmKinematics(const RobotModel& model, const std::string& base_li
     }
     chain_links_.push_back(joint.child_link);
     anchors_.push_back(Anchor{anchor, acc});
+  }
+  if (model.links[tip].name != tip_link) {
+    // A merged tip frame: its host link, then the frame itself at its fixed offset.
+    chain_links_.push_back(tip);
+    anchors_.push_back(Anchor{anchor, acc * tip_frame.link_from_frame});
   }
   lower_ = Eigen::Map<Eigen::VectorXd>(lo.data(), static_cast<Eigen::Index>(lo.size()));
   upper_ = Eigen::Map<Eigen::VectorXd>(hi.data(), static_cast<Eigen::Index>(hi.size()));

@@ -8,10 +8,15 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <functional>
 #include <map>
 #include <mutex>
+#include <optional>
+#include <regex>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -78,30 +83,117 @@ Eigen::Isometry3d toIsometry(const urdf::Pose& p) {
   return t;
 }
 
+/// The name a package.xml gives its package (its first <name> element outside comments); empty when none.
+std::string packageXmlName(const fs::path& package_xml) {
+  std::ifstream in(package_xml, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string xml = std::regex_replace(text.str(), std::regex("<!--[\\s\\S]*?-->"), "");
+  std::smatch m;
+  if (std::regex_search(xml, m, std::regex("<name>\\s*([^<\\s]+)\\s*</name>"))) return m[1].str();
+  return {};
+}
+
+/// ROS 1's package search (rospack): below each search folder, a folder holding a package.xml is the package
+/// its <name> says, and the search does not descend into it; hidden folders are skipped. Folders are visited
+/// in sorted order, search folders in the order given, and the first package of a name wins.
+class PackageIndex {
+ public:
+  explicit PackageIndex(std::vector<fs::path> roots) : roots_(std::move(roots)) {}
+
+  std::optional<fs::path> find(const std::string& name) {
+    if (!crawled_) {
+      crawled_ = true;
+      for (const auto& root : roots_) crawl(root, 0);
+    }
+    auto it = packages_.find(name);
+    if (it == packages_.end()) return std::nullopt;
+    return it->second;
+  }
+  bool empty() const { return roots_.empty(); }
+  std::string describe() const {
+    std::string list;
+    for (const auto& r : roots_) list += (list.empty() ? "" : ", ") + r.string();
+    return list.empty() ? "no package folders given (robot.package_paths, ROS_PACKAGE_PATH)" : "searched " + list;
+  }
+
+ private:
+  static constexpr int kMaxDepth = 16;  // rospack's own limit is far deeper; no package tree nests this far
+  void crawl(const fs::path& dir, int depth) {
+    std::error_code ec;
+    if (depth > kMaxDepth || !fs::is_directory(dir, ec)) return;
+    if (fs::is_regular_file(dir / "package.xml", ec)) {
+      const std::string name = packageXmlName(dir / "package.xml");
+      if (!name.empty()) packages_.emplace(name, fs::absolute(dir, ec).lexically_normal());
+      return;
+    }
+    std::vector<fs::path> children;
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+      if (it->is_directory(ec) && it->path().filename().string().rfind('.', 0) != 0) children.push_back(it->path());
+    std::sort(children.begin(), children.end());
+    for (const auto& c : children) crawl(c, depth + 1);
+  }
+  std::vector<fs::path> roots_;
+  std::map<std::string, fs::path> packages_;
+  bool crawled_ = false;
+};
+
 /// Builds the error-throwing context for one model: every message starts with the source name.
 struct Context {
   std::string source;
   fs::path base_dir;
+  std::shared_ptr<PackageIndex> packages;
+  std::set<std::string> fallback_packages;  ///< packages already noted as resolved by the fallback
+  std::vector<std::string> warnings;
 
   [[noreturn]] void fail(const std::string& what) const { throw std::runtime_error(source + ": " + what); }
 };
 
-std::string resolveMeshPath(const Context& ctx, const std::string& where, const std::string& filename) {
+std::string resolveMeshPath(Context& ctx, const std::string& where, const std::string& filename) {
   std::string f = filename;
-  if (f.rfind("package://", 0) == 0)
-    ctx.fail(where + ": mesh filename '" + filename +
-             "': package:// URIs are not supported, use a path relative to the URDF file");
+  std::error_code ec;
+  if (f.rfind("package://", 0) == 0) {
+    const std::string rest = f.substr(10);
+    const size_t slash = rest.find('/');
+    const std::string package = rest.substr(0, slash);
+    if (package.empty() || slash == std::string::npos || slash + 1 >= rest.size())
+      ctx.fail(where + ": mesh filename '" + filename + "': expected package://NAME/PATH");
+    const std::string inside = rest.substr(slash + 1);
+    if (auto dir = ctx.packages->find(package)) {
+      const fs::path p = (*dir / inside).lexically_normal();
+      if (!fs::is_regular_file(p, ec))
+        ctx.fail(where + ": mesh file '" + filename + "' not found (package '" + package + "' is " + dir->string() +
+                 ", looked for " + p.string() + ")");
+      return p.string();
+    }
+    // pybullet's fallback: drop the scheme, try NAME/PATH relative to the URDF's folder and each of its parents.
+    fs::path base = fs::absolute(ctx.base_dir, ec).lexically_normal();
+    std::string tried;
+    for (fs::path dir = base;; dir = dir.parent_path()) {
+      const fs::path p = (dir / rest).lexically_normal();
+      if (fs::is_regular_file(p, ec)) {
+        if (ctx.fallback_packages.insert(package).second)
+          ctx.warnings.push_back(ctx.source + ": package '" + package + "' not found (" + ctx.packages->describe() +
+                                 "); its package:// paths are resolved relative to the URDF's folder, as pybullet does (" +
+                                 (dir / package).lexically_normal().string() + ")");
+        return p.string();
+      }
+      if (tried.size() < 600) tried += (tried.empty() ? "" : ", ") + p.string();
+      if (dir == dir.parent_path() || dir.empty()) break;
+    }
+    ctx.fail(where + ": mesh file '" + filename + "': package '" + package + "' not found (" +
+             ctx.packages->describe() + ") and the pybullet-style fallback found no " + rest + " (tried " + tried + ")");
+  }
   if (f.rfind("file://", 0) == 0) f = f.substr(7);
   fs::path p(f);
   if (p.is_relative()) p = ctx.base_dir / p;
   p = p.lexically_normal();
-  std::error_code ec;
   if (!fs::is_regular_file(p, ec))
     ctx.fail(where + ": mesh file '" + filename + "' not found (looked for " + p.string() + ")");
   return fs::absolute(p, ec).string();
 }
 
-Geometry convertGeometry(const Context& ctx, const std::string& where, const urdf::GeometrySharedPtr& g,
+Geometry convertGeometry(Context& ctx, const std::string& where, const urdf::GeometrySharedPtr& g,
                          const urdf::Pose& origin) {
   if (!g) ctx.fail(where + ": missing <geometry>");
   Geometry out;
@@ -145,7 +237,7 @@ Geometry convertGeometry(const Context& ctx, const std::string& where, const urd
   return out;
 }
 
-Link convertLink(const Context& ctx, const urdf::Link& in) {
+Link convertLink(Context& ctx, const urdf::Link& in) {
   Link out;
   out.name = in.name;
   const std::string where = "link '" + in.name + "'";
@@ -181,6 +273,9 @@ void validateInertial(const Context& ctx, const Link& link, bool has_inertial, b
     return;
   }
   const double m = link.inertial.mass;
+  if (m == 0 && movable)
+    ctx.fail(where + ": inertial mass: expected > 0, got 0: joint '" + joint_name +
+             "' moves it (only a link on a fixed joint may be massless; it is then merged into its parent)");
   if (!(m > 0) || !std::isfinite(m)) ctx.fail(where + ": inertial mass: expected > 0, got " + num(m));
   const Eigen::Matrix3d& I = link.inertial.inertia;
   if (!I.allFinite()) ctx.fail(where + ": inertia: non-finite entries");
@@ -236,20 +331,31 @@ Joint convertJoint(const Context& ctx, const urdf::Joint& in) {
 
 }  // namespace
 
-RobotModel RobotModel::loadUrdf(const std::string& path) {
+RobotModel RobotModel::loadUrdf(const std::string& path, const UrdfLoadOptions& options) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open URDF file for reading");
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw std::runtime_error(path + ": error while reading the URDF file");
-  return parseUrdf(text.str(), path);
+  RobotModel model = parseUrdf(text.str(), path, options);
+  for (const auto& w : model.warnings) std::cerr << "warning: " << w << "\n";
+  return model;
 }
 
-RobotModel RobotModel::parseUrdf(const std::string& xml, const std::string& source_name) {
+RobotModel RobotModel::parseUrdf(const std::string& xml, const std::string& source_name,
+                                 const UrdfLoadOptions& options) {
   Context ctx;
   ctx.source = source_name;
   ctx.base_dir = fs::path(source_name).parent_path();
   if (ctx.base_dir.empty()) ctx.base_dir = fs::current_path();
+  std::vector<fs::path> search(options.package_paths.begin(), options.package_paths.end());
+  if (options.use_ros_package_path)
+    if (const char* env = std::getenv("ROS_PACKAGE_PATH")) {
+      std::stringstream list(env);
+      for (std::string entry; std::getline(list, entry, ':');)
+        if (!entry.empty()) search.emplace_back(entry);
+    }
+  ctx.packages = std::make_shared<PackageIndex>(std::move(search));
 
   std::string diagnostics;
   urdf::ModelInterfaceSharedPtr model = parseCapturing(xml, diagnostics);
@@ -270,37 +376,89 @@ RobotModel RobotModel::parseUrdf(const std::string& xml, const std::string& sour
   out.source_path = source_name;
 
   // Depth-first, children ordered by joint name, so the order does not depend on urdfdom internals.
-  std::function<void(const urdf::LinkConstSharedPtr&, int)> visit = [&](const urdf::LinkConstSharedPtr& link,
-                                                                       int parent_index) {
-    const int index = static_cast<int>(out.links.size());
-    out.links.push_back(convertLink(ctx, *link));
-    if (parent_index >= 0) {
-      const auto& uj = *link->parent_joint;
-      Joint j = convertJoint(ctx, uj);
-      j.parent_link = parent_index;
-      j.child_link = index;
-      validateInertial(ctx, out.links.back(), static_cast<bool>(link->inertial), j.type != JointType::Fixed,
-                       j.name);
-      // A moving link without colliders drops out of Bullet's simulation islands and its motor is skipped.
-      if (j.type != JointType::Fixed && out.links.back().collisions.empty())
-        ctx.fail("link '" + out.links.back().name + "': has no <collision> but moves (joint '" + j.name +
-                 "' is not fixed); a moving link needs at least one collision shape");
-      out.joints.push_back(std::move(j));
-    }
-    std::vector<urdf::JointSharedPtr> children = link->child_joints;
-    std::sort(children.begin(), children.end(), [](const auto& a, const auto& b) { return a->name < b->name; });
-    for (const auto& cj : children) {
-      auto child = model->getLink(cj->child_link_name);
-      if (!child) ctx.fail("joint '" + cj->name + "': child link '" + cj->child_link_name + "' not found");
-      visit(child, index);
-    }
-  };
-  visit(model->getRoot(), -1);
+  // `parent_index` is the model link the URDF link hangs from and `parent_offset` that link's frame <- the URDF
+  // parent's frame (identity unless the URDF parent was merged into it).
+  std::map<std::string, const urdf::Joint*> urdf_joints;
+  std::function<void(const urdf::LinkConstSharedPtr&, int, const Eigen::Isometry3d&)> visit =
+      [&](const urdf::LinkConstSharedPtr& link, int parent_index, const Eigen::Isometry3d& parent_offset) {
+        Link converted = convertLink(ctx, *link);
+        int index = static_cast<int>(out.links.size());
+        Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();  // model link <- this URDF link
+        if (parent_index < 0) {
+          out.links.push_back(std::move(converted));
+        } else {
+          const auto& uj = *link->parent_joint;
+          urdf_joints[uj.name] = &uj;
+          Joint j = convertJoint(ctx, uj);
+          j.origin = parent_offset * j.origin;
+          j.parent_link = parent_index;
+          const bool massless = !link->inertial || link->inertial->mass == 0;
+          const bool has_shapes = !converted.collisions.empty() || !converted.visuals.empty();
+          if (j.type == JointType::Fixed && massless && (has_shapes || !link->child_joints.empty())) {
+            // Merged into the parent: shapes move over with composed origins, the name stays a frame.
+            Link& parent = out.links[parent_index];
+            for (Geometry g : converted.collisions) {
+              g.origin = j.origin * g.origin;
+              parent.collisions.push_back(std::move(g));
+            }
+            for (Geometry g : converted.visuals) {
+              g.origin = j.origin * g.origin;
+              parent.visuals.push_back(std::move(g));
+            }
+            out.merged_frames.push_back(LinkFrame{converted.name, parent_index, j.origin});
+            index = parent_index;
+            offset = j.origin;
+          } else {
+            if (massless && j.type == JointType::Fixed) converted.inertial = Inertial{};  // a massless frame link
+            j.child_link = index;
+            validateInertial(ctx, converted, static_cast<bool>(link->inertial) && !(massless && j.type == JointType::Fixed),
+                             j.type != JointType::Fixed, j.name);
+            // A moving link without colliders drops out of Bullet's simulation islands and its motor is skipped.
+            if (j.type != JointType::Fixed && converted.collisions.empty())
+              ctx.fail("link '" + converted.name + "': has no <collision> but moves (joint '" + j.name +
+                       "' is not fixed); a moving link needs at least one collision shape");
+            out.links.push_back(std::move(converted));
+            out.joints.push_back(std::move(j));
+          }
+        }
+        std::vector<urdf::JointSharedPtr> children = link->child_joints;
+        std::sort(children.begin(), children.end(), [](const auto& a, const auto& b) { return a->name < b->name; });
+        for (const auto& cj : children) {
+          auto child = model->getLink(cj->child_link_name);
+          if (!child) ctx.fail("joint '" + cj->name + "': child link '" + cj->child_link_name + "' not found");
+          visit(child, index, offset);
+        }
+      };
+  visit(model->getRoot(), -1, Eigen::Isometry3d::Identity());
   if (const double m0 = out.links[0].inertial.mass; !(m0 >= 0))
     ctx.fail("link '" + out.links[0].name + "': inertial mass: expected >= 0, got " + num(m0));
-  if (out.links.size() != model->links_.size())
-    ctx.fail("only " + std::to_string(out.links.size()) + " of " + std::to_string(model->links_.size()) +
-             " links are reachable from the root link '" + model->getRoot()->name + "'");
+  if (out.links.size() + out.merged_frames.size() != model->links_.size())
+    ctx.fail("only " + std::to_string(out.links.size() + out.merged_frames.size()) + " of " +
+             std::to_string(model->links_.size()) + " links are reachable from the root link '" +
+             model->getRoot()->name + "'");
+
+  // <mimic>: resolved once every joint has its index.
+  for (Joint& j : out.joints) {
+    const urdf::Joint& uj = *urdf_joints.at(j.name);
+    if (!uj.mimic) continue;
+    const std::string where = "joint '" + j.name + "': mimic";
+    if (j.type == JointType::Fixed) ctx.fail(where + ": a fixed joint cannot mimic another joint");
+    Mimic mimic;
+    mimic.multiplier = uj.mimic->multiplier;
+    mimic.offset = uj.mimic->offset;
+    const auto followed = std::find_if(out.joints.begin(), out.joints.end(),
+                                       [&](const Joint& o) { return o.name == uj.mimic->joint_name; });
+    if (followed == out.joints.end())
+      ctx.fail(where + ": joint '" + uj.mimic->joint_name + "' not found (or it is a merged fixed joint)");
+    if (followed->type == JointType::Fixed || followed->name == j.name)
+      ctx.fail(where + ": joint '" + uj.mimic->joint_name + "': expected another movable joint");
+    if (!std::isfinite(mimic.multiplier) || mimic.multiplier == 0 || !std::isfinite(mimic.offset))
+      ctx.fail(where + ": expected a finite non-zero multiplier and a finite offset, got multiplier " +
+               num(mimic.multiplier) + ", offset " + num(mimic.offset));
+    mimic.joint = static_cast<int>(followed - out.joints.begin());
+    j.mimic = mimic;
+  }
+  out.warnings = std::move(ctx.warnings);
   return out;
 }
 
@@ -308,6 +466,14 @@ int RobotModel::linkIndex(const std::string& link_name) const {
   for (size_t i = 0; i < links.size(); ++i)
     if (links[i].name == link_name) return static_cast<int>(i);
   throw std::out_of_range(source_path + ": robot '" + name + "' has no link named '" + link_name + "'");
+}
+
+LinkFrame RobotModel::frame(const std::string& frame_name) const {
+  for (size_t i = 0; i < links.size(); ++i)
+    if (links[i].name == frame_name) return LinkFrame{frame_name, static_cast<int>(i), Eigen::Isometry3d::Identity()};
+  for (const LinkFrame& f : merged_frames)
+    if (f.name == frame_name) return f;
+  throw std::out_of_range(source_path + ": robot '" + name + "' has no link or frame named '" + frame_name + "'");
 }
 
 int RobotModel::jointIndex(const std::string& joint_name) const {

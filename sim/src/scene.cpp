@@ -80,7 +80,7 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
   }
 
   if (YAML::Node n = r.map(root, "", "robot", true); n.IsMap()) {
-    r.checkKeys(n, "robot", {"urdf", "base_pose", "home", "arm_base_link", "tcp_link", "finger_joints"});
+    r.checkKeys(n, "robot", {"urdf", "base_pose", "home", "arm_base_link", "tcp_link", "finger_joints", "package_paths"});
     if (auto urdf = r.scalar<std::string>(n, "robot", "urdf", true, "a URDF file path")) {
       s.robot.urdf = fs::absolute(base / *urdf).lexically_normal().string();
       if (!detail::pathExists(s.robot.urdf)) r.error("robot.urdf", n["urdf"], "file not found: " + s.robot.urdf);
@@ -96,6 +96,23 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
       if (!f.IsSequence() || f.size() != 2 || !f[0].IsScalar() || !f[1].IsScalar())
         r.error("robot.finger_joints", f, "expected a list of two joint names");
       else s.robot.finger_joints = {f[0].as<std::string>(), f[1].as<std::string>()};
+    }
+    if (YAML::Node pp = n["package_paths"]) {
+      if (!pp.IsSequence()) {
+        r.error("robot.package_paths", pp, "expected a list of folders (relative to the scene file)");
+      } else {
+        for (size_t k = 0; k < pp.size(); ++k) {
+          const std::string key = "robot.package_paths[" + std::to_string(k) + "]";
+          if (!pp[k].IsScalar()) {
+            r.error(key, pp[k], "expected a folder path");
+            continue;
+          }
+          const std::string dir = fs::absolute(base / pp[k].as<std::string>()).lexically_normal().string();
+          std::error_code ec;
+          if (!fs::is_directory(dir, ec)) r.error(key, pp[k], "folder not found: " + dir);
+          s.robot.package_paths.push_back(dir);
+        }
+      }
     }
   }
 
@@ -253,11 +270,14 @@ std::shared_ptr<const ObjectAsset> cachedObjectAsset(const std::string& file) {
 /// Loads the URDF and objects, appending problems to `diagnostics`.
 void loadAssets(Scene& s, std::vector<Diagnostic>& diagnostics) {
   try {
-    s.robot_model = std::make_shared<const RobotModel>(RobotModel::loadUrdf(s.robot.urdf));
+    UrdfLoadOptions urdf_options;
+    urdf_options.package_paths = s.robot.package_paths;
+    s.robot_model = std::make_shared<const RobotModel>(RobotModel::loadUrdf(s.robot.urdf, urdf_options));
     const RobotModel& m = *s.robot_model;
+    const size_t before = diagnostics.size();
     for (const std::string& link : {s.robot.arm_base_link, s.robot.tcp_link}) {
       try {
-        m.linkIndex(link);
+        m.frame(link);
       } catch (const std::exception&) {
         diagnostics.push_back({s.path, "robot", 0, "link '" + link + "' not found in " + s.robot.urdf});
       }
@@ -267,6 +287,13 @@ void loadAssets(Scene& s, std::vector<Diagnostic>& diagnostics) {
         m.jointIndex(j);
       } catch (const std::exception&) {
         diagnostics.push_back({s.path, "robot.finger_joints", 0, "joint '" + j + "' not found in " + s.robot.urdf});
+      }
+    }
+    if (diagnostics.size() == before) {
+      try {
+        s.gripper = GripperModel::fromRobot(m, s.robot);
+      } catch (const std::exception& e) {
+        diagnostics.push_back({s.path, "robot.finger_joints", 0, e.what()});
       }
     }
   } catch (const InputError& e) {

@@ -9,6 +9,7 @@
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyGearConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
@@ -96,6 +97,30 @@ struct TrialWorld::Bullet {
 
 // ---------------------------------------------------------------------------------------------- Robot
 
+struct Robot::Impl {
+  std::vector<btMultiBodyJointMotor*> arm_motors;     ///< chain order
+  std::vector<btMultiBodyJointMotor*> finger_motors;  ///< left, right
+};
+
+Robot::Robot() : impl_(std::make_unique<Impl>()) {}
+Robot::~Robot() = default;
+
+std::array<double, 2> Robot::fingerTargets(double opening_m) const {
+  const GripperModel& g = *gripper_;
+  std::array<double, 2> q{0.5 * (opening_m - g.closed_gap), 0.5 * (opening_m - g.closed_gap)};
+  if (g.mimic_follower >= 0) {
+    // q_follower = m·q_driver + c and the two add up to the opening less the closed gap.
+    const int fo = g.mimic_follower, dr = 1 - fo;
+    q[dr] = (opening_m - g.closed_gap - g.mimic_offset) / (1 + g.mimic_multiplier);
+    q[fo] = g.mimic_multiplier * q[dr] + g.mimic_offset;
+  }
+  for (int k = 0; k < 2; ++k) {
+    const Joint& joint = model_->joints[finger_links_[k]];
+    q[k] = std::clamp(q[k], joint.lower, joint.upper);
+  }
+  return q;
+}
+
 Eigen::VectorXd Robot::armPositions() const {
   Eigen::VectorXd q(arm_links_.size());
   for (size_t i = 0; i < arm_links_.size(); ++i) q[i] = body_->getJointPos(arm_links_[i]);
@@ -113,7 +138,7 @@ void Robot::setArmTargets(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot)
     throw std::invalid_argument("Robot::setArmTargets: expected " + std::to_string(arm_links_.size()) +
                                 " joint values, got " + std::to_string(q.size()));
   for (size_t i = 0; i < arm_links_.size(); ++i) {
-    auto* motor = static_cast<btMultiBodyJointMotor*>(arm_motors_[i]);
+    btMultiBodyJointMotor* motor = impl_->arm_motors[i];
     motor->setPositionTarget(btScalar(q[i]), btScalar(0.3));
     motor->setVelocityTarget(btScalar(qdot[i]), btScalar(1.0));
   }
@@ -127,9 +152,10 @@ void Robot::resetPosture(const Eigen::VectorXd& q, double opening_m) {
     body_->setJointPos(arm_links_[i], btScalar(q[i]));
     body_->setJointVel(arm_links_[i], 0);
   }
-  for (int f : finger_links_) {
-    body_->setJointPos(f, btScalar(0.5 * opening_m));
-    body_->setJointVel(f, 0);
+  const std::array<double, 2> finger_q = fingerTargets(opening_m);
+  for (int k = 0; k < 2; ++k) {
+    body_->setJointPos(finger_links_[k], btScalar(finger_q[k]));
+    body_->setJointVel(finger_links_[k], 0);
   }
   btAlignedObjectArray<btQuaternion> scratch_q;
   btAlignedObjectArray<btVector3> scratch_m;
@@ -141,27 +167,29 @@ void Robot::resetPosture(const Eigen::VectorXd& q, double opening_m) {
 
 void Robot::setFingerOpening(double opening_m) {
   finger_hold_force_ = 0;
+  const std::array<double, 2> targets = fingerTargets(opening_m);
   for (int k = 0; k < 2; ++k) {
-    auto* motor = static_cast<btMultiBodyJointMotor*>(finger_motors_[k]);
-    const auto& joint = model_->joints[finger_links_[k]];
-    const double target = std::clamp(0.5 * opening_m, joint.lower, joint.upper);
-    motor->setPositionTarget(btScalar(target), btScalar(0.2));
+    btMultiBodyJointMotor* motor = impl_->finger_motors[k];
+    motor->setPositionTarget(btScalar(targets[k]), btScalar(0.2));
     motor->setVelocityTarget(0, btScalar(1.0));
     motor->setMaxAppliedImpulse(btScalar(finger_max_impulse_));
   }
 }
 
 void Robot::holdFingersWithForce(double force_n) {
-  for (int k = 0; k < 2; ++k) static_cast<btMultiBodyJointMotor*>(finger_motors_[k])->setMaxAppliedImpulse(0);
+  for (int k = 0; k < 2; ++k) impl_->finger_motors[k]->setMaxAppliedImpulse(0);
   finger_hold_force_ = force_n;
 }
 
 void Robot::closeFingers(double max_force_n, double speed_mps) {
   finger_hold_force_ = 0;
+  const GripperModel& g = *gripper_;
   for (int k = 0; k < 2; ++k) {
-    auto* motor = static_cast<btMultiBodyJointMotor*>(finger_motors_[k]);
+    btMultiBodyJointMotor* motor = impl_->finger_motors[k];
+    // A mimicking finger closes at its multiple of the driver's speed, so the motors agree with the gear.
+    const double speed = std::abs(speed_mps) * (k == g.mimic_follower ? g.mimic_multiplier : 1.0);
     motor->setPositionTarget(0, 0);  // pure velocity control: push until the force limit balances contact
-    motor->setVelocityTarget(btScalar(-std::abs(speed_mps)), btScalar(1.0));
+    motor->setVelocityTarget(btScalar(-speed), btScalar(1.0));
     motor->setMaxAppliedImpulse(btScalar(max_force_n * timestep_));
   }
 }
@@ -170,7 +198,13 @@ double Robot::fingerSpeed() const {
   return std::max(std::abs(body_->getJointVel(finger_links_[0])), std::abs(body_->getJointVel(finger_links_[1])));
 }
 
-double Robot::fingerOpening() const { return body_->getJointPos(finger_links_[0]) + body_->getJointPos(finger_links_[1]); }
+std::array<double, 2> Robot::fingerPositions() const {
+  return {double(body_->getJointPos(finger_links_[0])), double(body_->getJointPos(finger_links_[1]))};
+}
+
+double Robot::fingerOpening() const {
+  return body_->getJointPos(finger_links_[0]) + body_->getJointPos(finger_links_[1]) + gripper_->closed_gap;
+}
 
 Eigen::Isometry3d Robot::linkPose(int link) const {
   if (link < 0 || link >= static_cast<int>(model_->links.size()))
@@ -180,8 +214,10 @@ Eigen::Isometry3d Robot::linkPose(int link) const {
   return toEigen(world_from_com) * com_from_link_[link];
 }
 
-Eigen::Isometry3d Robot::tcpPose() const { return linkPose(tcp_link_); }
-Eigen::Isometry3d Robot::armBasePose() const { return linkPose(arm_base_link_); }
+Eigen::Isometry3d Robot::tcpPose() const { return tcp_offset_ ? linkPose(tcp_link_) * *tcp_offset_ : linkPose(tcp_link_); }
+Eigen::Isometry3d Robot::armBasePose() const {
+  return arm_base_offset_ ? linkPose(arm_base_link_) * *arm_base_offset_ : linkPose(arm_base_link_);
+}
 
 bool Robot::isRobotCollider(const btCollisionObject* o) const {
   return std::find(all_colliders_.begin(), all_colliders_.end(), o) != all_colliders_.end();
@@ -219,10 +255,19 @@ void TrialWorld::buildRobot() {
   const RobotSettings& rs = scene_.robot;
   Robot& r = robot_;
   r.model_ = &m;
+  r.gripper_ = &scene_.gripper;
+  if (scene_.gripper.finger_joints[0] < 0)
+    throw std::invalid_argument("TrialWorld: scene '" + scene_.path + "' has no gripper model (Scene::gripper)");
   r.timestep_ = scene_.physics.timestep;
   r.kinematics_ = std::make_unique<ArmKinematics>(m, rs.arm_base_link, rs.tcp_link);
-  r.tcp_link_ = m.linkIndex(rs.tcp_link);
-  r.arm_base_link_ = m.linkIndex(rs.arm_base_link);
+  const LinkFrame tcp = m.frame(rs.tcp_link), arm_base = m.frame(rs.arm_base_link);
+  r.tcp_link_ = tcp.link;
+  r.arm_base_link_ = arm_base.link;
+  if (m.links[tcp.link].name != rs.tcp_link) r.tcp_offset_ = tcp.link_from_frame;
+  if (m.links[arm_base.link].name != rs.arm_base_link) r.arm_base_offset_ = arm_base.link_from_frame;
+  for (const Joint& j : m.joints)
+    if (j.mimic && j.name != rs.finger_joints[0] && j.name != rs.finger_joints[1])
+      throw std::invalid_argument(m.source_path + ": joint '" + j.name + "' has a <mimic>; only a finger joint may mimic");
 
   // Each link's Bullet frame is its centre of mass with principal axes.
   const int n_links = static_cast<int>(m.links.size());
@@ -339,7 +384,7 @@ void TrialWorld::buildRobot() {
     const bool in_arm = std::find(chain.begin(), chain.end(), k) != chain.end();
     if (in_arm) {
       r.arm_links_.push_back(k);
-      r.arm_motors_.push_back(motor.get());
+      r.impl_->arm_motors.push_back(motor.get());
       r.arm_max_impulse_.push_back(max_impulse);
     }
     bt_->constraints.push_back(std::move(motor));
@@ -349,27 +394,41 @@ void TrialWorld::buildRobot() {
   for (size_t c = 0; c < chain.size(); ++c)
     order[c] = static_cast<int>(std::find(r.arm_links_.begin(), r.arm_links_.end(), chain[c]) - r.arm_links_.begin());
   std::vector<int> links;
-  std::vector<void*> motors;
+  std::vector<btMultiBodyJointMotor*> motors;
   for (int o : order) {
     links.push_back(r.arm_links_[o]);
-    motors.push_back(r.arm_motors_[o]);
+    motors.push_back(r.impl_->arm_motors[o]);
   }
   r.arm_links_ = links;
-  r.arm_motors_ = motors;
+  r.impl_->arm_motors = motors;
   r.arm_velocity_limits_.resize(static_cast<Eigen::Index>(links.size()));
   for (size_t i = 0; i < links.size(); ++i) r.arm_velocity_limits_[Eigen::Index(i)] = m.joints[links[i]].velocity;
   for (int f = 0; f < 2; ++f) {
     r.finger_links_[f] = finger_joint[f];
     for (auto& c : bt_->constraints)
       if (auto* motor = dynamic_cast<btMultiBodyJointMotor*>(c.get()); motor && motor->getLinkA() == finger_joint[f])
-        r.finger_motors_.push_back(motor);
+        r.impl_->finger_motors.push_back(motor);
     r.finger_max_impulse_ = m.joints[finger_joint[f]].effort * scene_.physics.timestep;
+  }
+  if (const int fo = scene_.gripper.mimic_follower; fo >= 0) {
+    // <mimic>: a gear constraint holds q_follower = multiplier · q_driver + offset (Bullet's row reads
+    // q_A·1 + q_B·ratio = target, with A the follower and B the driver).
+    const int follower = finger_joint[fo], driver = finger_joint[1 - fo];
+    auto gear = std::make_unique<btMultiBodyGearConstraint>(body.get(), follower, body.get(), driver, btVector3(0, 0, 0),
+                                                            btVector3(0, 0, 0), btMatrix3x3::getIdentity(),
+                                                            btMatrix3x3::getIdentity());
+    gear->setGearRatio(btScalar(-scene_.gripper.mimic_multiplier));
+    gear->setRelativePositionTarget(btScalar(scene_.gripper.mimic_offset));
+    gear->setErp(btScalar(0.2));
+    gear->setMaxAppliedImpulse(btScalar(10 * m.joints[follower].effort * scene_.physics.timestep));
+    w.addMultiBodyConstraint(gear.get());
+    bt_->constraints.push_back(std::move(gear));
   }
   r.body_ = body.get();
   bt_->robot = std::move(body);
 
   Eigen::VectorXd home = rs.home.size() ? rs.home : 0.5 * (r.kinematics_->lowerLimits() + r.kinematics_->upperLimits());
-  r.resetPosture(home, 0.08);
+  r.resetPosture(home, scene_.gripper.max_opening);
 }
 
 int TrialWorld::addObject(int asset_index, const Eigen::Isometry3d& world_from_object) {

@@ -247,3 +247,26 @@ TEST(GraspCandidates, CubeCandidatesFollowItsFaces) {
   EXPECT_THROW(geometricGraspCandidates(world, i, o), std::invalid_argument);
   EXPECT_THROW(geometricGraspCandidates(world, 3, {}), std::out_of_range);
 }
+
+// The free hand cut from a published-style URDF: its TCP is a merged frame and its right finger mimics the
+// left. The hand subtree keeps both, and the hand lifts the cube as the arm's does; the 90 mm box is tested
+// with the wide copy's 120 mm stroke.
+TEST(FreeGripper, HandsFromOtherUrdfsKeepTheirFramesMimicAndStroke) {
+  const std::string dir = std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/";
+  const Scene ros = Scene::load(dir + "ros_arm_scene.yaml");
+  const CubeCase c = cubeCase();
+  const FreeGripperResult r = FreeGripper(ros).test(c.objects, 0, c.grasp);
+  EXPECT_TRUE(r.success) << toString(r.reason) << ": " << r.detail;
+  EXPECT_TRUE(r.after_close.both(1.0));
+  EXPECT_GT(r.object_rise, 0.15);
+
+  const Scene wide = Scene::load(dir + "wide_gripper_scene.yaml");
+  TrialWorld world(wide);
+  const int i = placeCube(world);  // the 90 mm box, bottom face where the cube's would be
+  GraspPose grasp;
+  ASSERT_TRUE(geometricGrasp(world, i, grasp));
+  EXPECT_GT(grasp.opening, 0.09);
+  const FreeGripperResult w = FreeGripper(wide).test(objectStates(world), i, grasp);
+  EXPECT_TRUE(w.success) << toString(w.reason) << ": " << w.detail;
+  EXPECT_TRUE(w.after_close.both(1.0));
+}

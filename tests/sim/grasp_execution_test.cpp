@@ -1,7 +1,12 @@
 // Grasp execution: a geometric pick succeeds end to end, and the grip obeys Coulomb friction.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <fstream>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "graspbench/sim/grasp_execution.hpp"
 
@@ -112,5 +117,99 @@ TEST(GraspExecution, GeometricGraspsSpanCavitiesOfAuthoredParts) {
     }
     const ExecutionReport r = executeGrasp(world, i, candidates.front());
     EXPECT_TRUE(r.success) << asset.spec.name << ": " << toString(r.reason) << ": " << r.detail;
+  }
+}
+
+// ---- A robot as published (package:// meshes, zero-mass frames, a mimic finger) and a second gripper geometry.
+
+namespace {
+
+/// Sets ROS_PACKAGE_PATH (or unsets it for nullptr) for the scope, restoring what was there.
+class RosPackagePath {
+ public:
+  explicit RosPackagePath(const char* value) {
+    if (const char* old = std::getenv("ROS_PACKAGE_PATH")) old_ = old;
+    if (value) setenv("ROS_PACKAGE_PATH", value, 1);
+    else unsetenv("ROS_PACKAGE_PATH");
+  }
+  ~RosPackagePath() {
+    if (old_) setenv("ROS_PACKAGE_PATH", old_->c_str(), 1);
+    else unsetenv("ROS_PACKAGE_PATH");
+  }
+
+ private:
+  std::optional<std::string> old_;
+};
+
+const std::string kScenes = std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/";
+
+/// Geometric grasp and pick of the cube with the scene's robot.
+ExecutionReport pickCube(const Scene& scene) {
+  TrialWorld world(scene);
+  const int i = placeCube(world, 0.3);
+  GraspPose grasp;
+  EXPECT_TRUE(geometricGrasp(world, i, grasp));
+  return executeGrasp(world, i, grasp);
+}
+
+}  // namespace
+
+// The same pick whichever way the package is found: robot.package_paths, ROS_PACKAGE_PATH, or the fallback.
+TEST(GraspExecution, PackageArmPicksTheCubeHoweverItsPackageIsFound) {
+  const std::string ws = std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/urdf/ros_ws";
+  std::vector<std::pair<std::string, Scene>> scenes;
+  {
+    RosPackagePath env(nullptr);
+    scenes.emplace_back("robot.package_paths", Scene::load(kScenes + "ros_arm_scene.yaml"));
+    testing::internal::CaptureStderr();
+    scenes.emplace_back("fallback", Scene::load(kScenes + "ros_arm_scene_no_paths.yaml"));
+    EXPECT_NE(testing::internal::GetCapturedStderr().find("as pybullet does"), std::string::npos);
+  }
+  {
+    RosPackagePath env(ws.c_str());
+    scenes.emplace_back("ROS_PACKAGE_PATH", Scene::load(kScenes + "ros_arm_scene_no_paths.yaml"));
+    EXPECT_TRUE(scenes.back().second.robot_model->warnings.empty());
+  }
+  for (const auto& [how, scene] : scenes) {
+    ASSERT_EQ(scene.robot_model->merged_frames.size(), 2u) << how;  // flange and tcp
+    EXPECT_EQ(scene.gripper.mimic_follower, 1) << how;
+    const ExecutionReport r = pickCube(scene);
+    EXPECT_TRUE(r.success) << how << ": " << toString(r.reason) << ": " << r.detail;
+    EXPECT_TRUE(r.after_close.both(1.0)) << how << ": " << r.after_close.left_n << " N, " << r.after_close.right_n << " N";
+    EXPECT_TRUE(r.lifted && r.held) << how;
+    EXPECT_NEAR(r.after_hold.left_n, 70.0, 10.0) << how;
+    EXPECT_NEAR(r.after_hold.right_n, 70.0, 10.0) << how;
+  }
+}
+
+// A 90 mm box: wider than arm7's 80 mm stroke, inside the 120 mm of the wide copy. What is judged executable
+// follows the URDF's finger limits, and the wide gripper then really lifts it with both fingers.
+TEST(GraspExecution, WiderStrokeMakesATooWideBoxGraspable) {
+  const Scene narrow = Scene::load(kScenes + "wide_box_scene.yaml");
+  const Scene wide = Scene::load(kScenes + "wide_gripper_scene.yaml");
+  ASSERT_DOUBLE_EQ(narrow.gripper.max_opening, 0.08);
+  ASSERT_DOUBLE_EQ(wide.gripper.max_opening, 0.12);
+  for (const Scene* s : {&narrow, &wide}) {
+    TrialWorld world(*s);
+    const int i = placeCube(world, 0.3);  // the box's bottom face centre where the cube's would be
+    EXPECT_NEAR(world.robot().fingerOpening(), s->gripper.max_opening, 1e-3);  // home: fully open
+    GraspPose grasp;
+    const bool found = geometricGrasp(world, i, grasp);
+    if (s == &narrow) {
+      EXPECT_FALSE(found) << "a " << grasp.opening << " m grasp for arm7";
+      EXPECT_TRUE(geometricGraspCandidates(world, i).empty());
+      continue;
+    }
+    ASSERT_TRUE(found);
+    EXPECT_GT(grasp.opening, 0.09);
+    EXPECT_LE(grasp.opening, 0.12);
+    const ExecutionReport r = executeGrasp(world, i, grasp);
+    EXPECT_TRUE(r.success) << toString(r.reason) << ": " << r.detail;
+    EXPECT_TRUE(r.after_close.both(1.0));
+    EXPECT_TRUE(r.lifted);
+    // Closed on the box and holding it: the pads wider apart than arm7's whole stroke, narrower than they opened
+    // (92 mm here: the box pivots a little between the pads while it is carried).
+    EXPECT_GT(world.robot().fingerOpening(), 0.088);
+    EXPECT_LT(world.robot().fingerOpening(), grasp.opening);
   }
 }

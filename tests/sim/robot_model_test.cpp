@@ -3,10 +3,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
+#include <regex>
+#include <set>
 #include <string>
 
 #include "test_scratch.hpp"
@@ -301,7 +306,7 @@ TEST(RobotModel, RejectsOtherBadInputWithNamedValues) {
        "link 'b': collision[0]: box size: expected > 0 in every axis, got 0.1 0 0.1"},
       {twoLink(kGoodJoint, inertial,
                R"(<collision><geometry><mesh filename="package://some_pkg/m.stl"/></geometry></collision>)"),
-       "package:// URIs are not supported"},
+       "package 'some_pkg' not found"},
       {R"(<robot name="r"><link name="a"/><link name="b"/></robot>)", "not a valid URDF"},
   };
   for (const auto& c : cases) {
@@ -347,4 +352,185 @@ TEST(RobotModel, ResolvesMeshPathsRelativeToTheUrdfAndReadsPrimitives) {
   EXPECT_TRUE(j.origin.translation().isApprox(Eigen::Vector3d(0.1, 0.2, 0.3)));
   // rpy yaw of π/2 maps the child x axis onto the parent y axis.
   EXPECT_NEAR((j.origin.linear() * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm(), 0, 1e-12);
+}
+
+// ---- URDFs as published: package:// meshes, zero-mass frames, <mimic>.
+
+namespace {
+
+const std::string kRosWs = std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/urdf/ros_ws";
+const std::string kRosPackage = kRosWs + "/src/graspbench_test_arm";
+const std::string kRosArm = kRosPackage + "/urdf/arm7_ros.urdf";
+
+/// Sets ROS_PACKAGE_PATH (or unsets it for nullptr) for the scope, restoring what was there.
+class RosPackagePath {
+ public:
+  explicit RosPackagePath(const char* value) {
+    if (const char* old = std::getenv("ROS_PACKAGE_PATH")) old_ = old;
+    if (value) setenv("ROS_PACKAGE_PATH", value, 1);
+    else unsetenv("ROS_PACKAGE_PATH");
+  }
+  ~RosPackagePath() {
+    if (old_) setenv("ROS_PACKAGE_PATH", old_->c_str(), 1);
+    else unsetenv("ROS_PACKAGE_PATH");
+  }
+
+ private:
+  std::optional<std::string> old_;
+};
+
+/// The mesh files the model's shapes refer to, without repeats.
+std::set<fs::path> meshFiles(const gs::RobotModel& m) {
+  std::set<fs::path> files;
+  for (const auto& link : m.links)
+    for (const auto* shapes : {&link.collisions, &link.visuals})
+      for (const auto& g : *shapes)
+        if (g.type == gs::Geometry::Type::Mesh) files.insert(fs::path(g.mesh_path).lexically_normal());
+  return files;
+}
+
+const std::set<fs::path> kRosMeshes = {fs::path(kRosPackage + "/meshes/pad.obj").lexically_normal(),
+                                       fs::path(kRosPackage + "/meshes/flange.obj").lexically_normal()};
+
+}  // namespace
+
+TEST(RobotModel, PackageUrisResolveThroughPackagePaths) {
+  RosPackagePath env(nullptr);
+  gs::UrdfLoadOptions o;
+  o.package_paths = {kRosWs};
+  const auto m = gs::RobotModel::loadUrdf(kRosArm, o);
+  EXPECT_EQ(meshFiles(m), kRosMeshes);
+  EXPECT_TRUE(m.warnings.empty()) << m.warnings.front();
+}
+
+TEST(RobotModel, PackageUrisResolveThroughRosPackagePath) {
+  // Entries before the right one that hold no such package are passed over; empty entries are ignored.
+  const std::string value = "/nonexistent/graspbench::" + kRosWs;
+  RosPackagePath env(value.c_str());
+  const auto m = gs::RobotModel::loadUrdf(kRosArm);
+  EXPECT_EQ(meshFiles(m), kRosMeshes);
+  EXPECT_TRUE(m.warnings.empty());
+  // Switched off, the variable is not read: the fallback takes over and says so.
+  gs::UrdfLoadOptions o;
+  o.use_ros_package_path = false;
+  EXPECT_EQ(gs::RobotModel::loadUrdf(kRosArm, o).warnings.size(), 1u);
+}
+
+TEST(RobotModel, UnknownPackageFallsBackToTheUrdfsFolderAndSaysSoOnce) {
+  RosPackagePath env(nullptr);
+  testing::internal::CaptureStderr();
+  const auto m = gs::RobotModel::loadUrdf(kRosArm);
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(meshFiles(m), kRosMeshes);  // package://graspbench_test_arm/... found two folders up, as pybullet finds it
+  // Five package:// URIs of one package: one note, on one line.
+  ASSERT_EQ(m.warnings.size(), 1u);
+  EXPECT_NE(m.warnings[0].find("package 'graspbench_test_arm' not found"), std::string::npos) << m.warnings[0];
+  EXPECT_NE(m.warnings[0].find("pybullet"), std::string::npos) << m.warnings[0];
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_NE(err.find(m.warnings[0]), std::string::npos) << err;
+}
+
+// ROS's convention: a package is the folder holding a package.xml, named by its <name>, not by the folder.
+TEST(RobotModel, PackagesAreNamedByTheirPackageXml) {
+  RosPackagePath env(nullptr);
+  graspbench_test::ScratchDir dir;
+  const fs::path pkg = dir / "ws" / "nested" / "folder_name";
+  fs::create_directories(pkg / "meshes");
+  std::ofstream(pkg / "package.xml") << "<package format=\"2\"><!-- <name>not_this</name> -->\n  <name> real_name </name></package>\n";
+  std::ofstream(pkg / "meshes" / "m.stl") << "solid m\nendsolid m\n";
+  // A folder called like the package but without a package.xml is not the package.
+  fs::create_directories(dir / "ws" / "real_name" / "meshes");
+  std::ofstream(dir / "ws" / "real_name" / "meshes" / "m.stl") << "solid decoy\nendsolid decoy\n";
+  auto urdf = [&](const std::string& package) {
+    return twoLink(kGoodJoint, R"(<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>)",
+                   R"(<collision><geometry><mesh filename="package://)" + package + R"(/meshes/m.stl"/></geometry></collision>)");
+  };
+  gs::UrdfLoadOptions o;
+  o.package_paths = {(dir / "ws").string()};
+  const auto m = gs::RobotModel::parseUrdf(urdf("real_name"), (dir / "robot.urdf").string(), o);
+  EXPECT_EQ(fs::path(m.links[1].collisions[0].mesh_path), (pkg / "meshes" / "m.stl").lexically_normal());
+  EXPECT_TRUE(m.warnings.empty());
+  // The package's own files only: a missing one is an error naming the package folder, not a fallback.
+  const std::string missing = errorOf([&] {
+    gs::RobotModel::parseUrdf(twoLink(kGoodJoint, R"(<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>)",
+                                      R"(<collision><geometry><mesh filename="package://real_name/meshes/none.stl"/></geometry></collision>)"),
+                              (dir / "robot.urdf").string(), o);
+  });
+  EXPECT_NE(missing.find("package 'real_name' is " + pkg.lexically_normal().string()), std::string::npos) << missing;
+  // Found nowhere, by neither search: the error lists what was searched and tried.
+  const std::string nowhere = errorOf([&] { gs::RobotModel::parseUrdf(urdf("no_such_pkg"), (dir / "robot.urdf").string(), o); });
+  EXPECT_NE(nowhere.find("package 'no_such_pkg' not found (searched " + (dir / "ws").string()), std::string::npos) << nowhere;
+  EXPECT_NE(nowhere.find("tried " + (dir / "no_such_pkg/meshes/m.stl").string()), std::string::npos) << nowhere;
+}
+
+TEST(RobotModel, ZeroMassFrameLinksMergeIntoTheirParents) {
+  gs::UrdfLoadOptions o;
+  o.package_paths = {kRosWs};
+  const auto m = gs::RobotModel::loadUrdf(kRosArm, o);
+  // arm7's 12 links plus a flange, less the two merged frames (flange, tcp).
+  EXPECT_EQ(m.links.size(), 11u);
+  ASSERT_EQ(m.merged_frames.size(), 2u);
+  EXPECT_THROW(m.linkIndex("flange"), std::out_of_range);
+  const gs::LinkFrame flange = m.frame("flange"), tcp = m.frame("tcp");
+  EXPECT_EQ(m.links[flange.link].name, "link7");
+  EXPECT_NEAR((flange.link_from_frame.translation() - Eigen::Vector3d(0, 0, 0.107)).norm(), 0, 1e-12);
+  EXPECT_EQ(m.links[tcp.link].name, "hand");
+  EXPECT_NEAR((tcp.link_from_frame.translation() - Eigen::Vector3d(0, 0, 0.1034)).norm(), 0, 1e-12);
+  EXPECT_THROW(m.frame("no_such_frame"), std::out_of_range);
+  // A link's own frame is itself.
+  EXPECT_EQ(m.frame("hand").link, m.linkIndex("hand"));
+  EXPECT_TRUE(m.frame("hand").link_from_frame.isApprox(Eigen::Isometry3d::Identity()));
+  // The merged links' shapes moved to their parents with composed origins: the flange plate 5 mm below the
+  // flange frame, in link7; the TCP marker at the TCP, in the hand.
+  const auto& link7 = m.links[m.linkIndex("link7")];
+  ASSERT_EQ(link7.visuals.size(), 2u);
+  EXPECT_NEAR((link7.visuals[1].origin.translation() - Eigen::Vector3d(0, 0, 0.102)).norm(), 0, 1e-12);
+  const auto& hand = m.links[m.linkIndex("hand")];
+  ASSERT_EQ(hand.visuals.size(), 2u);
+  EXPECT_EQ(hand.visuals[1].type, gs::Geometry::Type::Sphere);
+  EXPECT_NEAR((hand.visuals[1].origin.translation() - Eigen::Vector3d(0, 0, 0.1034)).norm(), 0, 1e-12);
+  // The hand's joint now hangs from link7 with the flange's offset composed in: the same pose as arm7's.
+  const auto& hand_joint = m.joints[m.jointIndex("hand_joint")];
+  EXPECT_EQ(m.links[hand_joint.parent_link].name, "link7");
+  EXPECT_TRUE(hand_joint.origin.isApprox(arm7().joints[arm7().jointIndex("hand_joint")].origin, 1e-12));
+  EXPECT_NEAR(m.totalMass(), arm7().totalMass(), 1e-12);
+}
+
+TEST(RobotModel, MimicIsReadAndCheckedAndMasslessMovingLinksStayErrors) {
+  gs::UrdfLoadOptions o;
+  o.package_paths = {kRosWs};
+  const auto m = gs::RobotModel::loadUrdf(kRosArm, o);
+  const auto& right = m.joints[m.jointIndex("finger_joint_right")];
+  ASSERT_TRUE(right.mimic.has_value());
+  EXPECT_EQ(right.mimic->joint, m.jointIndex("finger_joint_left"));
+  EXPECT_DOUBLE_EQ(right.mimic->multiplier, 1.0);
+  EXPECT_DOUBLE_EQ(right.mimic->offset, 0.0);
+  EXPECT_FALSE(m.joints[m.jointIndex("finger_joint_left")].mimic.has_value());
+
+  const std::string three =
+      R"(<robot name="three"><link name="a"/>
+         <link name="b"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial><collision><geometry><sphere radius="0.01"/></geometry></collision></link>
+         <link name="c"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial><collision><geometry><sphere radius="0.01"/></geometry></collision></link>
+         <joint name="jb" type="prismatic"><parent link="a"/><child link="b"/><axis xyz="0 1 0"/><limit lower="0" upper="0.04" effort="10" velocity="1"/></joint>
+         <joint name="jc" type="prismatic"><parent link="a"/><child link="c"/><axis xyz="0 -1 0"/><limit lower="0" upper="0.04" effort="10" velocity="1"/>MIMIC</joint></robot>)";
+  auto with = [&](const std::string& mimic) { return std::regex_replace(three, std::regex("MIMIC"), mimic); };
+  EXPECT_NE(errorOf([&] { gs::RobotModel::parseUrdf(with(R"(<mimic joint="nope"/>)"), "m.urdf"); }).find("joint 'jc': mimic: joint 'nope' not found"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] { gs::RobotModel::parseUrdf(with(R"(<mimic joint="jb" multiplier="0"/>)"), "m.urdf"); })
+                .find("expected a finite non-zero multiplier"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] { gs::RobotModel::parseUrdf(with(R"(<mimic joint="jc"/>)"), "m.urdf"); }).find("expected another movable joint"),
+            std::string::npos);
+  const auto ok = gs::RobotModel::parseUrdf(with(R"(<mimic joint="jb" multiplier="2" offset="0.001"/>)"), "m.urdf");
+  EXPECT_DOUBLE_EQ(ok.joints[ok.jointIndex("jc")].mimic->multiplier, 2.0);
+  EXPECT_DOUBLE_EQ(ok.joints[ok.jointIndex("jc")].mimic->offset, 0.001);
+
+  // Only a fixed joint may carry a massless link: on a movable joint a zero mass stays an error.
+  const std::string err = errorOf([&] {
+    gs::RobotModel::parseUrdf(
+        twoLink(kGoodJoint, R"(<inertial><mass value="0"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>)",
+                R"(<collision><geometry><sphere radius="0.01"/></geometry></collision>)"),
+        "z.urdf");
+  });
+  EXPECT_NE(err.find("z.urdf: link 'b': inertial mass: expected > 0, got 0: joint 'j' moves it"), std::string::npos) << err;
 }

@@ -1,7 +1,10 @@
 // The Bullet world: resting contact, the robot multibody against the kinematic model, joint motors.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <random>
+
+#include <BulletDynamics/Featherstone/btMultiBody.h>
 
 #include "graspbench/sim/rng.hpp"
 #include "graspbench/sim/world.hpp"
@@ -91,4 +94,35 @@ TEST(World, PlacementIsBitwiseDeterministic) {
   };
   const Eigen::Matrix4d a = settle(), b = settle();
   for (int k = 0; k < 16; ++k) EXPECT_EQ(a.data()[k], b.data()[k]);
+}
+
+// <mimic>: the follower finger is held to the driven one by the world, not by its own motor. With both
+// fingers let go (no motor force) and the left one pushed open, the mimicking right finger opens with it;
+// arm7's independent right finger stays where it was.
+TEST(World, MimicFingerFollowsTheDrivenFinger) {
+  const std::string dir = std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/";
+  const Scene mimic = Scene::load(dir + "ros_arm_scene.yaml");
+  ASSERT_EQ(mimic.gripper.mimic_follower, 1);
+  for (const Scene* scene : {&mimic, &cubeScene()}) {
+    TrialWorld world(*scene);
+    Robot& robot = world.robot();
+    robot.resetPosture(scene->robot.home, 0.02);
+    world.stepFor(0.2);
+    const std::array<double, 2> before = robot.fingerPositions();
+    EXPECT_NEAR(before[0], 0.01, 1e-3);
+    EXPECT_NEAR(before[1], 0.01, 1e-3);
+    robot.holdFingersWithForce(1e-9);  // motors off; a negligible closing force
+    const int left = scene->gripper.finger_joints[0];
+    for (int k = 0; k < 60; ++k) {  // 0.25 s of 5 N opening the left finger only
+      robot.multibody()->addJointTorque(left, btScalar(5.0));
+      world.step();
+    }
+    const std::array<double, 2> after = robot.fingerPositions();
+    EXPECT_GT(after[0] - before[0], 0.01) << scene->name;  // the pushed finger opened
+    if (scene == &mimic) {
+      EXPECT_NEAR(after[1], after[0], 1e-3);  // q_right = 1 · q_left + 0
+    } else {
+      EXPECT_NEAR(after[1], before[1], 1e-3);
+    }
+  }
 }

@@ -108,7 +108,12 @@ TEST(RectToPose, PadClearanceWidensTheOpeningUntilThePadsClearTheBox) {
   // The box top spans 41 px at 0.80 m: 57.5 mm, i.e. 28.8 mm either side of its centre.
   GraspRect r;
   r.x = 400, r.y = 300, r.width = 28.515, r.height = 10, r.angle = 0;  // 40 mm + 10 mm margin = 50 mm
-  const RectPose rp = rectToPose(r, cam, boxDepth(), 0.4, workspace());
+  // Laid out for 12 mm pads, whose inner footprint samples lie 15 % of the thickness (1.8 mm) outside the inner
+  // face. The TCP, 15 mm below the box top, projects 1.5 px nearer the principal point, so with arm7's 8 mm pads
+  // (samples 1.2 mm out) one pad's inner samples land on the box's last pixel column at 60 mm and 65 mm is chosen.
+  RectToPoseOptions o;
+  o.pad_thickness = 0.012;
+  const RectPose rp = rectToPose(r, cam, boxDepth(), 0.4, workspace(), o);
   ASSERT_TRUE(rp.pose) << toString(rp.rejection);
   // 50 and 55 mm put the pads' inner faces (±25, ±27.5 mm) over the box; 60 mm (±30 mm) clears it.
   EXPECT_NEAR(rp.pose->opening, 0.060, 1e-9);
@@ -217,4 +222,32 @@ TEST(DetectorInput, TableDepthOnlyForATopDownCamera) {
   // Tilted by 30°: the table is not at one depth.
   f.camera.world_from_camera = sim::PinholeCamera::lookAt({0.1, 0.0, 1.0}, {0.55, 0.0, 0.4}, {1, 0, 0});
   EXPECT_FALSE(toDetectorInput(f, 0.4, {10}).table_depth);
+}
+
+// The stroke comes from the scene's URDF: a 90 mm rectangle is too wide for arm7 and fits its wide copy.
+TEST(RectToPose, TheScenesGripperDecidesWhatIsTooWide) {
+  const std::string dir = std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/";
+  const sim::Scene narrow = sim::Scene::load(dir + "wide_box_scene.yaml");
+  const sim::Scene wide = sim::Scene::load(dir + "wide_gripper_scene.yaml");
+  const sim::PinholeCamera cam = topDownCamera();
+  GraspRect r;
+  r.x = 400, r.y = 300, r.height = 10, r.angle = 0;
+  r.width = 0.09 * cam.fx / 0.80;  // 90 mm at the box top's depth
+  RectToPoseOptions o;
+  o.reject_wider_than_stroke = true;
+  o.check_pad_clearance = false;
+  o.check_hand_clearance = false;
+  const RectPose too_wide = rectToPose(r, cam, boxDepth(), 0.4, workspace(), withGripper(o, narrow.gripper));
+  EXPECT_FALSE(too_wide.pose);
+  EXPECT_EQ(too_wide.rejection, PoseRejection::WiderThanStroke);
+  const RectPose fits = rectToPose(r, cam, boxDepth(), 0.4, workspace(), withGripper(o, wide.gripper));
+  ASSERT_TRUE(fits.pose) << toString(fits.rejection);
+  EXPECT_NEAR(fits.pose->opening, 0.09 + o.opening_margin, 1e-6);
+  // withGripper() carries every gripper number over.
+  const RectToPoseOptions w = withGripper(o, wide.gripper);
+  EXPECT_DOUBLE_EQ(w.max_opening, 0.12);
+  EXPECT_DOUBLE_EQ(w.pad_thickness, 0.008);
+  EXPECT_DOUBLE_EQ(w.pad_length, 0.02);
+  EXPECT_DOUBLE_EQ(w.pad_reach, 0.01);
+  EXPECT_DOUBLE_EQ(w.hand_standoff, 0.0534);
 }

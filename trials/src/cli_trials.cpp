@@ -64,8 +64,21 @@ void runTrialsCommand(const TrialsArgs& a, bool seed_given) {
   o.out_dir = a.out;
   if (!(a.pose.grasp_depth >= 0 && a.pose.grasp_depth < 0.2))
     throw UsageError("--grasp-depth: expected metres in [0, 0.2), got " + std::to_string(a.pose.grasp_depth));
-  if (!(a.pose.opening_margin >= 0 && a.pose.opening_margin < 0.08))
-    throw UsageError("--opening-margin: expected metres in [0, 0.08), got " + std::to_string(a.pose.opening_margin));
+  // The margin must leave room inside the stroke of the scene's gripper (read from its URDF).
+  const double stroke = scene.gripper.max_opening;
+  if (!(a.pose.opening_margin >= 0 && a.pose.opening_margin < stroke))
+    throw UsageError("--opening-margin: expected metres in [0, " + std::to_string(stroke) + ") (the stroke of " +
+                     scene.robot.urdf + "), got " + std::to_string(a.pose.opening_margin));
+  // The baselines size their rectangles for the scene's gripper unless a --param says otherwise.
+  if (a.detector == "analytic" || a.detector == "oracle" || a.detector == "random") {
+    auto exact = [](double v) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%.17g", v);
+      return std::string(text);
+    };
+    o.detector_params.emplace("max_opening", exact(stroke));
+    o.detector_params.emplace("finger_pad", exact(scene.gripper.pad_length));
+  }
   o.trial.pose = a.pose;
   o.trial.pose.reject_wider_than_stroke = a.reject_wide;
   o.resume = a.resume;

@@ -161,7 +161,8 @@ GeneratedImage generateImage(const sim::Scene& scene, const sim::FreeGripper& gr
       if (!rect) continue;
       t.rect = *rect;
       t.rect.branch = "datagen";
-      const RectPose rp = rectToPose(t.rect, camera, img.frame.depth, scene.table.topZ(), scene.workspace, o.pose);
+      const RectPose rp =
+          rectToPose(t.rect, camera, img.frame.depth, scene.table.topZ(), scene.workspace, withGripper(o.pose, scene.gripper));
       if (!rp.pose) {
         t.reason = "not_executable: " + toString(rp.rejection);
       } else {

@@ -22,6 +22,21 @@ RgbdImage toDetectorInput(const sim::Frame& frame, double table_top_z, const std
   return image;
 }
 
+RectToPoseOptions withGripper(RectToPoseOptions o, const sim::GripperModel& g) {
+  o.max_opening = g.max_opening;
+  o.pad_thickness = g.pad_thickness;
+  o.pad_length = g.pad_length;
+  o.pad_reach = g.pad_reach;
+  if (g.hand_length > 0 && g.hand_width > 0) {
+    o.hand_standoff = g.hand_standoff;
+    o.hand_length = g.hand_length;
+    o.hand_width = g.hand_width;
+  } else {
+    o.check_hand_clearance = false;
+  }
+  return o;
+}
+
 std::optional<GraspRect> projectGrasp(const sim::GraspPose& g, const sim::PinholeCamera& camera, double opening_margin) {
   constexpr double kPadSize = 0.02;  // m, along the jaw
   const double z = (camera.world_from_camera.inverse() * g.position).z();

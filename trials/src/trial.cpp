@@ -172,7 +172,9 @@ std::string SelectionPolicy::toString() const {
 }
 
 TrialResult runTrial(const sim::Scene& scene, Detector& detector, sim::WorldRenderer& renderer,
-                     std::uint64_t run_seed, int trial_index, const TrialOptions& o) {
+                     std::uint64_t run_seed, int trial_index, const TrialOptions& options) {
+  TrialOptions o = options;
+  o.pose = withGripper(options.pose, scene.gripper);  // the gripper read from the scene's URDF
   const auto t_start = Clock::now();
   TrialResult r;
   r.trial = trial_index;
@@ -239,9 +241,9 @@ TrialResult runTrial(const sim::Scene& scene, Detector& detector, sim::WorldRend
     const double sim_before = world->time();
     try {
       if (success && target >= 0) world->removeObject(target);
-      world->robot().setFingerOpening(o.pose.max_opening);
+      world->robot().setFingerOpening(scene.gripper.max_opening);
       world->stepFor(0.2);
-      world->robot().resetPosture(home, o.pose.max_opening);
+      world->robot().resetPosture(home, scene.gripper.max_opening);
       for (int i = 0; i < world->objectCount(); ++i) {
         if (world->object(i).removed) continue;
         const Eigen::Vector3d p = world->objectPose(i).translation();

@@ -27,22 +27,12 @@ struct ObjectState {
 /// an index into this list is not a world index once objects were removed.
 std::vector<ObjectState> objectStates(const TrialWorld& world);
 
-struct FreeGripperOptions {
+/// The free hand's test: GripOptions (as the arm's, so labels and trials agree; lift_height is along −approach)
+/// and the hand's own motions.
+struct FreeGripperOptions : GripOptions {
   double start_distance = 0.08;         ///< m behind the grasp along the approach where the hand starts, open
   double approach_speed = 0.20;         ///< m/s while descending (cosine profile lasting 1.5 × distance / speed: peak ≈ 1.05 × speed)
-  double grip_force = 70.0;             ///< N per finger (capped at the URDF's finger effort)
-  double close_speed = 0.05;            ///< m/s per finger
-  double close_time = 1.0;              ///< s allowed for the fingers to close and settle, at most
-  double close_rest_speed = 0.002;      ///< m/s: closing ends once both fingers are slower than this ...
-  double close_rest_time = 0.05;        ///< s ... for this long (as ExecutionOptions)
-  double contact_force_threshold = 1.0; ///< N per finger for "force contact"
-  double lift_height = 0.20;            ///< m lifted along −approach after closing (as the arm lifts, so labels agree)
   double lift_speed = 0.20;             ///< m/s (same profile as the descent: no jerk on the held object)
-  double hold_time = 3.0;               ///< s held in the air with contact kept
-  double clearance = 0.01;              ///< m between the object's lowest point and the table to count as lifted
-  double hold_slip_tolerance = 0.05;    ///< m the object's centre may move relative to the hand during the hold
-  double shove_tolerance = 0.02;        ///< m the target may be pushed before closing without failing the approach
-  double contact_loss_grace = 0.1;      ///< s contact may drop (solver chatter) before it counts as lost
   double stall_tolerance = 0.005;       ///< m the hand may lag its commanded descent before it counts as blocked
   double settle_time = 0.5;             ///< s allowed for the hand to come to rest after each move
 };

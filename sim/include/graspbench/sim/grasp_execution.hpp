@@ -20,14 +20,34 @@ struct GraspPose {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< TCP (centre between the pads) at the grasp, world, m
   Eigen::Vector3d approach{0, 0, -1};                  ///< unit direction of travel into the grasp (TCP z axis)
   double yaw = 0;          ///< closing direction's angle in the world xy plane, rad (projected normal to approach)
-  double opening = 0.08;   ///< finger opening before closing, m (clamped to the gripper's stroke)
+  double opening = 0;      ///< finger opening before closing, m (clamped to the gripper's stroke, GripperModel)
 
   /// World <- TCP rotation: z = approach, y = closing direction.
   Eigen::Matrix3d orientation() const;
   Eigen::Isometry3d tcpPose() const;
 };
 
-struct ExecutionOptions {
+/// What the arm's execution (ExecutionOptions) and the free gripper of datagen (FreeGripperOptions) share: how
+/// the fingers close and what counts as contact, a lift and a hold, so that both judge a grasp alike.
+struct GripOptions {
+  double grip_force = 70.0;          ///< N per finger while closing and holding (capped at GripperModel::max_force)
+  double close_speed = 0.05;         ///< m/s per finger while closing
+  /// s allowed for the fingers to close and settle; closing ends earlier, once both fingers have stood still
+  /// (below close_rest_speed) for close_rest_time, since nothing changes after that.
+  double close_time = 1.0;
+  double close_rest_speed = 0.002;   ///< m/s per finger
+  double close_rest_time = 0.05;     ///< s
+  double contact_force_threshold = 1.0;  ///< N, per finger, for "force contact"
+  double lift_height = 0.20;         ///< m lifted after closing
+  double hold_time = 3.0;            ///< s held in the air with contact kept
+  double clearance = 0.01;           ///< m between the object's lowest point and the table to count as lifted
+  double hold_slip_tolerance = 0.05; ///< m the object's centre may move relative to the TCP during the hold
+  double contact_loss_grace = 0.1;   ///< s contact may drop (solver chatter) before it counts as lost
+  double shove_tolerance = 0.02;     ///< m the object may be pushed before closing without failing the approach
+};
+
+/// The arm's grasp: GripOptions and the arm's motions.
+struct ExecutionOptions : GripOptions {
   double pregrasp_distance = 0.10;   ///< m behind the grasp along the approach
   /// Free moves and straight-line moves use a cosine (half-sine velocity) time scaling whose duration is the least
   /// that keeps every joint within these bounds (docs/trials.md compares them with a Panda's published limits).
@@ -36,20 +56,6 @@ struct ExecutionOptions {
   double cartesian_speed = 0.25;         ///< m/s, peak TCP speed of the descent and the lift
   double cartesian_acceleration = 1.5;   ///< m/s², peak TCP acceleration of the descent and the lift
   double waypoint_spacing = 0.01;    ///< m between IK waypoints of straight-line moves
-  double grip_force = 70.0;          ///< N per finger while closing and holding (capped at the URDF's finger effort)
-  double close_speed = 0.05;         ///< m/s per finger while closing
-  /// s allowed for the fingers to close and settle; closing ends earlier, once both fingers have stood still
-  /// (below close_rest_speed) for close_rest_time, since nothing changes after that.
-  double close_time = 1.0;
-  double close_rest_speed = 0.002;   ///< m/s per finger
-  double close_rest_time = 0.05;     ///< s
-  double contact_force_threshold = 1.0;  ///< N, per finger, for "force contact"
-  double lift_height = 0.20;         ///< m above the grasp position
-  double hold_time = 3.0;            ///< s held in the air with contact kept
-  double clearance = 0.01;           ///< m between the object's lowest point and the table to count as lifted
-  double hold_slip_tolerance = 0.05; ///< m the object's centre may move relative to the TCP during the hold
-  double contact_loss_grace = 0.1;   ///< s contact may drop (solver chatter) before it counts as lost
-  double shove_tolerance = 0.02;     ///< m the object may be pushed before closing without failing the approach
   double removal_margin = 0.10;      ///< m beyond the workspace's +y boundary where the object is carried
   double settle_time = 1.0;          ///< s allowed for the arm to converge on a waypoint
   double tracking_tolerance = 0.02;  ///< rad, joint error at which a free move counts as arrived
@@ -82,12 +88,19 @@ ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& gra
 /// closing across the narrowest horizontal extent of the object's slice at that height, opening = width + margin.
 /// Returns false when no slice fits the stroke.
 bool geometricGrasp(const TrialWorld& world, int target, GraspPose& out, double margin = 0.02);
-/// (The margin shrinks to 8 mm where the stroke allows no more; contacts must be antipodal within 20°.)
+/// (The margin shrinks to GraspCandidateOptions::min_margin where the stroke allows no more; contacts must be
+/// antipodal within 20°.)
 /// It is the first of geometricGraspCandidates(world, target, {.margin = margin, .max_candidates = 1}).
 
 /// Options for enumerating grasp candidates on an object's collision geometry.
 struct GraspCandidateOptions {
-  double margin = 0.02;           ///< opening beyond the object's width, m (shrinks to 8 mm where the stroke allows no more)
+  double margin = 0.02;           ///< opening beyond the object's width, m (shrinks to min_margin where the stroke allows no more)
+  double min_margin = 0.008;      ///< m, the least opening beyond the object's width a candidate may have
+  /// The TCP goes no deeper than this below the object's top, m (and never so deep that the hand's underside,
+  /// GripperModel::hand_standoff behind the TCP, comes within 5 mm of it) ...
+  double max_depth_below_top = 0.045;
+  double min_depth_below_top = 0.012;  ///< ... and no higher than this below it, m
+  double table_clearance = 0.004;      ///< m between the pads' lower edge and the table top at the lowest grasp
   double angle_step_deg = 3.0;    ///< closing-direction step, degrees
   double offset_step = 0.004;     ///< m between parallel closing lines
   double height_step = 0.008;     ///< m between slice heights
@@ -101,7 +114,7 @@ struct GraspCandidateOptions {
 /// clear the object on the way down), best first by the same score geometricGrasp() uses; geometricGrasp()
 /// returns the first of these (with max_candidates = 1). Every candidate is top-down (approach (0, 0, −1)),
 /// its position the TCP at the grasp in the world, m, its yaw the closing direction in [0, π), its opening
-/// min(0.08, chord width + margin), m. Neighbouring candidates differ by one angle, offset or height step,
+/// min(stroke, chord width + margin), m (the stroke: the scene's GripperModel::max_opening). Neighbouring candidates differ by one angle, offset or height step,
 /// so the list is dense: thousands for a 5 cm cube. Throws std::out_of_range for a bad target and
 /// std::invalid_argument for non-positive steps or a cone outside (0°, 90°).
 std::vector<GraspPose> geometricGraspCandidates(const TrialWorld& world, int target,

@@ -43,8 +43,9 @@ struct IkResult {
 class ArmKinematics {
  public:
   /// The serial chain from `base_link` to `tip_link` (e.g. "base" -> "tcp") of the model; fixed joints folded in.
-  /// Throws std::out_of_range if a link is missing and std::invalid_argument if `base_link` is not an ancestor
-  /// of `tip_link`.
+  /// Either may be a merged frame (RobotModel::frame()): the chain then runs to its host link, and a merged tip
+  /// adds one more entry (its host link's index again, posed at the frame). Throws std::out_of_range if a link
+  /// is missing and std::invalid_argument if `base_link` is not an ancestor of `tip_link`.
   ArmKinematics(const RobotModel& model, const std::string& base_link, const std::string& tip_link);
 
   int dof() const;                                   ///< movable joints in the chain (7 for arm7 base->tcp)

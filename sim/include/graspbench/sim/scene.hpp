@@ -13,6 +13,7 @@
 
 #include "graspbench/sim/camera.hpp"
 #include "graspbench/sim/diagnostics.hpp"
+#include "graspbench/sim/gripper_model.hpp"
 #include "graspbench/sim/object_asset.hpp"
 #include "graspbench/sim/robot_model.hpp"
 #include "graspbench/sim/sensor_noise.hpp"
@@ -32,6 +33,9 @@ struct RobotSettings {
   std::string arm_base_link = "base";
   std::string tcp_link = "tcp";
   std::vector<std::string> finger_joints{"finger_joint_left", "finger_joint_right"};
+  /// Folders searched for the URDF's `package://` packages before ROS_PACKAGE_PATH, absolute (the scene key
+  /// lists them relative to the scene file).
+  std::vector<std::string> package_paths;
 };
 
 struct TableSettings {
@@ -82,6 +86,7 @@ struct Scene {
 
   // Loaded, immutable assets.
   std::shared_ptr<const RobotModel> robot_model;
+  GripperModel gripper;                     ///< read from robot_model for robot.finger_joints and robot.tcp_link
   std::vector<std::shared_ptr<const ObjectAsset>> objects;  ///< one per object file, same order
 
   /// Parses and loads everything the scene refers to. Throws InputError with every problem found.

@@ -3,6 +3,7 @@
 // Built from an immutable Scene; one TrialWorld per trial (rebuilding, not rewinding, is what makes trials
 // bitwise reproducible: Bullet keeps warm-starting caches that a rewind would not clear).
 
+#include <array>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -43,6 +44,7 @@ class TrialWorld;
 /// The arm and gripper as a Bullet multibody with joint motors.
 class Robot {
  public:
+  ~Robot();
   const ArmKinematics& kinematics() const { return *kinematics_; }
   int armDof() const { return kinematics_->dof(); }
   Eigen::VectorXd armPositions() const;
@@ -53,7 +55,8 @@ class Robot {
   void setArmTargets(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot);
   /// Teleports the arm and fingers (no dynamics); motors target the new posture.
   void resetPosture(const Eigen::VectorXd& q, double opening_m);
-  /// Fingers move to a total opening (m) under position control with their full force.
+  /// Fingers move to a total opening (m) under position control with their full force. A finger that mimics
+  /// the other (GripperModel::mimic_follower) is also held to it by a gear constraint.
   void setFingerOpening(double opening_m);
   /// Fingers close at `speed` (m/s) pushing with at most `max_force` (N) each: a force-limited grip.
   void closeFingers(double max_force_n, double speed_mps);
@@ -61,6 +64,7 @@ class Robot {
   /// grip of a force-controlled gripper once it has closed, exact whatever the solver's iteration count.
   void holdFingersWithForce(double force_n);
   double fingerOpening() const;  ///< m, distance between the pads' inner faces
+  std::array<double, 2> fingerPositions() const;  ///< the finger joints' positions (left, right), m
   /// The faster of the two fingers' joint speeds, m/s.
   double fingerSpeed() const;
   /// TCP pose in the world (from Bullet's link state).
@@ -74,12 +78,17 @@ class Robot {
   bool isRobotCollider(const btCollisionObject* o) const;
   btMultiBody* multibody() const { return body_; }
   const RobotModel& model() const { return *model_; }
+  const GripperModel& gripper() const { return *gripper_; }
+  /// Each finger joint's position target for a total opening (m), left then right, within its limits.
+  std::array<double, 2> fingerTargets(double opening_m) const;
 
  private:
   friend class TrialWorld;
-  struct Impl;
-  Robot() = default;
+  struct Impl;  ///< the Bullet motors (kept out of this header)
+  Robot();
+  std::unique_ptr<Impl> impl_;
   const RobotModel* model_ = nullptr;
+  const GripperModel* gripper_ = nullptr;
   std::unique_ptr<ArmKinematics> kinematics_;
   btMultiBody* body_ = nullptr;
   std::vector<int> arm_links_;          ///< multibody link index of each arm dof
@@ -87,13 +96,14 @@ class Robot {
   int finger_links_[2] = {-1, -1};
   std::vector<Eigen::Isometry3d> com_from_link_;  ///< per model link: COM frame <- link frame
   std::vector<const btCollisionObject*> left_colliders_, right_colliders_, all_colliders_;
-  std::vector<void*> arm_motors_, finger_motors_;  ///< btMultiBodyJointMotor*
   std::vector<double> arm_max_impulse_;
   double finger_max_impulse_ = 0;
   double finger_hold_force_ = 0;        ///< N per finger applied each step by holdFingersWithForce; 0 = motors
   double timestep_ = 1.0 / 240.0;
   int tcp_link_ = -1;
   int arm_base_link_ = 0;
+  /// Set when the TCP or the arm base is a merged frame (RobotModel::frame()): host link <- frame.
+  std::optional<Eigen::Isometry3d> tcp_offset_, arm_base_offset_;
 };
 
 class TrialWorld {

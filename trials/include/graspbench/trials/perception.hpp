@@ -46,7 +46,7 @@ struct RectToPoseOptions {
   int depth_window = 2;
   /// Added to the metric opening (w_px · depth / fx), metres.
   double opening_margin = 0.010;
-  /// The gripper's stroke: the opening is clamped to it, metres (arm7's hand: 0.08).
+  /// The gripper's stroke: the opening is clamped to it, metres (withGripper(); arm7's hand: 0.08).
   double max_opening = 0.080;
   /// The TCP goes this far beyond the deprojected surface point along the approach, metres.
   double grasp_depth = 0.015;
@@ -60,7 +60,7 @@ struct RectToPoseOptions {
   /// may lie above the pad's lower edge. When one does, the opening is widened in `widen_step` steps up to
   /// max_opening; a rectangle whose pads stay blocked is rejected (PadsBlocked) and the next one is tried.
   bool check_pad_clearance = true;
-  double pad_thickness = 0.012;      ///< m, a pad's extent along the closing direction beyond the opening
+  double pad_thickness = 0.008;      ///< m, a pad's extent along the closing direction beyond the opening
   double pad_length = 0.020;         ///< m, a pad's extent along the jaw
   double pad_reach = 0.010;          ///< m the pads reach beyond the TCP along the approach
   double clearance_tolerance = 0.002;  ///< m a surface may rise above the pad's edge (depth noise, mesh facets)
@@ -80,6 +80,12 @@ struct RectToPoseOptions {
   double hand_length = 0.06;      ///< m, the hand's extent along the jaw
   double hand_width = 0.20;       ///< m, the hand's extent along the closing direction
 };
+
+/// `o` with the numbers of the scene's gripper (read from its URDF): max_opening (the stroke), pad_thickness,
+/// pad_length, pad_reach and the hand's standoff, length and width; the hand check is switched off for a hand
+/// without collision shapes. runTrial() and datagen apply it, so the defaults above (arm7's hand) only matter
+/// to a caller of rectToPose() that has no scene.
+RectToPoseOptions withGripper(RectToPoseOptions o, const sim::GripperModel& gripper);
 
 /// Why a rectangle did not give a pose (reported as "unreachable" when no candidate is left).
 enum class PoseRejection { None, NoDepth, OutsideImage, OutsideWorkspace, WiderThanStroke, PadsBlocked };
