@@ -1,6 +1,7 @@
 // `graspbench trials` (the batch runner) and `graspbench check` (the CI regression gate); docs/trials.md.
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -78,6 +79,9 @@ void runTrialsCommand(const TrialsArgs& a, bool seed_given) {
     };
     o.detector_params.emplace("max_opening", exact(stroke));
     o.detector_params.emplace("finger_pad", exact(scene.gripper.pad_length));
+    // The analytic detector's free space beside each jaw: a pad's thickness and 4 mm to spare.
+    if (a.detector == "analytic")
+      o.detector_params.emplace("finger_clearance", exact(std::round((scene.gripper.pad_thickness + 0.004) * 1e6) / 1e6));
   }
   o.trial.pose = a.pose;
   o.trial.pose.reject_wider_than_stroke = a.reject_wide;

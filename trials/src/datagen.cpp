@@ -50,7 +50,7 @@ std::vector<sim::GraspPose> distinctInImage(const std::vector<sim::GraspPose>& p
   std::set<std::tuple<long, long, long, long>> seen;
   std::vector<sim::GraspPose> out;
   for (const auto& p : poses) {
-    const auto r = projectGrasp(p, camera, opening_margin);
+    const auto r = projectGrasp(p, camera, opening_margin, 0.0);  // only centre, angle and width are compared
     if (!r) continue;
     double deg = std::fmod(r->angle * 180.0 / M_PI, 180.0);
     if (deg < 0) deg += 180.0;
@@ -157,7 +157,7 @@ GeneratedImage generateImage(const sim::Scene& scene, const sim::FreeGripper& gr
       TestedGrasp t;
       t.object = target;
       t.perturbed = is_perturbed;
-      const auto rect = projectGrasp(candidate, camera, o.pose.opening_margin);
+      const auto rect = projectGrasp(candidate, camera, o.pose.opening_margin, scene.gripper.pad_length);
       if (!rect) continue;
       t.rect = *rect;
       t.rect.branch = "datagen";

@@ -27,6 +27,7 @@ RectToPoseOptions withGripper(RectToPoseOptions o, const sim::GripperModel& g) {
   o.pad_thickness = g.pad_thickness;
   o.pad_length = g.pad_length;
   o.pad_reach = g.pad_reach;
+  o.min_height_above_table = std::round((g.pad_reach + o.pad_table_clearance) * 1e6) / 1e6;
   if (g.hand_length > 0 && g.hand_width > 0) {
     o.hand_standoff = g.hand_standoff;
     o.hand_length = g.hand_length;
@@ -37,19 +38,19 @@ RectToPoseOptions withGripper(RectToPoseOptions o, const sim::GripperModel& g) {
   return o;
 }
 
-std::optional<GraspRect> projectGrasp(const sim::GraspPose& g, const sim::PinholeCamera& camera, double opening_margin) {
-  constexpr double kPadSize = 0.02;  // m, along the jaw
+std::optional<GraspRect> projectGrasp(const sim::GraspPose& g, const sim::PinholeCamera& camera, double opening_margin,
+                                      double pad_length) {
   const double z = (camera.world_from_camera.inverse() * g.position).z();
   const Eigen::Vector3d closing = g.orientation().col(1);
   const auto centre = camera.project(g.position);
-  const auto along = camera.project(g.position + 0.02 * closing);
+  const auto along = camera.project(g.position + 0.02 * closing);  // a 2 cm step gives the image direction
   if (!centre || !along || z <= 0) return std::nullopt;
   GraspRect r;
   r.x = centre->x();
   r.y = centre->y();
   r.angle = std::atan2(along->y() - centre->y(), along->x() - centre->x());
   r.width = std::max(0.005, g.opening - opening_margin) * camera.fx / z;
-  r.height = kPadSize * camera.fx / z;
+  r.height = pad_length * camera.fx / z;
   r.confidence = 1.0;
   return r;
 }
@@ -61,7 +62,7 @@ std::vector<GroundTruthGrasp> groundTruthGrasps(const sim::TrialWorld& world, co
     if (world.object(i).removed) continue;
     sim::GraspPose g;
     if (!sim::geometricGrasp(world, i, g)) continue;
-    auto r = projectGrasp(g, camera, opening_margin);
+    auto r = projectGrasp(g, camera, opening_margin, world.scene().gripper.pad_length);
     if (!r) continue;
     r->branch = "oracle";
     out.push_back({*r, g});

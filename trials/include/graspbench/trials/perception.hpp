@@ -24,7 +24,8 @@ RgbdImage toDetectorInput(const sim::Frame& frame, double table_top_z, const std
 
 /// Ground-truth grasps of the objects still in the world, as rectangles in the camera's image: for each object,
 /// sim::geometricGrasp (planned on its collision geometry) projected through the camera. The rectangle's width
-/// is the grasp's opening less `opening_margin` (which rectToPose adds back), its height the 20 mm pad;
+/// is the grasp's opening less `opening_margin` (which rectToPose adds back), its height the pad's length
+/// (GripperModel::pad_length: arm7's 20 mm);
 /// confidence 1. Objects with no grasp that fits the stroke contribute nothing. Each rectangle comes with
 /// the pose it was made from, which the trial executes as it is (a rectangle cannot say at what height).
 struct GroundTruthGrasp {
@@ -32,10 +33,11 @@ struct GroundTruthGrasp {
   sim::GraspPose pose;
 };
 /// A grasp pose as the camera sees it: centre = the projected TCP, angle = the projected closing direction,
-/// width = (opening − opening_margin) and height = the 20 mm pad, both scaled by fx / (TCP depth);
-/// confidence 1. std::nullopt when the TCP is behind the camera or does not project.
+/// width = (opening − opening_margin) and height = `pad_length` (m; the scene's GripperModel::pad_length),
+/// both scaled by fx / (TCP depth); confidence 1. std::nullopt when the TCP is behind the camera or does not
+/// project.
 std::optional<GraspRect> projectGrasp(const sim::GraspPose& grasp, const sim::PinholeCamera& camera,
-                                      double opening_margin);
+                                      double opening_margin, double pad_length);
 std::vector<GroundTruthGrasp> groundTruthGrasps(const sim::TrialWorld& world, const sim::PinholeCamera& camera,
                                                 double opening_margin);
 
@@ -50,8 +52,10 @@ struct RectToPoseOptions {
   double max_opening = 0.080;
   /// The TCP goes this far beyond the deprojected surface point along the approach, metres.
   double grasp_depth = 0.015;
-  /// ... but never lower than this above the table top, metres (the finger tips stay off the table).
+  /// ... but never lower than this above the table top, metres (the finger tips stay off the table):
+  /// withGripper() sets it to the pads' reach beyond the TCP plus pad_table_clearance.
   double min_height_above_table = 0.014;
+  double pad_table_clearance = 0.004;  ///< m left between the pad tips and the table at the lowest grasp
   /// Reject a rectangle whose metric width (before the margin) exceeds max_opening instead of executing it
   /// with the opening clamped to the stroke. Off by default: a rectangle's width may overstate the width
   /// at its centre (a hammer's silhouette box spans its head), and the physics then decides.
@@ -82,8 +86,8 @@ struct RectToPoseOptions {
 };
 
 /// `o` with the numbers of the scene's gripper (read from its URDF): max_opening (the stroke), pad_thickness,
-/// pad_length, pad_reach and the hand's standoff, length and width; the hand check is switched off for a hand
-/// without collision shapes. runTrial() and datagen apply it, so the defaults above (arm7's hand) only matter
+/// pad_length, pad_reach, min_height_above_table (pad_reach + pad_table_clearance) and the hand's standoff,
+/// length and width; the hand check is switched off for a hand without collision shapes. runTrial() and datagen apply it, so the defaults above (arm7's hand) only matter
 /// to a caller of rectToPose() that has no scene.
 RectToPoseOptions withGripper(RectToPoseOptions o, const sim::GripperModel& gripper);
 
