@@ -398,8 +398,8 @@ std::vector<GraspPose> geometricGraspCandidates(const TrialWorld& world, int tar
   }
   const Eigen::Vector2d com = pose.translation().head<2>();
   const double table_top = world.scene().table.topZ();
-  // The gripper as read from the URDF (Scene::gripper).
-  const GripperModel& gripper = world.scene().gripper;
+  // The gripper as read from the URDF (Scene::gripper, as the robot holds it).
+  const GripperModel& gripper = world.robot().gripper();
   const double stroke = gripper.max_opening;
   const double pad_thickness = gripper.pad_thickness;
   const double pad_reach = gripper.pad_reach;  // the pads' lower edge below the TCP
@@ -409,7 +409,8 @@ std::vector<GraspPose> geometricGraspCandidates(const TrialWorld& world, int tar
   // Heights the hand can use: the pads' lower edge (with table_clearance to spare) clear of the table, and the
   // TCP at most max_depth_below_top under the object's top, less where the hand's underside (5 mm to spare)
   // would meet it first. High grasps first.
-  const double max_depth = std::min(o.max_depth_below_top, gripper.hand_standoff - 0.005);
+  const double max_depth = gripper.hand_length > 0 ? std::min(o.max_depth_below_top, gripper.hand_standoff - 0.005)
+                                                   : o.max_depth_below_top;  // a hand without collision shapes
   const double z_low = std::max(table_top + std::round((pad_reach + o.table_clearance) * 1e6) / 1e6, top - max_depth);
   const double z_high = std::max(z_low, top - o.min_depth_below_top);
   std::vector<double> heights;

@@ -95,8 +95,9 @@ std::string packageXmlName(const fs::path& package_xml) {
 }
 
 /// ROS 1's package search (rospack): below each search folder, a folder holding a package.xml is the package
-/// its <name> says, and the search does not descend into it; hidden folders are skipped. Folders are visited
-/// in sorted order, search folders in the order given, and the first package of a name wins.
+/// its <name> says, and the search does not descend into it; hidden folders and folders marked CATKIN_IGNORE or
+/// rospack_nosubdirs are not searched below. Folders are visited in sorted order, search folders in the order
+/// given, and the first package of a name wins.
 class PackageIndex {
  public:
   explicit PackageIndex(std::vector<fs::path> roots) : roots_(std::move(roots)) {}
@@ -110,7 +111,6 @@ class PackageIndex {
     if (it == packages_.end()) return std::nullopt;
     return it->second;
   }
-  bool empty() const { return roots_.empty(); }
   std::string describe() const {
     std::string list;
     for (const auto& r : roots_) list += (list.empty() ? "" : ", ") + r.string();
@@ -118,7 +118,7 @@ class PackageIndex {
   }
 
  private:
-  static constexpr int kMaxDepth = 16;  // rospack's own limit is far deeper; no package tree nests this far
+  static constexpr int kMaxDepth = 16;  // folders below a search folder; no package tree nests deeper
   void crawl(const fs::path& dir, int depth) {
     std::error_code ec;
     if (depth > kMaxDepth || !fs::is_directory(dir, ec)) return;
@@ -127,6 +127,7 @@ class PackageIndex {
       if (!name.empty()) packages_.emplace(name, fs::absolute(dir, ec).lexically_normal());
       return;
     }
+    if (fs::exists(dir / "CATKIN_IGNORE", ec) || fs::exists(dir / "rospack_nosubdirs", ec)) return;
     std::vector<fs::path> children;
     for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
       if (it->is_directory(ec) && it->path().filename().string().rfind('.', 0) != 0) children.push_back(it->path());

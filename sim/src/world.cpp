@@ -106,7 +106,7 @@ Robot::Robot() : impl_(std::make_unique<Impl>()) {}
 Robot::~Robot() = default;
 
 std::array<double, 2> Robot::fingerTargets(double opening_m) const {
-  const GripperModel& g = *gripper_;
+  const GripperModel& g = gripper_;
   std::array<double, 2> q{0.5 * (opening_m - g.closed_gap), 0.5 * (opening_m - g.closed_gap)};
   if (g.mimic_follower >= 0) {
     // q_follower = m·q_driver + c and the two add up to the opening less the closed gap.
@@ -183,7 +183,7 @@ void Robot::holdFingersWithForce(double force_n) {
 
 void Robot::closeFingers(double max_force_n, double speed_mps) {
   finger_hold_force_ = 0;
-  const GripperModel& g = *gripper_;
+  const GripperModel& g = gripper_;
   for (int k = 0; k < 2; ++k) {
     btMultiBodyJointMotor* motor = impl_->finger_motors[k];
     // A mimicking finger closes at its multiple of the driver's speed, so the motors agree with the gear.
@@ -203,7 +203,7 @@ std::array<double, 2> Robot::fingerPositions() const {
 }
 
 double Robot::fingerOpening() const {
-  return body_->getJointPos(finger_links_[0]) + body_->getJointPos(finger_links_[1]) + gripper_->closed_gap;
+  return body_->getJointPos(finger_links_[0]) + body_->getJointPos(finger_links_[1]) + gripper_.closed_gap;
 }
 
 Eigen::Isometry3d Robot::linkPose(int link) const {
@@ -255,9 +255,8 @@ void TrialWorld::buildRobot() {
   const RobotSettings& rs = scene_.robot;
   Robot& r = robot_;
   r.model_ = &m;
-  r.gripper_ = &scene_.gripper;
-  if (scene_.gripper.finger_joints[0] < 0)
-    throw std::invalid_argument("TrialWorld: scene '" + scene_.path + "' has no gripper model (Scene::gripper)");
+  // Scene::load fills Scene::gripper; a scene put together in code may leave it to be read here.
+  r.gripper_ = scene_.gripper.finger_joints[0] >= 0 ? scene_.gripper : GripperModel::fromRobot(m, rs);
   r.timestep_ = scene_.physics.timestep;
   r.kinematics_ = std::make_unique<ArmKinematics>(m, rs.arm_base_link, rs.tcp_link);
   const LinkFrame tcp = m.frame(rs.tcp_link), arm_base = m.frame(rs.arm_base_link);
@@ -410,15 +409,15 @@ void TrialWorld::buildRobot() {
         r.impl_->finger_motors.push_back(motor);
     r.finger_max_impulse_ = m.joints[finger_joint[f]].effort * scene_.physics.timestep;
   }
-  if (const int fo = scene_.gripper.mimic_follower; fo >= 0) {
+  if (const int fo = r.gripper_.mimic_follower; fo >= 0) {
     // <mimic>: a gear constraint holds q_follower = multiplier · q_driver + offset (Bullet's row reads
     // q_A·1 + q_B·ratio = target, with A the follower and B the driver).
     const int follower = finger_joint[fo], driver = finger_joint[1 - fo];
     auto gear = std::make_unique<btMultiBodyGearConstraint>(body.get(), follower, body.get(), driver, btVector3(0, 0, 0),
                                                             btVector3(0, 0, 0), btMatrix3x3::getIdentity(),
                                                             btMatrix3x3::getIdentity());
-    gear->setGearRatio(btScalar(-scene_.gripper.mimic_multiplier));
-    gear->setRelativePositionTarget(btScalar(scene_.gripper.mimic_offset));
+    gear->setGearRatio(btScalar(-r.gripper_.mimic_multiplier));
+    gear->setRelativePositionTarget(btScalar(r.gripper_.mimic_offset));
     gear->setErp(btScalar(0.2));
     gear->setMaxAppliedImpulse(btScalar(10 * m.joints[follower].effort * scene_.physics.timestep));
     w.addMultiBodyConstraint(gear.get());
@@ -428,7 +427,7 @@ void TrialWorld::buildRobot() {
   bt_->robot = std::move(body);
 
   Eigen::VectorXd home = rs.home.size() ? rs.home : 0.5 * (r.kinematics_->lowerLimits() + r.kinematics_->upperLimits());
-  r.resetPosture(home, scene_.gripper.max_opening);
+  r.resetPosture(home, r.gripper_.max_opening);
 }
 
 int TrialWorld::addObject(int asset_index, const Eigen::Isometry3d& world_from_object) {

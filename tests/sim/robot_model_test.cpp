@@ -438,6 +438,11 @@ TEST(RobotModel, PackagesAreNamedByTheirPackageXml) {
   fs::create_directories(pkg / "meshes");
   std::ofstream(pkg / "package.xml") << "<package format=\"2\"><!-- <name>not_this</name> -->\n  <name> real_name </name></package>\n";
   std::ofstream(pkg / "meshes" / "m.stl") << "solid m\nendsolid m\n";
+  // A package of the same name that sorts first but lies below a CATKIN_IGNORE is not searched.
+  fs::create_directories(dir / "ws" / "a_ignored" / "pkg" / "meshes");
+  std::ofstream(dir / "ws" / "a_ignored" / "CATKIN_IGNORE") << "";
+  std::ofstream(dir / "ws" / "a_ignored" / "pkg" / "package.xml") << "<package><name>real_name</name></package>\n";
+  std::ofstream(dir / "ws" / "a_ignored" / "pkg" / "meshes" / "m.stl") << "solid ignored\nendsolid ignored\n";
   // A folder called like the package but without a package.xml is not the package.
   fs::create_directories(dir / "ws" / "real_name" / "meshes");
   std::ofstream(dir / "ws" / "real_name" / "meshes" / "m.stl") << "solid decoy\nendsolid decoy\n";

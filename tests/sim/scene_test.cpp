@@ -220,3 +220,24 @@ TEST_F(BadInput, ContentHashCoversEveryFileTheSceneLoads) {
     EXPECT_TRUE(hashes.insert(Scene::load(scene_file).contentHash()).second) << file << " did not change the hash";
   }
 }
+
+TEST_F(BadInput, PackagePathsMustBeAListOfExistingFolders) {
+  write("object.yaml", kGoodObject);
+  fs::create_directories(dir_ / "ws");
+  auto scene = [&](const std::string& paths) {
+    write("scene.yaml", "robot:\n  urdf: " + kSource + "/assets/robots/arm7/arm7.urdf\n  package_paths: " + paths +
+                            "\nobjects:\n  pool: [object.yaml]\n");
+    return (dir_ / "scene.yaml").string();
+  };
+  EXPECT_EQ(all(Scene::validate(scene("[ws]"))), "");
+  EXPECT_EQ(Scene::load(scene("[ws]")).robot.package_paths, std::vector<std::string>{(dir_ / "ws").lexically_normal().string()});
+  const auto missing = Scene::validate(scene("[ws, no_such_folder]"));
+  ASSERT_EQ(missing.size(), 1u) << all(missing);
+  EXPECT_EQ(missing[0].key, "robot.package_paths[1]");
+  EXPECT_EQ(missing[0].line, 3);
+  EXPECT_NE(missing[0].message.find("folder not found: " + (dir_ / "no_such_folder").string()), std::string::npos) << all(missing);
+  const auto not_a_list = Scene::validate(scene("ws"));
+  ASSERT_EQ(not_a_list.size(), 1u) << all(not_a_list);
+  EXPECT_EQ(not_a_list[0].key, "robot.package_paths");
+  EXPECT_NE(not_a_list[0].message.find("expected a list of folders"), std::string::npos);
+}

@@ -62,7 +62,7 @@ std::vector<GroundTruthGrasp> groundTruthGrasps(const sim::TrialWorld& world, co
     if (world.object(i).removed) continue;
     sim::GraspPose g;
     if (!sim::geometricGrasp(world, i, g)) continue;
-    auto r = projectGrasp(g, camera, opening_margin, world.scene().gripper.pad_length);
+    auto r = projectGrasp(g, camera, opening_margin, world.robot().gripper().pad_length);
     if (!r) continue;
     r->branch = "oracle";
     out.push_back({*r, g});

@@ -39,7 +39,8 @@ struct GripperModel {
   double pad_height = 0;     ///< m, along the approach
   double pad_reach = 0;      ///< m the pad tips reach beyond the TCP along the approach
 
-  /// The hand: the collision shapes of the link both finger joints hang from.
+  /// The hand: the collision shapes of the link both finger joints hang from (all 0 when that link has none,
+  /// or the fingers hang from different links; the hand checks are then skipped).
   double hand_standoff = 0;  ///< m from the TCP back to the hand's underside (against the approach)
   double hand_length = 0;    ///< m, the hand's extent across the closing line
   double hand_width = 0;     ///< m, its extent along the closing line

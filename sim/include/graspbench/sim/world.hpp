@@ -78,7 +78,8 @@ class Robot {
   bool isRobotCollider(const btCollisionObject* o) const;
   btMultiBody* multibody() const { return body_; }
   const RobotModel& model() const { return *model_; }
-  const GripperModel& gripper() const { return *gripper_; }
+  /// The gripper read from the URDF (Scene::gripper; read from the model when a scene built in code has none).
+  const GripperModel& gripper() const { return gripper_; }
   /// Each finger joint's position target for a total opening (m), left then right, within its limits.
   std::array<double, 2> fingerTargets(double opening_m) const;
 
@@ -88,7 +89,7 @@ class Robot {
   Robot();
   std::unique_ptr<Impl> impl_;
   const RobotModel* model_ = nullptr;
-  const GripperModel* gripper_ = nullptr;
+  GripperModel gripper_;
   std::unique_ptr<ArmKinematics> kinematics_;
   btMultiBody* body_ = nullptr;
   std::vector<int> arm_links_;          ///< multibody link index of each arm dof
