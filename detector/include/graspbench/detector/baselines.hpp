@@ -12,7 +12,9 @@
 
 namespace graspbench {
 
-/// Options of the `analytic` detector (docs/detectors.md describes the algorithm).
+/// Options of the `analytic` detector (docs/detectors.md describes the algorithm). The gripper sizes
+/// (max_opening, finger_pad, finger_clearance) default to arm7's hand; `graspbench trials` sets them from the
+/// scene's gripper model, read from its URDF, unless a --param names them.
 struct AnalyticOptions {
   /// Pixels higher than this above the support plane belong to objects, metres.
   double min_height = 0.008;
@@ -54,7 +56,7 @@ struct AnalyticOptions {
   static AnalyticOptions fromParams(const std::map<std::string, std::string>& params);
 };
 
-/// Options of the `oracle` detector.
+/// Options of the `oracle` detector (max_opening and finger_pad: as AnalyticOptions).
 struct OracleOptions {
   double max_opening = 0.08;  ///< Largest jaw opening, metres.
   double margin = 0.01;       ///< Added to the object's narrow extent, metres.
@@ -63,7 +65,7 @@ struct OracleOptions {
   static OracleOptions fromParams(const std::map<std::string, std::string>& params);
 };
 
-/// Options of the `random` detector.
+/// Options of the `random` detector (max_opening and finger_pad: as AnalyticOptions).
 struct RandomOptions {
   int count = 10;             ///< Rectangles per image.
   double min_opening = 0.01;  ///< Opening range, metres (converted with the depth at the centre).
