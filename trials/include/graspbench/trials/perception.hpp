@@ -24,7 +24,8 @@ RgbdImage toDetectorInput(const sim::Frame& frame, double table_top_z, const std
 
 /// Ground-truth grasps of the objects still in the world, as rectangles in the camera's image: for each object,
 /// sim::geometricGrasp (planned on its collision geometry) projected through the camera. The rectangle's width
-/// is the grasp's opening less `opening_margin` (which rectToPose adds back), its height the 20 mm pad;
+/// is the grasp's opening less `opening_margin` (which rectToPose adds back), its height the pad's length
+/// (GripperModel::pad_length: arm7's 20 mm);
 /// confidence 1. Objects with no grasp that fits the stroke contribute nothing. Each rectangle comes with
 /// the pose it was made from, which the trial executes as it is (a rectangle cannot say at what height).
 struct GroundTruthGrasp {
@@ -32,10 +33,11 @@ struct GroundTruthGrasp {
   sim::GraspPose pose;
 };
 /// A grasp pose as the camera sees it: centre = the projected TCP, angle = the projected closing direction,
-/// width = (opening − opening_margin) and height = the 20 mm pad, both scaled by fx / (TCP depth);
-/// confidence 1. std::nullopt when the TCP is behind the camera or does not project.
+/// width = (opening − opening_margin) and height = `pad_length` (m; the scene's GripperModel::pad_length),
+/// both scaled by fx / (TCP depth); confidence 1. std::nullopt when the TCP is behind the camera or does not
+/// project.
 std::optional<GraspRect> projectGrasp(const sim::GraspPose& grasp, const sim::PinholeCamera& camera,
-                                      double opening_margin);
+                                      double opening_margin, double pad_length);
 std::vector<GroundTruthGrasp> groundTruthGrasps(const sim::TrialWorld& world, const sim::PinholeCamera& camera,
                                                 double opening_margin);
 
@@ -46,12 +48,14 @@ struct RectToPoseOptions {
   int depth_window = 2;
   /// Added to the metric opening (w_px · depth / fx), metres.
   double opening_margin = 0.010;
-  /// The gripper's stroke: the opening is clamped to it, metres (arm7's hand: 0.08).
+  /// The gripper's stroke: the opening is clamped to it, metres (withGripper(); arm7's hand: 0.08).
   double max_opening = 0.080;
   /// The TCP goes this far beyond the deprojected surface point along the approach, metres.
   double grasp_depth = 0.015;
-  /// ... but never lower than this above the table top, metres (the finger tips stay off the table).
+  /// ... but never lower than this above the table top, metres (the finger tips stay off the table):
+  /// withGripper() sets it to the pads' reach beyond the TCP plus pad_table_clearance.
   double min_height_above_table = 0.014;
+  double pad_table_clearance = 0.004;  ///< m left between the pad tips and the table at the lowest grasp
   /// Reject a rectangle whose metric width (before the margin) exceeds max_opening instead of executing it
   /// with the opening clamped to the stroke. Off by default: a rectangle's width may overstate the width
   /// at its centre (a hammer's silhouette box spans its head), and the physics then decides.
@@ -60,7 +64,7 @@ struct RectToPoseOptions {
   /// may lie above the pad's lower edge. When one does, the opening is widened in `widen_step` steps up to
   /// max_opening; a rectangle whose pads stay blocked is rejected (PadsBlocked) and the next one is tried.
   bool check_pad_clearance = true;
-  double pad_thickness = 0.012;      ///< m, a pad's extent along the closing direction beyond the opening
+  double pad_thickness = 0.008;      ///< m, a pad's extent along the closing direction beyond the opening
   double pad_length = 0.020;         ///< m, a pad's extent along the jaw
   double pad_reach = 0.010;          ///< m the pads reach beyond the TCP along the approach
   double clearance_tolerance = 0.002;  ///< m a surface may rise above the pad's edge (depth noise, mesh facets)
@@ -80,6 +84,12 @@ struct RectToPoseOptions {
   double hand_length = 0.06;      ///< m, the hand's extent along the jaw
   double hand_width = 0.20;       ///< m, the hand's extent along the closing direction
 };
+
+/// `o` with the numbers of the scene's gripper (read from its URDF): max_opening (the stroke), pad_thickness,
+/// pad_length, pad_reach, min_height_above_table (pad_reach + pad_table_clearance) and the hand's standoff,
+/// length and width; the hand check is switched off for a hand without collision shapes. runTrial() and datagen apply it, so the defaults above (arm7's hand) only matter
+/// to a caller of rectToPose() that has no scene.
+RectToPoseOptions withGripper(RectToPoseOptions o, const sim::GripperModel& gripper);
 
 /// Why a rectangle did not give a pose (reported as "unreachable" when no candidate is left).
 enum class PoseRejection { None, NoDepth, OutsideImage, OutsideWorkspace, WiderThanStroke, PadsBlocked };
