@@ -1,6 +1,8 @@
 // Grasp execution: a geometric pick succeeds end to end, and the grip obeys Coulomb friction.
 #include <gtest/gtest.h>
 
+#include "ros_package_path.hpp"
+
 #include <cstdlib>
 #include <fstream>
 #include <optional>
@@ -124,22 +126,7 @@ TEST(GraspExecution, GeometricGraspsSpanCavitiesOfAuthoredParts) {
 
 namespace {
 
-/// Sets ROS_PACKAGE_PATH (or unsets it for nullptr) for the scope, restoring what was there.
-class RosPackagePath {
- public:
-  explicit RosPackagePath(const char* value) {
-    if (const char* old = std::getenv("ROS_PACKAGE_PATH")) old_ = old;
-    if (value) setenv("ROS_PACKAGE_PATH", value, 1);
-    else unsetenv("ROS_PACKAGE_PATH");
-  }
-  ~RosPackagePath() {
-    if (old_) setenv("ROS_PACKAGE_PATH", old_->c_str(), 1);
-    else unsetenv("ROS_PACKAGE_PATH");
-  }
-
- private:
-  std::optional<std::string> old_;
-};
+using graspbench_test::RosPackagePath;
 
 const std::string kScenes = std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/";
 

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "ros_package_path.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -362,22 +364,7 @@ const std::string kRosWs = std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/urd
 const std::string kRosPackage = kRosWs + "/src/graspbench_test_arm";
 const std::string kRosArm = kRosPackage + "/urdf/arm7_ros.urdf";
 
-/// Sets ROS_PACKAGE_PATH (or unsets it for nullptr) for the scope, restoring what was there.
-class RosPackagePath {
- public:
-  explicit RosPackagePath(const char* value) {
-    if (const char* old = std::getenv("ROS_PACKAGE_PATH")) old_ = old;
-    if (value) setenv("ROS_PACKAGE_PATH", value, 1);
-    else unsetenv("ROS_PACKAGE_PATH");
-  }
-  ~RosPackagePath() {
-    if (old_) setenv("ROS_PACKAGE_PATH", old_->c_str(), 1);
-    else unsetenv("ROS_PACKAGE_PATH");
-  }
-
- private:
-  std::optional<std::string> old_;
-};
+using graspbench_test::RosPackagePath;
 
 /// The mesh files the model's shapes refer to, without repeats.
 std::set<fs::path> meshFiles(const gs::RobotModel& m) {

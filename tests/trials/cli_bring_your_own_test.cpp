@@ -2,15 +2,14 @@
 // them (from the repository root), with what they print checked.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
 
 #include <algorithm>
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "cli_run.hpp"
 #include "test_scratch.hpp"
 
 namespace fs = std::filesystem;
@@ -31,14 +30,8 @@ Result shell(std::string command) {
   const std::string placeholder = "build/graspbench";
   for (size_t at = command.find(placeholder); at != std::string::npos; at = command.find(placeholder, at + kProgram.size()))
     command.replace(at, placeholder.size(), kProgram);
-  Result r;
-  FILE* pipe = popen(("cd '" + kSource + "' && unset ROS_PACKAGE_PATH && " + command + " 2>&1").c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) r.output.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  const graspbench_test::CliResult run = graspbench_test::runCommand("cd '" + kSource + "' && unset ROS_PACKAGE_PATH && " + command + " 2>&1");
+  return Result{run.code, run.output};
 }
 
 bool has(const Result& r, const std::string& text) { return r.output.find(text) != std::string::npos; }
