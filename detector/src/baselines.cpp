@@ -42,8 +42,15 @@ void checkImage(const RgbdImage& image, const std::string& who) {
 
 // ---------------------------------------------------------------------------------------------- options
 
-AnalyticOptions AnalyticOptions::fromParams(const std::map<std::string, std::string>& params) {
+double AnalyticOptions::fingerClearance(const JawGeometry& jaws) {
+  return std::round((jaws.pad_thickness + 0.004) * 1e6) / 1e6;
+}
+
+AnalyticOptions AnalyticOptions::fromParams(const std::map<std::string, std::string>& params, const JawGeometry& jaws) {
   AnalyticOptions o;
+  o.max_opening = jaws.max_opening;
+  o.finger_pad = jaws.pad_length;
+  o.finger_clearance = fingerClearance(jaws);
   ParamReader r("analytic", params);
   r.number("min_height", o.min_height, 1e-4, 1.0);
   r.number("max_opening", o.max_opening, 1e-3, 1.0);
@@ -71,8 +78,10 @@ AnalyticOptions AnalyticOptions::fromParams(const std::map<std::string, std::str
   return o;
 }
 
-OracleOptions OracleOptions::fromParams(const std::map<std::string, std::string>& params) {
+OracleOptions OracleOptions::fromParams(const std::map<std::string, std::string>& params, const JawGeometry& jaws) {
   OracleOptions o;
+  o.max_opening = jaws.max_opening;
+  o.finger_pad = jaws.pad_length;
   ParamReader r("oracle", params);
   r.number("max_opening", o.max_opening, 1e-3, 1.0);
   r.number("margin", o.margin, 0.0, 0.5);
@@ -82,8 +91,10 @@ OracleOptions OracleOptions::fromParams(const std::map<std::string, std::string>
   return o;
 }
 
-RandomOptions RandomOptions::fromParams(const std::map<std::string, std::string>& params) {
+RandomOptions RandomOptions::fromParams(const std::map<std::string, std::string>& params, const JawGeometry& jaws) {
   RandomOptions o;
+  o.max_opening = jaws.max_opening;
+  o.finger_pad = jaws.pad_length;
   ParamReader r("random", params);
   r.integer("count", o.count, 1, 100000);
   r.number("min_opening", o.min_opening, 0.0, 1.0);
@@ -482,14 +493,14 @@ void registerBuiltinDetectors() {
     auto& registry = DetectorRegistry::instance();
     registry.add("analytic", "antipodal depth-edge pairs above the support plane (no learning)",
                  [](const DetectorConfig& config) {
-                   return std::make_unique<AnalyticDetector>(AnalyticOptions::fromParams(config.params));
+                   return std::make_unique<AnalyticDetector>(AnalyticOptions::fromParams(config.params, config.jaws.value_or(kArm7Jaws)));
                  });
     registry.add("oracle", "ground-truth masks: centroid grasp across the narrow side (upper bound for perception)",
                  [](const DetectorConfig& config) {
-                   return std::make_unique<OracleDetector>(OracleOptions::fromParams(config.params));
+                   return std::make_unique<OracleDetector>(OracleOptions::fromParams(config.params, config.jaws.value_or(kArm7Jaws)));
                  });
     registry.add("random", "uniformly random rectangles (lower bound)", [](const DetectorConfig& config) {
-      return std::make_unique<RandomDetector>(RandomOptions::fromParams(config.params), config.seed);
+      return std::make_unique<RandomDetector>(RandomOptions::fromParams(config.params, config.jaws.value_or(kArm7Jaws)), config.seed);
     });
     registry.add("exec", "an external program spoken to in JSON lines (params.command; docs/bring-your-own.md)",
                  [](const DetectorConfig& config) { return makeExecDetector(execDetectorOptions(config)); });

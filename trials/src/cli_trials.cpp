@@ -70,19 +70,6 @@ void runTrialsCommand(const TrialsArgs& a, bool seed_given) {
   if (!(a.pose.opening_margin >= 0 && a.pose.opening_margin < stroke))
     throw UsageError("--opening-margin: expected metres in [0, " + std::to_string(stroke) + ") (the stroke of " +
                      scene.robot.urdf + "), got " + std::to_string(a.pose.opening_margin));
-  // The baselines size their rectangles for the scene's gripper unless a --param says otherwise.
-  if (a.detector == "analytic" || a.detector == "oracle" || a.detector == "random") {
-    auto exact = [](double v) {
-      char text[32];
-      std::snprintf(text, sizeof text, "%.17g", v);
-      return std::string(text);
-    };
-    o.detector_params.emplace("max_opening", exact(stroke));
-    o.detector_params.emplace("finger_pad", exact(scene.gripper.pad_length));
-    // The analytic detector's free space beside each jaw: a pad's thickness and 4 mm to spare.
-    if (a.detector == "analytic")
-      o.detector_params.emplace("finger_clearance", exact(std::round((scene.gripper.pad_thickness + 0.004) * 1e6) / 1e6));
-  }
   o.trial.pose = a.pose;
   o.trial.pose.reject_wider_than_stroke = a.reject_wide;
   o.resume = a.resume;

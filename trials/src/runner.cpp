@@ -258,6 +258,7 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
     cfg.threads = std::max(1, cores / jobs);
     cfg.seed = o.seed;
     cfg.params = o.detector_params;
+    cfg.jaws = JawGeometry{scene.gripper.max_opening, scene.gripper.pad_length, scene.gripper.pad_thickness};
     return DetectorRegistry::instance().create(o.detector, cfg);
   };
   std::vector<std::unique_ptr<Detector>> detectors;

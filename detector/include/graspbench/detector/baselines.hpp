@@ -13,20 +13,20 @@
 namespace graspbench {
 
 /// Options of the `analytic` detector (docs/detectors.md describes the algorithm). The gripper sizes
-/// (max_opening, finger_pad, finger_clearance) default to arm7's hand; `graspbench trials` sets them from the
-/// scene's gripper model, read from its URDF, unless a --param names them.
+/// (max_opening, finger_pad, finger_clearance) come from a JawGeometry (kArm7Jaws here; fromParams() takes the
+/// scene's, which the trial runner passes in DetectorConfig::jaws), unless params name them.
 struct AnalyticOptions {
   /// Pixels higher than this above the support plane belong to objects, metres.
   double min_height = 0.008;
-  /// Largest jaw opening of the gripper, metres (arm7's hand: 0.08).
-  double max_opening = 0.08;
+  /// Largest jaw opening of the gripper, metres.
+  double max_opening = kArm7Jaws.max_opening;
   /// Added to the measured object extent across the closing line, metres; the rectangle's width is
   /// extent + margin and must not exceed max_opening.
   double margin = 0.01;
   /// Finger pad size along the jaw, metres; the rectangle's height.
-  double finger_pad = 0.02;
-  /// Free space each finger needs beyond the object's edge to descend, metres.
-  double finger_clearance = 0.012;
+  double finger_pad = kArm7Jaws.pad_length;
+  /// Free space each finger needs beyond the object's edge to descend, metres (fingerClearance()).
+  double finger_clearance = fingerClearance(kArm7Jaws);
   /// Antipodal test: the mean |cos| between the depth-edge normals at the two contacts and the closing
   /// line must reach this (0.94 ~ 20 degrees, a friction coefficient of about 0.36).
   double min_normal_alignment = 0.94;
@@ -52,28 +52,31 @@ struct AnalyticOptions {
   int ransac_iterations = 200;
   double ransac_threshold = 0.004;
 
-  /// Reads `params` (e.g. {"max_opening", "0.085"}); throws std::invalid_argument naming the key and value.
-  static AnalyticOptions fromParams(const std::map<std::string, std::string>& params);
+  /// A pad's thickness and 4 mm to spare, rounded to the micrometre (so arm7's is exactly 0.012), metres.
+  static double fingerClearance(const JawGeometry& jaws);
+  /// The gripper sizes from `jaws`, then `params` (e.g. {"max_opening", "0.085"}); throws std::invalid_argument
+  /// naming the key and value.
+  static AnalyticOptions fromParams(const std::map<std::string, std::string>& params, const JawGeometry& jaws = kArm7Jaws);
 };
 
 /// Options of the `oracle` detector (max_opening and finger_pad: as AnalyticOptions).
 struct OracleOptions {
-  double max_opening = 0.08;  ///< Largest jaw opening, metres.
-  double margin = 0.01;       ///< Added to the object's narrow extent, metres.
-  double finger_pad = 0.02;   ///< Rectangle height, metres.
-  int min_region = 10;        ///< Mask blobs smaller than this (pixels) are ignored.
-  static OracleOptions fromParams(const std::map<std::string, std::string>& params);
+  double max_opening = kArm7Jaws.max_opening;  ///< Largest jaw opening, metres.
+  double margin = 0.01;                        ///< Added to the object's narrow extent, metres.
+  double finger_pad = kArm7Jaws.pad_length;    ///< Rectangle height, metres.
+  int min_region = 10;                         ///< Mask blobs smaller than this (pixels) are ignored.
+  static OracleOptions fromParams(const std::map<std::string, std::string>& params, const JawGeometry& jaws = kArm7Jaws);
 };
 
 /// Options of the `random` detector (max_opening and finger_pad: as AnalyticOptions).
 struct RandomOptions {
   int count = 10;             ///< Rectangles per image.
   double min_opening = 0.01;  ///< Opening range, metres (converted with the depth at the centre).
-  double max_opening = 0.08;
-  double finger_pad = 0.02;   ///< Rectangle height, metres.
+  double max_opening = kArm7Jaws.max_opening;
+  double finger_pad = kArm7Jaws.pad_length;  ///< Rectangle height, metres.
   /// Draw centres only among pixels above the table when RgbdImage::table_depth is given.
   bool above_table = true;
-  static RandomOptions fromParams(const std::map<std::string, std::string>& params);
+  static RandomOptions fromParams(const std::map<std::string, std::string>& params, const JawGeometry& jaws = kArm7Jaws);
 };
 
 /// Antipodal depth-edge detector: finds what stands above the support plane, casts closing lines

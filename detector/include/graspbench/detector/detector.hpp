@@ -43,12 +43,26 @@ struct RgbdImage {
   std::optional<double> table_depth;
 };
 
+/// The parallel jaws a detector sizes its rectangles for, in plain numbers: detector/ cannot see sim's
+/// GripperModel, so the trial runner copies them from the scene's gripper, read from its URDF.
+struct JawGeometry {
+  double max_opening = 0;    ///< m, the stroke: the widest opening between the pads
+  double pad_length = 0;     ///< m, a pad's extent along the jaw (a grasp rectangle's height)
+  double pad_thickness = 0;  ///< m, a pad's extent along the closing line
+};
+
+/// arm7's hand (assets/robots/arm7/arm7.urdf), for callers that have no scene: what the baselines assume when
+/// DetectorConfig::jaws is unset. The trial runner always sets it.
+inline constexpr JawGeometry kArm7Jaws{0.08, 0.02, 0.008};
+
 /// Options every detector may read; detector-specific keys go in `params`.
 struct DetectorConfig {
   std::string model_path;                     ///< Model file for learned detectors; empty for baselines.
   int threads = 0;                            ///< Intra-op threads; 0 = all cores.
   unsigned long long seed = 0;                ///< For detectors that draw random numbers (the `random` baseline).
   std::map<std::string, std::string> params;  ///< Free-form options ("key" -> "value").
+  /// The gripper the rectangles are for; unset: kArm7Jaws. `params` (max_opening, finger_pad, ...) override it.
+  std::optional<JawGeometry> jaws;
 };
 
 /// Thrown by Detector::detect() when the detector itself failed on this frame (an external detector process

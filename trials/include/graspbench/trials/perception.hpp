@@ -48,8 +48,8 @@ struct RectToPoseOptions {
   int depth_window = 2;
   /// Added to the metric opening (w_px · depth / fx), metres.
   double opening_margin = 0.010;
-  /// The gripper's stroke: the opening is clamped to it, metres (withGripper(); arm7's hand: 0.08).
-  double max_opening = 0.080;
+  /// The gripper's stroke: the opening is clamped to it, metres (withGripper() sets the scene's).
+  double max_opening = kArm7Jaws.max_opening;
   /// The TCP goes this far beyond the deprojected surface point along the approach, metres.
   double grasp_depth = 0.015;
   /// ... but never lower than this above the table top, metres (the finger tips stay off the table):
@@ -64,8 +64,8 @@ struct RectToPoseOptions {
   /// may lie above the pad's lower edge. When one does, the opening is widened in `widen_step` steps up to
   /// max_opening; a rectangle whose pads stay blocked is rejected (PadsBlocked) and the next one is tried.
   bool check_pad_clearance = true;
-  double pad_thickness = 0.008;      ///< m, a pad's extent along the closing direction beyond the opening
-  double pad_length = 0.020;         ///< m, a pad's extent along the jaw
+  double pad_thickness = kArm7Jaws.pad_thickness;  ///< m, a pad's extent along the closing direction beyond the opening
+  double pad_length = kArm7Jaws.pad_length;        ///< m, a pad's extent along the jaw
   double pad_reach = 0.010;          ///< m the pads reach beyond the TCP along the approach
   double clearance_tolerance = 0.002;  ///< m a surface may rise above the pad's edge (depth noise, mesh facets)
   double widen_step = 0.005;         ///< m, step of the widened opening and of the shallower grasp depths
