@@ -88,7 +88,6 @@ std::vector<std::pair<std::string, fs::path>> runGrid(const CompareArgs& a, bool
 void runCompareCommand(const CompareArgs& a, bool seed_given) {
   if (a.runs.empty() == a.detectors.empty())
     throw UsageError("compare: give run folders (DIR or LABEL=DIR) or --detectors with --scenes, not both and not neither");
-  if (!a.detectors.empty() && !a.runs.empty()) throw UsageError("compare: run folders and --detectors exclude each other");
   if (!(a.alpha > 0 && a.alpha < 1)) throw UsageError("--alpha: expected (0, 1), got " + std::to_string(a.alpha));
   ensureWritableDirectory(a.out);
 

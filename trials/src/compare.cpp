@@ -34,8 +34,6 @@ std::string pValue(double p) {
   return num(p, 4);
 }
 
-std::string esc(const std::string& s) { return htmlEscape(s); }
-
 /// A markdown table cell: pipes would end the cell.
 std::string cell(const std::string& s) {
   std::string o;
@@ -74,8 +72,6 @@ class SummaryReader {
   const json& j_;
   std::string file_;
 };
-
-std::pair<double, double> interval(int successes, int n) { return wilsonInterval(successes, n); }
 
 double successRate(const ComparedRun& r) { return r.attempts ? double(r.successes) / r.attempts : 0.0; }
 double clearedRate(const ComparedRun& r) { return r.objects_placed ? double(r.objects_cleared) / r.objects_placed : 0.0; }
@@ -132,7 +128,7 @@ std::string barChart(const ProtocolTable& t, const std::string& metric) {
   const int height = top + bar_h * static_cast<int>(t.runs.size()) + axis_h;
   std::ostringstream h;
   h << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << label_w + chart_w + 70 << "\" height=\"" << height
-    << "\" role=\"img\" aria-label=\"" << esc(metric) << " per detector\">\n";
+    << "\" role=\"img\" aria-label=\"" << htmlEscape(metric) << " per detector\">\n";
   for (int tick = 0; tick <= 100; tick += 20) {
     const double x = label_w + chart_w * tick / 100.0;
     h << "<line x1=\"" << x << "\" y1=\"" << top << "\" x2=\"" << x << "\" y2=\"" << height - axis_h
@@ -144,9 +140,9 @@ std::string barChart(const ProtocolTable& t, const std::string& metric) {
     const bool cleared = metric == kPercentCleared;
     const int k = cleared ? r.objects_cleared : r.successes, n = cleared ? r.objects_placed : r.attempts;
     const double rate = n ? double(k) / n : 0.0;
-    const auto [lo, hi] = interval(k, n);
+    const auto [lo, hi] = wilsonInterval(k, n);
     const double y = top + bar_h * static_cast<double>(i);
-    h << "<text x=\"" << label_w - 8 << "\" y=\"" << y + 16 << "\" font-size=\"12\" text-anchor=\"end\">" << esc(r.label) << "</text>\n"
+    h << "<text x=\"" << label_w - 8 << "\" y=\"" << y + 16 << "\" font-size=\"12\" text-anchor=\"end\">" << htmlEscape(r.label) << "</text>\n"
       << "<rect x=\"" << label_w << "\" y=\"" << y + 4 << "\" width=\"" << chart_w * rate << "\" height=\"" << bar_h - 8
       << "\" fill=\"" << (r.ground_truth ? "#9e9e9e" : "#3b6ea5") << "\"/>\n";
     const double x_lo = label_w + chart_w * lo, x_hi = label_w + chart_w * hi, y_mid = y + bar_h / 2.0;
@@ -270,8 +266,8 @@ std::string comparisonMarkdown(const std::vector<ProtocolTable>& tables, const C
       << (t.clutter ? "percent cleared | 95% interval | " : "") << "main failure reasons |\n";
     m << "|---|" << (t.clutter ? "---:|---:" : "---:") << "|---:|---|" << (t.clutter ? "---:|---|" : "") << "---|\n";
     for (const ComparedRun& r : t.runs) {
-      const auto [slo, shi] = interval(r.successes, r.attempts);
-      const auto [clo, chi] = interval(r.objects_cleared, r.objects_placed);
+      const auto [slo, shi] = wilsonInterval(r.successes, r.attempts);
+      const auto [clo, chi] = wilsonInterval(r.objects_cleared, r.objects_placed);
       m << "| " << cell(rowLabel(r)) << " | " << r.trials << (t.clutter ? " | " + std::to_string(r.attempts) : "") << " | "
         << percent(successRate(r)) << " (" << r.successes << "/" << r.attempts << ") | " << percent(slo) << " – " << percent(shi)
         << " | ";
@@ -305,24 +301,24 @@ std::string comparisonHtml(const std::vector<ProtocolTable>& tables, const Compa
        "td,th{padding:3px 10px;border-bottom:1px solid #ddd;text-align:left}td.n{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}"
        "tr.sig td{background:#eef6ee}.note{color:#555;font-size:13px}.method{font-size:13px;color:#444;max-width:900px}"
        "h2{margin-top:1.6em;border-top:1px solid #ccc;padding-top:0.8em}\n</style></head><body>\n"
-       "<h1>Grasp success by detector and protocol</h1>\n<p class=\"method\">" << esc(methodSentence(o)) << "</p>\n";
+       "<h1>Grasp success by detector and protocol</h1>\n<p class=\"method\">" << htmlEscape(methodSentence(o)) << "</p>\n";
   for (const ProtocolTable& t : tables) {
-    h << "<h2>" << esc(protocolTitle(t)) << "</h2>\n<table>\n<tr><th>detector</th>" << (t.clutter ? "<th>rounds</th><th>attempts</th>" : "<th>trials</th>")
+    h << "<h2>" << htmlEscape(protocolTitle(t)) << "</h2>\n<table>\n<tr><th>detector</th>" << (t.clutter ? "<th>rounds</th><th>attempts</th>" : "<th>trials</th>")
       << "<th>success rate</th><th>95% interval</th>" << (t.clutter ? "<th>percent cleared</th><th>95% interval</th>" : "")
       << "<th>main failure reasons</th></tr>\n";
     for (const ComparedRun& r : t.runs) {
-      const auto [slo, shi] = interval(r.successes, r.attempts);
-      const auto [clo, chi] = interval(r.objects_cleared, r.objects_placed);
-      h << "<tr><td>" << esc(rowLabel(r)) << "</td><td class=\"n\">" << r.trials << "</td>"
+      const auto [slo, shi] = wilsonInterval(r.successes, r.attempts);
+      const auto [clo, chi] = wilsonInterval(r.objects_cleared, r.objects_placed);
+      h << "<tr><td>" << htmlEscape(rowLabel(r)) << "</td><td class=\"n\">" << r.trials << "</td>"
         << (t.clutter ? "<td class=\"n\">" + std::to_string(r.attempts) + "</td>" : "") << "<td class=\"n\">" << percent(successRate(r))
         << " (" << r.successes << "/" << r.attempts << ")</td><td class=\"n\">" << percent(slo) << " – " << percent(shi) << "</td>";
       if (t.clutter)
         h << "<td class=\"n\">" << percent(clearedRate(r)) << " (" << r.objects_cleared << "/" << r.objects_placed
           << ")</td><td class=\"n\">" << percent(clo) << " – " << percent(chi) << "</td>";
-      h << "<td>" << esc(topReasons(r)) << "</td></tr>\n";
+      h << "<td>" << htmlEscape(topReasons(r)) << "</td></tr>\n";
     }
     h << "</table>\n";
-    for (const std::string& note : protocolNotes(t)) h << "<p class=\"note\">" << esc(note) << "</p>\n";
+    for (const std::string& note : protocolNotes(t)) h << "<p class=\"note\">" << htmlEscape(note) << "</p>\n";
     h << "<h3>Success rate</h3>\n" << barChart(t, kSuccessRate);
     if (t.clutter) h << "<h3>Percent cleared</h3>\n" << barChart(t, kPercentCleared);
     if (t.tests.empty()) {
@@ -332,17 +328,17 @@ std::string comparisonHtml(const std::vector<ProtocolTable>& tables, const Compa
     h << "<h3>Pairwise tests</h3>\n<table>\n<tr><th>metric</th><th>A</th><th>B</th><th>rate A</th><th>rate B</th><th>z</th><th>p</th>"
          "<th>p (Holm)</th><th>verdict</th></tr>\n";
     for (const PairwiseTest& test : t.tests)
-      h << "<tr" << (test.significant ? " class=\"sig\"" : "") << "><td>" << esc(test.metric) << "</td><td>" << esc(t.runs[test.a].label)
-        << "</td><td>" << esc(t.runs[test.b].label) << "</td><td class=\"n\">" << percent(test.rate_a) << "</td><td class=\"n\">"
-        << percent(test.rate_b) << "</td><td class=\"n\">" << num(test.z, 2) << "</td><td class=\"n\">" << esc(pValue(test.p))
-        << "</td><td class=\"n\">" << esc(pValue(test.p_holm)) << "</td><td>" << esc(verdict(test, t)) << "</td></tr>\n";
+      h << "<tr" << (test.significant ? " class=\"sig\"" : "") << "><td>" << htmlEscape(test.metric) << "</td><td>" << htmlEscape(t.runs[test.a].label)
+        << "</td><td>" << htmlEscape(t.runs[test.b].label) << "</td><td class=\"n\">" << percent(test.rate_a) << "</td><td class=\"n\">"
+        << percent(test.rate_b) << "</td><td class=\"n\">" << num(test.z, 2) << "</td><td class=\"n\">" << htmlEscape(pValue(test.p))
+        << "</td><td class=\"n\">" << htmlEscape(pValue(test.p_holm)) << "</td><td>" << htmlEscape(verdict(test, t)) << "</td></tr>\n";
     h << "</table>\n";
   }
   h << "<h2>Runs</h2>\n<table>\n<tr><th>scene</th><th>detector</th><th>folder</th><th>seed</th><th>scene hash</th></tr>\n";
   for (const ProtocolTable& t : tables)
     for (const ComparedRun& r : t.runs)
-      h << "<tr><td>" << esc(r.scene_name) << "</td><td>" << esc(r.label) << "</td><td>" << esc(r.dir) << "</td><td class=\"n\">"
-        << r.seed << "</td><td>" << esc(r.scene_hash) << "</td></tr>\n";
+      h << "<tr><td>" << htmlEscape(r.scene_name) << "</td><td>" << htmlEscape(r.label) << "</td><td>" << htmlEscape(r.dir) << "</td><td class=\"n\">"
+        << r.seed << "</td><td>" << htmlEscape(r.scene_hash) << "</td></tr>\n";
   h << "</table>\n</body></html>\n";
   return h.str();
 }
@@ -352,8 +348,8 @@ json comparisonJson(const std::vector<ProtocolTable>& tables, const CompareOptio
   for (const ProtocolTable& t : tables) {
     json runs = json::array(), tests = json::array();
     for (const ComparedRun& r : t.runs) {
-      const auto [slo, shi] = interval(r.successes, r.attempts);
-      const auto [clo, chi] = interval(r.objects_cleared, r.objects_placed);
+      const auto [slo, shi] = wilsonInterval(r.successes, r.attempts);
+      const auto [clo, chi] = wilsonInterval(r.objects_cleared, r.objects_placed);
       runs.push_back({{"label", r.label}, {"dir", r.dir}, {"detector", r.detector}, {"model", r.model},
                       {"ground_truth", r.ground_truth}, {"seed", r.seed}, {"trials", r.trials}, {"attempts", r.attempts},
                       {"successes", r.successes}, {"success_rate", successRate(r)}, {"success_wilson95", {slo, shi}},
