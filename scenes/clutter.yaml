@@ -31,8 +31,8 @@ camera:
   position: [0.55, 0.0, 1.25]
   look_at: [0.55, 0.0, 0.4]
   up: [1, 0, 0]                    # image top points away from the robot
-  noise:
-    enabled: false
+  noise:                           # the Kinect-like sensor model with its defaults (docs/rendering.md)
+    enabled: true
 objects:
   pool: [../assets/objects/test/*.yaml]
   count: [3, 6]

@@ -32,8 +32,8 @@ camera:
   position: [0.55, 0.0, 1.25]
   look_at: [0.55, 0.0, 0.4]
   up: [1, 0, 0]                    # image top points away from the robot
-  noise:
-    enabled: false
+  noise:                           # the Kinect-like sensor model with its defaults (docs/rendering.md)
+    enabled: true
 objects:
   pool: [../assets/objects/test/*.yaml]
   require_tags: [fits]             # the two deliberately too-wide test objects cannot be cleared by any detector

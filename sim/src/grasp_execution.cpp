@@ -231,6 +231,7 @@ ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& gra
   robot.setFingerOpening(std::clamp(grasp.opening, 0.0, robot.gripper().max_opening));
   // A descent that stalls with the fingers on something has collided, not timed out.
   auto approach_failure = [&](const Failure& f) {
+    report.sim_approach = world.time() - t0;  // a failed stage still simulated this long
     if (f.reason == FailureReason::Timeout && world.robotTouches(target, true))
       return fail(FailureReason::CollisionOnApproach, "the fingers landed on the object");
     // In clutter the hand may come down on a neighbour instead: that stall is a collision too.
@@ -260,22 +261,28 @@ ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& gra
       return std::nullopt;
     };
   };
+  // A failed stage still simulated: its time counts in the report (the trial's execute_sim).
+  auto fail_after = [&](double& stage_seconds, FailureReason reason, const std::string& detail) {
+    stage_seconds = world.time() - t0;
+    return fail(reason, detail);
+  };
   if (auto f = ex.followPath(lift, o.lift_height, contact_watch(FailureReason::SlippedDuringHold)))
-    return fail(f->reason, f->detail + " (lift)");
+    return fail_after(report.sim_hold, f->reason, f->detail + " (lift)");
   report.lifted = watch.startHold();
-  if (!report.lifted) return fail(FailureReason::SlippedDuringHold, "the object did not leave the table");
+  if (!report.lifted) return fail_after(report.sim_hold, FailureReason::SlippedDuringHold, "the object did not leave the table");
   auto hold_watch = [&]() -> std::optional<Failure> {
     if (auto f = watch.hold()) return Failure{f->reason, f->detail};
     return std::nullopt;
   };
-  if (auto f = ex.wait(o.hold_time, hold_watch)) return fail(f->reason, f->detail);
+  if (auto f = ex.wait(o.hold_time, hold_watch)) return fail_after(report.sim_hold, f->reason, f->detail);
   report.after_hold = world.fingerContact(target);
   report.held = true;
   report.sim_hold = world.time() - t0;
 
   // ---- Removal: carry it out of the workspace; it must still be in the gripper there.
   t0 = world.time();
-  if (auto f = ex.moveJoints(carry.q, contact_watch(FailureReason::DroppedDuringRemoval))) return fail(f->reason, f->detail);
+  if (auto f = ex.moveJoints(carry.q, contact_watch(FailureReason::DroppedDuringRemoval)))
+    return fail_after(report.sim_removal, f->reason, f->detail);
   report.after_removal = world.fingerContact(target);
   report.sim_removal = world.time() - t0;
   const bool outside = !scene.workspace.contains(world.objectPose(target).translation());

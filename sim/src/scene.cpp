@@ -220,7 +220,7 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
       r.checkKeys(noise, "camera.noise", {"enabled", "axial_base", "axial_quadratic", "axial_z0", "lateral_sigma_px",
                                           "disparity_step_px", "baseline", "discontinuity_relative_jump",
                                           "discontinuity_dilation_px", "discontinuity_drop_probability",
-                                          "min_range", "max_range"});
+                                          "min_range", "max_range", "projector_shadows", "projector_side"});
       DepthNoiseOptions& o = s.noise;
       const std::string np = "camera.noise";
       if (auto e = r.scalar<bool>(noise, np, "enabled", false, "true or false")) o.enabled = *e;
@@ -235,6 +235,8 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
       o.discontinuity_dilation_px = r.integer(noise, np, "discontinuity_dilation_px", o.discontinuity_dilation_px, false, 0, 50);
       o.discontinuity_drop_probability =
           r.number(noise, np, "discontinuity_drop_probability", o.discontinuity_drop_probability, false, 0.0, false, 1.0);
+      if (auto shadows = r.scalar<bool>(noise, np, "projector_shadows", false, "true or false")) o.projector_shadows = *shadows;
+      o.projector_side = r.integer(noise, np, "projector_side", o.projector_side, false, -1, 1);
       if (noise["min_range"]) o.min_range_m = r.number(noise, np, "min_range", 0.4, false, 0.0);
       if (noise["max_range"]) o.max_range_m = r.number(noise, np, "max_range", 4.5, false, 0.0, true);
       try {

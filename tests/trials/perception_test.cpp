@@ -251,3 +251,29 @@ TEST(RectToPose, TheScenesGripperDecidesWhatIsTooWide) {
   EXPECT_DOUBLE_EQ(w.pad_reach, 0.01);
   EXPECT_DOUBLE_EQ(w.hand_standoff, 0.0534);
 }
+
+// Speckle (single pixels 7 cm above the table, one in every 2 × 2 block, as a noisy sensor's outliers) neither
+// blocks a pad nor lifts the hand once each footprint point reads the median of its 3×3 window: the pose equals
+// the one on clean depth. Read pixel by pixel, the same speckle changes the grasp.
+TEST(RectToPose, FootprintMediansIgnoreSpeckle) {
+  const sim::PinholeCamera cam = topDownCamera();
+  cv::Mat speckled = boxDepth();
+  for (int v = 1; v < speckled.rows; v += 2)
+    for (int u = 0; u < speckled.cols; u += 2)
+      if (speckled.at<float>(v, u) > 0.84f) speckled.at<float>(v, u) = 0.78f;
+  GraspRect r;
+  r.x = 400, r.y = 300, r.width = 28.515, r.height = 10, r.angle = 0;
+  const RectPose clean = rectToPose(r, cam, boxDepth(), 0.4, workspace());
+  ASSERT_TRUE(clean.pose) << toString(clean.rejection);
+  const RectPose robust = rectToPose(r, cam, speckled, 0.4, workspace());
+  ASSERT_TRUE(robust.pose) << toString(robust.rejection);
+  EXPECT_EQ(robust.pose->opening, clean.pose->opening);
+  EXPECT_LT((robust.pose->position - clean.pose->position).norm(), 1e-12);
+
+  RectToPoseOptions single_pixels;
+  single_pixels.footprint_window = 0;
+  const RectPose fragile = rectToPose(r, cam, speckled, 0.4, workspace(), single_pixels);
+  EXPECT_TRUE(!fragile.pose || fragile.pose->opening != clean.pose->opening ||
+              (fragile.pose->position - clean.pose->position).norm() > 1e-3)
+      << "single-pixel reads were not affected by the speckle";
+}

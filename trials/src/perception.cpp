@@ -105,16 +105,15 @@ std::optional<double> robustDepth(const cv::Mat& depth, double u, double v, int 
 
 namespace {
 
-/// The depth image's value where world point `q` projects, or nothing when it falls outside the image or
-/// the pixel has no valid depth.
-std::optional<float> surfaceDepthAt(const sim::PinholeCamera& camera, const cv::Mat& depth, const Eigen::Vector3d& q) {
+/// The depth image's median over the (2·window + 1)² valid pixels around where world point `q` projects, or
+/// nothing when it falls outside the image or no pixel there has valid depth.
+std::optional<double> surfaceDepthAt(const sim::PinholeCamera& camera, const cv::Mat& depth, const Eigen::Vector3d& q,
+                                     int window) {
   const auto px = camera.project(q);
   if (!px) return std::nullopt;
   const int u = static_cast<int>(std::lround(px->x())), v = static_cast<int>(std::lround(px->y()));
   if (u < 0 || v < 0 || u >= depth.cols || v >= depth.rows) return std::nullopt;
-  const float surface = depth.at<float>(v, u);
-  if (!(std::isfinite(surface) && surface > 0)) return std::nullopt;
-  return surface;
+  return robustDepth(depth, u, v, window);
 }
 
 /// Whether both pads of `pose` can descend to it: every sampled point of each pad's footprint (a
@@ -130,7 +129,7 @@ bool padsClear(const sim::GraspPose& pose, const sim::PinholeCamera& camera, con
       for (double j : {-0.5, -0.25, 0.0, 0.25, 0.5}) {
         const Eigen::Vector3d q = pose.position + side * (0.5 * pose.opening + t * o.pad_thickness) * closing +
                                   j * o.pad_length * jaw;
-        const auto surface = surfaceDepthAt(camera, depth, q);
+        const auto surface = surfaceDepthAt(camera, depth, q, o.footprint_window);
         if (!surface) continue;
         const double pad_edge = (camera_from_world * (q + o.pad_reach * approach)).z();
         if (*surface < pad_edge - o.clearance_tolerance) return false;
@@ -150,7 +149,7 @@ double handRaise(const sim::GraspPose& pose, const sim::PinholeCamera& camera, c
     for (int b = -10; b <= 10; ++b) {
       const Eigen::Vector3d q = pose.position - o.hand_standoff * approach + (a / 4.0) * o.hand_length * jaw +
                                 (b / 20.0) * o.hand_width * closing;
-      const auto surface = surfaceDepthAt(camera, depth, q);
+      const auto surface = surfaceDepthAt(camera, depth, q, o.footprint_window);
       if (!surface) continue;
       const double underside = (camera_from_world * q).z();
       raise = std::max(raise, underside - *surface + o.hand_clearance);

@@ -9,6 +9,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "graspbench/detector/depth_fill.hpp"
 #include "graspbench/detector/dsgd.hpp"
 
 namespace graspbench {
@@ -21,18 +22,18 @@ cv::Mat makeRgdImage(const cv::Mat& rgb, const cv::Mat& depth_m) {
     throw std::invalid_argument("makeRgdImage: depth: expected CV_32FC1 of " + std::to_string(rgb.cols) + "x" +
                                 std::to_string(rgb.rows) + ", got type " + std::to_string(depth_m.type()) + " of " +
                                 std::to_string(depth_m.cols) + "x" + std::to_string(depth_m.rows));
-  cv::Mat valid = depth_m > 0.0f;
-  cv::Mat finite;
-  cv::compare(depth_m, depth_m, finite, cv::CMP_EQ);  // false for NaN
-  valid &= finite;
+  // Holes (shadows, edge dropouts) are filled first: the networks see a dense depth map, as GG-CNN's pipeline
+  // gives its network, instead of holes that would read as the farthest depth.
+  const cv::Mat dense = inpaintMissingDepth(depth_m);
+  cv::Mat valid = dense > 0.0f;
   cv::Mat blue(depth_m.size(), CV_8UC1, cv::Scalar(255));
   if (cv::countNonZero(valid) > 0) {
     double lo = 0, hi = 0;
-    cv::minMaxLoc(depth_m, &lo, &hi, nullptr, nullptr, valid);
+    cv::minMaxLoc(dense, &lo, &hi, nullptr, nullptr, valid);
     const double range = hi - lo;
     cv::Mat scaled;
     // Near = 0, far = 255; a flat image maps to 0.
-    depth_m.convertTo(scaled, CV_8UC1, range > 0 ? 255.0 / range : 0.0, range > 0 ? -lo * 255.0 / range : 0.0);
+    dense.convertTo(scaled, CV_8UC1, range > 0 ? 255.0 / range : 0.0, range > 0 ? -lo * 255.0 / range : 0.0);
     scaled.copyTo(blue, valid);
   }
   std::vector<cv::Mat> ch;

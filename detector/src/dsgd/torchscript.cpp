@@ -10,6 +10,7 @@
 #include <torch/torch.h>
 
 #include "dsgd/preprocess.hpp"
+#include "graspbench/detector/depth_fill.hpp"
 #include "graspbench/detector/torch_detectors.hpp"
 
 namespace graspbench {
@@ -68,15 +69,9 @@ std::vector<GraspRect> TorchScriptDetector::detect(const RgbdImage& image) {
 
   std::vector<torch::Tensor> channels;
   if (want_depth) {
-    // Missing depth (0 or NaN) is filled with the farthest valid depth before resizing, so it reads
-    // as background rather than as an object at the camera.
-    cv::Mat d = image.depth.clone();
-    cv::Mat finite;
-    cv::compare(d, d, finite, cv::CMP_EQ);
-    cv::Mat valid = (d > 0.0f) & finite;
-    double lo = 0, hi = 0;
-    if (cv::countNonZero(valid) > 0) cv::minMaxLoc(d, &lo, &hi, nullptr, nullptr, valid);
-    d.setTo(hi, ~valid);
+    // Missing depth (0 or NaN) is inpainted, as the GG-CNN pipeline feeds its network, so a hole reads as the
+    // surface around it rather than as an object at the camera.
+    cv::Mat d = inpaintMissingDepth(image.depth);
     cv::Mat crop = dsgd::applyCrop(d, t, s);
     crop -= cv::mean(crop)[0];
     cv::min(cv::max(crop, -1.0), 1.0, crop);

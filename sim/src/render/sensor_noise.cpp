@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -72,6 +73,8 @@ void DepthNoiseOptions::validate() const {
   if (disparity_step_px && (!std::isfinite(baseline_m) || baseline_m <= 0)) fail("baseline_m", "> 0", baseline_m);
   if (discontinuity_relative_jump && (!std::isfinite(*discontinuity_relative_jump) || *discontinuity_relative_jump <= 0))
     fail("discontinuity_relative_jump", "> 0", *discontinuity_relative_jump);
+  if (projector_shadows && (!std::isfinite(baseline_m) || baseline_m <= 0)) fail("baseline_m", "> 0", baseline_m);
+  if (projector_side != 1 && projector_side != -1) fail("projector_side", "+1 or -1", projector_side);
   if (discontinuity_dilation_px < 0) fail("discontinuity_dilation_px", ">= 0", discontinuity_dilation_px);
   if (!(discontinuity_drop_probability >= 0 && discontinuity_drop_probability <= 1))
     fail("discontinuity_drop_probability", "within [0, 1]", discontinuity_drop_probability);
@@ -129,6 +132,29 @@ void applyDepthNoise(Frame& frame, const DepthNoiseOptions& options, std::mt1993
         uint8_t* hole = holes.ptr<uint8_t>(v);
         for (int u = 0; u < cols; ++u)
           if (hole[u] && (pixelBits(seed, std::uint64_t(v) * cols + u) & 0xffff) >= keep_from) hole[u] = 0;
+      }
+    }
+  }
+
+  // 1b. Projector shadows. A surface point at pixel u and depth z is lit by the projector at projector column
+  // u_p = u − side·fx·b/z; the projector sees the points of a row in the order of u_p. Walking the row from the
+  // projector's side, a point whose u_p lies beyond the least u_p seen so far is hidden behind a nearer surface.
+  if (options.projector_shadows) {
+    const double fx_b = frame.camera.fx * options.baseline_m;
+    const int side = options.projector_side;
+    constexpr double kToleranceColumns = 0.5;  // half a column: a slanted surface never shadows itself
+    for (int v = 0; v < rows; ++v) {
+      const float* row = clean.ptr<float>(v);
+      uint8_t* hole = holes.ptr<uint8_t>(v);
+      double least = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < cols; ++k) {
+        const int u = side > 0 ? cols - 1 - k : k;
+        const float z = row[u];
+        if (!(z > 0.f)) continue;  // no surface: casts nothing, receives nothing
+        // In the walking direction, u_p·side decreases for points the projector reaches in turn.
+        const double column = side * (u - side * fx_b / z);
+        if (column > least + kToleranceColumns) hole[u] = 255;
+        else least = std::min(least, column);
       }
     }
   }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <set>
+#include <vector>
 
 using namespace graspbench::sim;
 
@@ -22,9 +23,10 @@ Frame stepFrame(float z_near, float z_far) {
   return f;
 }
 
-DepthNoiseOptions only(bool axial, bool lateral, bool quantise, bool holes) {
+DepthNoiseOptions only(bool axial, bool lateral, bool quantise, bool holes, bool shadows = false) {
   DepthNoiseOptions o;
   o.enabled = true;
+  o.projector_shadows = shadows;
   if (!axial) o.axial_base_m = o.axial_quadratic_per_m = 0.0;
   if (!lateral) o.lateral_sigma_px = 0.0;
   if (!quantise) o.disparity_step_px.reset();
@@ -121,7 +123,7 @@ TEST(DepthNoise, HolesAlongDiscontinuitiesOnly) {
 }
 
 TEST(DepthNoise, RangeLimitsAndMissingPixelsStayMissing) {
-  DepthNoiseOptions o = only(true, true, true, true);
+  DepthNoiseOptions o = only(true, true, true, true, true);
   o.min_range_m = 0.4;
   o.max_range_m = 4.5;
   std::mt19937_64 rng(9);
@@ -170,4 +172,64 @@ TEST(DepthNoise, RejectsBadOptionsWithValues) {
   o = {};
   o.disparity_step_px = 0.0;
   EXPECT_THROW(o.validate(), std::invalid_argument);
+  o = {};
+  o.projector_side = 0;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+}
+
+namespace {
+
+// A table at z_far with a 40-column strip (u in [300, 340)) of a box top at z_near in front of it.
+Frame stripFrame(float z_near, float z_far) {
+  Frame f = planeFrame(z_far);
+  f.depth(cv::Rect(300, 0, 40, 480)).setTo(z_near);
+  return f;
+}
+
+std::vector<int> missingColumns(const cv::Mat& depth, int row) {
+  std::vector<int> out;
+  for (int u = 0; u < depth.cols; ++u)
+    if (depth.at<float>(row, u) == 0.f) out.push_back(u);
+  return out;
+}
+
+}  // namespace
+
+// The projector, 7.5 cm along +u, cannot light the table just left of the box: the shadow there is
+// fx·b·(1/z_near − 1/z_far) wide (4.70 px for a 5 cm box seen from 0.7 m), less the half-column tolerance, and
+// nothing on the side that faces the projector or on the box itself is lost.
+TEST(DepthNoise, ProjectorShadowFallsOnTheFarSideOfANearerEdge) {
+  const DepthNoiseOptions o = only(false, false, false, false, true);
+  Frame f = stripFrame(0.65f, 0.70f);
+  std::mt19937_64 rng(1);
+  applyDepthNoise(f, o, rng);
+  const double width = f.camera.fx * o.baseline_m * (1 / 0.65 - 1 / 0.70);
+  EXPECT_NEAR(width, 4.70, 0.01);
+  for (int row : {0, 240, 479}) EXPECT_EQ(missingColumns(f.depth, row), (std::vector<int>{296, 297, 298, 299})) << row;
+  EXPECT_EQ(cv::countNonZero(f.depth == 0.f), 4 * 480);
+
+  DepthNoiseOptions other_side = o;
+  other_side.projector_side = -1;
+  Frame g = stripFrame(0.65f, 0.70f);
+  applyDepthNoise(g, other_side, rng);
+  EXPECT_EQ(missingColumns(g.depth, 100), (std::vector<int>{340, 341, 342, 343}));
+}
+
+// The shadow grows with the height of the occluder (and the baseline): 20 cm above the table it is 24 px.
+TEST(DepthNoise, ProjectorShadowWidthFollowsTheBaselineGeometry) {
+  for (float z_near : {0.68f, 0.6f, 0.5f}) {
+    const DepthNoiseOptions o = only(false, false, false, false, true);
+    Frame f = stripFrame(z_near, 0.70f);
+    std::mt19937_64 rng(1);
+    applyDepthNoise(f, o, rng);
+    const double width = f.camera.fx * o.baseline_m * (1 / double(z_near) - 1 / 0.70);
+    const double missing = static_cast<double>(missingColumns(f.depth, 10).size());
+    EXPECT_NEAR(missing, width - 0.5, 1.0) << z_near;
+  }
+  // No shadows without a nearer edge: a tilted plane (depth rising steadily along +u) keeps every pixel.
+  Frame ramp = planeFrame(0.7f);
+  for (int u = 0; u < ramp.depth.cols; ++u) ramp.depth.col(u).setTo(0.6f + 0.0005f * u);
+  std::mt19937_64 rng(1);
+  applyDepthNoise(ramp, only(false, false, false, false, true), rng);
+  EXPECT_EQ(cv::countNonZero(ramp.depth == 0.f), 0);
 }

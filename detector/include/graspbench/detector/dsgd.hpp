@@ -126,7 +126,8 @@ std::pair<double, double> dsgdSelectionThresholds(const DsgdConfig& config, cons
 int dsgdCropSide(const DsgdConfig& config, int width, int height);
 
 /// Converts an RGB-D image to the network's RGD input: RGB with the blue channel replaced by depth
-/// min–max normalised to 0–255 over valid (> 0) pixels; missing depth becomes 255 (far). H×W CV_8UC3.
+/// min–max normalised to 0–255. Missing depth is filled first (inpaintMissingDepth); only an image with no
+/// valid depth at all gets 255 (far) everywhere. H×W CV_8UC3.
 cv::Mat makeRgdImage(const cv::Mat& rgb, const cv::Mat& depth_m);
 
 /// Per-image training data: positive grasp rectangles in image pixels and an optional object mask.

@@ -10,8 +10,9 @@
 namespace graspbench::sim {
 
 /// Depth noise after Nguyen, Izadi and Lovell (2012) for surfaces facing the camera, plus the artefacts of a
-/// structured-light sensor: disparity quantisation and holes along depth discontinuities. The steps run in this
-/// order: discontinuity holes, lateral jitter, axial noise, quantisation, range limits. Only Frame::depth changes.
+/// structured-light sensor: projector shadows, holes along depth discontinuities and disparity quantisation. The
+/// steps run in this order: shadows and discontinuity holes (both judged on the noise-free depth), lateral jitter,
+/// axial noise, quantisation, range limits. Only Frame::depth changes. docs/rendering.md gives the sources.
 struct DepthNoiseOptions {
   bool enabled = false;  ///< when false, applyDepthNoise leaves the frame untouched and draws nothing
 
@@ -29,7 +30,14 @@ struct DepthNoiseOptions {
   /// disparity_step_px, and mapped back, so the step between depth levels grows as z² (about 2.9 mm at 1 m and 11.7 mm
   /// at 2 m with the defaults and fx = 570.3). std::nullopt disables quantisation.
   std::optional<double> disparity_step_px = 1.0 / 8.0;
-  double baseline_m = 0.075;  ///< projector–camera baseline used for the disparity, m
+  double baseline_m = 0.075;  ///< projector–camera baseline used for the disparity and the shadows, m
+
+  /// Shadows of the projector: a surface the projector's pattern cannot reach, because something nearer stands
+  /// between it and the projector, has no depth. The projector sits baseline_m from the camera along the image's
+  /// +u axis (projector_side = +1) or −u axis (−1), so a shadow of about fx·b·(1/z_near − 1/z_far) pixels falls on
+  /// the far side of each nearer edge facing away from the projector (4.7 px beside a 5 cm box seen from 0.7 m).
+  bool projector_shadows = true;
+  int projector_side = 1;
 
   /// A pixel is dropped (depth 0) when its depth differs from a 4-neighbour's by more than this fraction of its own
   /// depth (a jump of 2 cm at 1 m with the default). std::nullopt disables holes.

@@ -46,6 +46,10 @@ struct RectToPoseOptions {
   /// Half-size of the square window around the rectangle's centre whose valid depths (> 0, finite) are
   /// medianed, pixels (2 → a 5×5 window).
   int depth_window = 2;
+  /// Half-size of the window medianed at each point where the pad and hand checks below read the depth image,
+  /// pixels (1 → 3×3): a stray pixel (lateral noise at an edge, a speckle, a hole) neither blocks a pad nor
+  /// lifts the hand; 0 reads single pixels.
+  int footprint_window = 1;
   /// Added to the metric opening (w_px · depth / fx), metres.
   double opening_margin = 0.010;
   /// The gripper's stroke: the opening is clamped to it, metres (withGripper() sets the scene's).
