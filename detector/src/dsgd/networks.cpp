@@ -401,6 +401,12 @@ torch::Tensor segLoss(const torch::Tensor& logits, const torch::Tensor& target) 
   return F::binary_cross_entropy_with_logits(logits, target);
 }
 
+torch::Tensor softClsLoss(const torch::Tensor& logits, const torch::Tensor& target, const torch::Tensor& weight) {
+  auto per = -(target * torch::log_softmax(logits, 1)).sum(1);
+  if (!weight.defined()) return per.mean();
+  return (per * weight).sum() / weight.sum().clamp_min(1.0);
+}
+
 // ---------------------------------------------------------------- inputs
 torch::Tensor toInput(const std::vector<cv::Mat>& rgd, const DsgdConfig& c) {
   std::vector<torch::Tensor> items;

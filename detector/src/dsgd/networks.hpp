@@ -167,6 +167,9 @@ std::pair<torch::Tensor, torch::Tensor> proposals(const DsgdConfig& c, const Srn
 torch::Tensor regLoss(const torch::Tensor& pred, const torch::Tensor& target);  ///< [N, D] each.
 torch::Tensor clsLoss(const torch::Tensor& logits, const torch::Tensor& labels);  ///< [N, C], [N] int64.
 torch::Tensor segLoss(const torch::Tensor& logits, const torch::Tensor& target);  ///< [N, ...] each.
+/// Cross-entropy against target distributions over dim 1 ([N, C] or [N, C, H, W]), averaged over the rows
+/// (or pixels) where `weight` ([N] or [N, H, W]; all ones when undefined) is nonzero.
+torch::Tensor softClsLoss(const torch::Tensor& logits, const torch::Tensor& target, const torch::Tensor& weight = {});
 
 /// Normalised network input [B, 3, S, S] from RGD images (CV_8UC3, S×S).
 torch::Tensor toInput(const std::vector<cv::Mat>& rgd, const DsgdConfig& c);
