@@ -1,5 +1,4 @@
-// DsgdModel (creation, the model file, inference), DsgdDetector, DsgdTrainer and the registration of
-// the torch detectors.
+// DsgdModel (creation, the model file, inference), DsgdDetector and DsgdTrainer.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -714,72 +713,6 @@ void DsgdTrainer::loadState(const std::string& path) {
     const std::string what = e.what();
     throw std::runtime_error(path + ": not a trainer state for this model (" + what.substr(0, what.find('\n')) + ")");
   }
-}
-
-// ================================================================ TorchScript helper
-void saveTorchScriptModule(const std::string& path, const std::string& forward_source) {
-  torch::jit::Module m("graspbench_model");
-  try {
-    m.define(forward_source);
-  } catch (const std::exception& e) {  // c10::Error or torch::jit::ErrorReport
-    const std::string what = e.what();
-    throw std::invalid_argument("TorchScript source: " + what.substr(0, what.find('\n')));
-  }
-  try {
-    m.save(path);
-  } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": cannot write TorchScript module");
-  }
-}
-
-// ================================================================ registration
-TorchScriptOptions torchScriptOptionsFromParams(const DetectorConfig& c) {
-  TorchScriptOptions o;
-  ParamReader r("torchscript", c.params);
-  r.choice("input", o.input, {"depth", "rgbd", "rgb"});
-  r.integer("input_size", o.input_size, 8, 4096);
-  r.integer("crop_size", o.crop_size, 1, 1 << 16);
-  r.number("width_scale", o.width_scale, 1e-6, 1e6);
-  r.number("jaw_ratio", o.jaw_ratio, 1e-3, 100.0);
-  r.number("angle_sign", o.angle_sign, -1.0, 1.0);
-  r.number("blur_sigma", o.blur_sigma, 0.0, 100.0);
-  r.integer("peak_radius", o.peak_radius, 0, 4096);
-  r.number("min_quality", o.min_quality, 0.0, 1.0);
-  r.integer("max_grasps", o.max_grasps, 1, 100000);
-  r.finish();
-  if (o.angle_sign != 1.0 && o.angle_sign != -1.0)
-    throw std::invalid_argument("detector 'torchscript': params.angle_sign: expected 1 or -1, got " +
-                                c.params.at("angle_sign"));
-  o.threads = c.threads;
-  return o;
-}
-
-DsgdOptions dsgdOptionsFromParams(const DetectorConfig& c) {
-  DsgdOptions o;
-  ParamReader r("dsgd", c.params);
-  r.number("rgn_threshold", o.rgn_threshold, 0.0, 1.0);
-  r.number("pgn_threshold", o.pgn_threshold, 0.0, 1.0);
-  r.integer("crop_size", o.crop_size, 1, 1 << 16);
-  r.integer("pgn_candidates", o.pgn_candidates, 1, 100000);
-  r.integer("rgn_candidates", o.rgn_candidates, 1, 100000);
-  r.finish();
-  o.threads = c.threads;
-  return o;
-}
-
-void registerTorchDetectors() {
-  auto& reg = DetectorRegistry::instance();
-  reg.add("dsgd", "DSGD: DenseNet global/pixel/region grasp networks with confidence-switched selection (model_path = .dsgd file)",
-          [](const DetectorConfig& c) -> std::unique_ptr<Detector> {
-            if (c.model_path.empty()) throw std::invalid_argument("dsgd: model_path: required (a DSGD model file)");
-            const DsgdOptions o = dsgdOptionsFromParams(c);
-            return std::make_unique<DsgdDetector>(DsgdModel::load(c.model_path), o);
-          });
-  reg.add("torchscript", "TorchScript model predicting quality/cos2θ/sin2θ/width maps (GG-CNN, GR-ConvNet exports)",
-          [](const DetectorConfig& c) -> std::unique_ptr<Detector> {
-            if (c.model_path.empty()) throw std::invalid_argument("torchscript: model_path: required (a TorchScript file)");
-            return std::make_unique<TorchScriptDetector>(c.model_path, torchScriptOptionsFromParams(c));
-          });
 }
 
 }  // namespace graspbench

@@ -1,5 +1,6 @@
 // The `torchscript` detector: GG-CNN / GR-ConvNet-style quality, cos 2θ, sin 2θ and width maps from a
 // TorchScript model, turned into ranked rectangles by peak finding with non-maximum suppression.
+// saveTorchScriptModule builds such models from TorchScript source.
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -10,6 +11,7 @@
 #include <torch/torch.h>
 
 #include "dsgd/preprocess.hpp"
+#include "graspbench/detector/dsgd.hpp"  // saveTorchScriptModule
 #include "graspbench/detector/torch_detectors.hpp"
 
 namespace graspbench {
@@ -154,6 +156,21 @@ std::vector<GraspRect> TorchScriptDetector::detect(const RgbdImage& image) {
     out.push_back(t.toOriginal(g));
   }
   return out;
+}
+
+void saveTorchScriptModule(const std::string& path, const std::string& forward_source) {
+  torch::jit::Module m("graspbench_model");
+  try {
+    m.define(forward_source);
+  } catch (const std::exception& e) {  // c10::Error or torch::jit::ErrorReport
+    const std::string what = e.what();
+    throw std::invalid_argument("TorchScript source: " + what.substr(0, what.find('\n')));
+  }
+  try {
+    m.save(path);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": cannot write TorchScript module");
+  }
 }
 
 }  // namespace graspbench
