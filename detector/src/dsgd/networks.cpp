@@ -278,6 +278,16 @@ torch::Tensor decodeBoxes(const torch::Tensor& boxes, const torch::Tensor& delta
   return torch::stack({cx - 0.5 * w, cy - 0.5 * h, cx + 0.5 * w, cy + 0.5 * h}, -1);
 }
 
+torch::Tensor regionGrasp(const torch::Tensor& regions, const torch::Tensor& deltas) {
+  static const double kMaxLog = std::log(1000.0 / 16.0);
+  auto a = toCentreSize(regions);
+  return torch::stack({a.select(1, 0) + deltas.select(1, 0) * a.select(1, 2),
+                       a.select(1, 1) + deltas.select(1, 1) * a.select(1, 3),
+                       a.select(1, 2) * torch::exp(deltas.select(1, 2).clamp_max(kMaxLog)),
+                       a.select(1, 3) * torch::exp(deltas.select(1, 3).clamp_max(kMaxLog))},
+                      1);
+}
+
 torch::Tensor boxIou(const torch::Tensor& a, const torch::Tensor& b) {
   auto area = [](const torch::Tensor& t) {
     return (t.select(1, 2) - t.select(1, 0)).clamp_min(0) * (t.select(1, 3) - t.select(1, 1)).clamp_min(0);

@@ -146,6 +146,8 @@ void initHead(torch::nn::Module& m);
 torch::Tensor makeAnchors(const DsgdConfig& c, int64_t h, int64_t w, double stride);
 /// Applies (dx, dy, dw, dh) deltas to boxes ([N, 4] x1y1x2y2) -> [N, 4] x1y1x2y2.
 torch::Tensor decodeBoxes(const torch::Tensor& boxes, const torch::Tensor& deltas);
+/// Region grasp (cx, cy, w, h) in input pixels from regions [K, 4] (x1y1x2y2) and deltas [K, 4].
+torch::Tensor regionGrasp(const torch::Tensor& regions, const torch::Tensor& deltas);
 /// Box (x1y1x2y2) -> (cx, cy, w, h).
 torch::Tensor toCentreSize(const torch::Tensor& boxes);
 /// Pairwise IoU [N, M] of axis-aligned boxes.
