@@ -21,6 +21,15 @@ std::string dsgdModelFileHeader(const DsgdConfig& config, const std::vector<char
   return header.dump();
 }
 
+void writeDsgdModelFile(const std::string& path, const DsgdConfig& config, const std::vector<char>& weights) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw std::runtime_error(path + ": cannot open for writing");
+  out << kDsgdModelMagic << '\n' << dsgdModelFileHeader(config, weights) << '\n';
+  out.write(weights.data(), std::streamsize(weights.size()));
+  out.close();
+  if (!out) throw std::runtime_error(path + ": write failed");
+}
+
 DsgdModelFile readDsgdModelFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open DSGD model file");

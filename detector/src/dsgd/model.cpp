@@ -1,45 +1,19 @@
-// DsgdModel: creation, the model file, the networks' sizes and the base networks' timing.
+// DsgdModel: creation, selection thresholds, the networks' sizes and output shapes, and the timing of the
+// base networks. The model file is read and written in dsgd/model_file.cpp, inference is in dsgd/inference.cpp.
 #include <algorithm>
 #include <chrono>
-#include <cmath>
-#include <cstring>
-#include <fstream>
-#include <iomanip>
-#include <numbers>
-#include <random>
-#include <sstream>
+#include <map>
 #include <stdexcept>
-#include <thread>
-
-#include <nlohmann/json.hpp>
-#include <opencv2/imgproc.hpp>
-#include <torch/script.h>
+#include <string>
+#include <vector>
 
 #include "dsgd/model_impl.hpp"
 #include "dsgd/networks.hpp"
-#include "dsgd/preprocess.hpp"
 #include "graspbench/detector/dsgd.hpp"
-#include "graspbench/detector/dsgd_model_file.hpp"
-#include "graspbench/common/fnv1a.hpp"
-#include "graspbench/common/random.hpp"
-#include "graspbench/detector/params.hpp"
-#include "graspbench/detector/torch_detectors.hpp"
 
 namespace graspbench {
 using namespace dsgd;
-using torch::indexing::Slice;
 
-namespace {
-
-std::string shapeString(const torch::Tensor& t) {
-  std::ostringstream s;
-  s << t.sizes();
-  return s.str();
-}
-
-}  // namespace
-
-// ================================================================ model
 DsgdModel::DsgdModel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 DsgdModel::DsgdModel(DsgdModel&&) noexcept = default;
 DsgdModel& DsgdModel::operator=(DsgdModel&&) noexcept = default;
@@ -77,66 +51,6 @@ double DsgdModel::baseNetworkMacs() const {
   const int s = impl_->config.input_size;
   auto& n = impl_->net;
   return n->ggpn->base->macs(s) + n->gen->base->macs(s) + n->pgn->base->macs(s) + n->rgn->base->macs(s);
-}
-
-void DsgdModel::save(const std::string& path) const {
-  c10::Dict<std::string, at::Tensor> weights;
-  for (const auto& p : impl_->net->named_parameters(true)) weights.insert(p.key(), p.value().detach().cpu());
-  for (const auto& b : impl_->net->named_buffers(true)) weights.insert(b.key(), b.value().detach().cpu());
-  const std::vector<char> bytes = torch::pickle_save(c10::IValue(weights));
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error(path + ": cannot open for writing");
-  out << kDsgdModelMagic << '\n' << dsgdModelFileHeader(impl_->config, bytes) << '\n';
-  out.write(bytes.data(), std::streamsize(bytes.size()));
-  out.close();
-  if (!out) throw std::runtime_error(path + ": write failed");
-}
-
-DsgdModel DsgdModel::load(const std::string& path) {
-  DsgdModelFile file = readDsgdModelFile(path);
-  const DsgdConfig& config = file.config;
-  const std::vector<char>& bytes = file.weights;
-  c10::IValue value;
-  try {
-    value = torch::pickle_load(bytes);
-  } catch (const c10::Error& e) {
-    const std::string what = e.what();
-    throw std::runtime_error(path + ": weights: cannot decode (" + what.substr(0, what.find('\n')) + ")");
-  }
-  if (!value.isGenericDict()) throw std::runtime_error(path + ": weights: expected a name -> tensor dictionary");
-  std::map<std::string, at::Tensor> stored;
-  for (const auto& e : value.toGenericDict()) {
-    if (!e.key().isString() || !e.value().isTensor())
-      throw std::runtime_error(path + ": weights: expected a name -> tensor dictionary");
-    stored[e.key().toStringRef()] = e.value().toTensor();
-  }
-  DsgdModel model(std::make_unique<Impl>(config));
-  torch::NoGradGuard guard;
-  size_t used = 0;
-  auto assign = [&](const std::string& name, torch::Tensor& dst) {
-    auto it = stored.find(name);
-    if (it == stored.end())
-      throw std::runtime_error(path + ": weights: '" + name + "' missing (configuration '" + config.name + "' needs it)");
-    if (it->second.sizes() != dst.sizes())
-      throw std::runtime_error(path + ": weights: '" + name + "': expected shape " + shapeString(dst) +
-                               " for configuration '" + config.name + "', got " + shapeString(it->second));
-    if (it->second.scalar_type() != dst.scalar_type())
-      throw std::runtime_error(path + ": weights: '" + name + "': expected dtype " + std::string(c10::toString(dst.scalar_type())) +
-                               ", got " + c10::toString(it->second.scalar_type()));
-    dst.copy_(it->second);
-    ++used;
-  };
-  for (auto& p : model.impl_->net->named_parameters(true)) assign(p.key(), p.value());
-  for (auto& b : model.impl_->net->named_buffers(true)) assign(b.key(), b.value());
-  if (used != stored.size()) {
-    std::string extra;
-    auto params = model.impl_->net->named_parameters(true);
-    auto buffers = model.impl_->net->named_buffers(true);
-    for (const auto& [name, t] : stored)
-      if (!params.contains(name) && !buffers.contains(name)) { extra = name; break; }
-    throw std::runtime_error(path + ": weights: '" + extra + "' is not part of configuration '" + config.name + "'");
-  }
-  return model;
 }
 
 std::map<std::string, std::vector<std::int64_t>> DsgdModel::outputShapes(int batch, int input_size) {
