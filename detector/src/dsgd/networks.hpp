@@ -146,6 +146,8 @@ void initHead(torch::nn::Module& m);
 torch::Tensor makeAnchors(const DsgdConfig& c, int64_t h, int64_t w, double stride);
 /// Applies (dx, dy, dw, dh) deltas to boxes ([N, 4] x1y1x2y2) -> [N, 4] x1y1x2y2.
 torch::Tensor decodeBoxes(const torch::Tensor& boxes, const torch::Tensor& deltas);
+/// Region grasp (cx, cy, w, h) in input pixels from regions [K, 4] (x1y1x2y2) and deltas [K, 4].
+torch::Tensor regionGrasp(const torch::Tensor& regions, const torch::Tensor& deltas);
 /// Box (x1y1x2y2) -> (cx, cy, w, h).
 torch::Tensor toCentreSize(const torch::Tensor& boxes);
 /// Pairwise IoU [N, M] of axis-aligned boxes.
@@ -167,6 +169,9 @@ std::pair<torch::Tensor, torch::Tensor> proposals(const DsgdConfig& c, const Srn
 torch::Tensor regLoss(const torch::Tensor& pred, const torch::Tensor& target);  ///< [N, D] each.
 torch::Tensor clsLoss(const torch::Tensor& logits, const torch::Tensor& labels);  ///< [N, C], [N] int64.
 torch::Tensor segLoss(const torch::Tensor& logits, const torch::Tensor& target);  ///< [N, ...] each.
+/// Cross-entropy against target distributions over dim 1 ([N, C] or [N, C, H, W]), averaged over the rows
+/// (or pixels) where `weight` ([N] or [N, H, W]; all ones when undefined) is nonzero.
+torch::Tensor softClsLoss(const torch::Tensor& logits, const torch::Tensor& target, const torch::Tensor& weight = {});
 
 /// Normalised network input [B, 3, S, S] from RGD images (CV_8UC3, S×S).
 torch::Tensor toInput(const std::vector<cv::Mat>& rgd, const DsgdConfig& c);
