@@ -15,16 +15,17 @@ std::string toString(FailureReason reason) {
     case FailureReason::Timeout: return "timeout";
     case FailureReason::Error: return "error";
     case FailureReason::DetectorError: return "detector_error";
+    case FailureReason::DroppedDuringShake: return "dropped_during_shake";
   }
   return "unknown";
 }
 
-const std::array<FailureReason, 11>& allFailureReasons() {
-  static const std::array<FailureReason, 11> all = {
+const std::array<FailureReason, 12>& allFailureReasons() {
+  static const std::array<FailureReason, 12> all = {
       FailureReason::None,        FailureReason::NoGrasp,           FailureReason::Unreachable,
       FailureReason::CollisionOnApproach, FailureReason::NoContact, FailureReason::SlippedDuringHold,
       FailureReason::DroppedDuringRemoval, FailureReason::PhysicsUnstable, FailureReason::Timeout,
-      FailureReason::Error,       FailureReason::DetectorError};
+      FailureReason::Error,       FailureReason::DetectorError,     FailureReason::DroppedDuringShake};
   return all;
 }
 

@@ -164,6 +164,110 @@ bool solvePath(const ArmKinematics& kin, const Eigen::Isometry3d& base_from_worl
   return true;
 }
 
+/// One segment of the shake, planned: joint postures at equal steps of the phase φ = 2πf·t over `cycles`
+/// cycles, their derivatives by φ, and the frequency that keeps every joint within its bounds.
+struct PlannedShake {
+  ShakeSegment segment;
+  Eigen::Vector3d axis;                  ///< world direction of the translation, or of the rotation's axis
+  bool rotation = false;
+  double phase_step = 0;                 ///< rad of φ between knots
+  std::vector<Eigen::VectorXd> q, dq;    ///< postures and dq/dφ at the knots
+  double omega = 0;                      ///< 2πf, rad/s
+  int cycles = 0;
+
+  /// The side of the excursion at phase φ: +1 on even cycles, −1 on odd ones.
+  double side(double phi) const {
+    const int cycle = std::min(static_cast<int>(phi / (2 * M_PI)), cycles - 1);
+    return cycle % 2 == 0 ? 1.0 : -1.0;
+  }
+};
+
+void validateShake(const ShakeOptions& s) {
+  auto positive = [](const char* key, double v) {
+    if (!(v > 0) || !std::isfinite(v))
+      throw std::invalid_argument(std::string("ShakeOptions.") + key + ": expected > 0, got " + std::to_string(v));
+  };
+  positive("translation_amplitude", s.translation_amplitude);
+  positive("translation_frequency", s.translation_frequency);
+  positive("rotation_amplitude", s.rotation_amplitude);
+  positive("rotation_frequency", s.rotation_frequency);
+  if (s.cycles < 1) throw std::invalid_argument("ShakeOptions.cycles: expected > 0, got " + std::to_string(s.cycles));
+  if (s.knots_per_cycle < 8)
+    throw std::invalid_argument("ShakeOptions.knots_per_cycle: expected >= 8, got " + std::to_string(s.knots_per_cycle));
+}
+
+/// Solves the shake's three segments about the TCP pose `hold` (posture `seed`) and lowers each segment's
+/// frequency where its joint speeds or accelerations would exceed the motion profile's bounds. False when a
+/// knot has no IK solution.
+bool planShake(const ArmKinematics& kin, const Eigen::Isometry3d& base_from_world, const Eigen::Isometry3d& hold,
+               const Eigen::VectorXd& seed, const Eigen::VectorXd& velocity_limits, const ExecutionOptions& o,
+               std::vector<PlannedShake>& plan, double& worst_error) {
+  const ShakeOptions& so = o.shake;
+  // GraspPose::orientation(): x = along the pads (the jaw axis), y = closing direction, z = approach. No shake
+  // along the closing direction: there the pads push the object instead of holding it by friction, and the
+  // simulated fingers, each pushed with its own force, would float together within the stroke.
+  const Eigen::Matrix3d tcp = hold.linear();
+  struct Axis { const char* name; Eigen::Vector3d dir; bool rotation; };
+  const Axis axes[] = {{"approach", tcp.col(2), false}, {"jaw", tcp.col(0), false}, {"rotation", tcp.col(1), true}};
+  // Tighter than the waypoints' tolerances: the knots are differentiated twice, and a knot that stops anywhere
+  // inside 0.1 mm would show as accelerations the arm is not asked for. Accepted within the usual tolerances.
+  IkOptions ik = o.ik;
+  ik.restarts = 0;  // stay on the hold posture's branch
+  // No pull towards home in the null space: it moves the joints by however many iterations a knot took, which
+  // the differences below would read as joint motion the shake does not need.
+  ik.nullspace_gain = 0;
+  ik.position_tolerance = std::min(ik.position_tolerance, 1e-6);
+  ik.orientation_tolerance = std::min(ik.orientation_tolerance, 1e-5);
+  const int per_cycle = so.knots_per_cycle;
+  const int knots = so.cycles * per_cycle;
+  plan.clear();
+  for (const Axis& axis : axes) {
+    PlannedShake p;
+    p.segment.axis = axis.name;
+    p.segment.amplitude = axis.rotation ? so.rotation_amplitude : so.translation_amplitude;
+    p.axis = axis.dir;
+    p.rotation = axis.rotation;
+    p.phase_step = 2 * M_PI / per_cycle;
+    p.cycles = so.cycles;
+    p.q.push_back(seed);
+    Eigen::VectorXd q = seed;
+    for (int k = 1; k <= knots; ++k) {
+      const double phi = k * p.phase_step;
+      // The knot that ends a cycle belongs to it (φ/2π would already count the next one).
+      const double d = p.side(phi - 0.5 * p.phase_step) * p.segment.amplitude * (1 - std::cos(phi));
+      Eigen::Isometry3d target = hold;
+      if (axis.rotation) target.linear() = Eigen::AngleAxisd(d, axis.dir).toRotationMatrix() * hold.linear();
+      else target.translation() += d * axis.dir;
+      const IkResult r = kin.inverse(base_from_world * target, q, ik);
+      if (!(r.position_error <= o.ik.position_tolerance && r.orientation_error <= o.ik.orientation_tolerance)) return false;
+      worst_error = std::max(worst_error, r.position_error);
+      q = r.q;
+      p.q.push_back(q);
+    }
+    p.q.back() = seed;  // the excursion ends where it began: back on the hold posture exactly
+    // dq/dφ and d²q/dφ² by differences; the joint bounds then give the highest ω the segment may run at
+    // (speed |dq/dφ|·ω, acceleration |d²q/dφ²|·ω² on a path of fixed shape).
+    const double h = p.phase_step;
+    const double nominal = 2 * M_PI * (axis.rotation ? so.rotation_frequency : so.translation_frequency);
+    double omega = nominal;
+    p.dq.assign(p.q.size(), Eigen::VectorXd::Zero(seed.size()));
+    for (int k = 1; k < knots; ++k) {
+      p.dq[size_t(k)] = (p.q[size_t(k + 1)] - p.q[size_t(k - 1)]) / (2 * h);
+      const Eigen::VectorXd ddq = (p.q[size_t(k + 1)] - 2 * p.q[size_t(k)] + p.q[size_t(k - 1)]) / (h * h);
+      for (Eigen::Index i = 0; i < seed.size(); ++i) {
+        const double v = o.joint_velocity_scale * velocity_limits[i];
+        if (std::abs(p.dq[size_t(k)][i]) > 1e-12) omega = std::min(omega, v / std::abs(p.dq[size_t(k)][i]));
+        if (std::abs(ddq[i]) > 1e-12) omega = std::min(omega, std::sqrt(o.joint_acceleration / std::abs(ddq[i])));
+      }
+    }
+    p.omega = omega;
+    p.segment.frequency = omega / (2 * M_PI);
+    p.segment.peak_acceleration = omega * omega * p.segment.amplitude;
+    plan.push_back(std::move(p));
+  }
+  return true;
+}
+
 }  // namespace
 
 bool stepWhileFingersClose(TrialWorld& world, double max_seconds, double rest_speed, double rest_time) {
@@ -217,6 +321,12 @@ ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& gra
     return fail(FailureReason::Unreachable, "no IK solution along the lift");
   const IkResult carry = kin.inverse(base_from_world * carried, lift.back(), ik);
   if (!carry.success) return fail(FailureReason::Unreachable, "no IK solution for the removal pose");
+  std::vector<PlannedShake> shake;
+  if (o.shake.enabled) {
+    validateShake(o.shake);
+    if (!planShake(kin, base_from_world, lifted, lift.back(), robot.armVelocityLimits(), o, shake, report.max_ik_position_error))
+      return fail(FailureReason::Unreachable, "no IK solution along the shake");
+  }
 
   Executor ex(world, target, o);
   detail::GraspWatch watch(world, target, o);
@@ -273,6 +383,49 @@ ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& gra
   report.held = true;
   report.sim_hold = world.time() - t0;
 
+  // ---- Shake (optional): the arm moves the TCP through the planned excursions; the object must stay put in
+  // the gripper, as in the hold but measured in the TCP's frame.
+  if (o.shake.enabled) {
+    t0 = world.time();
+    watch.startShake();
+    auto shake_watch = [&]() -> std::optional<Failure> {
+      if (auto f = watch.shake()) return Failure{f->reason, f->detail};
+      return std::nullopt;
+    };
+    const double dt = scene.physics.timestep;
+    for (PlannedShake& p : shake) {
+      const Eigen::Isometry3d start = world.objectPose(target), tcp_start = robot.tcpPose();
+      const double duration = p.cycles * 2 * M_PI / p.omega;
+      const int steps = std::max(1, static_cast<int>(std::ceil(duration / dt)));
+      const int last_knot = static_cast<int>(p.q.size()) - 1;
+      double fundamental = 0;  // ∫ displacement · side · cos φ dt
+      for (int n = 1; n <= steps; ++n) {
+        const double phi = std::min(n * dt * p.omega, p.cycles * 2 * M_PI);
+        const int k = std::min(static_cast<int>(phi / p.phase_step), last_knot - 1);
+        const double u = phi / p.phase_step - k;
+        robot.setArmTargets(p.q[size_t(k)] + u * (p.q[size_t(k + 1)] - p.q[size_t(k)]),
+                            p.omega * (p.dq[size_t(k)] + u * (p.dq[size_t(k + 1)] - p.dq[size_t(k)])));
+        if (auto f = ex.stepAndCheck(shake_watch)) return fail(f->reason, f->detail + " (shake " + p.segment.axis + ")");
+        auto along = [&](const Eigen::Isometry3d& from, const Eigen::Isometry3d& to) {
+          if (!p.rotation) return (to.translation() - from.translation()).dot(p.axis);
+          const Eigen::AngleAxisd turn(to.linear() * from.linear().transpose());
+          return turn.angle() * turn.axis().dot(p.axis);
+        };
+        const double d = along(start, world.objectPose(target));
+        p.segment.object_peak_displacement = std::max(p.segment.object_peak_displacement, std::abs(d));
+        p.segment.tcp_peak_displacement = std::max(p.segment.tcp_peak_displacement, std::abs(along(tcp_start, robot.tcpPose())));
+        fundamental += d * p.side(phi) * std::cos(phi) * dt;
+      }
+      // d = ±A(1 − cos φ) projects on ±cos φ as −A·duration/2.
+      p.segment.object_acceleration = -2 * fundamental / duration * p.omega * p.omega;
+      report.shake.push_back(p.segment);
+      if (auto f = ex.settle(lift.back(), shake_watch)) return fail(f->reason, f->detail + " (shake " + p.segment.axis + ")");
+    }
+    report.after_shake = world.fingerContact(target);
+    report.shaken = true;
+    report.sim_shake = world.time() - t0;
+  }
+
   // ---- Removal: carry it out of the workspace; it must still be in the gripper there.
   t0 = world.time();
   if (auto f = ex.moveJoints(carry.q, contact_watch(FailureReason::DroppedDuringRemoval))) return fail(f->reason, f->detail);
@@ -284,7 +437,7 @@ ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& gra
     return fail(FailureReason::DroppedDuringRemoval, outside ? "contact lost at the removal point" : "the object is still inside the workspace");
   report.success = true;
   report.reason = FailureReason::None;
-  report.detail = "grasped, held for " + std::to_string(o.hold_time) + " s and removed";
+  report.detail = "grasped, held for " + std::to_string(o.hold_time) + " s" + (o.shake.enabled ? ", shaken" : "") + " and removed";
   return report;
 }
 

@@ -54,4 +54,19 @@ std::optional<GraspFailure> GraspWatch::hold() {
   return std::nullopt;
 }
 
+void GraspWatch::startShake() {
+  object_in_tcp_ = world_.robot().tcpPose().inverse() * world_.objectPose(target_).translation();
+}
+
+std::optional<GraspFailure> GraspWatch::shake() {
+  if (auto f = contact(FailureReason::DroppedDuringShake)) return GraspFailure{f->reason, f->detail + " during the shake"};
+  const Eigen::Vector3d now = world_.robot().tcpPose().inverse() * world_.objectPose(target_).translation();
+  if ((now - object_in_tcp_).norm() > o_.hold_slip_tolerance)
+    return GraspFailure{FailureReason::DroppedDuringShake, "the object slid " + std::to_string((now - object_in_tcp_).norm()) +
+                                                               " m in the gripper during the shake"};
+  if (world_.objectBottomZ(target_) < world_.scene().table.topZ() + o_.clearance)
+    return GraspFailure{FailureReason::DroppedDuringShake, "the object came down to the table during the shake"};
+  return std::nullopt;
+}
+
 }  // namespace graspbench::sim::detail

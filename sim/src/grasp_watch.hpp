@@ -1,7 +1,7 @@
 #pragma once
 // The checks the arm's grasp execution (grasp_execution.cpp) and the free gripper (free_gripper.cpp) share:
-// before closing, closing under the force limit, and keeping the object through the lift and the hold. One
-// implementation, so that a datagen label and a trial judge a grasp by the same rules.
+// before closing, closing under the force limit, and keeping the object through the lift, the hold and the
+// arm's optional shake. One implementation, so that a datagen label and a trial judge a grasp by the same rules.
 
 #include <optional>
 #include <string>
@@ -40,6 +40,12 @@ class GraspWatch {
   /// Each step of the hold: contact kept, the object not slid by more than hold_slip_tolerance relative to the
   /// TCP and not back down at the table.
   std::optional<GraspFailure> hold();
+  /// Before the shake: from here on shake() measures slip against the object's place in the TCP's frame now
+  /// (the shake turns the TCP, so the world-frame offset that hold() compares would turn with it).
+  void startShake();
+  /// Each step of the shake: contact kept (contact_loss_grace), the object not slid by more than
+  /// hold_slip_tolerance in the TCP's frame and not down at the table; each failure is DroppedDuringShake.
+  std::optional<GraspFailure> shake();
 
  private:
   TrialWorld& world_;
@@ -47,6 +53,7 @@ class GraspWatch {
   const GripOptions& o_;
   Eigen::Vector3d object_start_;
   Eigen::Vector3d tcp_to_object_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d object_in_tcp_ = Eigen::Vector3d::Zero();  ///< object centre in the TCP frame at startShake()
   double lost_for_ = 0;
 };
 

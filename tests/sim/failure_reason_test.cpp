@@ -19,6 +19,16 @@ TEST(FailureReason, EveryCodeIsUniqueAndParsesBack) {
   EXPECT_EQ(toString(FailureReason::None), "none");
   EXPECT_EQ(toString(FailureReason::Error), "error");
   EXPECT_EQ(toString(FailureReason::DetectorError), "detector_error");
+  EXPECT_EQ(toString(FailureReason::DroppedDuringShake), "dropped_during_shake");
+}
+
+// Records of earlier runs hold the enum's order nowhere, but reports list reasons in declaration order and
+// the shake's reason was appended: every reason before it keeps its place.
+TEST(FailureReason, TheShakeReasonComesLastAndTheOthersKeepTheirPlaces) {
+  const auto& all = allFailureReasons();
+  EXPECT_EQ(all.back(), FailureReason::DroppedDuringShake);
+  EXPECT_EQ(all[all.size() - 2], FailureReason::DetectorError);
+  for (std::size_t i = 0; i < all.size(); ++i) EXPECT_EQ(static_cast<std::size_t>(all[i]), i) << toString(all[i]);
 }
 
 TEST(FailureReason, OtherTextIsNoReason) {

@@ -129,6 +129,7 @@ void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector
     a.reason = report.success ? sim::FailureReason::None : report.reason;
     a.detail = report.detail;
     a.times.execute_sim = report.sim_approach + report.sim_close + report.sim_hold + report.sim_removal;
+    if (o.execution.shake.enabled) a.times.execute_sim += report.sim_shake;
     a.execution = std::move(report);
     a.times.execute = since(t);
     return;

@@ -23,13 +23,16 @@ enum class FailureReason {
   Error,                   ///< an exception inside the trial (set by the trial runner; its message is the detail)
   DetectorError,           ///< the detector failed on the frame: an external detector crashed, hung or replied
                            ///< garbage (set by the trial runner from DetectorFailure; its message is the detail)
+  DroppedDuringShake,      ///< held through the hold but lost during the optional shake (ShakeOptions); last so that
+                           ///< the reasons before it keep their values
 };
 
-/// The reason's code in files: "none", "no_grasp", ..., "timeout", "error", "detector_error".
+/// The reason's code in files: "none", "no_grasp", ..., "timeout", "error", "detector_error",
+/// "dropped_during_shake".
 std::string toString(FailureReason reason);
 /// The reason whose code is `code`; nullopt for any other text.
 std::optional<FailureReason> parseFailureReason(std::string_view code);
 /// All reasons, in declaration order (for reports).
-const std::array<FailureReason, 11>& allFailureReasons();
+const std::array<FailureReason, 12>& allFailureReasons();
 
 }  // namespace graspbench::sim

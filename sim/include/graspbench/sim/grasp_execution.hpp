@@ -1,6 +1,6 @@
 #pragma once
-// Executing one parallel-jaw grasp with the arm: pre-grasp, descend, force-limited close, lift, hold, carry
-// the object out of the workspace — and scoring it as the paper's robot experiment does.
+// Executing one parallel-jaw grasp with the arm: pre-grasp, descend, force-limited close, lift, hold, (an
+// optional shake,) carry the object out of the workspace — and scoring it as the paper's robot experiment does.
 
 #include <array>
 #include <cstddef>
@@ -46,6 +46,27 @@ struct GripOptions {
   double shove_tolerance = 0.02;     ///< m the object may be pushed before closing without failing the approach
 };
 
+/// The optional shake after the hold (off by default: the paper's protocol has none), a robustness check in
+/// the spirit of the shaking and perturbation labels of GQ-CNN and ACRONYM: the arm moves the TCP, holding the
+/// object, through a scripted sequence of three segments: a translation along the approach axis (vertical for a
+/// top-down grasp), one along the jaw axis (along the pads, normal to the closing direction), and a rotation
+/// about the closing axis through the TCP. Each is `cycles` raised-cosine excursions d(t) = ±A·(1 − cos 2πft),
+/// alternately to the + and the − side, so each starts and ends at rest on the hold pose and goes 2A out; peak
+/// speed 2πf·A, peak acceleration (2πf)²·A. The defaults: A = 4 cm at 1.25 Hz (0.31 m/s, 2.47 m/s²) and
+/// 0.15 rad at 0.75 Hz (0.71 rad/s, 3.33 rad/s²). No segment runs along the closing direction: the pads push
+/// the object there rather than hold it by friction. Every pose is solved with IK before anything is simulated;
+/// where a segment would take a joint past ExecutionOptions' joint speed or acceleration bound, that segment's
+/// frequency is lowered until it does not (ShakeSegment::frequency).
+struct ShakeOptions {
+  bool enabled = false;
+  double translation_amplitude = 0.04;    ///< A of the approach and jaw segments, m
+  double translation_frequency = 1.25;    ///< f of the approach and jaw segments, Hz
+  double rotation_amplitude = 0.15;       ///< A of the rotation about the closing axis, rad
+  double rotation_frequency = 0.75;       ///< its f, Hz
+  int cycles = 2;                         ///< excursions per segment (> 0; even: as many to each side)
+  int knots_per_cycle = 48;               ///< IK solutions per cycle; joint targets are interpolated between them
+};
+
 /// The arm's grasp: GripOptions and the arm's motions.
 struct ExecutionOptions : GripOptions {
   double pregrasp_distance = 0.10;   ///< m behind the grasp along the approach
@@ -60,7 +81,27 @@ struct ExecutionOptions : GripOptions {
   double settle_time = 1.0;          ///< s allowed for the arm to converge on a waypoint
   double tracking_tolerance = 0.02;  ///< rad, joint error at which a free move counts as arrived
   IkOptions ik;                      ///< for every waypoint
+  ShakeOptions shake;                ///< off by default
 };
+
+/// One segment of the shake as commanded and as the held object followed it.
+struct ShakeSegment {
+  std::string axis;                  ///< "approach", "jaw" (translations) or "rotation" (about the closing axis)
+  double amplitude = 0;              ///< A commanded, m or rad
+  double frequency = 0;              ///< Hz commanded (ShakeOptions' unless the joint bounds lowered it)
+  /// (The axis is fixed at the hold pose, in the world: the approach and jaw axes and the closing axis then.)
+  double peak_acceleration = 0;      ///< (2πf)²·A commanded, m/s² or rad/s²
+  /// Measured on the TCP: its largest displacement from the hold pose along the axis (m) or rotation about it
+  /// (rad); commanded: 2A. The arm's tracking error is the difference.
+  double tcp_peak_displacement = 0;
+  /// Measured on the held object: its largest displacement from where it was when the segment began, along
+  /// the segment's axis (m) or as a rotation about it (rad); commanded: 2A.
+  double object_peak_displacement = 0;
+  /// Measured: the amplitude of the object's motion at the shake's frequency (its displacement projected on
+  /// cos 2πft over the segment) times (2πf)², m/s² or rad/s²: the acceleration it was shaken with.
+  double object_acceleration = 0;
+};
+
 
 struct ExecutionReport {
   bool success = false;
@@ -69,10 +110,13 @@ struct ExecutionReport {
   FingerContact after_close;         ///< forces once the fingers settled
   FingerContact after_hold;          ///< forces at the end of the hold
   FingerContact after_removal;
+  FingerContact after_shake;         ///< forces at the end of the shake (zero without one)
   bool contact = false, lifted = false, held = false, removed = false;
+  bool shaken = false;               ///< held through the shake (ShakeOptions::enabled only)
+  std::vector<ShakeSegment> shake;   ///< the shake's segments that ran (empty without a shake)
   double max_ik_position_error = 0;  ///< m, over the planned waypoints
-  /// Simulated seconds per stage: approach (to pre-grasp and descent), close, lift+hold, removal.
-  double sim_approach = 0, sim_close = 0, sim_hold = 0, sim_removal = 0;
+  /// Simulated seconds per stage: approach (to pre-grasp and descent), close, lift+hold, removal, shake.
+  double sim_approach = 0, sim_close = 0, sim_hold = 0, sim_removal = 0, sim_shake = 0;
 };
 
 /// Steps `world` while the fingers close, for at most `max_seconds`, ending once both fingers have stood still
@@ -81,7 +125,9 @@ struct ExecutionReport {
 bool stepWhileFingersClose(TrialWorld& world, double max_seconds, double rest_speed, double rest_time);
 
 /// Plans the waypoints with IK (fails fast with Unreachable) and executes the grasp on object `target`.
-/// Checks world.unstable() throughout; never throws for physics trouble.
+/// Checks world.unstable() throughout; never throws for physics trouble. With options.shake.enabled the shake
+/// runs between the hold and the removal; losing the object there is DroppedDuringShake. Throws
+/// std::invalid_argument for shake options out of range (non-positive amplitudes, frequencies, cycles, knots).
 ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& grasp, const ExecutionOptions& options = {});
 
 /// A grasp computed from the object's geometry (ground truth): top-down, at a height the fingers can reach,
