@@ -221,6 +221,9 @@ bool planShake(const ArmKinematics& kin, const Eigen::Isometry3d& base_from_worl
   const int per_cycle = so.knots_per_cycle;
   const int knots = so.cycles * per_cycle;
   plan.clear();
+  // Each segment starts from the posture the one before ended in: the excursion returns to the hold pose, but
+  // the redundant arm may come back with its elbow a little elsewhere, and a jump back would be a jolt.
+  Eigen::VectorXd start = seed;
   for (const Axis& axis : axes) {
     PlannedShake p;
     p.segment.axis = axis.name;
@@ -229,8 +232,8 @@ bool planShake(const ArmKinematics& kin, const Eigen::Isometry3d& base_from_worl
     p.rotation = axis.rotation;
     p.phase_step = 2 * M_PI / per_cycle;
     p.cycles = so.cycles;
-    p.q.push_back(seed);
-    Eigen::VectorXd q = seed;
+    p.q.push_back(start);
+    Eigen::VectorXd q = start;
     for (int k = 1; k <= knots; ++k) {
       const double phi = k * p.phase_step;
       // The knot that ends a cycle belongs to it (φ/2π would already count the next one).
@@ -244,7 +247,6 @@ bool planShake(const ArmKinematics& kin, const Eigen::Isometry3d& base_from_worl
       q = r.q;
       p.q.push_back(q);
     }
-    p.q.back() = seed;  // the excursion ends where it began: back on the hold posture exactly
     // dq/dφ and d²q/dφ² by differences; the joint bounds then give the highest ω the segment may run at
     // (speed |dq/dφ|·ω, acceleration |d²q/dφ²|·ω² on a path of fixed shape).
     const double h = p.phase_step;
@@ -263,6 +265,7 @@ bool planShake(const ArmKinematics& kin, const Eigen::Isometry3d& base_from_worl
     p.omega = omega;
     p.segment.frequency = omega / (2 * M_PI);
     p.segment.peak_acceleration = omega * omega * p.segment.amplitude;
+    start = p.q.back();
     plan.push_back(std::move(p));
   }
   return true;
@@ -419,7 +422,7 @@ ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& gra
       // d = ±A(1 − cos φ) projects on ±cos φ as −A·duration/2.
       p.segment.object_acceleration = -2 * fundamental / duration * p.omega * p.omega;
       report.shake.push_back(p.segment);
-      if (auto f = ex.settle(lift.back(), shake_watch)) return fail(f->reason, f->detail + " (shake " + p.segment.axis + ")");
+      if (auto f = ex.settle(p.q.back(), shake_watch)) return fail(f->reason, f->detail + " (shake " + p.segment.axis + ")");
     }
     report.after_shake = world.fingerContact(target);
     report.shaken = true;
