@@ -24,6 +24,7 @@ struct TrialsArgs {
   trials::RectToPoseOptions pose;
   bool reject_wide = false;
   bool resume = false, overwrite = false, no_thumbnails = false, clutter = false, single = false;
+  bool shake = false;
 };
 
 void runTrialsCommand(const TrialsArgs& a, bool seed_given) {
@@ -76,6 +77,7 @@ void runTrialsCommand(const TrialsArgs& a, bool seed_given) {
   o.overwrite = a.overwrite;
   if (a.clutter) o.clutter = true;
   if (a.single) o.clutter = false;
+  o.trial.execution.shake.enabled = a.shake;
   o.thumbnails = !a.no_thumbnails;
   o.progress = &std::cerr;
   o.progress_tty = isatty(fileno(stderr));
@@ -91,6 +93,10 @@ void runTrialsCommand(const TrialsArgs& a, bool seed_given) {
     std::printf("shard %d/%d: trials t with t mod %d = %d (%d of %d)\n", o.shard_index, o.shard_count, o.shard_count, o.shard_index,
                 r.trials, a.trials);
   printOutcome(r, a.detector, scene.name, s.value("clutter", false));
+  if (r.held_and_survived_shake) {
+    const auto [held, survived] = *r.held_and_survived_shake;
+    std::printf("survived shake: %d of %d held (%.1f%%)\n", survived, held, held ? 100.0 * survived / held : 0.0);
+  }
   std::printf("ran %d trials (%d resumed) in %.1f s wall; stages: reset %.0f%%, render %.0f%%, detect %.0f%%, execute %.0f%%; "
               "physics %.2fx real time\n",
               r.ran, r.trials - r.ran, r.wall_seconds, 100 * s["stage_share"].value("reset", 0.0),
@@ -144,6 +150,7 @@ void addTrialsCommand(CLI::App& app) {
   t->add_option("--opening-margin", args->pose.opening_margin, "Added to the rectangle's metric width, m")->capture_default_str();
   t->add_flag("--reject-wide", args->reject_wide, "Skip rectangles wider than the stroke instead of clamping the opening");
   t->add_flag("--no-thumbnails", args->no_thumbnails, "Do not write thumbs/ (report without images)");
+  t->add_flag("--shake", args->shake, "Shake each held object after the hold (docs/trials.md, Shake test); off: the paper's protocol");
   t->callback([args, seed_opt] { runTrialsCommand(*args, seed_opt->count() > 0); });
 
   struct CheckArgs {
@@ -166,6 +173,11 @@ void addTrialsCommand(CLI::App& app) {
     trials::CheckResult r;
     if (base->count()) {
       const nlohmann::json b = readSummary(c_args->baseline, "--baseline");
+      // A shaken run's successes also survived the shake: against a baseline without one it would look worse.
+      if (run.contains("shake") != b.contains("shake"))
+        throw UsageError(c_args->summary + (run.contains("shake") ? " shook the held objects (--shake)" : " did not shake") +
+                         " but the baseline " + c_args->baseline + (b.contains("shake") ? " did (--shake)" : " did not") +
+                         ": compare runs of one protocol");
       const auto [bs, bn] = counts(b, c_args->baseline);
       r = trials::checkAgainstBaseline(s, n, bs, bn, c_args->alpha);
       std::printf("run      %s: %d/%d = %.1f%%\nbaseline %s: %d/%d = %.1f%%\n", c_args->summary.c_str(), s, n, 100.0 * s / n,

@@ -96,7 +96,8 @@ std::string verdict(const PairwiseTest& t, const ProtocolTable& table) {
 }
 
 std::string protocolTitle(const ProtocolTable& t) {
-  return "Scene " + t.scene_name + (t.clutter ? ": clutter rounds" : ": one object per trial");
+  return "Scene " + t.scene_name + (t.clutter ? ": clutter rounds" : ": one object per trial") +
+         (t.shake ? ", shaken after the hold" : "");
 }
 
 std::string methodSentence(const CompareOptions& o) {
@@ -171,6 +172,7 @@ ComparedRun readComparedRun(const fs::path& dir, const std::string& label) {
   r.detector = read.string("detector");
   r.model = j.contains("model") ? read.string("model") : "";
   r.clutter = read.boolean("clutter");
+  r.shake = j.contains("shake");  // written only by runs with --shake
   r.ground_truth = j.contains("ground_truth") && read.boolean("ground_truth");
   r.seed = static_cast<std::uint64_t>(read.count("seed"));
   const json& scene = read.at(j, "scene", "");
@@ -206,7 +208,7 @@ std::vector<ProtocolTable> buildComparison(const std::vector<ComparedRun>& runs,
   for (const ComparedRun& r : runs) {
     auto it = std::find_if(tables.begin(), tables.end(), [&](const ProtocolTable& t) { return t.scene_name == r.scene_name; });
     if (it == tables.end()) {
-      tables.push_back({r.scene_name, r.scene_hash, r.clutter, {}, {}});
+      tables.push_back({r.scene_name, r.scene_hash, r.clutter, r.shake, {}, {}});
       it = std::prev(tables.end());
     }
     const ComparedRun& first = it->runs.empty() ? r : it->runs.front();
@@ -217,6 +219,11 @@ std::vector<ProtocolTable> buildComparison(const std::vector<ComparedRun>& runs,
     if (r.clutter != first.clutter)
       throw std::invalid_argument(r.dir + ": clutter " + (r.clutter ? "true" : "false") + " but " + first.dir + " on scene '" +
                                   r.scene_name + "' has clutter " + (first.clutter ? "true" : "false"));
+    // A shaken run's successes had to survive one more stage: its rate is not the same measurement.
+    if (r.shake != first.shake)
+      throw std::invalid_argument(r.dir + ": " + (r.shake ? "shaken after the hold (--shake)" : "not shaken") + " but " +
+                                  first.dir + " on scene '" + r.scene_name + "' was " +
+                                  (first.shake ? "shaken (--shake)" : "not shaken") + "; compare runs of one protocol");
     for (const ComparedRun& other : it->runs)
       if (other.label == r.label)
         throw std::invalid_argument(r.dir + " and " + other.dir + ": both are '" + r.label + "' on scene '" + r.scene_name +
@@ -360,7 +367,9 @@ json comparisonJson(const std::vector<ProtocolTable>& tables, const CompareOptio
       tests.push_back({{"metric", test.metric}, {"a", t.runs[test.a].label}, {"b", t.runs[test.b].label}, {"rate_a", test.rate_a},
                        {"rate_b", test.rate_b}, {"z", test.z}, {"p", test.p}, {"p_holm", test.p_holm},
                        {"significant", test.significant}, {"verdict", verdict(test, t)}});
-    protocols.push_back({{"scene", t.scene_name}, {"scene_hash", t.scene_hash}, {"clutter", t.clutter}, {"runs", runs}, {"tests", tests}});
+    json protocol = {{"scene", t.scene_name}, {"scene_hash", t.scene_hash}, {"clutter", t.clutter}, {"runs", runs}, {"tests", tests}};
+    if (t.shake) protocol["shake"] = true;
+    protocols.push_back(std::move(protocol));
   }
   return {{"alpha", o.alpha}, {"method", methodSentence(o)}, {"protocols", protocols}};
 }

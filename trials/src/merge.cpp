@@ -62,6 +62,7 @@ Provenance provenanceOf(const json& rec) {
   o.opening_margin = pose.value("opening_margin", 0.0);
   o.reject_wide = pose.value("reject_wide", false);
   o.seed = rec.value("seed", std::uint64_t{0});
+  o.shake = shakeFromProvenance(p);
   return o;
 }
 

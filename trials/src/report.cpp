@@ -47,12 +47,47 @@ sim::FailureReason recordedReason(const json& attempt, const json& record) {
 
 }  // namespace
 
+json shakeJson(const sim::ShakeOptions& o) {
+  return {{"translation_amplitude", o.translation_amplitude}, {"translation_frequency", o.translation_frequency},
+          {"rotation_amplitude", o.rotation_amplitude},       {"rotation_frequency", o.rotation_frequency},
+          {"cycles", o.cycles},                               {"knots_per_cycle", o.knots_per_cycle}};
+}
+
+std::optional<sim::ShakeOptions> shakeFromProvenance(const json& provenance) {
+  if (!provenance.is_object() || !provenance.contains("shake")) return std::nullopt;
+  const json& j = provenance["shake"];
+  if (!j.is_object()) throw std::invalid_argument("provenance.shake: expected an object of shake settings, got " + j.dump());
+  sim::ShakeOptions o;
+  o.enabled = true;
+  auto number = [&](const char* key, double& out) {
+    if (!j.contains(key) || !j[key].is_number())
+      throw std::invalid_argument(std::string("provenance.shake.") + key + ": expected a number, got " + (j.contains(key) ? j[key].dump() : "nothing"));
+    out = j[key].get<double>();
+  };
+  auto integer = [&](const char* key, int& out) {
+    if (!j.contains(key) || !j[key].is_number_integer())
+      throw std::invalid_argument(std::string("provenance.shake.") + key + ": expected an integer, got " + (j.contains(key) ? j[key].dump() : "nothing"));
+    out = j[key].get<int>();
+  };
+  number("translation_amplitude", o.translation_amplitude);
+  number("translation_frequency", o.translation_frequency);
+  number("rotation_amplitude", o.rotation_amplitude);
+  number("rotation_frequency", o.rotation_frequency);
+  integer("cycles", o.cycles);
+  integer("knots_per_cycle", o.knots_per_cycle);
+  return o;
+}
+
 json summarize(const std::vector<json>& records, const Provenance& p, bool ground_truth, double wall_seconds) {
+  const bool shake = p.shake.has_value();
   json reasons = json::object();
   for (sim::FailureReason r : sim::allFailureReasons())
-    if (r != sim::FailureReason::None) reasons[sim::toString(r)] = 0;
+    // Without a shake its reason cannot occur and is left out: such summaries stay as they were.
+    if (r != sim::FailureReason::None && (shake || r != sim::FailureReason::DroppedDuringShake)) reasons[sim::toString(r)] = 0;
   std::map<std::string, std::pair<int, int>> per_object, per_tag;  // name -> (attempts, successes)
+  std::map<std::string, std::pair<int, int>> per_object_shake;     // name -> (held, survived the shake)
   int attempts = 0, successes = 0, tried = 0, placed = 0, cleared = 0, rounds_cleared = 0;
+  int held = 0, survived_shake = 0;
   double t_reset = 0, t_render = 0, t_detect = 0, t_execute = 0, sim_exec = 0, sim_reset = 0, trial_wall = 0;
   for (const json& rec : records) {
     trial_wall += rec.value("wall_seconds", 0.0);
@@ -69,6 +104,14 @@ json summarize(const std::vector<json>& records, const Provenance& p, bool groun
       auto& po = per_object[obj];
       ++po.first;
       po.second += ok;
+      if (shake) {
+        const json stages = a->value("stages", json::object());
+        const bool was_held = stages.value("held", false), shaken = was_held && stages.value("shaken", false);
+        held += was_held;
+        survived_shake += shaken;
+        per_object_shake[obj].first += was_held;
+        per_object_shake[obj].second += shaken;
+      }
       for (const json& tag : a->value("object_tags", json::array())) {
         auto& pt = per_tag[tag.get<std::string>()];
         ++pt.first;
@@ -98,9 +141,19 @@ json summarize(const std::vector<json>& records, const Provenance& p, bool groun
   s["wilson95"] = {w.first, w.second};
   s["reasons"] = reasons;
   json po = json::object();
-  for (const auto& [name, c] : per_object)
+  for (const auto& [name, c] : per_object) {
     po[name] = {{"trials", c.first}, {"successes", c.second}, {"success_rate", c.first ? double(c.second) / c.first : 0.0}};
+    if (shake) {
+      po[name]["held"] = per_object_shake[name].first;
+      po[name]["survived_shake"] = per_object_shake[name].second;
+    }
+  }
   s["per_object"] = po;
+  if (shake) {
+    // Of the attempts that passed the hold, how many also survived the shake (a success needs both).
+    s["shake"] = shakeJson(*p.shake);
+    s["shake_survival"] = {{"held", held}, {"survived", survived_shake}, {"rate", held ? double(survived_shake) / held : 0.0}};
+  }
   json pt = json::object();
   for (const auto& [name, c] : per_tag)
     pt[name] = {{"trials", c.first}, {"successes", c.second}, {"success_rate", c.first ? double(c.second) / c.first : 0.0},
@@ -155,6 +208,8 @@ RunResult writeSummaryAndReport(const std::filesystem::path& dir, const std::vec
   res.wilson95 = {summary["wilson95"][0].get<double>(), summary["wilson95"][1].get<double>()};
   for (auto& [k, v] : summary["reasons"].items()) res.reasons[sim::parseFailureReason(k).value()] = v.get<int>();
   res.percent_cleared = summary.value("percent_cleared", 0.0);
+  if (summary.contains("shake_survival"))
+    res.held_and_survived_shake = std::make_pair(summary["shake_survival"]["held"].get<int>(), summary["shake_survival"]["survived"].get<int>());
   res.records_path = (dir / "trials.jsonl").string();
   res.summary_path = (dir / "summary.json").string();
   res.report_path = (dir / "report.html").string();
@@ -191,6 +246,17 @@ std::string reportHtml(const json& s, const std::vector<json>& records, bool thu
   row("success rate", num(100 * s.value("success_rate", 0.0), 1) + "% (Wilson 95%: " + num(100 * s["wilson95"][0].get<double>(), 1) +
                           "% to " + num(100 * s["wilson95"][1].get<double>(), 1) + "%)");
   if (clutter) row("percent cleared", num(s.value("percent_cleared", 0.0), 1) + "%");
+  const bool shake = s.contains("shake_survival");
+  if (shake) {
+    const json& sv = s["shake_survival"];
+    const json& sh = s["shake"];
+    row("survived shake", std::to_string(sv.value("survived", 0)) + " of " + std::to_string(sv.value("held", 0)) + " held (" +
+                              num(100 * sv.value("rate", 0.0), 1) + "%)");
+    row("shake", "x, y, z: " + num(100 * sh.value("translation_amplitude", 0.0), 1) + " cm at " +
+                     num(sh.value("translation_frequency", 0.0), 2) + " Hz; about the closing axis: " +
+                     num(sh.value("rotation_amplitude", 0.0), 2) + " rad at " + num(sh.value("rotation_frequency", 0.0), 2) +
+                     " Hz; " + std::to_string(sh.value("cycles", 0)) + " cycles each");
+  }
   row("policy", s.value("policy", ""));
   row("seed", std::to_string(s.value("seed", 0ull)));
   row("scene", s["scene"].value("path", "") + " (hash " + s["scene"].value("hash", "") + ")");
@@ -238,10 +304,13 @@ std::string reportHtml(const json& s, const std::vector<json>& records, bool thu
   h << "</svg>\n";
 
   h << "<h2>Per object</h2>\n<table><tr><th>object</th><th>" << (clutter ? "attempts" : "trials")
-    << "</th><th>successes</th><th>rate</th></tr>\n";
-  for (const auto& [name, v] : s["per_object"].items())
+    << "</th><th>successes</th><th>rate</th>" << (shake ? "<th>survived shake</th>" : "") << "</tr>\n";
+  for (const auto& [name, v] : s["per_object"].items()) {
     h << "<tr><td>" << esc(name) << "</td><td>" << v.value("trials", 0) << "</td><td>" << v.value("successes", 0) << "</td><td>"
-      << num(100 * v.value("success_rate", 0.0), 1) << "%</td></tr>\n";
+      << num(100 * v.value("success_rate", 0.0), 1) << "%</td>";
+    if (shake) h << "<td>" << v.value("survived_shake", 0) << " of " << v.value("held", 0) << " held</td>";
+    h << "</tr>\n";
+  }
   h << "</table>\n";
   if (!s["per_tag"].empty()) {
     h << "<h2>Per object tag</h2>\n<table><tr><th>tag</th><th>" << (clutter ? "attempts" : "trials")

@@ -2,6 +2,7 @@
 // summary.json and report.html from the trial records (internal to the runner).
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,8 +12,15 @@
 
 namespace graspbench::trials {
 
+/// The shake's settings as records and summaries write them (provenance.shake, summary.shake).
+nlohmann::json shakeJson(const sim::ShakeOptions& shake);
+/// The inverse, from a record's provenance: unset when it has no `shake` object (a run without a shake).
+/// Throws std::invalid_argument naming the key when one is there but is not a number of the right kind.
+std::optional<sim::ShakeOptions> shakeFromProvenance(const nlohmann::json& provenance);
+
 /// summary.json from the records (sorted by trial, distinct): counts, rate, Wilson interval, reasons,
-/// per-object figures, stage time shares and the physics real-time factor.
+/// per-object figures, stage time shares and the physics real-time factor; with a shake (provenance.shake)
+/// also `shake`, `shake_survival` and per object `held` and `survived_shake`.
 nlohmann::json summarize(const std::vector<nlohmann::json>& records, const Provenance& provenance, bool ground_truth,
                          double wall_seconds);
 

@@ -43,7 +43,7 @@ namespace {
 json vec3(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 json forces(const sim::FingerContact& c) { return json::array({c.left_n, c.right_n}); }
 
-json attemptJson(const Attempt& a, const TrialResult& r) {
+json attemptJson(const Attempt& a, const TrialResult& r, bool shake) {
   json j;
   j["object"] = a.object;
   j["object_tags"] = json::array();
@@ -67,16 +67,27 @@ json attemptJson(const Attempt& a, const TrialResult& r) {
                         {"after_removal", forces(a.execution.after_removal)}};
   j["stages"] = {{"contact", a.execution.contact}, {"lifted", a.execution.lifted}, {"held", a.execution.held},
                  {"removed", a.execution.removed}};
+  if (shake) {  // only then: records of runs without a shake stay as they were
+    j["finger_forces"]["after_shake"] = forces(a.execution.after_shake);
+    j["stages"]["shaken"] = a.execution.shaken;
+    json segments = json::array();
+    for (const sim::ShakeSegment& s : a.execution.shake)
+      segments.push_back({{"axis", s.axis}, {"frequency", s.frequency}, {"peak_acceleration", s.peak_acceleration},
+                          {"object_peak_displacement", s.object_peak_displacement}, {"object_acceleration", s.object_acceleration}});
+    j["shake"] = segments;
+  }
   j["times"] = {{"reset", a.times.reset}, {"render", a.times.render}, {"detect", a.times.detect},
                 {"execute", a.times.execute}, {"execute_sim", a.times.execute_sim}, {"reset_sim", a.times.reset_sim}};
   return j;
 }
 
 json provenanceJson(const Provenance& p) {
-  return {{"scene", p.scene_path}, {"scene_name", p.scene_name}, {"scene_hash", p.scene_hash},
-          {"detector", p.detector}, {"model", p.model_path}, {"model_hash", p.model_hash},
-          {"git_commit", p.git_commit}, {"policy", p.policy}, {"clutter", p.clutter},
-          {"pose", {{"grasp_depth", p.grasp_depth}, {"opening_margin", p.opening_margin}, {"reject_wide", p.reject_wide}}}};
+  json j = {{"scene", p.scene_path}, {"scene_name", p.scene_name}, {"scene_hash", p.scene_hash},
+            {"detector", p.detector}, {"model", p.model_path}, {"model_hash", p.model_hash},
+            {"git_commit", p.git_commit}, {"policy", p.policy}, {"clutter", p.clutter},
+            {"pose", {{"grasp_depth", p.grasp_depth}, {"opening_margin", p.opening_margin}, {"reject_wide", p.reject_wide}}}};
+  if (p.shake) j["shake"] = shakeJson(*p.shake);
+  return j;
 }
 
 /// Draws every candidate thinly and the executed one boldly (green: success, red: failure).
@@ -137,7 +148,7 @@ std::string recordLine(const TrialResult& r, const Provenance& p) {
   j["objects_placed"] = r.placed;
   const Attempt& first = r.attempts.front();
   if (!p.clutter) {
-    json a = attemptJson(first, r);
+    json a = attemptJson(first, r, p.shake.has_value());
     // The target object, or the (only) placed object when no grasp reached one.
     if (a["object"].get<std::string>().empty() && !r.placed.empty()) {
       a["object"] = r.placed.front();
@@ -150,7 +161,7 @@ std::string recordLine(const TrialResult& r, const Provenance& p) {
     std::string last_detail;
     json attempts = json::array();
     for (const Attempt& a : r.attempts) {
-      attempts.push_back(attemptJson(a, r));
+      attempts.push_back(attemptJson(a, r, p.shake.has_value()));
       successes += a.success;
       if (!a.success) last_reason = a.reason, last_detail = a.detail;
     }
@@ -244,6 +255,7 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
   prov.grasp_depth = o.trial.pose.grasp_depth;
   prov.opening_margin = o.trial.pose.opening_margin;
   prov.reject_wide = o.trial.pose.reject_wider_than_stroke;
+  if (o.trial.execution.shake.enabled) prov.shake = o.trial.execution.shake;
   TrialOptions topt = o.trial;
   topt.clutter = prov.clutter;
 
@@ -286,12 +298,12 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
       ++line_no;
       const json j = json::parse(line);
       const json p = j.value("provenance", json::object());
-      auto expect = [&](const char* key, const json& want) {
+      auto expect = [&](const char* key, const json& want) {  // a key missing on either side is null
         if (p.value(key, json()) != want)
           throw std::invalid_argument(records.string() + ": line " + std::to_string(line_no) + ": provenance." + key + ": expected " +
                                       want.dump() + " for this run, got " + p.value(key, json()).dump());
       };
-      for (const char* key : kRunIdentityKeys) expect(key, want_prov[key]);
+      for (const char* key : kRunIdentityKeys) expect(key, want_prov.value(key, json()));
       if (j.value("seed", json()) != json(o.seed))
         throw std::invalid_argument(records.string() + ": line " + std::to_string(line_no) + ": seed: expected " +
                                     std::to_string(o.seed) + " for this run, got " + j.value("seed", json()).dump());

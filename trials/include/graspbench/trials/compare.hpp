@@ -20,6 +20,7 @@ struct ComparedRun {
   std::string scene_name, scene_hash;
   std::string detector, model;
   bool clutter = false;
+  bool shake = false;         ///< the run shook each held object (summary.json has `shake`)
   bool ground_truth = false;  ///< the detector read ground truth (an upper bound, not a competitor)
   std::uint64_t seed = 0;
   int trials = 0;             ///< trials, or clutter rounds
@@ -50,6 +51,7 @@ struct PairwiseTest {
 struct ProtocolTable {
   std::string scene_name, scene_hash;
   bool clutter = false;
+  bool shake = false;                ///< every run shook (a protocol never mixes runs with and without)
   std::vector<ComparedRun> runs;     ///< in the order given
   std::vector<PairwiseTest> tests;   ///< every pair once per metric (percent cleared only for clutter)
 };
@@ -59,8 +61,9 @@ struct CompareOptions {
 };
 
 /// Groups runs by scene (first appearance order) and tests every pair. Throws std::invalid_argument when two
-/// runs of one scene name have different scene hashes (different scene files under one name), when two runs
-/// of one scene share a label, or when fewer than one run is given.
+/// runs of one scene name have different scene hashes (different scene files under one name), differ in clutter
+/// mode or in having shaken (`--shake`), when two runs of one scene share a label, or when fewer than one run is
+/// given.
 std::vector<ProtocolTable> buildComparison(const std::vector<ComparedRun>& runs, const CompareOptions& options = {});
 
 /// The comparison as markdown: per protocol a table (rate, 95% Wilson interval, percent cleared with its

@@ -54,11 +54,16 @@ struct Provenance {
   double grasp_depth = 0, opening_margin = 0;  ///< RectToPoseOptions of the run, m
   bool reject_wide = false;
   std::uint64_t seed = 0;
+  /// The shake's settings when the run shook (`--shake`); unset for the paper's protocol, which records
+  /// then carry no `shake` key at all (as before the shake existed).
+  std::optional<sim::ShakeOptions> shake;
 };
 
 /// The record provenance keys that, with the record's `seed`, make records part of one run: --resume and
-/// merge refuse records that differ in any of them (scene path, model path and git commit may differ).
-inline constexpr std::array<const char*, 6> kRunIdentityKeys = {"scene_hash", "detector", "model_hash", "policy", "clutter", "pose"};
+/// merge refuse records that differ in any of them (scene path, model path and git commit may differ). A key
+/// missing from a record counts as null (`shake` is missing without a shake).
+inline constexpr std::array<const char*, 7> kRunIdentityKeys = {"scene_hash", "detector", "model_hash", "policy",
+                                                                "clutter",    "pose",     "shake"};
 
 /// What the run ended with (the same figures as summary.json).
 struct RunResult {
@@ -70,6 +75,8 @@ struct RunResult {
   std::pair<double, double> wilson95{0, 1};
   std::map<sim::FailureReason, int> reasons;  ///< count per failure reason (every reason but None, zeros included)
   double percent_cleared = 0;   ///< clutter: objects removed / objects placed, %
+  /// With a shake: attempts that passed the hold, and how many of them also survived the shake.
+  std::optional<std::pair<int, int>> held_and_survived_shake;
   double wall_seconds = 0;      ///< this call
   std::string summary_path, report_path, records_path;
 };
