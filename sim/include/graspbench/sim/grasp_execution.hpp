@@ -113,7 +113,9 @@ struct ExecutionReport {
   FingerContact after_shake;         ///< forces at the end of the shake (zero without one)
   bool contact = false, lifted = false, held = false, removed = false;
   bool shaken = false;               ///< held through the shake (ShakeOptions::enabled only)
-  std::vector<ShakeSegment> shake;   ///< the shake's segments that ran (empty without a shake)
+  /// The shake's segments that ran to their end (empty without a shake; the one the object was lost in is
+  /// named in `detail`).
+  std::vector<ShakeSegment> shake;
   double max_ik_position_error = 0;  ///< m, over the planned waypoints
   /// Simulated seconds per stage: approach (to pre-grasp and descent), close, lift+hold, removal, shake.
   double sim_approach = 0, sim_close = 0, sim_hold = 0, sim_removal = 0, sim_shake = 0;
