@@ -38,11 +38,13 @@ add_test(NAME trials.regression_check
                  --baseline ${CMAKE_SOURCE_DIR}/tests/trials/data/regression_baseline_analytic40.json)
 set_tests_properties(trials.regression_check PROPERTIES FIXTURES_REQUIRED trials_regression)
 
-# docs/trials.md's worked example of the shake test (its output under the build tree, --overwrite to run again).
-add_test(NAME trials.docs_shake_example
-         COMMAND graspbench trials --scene ${CMAKE_SOURCE_DIR}/scenes/default.yaml --detector analytic --trials 4 --shake
-                 --overwrite --out ${CMAKE_BINARY_DIR}/test_output/docs_shake)
-set_tests_properties(trials.docs_shake_example PROPERTIES PASS_REGULAR_EXPRESSION "survived shake: [0-9]+ of [0-9]+ held" TIMEOUT 300)
+# docs/trials.md's worked example of the shake test, its command as written there (into a fresh folder of the
+# build tree): it must print the survivors and write them into summary.json and the report.
+set(GRASPBENCH_SHAKE_EXAMPLE_OUT ${CMAKE_BINARY_DIR}/test_output/shake_example)
+add_test(NAME docs.shake_example
+         COMMAND sh -c "rm -rf '${GRASPBENCH_SHAKE_EXAMPLE_OUT}' && \"$0\" trials --scene '${CMAKE_SOURCE_DIR}/scenes/default.yaml' --detector analytic --trials 4 --shake --out '${GRASPBENCH_SHAKE_EXAMPLE_OUT}' | grep 'survived shake: [0-9]* of [0-9]* held' >/dev/null && grep -q '\"shake_survival\"' '${GRASPBENCH_SHAKE_EXAMPLE_OUT}/summary.json' && grep -q 'survived shake' '${GRASPBENCH_SHAKE_EXAMPLE_OUT}/report.html'"
+                 $<TARGET_FILE:graspbench>)
+set_tests_properties(docs.shake_example PROPERTIES TIMEOUT 300)
 
 # docs/compare.md's worked example, its command as written there (into a fresh folder of the build tree).
 set(GRASPBENCH_COMPARE_EXAMPLE_OUT ${CMAKE_BINARY_DIR}/test_output/compare_example)
