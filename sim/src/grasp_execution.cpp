@@ -414,7 +414,8 @@ ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& gra
         const double u = phi / p.phase_step - k;
         robot.setArmTargets(p.q[size_t(k)] + u * (p.q[size_t(k + 1)] - p.q[size_t(k)]),
                             p.omega * (p.dq[size_t(k)] + u * (p.dq[size_t(k + 1)] - p.dq[size_t(k)])));
-        if (auto f = ex.stepAndCheck(shake_watch)) return fail(f->reason, f->detail + " (shake " + p.segment.axis + ")");
+        if (auto f = ex.stepAndCheck(shake_watch))
+          return fail_after(report.sim_shake, f->reason, f->detail + " (shake " + p.segment.axis + ")");
         auto along = [&](const Eigen::Isometry3d& from, const Eigen::Isometry3d& to) {
           if (!p.rotation) return (to.translation() - from.translation()).dot(p.axis);
           const Eigen::AngleAxisd turn(to.linear() * from.linear().transpose());
