@@ -58,7 +58,7 @@ set_tests_properties(docs.compare_example PROPERTIES TIMEOUT 600)
 set(GRASPBENCH_SHIPPED_MODEL ${CMAKE_SOURCE_DIR}/assets/models/dsgd-cpu-small.dsgd)
 if(TARGET graspbench_dsgd AND EXISTS ${GRASPBENCH_SHIPPED_MODEL})
   add_test(NAME trials.dsgd_regression_run
-           COMMAND graspbench trials --scene ${CMAKE_SOURCE_DIR}/scenes/default_clean.yaml --detector dsgd
+           COMMAND graspbench trials --scene ${CMAKE_SOURCE_DIR}/scenes/default.yaml --detector dsgd
                    --model ${GRASPBENCH_SHIPPED_MODEL} --trials 40 --seed 1 --jobs 2 --no-thumbnails --overwrite
                    --out ${CMAKE_BINARY_DIR}/test_output/dsgd_regression)
   set_tests_properties(trials.dsgd_regression_run PROPERTIES FIXTURES_SETUP dsgd_regression TIMEOUT 900
