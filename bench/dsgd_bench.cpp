@@ -50,6 +50,21 @@ void detectFrame(benchmark::State& state, const std::string& name) {
   state.counters["threads"] = options.threads;
 }
 
+// The shipped model (assets/models/dsgd-cpu-small.dsgd) through DsgdDetector::detect, the call a trial makes,
+// on one intra-op thread as each of `--jobs 2` workers has: state.range(0) = DsgdOptions::cascade.
+void shippedModel(benchmark::State& state) {
+  const std::string path = std::string(GRASPBENCH_SOURCE_DIR) + "/assets/models/dsgd-cpu-small.dsgd";
+  DsgdOptions options;
+  options.threads = 1;
+  options.cascade = state.range(0) != 0;
+  DsgdDetector detector(DsgdModel::load(path), options);
+  const RgbdImage im = scene();
+  detector.detect(im);
+  std::size_t candidates = 0;
+  for (auto _ : state) candidates = detector.detect(im).size();
+  state.counters["candidates"] = double(candidates);
+}
+
 void baseNetworks(benchmark::State& state, const std::string& name) {
   DsgdOptions options;
   options.threads = int(state.range(0));
@@ -90,6 +105,7 @@ int main(int argc, char** argv) {
     }
     if (big) d->Iterations(2), b->Iterations(2);
   }
+  benchmark::RegisterBenchmark("ShippedModel", shippedModel)->ArgName("cascade")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -11,11 +11,12 @@ target_include_directories(graspbench_detector SYSTEM PUBLIC ${OpenCV_INCLUDE_DI
 # includes libtorch; its public headers are torch-free (pimpl).
 if(GRASPBENCH_WITH_TORCH)
   find_package(Torch REQUIRED)
+  find_package(OpenMP REQUIRED)  # libtorch's intra-op threads are an OpenMP team (dsgd/denormals.cpp)
   file(GLOB DSGD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/dsgd/*.cpp)
   add_library(graspbench_dsgd STATIC ${DSGD_SOURCES})
   target_include_directories(graspbench_dsgd PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(graspbench_dsgd PUBLIC graspbench_detector
-                                        PRIVATE ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
+                                        PRIVATE ${TORCH_LIBRARIES} OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
   target_compile_definitions(graspbench_dsgd PUBLIC GRASPBENCH_HAVE_TORCH=1)
 endif()

@@ -1,6 +1,7 @@
 // The `dsgd` detector on camera-sized images: RGD input, crop mapping, selection and ranking.
 #include <filesystem>
 #include <numbers>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -60,8 +61,11 @@ TEST(DsgdDetector, MapsGraspsBackToCameraPixels) {
             selectDsgdBranch(all.ggn, all.pgn, all.rgn, options.rgn_threshold.value_or(DsgdConfig{}.rgn_threshold),
                              options.pgn_threshold.value_or(DsgdConfig{}.pgn_threshold)));
 
-  // detect(): the selection first, then every other candidate by confidence.
-  const auto ranked = detector.detect(scene.image);
+  // detect() without the cascade: the selection first, then every other candidate by confidence.
+  DsgdOptions every_branch = options;
+  every_branch.cascade = false;
+  DsgdDetector all_branches(DsgdModel::create(testing_dsgd::tinyConfig(), 4), every_branch);
+  const auto ranked = all_branches.detect(scene.image);
   ASSERT_EQ(ranked.size(), all.ggn.size() + all.pgn.size() + all.rgn.size());
   EXPECT_EQ(ranked.front().branch, all.selected_branch);
   EXPECT_DOUBLE_EQ(ranked.front().x, all.selected.x);
@@ -79,6 +83,59 @@ TEST(DsgdDetector, ThresholdsSwitchBranches) {
   const auto r = always_ggn.detectAll(scene.image);
   EXPECT_EQ(r.selected_branch, "ggn");
   EXPECT_EQ(r.selected.branch, "ggn");
+}
+
+// The cascade runs a branch only where those above it did not decide; the selection is the same as with all three.
+TEST(DsgdDetector, CascadeStopsAtTheDecidingBranch) {
+  auto scene = testing_dsgd::blockScene(64, 64, 30, 30, 25, 8, 0.0);
+  struct Case {
+    double rgn_threshold, pgn_threshold;
+    const char* selected;
+    std::set<std::string> branches_listed;
+  };
+  for (const Case& c : {Case{0.0, 0.0, "rgn", {"rgn"}}, Case{1.0, 0.0, "pgn", {"rgn", "pgn"}},
+                        Case{1.0, 1.0, "ggn", {"rgn", "pgn", "ggn"}}}) {
+    SCOPED_TRACE(c.selected);
+    DsgdOptions o{.rgn_threshold = c.rgn_threshold, .pgn_threshold = c.pgn_threshold, .threads = 1};
+    DsgdDetector cascade(DsgdModel::create(testing_dsgd::tinyConfig(), 4), o);
+    o.cascade = false;
+    DsgdDetector full(DsgdModel::create(testing_dsgd::tinyConfig(), 4), o);
+    const DsgdResult all = full.detectAll(scene.image);
+    ASSERT_EQ(all.selected_branch, c.selected);
+    const auto ranked = cascade.detect(scene.image);
+    ASSERT_FALSE(ranked.empty());
+    EXPECT_EQ(ranked.front().branch, c.selected);
+    EXPECT_DOUBLE_EQ(ranked.front().x, all.selected.x);
+    EXPECT_DOUBLE_EQ(ranked.front().confidence, all.selected.confidence);
+    std::set<std::string> listed;
+    for (const auto& g : ranked) listed.insert(g.branch);
+    EXPECT_EQ(listed, c.branches_listed);
+    size_t expected = 0;
+    if (c.branches_listed.count("rgn")) expected += all.rgn.size();
+    if (c.branches_listed.count("pgn")) expected += all.pgn.size();
+    if (c.branches_listed.count("ggn")) expected += all.ggn.size();
+    EXPECT_EQ(ranked.size(), expected);
+    // detectAll ignores the cascade: evaluation always scores every branch.
+    const DsgdResult every = cascade.detectAll(scene.image);
+    EXPECT_EQ(every.ggn.size(), 1u);
+    EXPECT_EQ(every.pgn.size(), all.pgn.size());
+    EXPECT_EQ(every.rgn.size(), all.rgn.size());
+  }
+}
+
+// Inference flushes subnormal floats to zero for speed, but the calling thread steps the physics next: its
+// floating-point mode must come back as it was.
+TEST(DsgdDetector, LeavesTheCallersFloatingPointModeAsItFoundIt) {
+  DsgdDetector detector(DsgdModel::create(testing_dsgd::tinyConfig(), 4), {.threads = 1});
+  auto scene = testing_dsgd::blockScene(64, 64, 30, 30, 25, 8, 0.0);
+  volatile float tiny = 1e-30f, factor = 1e-10f;
+  ASSERT_GT(tiny * factor, 0.0f);  // 1e-40 is subnormal, not zero, under IEEE arithmetic
+  detector.detect(scene.image);
+  EXPECT_GT(tiny * factor, 0.0f);
+  EXPECT_FLOAT_EQ(float(tiny * factor) / 1e-40f, 1.0f);
+  volatile double tiny_d = 1e-300, factor_d = 1e-15;
+  detector.detectAll(scene.image);
+  EXPECT_GT(tiny_d * factor_d, 0.0);
 }
 
 TEST(DsgdDetector, RegisteredWithTheRegistry) {
@@ -105,6 +162,11 @@ TEST(DsgdDetector, RegisteredWithTheRegistry) {
   config.params["rgn_candidates"] = "0";
   EXPECT_THROW(reg.create("dsgd", config), std::invalid_argument);
   config.params.erase("rgn_candidates");
+  config.params.clear();
+  config.params["cascade"] = "false";
+  EXPECT_NO_THROW(reg.create("dsgd", config));
+  config.params["cascade"] = "sometimes";
+  EXPECT_THROW(reg.create("dsgd", config), std::invalid_argument);
   config.params.clear();
   config.params["colour"] = "red";
   EXPECT_THROW(reg.create("dsgd", config), std::invalid_argument);

@@ -7,6 +7,7 @@
 #include <thread>
 #include <utility>
 
+#include "dsgd/denormals.hpp"
 #include "dsgd/model_impl.hpp"
 #include "dsgd/networks.hpp"
 #include "dsgd/preprocess.hpp"
@@ -15,22 +16,23 @@
 namespace graspbench {
 using namespace dsgd;
 
-DsgdResult DsgdModel::Impl::infer(const torch::Tensor& x, const DsgdOptions& o) {
-  torch::NoGradGuard guard;
-  net->eval();
+namespace {
+/// GGN: GGPN's rectangle, scored by the GEN on the grasp image.
+std::vector<GraspRect> ggnGrasps(DsgdNet& net, const DsgdConfig& config, const torch::Tensor& x) {
   const int s = config.input_size, bins = config.angle_bins;
-  DsgdResult res;
-
-  // GGN: GGPN's rectangle, scored by the GEN on the grasp image.
   auto g = net->ggpn->forward(x);
   auto box = g[0][0].to(torch::kCPU).contiguous();
   GraspRect global = boxToRect(box.data_ptr<float>(), dsgd_loss::binAngle(int(g[1][0].argmax().item<int64_t>()), bins), s);
   auto rho_g = torch::softmax(net->gen->forward(graspImage(x, {global}, config))[0], 1);
   global.confidence = rho_g[0][1].item<double>();
   global.branch = "ggn";
-  res.ggn.push_back(global);
+  return {global};
+}
 
-  // PGN: local maxima of M_xy, each with the w, h, θ at its pixel.
+/// PGN: local maxima of M_xy, each with the w, h, θ at its pixel.
+std::vector<GraspRect> pgnGrasps(DsgdNet& net, const DsgdConfig& config, const torch::Tensor& x, const DsgdOptions& o) {
+  const int s = config.input_size, bins = config.angle_bins;
+  std::vector<GraspRect> out;
   auto p = net->pgn->forward(x);
   auto q = torch::sigmoid(p.xy[0][0]);
   const int rad = o.pgn_peak_radius > 0 ? o.pgn_peak_radius : std::max(1, s / 32);
@@ -55,33 +57,52 @@ DsgdResult DsgdModel::Impl::infer(const torch::Tensor& x, const DsgdOptions& o) 
                             : normalizeAngle(0.5 * std::atan2(mv[1][r][c].item<double>(), mv[0][r][c].item<double>()));
     g2.confidence = v;
     g2.branch = "pgn";
-    res.pgn.push_back(g2);
+    out.push_back(g2);
   }
+  return out;
+}
+}  // namespace
 
-  // RGN: SRN proposals -> RGPN's graspable-class grasp per region, ranked by ρ_r.
+/// RGN: SRN proposals -> RGPN's graspable-class grasp per region, ranked by ρ_r.
+std::vector<GraspRect> DsgdModel::Impl::rgnGrasps(const torch::Tensor& x, const DsgdOptions& o) {
+  const int bins = config.angle_bins;
+  std::vector<GraspRect> out;
   auto f = net->rgn->base(x);
   auto srn = net->rgn->srn(f);
   auto [boxes, probs] = proposals(config, srn, anchorsFor(f.size(2), f.size(3)), 0, config.regions);
-  if (boxes.size(0) > 0) {
-    auto rois = torch::cat({torch::zeros({boxes.size(0), 1}, boxes.options()), boxes}, 1);
-    auto r = net->rgn->rgpn(f, rois);
-    auto rho = torch::softmax(r.rho, 1).select(1, 1).cpu();
-    auto rect = regionGrasp(boxes, r.box.select(1, 1)).cpu().contiguous();
-    auto theta = r.theta.select(1, 1).argmax(1).cpu();
-    auto ra = rect.accessor<float, 2>();
-    for (int64_t i = 0; i < boxes.size(0); ++i) {
-      GraspRect g3;
-      g3.x = ra[i][0], g3.y = ra[i][1], g3.width = std::abs(ra[i][2]), g3.height = std::abs(ra[i][3]);
-      g3.angle = dsgd_loss::binAngle(int(theta[i].item<int64_t>()), bins);
-      g3.confidence = rho[i].item<double>();
-      g3.branch = "rgn";
-      res.rgn.push_back(g3);
-    }
-    sortByConfidence(res.rgn);
-    if (int(res.rgn.size()) > o.rgn_candidates) res.rgn.resize(size_t(std::max(0, o.rgn_candidates)));
+  if (boxes.size(0) == 0) return out;
+  auto rois = torch::cat({torch::zeros({boxes.size(0), 1}, boxes.options()), boxes}, 1);
+  auto r = net->rgn->rgpn(f, rois, /*with_segmentation=*/false);
+  auto rho = torch::softmax(r.rho, 1).select(1, 1).cpu();
+  auto rect = regionGrasp(boxes, r.box.select(1, 1)).cpu().contiguous();
+  auto theta = r.theta.select(1, 1).argmax(1).cpu();
+  auto ra = rect.accessor<float, 2>();
+  for (int64_t i = 0; i < boxes.size(0); ++i) {
+    GraspRect g3;
+    g3.x = ra[i][0], g3.y = ra[i][1], g3.width = std::abs(ra[i][2]), g3.height = std::abs(ra[i][3]);
+    g3.angle = dsgd_loss::binAngle(int(theta[i].item<int64_t>()), bins);
+    g3.confidence = rho[i].item<double>();
+    g3.branch = "rgn";
+    out.push_back(g3);
   }
+  sortByConfidence(out);
+  if (int(out.size()) > o.rgn_candidates) out.resize(size_t(std::max(0, o.rgn_candidates)));
+  return out;
+}
 
+DsgdResult DsgdModel::Impl::infer(const torch::Tensor& x, const DsgdOptions& o, bool cascade) {
+  torch::NoGradGuard guard;
+  FlushDenormalsScope flush_denormals;
+  net->eval();
+  DsgdResult res;
   const auto [rgn_threshold, pgn_threshold] = dsgdSelectionThresholds(config, o);
+  // The hierarchy's order: a branch below runs only where the one above is not confident enough.
+  res.rgn = rgnGrasps(x, o);
+  const bool rgn_decides = !res.rgn.empty() && res.rgn.front().confidence > rgn_threshold;
+  if (!cascade || !rgn_decides) res.pgn = pgnGrasps(net, config, x, o);
+  const bool pgn_decides = !res.pgn.empty() && res.pgn.front().confidence > pgn_threshold;
+  if (!cascade || !(rgn_decides || pgn_decides)) res.ggn = ggnGrasps(net, config, x);
+
   res.selected_branch = selectDsgdBranch(res.ggn, res.pgn, res.rgn, rgn_threshold, pgn_threshold);
   if (res.selected_branch == "rgn") res.selected = res.rgn.front();
   else if (res.selected_branch == "pgn") res.selected = res.pgn.front();
@@ -90,7 +111,7 @@ DsgdResult DsgdModel::Impl::infer(const torch::Tensor& x, const DsgdOptions& o) 
 }
 
 DsgdResult DsgdModel::inferRgd(const cv::Mat& rgd, const DsgdOptions& options) {
-  return impl_->infer(toInput({rgd}, impl_->config).to(impl_->device), options);
+  return impl_->infer(toInput({rgd}, impl_->config).to(impl_->device), options, /*cascade=*/false);
 }
 
 DsgdDetector::DsgdDetector(DsgdModel model, DsgdOptions options) : model_(std::move(model)), options_(options) {
@@ -105,12 +126,15 @@ DsgdDetector::DsgdDetector(DsgdModel model, DsgdOptions options) : model_(std::m
   if (options_.allow_cuda && torch::cuda::is_available()) model_.impl_->toDevice(torch::kCUDA);
 }
 
-DsgdResult DsgdDetector::detectAll(const RgbdImage& image) {
+DsgdResult DsgdDetector::detectAll(const RgbdImage& image) { return run(image, /*cascade=*/false); }
+
+DsgdResult DsgdDetector::run(const RgbdImage& image, bool cascade) {
   const int s = model_.config().input_size;
   const cv::Mat rgd = makeRgdImage(image.rgb, image.depth);
   const CropTransform t =
       squareCrop(rgd.cols, rgd.rows, s, options_.crop_size.value_or(dsgdCropSide(model_.config(), rgd.cols, rgd.rows)));
-  DsgdResult r = model_.inferRgd(applyCrop(rgd, t, s), options_);
+  const cv::Mat input = applyCrop(rgd, t, s);
+  DsgdResult r = model_.impl_->infer(toInput({input}, model_.config()).to(model_.impl_->device), options_, cascade);
   for (auto* list : {&r.ggn, &r.pgn, &r.rgn})
     for (auto& g : *list) g = t.toOriginal(g);
   if (!r.selected_branch.empty()) r.selected = t.toOriginal(r.selected);
@@ -118,7 +142,7 @@ DsgdResult DsgdDetector::detectAll(const RgbdImage& image) {
 }
 
 std::vector<GraspRect> DsgdDetector::detect(const RgbdImage& image) {
-  DsgdResult r = detectAll(image);
+  DsgdResult r = run(image, options_.cascade);
   std::vector<GraspRect> rest;
   for (const auto* list : {&r.rgn, &r.pgn, &r.ggn})
     for (size_t i = 0; i < list->size(); ++i)

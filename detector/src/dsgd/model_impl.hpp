@@ -28,7 +28,10 @@ struct DsgdModel::Impl {
     anchors = torch::Tensor();
   }
 
-  DsgdResult infer(const torch::Tensor& x, const DsgdOptions& o);
+  /// The three branches' grasps and the selection for one input. With `cascade`, a branch runs only where the
+  /// ones above it in the hierarchy (RGN, then PGN) did not decide, and the lists it would have filled stay empty.
+  DsgdResult infer(const torch::Tensor& x, const DsgdOptions& o, bool cascade);
+  std::vector<GraspRect> rgnGrasps(const torch::Tensor& x, const DsgdOptions& o);
 };
 
 }  // namespace graspbench

@@ -218,7 +218,7 @@ SrnOutputs RgnImpl::srn(const torch::Tensor& features) {
   return {scores, deltas};
 }
 
-RgpnOutputs RgnImpl::rgpn(const torch::Tensor& features, const torch::Tensor& rois) {
+RgpnOutputs RgnImpl::rgpn(const torch::Tensor& features, const torch::Tensor& rois, bool with_segmentation) {
   auto crops = roiAlign(features, rois, 1.0 / 16.0, roi_size, roi_sampling);
   auto x = head(crops);
   auto f = x.mean({2, 3});
@@ -227,7 +227,7 @@ RgpnOutputs RgnImpl::rgpn(const torch::Tensor& features, const torch::Tensor& ro
   o.box = fc_r(f).view({k, 2, 4});
   o.theta = fc_theta(f).view({k, 2, bins});
   o.rho = fc_rho(f);
-  o.seg = seg_out(torch::relu(seg_up(x)));
+  if (with_segmentation) o.seg = seg_out(torch::relu(seg_up(x)));
   return o;
 }
 

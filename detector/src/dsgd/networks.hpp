@@ -117,7 +117,8 @@ struct RgnImpl : torch::nn::Module {
   explicit RgnImpl(const DsgdConfig& c);
   SrnOutputs srn(const torch::Tensor& features);
   /// `rois` [K, 5]: (batch index, x1, y1, x2, y2) in input pixels.
-  RgpnOutputs rgpn(const torch::Tensor& features, const torch::Tensor& rois);
+  /// Without `with_segmentation` the mask head is skipped (`seg` undefined): only training's loss reads it.
+  RgpnOutputs rgpn(const torch::Tensor& features, const torch::Tensor& rois, bool with_segmentation = true);
   BaseNet base{nullptr};
   torch::nn::Conv2d srn_conv{nullptr}, srn_cls{nullptr}, srn_reg{nullptr};
   HeadNet head{nullptr};

@@ -38,6 +38,7 @@ DsgdOptions dsgdOptionsFromParams(const DetectorConfig& c) {
   r.integer("crop_size", o.crop_size, 1, 1 << 16);
   r.integer("pgn_candidates", o.pgn_candidates, 1, 100000);
   r.integer("rgn_candidates", o.rgn_candidates, 1, 100000);
+  r.boolean("cascade", o.cascade);
   r.finish();
   o.threads = c.threads;
   return o;

@@ -9,6 +9,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "dsgd/denormals.hpp"
 #include "dsgd/model_impl.hpp"
 #include "dsgd/networks.hpp"
 #include "dsgd/preprocess.hpp"
@@ -341,6 +342,7 @@ DsgdTrainer::DsgdTrainer(DsgdModel& model, DsgdTrainOptions options) {
 DsgdTrainer::~DsgdTrainer() = default;
 
 DsgdLosses DsgdTrainer::step(const std::vector<DsgdSample>& batch) {
+  FlushDenormalsScope flush_denormals;  // the backward pass runs on this thread too
   auto b = impl_->prepare(batch);
   impl_->model.impl_->net->train();
   auto t = impl_->losses(b);
@@ -353,6 +355,7 @@ DsgdLosses DsgdTrainer::step(const std::vector<DsgdSample>& batch) {
 }
 
 DsgdLosses DsgdTrainer::evaluate(const std::vector<DsgdSample>& batch) {
+  FlushDenormalsScope flush_denormals;
   auto b = impl_->prepare(batch);
   torch::NoGradGuard guard;
   impl_->model.impl_->net->eval();

@@ -96,10 +96,15 @@ struct DsgdOptions {
   /// unset = the model's DsgdConfig::crop_fraction of the image's shorter side.
   std::optional<int> crop_size;
   bool allow_cuda = true;  ///< Run on CUDA when torch::cuda::is_available().
+  /// DsgdDetector::detect (the ranked list a trial executes) runs the branches in the hierarchy's order and stops
+  /// at the first that decides: the PGN runs only when the best RGN grasp is at or below δ_rgn, the GGN only when
+  /// the PGN's is at or below δ_pgn too. The selected grasp is the same either way; the candidates after it
+  /// come from the branches that ran. detectAll always runs all three (evaluation, `graspbench detect`).
+  bool cascade = true;
 };
 
 /// DsgdOptions from DetectorConfig::params (keys rgn_threshold, pgn_threshold in [0, 1]; crop_size in
-/// [1, 65536]; pgn_candidates, rgn_candidates in [1, 100000]) and DetectorConfig::threads. An unknown key, or
+/// [1, 65536]; pgn_candidates, rgn_candidates in [1, 100000]; cascade true or false) and DetectorConfig::threads. An unknown key, or
 /// a value that does not parse or lies outside its range, throws std::invalid_argument naming key and value.
 DsgdOptions dsgdOptionsFromParams(const DetectorConfig& config);
 
@@ -220,13 +225,15 @@ class DsgdDetector : public Detector {
   DsgdDetector(DsgdModel model, DsgdOptions options = {});
   /// Per-branch ranked grasps in the original image's pixels and the selection.
   DsgdResult detectAll(const RgbdImage& image);
-  /// The selected grasp first, then every other candidate of all branches by descending confidence.
+  /// The selected grasp first, then every other candidate of the branches that ran (all three without
+  /// DsgdOptions::cascade) by descending confidence.
   std::vector<GraspRect> detect(const RgbdImage& image) override;
   std::string name() const override { return "dsgd"; }
   const DsgdModel& model() const { return model_; }
   const DsgdOptions& options() const { return options_; }
 
  private:
+  DsgdResult run(const RgbdImage& image, bool cascade);
   DsgdModel model_;
   DsgdOptions options_;
 };
