@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "graspbench/sim/free_gripper.hpp"
+#include "shipped_solver_iterations.hpp"
 
 using namespace graspbench::sim;
 
@@ -104,8 +105,16 @@ TEST(FreeGripper, GraspBesideTheCubeFindsNoContact) {
 }
 
 // Coulomb: a grip of F per finger with combined friction μ holds a mass m while 2μF > mg. Bullet multiplies
-// the coefficients: cube μ 0.5 × pad μ 1.0 = 0.5; m = 1 kg, so the threshold is F = 9.81 N.
+// the coefficients: cube μ 0.5 × pad μ 1.0 = 0.5; m = 1 kg, so the threshold is F = 9.81 N. At every solver
+// iteration count a shipped scene uses.
 TEST(FreeGripper, FrictionLimitedHoldFollowsCoulomb) {
+  const std::set<int> iterations = shippedSolverIterations();
+  ASSERT_FALSE(iterations.empty());
+  for (const int n : iterations) {
+  SCOPED_TRACE("solver_iterations " + std::to_string(n));
+  Scene scene = cubeScene();
+  scene.physics.solver_iterations = n;
+  const FreeGripper free_gripper(scene);
   const CubeCase c = cubeCase();
   const ObjectAsset& cube = *cubeScene().objects[0];
   const double mu = cube.spec.friction * 1.0, mg = cube.mass * 9.81;
@@ -113,15 +122,16 @@ TEST(FreeGripper, FrictionLimitedHoldFollowsCoulomb) {
   const double threshold = mg / (2 * mu);
   FreeGripperOptions o;
   o.grip_force = 0.5 * threshold;
-  const FreeGripperResult weak = gripper().test(c.objects, 0, c.grasp, o);
+  const FreeGripperResult weak = free_gripper.test(c.objects, 0, c.grasp, o);
   EXPECT_FALSE(weak.success) << "F = " << o.grip_force << " N should slip";
   EXPECT_EQ(weak.reason, FailureReason::SlippedDuringHold) << toString(weak.reason) << ": " << weak.detail;
   // It did close on the cube (contact), it just could not carry it.
   EXPECT_GT(weak.after_close.left_n, 1.0);
   o.grip_force = 1.5 * threshold;
-  const FreeGripperResult strong = gripper().test(c.objects, 0, c.grasp, o);
+  const FreeGripperResult strong = free_gripper.test(c.objects, 0, c.grasp, o);
   EXPECT_TRUE(strong.success) << "F = " << o.grip_force << " N: " << toString(strong.reason) << ": " << strong.detail;
   EXPECT_NEAR(strong.after_hold.left_n, o.grip_force, 0.2 * o.grip_force);
+  }
 }
 
 TEST(FreeGripper, PadsDrivenIntoTheTableCollideOnApproach) {

@@ -12,6 +12,7 @@
 
 #include "graspbench/sim/grasp_execution.hpp"
 
+#include "shipped_solver_iterations.hpp"
 #include "test_scratch.hpp"
 
 using namespace graspbench::sim;
@@ -60,11 +61,17 @@ TEST(GraspExecution, PickLiftsHoldsAndRemovesTheCube) {
 }
 
 // Coulomb: a grip of F per finger with combined friction μ holds a mass m while 2μF > mg.
-// Cube μ 0.5 × pad μ 1.0 = 0.5 combined; m = 1 kg.
+// Cube μ 0.5 × pad μ 1.0 = 0.5 combined; m = 1 kg. At every solver iteration count a shipped scene uses.
 TEST(GraspExecution, FrictionLimitedHoldFollowsCoulomb) {
+  const std::set<int> iterations = shippedSolverIterations();
+  ASSERT_FALSE(iterations.empty());
+  for (const int n : iterations) {
+  SCOPED_TRACE("solver_iterations " + std::to_string(n));
+  Scene scene = cubeScene();
+  scene.physics.solver_iterations = n;
   const double mu = 0.5, mg = 1.0 * 9.81;
   auto hold = [&](double force) {
-    TrialWorld world(cubeScene());
+    TrialWorld world(scene);
     const int i = placeCube(world, 0.0);
     GraspPose grasp;
     EXPECT_TRUE(geometricGrasp(world, i, grasp));
@@ -80,6 +87,7 @@ TEST(GraspExecution, FrictionLimitedHoldFollowsCoulomb) {
   const ExecutionReport weak = hold(slipping);
   EXPECT_FALSE(weak.held) << "F = " << slipping << " N should slip";
   EXPECT_EQ(weak.reason, FailureReason::SlippedDuringHold) << toString(weak.reason) << ": " << weak.detail;
+  }
 }
 
 // Objects with authored convex parts (collision: convex_parts): the planner closes on the outer ends of

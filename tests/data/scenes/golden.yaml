@@ -3,7 +3,7 @@
 name: golden
 physics:
   timestep: 0.004166666666666667   # s (1/240)
-  solver_iterations: 50
+  solver_iterations: 35             # single objects: Coulomb's law holds as at 50, at 0.7× the cost (docs/trials.md)
   gravity: [0, 0, -9.81]
 robot:
   urdf: ../../../assets/robots/arm7/arm7.urdf

@@ -72,8 +72,8 @@ struct ExecutionOptions : GripOptions {
   double pregrasp_distance = 0.10;   ///< m behind the grasp along the approach
   /// Free moves and straight-line moves use a cosine (half-sine velocity) time scaling whose duration is the least
   /// that keeps every joint within these bounds (docs/trials.md compares them with a Panda's published limits).
-  double joint_velocity_scale = 0.8;     ///< peak joint speed as a fraction of each joint's URDF velocity limit
-  double joint_acceleration = 6.0;       ///< rad/s², peak joint acceleration of every arm joint
+  double joint_velocity_scale = 0.95;    ///< peak joint speed as a fraction of each joint's URDF velocity limit
+  double joint_acceleration = 7.5;       ///< rad/s², peak joint acceleration of every arm joint (the Panda's least)
   double cartesian_speed = 0.25;         ///< m/s, peak TCP speed of the descent and the lift
   double cartesian_acceleration = 1.5;   ///< m/s², peak TCP acceleration of the descent and the lift
   double waypoint_spacing = 0.01;    ///< m between IK waypoints of straight-line moves
