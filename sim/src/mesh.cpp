@@ -169,6 +169,67 @@ ConvexPiece convexHull(const TriangleMesh& mesh) {
   return piece;
 }
 
+ConvexPiece simplifiedHull(const ConvexPiece& piece, double tolerance) {
+  if (piece.size() <= 8) return piece;
+  std::vector<char> chosen(piece.size(), 0);
+  std::vector<size_t> selected;
+  auto choose = [&](size_t i) {
+    if (!chosen[i]) chosen[i] = 1, selected.push_back(i);
+  };
+  for (int axis = 0; axis < 3; ++axis) {
+    size_t lo = 0, hi = 0;
+    for (size_t i = 1; i < piece.size(); ++i) {
+      if (piece[i][axis] < piece[lo][axis]) lo = i;
+      if (piece[i][axis] > piece[hi][axis]) hi = i;
+    }
+    choose(lo), choose(hi);
+  }
+  for (;;) {  // each round adds a vertex or ends
+    std::vector<double> coords;
+    coords.reserve(3 * selected.size());
+    for (size_t i : selected) coords.insert(coords.end(), {piece[i].x(), piece[i].y(), piece[i].z()});
+    btConvexHullComputer hull;
+    hull.compute(coords.data(), 3 * sizeof(double), static_cast<int>(selected.size()), 0, 0);
+    if (hull.faces.size() < 4) return piece;  // flat so far: keep the exact piece
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (int i = 0; i < hull.vertices.size(); ++i) centre += Eigen::Vector3d(hull.vertices[i].x(), hull.vertices[i].y(), hull.vertices[i].z());
+    centre /= hull.vertices.size();
+    std::vector<Eigen::Vector3d> normals, origins;
+    for (int f = 0; f < hull.faces.size(); ++f) {
+      const btConvexHullComputer::Edge* e = &hull.edges[hull.faces[f]];
+      const btVector3& a = hull.vertices[e->getSourceVertex()];
+      e = e->getNextEdgeOfFace();
+      const btVector3& b = hull.vertices[e->getSourceVertex()];
+      const btVector3& c = hull.vertices[e->getNextEdgeOfFace()->getSourceVertex()];
+      const Eigen::Vector3d pa(a.x(), a.y(), a.z()), pb(b.x(), b.y(), b.z()), pc(c.x(), c.y(), c.z());
+      Eigen::Vector3d n = (pb - pa).cross(pc - pa);
+      if (n.norm() < 1e-15) continue;
+      n.normalize();
+      if (n.dot(pa - centre) < 0) n = -n;
+      normals.push_back(n), origins.push_back(pa);
+    }
+    // Each face's farthest vertex above it, among those more than `tolerance` above.
+    std::vector<double> best(normals.size(), tolerance);
+    std::vector<size_t> farthest(normals.size(), piece.size());
+    for (size_t i = 0; i < piece.size(); ++i) {
+      if (chosen[i]) continue;
+      for (size_t f = 0; f < normals.size(); ++f) {
+        const double d = normals[f].dot(piece[i] - origins[f]);
+        if (d > best[f]) best[f] = d, farthest[f] = i;
+      }
+    }
+    const size_t before = selected.size();
+    for (size_t i : farthest)
+      if (i < piece.size()) choose(i);
+    if (selected.size() == before) break;
+  }
+  ConvexPiece out;
+  out.reserve(selected.size());
+  for (size_t i = 0; i < piece.size(); ++i)
+    if (chosen[i]) out.push_back(piece[i]);  // the piece's own order, so results do not depend on the rounds
+  return out;
+}
+
 std::vector<ConvexPiece> convexDecomposition(const TriangleMesh& mesh, const DecompositionOptions& options) {
   std::vector<HACD::Vec3<HACD::Real>> points;
   points.reserve(mesh.vertices.size());

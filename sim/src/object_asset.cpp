@@ -238,6 +238,7 @@ ObjectAsset loadObjectAsset(const std::string& yaml_path) {
     case CollisionModel::ConvexParts: asset.collision_pieces = authoredParts(asset.spec, mesh, props.center_of_mass); break;
     case CollisionModel::ConvexHull: asset.collision_pieces = {convexHull(mesh)}; break;
   }
+  for (const auto& piece : asset.collision_pieces) asset.collision_hulls.push_back(simplifiedHull(piece));
   if (!asset.spec.mesh_path.empty() && !mesh.material_color) mesh.material_color = asset.spec.color;
   asset.mesh = std::move(mesh);
   return asset;

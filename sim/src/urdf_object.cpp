@@ -564,6 +564,7 @@ ObjectAsset loadUrdfObjectAsset(const std::string& urdf_path) {
     }
   }
   problems.raiseIfAny();
+  for (const auto& piece : asset.collision_pieces) asset.collision_hulls.push_back(simplifiedHull(piece));
   return asset;
 }
 

@@ -440,9 +440,9 @@ int TrialWorld::addObject(int asset_index, const Eigen::Isometry3d& world_from_o
   object_from_body.linear() = axes;
   auto compound = std::make_unique<btCompoundShape>();
   const Eigen::Isometry3d body_from_object = object_from_body.inverse();
-  for (const auto& piece : asset.collision_pieces) {
+  for (const auto& piece : asset.collision_hulls.empty() ? asset.collision_pieces : asset.collision_hulls) {
     auto hull = std::make_unique<btConvexHullShape>();
-    hull->setMargin(btScalar(0.001));  // before the AABB is cached: Bullet's default 4 cm would inflate it
+    hull->setMargin(btScalar(kObjectCollisionMargin));  // before the AABB is cached: Bullet's default 4 cm would inflate it
     for (const auto& v : piece) hull->addPoint(toBt(Eigen::Vector3d(body_from_object * v)), false);
     hull->recalcLocalAabb();
     compound->addChildShape(btTransform::getIdentity(), hull.get());

@@ -47,6 +47,20 @@ using ConvexPiece = std::vector<Eigen::Vector3d>;
 /// Vertices of the convex hull of the mesh (Bullet's btConvexHullComputer).
 ConvexPiece convexHull(const TriangleMesh& mesh);
 
+/// Bullet keeps a hull's colliding surface this far outside its vertices (TrialWorld sets it on every object
+/// hull; Bullet's default of 4 cm would make small objects float).
+inline constexpr double kObjectCollisionMargin = 1e-3;  // m
+/// How far a simplified hull may fall inside the exact one: the margin, so that the simplified hull with its
+/// margin still covers the exact hull, and an object never collides as smaller than it is.
+inline constexpr double kHullSimplificationTolerance = kObjectCollisionMargin;  // m
+
+/// A subset of `piece`'s vertices whose hull leaves no vertex of `piece` more than `tolerance` outside any of its
+/// faces' planes. Greedy: from the extreme points along the axes, each round adds, for every face some vertex lies
+/// more than `tolerance` above, the one farthest above it (as quickhull picks). The hull shrinks by at most about
+/// `tolerance` and never grows. A piece with 8 vertices or fewer, or a flat one, comes back unchanged.
+/// Why: Bullet's support-point search visits every vertex of a hull, every GJK iteration (a turned ball has 922).
+ConvexPiece simplifiedHull(const ConvexPiece& piece, double tolerance = kHullSimplificationTolerance);
+
 /// Options for approximate convex decomposition with HACD.
 struct DecompositionOptions {
   int min_clusters = 2;          ///< HACD stops merging below this many pieces

@@ -64,6 +64,9 @@ struct ObjectAsset {
   double volume = 0;                      ///< m³ enclosed by the mesh (URDF objects: by the visual mesh, 0 if open)
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  ///< about the COM, body axes, kg·m²
   std::vector<ConvexPiece> collision_pieces;          ///< body frame
+  /// What Bullet collides with: each piece through simplifiedHull (within kHullSimplificationTolerance of it).
+  /// The pieces themselves stay exact for grasp planning, placement and heights.
+  std::vector<ConvexPiece> collision_hulls;
   Eigen::Vector3d extent = Eigen::Vector3d::Zero();   ///< bounding-box size, m
   bool hasTag(const std::string& tag) const;
 };
