@@ -566,6 +566,22 @@ std::vector<GraspPose> geometricGraspCandidates(const TrialWorld& world, int tar
     }
     pieces.push_back(std::move(world_piece));
   }
+  // The other objects still in the world, for the neighbour clearance below.
+  std::vector<std::vector<Eigen::Vector3d>> others;
+  double others_top = -1e9;
+  if (o.require_pad_clearance && o.clear_neighbours)
+    for (int i = 0; i < world.objectCount(); ++i) {
+      if (i == target || world.object(i).removed) continue;
+      const Eigen::Isometry3d other_pose = world.objectPose(i);
+      for (const auto& piece : world.objectAsset(i).collision_pieces) {
+        std::vector<Eigen::Vector3d> world_piece;
+        for (const auto& v : piece) {
+          world_piece.push_back(other_pose * v);
+          others_top = std::max(others_top, world_piece.back().z());
+        }
+        others.push_back(std::move(world_piece));
+      }
+    }
   const Eigen::Vector2d com = pose.translation().head<2>();
   const double table_top = world.scene().table.topZ();
   // The gripper as read from the URDF (Scene::gripper, as the robot holds it).
@@ -640,9 +656,35 @@ std::vector<GraspPose> geometricGraspCandidates(const TrialWorld& world, int tar
           if ((ch.hi > inner && ch.lo < outer) || (ch.lo < -inner && ch.hi > -outer)) return false;
     return true;
   };
+  std::map<long, std::vector<std::vector<Eigen::Vector2d>>> other_sections;
+  auto otherSectionAt = [&](double z) -> const std::vector<std::vector<Eigen::Vector2d>>& {
+    const long key = std::lround(z * 1e4);
+    auto it = other_sections.find(key);
+    if (it == other_sections.end()) it = other_sections.emplace(key, sectionPolygons(others, key * 1e-4)).first;
+    return it->second;
+  };
+  // Neighbours: nothing of theirs under a pad's slab between the pads' lower edge and the hand's underside,
+  // nor under the hand's footprint from there up to the tallest of them (the hand comes down from above it).
+  const double hand_half_width = 0.5 * std::max(gripper.hand_width, 0.0), hand_half_length = 0.5 * std::max(gripper.hand_length, 0.0);
+  auto neighboursClear = [&](const Candidate& c) {
+    if (others.empty()) return true;
+    const double inner = 0.5 * c.opening - 0.0005, outer = 0.5 * c.opening + pad_thickness + 0.002;
+    const double hand_bottom = c.z + gripper.hand_standoff;
+    for (double z = c.z - pad_reach; z < std::min(hand_bottom, others_top); z += 0.004)
+      for (double s : {-pad_half_width, 0.0, pad_half_width})
+        for (const Chord& ch : lineChords(otherSectionAt(z), c.centre + s * c.n, c.d))
+          if ((ch.hi > inner && ch.lo < outer) || (ch.lo < -inner && ch.hi > -outer)) return false;
+    if (hand_half_width <= 0 || hand_half_length <= 0) return true;  // a hand without collision shapes
+    for (double z = hand_bottom; z < others_top; z += 0.004)
+      for (double s = -hand_half_length; s <= hand_half_length + 1e-9; s += std::max(0.004, hand_half_length / 4))
+        for (const Chord& ch : lineChords(otherSectionAt(z), c.centre + s * c.n, c.d))
+          if (ch.hi > -hand_half_width && ch.lo < hand_half_width) return false;
+    return true;
+  };
   std::vector<GraspPose> out;
   for (const Candidate& c : candidates) {
     if (o.require_pad_clearance && !padsClear(c)) continue;
+    if (o.require_pad_clearance && o.clear_neighbours && !neighboursClear(c)) continue;
     GraspPose g;
     g.position = Eigen::Vector3d(c.centre.x(), c.centre.y(), c.z);
     g.approach = Eigen::Vector3d(0, 0, -1);

@@ -60,6 +60,50 @@ TEST(GraspExecution, PickLiftsHoldsAndRemovesTheCube) {
   EXPECT_NEAR(r.after_hold.right_n, 70.0, 10.0);
 }
 
+// In clutter the pads and the hand must not come down on a neighbour: a second cube 12 mm beside the first leaves
+// no room for a pad between them, so the neighbour-aware grasp closes across the other pair of faces and picks
+// the cube, where the neighbour-blind one lands a pad on the neighbour.
+TEST(GraspExecution, GraspsClearTheNeighbours) {
+  auto twoCubes = [](TrialWorld& world) {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() = Eigen::Vector3d(0.55, 0.0, world.scene().table.topZ() + 0.025);
+    const int target = world.addObject(0, pose);
+    pose.translation().y() += 0.05 + 0.012;
+    world.addObject(0, pose);
+    world.stepFor(0.3);
+    return target;
+  };
+  GraspCandidateOptions blind;
+  blind.clear_neighbours = false;
+  blind.max_candidates = 1;
+  GraspCandidateOptions aware = blind;
+  aware.clear_neighbours = true;
+  TrialWorld probe(cubeScene());
+  const int t = twoCubes(probe);
+  const auto b = geometricGraspCandidates(probe, t, blind), a = geometricGraspCandidates(probe, t, aware);
+  ASSERT_EQ(b.size(), 1u);
+  ASSERT_EQ(a.size(), 1u);
+  // Blind, the best face pair is the one across y, which puts a pad in the gap; aware, the one across x.
+  EXPECT_GT(std::abs(std::sin(b[0].yaw)), 0.99) << b[0].yaw;
+  EXPECT_LT(std::abs(std::sin(a[0].yaw)), 0.1) << a[0].yaw;
+  // Alone on the table the option changes nothing.
+  TrialWorld alone(cubeScene());
+  const int i = placeCube(alone, 0.0);
+  const auto alone_blind = geometricGraspCandidates(alone, i, blind), alone_aware = geometricGraspCandidates(alone, i, aware);
+  ASSERT_EQ(alone_blind.size(), 1u);
+  ASSERT_EQ(alone_aware.size(), 1u);
+  EXPECT_EQ(alone_blind[0].yaw, alone_aware[0].yaw);
+  EXPECT_EQ(alone_blind[0].position, alone_aware[0].position);
+  // Executed: the aware grasp picks the cube; the blind one does not.
+  for (const bool clear : {true, false}) {
+    TrialWorld world(cubeScene());
+    const int target = twoCubes(world);
+    const ExecutionReport r = executeGrasp(world, target, clear ? a[0] : b[0]);
+    if (clear) EXPECT_TRUE(r.success) << toString(r.reason) << ": " << r.detail;
+    else EXPECT_FALSE(r.success) << "a pad came down on the neighbour, yet: " << r.detail;
+  }
+}
+
 // Coulomb: a grip of F per finger with combined friction μ holds a mass m while 2μF > mg.
 // Cube μ 0.5 × pad μ 1.0 = 0.5 combined; m = 1 kg. At every solver iteration count a shipped scene uses.
 TEST(GraspExecution, FrictionLimitedHoldFollowsCoulomb) {

@@ -154,6 +154,10 @@ struct GraspCandidateOptions {
   double height_step = 0.008;     ///< m between slice heights
   double friction_cone_deg = 20;  ///< contact normals within this angle of the closing line count as antipodal
   bool require_pad_clearance = true;  ///< drop candidates whose pads would hit the object while descending
+  /// With require_pad_clearance, also drop candidates whose pads or hand would come down on another object of
+  /// the world: a pad's slab from its lower edge up to the hand, the hand's footprint (hand_width ×
+  /// hand_length, GripperModel) from its underside up to the tallest neighbour. Alone on the table nothing changes.
+  bool clear_neighbours = true;
   /// Stop after this many candidates (the pad-clearance check runs only until then); all when unset.
   std::optional<size_t> max_candidates;
 };
