@@ -43,5 +43,5 @@ placement:
   region: {min: [0.42, -0.13], max: [0.68, 0.13]}   # the box's inner footprint, 26 cm square
   pile_wall_height: 0.25
   drop_height: 0.01
-  settle_time: 2.0                 # s at most before the walls go, and again after (it ends once all rest)
+  settle_time: 3.0                 # s at most before the walls go, and again after (it ends once all rest)
 seed: 1

@@ -448,7 +448,11 @@ int TrialWorld::addObject(int asset_index, const Eigen::Isometry3d& world_from_o
     compound->addChildShape(btTransform::getIdentity(), hull.get());
     bt_->shapes.push_back(std::move(hull));
   }
-  btRigidBody::btRigidBodyConstructionInfo info(btScalar(asset.mass), nullptr, compound.get(), toBt(diag));
+  // One piece needs no compound around it: Bullet then pairs the hull by its convex algorithms directly, without
+  // a compound's tree walk on every pair.
+  btCollisionShape* shape = compound.get();
+  if (compound->getNumChildShapes() == 1) shape = compound->getChildShape(0);
+  btRigidBody::btRigidBodyConstructionInfo info(btScalar(asset.mass), nullptr, shape, toBt(diag));
   info.m_startWorldTransform = toBt(Eigen::Isometry3d(world_from_object * object_from_body));
   info.m_friction = btScalar(asset.spec.friction);
   info.m_rollingFriction = btScalar(asset.spec.rolling_friction);
