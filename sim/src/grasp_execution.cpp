@@ -607,13 +607,17 @@ std::vector<GraspPose> geometricGraspCandidates(const TrialWorld& world, int tar
     Eigen::Vector2d centre, d, n;
   };
   std::vector<Candidate> candidates;
-  std::map<long, std::vector<std::vector<Eigen::Vector2d>>> sections;  // by height in 0.1 mm
-  auto sectionAt = [&](double z) -> const std::vector<std::vector<Eigen::Vector2d>>& {
+  // Horizontal sections of a set of pieces, computed once per height (0.1 mm keys).
+  using Sections = std::map<long, std::vector<std::vector<Eigen::Vector2d>>>;
+  auto sectionOf = [](Sections& cache, const std::vector<std::vector<Eigen::Vector3d>>& of, double z)
+      -> const std::vector<std::vector<Eigen::Vector2d>>& {
     const long key = std::lround(z * 1e4);
-    auto it = sections.find(key);
-    if (it == sections.end()) it = sections.emplace(key, sectionPolygons(pieces, key * 1e-4)).first;
+    auto it = cache.find(key);
+    if (it == cache.end()) it = cache.emplace(key, sectionPolygons(of, key * 1e-4)).first;
     return it->second;
   };
+  Sections sections, other_sections;
+  auto sectionAt = [&](double z) -> const std::vector<std::vector<Eigen::Vector2d>>& { return sectionOf(sections, pieces, z); };
   for (double z : heights) {
     const auto& section = sectionAt(z);
     if (section.empty()) continue;
@@ -647,37 +651,28 @@ std::vector<GraspPose> geometricGraspCandidates(const TrialWorld& world, int tar
   // The pads sweep down from above: no solid between the pads' lower edge and the object's top may lie
   // under a pad (between its inner and outer face) anywhere across the pad's width. Checked in score order
   // and only until max_candidates are found: that check costs more than the enumeration.
-  auto padsClear = [&](const Candidate& c) {
+  auto padSlabsClear = [&](Sections& cache, const std::vector<std::vector<Eigen::Vector3d>>& of, const Candidate& c,
+                           double z_end) {
     const double inner = 0.5 * c.opening - 0.0005, outer = 0.5 * c.opening + pad_thickness + 0.002;
-    for (double z = c.z - pad_reach; z < top; z += 0.004)
+    for (double z = c.z - pad_reach; z < z_end; z += 0.004)
       for (double s : {-pad_half_width, 0.0, pad_half_width})
-        for (const Chord& ch : lineChords(sectionAt(z), c.centre + s * c.n, c.d))
+        for (const Chord& ch : lineChords(sectionOf(cache, of, z), c.centre + s * c.n, c.d))
           // A chord overlapping either pad's slab [inner, outer] (on both sides of the centre) blocks it.
           if ((ch.hi > inner && ch.lo < outer) || (ch.lo < -inner && ch.hi > -outer)) return false;
     return true;
   };
-  std::map<long, std::vector<std::vector<Eigen::Vector2d>>> other_sections;
-  auto otherSectionAt = [&](double z) -> const std::vector<std::vector<Eigen::Vector2d>>& {
-    const long key = std::lround(z * 1e4);
-    auto it = other_sections.find(key);
-    if (it == other_sections.end()) it = other_sections.emplace(key, sectionPolygons(others, key * 1e-4)).first;
-    return it->second;
-  };
+  auto padsClear = [&](const Candidate& c) { return padSlabsClear(sections, pieces, c, top); };
   // Neighbours: nothing of theirs under a pad's slab between the pads' lower edge and the hand's underside,
   // nor under the hand's footprint from there up to the tallest of them (the hand comes down from above it).
   const double hand_half_width = 0.5 * std::max(gripper.hand_width, 0.0), hand_half_length = 0.5 * std::max(gripper.hand_length, 0.0);
   auto neighboursClear = [&](const Candidate& c) {
     if (others.empty()) return true;
-    const double inner = 0.5 * c.opening - 0.0005, outer = 0.5 * c.opening + pad_thickness + 0.002;
     const double hand_bottom = c.z + gripper.hand_standoff;
-    for (double z = c.z - pad_reach; z < std::min(hand_bottom, others_top); z += 0.004)
-      for (double s : {-pad_half_width, 0.0, pad_half_width})
-        for (const Chord& ch : lineChords(otherSectionAt(z), c.centre + s * c.n, c.d))
-          if ((ch.hi > inner && ch.lo < outer) || (ch.lo < -inner && ch.hi > -outer)) return false;
+    if (!padSlabsClear(other_sections, others, c, std::min(hand_bottom, others_top))) return false;
     if (hand_half_width <= 0 || hand_half_length <= 0) return true;  // a hand without collision shapes
     for (double z = hand_bottom; z < others_top; z += 0.004)
       for (double s = -hand_half_length; s <= hand_half_length + 1e-9; s += std::max(0.004, hand_half_length / 4))
-        for (const Chord& ch : lineChords(otherSectionAt(z), c.centre + s * c.n, c.d))
+        for (const Chord& ch : lineChords(sectionOf(other_sections, others, z), c.centre + s * c.n, c.d))
           if (ch.hi > -hand_half_width && ch.lo < hand_half_width) return false;
     return true;
   };

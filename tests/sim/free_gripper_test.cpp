@@ -108,12 +108,10 @@ TEST(FreeGripper, GraspBesideTheCubeFindsNoContact) {
 // the coefficients: cube μ 0.5 × pad μ 1.0 = 0.5; m = 1 kg, so the threshold is F = 9.81 N. At every solver
 // iteration count a shipped scene uses.
 TEST(FreeGripper, FrictionLimitedHoldFollowsCoulomb) {
-  const std::set<int> iterations = shippedSolverIterations();
-  ASSERT_FALSE(iterations.empty());
-  for (const int n : iterations) {
-  SCOPED_TRACE("solver_iterations " + std::to_string(n));
-  Scene scene = cubeScene();
-  scene.physics.solver_iterations = n;
+  const std::vector<Scene> scenes = atShippedSolverIterations(cubeScene());
+  ASSERT_FALSE(scenes.empty());
+  for (const Scene& scene : scenes) {
+  SCOPED_TRACE("solver_iterations " + std::to_string(scene.physics.solver_iterations));
   const FreeGripper free_gripper(scene);
   const CubeCase c = cubeCase();
   const ObjectAsset& cube = *cubeScene().objects[0];

@@ -107,12 +107,10 @@ TEST(GraspExecution, GraspsClearTheNeighbours) {
 // Coulomb: a grip of F per finger with combined friction μ holds a mass m while 2μF > mg.
 // Cube μ 0.5 × pad μ 1.0 = 0.5 combined; m = 1 kg. At every solver iteration count a shipped scene uses.
 TEST(GraspExecution, FrictionLimitedHoldFollowsCoulomb) {
-  const std::set<int> iterations = shippedSolverIterations();
-  ASSERT_FALSE(iterations.empty());
-  for (const int n : iterations) {
-  SCOPED_TRACE("solver_iterations " + std::to_string(n));
-  Scene scene = cubeScene();
-  scene.physics.solver_iterations = n;
+  const std::vector<Scene> scenes = atShippedSolverIterations(cubeScene());
+  ASSERT_FALSE(scenes.empty());
+  for (const Scene& scene : scenes) {
+  SCOPED_TRACE("solver_iterations " + std::to_string(scene.physics.solver_iterations));
   const double mu = 0.5, mg = 1.0 * 9.81;
   auto hold = [&](double force) {
     TrialWorld world(scene);
