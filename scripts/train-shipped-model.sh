@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The recipe of the DSGD model graspbench ships (assets/models/dsgd-cpu-small.dsgd): physics-labelled data from
-# the training objects (plus a test split from the held-out objects), training with the paper's schedule,
+# the training objects, alone and in packed and piled clutter (plus a test split of the held-out objects alone),
+# so that one model serves the single-object and the clutter scenes; training with the paper's schedule,
 # selection thresholds calibrated on images of the val objects (trained on by no network, absent from test),
 # evaluation on the held-out split. docs/training.md records the wall times measured on a 2-core machine.
 #   scripts/train-shipped-model.sh [BUILD] [WORK]    (WORK: where the dataset and checkpoints go)
@@ -13,7 +14,8 @@ export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE}
 mkdir -p "$WORK"
 start=$SECONDS
 if [ ! -f "$WORK/data/datagen.json" ]; then
-  "$BIN" datagen --scene scenes/train_single.yaml --images 900 --test-scene scenes/default.yaml --test-images 100 \
+  "$BIN" datagen --scene scenes/train_single.yaml scenes/train_packed.yaml scenes/train_pile.yaml --images 800 100 100 \
+      --test-scene scenes/default.yaml --test-images 100 \
       --seed 1 --grasps-per-object 12 --test-grasps-per-object 32 --jobs "$(nproc)" --out "$WORK/data"
 fi
 echo "datagen: $((SECONDS - start)) s"

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -195,4 +196,73 @@ TEST(Datagen, ValFractionOnePutsEveryTrainingSceneImageInVal) {
   for (int n = 0; n < o.images; ++n) val += trials::datagenSplit(o, n) == "val";
   EXPECT_GT(val, 5);
   EXPECT_LT(val, 40);
+}
+
+TEST(Datagen, SeveralTrainingScenesMakeTheirImagesInOrder) {
+  // Images 0–1 of the one-cube scene, image 2 of the two-cube scene: each image is drawn by its own scene
+  // from the seed and its number alone, so images 0–1 equal a one-scene run's.
+  const sim::Scene& one = cubeScene();
+  const sim::Scene two =
+      sim::Scene::load(std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/two_cubes_camera.yaml");
+  const graspbench_test::ScratchDir scratch;
+  trials::DatagenOptions o = smallOptions();
+  o.images = 3;
+  o.scene_images = {2, 1};
+  EXPECT_EQ(trials::datagenTrainingScene(o, 0), 0);
+  EXPECT_EQ(trials::datagenTrainingScene(o, 1), 0);
+  EXPECT_EQ(trials::datagenTrainingScene(o, 2), 1);
+  const fs::path mixed = scratch.path() / "mixed";
+  ASSERT_TRUE(trials::runDatagen({&one, &two}, nullptr, mixed, o).combined);
+  std::vector<nlohmann::json> records;
+  std::ifstream lines(mixed / "shard-0-of-1" / "grasps.jsonl");
+  for (std::string line; std::getline(lines, line);) records.push_back(nlohmann::json::parse(line));
+  ASSERT_EQ(records.size(), 3u);
+  EXPECT_EQ(records[0]["scene"], one.path);
+  EXPECT_EQ(records[1]["scene"], one.path);
+  EXPECT_EQ(records[2]["scene"], two.path);
+  EXPECT_EQ(records[0]["objects"].size(), 1u);
+  EXPECT_EQ(records[2]["objects"].size(), 2u);
+  // Both cubes of image 2 get candidates, each labelled with its own object index.
+  std::set<int> labelled;
+  for (const auto& g : records[2]["grasps"]) labelled.insert(g["object_index"].get<int>());
+  EXPECT_EQ(labelled, (std::set<int>{0, 1}));
+  std::ifstream datagen_json(mixed / "datagen.json");
+  const auto summary = nlohmann::json::parse(datagen_json);
+  ASSERT_EQ(summary["train_scenes"].size(), 2u);
+  EXPECT_EQ(summary["train_scenes"][1]["images"], 1);
+
+  trials::DatagenOptions single = smallOptions();
+  single.images = 2;
+  const fs::path alone = scratch.path() / "alone";
+  ASSERT_TRUE(trials::runDatagen(one, nullptr, alone, single).combined);
+  const auto a = readCornell(mixed);
+  const auto b = readCornell(alone);
+  ASSERT_EQ(a.size(), 3u);
+  ASSERT_EQ(b.size(), 2u);
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    ASSERT_EQ(a.samples[i].positives.size(), b.samples[i].positives.size()) << i;
+    for (std::size_t k = 0; k < b.samples[i].positives.size(); ++k)
+      EXPECT_EQ(a.samples[i].positives[k].x, b.samples[i].positives[k].x) << i;
+  }
+}
+
+TEST(Datagen, TrainingScenesMustShareTheCamera) {
+  const sim::Scene& one = cubeScene();
+  sim::Scene wider = cubeScene();
+  wider.camera.width = 640;
+  wider.path = "wider.yaml";
+  const graspbench_test::ScratchDir scratch;
+  trials::DatagenOptions o = smallOptions();
+  o.images = 2;
+  o.scene_images = {1, 1};
+  try {
+    trials::runDatagen({&one, &wider}, nullptr, scratch.path(), o);
+    FAIL() << "expected the camera mismatch to be refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("wider.yaml"), std::string::npos) << e.what();
+  }
+  o.scene_images = {1, 2};  // sums to 3, not images = 2
+  EXPECT_THROW(trials::validateDatagenOptions(o, false), std::invalid_argument);
+  o.scene_images = {2};
+  EXPECT_THROW(trials::runDatagen({&one, &one}, nullptr, scratch.path(), o), std::invalid_argument);
 }

@@ -14,7 +14,9 @@ namespace graspbench::cli {
 namespace {
 
 struct DatagenArgs {
-  std::string scene, test_scene, out, shard = "0/1";
+  std::vector<std::string> scenes;
+  std::vector<int> scene_images;
+  std::string test_scene, out, shard = "0/1";
   trials::DatagenOptions options;
   bool overwrite = false;
 };
@@ -22,13 +24,25 @@ struct DatagenArgs {
 void runDatagenCommand(const DatagenArgs& a) {
   trials::DatagenOptions o = a.options;
   std::tie(o.shard_index, o.shard_count) = parseShard(a.shard);
+  if (a.scene_images.size() != a.scenes.size())
+    throw UsageError("--images: expected one count per --scene (" + std::to_string(a.scenes.size()) + "), got " +
+                     std::to_string(a.scene_images.size()));
+  o.images = 0;
+  for (int n : a.scene_images) {
+    if (n < 0) throw UsageError("--images: expected counts >= 0, got " + std::to_string(n));
+    o.images += n;
+  }
+  if (a.scenes.size() > 1) o.scene_images = a.scene_images;
   try {  // before the scenes load (seconds)
     trials::validateDatagenOptions(o, !a.test_scene.empty());
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
 
-  const sim::Scene train = loadSceneOrThrow(a.scene);
+  std::vector<sim::Scene> train;
+  for (const auto& file : a.scenes) train.push_back(loadSceneOrThrow(file));
+  std::vector<const sim::Scene*> train_scenes;
+  for (const auto& s : train) train_scenes.push_back(&s);
   std::optional<sim::Scene> test;
   if (o.test_images > 0) test = loadSceneOrThrow(a.test_scene);
   ensureWritableDirectory(a.out);
@@ -38,8 +52,12 @@ void runDatagenCommand(const DatagenArgs& a) {
     throw UsageError(shard_dir.string() + ": this shard is already made (use --overwrite to make it again)");
   if (a.overwrite) std::filesystem::remove_all(shard_dir);
 
-  const trials::DatagenSummary s =
-      trials::runDatagen(train, test ? &*test : nullptr, a.out, o, &std::cerr, isatty(fileno(stderr)));
+  trials::DatagenSummary s;
+  try {
+    s = trials::runDatagen(train_scenes, test ? &*test : nullptr, a.out, o, &std::cerr, isatty(fileno(stderr)));
+  } catch (const std::invalid_argument& e) {  // scenes that cannot share a dataset (their cameras)
+    throw UsageError(e.what());
+  }
   std::printf("made %d images in %.1f s wall: %ld grasps tested (%.2f per second), %ld positive (%.1f%%), %ld not "
               "executable\n",
               s.images, s.wall_seconds, s.tested, s.tested_per_second, s.positives,
@@ -59,9 +77,12 @@ void runDatagenCommand(const DatagenArgs& a) {
 void addDatagenCommand(CLI::App& app) {
   auto a = std::make_shared<DatagenArgs>();
   CLI::App* c = app.add_subcommand("datagen", "Make a physics-labelled grasp dataset (Cornell layout)");
-  c->add_option("--scene", a->scene, "Scene of the training images (its object pool: the training objects)")
-      ->required()->check(CLI::ExistingFile);
-  c->add_option("--images", a->options.images, "Images of the training scene (split into train and val)")->required();
+  c->add_option("--scene", a->scenes,
+                 "Scene of the training images (its object pool: the training objects); repeat it to mix scenes, "
+                 "each with its --images count")
+      ->required()->check(CLI::ExistingFile)->take_all();
+  c->add_option("--images", a->scene_images, "Images of each training scene, in --scene order (split into train and val)")
+      ->required()->take_all();
   c->add_option("--test-scene", a->test_scene, "Scene of the test images (its pool: the held-out objects)")
       ->check(CLI::ExistingFile);
   c->add_option("--test-images", a->options.test_images, "Images of the test scene (split test)")->capture_default_str();

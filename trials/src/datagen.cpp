@@ -111,6 +111,25 @@ void validateDatagenOptions(const DatagenOptions& o, bool has_test_scene) {
   if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count)
     fail("shard: expected 0 <= index < count, got " + std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count));
   if (o.jobs < 1) fail("jobs: expected >= 1, got " + std::to_string(o.jobs));
+  if (!o.scene_images.empty()) {
+    long sum = 0;
+    for (int n : o.scene_images) {
+      if (n < 0) fail("scene_images: expected counts >= 0, got " + std::to_string(n));
+      sum += n;
+    }
+    if (sum != o.images)
+      fail("scene_images: the training scenes' counts sum to " + std::to_string(sum) + ", expected images = " +
+           std::to_string(o.images));
+  }
+}
+
+int datagenTrainingScene(const DatagenOptions& o, int number) {
+  int first = 0;
+  for (std::size_t k = 0; k < o.scene_images.size(); ++k) {
+    first += o.scene_images[k];
+    if (number < first) return static_cast<int>(k);
+  }
+  return 0;
 }
 
 std::string TestedGrasp::reasonCode() const {
@@ -193,13 +212,34 @@ GeneratedImage generateImage(const sim::Scene& scene, const sim::FreeGripper& gr
 
 DatagenSummary runDatagen(const sim::Scene& train_scene, const sim::Scene* test_scene, const fs::path& out,
                           const DatagenOptions& o, std::ostream* progress, bool progress_tty) {
+  return runDatagen(std::vector<const sim::Scene*>{&train_scene}, test_scene, out, o, progress, progress_tty);
+}
+
+DatagenSummary runDatagen(const std::vector<const sim::Scene*>& train_scenes, const sim::Scene* test_scene,
+                          const fs::path& out, const DatagenOptions& o, std::ostream* progress, bool progress_tty) {
   validateDatagenOptions(o, test_scene != nullptr);
+  const std::size_t expected_scenes = std::max<std::size_t>(1, o.scene_images.size());
+  if (train_scenes.size() != expected_scenes || std::count(train_scenes.begin(), train_scenes.end(), nullptr) > 0)
+    throw std::invalid_argument("datagen: expected " + std::to_string(expected_scenes) +
+                                " training scene(s), one per scene_images count, got " +
+                                std::to_string(train_scenes.size()));
+  const sim::Scene& train_scene = *train_scenes.front();
+  for (const sim::Scene* s : train_scenes) {
+    const auto& a = train_scene.camera;
+    const auto& b = s->camera;
+    if (a.width != b.width || a.height != b.height || a.fx != b.fx || a.fy != b.fy || a.cx != b.cx || a.cy != b.cy)
+      throw std::invalid_argument("datagen: " + s->path + ": camera intrinsics " + std::to_string(b.width) + "x" +
+                                  std::to_string(b.height) + " fx " + std::to_string(b.fx) + " differ from " +
+                                  train_scene.path + "'s (" + std::to_string(a.width) + "x" + std::to_string(a.height) +
+                                  " fx " + std::to_string(a.fx) + "); one dataset has one camera");
+  }
   const fs::path shard_dir = out / shardFolder(o.shard_index, o.shard_count);
   fs::create_directories(shard_dir);
   std::vector<int> numbers;
   for (int n = o.shard_index; n < o.images + o.test_images; n += o.shard_count) numbers.push_back(n);
 
-  const sim::FreeGripper train_gripper(train_scene);
+  std::vector<std::unique_ptr<sim::FreeGripper>> train_grippers;
+  for (const sim::Scene* s : train_scenes) train_grippers.push_back(std::make_unique<sim::FreeGripper>(*s));
   std::unique_ptr<sim::FreeGripper> test_gripper;
   if (test_scene && o.test_images > 0) test_gripper = std::make_unique<sim::FreeGripper>(*test_scene);
 
@@ -212,17 +252,19 @@ DatagenSummary runDatagen(const sim::Scene& train_scene, const sim::Scene* test_
 
   // One OSMesa context per thread and scene, made when the thread first renders that scene.
   struct Renderers {
-    std::unique_ptr<sim::WorldRenderer> train, test;
+    std::vector<std::unique_ptr<sim::WorldRenderer>> train;
+    std::unique_ptr<sim::WorldRenderer> test;
   };
   forEachOnWorkers(
-      o.jobs, numbers.size(), [](int) { return Renderers{}; },
+      o.jobs, numbers.size(), [&](int) { return Renderers{std::vector<std::unique_ptr<sim::WorldRenderer>>(train_scenes.size()), nullptr}; },
       [&](Renderers& renderers, int, std::size_t i) {
         const int number = numbers[i];
         const bool is_test = number >= o.images;
-        const sim::Scene& scene = is_test ? *test_scene : train_scene;
-        auto& renderer = is_test ? renderers.test : renderers.train;
+        const auto k = static_cast<std::size_t>(is_test ? 0 : datagenTrainingScene(o, number));
+        const sim::Scene& scene = is_test ? *test_scene : *train_scenes[k];
+        auto& renderer = is_test ? renderers.test : renderers.train[k];
         if (!renderer) renderer = std::make_unique<sim::WorldRenderer>(scene);
-        GeneratedImage img = generateImage(scene, is_test ? *test_gripper : train_gripper, *renderer, o, number);
+        GeneratedImage img = generateImage(scene, is_test ? *test_gripper : *train_grippers[k], *renderer, o, number);
 
         std::vector<GraspRect> positives, negatives;
         json grasps = json::array();
@@ -278,11 +320,16 @@ DatagenSummary runDatagen(const sim::Scene& train_scene, const sim::Scene* test_
     for (const auto& [number, record] : records) lines << record.dump() << "\n";
     if (!lines) throw std::runtime_error((shard_dir / "grasps.jsonl").string() + ": write failed");
   }
+  json scenes = json::array();
+  for (std::size_t k = 0; k < train_scenes.size(); ++k)
+    scenes.push_back({{"path", train_scenes[k]->path}, {"hash", train_scenes[k]->contentHash()},
+                      {"images", o.scene_images.empty() ? o.images : o.scene_images[k]}});
   json shard = {{"shard_index", o.shard_index}, {"shard_count", o.shard_count}, {"seed", o.seed},
                 {"images", o.images}, {"test_images", o.test_images}, {"grasps_per_object", o.grasps_per_object},
                 {"test_grasps_per_object", o.graspsPerObject(o.images)},
                 {"perturbed_fraction", o.perturbed_fraction}, {"val_fraction", o.val_fraction},
                 {"jobs", o.jobs}, {"train_scene", train_scene.path}, {"train_scene_hash", train_scene.contentHash()},
+                {"train_scenes", scenes},
                 {"test_scene", test_scene ? test_scene->path : ""},
                 {"test_scene_hash", test_scene ? test_scene->contentHash() : ""}, {"git_commit", buildGitDescription()},
                 {"made", summary.images}, {"tested", summary.tested}, {"positives", summary.positives},

@@ -22,7 +22,10 @@
 namespace graspbench::trials {
 
 struct DatagenOptions {
-  int images = 100;          ///< images of the training scene (splits "train" and "val"), numbered 0 … images−1
+  int images = 100;          ///< images of the training scenes (splits "train" and "val"), numbered 0 … images−1
+  /// With several training scenes, how many images each makes, in order: scene k makes the images numbered
+  /// from the sum of the counts before it. Empty = one scene makes all `images`; else the counts sum to `images`.
+  std::vector<int> scene_images;
   int test_images = 0;       ///< images of the test scene (split "test"), numbered images … images+test_images−1
   std::uint64_t seed = 1;    ///< every draw of image N comes from sim::trialRng(seed, N, "datagen.<purpose>")
   int grasps_per_object = 16;       ///< candidates tested per object and image
@@ -79,6 +82,9 @@ void validateDatagenOptions(const DatagenOptions& options, bool has_test_scene);
 /// Which split image `number` belongs to (deterministic in seed and number alone).
 std::string datagenSplit(const DatagenOptions& options, int number);
 
+/// Which training scene makes image `number` (< options.images): its index in `scene_images`, 0 when that is empty.
+int datagenTrainingScene(const DatagenOptions& options, int number);
+
 /// Makes image `number` of `scene`: places and settles the objects from the image's seed, renders,
 /// draws and tests the candidates. Thread-safe for distinct renderers.
 GeneratedImage generateImage(const sim::Scene& scene, const sim::FreeGripper& gripper, sim::WorldRenderer& renderer,
@@ -102,6 +108,13 @@ struct DatagenSummary {
 /// options.test_images is 0. Throws std::invalid_argument for bad options, std::runtime_error for I/O errors.
 DatagenSummary runDatagen(const sim::Scene& train_scene, const sim::Scene* test_scene, const std::filesystem::path& out,
                           const DatagenOptions& options, std::ostream* progress = nullptr, bool progress_tty = false);
+
+/// The same with several training scenes (for example single objects and clutter), which make the training
+/// images in the counts of options.scene_images. Every scene must have the first one's camera intrinsics,
+/// since one camera.json describes the dataset; std::invalid_argument names the scene that differs.
+DatagenSummary runDatagen(const std::vector<const sim::Scene*>& train_scenes, const sim::Scene* test_scene,
+                          const std::filesystem::path& out, const DatagenOptions& options,
+                          std::ostream* progress = nullptr, bool progress_tty = false);
 
 /// Writes the root files from the finished shards' `shard.json` files; false (and nothing written) when a
 /// shard of `shard_count` has not finished.
