@@ -87,6 +87,11 @@ TEST(Cli, BadShardsAndMergeInputsExitTwoNamingTheProblem) {
       {"merge --out " + merged, "give the shard folders"},
       {"merge --datagen /nonexistent/data", "/nonexistent/data: --datagen: no such folder"},
       {"merge --datagen " + kSource + "/scenes", "no shard-i-of-n folders"},
+      {"datagen --scene " + kSource + "/scenes/default.yaml " + kSource + "/scenes/packed.yaml --images 2 --out " + merged,
+       "--images: expected one count per --scene (2), got 1"},
+      {"datagen --scene " + kSource + "/scenes/default.yaml " + kSource +
+           "/tests/data/scenes/cube_scene_camera.yaml --images 1 1 --out " + merged,
+       "cube_scene_camera.yaml: camera intrinsics 320x240"},
   };
   for (const Case& c : cases) {
     const Result r = run(c.args);
