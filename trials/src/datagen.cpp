@@ -163,16 +163,20 @@ GeneratedImage generateImage(const sim::Scene& scene, const sim::FreeGripper& gr
   sim::TrialWorld world(scene);
   world.placeObjects(placement_rng);
   img.frame = renderer.render(world, noise_rng);
+  // The objects still in the world: placement may remove some (a piled object that rolled off the table), and
+  // img.objects, img.object_names and TestedGrasp::object all count only those that stayed.
   img.objects = sim::objectStates(world);
-  for (int i = 0; i < world.objectCount(); ++i) img.object_names.push_back(world.objectAsset(i).spec.name);
+  std::vector<int> world_index;
+  for (int i = 0; i < world.objectCount(); ++i)
+    if (!world.object(i).removed) world_index.push_back(i), img.object_names.push_back(world.objectAsset(i).spec.name);
   const sim::PinholeCamera& camera = img.frame.camera;
 
   const int per_object = o.graspsPerObject(number);
   const int perturbed = static_cast<int>(std::lround(per_object * o.perturbed_fraction));
-  for (int target = 0; target < world.objectCount(); ++target) {
-    if (world.object(target).removed) continue;
-    std::vector<sim::GraspPose> pool =
-        distinctInImage(sim::geometricGraspCandidates(world, target, o.candidates), camera, o.pose.opening_margin);
+  for (int target = 0; target < static_cast<int>(world_index.size()); ++target) {
+    std::vector<sim::GraspPose> pool = distinctInImage(
+        sim::geometricGraspCandidates(world, world_index[static_cast<std::size_t>(target)], o.candidates), camera,
+        o.pose.opening_margin);
     if (pool.empty()) continue;
     // Antipodal candidates drawn without replacement (a partial Fisher–Yates shuffle), then perturbed copies.
     std::vector<std::pair<sim::GraspPose, bool>> drawn;
