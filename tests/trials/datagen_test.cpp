@@ -266,3 +266,30 @@ TEST(Datagen, TrainingScenesMustShareTheCamera) {
   o.scene_images = {2};
   EXPECT_THROW(trials::runDatagen({&one, &one}, nullptr, scratch.path(), o), std::invalid_argument);
 }
+
+TEST(Datagen, ObjectsPlacementRemovedAreNotLabelled) {
+  // Two cubes piled into a box whose far half lies outside the workspace: when the walls go, a cube whose
+  // centre ends up beyond it is removed. The image then lists the cube that stayed, and every candidate is
+  // drawn on and labelled with it, at its own index.
+  sim::Scene scene = sim::Scene::load(std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/two_cubes_camera.yaml");
+  scene.placement.mode = sim::PlacementMode::Pile;
+  scene.placement.region_min = {0.48, -0.12};
+  scene.placement.region_max = {0.62, 0.12};
+  scene.workspace.max.y() = 0.0;
+  const sim::FreeGripper gripper(scene);
+  sim::WorldRenderer renderer(scene);
+  trials::DatagenOptions o = smallOptions();
+  o.grasps_per_object = 3;
+  o.perturbed_fraction = 0;
+  int checked = 0;
+  for (int number = 0; number < 12 && checked == 0; ++number) {
+    const auto img = trials::generateImage(scene, gripper, renderer, o, number);
+    ASSERT_EQ(img.objects.size(), img.object_names.size()) << number;
+    if (img.objects.size() != 1) continue;
+    EXPECT_LE(img.objects[0].pose.translation().y(), 0.0) << number;  // the one left is inside the workspace
+    ASSERT_FALSE(img.grasps.empty()) << number;
+    for (const auto& g : img.grasps) EXPECT_EQ(g.object, 0) << number;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 1) << "no image of 12 left exactly one of the two cubes";
+}
