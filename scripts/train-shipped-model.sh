@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The recipe of the DSGD model graspbench ships (assets/models/dsgd-cpu-small.dsgd): physics-labelled data from
-# the training objects, alone and in packed and piled clutter (plus a test split of the held-out objects alone),
-# so that one model serves the single-object and the clutter scenes; training with the paper's schedule,
+# the training objects (plus a test split from the held-out objects), training with the paper's schedule,
 # selection thresholds calibrated on images of the val objects (trained on by no network, absent from test),
 # evaluation on the held-out split. docs/training.md records the wall times measured on a 2-core machine.
 #   scripts/train-shipped-model.sh [BUILD] [WORK]    (WORK: where the dataset and checkpoints go)
+# CLUTTER=1 makes the training images 800 of single objects, 100 packed and 100 piled instead of 900 single ones:
+# the clutter experiment of docs/training.md, whose model is not the shipped one.
 set -euo pipefail
 BUILD=${1:-build}
 WORK=${2:-out/shipped-model}
@@ -14,8 +15,11 @@ export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE}
 mkdir -p "$WORK"
 start=$SECONDS
 if [ ! -f "$WORK/data/datagen.json" ]; then
-  "$BIN" datagen --scene scenes/train_single.yaml scenes/train_packed.yaml scenes/train_pile.yaml --images 800 100 100 \
-      --test-scene scenes/default.yaml --test-images 100 \
+  train=(--scene scenes/train_single.yaml --images 900)
+  if [ "${CLUTTER:-0}" = 1 ]; then
+    train=(--scene scenes/train_single.yaml scenes/train_packed.yaml scenes/train_pile.yaml --images 800 100 100)
+  fi
+  "$BIN" datagen "${train[@]}" --test-scene scenes/default.yaml --test-images 100 \
       --seed 1 --grasps-per-object 12 --test-grasps-per-object 32 --jobs "$(nproc)" --out "$WORK/data"
 fi
 echo "datagen: $((SECONDS - start)) s"
