@@ -241,6 +241,21 @@ DatagenSummary runDatagen(const std::vector<const sim::Scene*>& train_scenes, co
   fs::create_directories(shard_dir);
   std::vector<int> numbers;
   for (int n = o.shard_index; n < o.images + o.test_images; n += o.shard_count) numbers.push_back(n);
+  // Made in an order that interleaves the scenes (each image at its relative position within its scene), so that
+  // the progress bar's estimate, which assumes the images made so far are typical, holds when a pile image costs
+  // 15 times a single-object one. The images and files do not depend on the order.
+  std::vector<int> scene_first, scene_count;
+  for (std::size_t k = 0, first = 0; k < std::max<std::size_t>(1, o.scene_images.size()); ++k) {
+    const int count = o.scene_images.empty() ? o.images : o.scene_images[k];
+    scene_first.push_back(static_cast<int>(first)), scene_count.push_back(count);
+    first += static_cast<std::size_t>(count);
+  }
+  scene_first.push_back(o.images), scene_count.push_back(o.test_images);  // the test scene
+  auto position = [&](int n) {
+    const std::size_t k = n >= o.images ? scene_first.size() - 1 : static_cast<std::size_t>(datagenTrainingScene(o, n));
+    return (n - scene_first[k] + 0.5) / std::max(1, scene_count[k]);
+  };
+  std::stable_sort(numbers.begin(), numbers.end(), [&](int a, int b) { return position(a) < position(b); });
 
   std::vector<std::unique_ptr<sim::FreeGripper>> train_grippers;
   for (const sim::Scene* s : train_scenes) train_grippers.push_back(std::make_unique<sim::FreeGripper>(*s));
