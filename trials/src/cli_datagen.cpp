@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <numeric>
 #include <optional>
 #include <tuple>
 
@@ -27,13 +28,9 @@ void runDatagenCommand(const DatagenArgs& a) {
   if (a.scene_images.size() != a.scenes.size())
     throw UsageError("--images: expected one count per --scene (" + std::to_string(a.scenes.size()) + "), got " +
                      std::to_string(a.scene_images.size()));
-  o.images = 0;
-  for (int n : a.scene_images) {
-    if (n < 0) throw UsageError("--images: expected counts >= 0, got " + std::to_string(n));
-    o.images += n;
-  }
+  o.images = std::accumulate(a.scene_images.begin(), a.scene_images.end(), 0);
   if (a.scenes.size() > 1) o.scene_images = a.scene_images;
-  try {  // before the scenes load (seconds)
+  try {  // before the scenes load (seconds); negative counts are refused here too
     trials::validateDatagenOptions(o, !a.test_scene.empty());
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());

@@ -77,6 +77,16 @@ sim::GraspPose perturb(const sim::GraspPose& g, std::mt19937_64& rng) {
   return p;
 }
 
+/// Images per training scene: options.scene_images, or all the images from the one scene.
+std::vector<int> trainingSceneCounts(const DatagenOptions& o) {
+  return o.scene_images.empty() ? std::vector<int>{o.images} : o.scene_images;
+}
+
+/// The intrinsics camera.json records for a dataset.
+json cameraJson(const sim::PinholeCamera& c) {
+  return {{"width", c.width}, {"height", c.height}, {"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}};
+}
+
 json poseJson(const sim::GraspPose& p) {
   return {{"position", {p.position.x(), p.position.y(), p.position.z()}},
           {"approach", {p.approach.x(), p.approach.y(), p.approach.z()}},
@@ -222,16 +232,16 @@ DatagenSummary runDatagen(const sim::Scene& train_scene, const sim::Scene* test_
 DatagenSummary runDatagen(const std::vector<const sim::Scene*>& train_scenes, const sim::Scene* test_scene,
                           const fs::path& out, const DatagenOptions& o, std::ostream* progress, bool progress_tty) {
   validateDatagenOptions(o, test_scene != nullptr);
-  const std::size_t expected_scenes = std::max<std::size_t>(1, o.scene_images.size());
-  if (train_scenes.size() != expected_scenes || std::count(train_scenes.begin(), train_scenes.end(), nullptr) > 0)
-    throw std::invalid_argument("datagen: expected " + std::to_string(expected_scenes) +
+  const std::vector<int> scene_counts = trainingSceneCounts(o);
+  if (train_scenes.size() != scene_counts.size() || std::count(train_scenes.begin(), train_scenes.end(), nullptr) > 0)
+    throw std::invalid_argument("datagen: expected " + std::to_string(scene_counts.size()) +
                                 " training scene(s), one per scene_images count, got " +
                                 std::to_string(train_scenes.size()));
   const sim::Scene& train_scene = *train_scenes.front();
   for (const sim::Scene* s : train_scenes) {
     const auto& a = train_scene.camera;
     const auto& b = s->camera;
-    if (a.width != b.width || a.height != b.height || a.fx != b.fx || a.fy != b.fy || a.cx != b.cx || a.cy != b.cy)
+    if (cameraJson(a) != cameraJson(b))
       throw std::invalid_argument("datagen: " + s->path + ": camera intrinsics " + std::to_string(b.width) + "x" +
                                   std::to_string(b.height) + " fx " + std::to_string(b.fx) + " differ from " +
                                   train_scene.path + "'s (" + std::to_string(a.width) + "x" + std::to_string(a.height) +
@@ -239,23 +249,20 @@ DatagenSummary runDatagen(const std::vector<const sim::Scene*>& train_scenes, co
   }
   const fs::path shard_dir = out / shardFolder(o.shard_index, o.shard_count);
   fs::create_directories(shard_dir);
+  // Made in an order that interleaves the scenes (each image at its relative position within its scene, the
+  // test scene last in the list), so that the progress bar's estimate, which assumes the images made so far are
+  // typical, holds when a pile image costs 15 times a single-object one. The images and files do not depend on it.
+  std::vector<int> counts = scene_counts;
+  counts.push_back(o.test_images);
+  std::vector<std::pair<double, int>> ordered;  // (position within its scene, image number)
+  for (std::size_t k = 0, first = 0; k < counts.size(); first += static_cast<std::size_t>(counts[k]), ++k)
+    for (int i = 0; i < counts[k]; ++i) {
+      const int n = static_cast<int>(first) + i;
+      if (n % o.shard_count == o.shard_index) ordered.emplace_back((i + 0.5) / counts[k], n);
+    }
+  std::stable_sort(ordered.begin(), ordered.end());
   std::vector<int> numbers;
-  for (int n = o.shard_index; n < o.images + o.test_images; n += o.shard_count) numbers.push_back(n);
-  // Made in an order that interleaves the scenes (each image at its relative position within its scene), so that
-  // the progress bar's estimate, which assumes the images made so far are typical, holds when a pile image costs
-  // 15 times a single-object one. The images and files do not depend on the order.
-  std::vector<int> scene_first, scene_count;
-  for (std::size_t k = 0, first = 0; k < std::max<std::size_t>(1, o.scene_images.size()); ++k) {
-    const int count = o.scene_images.empty() ? o.images : o.scene_images[k];
-    scene_first.push_back(static_cast<int>(first)), scene_count.push_back(count);
-    first += static_cast<std::size_t>(count);
-  }
-  scene_first.push_back(o.images), scene_count.push_back(o.test_images);  // the test scene
-  auto position = [&](int n) {
-    const std::size_t k = n >= o.images ? scene_first.size() - 1 : static_cast<std::size_t>(datagenTrainingScene(o, n));
-    return (n - scene_first[k] + 0.5) / std::max(1, scene_count[k]);
-  };
-  std::stable_sort(numbers.begin(), numbers.end(), [&](int a, int b) { return position(a) < position(b); });
+  for (const auto& [position, n] : ordered) numbers.push_back(n);
 
   std::vector<std::unique_ptr<sim::FreeGripper>> train_grippers;
   for (const sim::Scene* s : train_scenes) train_grippers.push_back(std::make_unique<sim::FreeGripper>(*s));
@@ -342,7 +349,7 @@ DatagenSummary runDatagen(const std::vector<const sim::Scene*>& train_scenes, co
   json scenes = json::array();
   for (std::size_t k = 0; k < train_scenes.size(); ++k)
     scenes.push_back({{"path", train_scenes[k]->path}, {"hash", train_scenes[k]->contentHash()},
-                      {"images", o.scene_images.empty() ? o.images : o.scene_images[k]}});
+                      {"images", scene_counts[k]}});
   json shard = {{"shard_index", o.shard_index}, {"shard_count", o.shard_count}, {"seed", o.seed},
                 {"images", o.images}, {"test_images", o.test_images}, {"grasps_per_object", o.grasps_per_object},
                 {"test_grasps_per_object", o.graspsPerObject(o.images)},
@@ -354,9 +361,7 @@ DatagenSummary runDatagen(const std::vector<const sim::Scene*>& train_scenes, co
                 {"made", summary.images}, {"tested", summary.tested}, {"positives", summary.positives},
                 {"not_executable", summary.not_executable}, {"failure_reasons", reasonCounts(summary.reasons)},
                 {"wall_seconds", summary.wall_seconds}, {"tested_per_second", summary.tested_per_second},
-                {"camera", {{"width", train_scene.camera.width}, {"height", train_scene.camera.height},
-                            {"fx", train_scene.camera.fx}, {"fy", train_scene.camera.fy},
-                            {"cx", train_scene.camera.cx}, {"cy", train_scene.camera.cy}}}};
+                {"camera", cameraJson(train_scene.camera)}};
   json splits = json::object();
   for (const auto& [number, record] : records) splits[record["split"].get<std::string>()].push_back(sampleId(number));
   shard["splits"] = splits;
