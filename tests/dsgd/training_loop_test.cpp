@@ -409,6 +409,17 @@ TEST(DsgdTrainingLoop, TrainAndEvalCommands) {
       const auto r = nlohmann::json::parse(line);
       for (const char* k : {"ggn", "pgn", "rgn", "dsgd"}) correct[k] += r.at("correct").at(k).get<bool>();
       EXPECT_TRUE(r.at("id").is_string());
+      // Every candidate of a branch, best first; the first is the branch's top grasp with its verdict.
+      for (const char* k : {"ggn", "pgn", "rgn"}) {
+        const auto& list = r.at("candidates").at(k);
+        ASSERT_EQ(list.empty(), r.at(k).is_null()) << k;
+        if (list.empty()) continue;
+        EXPECT_EQ(list.front().at("x"), r.at(k).at("x")) << k;
+        EXPECT_EQ(list.front().at("correct"), r.at("correct").at(k)) << k;
+        for (size_t i = 1; i < list.size(); ++i)
+          EXPECT_LE(list[i].at("confidence").get<double>(), list[i - 1].at("confidence").get<double>()) << k << " " << i;
+      }
+      EXPECT_EQ(r.at("candidates").at("ggn").size(), 1u);
     }
   }
   EXPECT_EQ(lines, 2);

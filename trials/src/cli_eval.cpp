@@ -40,14 +40,27 @@ void writeJson(const std::string& out, const nlohmann::json& j) {
 #ifdef GRASPBENCH_HAVE_TORCH
 nlohmann::json rectJson(const std::optional<GraspRect>& g) { return g ? graspRectToJson(*g) : nullptr; }
 
-/// One JSON line per image: each branch's top grasp, whether it is correct, and the selection.
+nlohmann::json candidatesJson(const std::vector<DsgdImageOutcome::Candidate>& list) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& c : list) {
+    nlohmann::json g = graspRectToJson(c.grasp);
+    g["correct"] = c.correct;
+    out.push_back(std::move(g));
+  }
+  return out;
+}
+
+/// One JSON line per image: each branch's top grasp, whether it is correct, and the selection; then every
+/// candidate of each branch with its verdict.
 void writePerImage(const std::string& path, const std::vector<DsgdImageOutcome>& outcomes) {
   std::ofstream f(path);
   if (!f) throw UsageError(path + ": --per-image: cannot open for writing");
   for (const auto& o : outcomes) {
     const nlohmann::json line = {{"id", o.id}, {"positives", o.positives}, {"selected", o.selected_branch},
                                  {"correct", {{"ggn", o.ggn_correct}, {"pgn", o.pgn_correct}, {"rgn", o.rgn_correct}, {"dsgd", o.dsgd_correct}}},
-                                 {"ggn", rectJson(o.ggn)}, {"pgn", rectJson(o.pgn)}, {"rgn", rectJson(o.rgn)}};
+                                 {"ggn", rectJson(o.ggn)}, {"pgn", rectJson(o.pgn)}, {"rgn", rectJson(o.rgn)},
+                                 {"candidates", {{"ggn", candidatesJson(o.ggn_candidates)}, {"pgn", candidatesJson(o.pgn_candidates)},
+                                                 {"rgn", candidatesJson(o.rgn_candidates)}}}};
     f << line.dump() << "\n";
   }
   if (!f) throw UsageError(path + ": --per-image: write failed");

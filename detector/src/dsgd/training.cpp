@@ -53,6 +53,8 @@ struct Tally {
     o.ggn = first(r.ggn), o.pgn = first(r.pgn), o.rgn = first(r.rgn);
     o.ggn_correct = top(r.ggn), o.pgn_correct = top(r.pgn), o.rgn_correct = top(r.rgn);
     o.dsgd_correct = !r.selected_branch.empty() && graspCorrect(r.selected, gt, m);
+    for (const auto& [list, out] : {std::pair{&r.ggn, &o.ggn_candidates}, {&r.pgn, &o.pgn_candidates}, {&r.rgn, &o.rgn_candidates}})
+      for (const GraspRect& g : *list) out->push_back({g, graspCorrect(g, gt, m)});
     ++images;
     ggn += o.ggn_correct, pgn += o.pgn_correct, rgn += o.rgn_correct, dsgd += o.dsgd_correct;
     ++selected[r.selected_branch];

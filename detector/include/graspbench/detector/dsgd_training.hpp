@@ -93,6 +93,13 @@ struct DsgdImageOutcome {
   bool ggn_correct = false, pgn_correct = false, rgn_correct = false, dsgd_correct = false;
   std::string selected_branch;          ///< "rgn", "pgn", "ggn" or "" (nothing proposed).
   std::size_t positives = 0;            ///< Positive rectangles of the image.
+  /// Every grasp a branch proposed, best first, and whether it matches a positive: what an analysis of the
+  /// selection needs beyond the top grasps (`eval --per-image` writes them).
+  struct Candidate {
+    GraspRect grasp;
+    bool correct = false;
+  };
+  std::vector<Candidate> ggn_candidates, pgn_candidates, rgn_candidates;
 };
 
 /// Validation accuracy of one model on a list of images, per branch, by the rectangle metric.
