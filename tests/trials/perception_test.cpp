@@ -3,6 +3,9 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
+
+#include "graspbench/sim/world_renderer.hpp"
 
 #include "graspbench/trials/perception.hpp"
 
@@ -276,4 +279,53 @@ TEST(RectToPose, FootprintMediansIgnoreSpeckle) {
   EXPECT_TRUE(!fragile.pose || fragile.pose->opening != clean.pose->opening ||
               (fragile.pose->position - clean.pose->position).norm() > 1e-3)
       << "single-pixel reads were not affected by the speckle";
+}
+
+namespace {
+/// Two cubes placed on the table, and a 320×240 instance mask painted by hand: object 1 on a 41×41 px square
+/// at (100..140, 100..140), object 0 at (200..240, 100..140), table elsewhere.
+struct TwoCubes {
+  sim::Scene scene = sim::Scene::load(std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/two_cubes_camera.yaml");
+  sim::TrialWorld world{scene};
+  cv::Mat mask{240, 320, CV_16UC1, cv::Scalar(sim::mask_id::kTable)};
+  TwoCubes() {
+    std::mt19937_64 rng(5);
+    world.placeObjects(rng);
+    mask(cv::Rect(100, 100, 41, 41)).setTo(sim::mask_id::kFirstObject + 1);
+    mask(cv::Rect(200, 100, 41, 41)).setTo(sim::mask_id::kFirstObject + 0);
+  }
+};
+
+GraspRect rectAt(double x, double y) {
+  GraspRect r;
+  r.x = x, r.y = y, r.width = 30, r.height = 12, r.angle = 0.3;
+  return r;
+}
+}  // namespace
+
+TEST(AimedObject, TheObjectUnderTheRectangleNotTheNearestCentreOfMass) {
+  TwoCubes t;
+  ASSERT_EQ(t.world.objectCount(), 2);
+  // The grasp point sits on object 0's centre of mass, but the rectangle covers object 1's pixels.
+  const Eigen::Vector3d at_object0 = t.world.objectPose(0).translation();
+  ASSERT_EQ(nearestObject(t.world, at_object0), 0);
+  EXPECT_EQ(aimedObject(t.world, t.mask, rectAt(120, 120), at_object0), 1);
+  EXPECT_EQ(aimedObject(t.world, t.mask, rectAt(220, 120), at_object0), 0);
+  // Half on object 1's square (x 135..165 at angle 0.3 reaches back to about x 133), none on object 0's.
+  EXPECT_EQ(aimedObject(t.world, t.mask, rectAt(150, 120), at_object0), 1);
+}
+
+TEST(AimedObject, FallsBackToTheNearestCentreOfMassOffTheObjectsAndForRemovedOnes) {
+  TwoCubes t;
+  const Eigen::Vector3d at_object1 = t.world.objectPose(1).translation();
+  const Eigen::Vector3d at_object0 = t.world.objectPose(0).translation();
+  // Bare table under the rectangle, and no mask at all.
+  EXPECT_EQ(aimedObject(t.world, t.mask, rectAt(20, 20), at_object1), 1);
+  EXPECT_EQ(aimedObject(t.world, cv::Mat(), rectAt(120, 120), at_object0), 0);
+  // Pixels of an object no longer in the world do not count; nor do pixels outside the image.
+  t.world.removeObject(1);
+  EXPECT_EQ(aimedObject(t.world, t.mask, rectAt(120, 120), at_object1), 0);
+  EXPECT_EQ(aimedObject(t.world, t.mask, rectAt(-50, 400), at_object0), 0);
+  t.world.removeObject(0);
+  EXPECT_EQ(nearestObject(t.world, at_object0), -1);
 }

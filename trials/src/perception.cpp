@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#include "graspbench/detector/metric.hpp"
+#include "graspbench/sim/world_renderer.hpp"
 
 namespace graspbench::trials {
 
@@ -68,6 +72,30 @@ std::vector<GroundTruthGrasp> groundTruthGrasps(const sim::TrialWorld& world, co
     out.push_back({*r, g});
   }
   return out;
+}
+
+int nearestObject(const sim::TrialWorld& world, const Eigen::Vector3d& point) {
+  int best = -1;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < world.objectCount(); ++i) {
+    if (world.object(i).removed) continue;
+    const double d = (world.objectPose(i).translation() - point).norm();
+    if (d < best_d) best_d = d, best = i;
+  }
+  return best;
+}
+
+int aimedObject(const sim::TrialWorld& world, const cv::Mat& mask, const GraspRect& rect, const Eigen::Vector3d& grasp_point) {
+  if (mask.empty() || mask.type() != CV_16UC1) return nearestObject(world, grasp_point);
+  std::vector<int> pixels(static_cast<size_t>(world.objectCount()), 0);
+  for (const auto& [col, row] : rasterisePixels(rect)) {
+    if (row < 0 || col < 0 || row >= mask.rows || col >= mask.cols) continue;
+    const int i = int(mask.at<uint16_t>(row, col)) - int(sim::mask_id::kFirstObject);
+    if (i >= 0 && i < world.objectCount() && !world.object(i).removed) ++pixels[size_t(i)];
+  }
+  const auto most = std::max_element(pixels.begin(), pixels.end());
+  if (most == pixels.end() || *most == 0) return nearestObject(world, grasp_point);
+  return static_cast<int>(most - pixels.begin());
 }
 
 std::string toString(PoseRejection r) {

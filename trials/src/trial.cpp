@@ -1,5 +1,6 @@
 #include "graspbench/trials/trial.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -7,24 +8,13 @@
 
 #include "graspbench/sim/rng.hpp"
 #include "graspbench/sim/world.hpp"
+#include "graspbench/trials/perception.hpp"
 
 namespace graspbench::trials {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-/// World index of the present object whose centre of mass is nearest to p; -1 when none is left.
-int nearestObject(const sim::TrialWorld& world, const Eigen::Vector3d& p) {
-  int best = -1;
-  double best_d = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < world.objectCount(); ++i) {
-    if (world.object(i).removed) continue;
-    const double d = (world.objectPose(i).translation() - p).norm();
-    if (d < best_d) best_d = d, best = i;
-  }
-  return best;
-}
 
 std::vector<int> presentObjectIds(const sim::TrialWorld& world) {
   std::vector<int> ids;
@@ -112,7 +102,7 @@ void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector
       last_skip = "candidate " + std::to_string(ci) + ": " + toString(rp.rejection);
       continue;
     }
-    const int target = nearestObject(world, rp.pose->position);
+    const int target = aimedObject(world, frame.mask, a.candidates[size_t(ci)], rp.pose->position);
     if (target < 0) break;
     sim::ExecutionReport report = sim::executeGrasp(world, target, *rp.pose, o.execution);
     // Unreachable is decided before anything is simulated: the world is untouched, try the next one.

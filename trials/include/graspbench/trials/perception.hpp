@@ -41,6 +41,16 @@ std::optional<GraspRect> projectGrasp(const sim::GraspPose& grasp, const sim::Pi
 std::vector<GroundTruthGrasp> groundTruthGrasps(const sim::TrialWorld& world, const sim::PinholeCamera& camera,
                                                 double opening_margin);
 
+/// World index of the present object whose centre of mass is nearest to `point`; -1 when none is left.
+int nearestObject(const sim::TrialWorld& world, const Eigen::Vector3d& point);
+
+/// The object a grasp made from rectangle `rect` (image pixels of the frame `mask` belongs to) is aimed at:
+/// of the present objects, the one the instance mask (CV_16UC1, sim::mask_id) shows on most pixels inside the
+/// rectangle, between the jaws; ties go to the lower index. When the rectangle covers no present object, or
+/// the mask is empty or of another type, nearestObject(world, grasp_point). In clutter the nearest centre of
+/// mass is often a neighbour's: a grasp on a long handle lies nearer a small object's centre than its own.
+int aimedObject(const sim::TrialWorld& world, const cv::Mat& mask, const GraspRect& rect, const Eigen::Vector3d& grasp_point);
+
 /// How a rectangle becomes a grasp pose.
 struct RectToPoseOptions {
   /// Half-size of the square window around the rectangle's centre whose valid depths (> 0, finite) are

@@ -64,7 +64,7 @@ struct Attempt {
   bool success = false;
   sim::FailureReason reason = sim::FailureReason::None;  ///< None on success; written as its code (sim::toString)
   std::string detail;              ///< a sentence on what happened (or the exception's message for Error)
-  int target = -1;                 ///< world object index of the target (nearest to the grasp point), -1 if none
+  int target = -1;                 ///< world object index of the target (the object the rectangle covers most, else the one nearest the grasp point), -1 if none
   std::string object;              ///< the target's object name, empty if none
   std::vector<GraspRect> candidates;  ///< all rectangles the detector returned, in its order
   std::optional<int> chosen;       ///< index into candidates of the executed rectangle
