@@ -35,3 +35,25 @@ TEST(GroundTruthGrasps, CubeGraspProjectsOntoTheCube) {
   EXPECT_NEAR(g.opening, 0.05 + 0.02, 2e-3);  // 50 mm cube plus the 20 mm geometric margin
   EXPECT_DOUBLE_EQ(r.confidence, 1.0);
 }
+
+TEST(GroundTruthGrasps, EachGraspNamesTheObjectItWasPlannedOn) {
+  const sim::Scene scene =
+      sim::Scene::load(std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/two_cubes_camera.yaml");
+  sim::TrialWorld world(scene);
+  // Object 0 to the left, object 1 to the right of the table's middle, 10 cm apart.
+  for (int i = 0; i < 2; ++i) {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() = Eigen::Vector3d(0.55, i == 0 ? -0.05 : 0.05, scene.table.topZ() + 0.025);
+    world.addObject(0, pose);
+  }
+  world.stepFor(0.3);
+  const auto truth = trials::groundTruthGrasps(world, scene.camera, 0.01);
+  ASSERT_EQ(truth.size(), 2u);
+  for (const auto& t : truth) {
+    ASSERT_TRUE(t.object == 0 || t.object == 1) << t.object;
+    // The grasp point lies over the object it names (cube half-side 25 mm), not over the other.
+    const Eigen::Vector3d centre = world.objectPose(t.object).translation();
+    EXPECT_LT((t.pose.position - centre).head<2>().norm(), 0.025) << t.object;
+  }
+  EXPECT_NE(truth[0].object, truth[1].object);
+}

@@ -69,7 +69,7 @@ std::vector<GroundTruthGrasp> groundTruthGrasps(const sim::TrialWorld& world, co
     auto r = projectGrasp(g, camera, opening_margin, world.robot().gripper().pad_length);
     if (!r) continue;
     r->branch = "oracle";
-    out.push_back({*r, g});
+    out.push_back({*r, g, i});
   }
   return out;
 }

@@ -73,14 +73,16 @@ void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector
 
   t = Clock::now();
   std::vector<RectPose> poses;
+  std::vector<int> planned_on(a.candidates.size(), -1);  // a ground-truth rectangle's own object
   poses.reserve(a.candidates.size());
   for (const GraspRect& r : a.candidates) {
     poses.push_back(rectToPose(r, frame.camera, frame.depth, scene.table.topZ(), scene.workspace, o.pose));
-    // A ground-truth rectangle is executed with the pose it was made from.
+    // A ground-truth rectangle is executed with the pose it was made from, on the object it was planned on.
     for (const auto& t : truth)
       if (t.rect.x == r.x && t.rect.y == r.y && t.rect.angle == r.angle && t.rect.width == r.width) {
         poses.back().pose = t.pose;
         poses.back().rejection = PoseRejection::None;
+        planned_on[poses.size() - 1] = t.object;
       }
   }
   const std::vector<int> order = candidateOrder(a.candidates, poses, o.policy, policy_rng);
@@ -102,7 +104,8 @@ void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector
       last_skip = "candidate " + std::to_string(ci) + ": " + toString(rp.rejection);
       continue;
     }
-    const int target = aimedObject(world, frame.mask, a.candidates[size_t(ci)], rp.pose->position);
+    const int target = planned_on[size_t(ci)] >= 0 ? planned_on[size_t(ci)]
+                                                   : aimedObject(world, frame.mask, a.candidates[size_t(ci)], rp.pose->position);
     if (target < 0) break;
     sim::ExecutionReport report = sim::executeGrasp(world, target, *rp.pose, o.execution);
     // Unreachable is decided before anything is simulated: the world is untouched, try the next one.

@@ -31,6 +31,7 @@ RgbdImage toDetectorInput(const sim::Frame& frame, double table_top_z, const std
 struct GroundTruthGrasp {
   GraspRect rect;
   sim::GraspPose pose;
+  int object = -1;  ///< world index of the object the grasp was planned on
 };
 /// A grasp pose as the camera sees it: centre = the projected TCP, angle = the projected closing direction,
 /// width = (opening − opening_margin) and height = `pad_length` (m; the scene's GripperModel::pad_length),
