@@ -123,6 +123,32 @@ TEST(RectToPose, PadClearanceWidensTheOpeningUntilThePadsClearTheBox) {
   EXPECT_NEAR(rp.pose->position.z(), 0.435, 1e-7);  // the depth is kept when widening suffices
 }
 
+// A structured-light sensor drops the pixels on both sides of a depth edge. With the box's left and right edges
+// lost in 3 px bands (columns 377..383 and 417..423, the box top's outer 4 columns among them), a pad sampled
+// in a band must not read it as clear: it would come down on the box's edge.
+TEST(RectToPose, DropoutBesideAnEdgeBlocksAPadLikeTheEdgeItself) {
+  const sim::PinholeCamera cam = topDownCamera();
+  cv::Mat holes = boxDepth();
+  holes(cv::Rect(377, 280, 7, 41)).setTo(0.0f);
+  holes(cv::Rect(417, 280, 7, 41)).setTo(0.0f);
+  GraspRect r;
+  r.x = 400, r.y = 300, r.width = 28.515, r.height = 10, r.angle = 0;  // 40 mm + 10 mm margin = 50 mm
+  RectToPoseOptions o;
+  o.pad_thickness = 0.012;  // as in PadClearanceWidensTheOpeningUntilThePadsClearTheBox
+  const RectPose clean = rectToPose(r, cam, boxDepth(), 0.4, workspace(), o);
+  const RectPose robust = rectToPose(r, cam, holes, 0.4, workspace(), o);
+  ASSERT_TRUE(clean.pose && robust.pose);
+  // The box top spans ±28.8 mm: the pads' inner faces (± opening / 2) must lie beyond it.
+  EXPECT_GE(robust.pose->opening / 2, 0.0288);
+  EXPECT_NEAR(robust.pose->opening, clean.pose->opening, 1e-9);
+
+  RectToPoseOptions holes_clear = o;
+  holes_clear.hole_window = 0;
+  const RectPose fragile = rectToPose(r, cam, holes, 0.4, workspace(), holes_clear);
+  ASSERT_TRUE(fragile.pose);
+  EXPECT_LT(fragile.pose->opening / 2, 0.0288) << "read as clear, the bands let the pads onto the box";
+}
+
 TEST(RectToPose, PadsBlockedAtEveryOpeningAndDepthRejectTheRectangle) {
   const sim::PinholeCamera cam = topDownCamera();
   // A 100 mm wide box top (depth 0.80, 5 cm above the table): no opening of the 80 mm stroke goes around it.

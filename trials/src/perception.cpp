@@ -133,20 +133,51 @@ std::optional<double> robustDepth(const cv::Mat& depth, double u, double v, int 
 
 namespace {
 
-/// The depth image's median over the (2·window + 1)² valid pixels around where world point `q` projects, or
-/// nothing when it falls outside the image or no pixel there has valid depth.
+/// Valid pixels (depth > 0 and finite) in the (2r+1)² window around (u, v), clipped to the image, and the
+/// nearest depth among them (+inf when none).
+struct WindowCount {
+  int valid = 0, total = 0;
+  float nearest = std::numeric_limits<float>::infinity();
+};
+WindowCount countWindow(const cv::Mat& depth, int u, int v, int r) {
+  WindowCount c;
+  for (int y = std::max(0, v - r); y <= std::min(depth.rows - 1, v + r); ++y)
+    for (int x = std::max(0, u - r); x <= std::min(depth.cols - 1, u + r); ++x) {
+      ++c.total;
+      const float z = depth.at<float>(y, x);
+      if (std::isfinite(z) && z > 0) {
+        ++c.valid;
+        c.nearest = std::min(c.nearest, z);
+      }
+    }
+  return c;
+}
+
+/// The surface depth the clearance checks read where world point `q` projects: the median of the valid
+/// depths in the (2·window + 1)² window; where fewer than half of that window's pixels are valid (a hole),
+/// the nearest valid depth within `hole_window` pixels; nothing when `q` falls outside the image or no pixel
+/// there has valid depth.
 std::optional<double> surfaceDepthAt(const sim::PinholeCamera& camera, const cv::Mat& depth, const Eigen::Vector3d& q,
-                                     int window) {
+                                     int window, int hole_window) {
   const auto px = camera.project(q);
   if (!px) return std::nullopt;
   const int u = static_cast<int>(std::lround(px->x())), v = static_cast<int>(std::lround(px->y()));
   if (u < 0 || v < 0 || u >= depth.cols || v >= depth.rows) return std::nullopt;
+  // The sensor drops the pixels on both sides of a depth edge (and a thin rim entirely): a hole is taken to be
+  // as high as the highest surface next to it, so a pad or the hand is not sent onto an object's edge.
+  const WindowCount here = countWindow(depth, u, v, window);
+  if (2 * here.valid < here.total && hole_window > 0) {
+    const WindowCount around = countWindow(depth, u, v, hole_window);
+    if (around.valid == 0) return std::nullopt;
+    return around.nearest;
+  }
   return robustDepth(depth, u, v, window);
 }
 
 /// Whether both pads of `pose` can descend to it: every sampled point of each pad's footprint (a
 /// thickness × length slab just outside the opening) sees, in `depth`, a surface no higher than the pad's
-/// lower edge. Missing depth counts as clear (it is mostly at silhouette edges, beyond the surface).
+/// lower edge. A hole reads as the nearest surface beside it (surfaceDepthAt); a wide hole with no valid
+/// pixel within hole_window counts as clear.
 bool padsClear(const sim::GraspPose& pose, const sim::PinholeCamera& camera, const cv::Mat& depth,
                const RectToPoseOptions& o) {
   const Eigen::Matrix3d axes = pose.orientation();
@@ -157,7 +188,7 @@ bool padsClear(const sim::GraspPose& pose, const sim::PinholeCamera& camera, con
       for (double j : {-0.5, -0.25, 0.0, 0.25, 0.5}) {
         const Eigen::Vector3d q = pose.position + side * (0.5 * pose.opening + t * o.pad_thickness) * closing +
                                   j * o.pad_length * jaw;
-        const auto surface = surfaceDepthAt(camera, depth, q, o.footprint_window);
+        const auto surface = surfaceDepthAt(camera, depth, q, o.footprint_window, o.hole_window);
         if (!surface) continue;
         const double pad_edge = (camera_from_world * (q + o.pad_reach * approach)).z();
         if (*surface < pad_edge - o.clearance_tolerance) return false;
@@ -177,7 +208,7 @@ double handRaise(const sim::GraspPose& pose, const sim::PinholeCamera& camera, c
     for (int b = -10; b <= 10; ++b) {
       const Eigen::Vector3d q = pose.position - o.hand_standoff * approach + (a / 4.0) * o.hand_length * jaw +
                                 (b / 20.0) * o.hand_width * closing;
-      const auto surface = surfaceDepthAt(camera, depth, q, o.footprint_window);
+      const auto surface = surfaceDepthAt(camera, depth, q, o.footprint_window, o.hole_window);
       if (!surface) continue;
       const double underside = (camera_from_world * q).z();
       raise = std::max(raise, underside - *surface + o.hand_clearance);

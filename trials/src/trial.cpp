@@ -85,46 +85,67 @@ void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector
         planned_on[poses.size() - 1] = t.object;
       }
   }
-  const std::vector<int> order = candidateOrder(a.candidates, poses, o.policy, policy_rng);
+  std::string last_skip;
+  bool any_unreachable = false;  // a candidate failed IK or left the workspace (else none was executable at all)
+  // Tries the candidates in `order` (up to max_candidates); true when one was executed, which ends the attempt.
+  auto execute_first = [&](const std::vector<int>& order) {
+    const int limit = o.max_candidates ? std::min<int>(*o.max_candidates, int(order.size())) : int(order.size());
+    for (int k = 0; k < limit; ++k) {
+      const int ci = order[size_t(k)];
+      a.candidates_tried = std::max(a.candidates_tried, k + 1);  // distinct candidates: a retry is counted once
+      const RectPose& rp = poses[size_t(ci)];
+      if (!rp.pose) {
+        any_unreachable |= rp.rejection == PoseRejection::OutsideWorkspace;
+        last_skip = "candidate " + std::to_string(ci) + ": " + toString(rp.rejection);
+        continue;
+      }
+      const int target = planned_on[size_t(ci)] >= 0 ? planned_on[size_t(ci)]
+                                                     : aimedObject(world, frame.mask, a.candidates[size_t(ci)], rp.pose->position);
+      if (target < 0) return false;
+      sim::ExecutionReport report = sim::executeGrasp(world, target, *rp.pose, o.execution);
+      // Unreachable is decided before anything is simulated: the world is untouched, try the next one.
+      if (!report.success && report.reason == sim::FailureReason::Unreachable) {
+        any_unreachable = true;
+        last_skip = "candidate " + std::to_string(ci) + ": " + report.detail;
+        continue;
+      }
+      a.chosen = ci;
+      a.pose = rp.pose;
+      a.target = target;
+      a.object = world.objectAsset(target).spec.name;
+      a.success = report.success;
+      a.reason = report.success ? sim::FailureReason::None : report.reason;
+      a.detail = report.detail;
+      a.times.execute_sim = report.sim_approach + report.sim_close + report.sim_hold + report.sim_removal;
+      if (o.execution.shake.enabled) a.times.execute_sim += report.sim_shake;
+      a.execution = std::move(report);
+      a.times.execute = since(t);
+      return true;
+    }
+    return false;
+  };
+  std::vector<int> order = candidateOrder(a.candidates, poses, o.policy, policy_rng);
+  if (!order.empty() && execute_first(order)) return;
+  // Holes in the depth image were read as the surface beside them (RectToPoseOptions::hole_window). When that
+  // left nothing executable, the candidates whose pads it blocked get a second pass with holes read as clear:
+  // a grasp the sensor cannot confirm is tried rather than none.
+  std::vector<bool> blocked(poses.size(), false);
+  bool any_blocked = false;
+  for (size_t i = 0; i < poses.size(); ++i) any_blocked |= blocked[i] = poses[i].rejection == PoseRejection::PadsBlocked;
+  if (any_blocked && o.pose.hole_window > 0) {
+    RectToPoseOptions holes_clear = o.pose;
+    holes_clear.hole_window = 0;
+    for (size_t i = 0; i < poses.size(); ++i)
+      if (blocked[i]) poses[i] = rectToPose(a.candidates[i], frame.camera, frame.depth, scene.table.topZ(), scene.workspace, holes_clear);
+    std::vector<int> retry = candidateOrder(a.candidates, poses, o.policy, policy_rng);
+    retry.erase(std::remove_if(retry.begin(), retry.end(), [&](int i) { return !blocked[size_t(i)]; }), retry.end());
+    if (!retry.empty() && execute_first(retry)) return;
+    order.insert(order.end(), retry.begin(), retry.end());
+  }
   if (order.empty()) {
     a.times.execute = since(t);
     a.reason = sim::FailureReason::NoGrasp;
     a.detail = "no candidate with confidence above " + std::to_string(o.policy.threshold) + " inside the workspace";
-    return;
-  }
-  const int limit = o.max_candidates ? std::min<int>(*o.max_candidates, int(order.size())) : int(order.size());
-  std::string last_skip;
-  bool any_unreachable = false;  // a candidate failed IK or left the workspace (else none was executable at all)
-  for (int k = 0; k < limit; ++k) {
-    const int ci = order[size_t(k)];
-    a.candidates_tried = k + 1;
-    const RectPose& rp = poses[size_t(ci)];
-    if (!rp.pose) {
-      any_unreachable |= rp.rejection == PoseRejection::OutsideWorkspace;
-      last_skip = "candidate " + std::to_string(ci) + ": " + toString(rp.rejection);
-      continue;
-    }
-    const int target = planned_on[size_t(ci)] >= 0 ? planned_on[size_t(ci)]
-                                                   : aimedObject(world, frame.mask, a.candidates[size_t(ci)], rp.pose->position);
-    if (target < 0) break;
-    sim::ExecutionReport report = sim::executeGrasp(world, target, *rp.pose, o.execution);
-    // Unreachable is decided before anything is simulated: the world is untouched, try the next one.
-    if (!report.success && report.reason == sim::FailureReason::Unreachable) {
-      any_unreachable = true;
-      last_skip = "candidate " + std::to_string(ci) + ": " + report.detail;
-      continue;
-    }
-    a.chosen = ci;
-    a.pose = rp.pose;
-    a.target = target;
-    a.object = world.objectAsset(target).spec.name;
-    a.success = report.success;
-    a.reason = report.success ? sim::FailureReason::None : report.reason;
-    a.detail = report.detail;
-    a.times.execute_sim = report.sim_approach + report.sim_close + report.sim_hold + report.sim_removal;
-    if (o.execution.shake.enabled) a.times.execute_sim += report.sim_shake;
-    a.execution = std::move(report);
-    a.times.execute = since(t);
     return;
   }
   a.times.execute = since(t);

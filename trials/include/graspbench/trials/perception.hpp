@@ -61,6 +61,11 @@ struct RectToPoseOptions {
   /// pixels (1 → 3×3): a stray pixel (lateral noise at an edge, a speckle, a hole) neither blocks a pad nor
   /// lifts the hand; 0 reads single pixels.
   int footprint_window = 1;
+  /// Where fewer than half of a footprint window's pixels have depth (the sensor drops the pixels on both
+  /// sides of an edge, and a thin rim entirely), the nearest valid depth within this many pixels is read
+  /// instead, so a pad or the hand treats a hole beside an object's top as that top; 0: a hole reads as
+  /// the median of whatever valid pixels the footprint window holds (none: clear).
+  int hole_window = 4;
   /// Added to the metric opening (w_px · depth / fx), metres.
   double opening_margin = 0.010;
   /// The gripper's stroke: the opening is clamped to it, metres (withGripper() sets the scene's).
