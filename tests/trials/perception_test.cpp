@@ -149,6 +149,43 @@ TEST(RectToPose, DropoutBesideAnEdgeBlocksAPadLikeTheEdgeItself) {
   EXPECT_LT(fragile.pose->opening / 2, 0.0288) << "read as clear, the bands let the pads onto the box";
 }
 
+// A 76.5 mm box top (55 px at 0.80 m, columns 373..427) whose left and right edges the sensor lost in 4 px bands
+// (2 px of the top, 2 px of the table beside it): read as the top beside them, the bands block the pads at every
+// opening of the 80 mm stroke. The second pass reads them as clear and gets the stroke-wide grasp, whose pads
+// (±40 mm) do lie beyond the box (±38.2 mm); a candidate that was not blocked is left as it was.
+TEST(RectToPose, BlockedOnlyByHolesTheSecondPassReadsThemAsClear) {
+  const sim::PinholeCamera cam = topDownCamera();
+  cv::Mat d(480, 640, CV_32FC1, cv::Scalar(0.85f));
+  d(cv::Rect(373, 280, 55, 41)).setTo(0.80f);
+  d(cv::Rect(371, 280, 4, 41)).setTo(0.0f);
+  d(cv::Rect(426, 280, 4, 41)).setTo(0.0f);
+  std::vector<GraspRect> rects(2);
+  rects[0].x = 400, rects[0].y = 300, rects[0].width = 54.5, rects[0].height = 10, rects[0].angle = 0;
+  rects[1].x = 200, rects[1].y = 150, rects[1].width = 20, rects[1].height = 10, rects[1].angle = 0;  // bare table
+  std::vector<RectPose> poses;
+  for (const GraspRect& r : rects) poses.push_back(rectToPose(r, cam, d, 0.4, workspace()));
+  ASSERT_FALSE(poses[0].pose);
+  ASSERT_EQ(poses[0].rejection, PoseRejection::PadsBlocked);
+  ASSERT_TRUE(poses[1].pose) << toString(poses[1].rejection);
+  const sim::GraspPose table_grasp = *poses[1].pose;
+
+  const std::vector<bool> retried = retryBlockedWithHolesClear(rects, poses, cam, d, 0.4, workspace(), {});
+  EXPECT_EQ(retried, (std::vector<bool>{true, false}));
+  ASSERT_TRUE(poses[0].pose) << toString(poses[0].rejection);
+  EXPECT_NEAR(poses[0].pose->opening, 0.080, 1e-9);
+  EXPECT_GT(poses[0].pose->opening / 2, 0.0382);
+  EXPECT_EQ(poses[1].pose->opening, table_grasp.opening);
+  EXPECT_EQ(poses[1].pose->position, table_grasp.position);
+
+  // Nothing to retry when holes were read as clear from the start, and lists of different lengths are refused.
+  RectToPoseOptions holes_clear;
+  holes_clear.hole_window = 0;
+  std::vector<RectPose> again{rectToPose(rects[0], cam, d, 0.4, workspace(), holes_clear)};
+  EXPECT_TRUE(again[0].pose);
+  EXPECT_EQ(retryBlockedWithHolesClear({rects[0]}, again, cam, d, 0.4, workspace(), holes_clear), std::vector<bool>{false});
+  EXPECT_THROW(retryBlockedWithHolesClear(rects, again, cam, d, 0.4, workspace(), {}), std::invalid_argument);
+}
+
 TEST(RectToPose, PadsBlockedAtEveryOpeningAndDepthRejectTheRectangle) {
   const sim::PinholeCamera cam = topDownCamera();
   // A 100 mm wide box top (depth 0.80, 5 cm above the table): no opening of the 80 mm stroke goes around it.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "graspbench/detector/metric.hpp"
 #include "graspbench/sim/world_renderer.hpp"
@@ -272,6 +273,24 @@ RectPose rectToPose(const GraspRect& rect, const sim::PinholeCamera& camera, con
   }
   out.pose = pose;
   return out;
+}
+
+std::vector<bool> retryBlockedWithHolesClear(const std::vector<GraspRect>& rects, std::vector<RectPose>& poses,
+                                             const sim::PinholeCamera& camera, const cv::Mat& depth, double table_top_z,
+                                             const sim::Workspace& workspace, const RectToPoseOptions& o) {
+  if (rects.size() != poses.size())
+    throw std::invalid_argument("retryBlockedWithHolesClear: " + std::to_string(rects.size()) + " rectangles but " +
+                                std::to_string(poses.size()) + " poses");
+  std::vector<bool> retried(poses.size(), false);
+  if (o.hole_window == 0) return retried;  // holes were read as clear already
+  RectToPoseOptions holes_clear = o;
+  holes_clear.hole_window = 0;
+  for (size_t i = 0; i < poses.size(); ++i)
+    if (poses[i].rejection == PoseRejection::PadsBlocked) {
+      poses[i] = rectToPose(rects[i], camera, depth, table_top_z, workspace, holes_clear);
+      retried[i] = true;
+    }
+  return retried;
 }
 
 }  // namespace graspbench::trials

@@ -129,16 +129,11 @@ void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector
   // Holes in the depth image were read as the surface beside them (RectToPoseOptions::hole_window). When that
   // left nothing executable, the candidates whose pads it blocked get a second pass with holes read as clear:
   // a grasp the sensor cannot confirm is tried rather than none.
-  std::vector<bool> blocked(poses.size(), false);
-  bool any_blocked = false;
-  for (size_t i = 0; i < poses.size(); ++i) any_blocked |= blocked[i] = poses[i].rejection == PoseRejection::PadsBlocked;
-  if (any_blocked && o.pose.hole_window > 0) {
-    RectToPoseOptions holes_clear = o.pose;
-    holes_clear.hole_window = 0;
-    for (size_t i = 0; i < poses.size(); ++i)
-      if (blocked[i]) poses[i] = rectToPose(a.candidates[i], frame.camera, frame.depth, scene.table.topZ(), scene.workspace, holes_clear);
+  const std::vector<bool> retried =
+      retryBlockedWithHolesClear(a.candidates, poses, frame.camera, frame.depth, scene.table.topZ(), scene.workspace, o.pose);
+  if (std::find(retried.begin(), retried.end(), true) != retried.end()) {
     std::vector<int> retry = candidateOrder(a.candidates, poses, o.policy, policy_rng);
-    retry.erase(std::remove_if(retry.begin(), retry.end(), [&](int i) { return !blocked[size_t(i)]; }), retry.end());
+    retry.erase(std::remove_if(retry.begin(), retry.end(), [&](int i) { return !retried[size_t(i)]; }), retry.end());
     if (!retry.empty() && execute_first(retry)) return;
     order.insert(order.end(), retry.begin(), retry.end());
   }

@@ -140,4 +140,12 @@ std::optional<double> robustDepth(const cv::Mat& depth, double u, double v, int 
 RectPose rectToPose(const GraspRect& rect, const sim::PinholeCamera& camera, const cv::Mat& depth,
                     double table_top_z, const sim::Workspace& workspace, const RectToPoseOptions& options = {});
 
+/// The second pass over a frame's candidates when none of `poses` (rectToPose() of `rects` with `o`) could be
+/// executed: each one rejected as PadsBlocked is converted again with holes read as clear (hole_window 0),
+/// in place. Returns which candidates were converted again (none when `o.hole_window` is 0 already).
+/// Throws std::invalid_argument when the two lists differ in length.
+std::vector<bool> retryBlockedWithHolesClear(const std::vector<GraspRect>& rects, std::vector<RectPose>& poses,
+                                             const sim::PinholeCamera& camera, const cv::Mat& depth, double table_top_z,
+                                             const sim::Workspace& workspace, const RectToPoseOptions& o);
+
 }  // namespace graspbench::trials
