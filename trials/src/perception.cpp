@@ -164,7 +164,7 @@ std::optional<double> surfaceDepthAt(const sim::PinholeCamera& camera, const cv:
   if (!px) return std::nullopt;
   const int u = static_cast<int>(std::lround(px->x())), v = static_cast<int>(std::lround(px->y()));
   if (u < 0 || v < 0 || u >= depth.cols || v >= depth.rows) return std::nullopt;
-  // The sensor drops the pixels on both sides of a depth edge (and a thin rim entirely): a hole is taken to be
+  // The sensor drops the pixels on both sides of a depth edge: a hole is taken to be
   // as high as the highest surface next to it, so a pad or the hand is not sent onto an object's edge.
   const WindowCount here = countWindow(depth, u, v, window);
   if (2 * here.valid < here.total && hole_window > 0) {

@@ -62,7 +62,7 @@ struct RectToPoseOptions {
   /// lifts the hand; 0 reads single pixels.
   int footprint_window = 1;
   /// Where fewer than half of a footprint window's pixels have depth (the sensor drops the pixels on both
-  /// sides of an edge, and a thin rim entirely), the nearest valid depth within this many pixels is read
+  /// sides of an edge), the nearest valid depth within this many pixels is read
   /// instead, so a pad or the hand treats a hole beside an object's top as that top; 0: a hole reads as
   /// the median of whatever valid pixels the footprint window holds (none: clear).
   int hole_window = 4;
