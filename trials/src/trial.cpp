@@ -124,8 +124,9 @@ void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector
     }
     return false;
   };
-  std::vector<int> order = candidateOrder(a.candidates, poses, o.policy, policy_rng);
+  const std::vector<int> order = candidateOrder(a.candidates, poses, o.policy, policy_rng);
   if (!order.empty() && execute_first(order)) return;
+  bool any_candidate = !order.empty();  // the policy admitted some candidate in either pass
   // Holes in the depth image were read as the surface beside them (RectToPoseOptions::hole_window). When that
   // left nothing executable, the candidates whose pads it blocked get a second pass with holes read as clear:
   // a grasp the sensor cannot confirm is tried rather than none.
@@ -135,9 +136,9 @@ void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector
     std::vector<int> retry = candidateOrder(a.candidates, poses, o.policy, policy_rng);
     retry.erase(std::remove_if(retry.begin(), retry.end(), [&](int i) { return !retried[size_t(i)]; }), retry.end());
     if (!retry.empty() && execute_first(retry)) return;
-    order.insert(order.end(), retry.begin(), retry.end());
+    any_candidate |= !retry.empty();
   }
-  if (order.empty()) {
+  if (!any_candidate) {
     a.times.execute = since(t);
     a.reason = sim::FailureReason::NoGrasp;
     a.detail = "no candidate with confidence above " + std::to_string(o.policy.threshold) + " inside the workspace";
