@@ -29,6 +29,8 @@
 #include <functional>
 #include <iomanip>
 #include <iostream>
+#include <iterator>
+#include <limits>
 #include <map>
 #include <memory>
 #include <numeric>
@@ -877,15 +879,47 @@ std::unique_ptr<aiScene> parts_scene(const std::vector<Mesh>& parts, const std::
 // Self-check on the file as read back (what the harness will load).
 // ---------------------------------------------------------------------------------------------
 
+/// What grasp_widths finds on one top-down silhouette.
+struct GraspWidths {
+  std::optional<double> fit;    ///< narrowest stable grasp opening in [15, 70] mm, metres
+  double narrowest_stable = 0;  ///< narrowest stable opening of any size, metres
+};
+
+/// One of the six candidate resting poses of `fits_every_pose`: an axis of the authored frame points down.
+struct RestingPose {
+  int axis = 2;                ///< the authored axis along the down direction: 0 x, 1 y, 2 z
+  int sign = -1;               ///< down = sign * that axis; (z, -1) is the authored, upright pose
+  double support_margin = 0;   ///< how far the centre of mass projects inside the support polygon, metres (< 0: outside)
+  bool stable = false;         ///< support_margin >= 2 mm; unstable poses are skipped (the object topples out of them)
+  /// On the silhouette seen from above in this pose; measured only where it counts: stable poses, or all six
+  /// when none is stable.
+  std::optional<GraspWidths> grasp;
+  std::string axis_name() const { return std::string(sign < 0 ? "-" : "+") + "xyz"[axis]; }  ///< "-z"
+  std::string name() const { return axis_name() + " down"; }
+};
+
 struct Measured {
   std::size_t triangles = 0;
   std::size_t shells = 0;
   Vector3d lo, hi;                       ///< bounding box, metres
   double volume = 0;                     ///< m^3 (overlapping shells counted twice)
+  Vector3d centroid = Vector3d::Zero();  ///< volume centroid (uniform density, overlaps counted twice), metres
   double hull_min_width = 0;             ///< narrowest horizontal extent of the whole object, metres
   std::optional<double> grasp_width;     ///< narrowest stable top-down grasp opening in [15, 70] mm, metres
   double narrowest_stable = 0;           ///< narrowest stable top-down opening of any size, metres
   bool has_normals = true;               ///< every mesh in the file carries vertex normals
+  std::vector<RestingPose> resting_poses;  ///< the six candidates, authored pose first
+
+  /// The `fits_every_pose` measure: fits upright, and every stable resting pose has a grasp in [15, 70] mm. An
+  /// object with no stable candidate (it rests tilted, like a banana on its curved side) needs a grasp in all
+  /// six, rather than passing for want of poses to check.
+  bool fits_every_pose() const {
+    const bool any_stable =
+        std::any_of(resting_poses.begin(), resting_poses.end(), [](const RestingPose& p) { return p.stable; });
+    return grasp_width && std::all_of(resting_poses.begin(), resting_poses.end(), [&](const RestingPose& p) {
+             return (any_stable && !p.stable) || (p.grasp && p.grasp->fit);
+           });
+  }
 };
 
 struct CheckError : std::runtime_error {
@@ -950,8 +984,7 @@ double min_caliper_width(const std::vector<cv::Point2f>& pts) {
 /// it. A strip counts as stable only if each jaw's contact (the extreme column, within 0.5 mm) is reached
 /// more than 5 mm inside the pad or at both of its edges - otherwise the jaw would touch a rounded flank at
 /// the pad's corner and squeeze the object out sideways (a ball gripped off-centre).
-void grasp_widths(const std::vector<cv::Point2f>& pts, const std::vector<std::array<int, 3>>& tris,
-                  Measured& out) {
+GraspWidths grasp_widths(const std::vector<cv::Point2f>& pts, const std::vector<std::array<int, 3>>& tris) {
   constexpr double res = 0.5e-3, pad = 20e-3, tol = 0.5e-3, edge = 5e-3;
   double reach = 0;
   for (const auto& q : pts) reach = std::max(reach, std::hypot(static_cast<double>(q.x), static_cast<double>(q.y)));
@@ -977,14 +1010,17 @@ void grasp_widths(const std::vector<cv::Point2f>& pts, const std::vector<std::ar
   for (int deg = 0; deg < 180; deg += 2) {
     cv::warpAffine(sil, rot, cv::getRotationMatrix2D(c, deg, 1.0), sil.size(), cv::INTER_NEAREST);
     for (int r = 0; r < N; ++r) {
+      // First and last filled column; the scans stop there, as most of a row is empty.
       const auto* row = rot.ptr<std::uint8_t>(r);
-      left[r] = -1;
-      right[r] = -1;
-      for (int x = 0; x < N; ++x)
-        if (row[x]) {
-          if (left[r] < 0) left[r] = x;
-          right[r] = x;
-        }
+      const auto filled = [](std::uint8_t v) { return v != 0; };
+      const auto* first = std::find_if(row, row + N, filled);
+      if (first == row + N) {
+        left[r] = right[r] = -1;
+        continue;
+      }
+      const auto last = std::find_if(std::make_reverse_iterator(row + N), std::make_reverse_iterator(first), filled);
+      left[r] = static_cast<int>(first - row);
+      right[r] = static_cast<int>(&*last - row);
     }
     for (int r0 = 0; r0 + W <= N; r0 += 2) {
       int lo = N, hi = -1;
@@ -1013,8 +1049,61 @@ void grasp_widths(const std::vector<cv::Point2f>& pts, const std::vector<std::ar
       if (width >= 15e-3 && width <= 70e-3 && (!best_fit || width < *best_fit)) best_fit = width;
     }
   }
-  out.grasp_width = best_fit;
-  out.narrowest_stable = best_any;
+  return {best_fit, best_any};
+}
+
+/// A point in the 2D frame of a pose seen from above: the down coordinate dropped, the other two kept as a
+/// right-handed frame (u x v = up), which for the authored pose is (x, y).
+Vector2d seen_from_above(const RestingPose& pose, const Vector3d& q) {
+  return Vector2d(q[(pose.axis + 1) % 3], -pose.sign * q[(pose.axis + 2) % 3]);
+}
+
+/// The six candidate resting poses (docs/objects.md, "fits_every_pose"). For each axis direction pointing down:
+/// the support polygon is the 2D hull of the vertices within 1 mm of the lowest extent, the pose is stable when
+/// the centre of mass projects at least 2 mm inside it, and the silhouette is the mesh seen from above. The
+/// authored pose's silhouette is the one `upright` was measured on, so it takes that result.
+std::vector<RestingPose> resting_poses(const std::vector<Vector3d>& pos, const std::vector<std::array<int, 3>>& tris,
+                                       const Vector3d& centroid, const GraspWidths& upright) {
+  constexpr double support_band = 1e-3, min_margin = 2e-3;
+  auto to_cv = [](const Vector2d& q) { return cv::Point2f(static_cast<float>(q.x()), static_cast<float>(q.y())); };
+  std::vector<RestingPose> poses;
+  for (const auto& [axis, sign] : std::vector<std::pair<int, int>>{{2, -1}, {2, 1}, {0, -1}, {0, 1}, {1, -1}, {1, 1}}) {
+    RestingPose pose;
+    pose.axis = axis;
+    pose.sign = sign;
+    double lowest = -std::numeric_limits<double>::infinity();  // depth grows downwards: sign * q[axis]
+    for (const auto& q : pos) lowest = std::max(lowest, sign * q[axis]);
+    std::vector<cv::Point2f> contact, support;
+    for (const auto& q : pos)
+      if (sign * q[axis] >= lowest - support_band) contact.push_back(to_cv(seen_from_above(pose, q)));
+    cv::convexHull(contact, support);
+    pose.support_margin = cv::pointPolygonTest(support, to_cv(seen_from_above(pose, centroid)), true);
+    pose.stable = pose.support_margin >= min_margin;
+    poses.push_back(pose);
+  }
+  // The silhouettes, where they count (rasterising one costs more than all the other checks of the object).
+  const bool any_stable = std::any_of(poses.begin(), poses.end(), [](const RestingPose& p) { return p.stable; });
+  for (RestingPose& pose : poses) {
+    if (any_stable && !pose.stable) continue;
+    if (pose.axis == 2 && pose.sign < 0) {
+      pose.grasp = upright;
+      continue;
+    }
+    std::vector<Vector2d> view;
+    view.reserve(pos.size());
+    Vector2d lo = Vector2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const auto& q : pos) {
+      view.push_back(seen_from_above(pose, q));
+      lo = lo.cwiseMin(view.back());
+      hi = hi.cwiseMax(view.back());
+    }
+    // Centred on its box: grasp_widths rasterises a disc about the origin, which then stays small.
+    std::vector<cv::Point2f> silhouette;
+    silhouette.reserve(view.size());
+    for (const auto& q : view) silhouette.push_back(to_cv(q - (lo + hi) / 2));
+    pose.grasp = grasp_widths(silhouette, tris);
+  }
+  return poses;
 }
 
 /// Reads a written mesh back with assimp and checks it: triangles only, closed and consistently wound
@@ -1099,12 +1188,14 @@ Measured check_mesh_file(const fs::path& file, bool require_normals = true) {
     parent[root(t[2])] = root(t[0]);
   }
   std::map<std::uint32_t, double> shell_volume;
+  Vector3d volume_moment = Vector3d::Zero();  // sum of tetrahedron volume x centroid, origin as apex
   for (std::size_t i = 0; i < tris.size(); ++i) {
     const auto& t = tris[i];
     const Vector3d& a = pos[t[0]];
     const Vector3d& b = pos[t[1]];
     const Vector3d& c = pos[t[2]];
     shell_volume[root(t[0])] += a.dot(b.cross(c)) / 6.0;
+    volume_moment += a.dot(b.cross(c)) / 6.0 * (a + b + c) / 4.0;
     const Vector3d fn = (b - a).cross(c - a);
     const Vector3d vn = tri_normals[i][0] + tri_normals[i][1] + tri_normals[i][2];
     if (fn.norm() < 1e-14) fail(fname, "triangle " + std::to_string(i) + " has zero area");
@@ -1117,6 +1208,7 @@ Measured check_mesh_file(const fs::path& file, bool require_normals = true) {
     if (!(v > 0)) fail(fname, "a shell has signed volume " + std::to_string(v) + " m^3 (inward winding)");
     out.volume += v;
   }
+  out.centroid = volume_moment / out.volume;
   out.lo = out.hi = pos.front();
   for (const auto& q : pos) {
     out.lo = out.lo.cwiseMin(q);
@@ -1128,7 +1220,10 @@ Measured check_mesh_file(const fs::path& file, bool require_normals = true) {
   out.hull_min_width = min_caliper_width(pts);
   std::vector<std::array<int, 3>> itris;
   for (const auto& t : tris) itris.push_back({static_cast<int>(t[0]), static_cast<int>(t[1]), static_cast<int>(t[2])});
-  grasp_widths(pts, itris, out);
+  const GraspWidths upright = grasp_widths(pts, itris);
+  out.grasp_width = upright.fit;
+  out.narrowest_stable = upright.narrowest_stable;
+  out.resting_poses = resting_poses(pos, itris, out.centroid, upright);
   return out;
 }
 
@@ -1171,7 +1266,8 @@ void check_object(const std::string& fname, const Spec& spec, const Built& b, co
 // Object asset YAML.
 // ---------------------------------------------------------------------------------------------
 void write_yaml(const fs::path& file, const std::string& name, const std::string& mesh_file,
-                const std::string& collision_file, const Spec& spec, const Built& b, std::uint64_t seed) {
+                const std::string& collision_file, const Spec& spec, const Built& b, bool fits_every_pose,
+                std::uint64_t seed) {
   YAML::Emitter e;
   e.SetDoublePrecision(6);
   e << YAML::Comment("Generated by make_objects --seed " + std::to_string(seed) + " (family " + spec.family +
@@ -1195,7 +1291,9 @@ void write_yaml(const fs::path& file, const std::string& name, const std::string
     e << YAML::Key << "collision" << YAML::Value << (b.concave ? "convex_decomposition" : "convex_hull");
   }
   e << YAML::Key << "tags" << YAML::Value << YAML::Flow << YAML::BeginSeq << spec.family
-    << (spec.fit == Fit::fits ? "fits" : "too_wide") << YAML::EndSeq;
+    << (spec.fit == Fit::fits ? "fits" : "too_wide");
+  if (fits_every_pose) e << "fits_every_pose";
+  e << YAML::EndSeq;
   e << YAML::EndMap;
   if (!e.good()) throw std::runtime_error(file.string() + ": YAML emitter error: " + e.GetLastError());
   std::ofstream os(file, std::ios::binary);
@@ -1204,7 +1302,7 @@ void write_yaml(const fs::path& file, const std::string& name, const std::string
 }
 
 /// Parses a written object YAML back and checks it holds exactly the loader's keys with the intended values.
-void check_yaml(const fs::path& file, const std::string& name, const Built& b) {
+void check_yaml(const fs::path& file, const std::string& name, const Built& b, bool fits_every_pose) {
   const std::string f = file.string();
   const YAML::Node y = YAML::LoadFile(f);
   static const std::vector<std::string> keys{"name",         "mesh",        "scale",     "mass",      "friction",
@@ -1233,6 +1331,16 @@ void check_yaml(const fs::path& file, const std::string& name, const Built& b) {
   const auto tags = y["tags"].as<std::vector<std::string>>();
   const auto n_class = std::count(tags.begin(), tags.end(), "fits") + std::count(tags.begin(), tags.end(), "too_wide");
   if (n_class != 1) fail(f, "tags: expected exactly one of fits / too_wide, got " + std::to_string(n_class));
+  // fits_every_pose refines fits, so it comes right after it, and only where the measure says so.
+  const auto every_pose = std::find(tags.begin(), tags.end(), "fits_every_pose");
+  const auto n_every_pose = std::count(tags.begin(), tags.end(), "fits_every_pose");
+  if (n_every_pose != (fits_every_pose ? 1 : 0))
+    fail(f, std::string("tags: the mesh ") + (fits_every_pose ? "fits" : "does not fit") +
+                " in every stable resting pose, so expected fits_every_pose " + (fits_every_pose ? "once" : "absent") +
+                ", got it " + std::to_string(n_every_pose) + " time(s)");
+  if (fits_every_pose && (every_pose == tags.begin() || *std::prev(every_pose) != "fits"))
+    fail(f, "tags: fits_every_pose must follow fits, got it after '" +
+                (every_pose == tags.begin() ? std::string("nothing") : *std::prev(every_pose)) + "'");
 }
 
 }  // namespace
@@ -1242,6 +1350,19 @@ namespace {
 std::string fmt_mm(double metres, int digits = 1) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(digits) << metres * 1e3;
+  return s.str();
+}
+
+/// One resting pose in words: whether it is stable and the grasp its silhouette gives.
+std::string describe(const RestingPose& pose) {
+  std::ostringstream s;
+  s << pose.name() << ": " << (pose.stable ? "stable" : "topples") << ", centre of mass "
+    << fmt_mm(std::abs(pose.support_margin)) << " mm " << (pose.support_margin >= 0 ? "inside" : "outside")
+    << " the support polygon; ";
+  if (!pose.grasp) s << "silhouette not measured";
+  else if (pose.grasp->fit) s << "grasp " << fmt_mm(*pose.grasp->fit) << " mm";
+  else s << "no grasp in 15-70 mm";
+  if (pose.grasp) s << " (narrowest stable " << fmt_mm(pose.grasp->narrowest_stable) << " mm)";
   return s.str();
 }
 
@@ -1259,7 +1380,8 @@ int check_files(const std::vector<std::string>& files) {
                 << fmt_mm((m.lo.y() + m.hi.y()) / 2, 2) << ") mm, narrowest extent " << fmt_mm(m.hull_min_width)
                 << " mm, narrowest stable grasp " << fmt_mm(m.narrowest_stable) << " mm, "
                 << (m.grasp_width ? "fits" : (m.hull_min_width > 0.09 ? "too_wide" : "neither fits nor too_wide"))
-                << "\n";
+                << (m.fits_every_pose() ? ", fits_every_pose" : "") << "\n";
+      for (const RestingPose& pose : m.resting_poses) std::cout << "  " << describe(pose) << "\n";
     } catch (const std::exception& ex) {
       std::cerr << "make_objects: " << ex.what() << "\n";
       rc = 1;
@@ -1343,6 +1465,106 @@ int self_test() {
     expect(m.shells == 2, "mug has " + std::to_string(m.shells) + " shells (2)");
     expect(near(m.narrowest_stable, 2 * 1.25 * 5.5e-3, 1.5e-3), "mug handle grasp " + mm(m.narrowest_stable) + " (13.75)");
   }
+  // fits_every_pose: the six axis poses, which of them are stable, and each stable pose's silhouette.
+  auto stable_poses = [](const Measured& m) {
+    std::string names;
+    for (const RestingPose& p : m.resting_poses)
+      if (p.stable) names += (names.empty() ? "" : " ") + p.axis_name();
+    return names.empty() ? std::string("none") : names;
+  };
+  auto pose = [](const Measured& m, const std::string& axis_name) -> const RestingPose& {
+    for (const RestingPose& p : m.resting_poses)
+      if (p.axis_name() == axis_name) return p;
+    throw std::logic_error("no pose " + axis_name);
+  };
+  auto fit_of = [&](const RestingPose& p) { return p.grasp && p.grasp->fit ? mm(*p.grasp->fit) : std::string("none"); };
+  {
+    // The 40 x 30 x 20 mm block rests on any face, and every view has a side within the stroke.
+    const Measured m = check_mesh_file(dir / "box.obj");
+    expect(stable_poses(m) == "-z +z -x +x -y +y", "box 40x30x20 stable poses: " + stable_poses(m) + " (all six)");
+    expect(near(pose(m, "-x").support_margin, 0.01, 1e-6),
+           "box 40x30x20 on its 30x20 end: centre of mass " + mm(pose(m, "-x").support_margin) + " inside (10)");
+    const RestingPose& end = pose(m, "+x");
+    expect(end.grasp && end.grasp->fit && near(*end.grasp->fit, 0.02, 1e-3),
+           "box 40x30x20 on its end: grasp " + fit_of(end) + " (20 within 1 mm)");
+    expect(m.fits_every_pose(), "box 40x30x20 fits_every_pose");
+  }
+  {
+    // A cereal box 60 x 200 x 250 mm: lying flat (x down) its 200 x 250 face has no grasp, so it lacks the tag.
+    const Measured m = check_mesh_file(write(box(Vector3d(-0.03, -0.1, 0), Vector3d(0.06, 0.2, 0.25)), "cereal.obj"));
+    expect(stable_poses(m) == "-z +z -x +x -y +y", "box 60x200x250 stable poses: " + stable_poses(m) + " (all six)");
+    for (const std::string axis : {"-z", "+z", "-y", "+y"}) {
+      const RestingPose& p = pose(m, axis);
+      expect(p.grasp && p.grasp->fit && near(*p.grasp->fit, 0.06, 1e-3),
+             "box 60x200x250, " + p.name() + ": grasp " + fit_of(p) + " (60 within 1 mm)");
+    }
+    for (const std::string axis : {"-x", "+x"})
+      expect(pose(m, axis).grasp && !pose(m, axis).grasp->fit,
+             "box 60x200x250 lying flat, " + axis + " down: grasp " + fit_of(pose(m, axis)) + " (none)");
+    expect(m.grasp_width && !m.fits_every_pose(), "box 60x200x250 fits upright, not fits_every_pose");
+  }
+  {
+    // A slab 5 x 100 x 200 mm standing on its 5 x 100 end: its centre of mass is 2.5 mm inside the edge it
+    // stands on, which the 2 mm margin accepts, so it counts as resting there (and on its 5 x 200 edges). Seen
+    // from above standing it is 5 mm thin, too thin for a grasp, so it has neither tag.
+    const Measured m = check_mesh_file(write(box(Vector3d(-0.0025, -0.05, 0), Vector3d(0.005, 0.1, 0.2)), "slab.obj"));
+    expect(stable_poses(m) == "-z +z -x +x -y +y", "slab 5x100x200 stable poses: " + stable_poses(m) + " (all six)");
+    expect(near(pose(m, "-z").support_margin, 0.0025, 1e-6),
+           "slab 5x100x200 on its end: centre of mass " + mm(pose(m, "-z").support_margin) + " inside (2.5)");
+    expect(!m.grasp_width && !m.fits_every_pose(), "slab 5x100x200 neither fits nor fits_every_pose");
+  }
+  {
+    // A tile 3 x 40 x 100 mm standing on its 3 x 40 end topples (1.5 mm margin), and so it does from its
+    // 3 x 100 edges; it rests only flat (x down), where it is grasped across 40 mm. It gets the tag although its
+    // edge-on view, a 100 x 3 mm strip, has no grasp: the 100 x 3 x 40 box below is that view.
+    const Measured m = check_mesh_file(write(box(Vector3d(-0.0015, -0.02, 0), Vector3d(0.003, 0.04, 0.1)), "tile.obj"));
+    expect(stable_poses(m) == "-x +x", "tile 3x40x100 stable poses: " + stable_poses(m) + " (-x +x)");
+    expect(near(pose(m, "-z").support_margin, 0.0015, 1e-6) && !pose(m, "-y").stable,
+           "tile 3x40x100 on its end: centre of mass " + mm(pose(m, "-z").support_margin) + " inside (1.5), topples");
+    expect(pose(m, "-x").grasp && pose(m, "-x").grasp->fit && near(*pose(m, "-x").grasp->fit, 0.04, 1e-3),
+           "tile 3x40x100 lying flat: grasp " + fit_of(pose(m, "-x")) + " (40 within 1 mm)");
+    expect(m.grasp_width && m.fits_every_pose(), "tile 3x40x100 fits_every_pose");
+    const Measured edge_on =
+        check_mesh_file(write(box(Vector3d(-0.05, -0.0015, 0), Vector3d(0.1, 0.003, 0.04)), "tile_edge.obj"));
+    expect(!edge_on.grasp_width, "tile seen edge-on (100 x 3 mm) has no grasp in 15-70 mm");
+  }
+  {
+    // A 40 mm cube standing on a corner: no candidate is stable, so all six views must fit (they do).
+    Mesh corner = box(Vector3d(-0.02, -0.02, -0.02), Vector3d(0.04, 0.04, 0.04));
+    corner.transform(rotation(Vector3d::UnitX(), kPi / 4))
+        .transform(rotation(Vector3d::UnitY(), std::atan(std::sqrt(0.5))));  // body diagonal vertical
+    const Measured m = check_mesh_file(write(corner.to_bottom_centre(), "corner.obj"));
+    expect(stable_poses(m) == "none", "cube on a corner stable poses: " + stable_poses(m) + " (none)");
+    expect(std::all_of(m.resting_poses.begin(), m.resting_poses.end(), [](const RestingPose& p) { return p.grasp; }) &&
+               m.fits_every_pose(),
+           "cube on a corner: all six views measured, fits_every_pose");
+  }
+  // The YAML check wants fits_every_pose exactly where measured, right after fits.
+  {
+    Built block;
+    block.mesh = cube;
+    const Spec spec{"box", "train", "obj", Fit::fits, nullptr};
+    const fs::path yaml = dir / "block.yaml";
+    auto check_tags = [&](const std::string& tags, bool measured, const std::string& message) {
+      write_yaml(yaml, "block", "box.obj", "", spec, block, false, 7);
+      std::ifstream in(yaml);
+      std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      in.close();
+      text.replace(text.find("tags: [box, fits]"), 17, "tags: " + tags);
+      std::ofstream(yaml, std::ios::binary) << text;
+      try {
+        check_yaml(yaml, "block", block, measured);
+        expect(message.empty(), "tags: " + tags + (measured ? " (measured)" : " (not measured)") + " accepted");
+      } catch (const CheckError& e) {
+        expect(!message.empty() && std::string(e.what()).find(message) != std::string::npos,
+               "tags: " + tags + " rejected: " + e.what());
+      }
+    };
+    check_tags("[box, fits, fits_every_pose]", true, "");
+    check_tags("[box, fits]", true, "expected fits_every_pose once");
+    check_tags("[box, fits, fits_every_pose]", false, "expected fits_every_pose absent");
+    check_tags("[box, fits_every_pose, fits]", true, "must follow fits");
+  }
   // Broken meshes must be rejected with the reason named.
   {
     Mesh open = cube;
@@ -1395,7 +1617,7 @@ int main(int argc, char** argv) {
     std::map<std::string, int> counter;
     std::ostringstream manifest;
     manifest << "name,split,family,mesh,size_x_mm,size_y_mm,size_z_mm,triangles,shells,mass_kg,"
-                "narrowest_grasp_mm,narrowest_extent_mm,class\n";
+                "narrowest_grasp_mm,narrowest_extent_mm,fits_every_pose,class\n";
     std::cout << std::left << std::setw(16) << "name" << std::setw(6) << "split" << std::setw(13) << "family"
               << std::setw(15) << "size mm" << std::setw(6) << "tris" << std::setw(7) << "kg" << std::setw(7)
               << "grasp" << std::setw(7) << "extent"
@@ -1426,6 +1648,7 @@ int main(int argc, char** argv) {
 
       const Measured m = check_mesh_file(mesh_path);
       check_object(mesh_path.string(), spec, b, m);
+      const bool every_pose = spec.fit == Fit::fits && m.fits_every_pose();
       std::string collision_file;
       if (!b.parts.empty()) {
         // OBJ keeps the parts apart as groups, whatever the render mesh's format.
@@ -1435,8 +1658,8 @@ int main(int argc, char** argv) {
           throw std::runtime_error((dir / collision_file).string() + ": assimp export failed: " + exporter.GetErrorString());
         check_parts_file(dir / collision_file, b.parts.size());
       }
-      write_yaml(dir / (name + ".yaml"), name, mesh_file, collision_file, spec, b, seed);
-      check_yaml(dir / (name + ".yaml"), name, b);
+      write_yaml(dir / (name + ".yaml"), name, mesh_file, collision_file, spec, b, every_pose, seed);
+      check_yaml(dir / (name + ".yaml"), name, b, every_pose);
 
       const Vector3d size = m.hi - m.lo;
       const std::string dims = fmt_mm(size.x(), 0) + "x" + fmt_mm(size.y(), 0) + "x" + fmt_mm(size.z(), 0);
@@ -1445,11 +1668,12 @@ int main(int argc, char** argv) {
       mass << std::fixed << std::setprecision(3) << b.mass;
       std::cout << std::left << std::setw(16) << name << std::setw(6) << spec.split << std::setw(13) << spec.family
                 << std::setw(15) << dims << std::setw(6) << m.triangles << std::setw(7) << mass.str() << std::setw(7)
-                << fmt_mm(m.narrowest_stable) << std::setw(7) << fmt_mm(m.hull_min_width) << cls << "\n";
+                << fmt_mm(m.narrowest_stable) << std::setw(7) << fmt_mm(m.hull_min_width) << cls
+                << (every_pose ? ", fits_every_pose" : "") << "\n";
       manifest << name << "," << spec.split << "," << spec.family << "," << spec.split << "/" << mesh_file << ","
                << fmt_mm(size.x()) << "," << fmt_mm(size.y()) << "," << fmt_mm(size.z()) << "," << m.triangles << ","
                << m.shells << "," << mass.str() << "," << fmt_mm(m.narrowest_stable) << ","
-               << fmt_mm(m.hull_min_width) << "," << cls << "\n";
+               << fmt_mm(m.hull_min_width) << "," << (every_pose ? "yes" : "no") << "," << cls << "\n";
     }
     const fs::path mpath = fs::path(out_dir) / "manifest.csv";
     std::ofstream mf(mpath, std::ios::binary);

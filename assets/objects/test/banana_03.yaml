@@ -9,4 +9,4 @@ spinning_friction: 0
 restitution: 0.05
 color: [0.92, 0.85, 0.21]
 collision: convex_decomposition
-tags: [banana, fits]
+tags: [banana, fits, fits_every_pose]

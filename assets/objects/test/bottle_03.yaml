@@ -9,4 +9,4 @@ spinning_friction: 0
 restitution: 0.05
 color: [0.44, 0.69, 0.9]
 collision: convex_hull
-tags: [bottle, fits]
+tags: [bottle, fits, fits_every_pose]

@@ -10,4 +10,4 @@ restitution: 0.05
 color: [0.79, 0.79, 0.79]
 collision: convex_parts
 collision_mesh: bowl_04_collision.obj
-tags: [bowl, fits]
+tags: [bowl, fits, fits_every_pose]

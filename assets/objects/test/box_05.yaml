@@ -9,4 +9,4 @@ spinning_friction: 0
 restitution: 0.05
 color: [0.65, 0.41, 0.21]
 collision: convex_hull
-tags: [box, fits]
+tags: [box, fits, fits_every_pose]

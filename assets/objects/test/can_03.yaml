@@ -9,4 +9,4 @@ spinning_friction: 0
 restitution: 0.05
 color: [0.67, 0.84, 0.92]
 collision: convex_hull
-tags: [can, fits]
+tags: [can, fits, fits_every_pose]

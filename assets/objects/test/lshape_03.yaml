@@ -10,4 +10,4 @@ restitution: 0.05
 color: [0.23, 0.73, 0.48]
 collision: convex_parts
 collision_mesh: lshape_03_collision.obj
-tags: [lshape, fits]
+tags: [lshape, fits, fits_every_pose]

@@ -10,4 +10,4 @@ restitution: 0.05
 color: [0.98, 0.46, 0.28]
 collision: convex_parts
 collision_mesh: mug_03_collision.obj
-tags: [mug, fits]
+tags: [mug, fits, fits_every_pose]

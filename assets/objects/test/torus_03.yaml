@@ -10,4 +10,4 @@ restitution: 0.05
 color: [0.11, 0.11, 0.88]
 collision: convex_parts
 collision_mesh: torus_03_collision.obj
-tags: [torus, fits]
+tags: [torus, fits, fits_every_pose]

@@ -9,4 +9,4 @@ spinning_friction: 0.002
 restitution: 0.3
 color: [0.95, 0.52, 0.02]
 collision: convex_hull
-tags: [ball, fits]
+tags: [ball, fits, fits_every_pose]

@@ -10,4 +10,4 @@ restitution: 0.05
 color: [0.89, 0.78, 0.64]
 collision: convex_parts
 collision_mesh: bowl_02_collision.obj
-tags: [bowl, fits]
+tags: [bowl, fits, fits_every_pose]

@@ -9,4 +9,4 @@ spinning_friction: 0
 restitution: 0.05
 color: [0.65, 0.94, 0.69]
 collision: convex_hull
-tags: [can, fits]
+tags: [can, fits, fits_every_pose]

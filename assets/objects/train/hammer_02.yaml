@@ -9,4 +9,4 @@ spinning_friction: 0
 restitution: 0.05
 color: [0.59, 0.47, 0.22]
 collision: convex_decomposition
-tags: [hammer, fits]
+tags: [hammer, fits, fits_every_pose]

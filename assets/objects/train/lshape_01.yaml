@@ -10,4 +10,4 @@ restitution: 0.05
 color: [0.28, 0.63, 0.23]
 collision: convex_parts
 collision_mesh: lshape_01_collision.obj
-tags: [lshape, fits]
+tags: [lshape, fits, fits_every_pose]

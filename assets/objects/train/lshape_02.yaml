@@ -10,4 +10,4 @@ restitution: 0.05
 color: [0.21, 0.75, 0.28]
 collision: convex_parts
 collision_mesh: lshape_02_collision.obj
-tags: [lshape, fits]
+tags: [lshape, fits, fits_every_pose]

@@ -10,4 +10,4 @@ restitution: 0.05
 color: [0.85, 0.47, 0.19]
 collision: convex_parts
 collision_mesh: mug_01_collision.obj
-tags: [mug, fits]
+tags: [mug, fits, fits_every_pose]

@@ -10,4 +10,4 @@ restitution: 0.05
 color: [0.73, 0.36, 0.24]
 collision: convex_parts
 collision_mesh: mug_02_collision.obj
-tags: [mug, fits]
+tags: [mug, fits, fits_every_pose]

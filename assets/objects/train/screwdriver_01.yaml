@@ -9,4 +9,4 @@ spinning_friction: 0
 restitution: 0.05
 color: [0.81, 0.21, 0.07]
 collision: convex_decomposition
-tags: [screwdriver, fits]
+tags: [screwdriver, fits, fits_every_pose]

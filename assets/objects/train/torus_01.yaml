@@ -10,4 +10,4 @@ restitution: 0.05
 color: [0.32, 0.44, 0.88]
 collision: convex_parts
 collision_mesh: torus_01_collision.obj
-tags: [torus, fits]
+tags: [torus, fits, fits_every_pose]

@@ -10,4 +10,4 @@ restitution: 0.05
 color: [0.28, 0.48, 0.89]
 collision: convex_parts
 collision_mesh: torus_02_collision.obj
-tags: [torus, fits]
+tags: [torus, fits, fits_every_pose]

@@ -9,4 +9,4 @@ spinning_friction: 0
 restitution: 0.05
 color: [0.82, 0.64, 0.26]
 collision: convex_hull
-tags: [wedge, fits]
+tags: [wedge, fits, fits_every_pose]

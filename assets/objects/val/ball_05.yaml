@@ -9,4 +9,4 @@ spinning_friction: 0.002
 restitution: 0.3
 color: [0.65, 0.13, 0.02]
 collision: convex_hull
-tags: [ball, fits]
+tags: [ball, fits, fits_every_pose]

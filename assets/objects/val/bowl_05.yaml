@@ -10,4 +10,4 @@ restitution: 0.05
 color: [0.86, 0.75, 0.67]
 collision: convex_parts
 collision_mesh: bowl_05_collision.obj
-tags: [bowl, fits]
+tags: [bowl, fits, fits_every_pose]

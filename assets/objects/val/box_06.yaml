@@ -9,4 +9,4 @@ spinning_friction: 0
 restitution: 0.05
 color: [0.7, 0.45, 0.3]
 collision: convex_hull
-tags: [box, fits]
+tags: [box, fits, fits_every_pose]

@@ -9,4 +9,4 @@ spinning_friction: 0
 restitution: 0.05
 color: [0.66, 0.68, 0.59]
 collision: convex_hull
-tags: [can, fits]
+tags: [can, fits, fits_every_pose]

@@ -9,4 +9,4 @@ spinning_friction: 0
 restitution: 0.05
 color: [0.58, 0.3, 0.17]
 collision: convex_decomposition
-tags: [hammer, fits]
+tags: [hammer, fits, fits_every_pose]

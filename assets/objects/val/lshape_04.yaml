@@ -10,4 +10,4 @@ restitution: 0.05
 color: [0.13, 0.68, 0.13]
 collision: convex_parts
 collision_mesh: lshape_04_collision.obj
-tags: [lshape, fits]
+tags: [lshape, fits, fits_every_pose]

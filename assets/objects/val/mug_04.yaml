@@ -10,4 +10,4 @@ restitution: 0.05
 color: [0.83, 0.16, 0.36]
 collision: convex_parts
 collision_mesh: mug_04_collision.obj
-tags: [mug, fits]
+tags: [mug, fits, fits_every_pose]

@@ -9,4 +9,4 @@ spinning_friction: 0
 restitution: 0.05
 color: [0.85, 0.95, 0.96]
 collision: convex_decomposition
-tags: [spray, fits]
+tags: [spray, fits, fits_every_pose]

@@ -10,4 +10,4 @@ restitution: 0.05
 color: [0.02, 0.22, 0.78]
 collision: convex_parts
 collision_mesh: torus_04_collision.obj
-tags: [torus, fits]
+tags: [torus, fits, fits_every_pose]
