@@ -392,3 +392,124 @@ TEST(AimedObject, FallsBackToTheNearestCentreOfMassOffTheObjectsAndForRemovedOne
   t.world.removeObject(0);
   EXPECT_EQ(nearestObject(t.world, at_object0), -1);
 }
+
+namespace {
+
+/// The table (depth 0.85) with a cylinder of radius `r` lying on it, its axis along the image rows 260..340
+/// and under column 400: each pixel's ray is intersected with the cylinder in the camera's x–z plane.
+cv::Mat lyingCylinderDepth(double r) {
+  cv::Mat d(480, 640, CV_32FC1, cv::Scalar(0.85f));
+  const double zc = 0.85 - r;                       // the axis's depth
+  const double xc = (400 - 319.5) / 570.3 * zc;     // and its camera x
+  for (int v = 260; v <= 340; ++v)
+    for (int u = 330; u <= 470; ++u) {
+      const double a = (u - 319.5) / 570.3;  // ray (a, ·, 1)
+      const double qa = a * a + 1, qb = -2 * (a * xc + zc), qc = xc * xc + zc * zc - r * r;
+      const double disc = qb * qb - 4 * qa * qc;
+      if (disc < 0) continue;
+      d.at<float>(v, u) = static_cast<float>((-qb - std::sqrt(disc)) / (2 * qa));
+    }
+  return d;
+}
+
+}  // namespace
+
+TEST(RectToPose, ARoundTopIsGraspedAtItsWidestPart) {
+  const sim::PinholeCamera cam = topDownCamera();
+  constexpr double r = 0.03175;  // a 63.5 mm can lying down: top at z = 0.4635, widest at z = 0.43175
+  cv::Mat d = lyingCylinderDepth(r);
+  GraspRect g;
+  g.x = 400, g.y = 300, g.width = 46, g.height = 12, g.angle = 0;  // across the can
+  const RectPose rp = rectToPose(g, cam, d, 0.4, workspace());
+  ASSERT_TRUE(rp.pose) << toString(rp.rejection);
+  EXPECT_NEAR(rp.surface_point.z(), 0.4 + 2 * r, 1e-3);
+  // The pads (±10 mm about the TCP) span the widest part; grasp_depth alone would put their tips 6 mm above it.
+  EXPECT_NEAR(rp.pose->position.z(), 0.4 + r, 0.002);
+  RectToPoseOptions fixed;
+  fixed.round_top_depth = false;
+  const RectPose flat = rectToPose(g, cam, d, 0.4, workspace(), fixed);
+  ASSERT_TRUE(flat.pose);
+  EXPECT_NEAR(flat.pose->position.z(), 0.4 + 2 * r - 0.015, 1e-3);
+
+  // The sensor drops 3 px at each silhouette edge: the last valid pixels lie 4.5 mm inside it, the grasp a few
+  // millimetres higher but still with the widest part between the pads.
+  for (int v = 260; v <= 340; ++v)
+    for (int u = 330; u <= 470; ++u)
+      if (d.at<float>(v, u) < 0.849f && (d.at<float>(v, u - 3) > 0.849f || d.at<float>(v, u + 3) > 0.849f))
+        d.at<float>(v, u) = 0.0f;
+  const RectPose dropped = rectToPose(g, cam, d, 0.4, workspace());
+  ASSERT_TRUE(dropped.pose);
+  EXPECT_GT(dropped.pose->position.z(), 0.4 + r - 0.002);
+  EXPECT_LT(dropped.pose->position.z(), 0.4 + r + 0.006);
+
+  // Along the can's axis the top is flat (the pads would land on the can there, so only the depth is asked).
+  g.angle = kPi / 2;
+  EXPECT_FALSE(roundTopGraspDepth(g, cam, lyingCylinderDepth(r), rp.depth, RectToPoseOptions{}));
+  g.angle = 0;
+  const auto across = roundTopGraspDepth(g, cam, lyingCylinderDepth(r), rp.depth, RectToPoseOptions{});
+  ASSERT_TRUE(across);
+  EXPECT_NEAR(*across, r, 0.002);
+}
+
+TEST(RectToPose, TheShadowBesideARoundTopDoesNotBlockItsPads) {
+  const sim::PinholeCamera cam = topDownCamera();
+  constexpr double r = 0.03175;
+  cv::Mat d = lyingCylinderDepth(r);
+  // The projector's shadow: 12 px (18 mm) of holes on the table beyond the can's right edge, where the pads
+  // come down. Read as the can's last visible surface (20-odd mm below its top) they would block the pads at
+  // every depth below it.
+  for (int v = 250; v <= 350; ++v)
+    for (int u = 401; u < 480; ++u)
+      if (d.at<float>(v, u) > 0.849f && d.at<float>(v, u - 1) < 0.849f && d.at<float>(v, u - 1) > 0.0f) {
+        for (int k = 0; k < 12; ++k) d.at<float>(v, u + k) = 0.0f;
+        break;
+      }
+  GraspRect g;
+  g.x = 400, g.y = 300, g.width = 46, g.height = 12, g.angle = 0;
+  const RectPose rp = rectToPose(g, cam, d, 0.4, workspace());
+  ASSERT_TRUE(rp.pose) << toString(rp.rejection);
+  EXPECT_NEAR(rp.pose->position.z(), 0.4 + r, 0.002);
+  // A flat top's hole still reads as the surface beside it (DropoutBesideAnEdgeBlocksAPadLikeTheEdgeItself).
+}
+
+TEST(RectToPose, AFlatTopUnderSensorNoiseKeepsTheGraspDepth) {
+  const sim::PinholeCamera cam = topDownCamera();
+  cv::Mat d = boxDepth();
+  std::mt19937 rng(7);
+  std::normal_distribution<float> noise(0.0f, 0.0015f);  // the sensor's axial σ at 0.8 m is about 1.4 mm
+  for (int v = 280; v <= 320; ++v)
+    for (int u = 380; u <= 420; ++u) d.at<float>(v, u) += noise(rng);
+  GraspRect g;
+  g.x = 400, g.y = 300, g.width = 28.515, g.height = 10, g.angle = 0;
+  EXPECT_FALSE(roundTopGraspDepth(g, cam, d, 0.80, RectToPoseOptions{}));
+  const RectPose rp = rectToPose(g, cam, d, 0.4, workspace());
+  ASSERT_TRUE(rp.pose) << toString(rp.rejection);
+  EXPECT_NEAR(rp.pose->position.z(), 0.435, 0.0015);
+}
+
+TEST(RectToPose, ATallNeighbourThatLiftsThePadsAboveTheObjectRejectsTheRectangle) {
+  const sim::PinholeCamera cam = topDownCamera();
+  // As in TheHandIsRaisedOverATallNeighbour: the raised TCP is at 0.4526, the pad tips at 0.4426.
+  cv::Mat d(480, 640, CV_32FC1, cv::Scalar(0.85f));
+  d(cv::Rect(380, 280, 41, 41)).setTo(0.75f);
+  GraspRect g;
+  g.x = 400, g.y = 360, g.width = 28.515, g.height = 10, g.angle = kPi / 2;
+  // A 20 mm tall object under the rectangle: the pads would close 22.6 mm above it.
+  cv::Mat low = d.clone();
+  low(cv::Rect(390, 352, 21, 17)).setTo(0.83f);
+  const RectPose blocked = rectToPose(g, cam, low, 0.4, workspace());
+  EXPECT_FALSE(blocked.pose);
+  EXPECT_EQ(blocked.rejection, PoseRejection::HandBlocked);
+  RectToPoseOptions no_hand;
+  no_hand.check_hand_clearance = false;
+  EXPECT_TRUE(rectToPose(g, cam, low, 0.4, workspace(), no_hand).pose);  // without the hand check: executed low
+  // A 60 mm tall one: the raised pads still reach 17.4 mm down its flanks.
+  cv::Mat tall = d.clone();
+  tall(cv::Rect(390, 352, 21, 17)).setTo(0.79f);
+  const RectPose raised = rectToPose(g, cam, tall, 0.4, workspace());
+  ASSERT_TRUE(raised.pose) << toString(raised.rejection);
+  EXPECT_NEAR(raised.pose->position.z(), 0.4526, 1e-6);
+  // The bare table under the rectangle (TheHandIsRaisedOverATallNeighbour): nothing was reached before the
+  // raise either, so the rectangle is executed and the physics decides.
+  EXPECT_TRUE(rectToPose(g, cam, d, 0.4, workspace()).pose);
+}

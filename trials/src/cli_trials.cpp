@@ -23,6 +23,7 @@ struct TrialsArgs {
   unsigned long long seed = 1;
   trials::RectToPoseOptions pose;
   bool reject_wide = false;
+  bool fixed_grasp_depth = false;
   bool resume = false, overwrite = false, no_thumbnails = false, clutter = false, single = false;
   bool shake = false;
 };
@@ -73,6 +74,7 @@ void runTrialsCommand(const TrialsArgs& a, bool seed_given) {
                      scene.robot.urdf + "), got " + std::to_string(a.pose.opening_margin));
   o.trial.pose = a.pose;
   o.trial.pose.reject_wider_than_stroke = a.reject_wide;
+  o.trial.pose.round_top_depth = !a.fixed_grasp_depth;
   o.resume = a.resume;
   o.overwrite = a.overwrite;
   if (a.clutter) o.clutter = true;
@@ -148,6 +150,8 @@ void addTrialsCommand(CLI::App& app) {
   t->add_option("--grasp-depth", args->pose.grasp_depth, "TCP beyond the deprojected surface point along the approach, m")
       ->capture_default_str();
   t->add_option("--opening-margin", args->pose.opening_margin, "Added to the rectangle's metric width, m")->capture_default_str();
+  t->add_flag("--fixed-grasp-depth", args->fixed_grasp_depth,
+              "Use --grasp-depth on round tops too (default: a round top is grasped at its widest part)");
   t->add_flag("--reject-wide", args->reject_wide, "Skip rectangles wider than the stroke instead of clamping the opening");
   t->add_flag("--no-thumbnails", args->no_thumbnails, "Do not write thumbs/ (report without images)");
   t->add_flag("--shake", args->shake, "Shake each held object after the hold (docs/trials.md, Shake test); off: the paper's protocol");

@@ -61,6 +61,7 @@ Provenance provenanceOf(const json& rec) {
   o.grasp_depth = pose.value("grasp_depth", 0.0);
   o.opening_margin = pose.value("opening_margin", 0.0);
   o.reject_wide = pose.value("reject_wide", false);
+  o.round_top_depth = pose.value("round_top_depth", false);  // runs from before it existed used grasp_depth
   o.seed = rec.value("seed", std::uint64_t{0});
   o.shake = shakeFromProvenance(p);
   return o;

@@ -107,6 +107,7 @@ std::string toString(PoseRejection r) {
     case PoseRejection::OutsideWorkspace: return "grasp point outside the workspace";
     case PoseRejection::WiderThanStroke: return "rectangle wider than the gripper's stroke";
     case PoseRejection::PadsBlocked: return "a pad's footprint is blocked in the depth image at every opening";
+    case PoseRejection::HandBlocked: return "a taller neighbour under the hand keeps the pads above the object";
   }
   return "unknown";
 }
@@ -217,7 +218,54 @@ double handRaise(const sim::GraspPose& pose, const sim::PinholeCamera& camera, c
   return raise;
 }
 
+/// How far the pads of `pose` reach below the highest surface between them, m (negative: they stay above it):
+/// sampled along the closing line between the pads' inner faces, at the jaw's centre and a quarter of its
+/// length either side; -inf when no sample sees a surface.
+double padOverlap(const sim::GraspPose& pose, const sim::PinholeCamera& camera, const cv::Mat& depth,
+                  const RectToPoseOptions& o) {
+  const Eigen::Matrix3d axes = pose.orientation();
+  const Eigen::Vector3d jaw = axes.col(0), closing = axes.col(1), approach = axes.col(2);
+  const Eigen::Isometry3d camera_from_world = camera.world_from_camera.inverse();
+  double overlap = -std::numeric_limits<double>::infinity();
+  constexpr int kSteps = 16;
+  for (int k = -kSteps; k <= kSteps; ++k)
+    for (double j : {-0.25, 0.0, 0.25}) {
+      const Eigen::Vector3d tip = pose.position + o.pad_reach * approach + (0.5 * pose.opening * k / kSteps) * closing +
+                                  j * o.pad_length * jaw;
+      const auto surface = surfaceDepthAt(camera, depth, tip, o.footprint_window, o.hole_window);
+      if (surface) overlap = std::max(overlap, (camera_from_world * tip).z() - *surface);
+    }
+  return overlap;
+}
+
 }  // namespace
+
+std::optional<double> roundTopGraspDepth(const GraspRect& rect, const sim::PinholeCamera& camera, const cv::Mat& depth,
+                                         double centre_depth, const RectToPoseOptions& o) {
+  if (depth.empty() || depth.type() != CV_32FC1 || !(centre_depth > 0)) return std::nullopt;
+  const double du = std::cos(rect.angle), dv = std::sin(rect.angle);
+  const int reach = static_cast<int>(std::ceil(0.5 * o.max_opening * camera.fx / centre_depth));
+  double edge_depth[2] = {centre_depth, centre_depth};
+  int edge_step[2] = {0, 0};
+  for (int side = 0; side < 2; ++side) {
+    const double sign = side == 0 ? -1.0 : 1.0;
+    double previous = centre_depth;
+    for (int k = 1; k <= reach; ++k) {
+      const double u = rect.x + sign * k * du, v = rect.y + sign * k * dv;
+      if (u < 0 || v < 0 || u > depth.cols - 1 || v > depth.rows - 1) break;
+      const auto z = robustDepth(depth, u, v, 1);
+      if (!z) continue;  // a hole: the next valid sample decides
+      if (std::abs(*z - previous) > o.profile_edge_jump) break;
+      previous = *z;
+      if (*z > edge_depth[side]) edge_depth[side] = *z;
+      edge_step[side] = k;
+    }
+  }
+  if (edge_depth[0] - centre_depth < o.round_top_min_fall || edge_depth[1] - centre_depth < o.round_top_min_fall)
+    return std::nullopt;
+  const double width = (edge_step[0] + edge_step[1]) * centre_depth / camera.fx;
+  return std::clamp(0.5 * width, o.grasp_depth, std::max(o.grasp_depth, o.max_grasp_depth));
+}
 
 RectPose rectToPose(const GraspRect& rect, const sim::PinholeCamera& camera, const cv::Mat& depth,
                     double table_top_z, const sim::Workspace& workspace, const RectToPoseOptions& o) {
@@ -233,10 +281,17 @@ RectPose rectToPose(const GraspRect& rect, const sim::PinholeCamera& camera, con
   }
   out.depth = *z;
   out.surface_point = camera.deproject(rect.x, rect.y, *z);
+  double grasp_depth = o.grasp_depth;
+  const std::optional<double> round = o.round_top_depth ? roundTopGraspDepth(rect, camera, depth, *z, o) : std::nullopt;
+  if (round) grasp_depth = *round;
+  // Beside a round top the holes are the sensor's dropout and shadow at its silhouette, which lies at its widest
+  // part: lower than the last surface seen there, which the hole rule would put under the pads.
+  RectToPoseOptions pad_o = o;
+  if (round) pad_o.hole_window = 0;
   const Eigen::Matrix3d r = camera.world_from_camera.linear();
   sim::GraspPose pose;
   pose.approach = r.col(2).normalized();
-  Eigen::Vector3d p = out.surface_point + o.grasp_depth * pose.approach;
+  Eigen::Vector3d p = out.surface_point + grasp_depth * pose.approach;
   p.z() = std::max(p.z(), table_top_z + o.min_height_above_table);
   pose.position = p;
   const Eigen::Vector3d closing = r * Eigen::Vector3d(std::cos(rect.angle), std::sin(rect.angle), 0.0);
@@ -251,19 +306,29 @@ RectPose rectToPose(const GraspRect& rect, const sim::PinholeCamera& camera, con
     out.rejection = PoseRejection::OutsideWorkspace;
     return out;
   }
-  if (o.check_hand_clearance) pose.position -= handRaise(pose, camera, depth, o) * pose.approach;
+  if (o.check_hand_clearance) {
+    const double raise = handRaise(pose, camera, depth, o);
+    if (raise > 0) {
+      const double before = padOverlap(pose, camera, depth, o);
+      pose.position -= raise * pose.approach;
+      if (before >= o.min_pad_overlap && padOverlap(pose, camera, depth, o) < o.min_pad_overlap) {
+        out.rejection = PoseRejection::HandBlocked;
+        return out;
+      }
+    }
+  }
   if (o.check_pad_clearance) {
     // Wider first (the rectangle's width may understate the object's), then shallower: a rim or a handle
     // may leave room for the pads only near its top.
     bool clear = false;
     const sim::GraspPose deepest = pose;
-    for (double d = o.grasp_depth; !clear && d >= std::min(o.grasp_depth, o.min_grasp_depth) - 1e-9; d -= o.widen_step) {
+    for (double d = grasp_depth; !clear && d >= std::min(grasp_depth, o.min_grasp_depth) - 1e-9; d -= o.widen_step) {
       pose = deepest;
-      pose.position = deepest.position - (o.grasp_depth - d) * pose.approach;
-      clear = padsClear(pose, camera, depth, o);
+      pose.position = deepest.position - (grasp_depth - d) * pose.approach;
+      clear = padsClear(pose, camera, depth, pad_o);
       while (!clear && pose.opening < o.max_opening - 1e-9) {
         pose.opening = std::min(o.max_opening, pose.opening + o.widen_step);
-        clear = padsClear(pose, camera, depth, o);
+        clear = padsClear(pose, camera, depth, pad_o);
       }
     }
     if (!clear) {

@@ -85,7 +85,8 @@ json provenanceJson(const Provenance& p) {
   json j = {{"scene", p.scene_path}, {"scene_name", p.scene_name}, {"scene_hash", p.scene_hash},
             {"detector", p.detector}, {"model", p.model_path}, {"model_hash", p.model_hash},
             {"git_commit", p.git_commit}, {"policy", p.policy}, {"clutter", p.clutter},
-            {"pose", {{"grasp_depth", p.grasp_depth}, {"opening_margin", p.opening_margin}, {"reject_wide", p.reject_wide}}}};
+            {"pose", {{"grasp_depth", p.grasp_depth}, {"opening_margin", p.opening_margin}, {"reject_wide", p.reject_wide},
+                      {"round_top_depth", p.round_top_depth}}}};
   if (p.shake) j["shake"] = shakeJson(*p.shake);
   return j;
 }
@@ -255,6 +256,7 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
   prov.grasp_depth = o.trial.pose.grasp_depth;
   prov.opening_margin = o.trial.pose.opening_margin;
   prov.reject_wide = o.trial.pose.reject_wider_than_stroke;
+  prov.round_top_depth = o.trial.pose.round_top_depth;
   if (o.trial.execution.shake.enabled) prov.shake = o.trial.execution.shake;
   TrialOptions topt = o.trial;
   topt.clutter = prov.clutter;

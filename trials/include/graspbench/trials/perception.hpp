@@ -91,6 +91,25 @@ struct RectToPoseOptions {
   double widen_step = 0.005;         ///< m, step of the widened opening and of the shallower grasp depths
   /// When no opening clears the pads at grasp_depth, shallower grasps are tried down to this depth, m.
   double min_grasp_depth = 0.005;
+  /// Grasp a round top at its widest part: when the depth profile along the closing line falls away from the
+  /// centre on both sides (a can or bottle lying down, a ball), the TCP goes half the profile's width below the
+  /// top instead of grasp_depth, so that the flat pads meet the flanks where they are vertical; a pad closing
+  /// above that point touches the flank with its lower edge and the object slips out downwards. Off:
+  /// grasp_depth everywhere.
+  bool round_top_depth = true;
+  /// The profile counts as round when its last object pixel on each side lies at least this much deeper than
+  /// the centre, m (a flat top under the sensor's noise stays within a few millimetres).
+  double round_top_min_fall = 0.006;
+  /// Consecutive profile samples whose depths differ by more than this belong to different surfaces (the edge
+  /// of the object, or a neighbour), m.
+  double profile_edge_jump = 0.008;
+  /// The deepest grasp a round top gets, m below the top.
+  double max_grasp_depth = 0.04;
+  /// After the hand check raised the TCP, the pads must still reach this far below the highest surface between
+  /// them, m; otherwise a taller neighbour under the hand keeps the pads above the object (rejected as
+  /// HandBlocked, and the next candidate is tried). A rectangle whose pads overlapped nothing before the raise
+  /// (the bare table) is left as it is: the physics decides.
+  double min_pad_overlap = 0.005;
   /// Check in the depth image that the hand (the body the fingers hang from) stays above every surface
   /// under it: the TCP is raised along −approach until the hand's underside, `hand_standoff` behind the
   /// TCP, clears the highest surface in its `hand_length` × `hand_width` footprint by `hand_clearance`.
@@ -112,7 +131,7 @@ struct RectToPoseOptions {
 RectToPoseOptions withGripper(RectToPoseOptions o, const sim::GripperModel& gripper);
 
 /// Why a rectangle did not give a pose (reported as "unreachable" when no candidate is left).
-enum class PoseRejection { None, NoDepth, OutsideImage, OutsideWorkspace, WiderThanStroke, PadsBlocked };
+enum class PoseRejection { None, NoDepth, OutsideImage, OutsideWorkspace, WiderThanStroke, PadsBlocked, HandBlocked };
 std::string toString(PoseRejection r);
 
 struct RectPose {
@@ -128,7 +147,8 @@ std::optional<double> robustDepth(const cv::Mat& depth, double u, double v, int 
 
 /// Converts a rectangle seen by `camera` in `depth` (CV_32FC1, metres along the optical axis) to a grasp:
 ///  - position: the centre pixel deprojected with robustDepth(), then pushed `grasp_depth` along the
-///    approach, and raised to `table_top_z + min_height_above_table` if it would end up lower;
+///    approach (half the top's width, up to max_grasp_depth, where roundTopGraspDepth() finds a round top),
+///    and raised to `table_top_z + min_height_above_table` if it would end up lower;
 ///  - approach: the camera's optical axis (camera +z) in the world — a top-down camera gives a top-down grasp;
 ///  - yaw: the image closing direction (cos θ, sin θ) as a camera-frame vector (x right, y down), rotated
 ///    into the world and measured in the world xy plane (atan2(y, x));
@@ -136,9 +156,21 @@ std::optional<double> robustDepth(const cv::Mat& depth, double u, double v, int 
 /// The pose is rejected when the centre has no valid depth, the position leaves `workspace`, (with
 /// reject_wider_than_stroke) width_px · depth / fx > max_opening, or (with check_pad_clearance) a pad's
 /// footprint stays blocked in the depth image at every opening up to max_opening and every grasp depth
-/// down to min_grasp_depth.
+/// down to min_grasp_depth, or (with check_hand_clearance) the raised hand keeps the pads above everything
+/// between them that they reached before the raise (HandBlocked).
 RectPose rectToPose(const GraspRect& rect, const sim::PinholeCamera& camera, const cv::Mat& depth,
                     double table_top_z, const sim::Workspace& workspace, const RectToPoseOptions& options = {});
+
+/// How far below the centre's surface (depth `centre_depth`, m) the TCP of a grasp along `rect` goes when the
+/// top is round across the closing line. The depth profile is sampled pixel by pixel along the closing line
+/// from the centre out to half the stroke on either side (3×3 medians, holes skipped); on each side the walk
+/// stops at the first change of more than profile_edge_jump between valid samples (the object's edge, or a
+/// neighbour). When the last sample reached on both sides lies at least round_top_min_fall deeper than the
+/// centre, the top is round and the result is half the metric distance between those two samples (a round
+/// section's widest part lies its radius below its top), clamped to [grasp_depth, max_grasp_depth];
+/// std::nullopt for a top that does not fall away on both sides.
+std::optional<double> roundTopGraspDepth(const GraspRect& rect, const sim::PinholeCamera& camera, const cv::Mat& depth,
+                                         double centre_depth, const RectToPoseOptions& o);
 
 /// The second pass over a frame's candidates when none of `poses` (rectToPose() of `rects` with `o`) could be
 /// executed: each one rejected as PadsBlocked is converted again with holes read as clear (hole_window 0),
