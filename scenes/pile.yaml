@@ -36,7 +36,9 @@ camera:
     enabled: true
 objects:
   pool: [../assets/objects/test/*.yaml]
-  require_tags: [fits]
+  # Dropped, an object comes to rest on any side: only those with a top-down grasp in every resting pose
+  # (docs/objects.md; box_04 lying flat offers none within the 80 mm stroke).
+  require_tags: [fits_every_pose]
   count: 5
 placement:
   mode: pile
