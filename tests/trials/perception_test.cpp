@@ -33,6 +33,19 @@ cv::Mat boxDepth() {
 
 sim::Workspace workspace() { return {}; }  // x 0.25..0.85, y −0.35..0.35, z 0.35..1.0
 
+/// The table with a 10 cm tall box (top z = 0.50, depth 0.75, 41 px = 54 mm) centred on pixel (400, 300) ...
+cv::Mat tallNeighbourDepth() {
+  cv::Mat d(480, 640, CV_32FC1, cv::Scalar(0.85f));
+  d(cv::Rect(380, 280, 41, 41)).setTo(0.75f);
+  return d;
+}
+/// ... and a rectangle 60 px (89 mm) beside it, closing towards it: the 200 mm hand would sweep over the box.
+GraspRect rectBesideTallNeighbour() {
+  GraspRect r;
+  r.x = 400, r.y = 360, r.width = 28.515, r.height = 10, r.angle = kPi / 2;
+  return r;
+}
+
 }  // namespace
 
 TEST(RectToPose, KnownPixelMapsToTheExpectedWorldPointYawAndOpening) {
@@ -220,12 +233,9 @@ TEST(RectToPose, LedgesBesideTheObjectMakeTheGraspShallower) {
 
 TEST(RectToPose, TheHandIsRaisedOverATallNeighbour) {
   const sim::PinholeCamera cam = topDownCamera();
-  // A 10 cm tall box (top z = 0.50, depth 0.75, 41 px = 54 mm) and a rectangle on the table 60 px (89 mm)
-  // beside it, closing towards it: the 200 mm hand would sweep over the box.
-  cv::Mat d(480, 640, CV_32FC1, cv::Scalar(0.85f));
-  d(cv::Rect(380, 280, 41, 41)).setTo(0.75f);
-  GraspRect r;
-  r.x = 400, r.y = 360, r.width = 28.515, r.height = 10, r.angle = kPi / 2;
+  // The rectangle lies on the bare table beside the tall box.
+  const cv::Mat d = tallNeighbourDepth();
+  const GraspRect r = rectBesideTallNeighbour();
   RectToPoseOptions off;
   off.check_hand_clearance = false;
   const RectPose low = rectToPose(r, cam, d, 0.4, workspace(), off);
@@ -490,10 +500,8 @@ TEST(RectToPose, AFlatTopUnderSensorNoiseKeepsTheGraspDepth) {
 TEST(RectToPose, ATallNeighbourThatLiftsThePadsAboveTheObjectRejectsTheRectangle) {
   const sim::PinholeCamera cam = topDownCamera();
   // As in TheHandIsRaisedOverATallNeighbour: the raised TCP is at 0.4526, the pad tips at 0.4426.
-  cv::Mat d(480, 640, CV_32FC1, cv::Scalar(0.85f));
-  d(cv::Rect(380, 280, 41, 41)).setTo(0.75f);
-  GraspRect g;
-  g.x = 400, g.y = 360, g.width = 28.515, g.height = 10, g.angle = kPi / 2;
+  const cv::Mat d = tallNeighbourDepth();
+  const GraspRect g = rectBesideTallNeighbour();
   // A 20 mm tall object under the rectangle: the pads would close 22.6 mm above it.
   cv::Mat low = d.clone();
   low(cv::Rect(390, 352, 21, 17)).setTo(0.83f);
