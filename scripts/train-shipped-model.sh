@@ -26,7 +26,7 @@ echo "datagen: $((SECONDS - start)) s"
 t=$SECONDS
 resume=()
 [ -f "$WORK/dsgd-cpu-small.dsgd.ckpt/state.json" ] && resume=(--resume)
-"$BIN" train --data "$WORK/data" --config cpu-small --epochs "$EPOCHS" --batch 8 --seed 0 --threads "$(nproc)" \
+"$BIN" train --data "$WORK/data" --config cpu-small --pgn-orientation vector --epochs "$EPOCHS" --batch 8 --seed 0 --threads "$(nproc)" \
     --crop-fraction 0.6667 --out "$WORK/dsgd-cpu-small.dsgd" "${resume[@]}"
 echo "train: $((SECONDS - t)) s"
 t=$SECONDS
