@@ -21,6 +21,7 @@ constexpr double kMachineGflops = 200.0;  // OpenBLAS sgemm ceiling measured on 
 
 RgbdImage scene() {
   RgbdImage im;
+  im.intrinsics = {640, 480, 570.3, 570.3, 319.5, 239.5};
   im.rgb = cv::Mat(480, 640, CV_8UC3, cv::Scalar(90, 90, 90));
   im.depth = cv::Mat(480, 640, CV_32FC1, cv::Scalar(0.7f));
   const cv::RotatedRect block({330.f, 250.f}, {180.f, 60.f}, 25.f);
@@ -58,11 +59,26 @@ void shippedModel(benchmark::State& state) {
   options.threads = 1;
   options.cascade = state.range(0) != 0;
   DsgdDetector detector(DsgdModel::load(path), options);
-  const RgbdImage im = scene();
+  RgbdImage im = scene();
+  im.table_depth = 0.7;  // as a trial's frame has it (the placement check reads heights from it)
   detector.detect(im);
   std::size_t candidates = 0;
   for (auto _ : state) candidates = detector.detect(im).size();
   state.counters["candidates"] = double(candidates);
+}
+
+// What DSGD's placement check adds to a frame: heights above the table, the object mask, the regions and one
+// grasp's place along its object. state.range(0) = 1: the table's depth is given (a trial's frame), 0: RANSAC.
+void placementCheck(benchmark::State& state) {
+  RgbdImage im = scene();
+  if (state.range(0)) im.table_depth = 0.7;
+  double offset = 0;
+  for (auto _ : state) {
+    const ObjectRegions regions(objectMask(heightAboveSupport(im), 0.005));
+    offset = regions.placement(400, 280, 15).end_offset;
+    benchmark::DoNotOptimize(offset);
+  }
+  state.counters["end_offset"] = offset;
 }
 
 void baseNetworks(benchmark::State& state, const std::string& name) {
@@ -105,6 +121,7 @@ int main(int argc, char** argv) {
     }
     if (big) d->Iterations(2), b->Iterations(2);
   }
+  benchmark::RegisterBenchmark("PlacementCheck", placementCheck)->ArgName("table_depth")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("ShippedModel", shippedModel)->ArgName("cascade")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -8,11 +8,11 @@
 #include <set>
 #include <stdexcept>
 
-#include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>
 
 #include "graspbench/detector/exec_detector.hpp"
 #include "graspbench/detector/params.hpp"
+#include "graspbench/detector/table_objects.hpp"
 
 namespace graspbench {
 namespace {
@@ -113,64 +113,7 @@ RandomOptions RandomOptions::fromParams(const std::map<std::string, std::string>
 AnalyticDetector::AnalyticDetector(AnalyticOptions options) : options_(options) {}
 
 cv::Mat AnalyticDetector::heightMap(const RgbdImage& image) const {
-  checkImage(image, "analytic");
-  const cv::Mat& depth = image.depth;
-  const auto& k = image.intrinsics;
-  cv::Mat height(depth.size(), CV_32F, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
-  if (image.table_depth) {
-    for (int v = 0; v < depth.rows; ++v)
-      for (int u = 0; u < depth.cols; ++u) {
-        const float z = depth.at<float>(v, u);
-        if (z > 0 && std::isfinite(z)) height.at<float>(v, u) = static_cast<float>(*image.table_depth - z);
-      }
-    return height;
-  }
-  // RANSAC on a 4-pixel grid of deprojected points, then a least-squares refit on the inliers.
-  std::vector<Eigen::Vector3d> pts;
-  for (int v = 0; v < depth.rows; v += 4)
-    for (int u = 0; u < depth.cols; u += 4) {
-      const float z = depth.at<float>(v, u);
-      if (z > 0 && std::isfinite(z)) pts.emplace_back((u - k.cx) / k.fx * z, (v - k.cy) / k.fy * z, z);
-    }
-  if (pts.size() < 3) return height;
-  std::mt19937_64 rng(0x9e3779b97f4a7c15ULL);  // fixed: the detector is deterministic
-  Eigen::Vector3d best_n(0, 0, 1);
-  double best_d = 0;
-  std::size_t best_count = 0;
-  for (int it = 0; it < options_.ransac_iterations; ++it) {
-    const auto& a = pts[rng() % pts.size()];
-    const auto& b = pts[rng() % pts.size()];
-    const auto& c = pts[rng() % pts.size()];
-    Eigen::Vector3d n = (b - a).cross(c - a);
-    if (n.norm() < 1e-12) continue;
-    n.normalize();
-    const double d = -n.dot(a);
-    std::size_t count = 0;
-    for (const auto& p : pts) count += std::abs(n.dot(p) + d) < options_.ransac_threshold;
-    if (count > best_count) best_count = count, best_n = n, best_d = d;
-  }
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  std::vector<const Eigen::Vector3d*> inliers;
-  for (const auto& p : pts)
-    if (std::abs(best_n.dot(p) + best_d) < options_.ransac_threshold) inliers.push_back(&p), centroid += p;
-  Eigen::Vector3d n = best_n;
-  if (inliers.size() >= 3) {
-    centroid /= static_cast<double>(inliers.size());
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const auto* p : inliers) cov += (*p - centroid) * (*p - centroid).transpose();
-    n = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(0);
-  } else {
-    centroid = -best_d * best_n;
-  }
-  if (n.dot(centroid) > 0) n = -n;  // point towards the camera, so heights above the table are positive
-  for (int v = 0; v < depth.rows; ++v)
-    for (int u = 0; u < depth.cols; ++u) {
-      const float z = depth.at<float>(v, u);
-      if (!(z > 0 && std::isfinite(z))) continue;
-      const Eigen::Vector3d p((u - k.cx) / k.fx * z, (v - k.cy) / k.fy * z, z);
-      height.at<float>(v, u) = static_cast<float>(n.dot(p - centroid));
-    }
-  return height;
+  return heightAboveSupport(image, {options_.ransac_iterations, options_.ransac_threshold}, "analytic");
 }
 
 std::vector<GraspRect> AnalyticDetector::detect(const RgbdImage& image) {
@@ -179,17 +122,7 @@ std::vector<GraspRect> AnalyticDetector::detect(const RgbdImage& image) {
   const cv::Mat& depth = image.depth;
   const auto& k = image.intrinsics;
 
-  cv::Mat objects = height > o.min_height;  // NaN compares false: missing depth is not object
-  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, {3, 3});
-  cv::morphologyEx(objects, objects, cv::MORPH_OPEN, kernel);
-  // Sensor dropouts inside an object would read as edges: fill missing pixels that closing covers,
-  // and only those (closing everything would bridge narrow gaps between objects).
-  // (An explicit test: OpenCV's vectorised `height != height` does not flag NaN on large images.)
-  cv::Mat closed, missing(height.size(), CV_8U);
-  for (int v = 0; v < height.rows; ++v)
-    for (int u = 0; u < height.cols; ++u) missing.at<uchar>(v, u) = std::isnan(height.at<float>(v, u)) ? 255 : 0;
-  cv::morphologyEx(objects, closed, cv::MORPH_CLOSE, kernel);
-  objects |= closed & missing;
+  const cv::Mat objects = objectMask(height, o.min_height);
   cv::Mat labels, stats, centroids;
   const int n_labels = cv::connectedComponentsWithStats(objects, labels, stats, centroids, 8, CV_32S);
 

@@ -218,4 +218,31 @@ std::string selectDsgdBranch(const std::vector<GraspRect>& ggn, const std::vecto
   return "";
 }
 
+namespace {
+/// A grasp centre this close to an object region (pixels) still counts as on it: about a finger pad's length
+/// at the benchmark cameras' distance, since a rectangle's centre may sit on a depth hole at the object's edge.
+constexpr int kPlacementSearchRadiusPx = 15;
+}  // namespace
+
+int placementCheckedRank(const std::vector<GraspRect>& ranked, const ObjectRegions& regions, const DsgdOptions& o) {
+  const int n = std::min(o.placement_candidates, int(ranked.size()));
+  for (int i = 0; i < n; ++i) {
+    const GraspPlacement p = regions.placement(ranked[size_t(i)].x, ranked[size_t(i)].y, kPlacementSearchRadiusPx);
+    if (!p.on_object || p.elongation < o.placement_min_elongation || p.end_offset <= o.placement_max_end_offset) return i;
+  }
+  return 0;
+}
+
+std::vector<GraspRect> rankedDsgdGrasps(const DsgdResult& r) {
+  std::vector<GraspRect> rest;
+  for (const auto* list : {&r.rgn, &r.pgn, &r.ggn})
+    for (size_t i = 0; i < list->size(); ++i)
+      if (!(int(i) == r.selected_rank && (*list)[i].branch == r.selected_branch)) rest.push_back((*list)[i]);
+  sortByConfidence(rest);
+  std::vector<GraspRect> out;
+  if (!r.selected_branch.empty()) out.push_back(r.selected);
+  out.insert(out.end(), rest.begin(), rest.end());
+  return out;
+}
+
 }  // namespace graspbench

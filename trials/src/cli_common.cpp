@@ -13,6 +13,16 @@
 
 namespace graspbench::cli {
 
+std::map<std::string, std::string> parseParams(const std::vector<std::string>& key_values) {
+  std::map<std::string, std::string> out;
+  for (const std::string& kv : key_values) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) throw UsageError("--param: expected key=value, got '" + kv + "'");
+    out[kv.substr(0, eq)] = kv.substr(eq + 1);
+  }
+  return out;
+}
+
 std::pair<int, int> parseShard(const std::string& text) {
   std::smatch m;
   static const std::regex shard_re(R"((\d{1,9})/(\d{1,9}))");

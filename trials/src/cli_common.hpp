@@ -2,8 +2,10 @@
 // Helpers shared by the subcommands: turning input problems into usage errors (exit code 2).
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "cli.hpp"
 #include "graspbench/detector/dataset.hpp"
@@ -24,6 +26,9 @@ inline sim::Scene loadSceneOrThrow(const std::string& path) {
     throw UsageError(e.what());
   }
 }
+
+/// `--param key=value` arguments as a detector's params map; an argument without a key and '=' is a UsageError.
+std::map<std::string, std::string> parseParams(const std::vector<std::string>& key_values);
 
 /// `--shard i/n` as (i, n); anything but two unsigned integers with a slash is a UsageError. The range
 /// (0 <= i < n) is checked by the command that uses it.

@@ -118,12 +118,7 @@ void runDetect(const DetectArgs& a) {
     const auto t0 = std::chrono::steady_clock::now();
     result = detector.detectAll(image);
     ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    // Same order as DsgdDetector::detect(): the selection, then everything else by confidence.
-    for (const auto* list : {&result.rgn, &result.pgn, &result.ggn})
-      for (size_t i = 0; i < list->size(); ++i)
-        if (!(i == 0 && list->front().branch == result.selected_branch)) ranked.push_back((*list)[i]);
-    sortByConfidence(ranked);
-    if (!result.selected_branch.empty()) ranked.insert(ranked.begin(), result.selected);
+    ranked = rankedDsgdGrasps(result);  // the order DsgdDetector::detect() gives a trial
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }

@@ -27,6 +27,7 @@ struct EvalArgs {
   std::string model, predictions, data, split = "test", out, per_image, metric = "exact";
   int threads = 0;
   std::optional<double> rgn_threshold, pgn_threshold;  // unset: the model's
+  std::vector<std::string> params;                     // --param key=value: DsgdOptions (dsgdOptionsFromParams)
 };
 
 void writeJson(const std::string& out, const nlohmann::json& j) {
@@ -56,7 +57,7 @@ void writePerImage(const std::string& path, const std::vector<DsgdImageOutcome>&
   std::ofstream f(path);
   if (!f) throw UsageError(path + ": --per-image: cannot open for writing");
   for (const auto& o : outcomes) {
-    const nlohmann::json line = {{"id", o.id}, {"positives", o.positives}, {"selected", o.selected_branch},
+    const nlohmann::json line = {{"id", o.id}, {"positives", o.positives}, {"selected", o.selected_branch}, {"selected_rank", o.selected_rank},
                                  {"correct", {{"ggn", o.ggn_correct}, {"pgn", o.pgn_correct}, {"rgn", o.rgn_correct}, {"dsgd", o.dsgd_correct}}},
                                  {"ggn", rectJson(o.ggn)}, {"pgn", rectJson(o.pgn)}, {"rgn", rectJson(o.rgn)},
                                  {"candidates", {{"ggn", candidatesJson(o.ggn_candidates)}, {"pgn", candidatesJson(o.pgn_candidates)},
@@ -102,9 +103,17 @@ void runEval(const EvalArgs& a) {
   } catch (const std::runtime_error& e) {
     throw UsageError(e.what());
   }
+  DetectorConfig dc;
+  dc.threads = a.threads;
+  dc.params = parseParams(a.params);
   DsgdOptions o;
-  o.threads = a.threads;
-  o.rgn_threshold = a.rgn_threshold, o.pgn_threshold = a.pgn_threshold;
+  try {
+    o = dsgdOptionsFromParams(dc);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--param: ") + e.what());
+  }
+  if (a.rgn_threshold) o.rgn_threshold = a.rgn_threshold;
+  if (a.pgn_threshold) o.pgn_threshold = a.pgn_threshold;
   if (o.rgn_threshold && !(*o.rgn_threshold >= 0 && *o.rgn_threshold <= 1)) throw UsageError("--rgn-threshold: expected in [0, 1]");
   if (o.pgn_threshold && !(*o.pgn_threshold >= 0 && *o.pgn_threshold <= 1)) throw UsageError("--pgn-threshold: expected in [0, 1]");
   const CameraIntrinsics intr = loadDatasetCamera(a.data);
@@ -126,6 +135,8 @@ void runEval(const EvalArgs& a) {
   j["pgn_threshold"] = pgn_threshold;
   j["accuracy"] = {{"ggn", r.ggn}, {"pgn", r.pgn}, {"rgn", r.rgn}, {"dsgd", r.dsgd}};
   j["selected"] = r.selected;
+  j["placement_moved"] = r.placement_moved;
+  j["placement_candidates"] = o.placement_candidates;
   j["ms_per_image"] = r.ms_per_image;
   std::printf("%s on %s/%s (%zu images, %s metric)\n", a.model.c_str(), a.data.c_str(), a.split.c_str(), r.images, a.metric.c_str());
   std::printf("%-8s %9s\n", "branch", "accuracy");
@@ -134,6 +145,7 @@ void runEval(const EvalArgs& a) {
   std::printf("selected: ggn %d, pgn %d, rgn %d; %.1f ms per image\n", r.selected.count("ggn") ? r.selected.at("ggn") : 0,
               r.selected.count("pgn") ? r.selected.at("pgn") : 0, r.selected.count("rgn") ? r.selected.at("rgn") : 0,
               r.ms_per_image);
+  std::printf("placement check: took a lower-ranked grasp of the selected branch on %d of %zu images\n", r.placement_moved, r.images);
   writeJson(a.out, j);
   if (!a.per_image.empty()) writePerImage(a.per_image, r.per_image);
 #else
@@ -157,6 +169,7 @@ void addEvalCommand(CLI::App& app) {
   e->add_option("--metric", a->metric, "IoU: exact or rasterised")->capture_default_str();
   e->add_option("--rgn-threshold", a->rgn_threshold, "DSGD selection: RGN confidence threshold (default: the model's)");
   e->add_option("--pgn-threshold", a->pgn_threshold, "DSGD selection: PGN confidence threshold (default: the model's)");
+  e->add_option("--param", a->params, "DSGD option key=value, as the trials' --param for the dsgd detector (repeatable; --model only)");
   e->callback([a] { runEval(*a); });
 }
 

@@ -51,11 +51,7 @@ void runTrialsCommand(const TrialsArgs& a, bool seed_given) {
     for (const auto& [name, desc] : DetectorRegistry::instance().list()) known += (known.empty() ? "" : ", ") + name;
     throw UsageError("--detector: unknown detector '" + a.detector + "' (known: " + known + ")");
   }
-  for (const std::string& kv : a.params) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0) throw UsageError("--param: expected key=value, got '" + kv + "'");
-    o.detector_params[kv.substr(0, eq)] = kv.substr(eq + 1);
-  }
+  for (const auto& [key, value] : parseParams(a.params)) o.detector_params[key] = value;
   if (!a.model.empty() && !std::filesystem::is_regular_file(a.model)) throw UsageError(a.model + ": --model: no such file");
   const sim::Scene scene = loadSceneOrThrow(a.scene);
   ensureWritableDirectory(a.out);

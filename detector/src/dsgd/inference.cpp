@@ -12,6 +12,7 @@
 #include "dsgd/networks.hpp"
 #include "dsgd/preprocess.hpp"
 #include "graspbench/detector/dsgd.hpp"
+#include "graspbench/detector/table_objects.hpp"
 
 namespace graspbench {
 using namespace dsgd;
@@ -60,6 +61,16 @@ std::vector<GraspRect> pgnGrasps(DsgdNet& net, const DsgdConfig& config, const t
     out.push_back(g2);
   }
   return out;
+}
+
+/// DsgdOptions' placement check: re-points `r.selected` within the selected branch's list.
+void checkPlacement(DsgdResult& r, const RgbdImage& image, const DsgdOptions& o) {
+  const std::vector<GraspRect>& list = r.selected_branch == "rgn" ? r.rgn : r.selected_branch == "pgn" ? r.pgn : r.ggn;
+  if (std::min(o.placement_candidates, int(list.size())) < 2) return;  // nothing to choose from
+  if (!(image.intrinsics.fx > 0 && image.intrinsics.fy > 0)) return;  // no camera model: no heights to read
+  const ObjectRegions regions(objectMask(heightAboveSupport(image, {}, "dsgd"), o.placement_min_height));
+  r.selected_rank = placementCheckedRank(list, regions, o);
+  r.selected = list[size_t(r.selected_rank)];
 }
 }  // namespace
 
@@ -138,20 +149,10 @@ DsgdResult DsgdDetector::run(const RgbdImage& image, bool cascade) {
   for (auto* list : {&r.ggn, &r.pgn, &r.rgn})
     for (auto& g : *list) g = t.toOriginal(g);
   if (!r.selected_branch.empty()) r.selected = t.toOriginal(r.selected);
+  if (!r.selected_branch.empty()) checkPlacement(r, image, options_);
   return r;
 }
 
-std::vector<GraspRect> DsgdDetector::detect(const RgbdImage& image) {
-  DsgdResult r = run(image, options_.cascade);
-  std::vector<GraspRect> rest;
-  for (const auto* list : {&r.rgn, &r.pgn, &r.ggn})
-    for (size_t i = 0; i < list->size(); ++i)
-      if (!(i == 0 && !list->empty() && list->front().branch == r.selected_branch)) rest.push_back((*list)[i]);
-  sortByConfidence(rest);
-  std::vector<GraspRect> out;
-  if (!r.selected_branch.empty()) out.push_back(r.selected);
-  out.insert(out.end(), rest.begin(), rest.end());
-  return out;
-}
+std::vector<GraspRect> DsgdDetector::detect(const RgbdImage& image) { return rankedDsgdGrasps(run(image, options_.cascade)); }
 
 }  // namespace graspbench

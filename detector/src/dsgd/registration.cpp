@@ -39,6 +39,10 @@ DsgdOptions dsgdOptionsFromParams(const DetectorConfig& c) {
   r.integer("pgn_candidates", o.pgn_candidates, 1, 100000);
   r.integer("rgn_candidates", o.rgn_candidates, 1, 100000);
   r.boolean("cascade", o.cascade);
+  r.integer("placement_candidates", o.placement_candidates, 0, 100000);
+  r.number("placement_min_elongation", o.placement_min_elongation, 1.0, 1000.0);
+  r.number("placement_max_end_offset", o.placement_max_end_offset, 0.0, 10.0);
+  r.number("placement_min_height", o.placement_min_height, 0.0, 1.0);
   r.finish();
   o.threads = c.threads;
   return o;

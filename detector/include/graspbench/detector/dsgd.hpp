@@ -15,6 +15,7 @@
 
 #include "graspbench/detector/detector.hpp"
 #include "graspbench/detector/grasp_rect.hpp"
+#include "graspbench/detector/table_objects.hpp"
 
 namespace graspbench {
 
@@ -101,10 +102,27 @@ struct DsgdOptions {
   /// the PGN's is at or below δ_pgn too. The selected grasp is the same either way; the candidates after it
   /// come from the branches that ran. detectAll always runs all three (evaluation, `graspbench detect`).
   bool cascade = true;
+  /// The placement check, after the selection (docs/dsgd.md): a grasp whose centre lies near the tip of an
+  /// elongated object, far from its middle where the mass is, turns the object in the jaws and slips while
+  /// it is held. Of the selected branch's best `placement_candidates` grasps, in order of confidence, DSGD
+  /// takes the first that is not such a grasp (the branch's best when none passes). The object regions
+  /// come from the depth image (table_objects.hpp), so the image needs its intrinsics (an image without them is
+  /// not checked). 0 (or 1) turns the check off.
+  int placement_candidates = 5;
+  /// A grasp fails the check when its object's elongation (GraspPlacement::elongation) is at least this...
+  double placement_min_elongation = 3.0;
+  /// ...and its centre lies farther from the object's centroid than this fraction of the object's reach
+  /// along its long axis (GraspPlacement::end_offset). The defaults were chosen on 1,000 images of the val
+  /// objects (docs/dsgd.md, *The placement check*).
+  double placement_max_end_offset = 0.6;
+  /// Pixels this far above the support plane count as object, metres (objectMask()).
+  double placement_min_height = 0.005;
 };
 
 /// DsgdOptions from DetectorConfig::params (keys rgn_threshold, pgn_threshold in [0, 1]; crop_size in
-/// [1, 65536]; pgn_candidates, rgn_candidates in [1, 100000]; cascade true or false) and DetectorConfig::threads. An unknown key, or
+/// [1, 65536]; pgn_candidates, rgn_candidates in [1, 100000]; cascade true or false; placement_candidates in
+/// [0, 100000], placement_min_elongation in [1, 1000], placement_max_end_offset in [0, 10],
+/// placement_min_height in [0, 1]) and DetectorConfig::threads. An unknown key, or
 /// a value that does not parse or lies outside its range, throws std::invalid_argument naming key and value.
 DsgdOptions dsgdOptionsFromParams(const DetectorConfig& config);
 
@@ -115,6 +133,8 @@ struct DsgdResult {
   std::vector<GraspRect> rgn;  ///< Region grasps; confidence = ρ_r of the region.
   std::string selected_branch;  ///< "rgn", "pgn" or "ggn" (empty if every list is empty).
   GraspRect selected;           ///< The selected grasp (valid when selected_branch is not empty).
+  /// Index of `selected` in its branch's list: 0 unless the placement check passed over better-scored grasps.
+  int selected_rank = 0;
 };
 
 /// The paper's confidence-switched selection: the best RGN grasp if its confidence > δ_rgn, else the
@@ -123,6 +143,16 @@ struct DsgdResult {
 /// list is empty the best remaining grasp of the other branches is returned.
 std::string selectDsgdBranch(const std::vector<GraspRect>& ggn, const std::vector<GraspRect>& pgn,
                              const std::vector<GraspRect>& rgn, double rgn_threshold, double pgn_threshold);
+
+/// DsgdOptions' placement check on one branch's grasps (ranked, image pixels): the index of the first of the
+/// best `options.placement_candidates` whose centre is off every object region of `regions`, on an object less
+/// elongated than placement_min_elongation, or within placement_max_end_offset of its centroid; 0 when none
+/// is, or the list is empty.
+int placementCheckedRank(const std::vector<GraspRect>& ranked, const ObjectRegions& regions, const DsgdOptions& options);
+
+/// The ranked list DsgdDetector::detect() returns: the selected grasp, then every other grasp of the three
+/// lists by confidence.
+std::vector<GraspRect> rankedDsgdGrasps(const DsgdResult& result);
 
 /// The δ_rgn, δ_pgn in effect: those of `options` where set, else the model's (`config`).
 std::pair<double, double> dsgdSelectionThresholds(const DsgdConfig& config, const DsgdOptions& options);

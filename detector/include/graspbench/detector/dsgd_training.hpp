@@ -92,6 +92,7 @@ struct DsgdImageOutcome {
   std::optional<GraspRect> ggn, pgn, rgn;
   bool ggn_correct = false, pgn_correct = false, rgn_correct = false, dsgd_correct = false;
   std::string selected_branch;          ///< "rgn", "pgn", "ggn" or "" (nothing proposed).
+  int selected_rank = 0;                ///< DsgdResult::selected_rank: > 0 where the placement check passed over grasps.
   std::size_t positives = 0;            ///< Positive rectangles of the image.
   /// Every grasp a branch proposed, best first, and whether it matches a positive: what an analysis of the
   /// selection needs beyond the top grasps (`eval --per-image` writes them).
@@ -107,6 +108,7 @@ struct DsgdAccuracy {
   std::size_t images = 0;
   double ggn = 0, pgn = 0, rgn = 0, dsgd = 0;  ///< Fractions in [0, 1] (top grasp of each branch; the selection).
   std::map<std::string, int> selected;          ///< How often DSGD selected each branch ("ggn", "pgn", "rgn", "").
+  int placement_moved = 0;                      ///< Images where the placement check selected another than the branch's best.
   double ms_per_image = 0;                      ///< Inference wall time incl. pre/post-processing.
   std::vector<DsgdImageOutcome> per_image;      ///< One entry per image, in dataset order.
 };
