@@ -285,6 +285,9 @@ TEST(DsgdTrainingLoop, LossesFallAndTheCsvHasOneRowPerEpoch) {
   EXPECT_EQ(m.config(), trained);
   DsgdOptions one_thread;
   one_thread.threads = 1;
+  // Validation and calibration score the networks' selection; the detector's placement check, which passes over
+  // grasps near the bar's ends, comes after it and is off here so that the two can be compared.
+  one_thread.placement_candidates = 0;
   // Evaluation of the model file: one count per image, accuracies are fractions of two images.
   const Dataset val = datasetSplit(readDataset(data), "val");
   const DsgdAccuracy acc = evaluateDsgd(DsgdModel::load(out.string()), val, testCamera(), one_thread);
