@@ -52,12 +52,14 @@ void detectFrame(benchmark::State& state, const std::string& name) {
 }
 
 // The shipped model (assets/models/dsgd-cpu-small.dsgd) through DsgdDetector::detect, the call a trial makes,
-// on one intra-op thread as each of `--jobs 2` workers has: state.range(0) = DsgdOptions::cascade.
+// on one intra-op thread as each of `--jobs 2` workers has: state.range(0) = DsgdOptions::cascade, state.range(1) = 0
+// turns the placement check off.
 void shippedModel(benchmark::State& state) {
   const std::string path = std::string(GRASPBENCH_SOURCE_DIR) + "/assets/models/dsgd-cpu-small.dsgd";
   DsgdOptions options;
   options.threads = 1;
   options.cascade = state.range(0) != 0;
+  if (state.range(1) == 0) options.placement_candidates = 0;
   DsgdDetector detector(DsgdModel::load(path), options);
   RgbdImage im = scene();
   im.table_depth = 0.7;  // as a trial's frame has it (the placement check reads heights from it)
@@ -72,13 +74,14 @@ void shippedModel(benchmark::State& state) {
 void placementCheck(benchmark::State& state) {
   RgbdImage im = scene();
   if (state.range(0)) im.table_depth = 0.7;
-  double offset = 0;
+  GraspPlacement placement;
   for (auto _ : state) {
     const ObjectRegions regions(objectMask(heightAboveSupport(im), 0.005));
-    offset = regions.placement(400, 280, 15).end_offset;
-    benchmark::DoNotOptimize(offset);
+    placement = regions.placement(400, 280, 15);
+    // (Not DoNotOptimize on the double: this libbenchmark's "+m,r" constraint garbled it.)
+    benchmark::ClobberMemory();
   }
-  state.counters["end_offset"] = offset;
+  state.counters["end_offset"] = placement.end_offset;  // 0.84: near the block's end
 }
 
 void baseNetworks(benchmark::State& state, const std::string& name) {
@@ -122,7 +125,12 @@ int main(int argc, char** argv) {
     if (big) d->Iterations(2), b->Iterations(2);
   }
   benchmark::RegisterBenchmark("PlacementCheck", placementCheck)->ArgName("table_depth")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("ShippedModel", shippedModel)->ArgName("cascade")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("ShippedModel", shippedModel)
+      ->ArgNames({"cascade", "placement"})
+      ->Args({0, 1})
+      ->Args({1, 1})
+      ->Args({1, 0})
+      ->Unit(benchmark::kMillisecond);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

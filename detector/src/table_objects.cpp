@@ -22,11 +22,13 @@ cv::Mat heightAboveSupport(const RgbdImage& image, const SupportPlaneOptions& op
     throw std::invalid_argument(who + ": intrinsics fx, fy must be > 0, got " + std::to_string(k.fx) + ", " + std::to_string(k.fy));
   cv::Mat height(depth.size(), CV_32F, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
   if (image.table_depth) {
-    for (int v = 0; v < depth.rows; ++v)
-      for (int u = 0; u < depth.cols; ++u) {
-        const float z = depth.at<float>(v, u);
-        if (z > 0 && std::isfinite(z)) height.at<float>(v, u) = static_cast<float>(*image.table_depth - z);
-      }
+    const float table = static_cast<float>(*image.table_depth);
+    for (int v = 0; v < depth.rows; ++v) {
+      const float* z = depth.ptr<float>(v);
+      float* h = height.ptr<float>(v);
+      for (int u = 0; u < depth.cols; ++u)
+        if (z[u] > 0 && std::isfinite(z[u])) h[u] = table - z[u];
+    }
     return height;
   }
   // RANSAC on a 4-pixel grid of deprojected points, then a least-squares refit on the inliers.
@@ -85,8 +87,11 @@ cv::Mat objectMask(const cv::Mat& height, double min_height) {
   cv::morphologyEx(objects, objects, cv::MORPH_OPEN, kernel);
   // (An explicit test: OpenCV's vectorised `height != height` does not flag NaN on large images.)
   cv::Mat closed, missing(height.size(), CV_8U);
-  for (int v = 0; v < height.rows; ++v)
-    for (int u = 0; u < height.cols; ++u) missing.at<uchar>(v, u) = std::isnan(height.at<float>(v, u)) ? 255 : 0;
+  for (int v = 0; v < height.rows; ++v) {
+    const float* h = height.ptr<float>(v);
+    uchar* m = missing.ptr<uchar>(v);
+    for (int u = 0; u < height.cols; ++u) m[u] = std::isnan(h[u]) ? 255 : 0;
+  }
   cv::morphologyEx(objects, closed, cv::MORPH_CLOSE, kernel);
   objects |= closed & missing;
   return objects;
@@ -95,7 +100,8 @@ cv::Mat objectMask(const cv::Mat& height, double min_height) {
 ObjectRegions::ObjectRegions(const cv::Mat& mask) {
   if (mask.type() != CV_8UC1)
     throw std::invalid_argument("ObjectRegions: mask must be CV_8UC1, got OpenCV type " + std::to_string(mask.type()));
-  count_ = cv::connectedComponents(mask, labels_, 8, CV_32S) - 1;
+  cv::Mat centroids;
+  count_ = cv::connectedComponentsWithStats(mask, labels_, stats_, centroids, 8, CV_32S) - 1;
   shapes_.resize(size_t(count_ + 1));
 }
 
@@ -116,9 +122,12 @@ int ObjectRegions::labelNear(int u, int v, int radius) const {
 const ObjectRegions::Shape& ObjectRegions::shape(int label) const {
   Shape& s = shapes_[size_t(label)];
   if (s.known) return s;
+  // Only the region's bounding box holds its pixels.
+  const int x0 = stats_.at<int>(label, cv::CC_STAT_LEFT), y0 = stats_.at<int>(label, cv::CC_STAT_TOP);
+  const int x1 = x0 + stats_.at<int>(label, cv::CC_STAT_WIDTH), y1 = y0 + stats_.at<int>(label, cv::CC_STAT_HEIGHT);
   double n = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
-  for (int y = 0; y < labels_.rows; ++y)
-    for (int x = 0; x < labels_.cols; ++x)
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x)
       if (labels_.at<int>(y, x) == label) n += 1, sx += x, sy += y, sxx += double(x) * x, syy += double(y) * y, sxy += double(x) * y;
   s.cx = sx / n, s.cy = sy / n;
   Eigen::Matrix2d cov;
@@ -127,8 +136,8 @@ const ObjectRegions::Shape& ObjectRegions::shape(int label) const {
   s.ax = eig.eigenvectors()(0, 1), s.ay = eig.eigenvectors()(1, 1);
   s.elongation = std::sqrt(std::max(eig.eigenvalues()(1), 0.0) / std::max(eig.eigenvalues()(0), 1e-9));
   s.reach = 1;
-  for (int y = 0; y < labels_.rows; ++y)
-    for (int x = 0; x < labels_.cols; ++x)
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x)
       if (labels_.at<int>(y, x) == label) s.reach = std::max(s.reach, std::abs((x - s.cx) * s.ax + (y - s.cy) * s.ay));
   s.known = true;
   return s;

@@ -62,7 +62,7 @@ class ObjectRegions {
   const Shape& shape(int label) const;
   int labelNear(int u, int v, int radius) const;
 
-  cv::Mat labels_;
+  cv::Mat labels_, stats_;  // stats_: cv::connectedComponentsWithStats's, for each region's bounding box
   int count_ = 0;
   mutable std::vector<Shape> shapes_;
 };
