@@ -22,12 +22,12 @@ cv::Mat heightAboveSupport(const RgbdImage& image, const SupportPlaneOptions& op
     throw std::invalid_argument(who + ": intrinsics fx, fy must be > 0, got " + std::to_string(k.fx) + ", " + std::to_string(k.fy));
   cv::Mat height(depth.size(), CV_32F, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
   if (image.table_depth) {
-    const float table = static_cast<float>(*image.table_depth);
+    const double table = *image.table_depth;  // subtract in double, then round once, as the heights always were
     for (int v = 0; v < depth.rows; ++v) {
       const float* z = depth.ptr<float>(v);
       float* h = height.ptr<float>(v);
       for (int u = 0; u < depth.cols; ++u)
-        if (z[u] > 0 && std::isfinite(z[u])) h[u] = table - z[u];
+        if (z[u] > 0 && std::isfinite(z[u])) h[u] = static_cast<float>(table - z[u]);
     }
     return height;
   }

@@ -1,4 +1,5 @@
 // The `dsgd` detector on camera-sized images: RGD input, crop mapping, selection and ranking.
+#include <cmath>
 #include <filesystem>
 #include <numbers>
 #include <set>
@@ -172,6 +173,55 @@ TEST(DsgdDetector, RegisteredWithTheRegistry) {
   EXPECT_THROW(reg.create("dsgd", config), std::invalid_argument);
   EXPECT_THROW(reg.create("dsgd", DetectorConfig{}), std::invalid_argument);  // no model_path
   std::filesystem::remove(path);
+}
+
+
+// The placement check through the detector: the selected grasp is the one placementCheckedRank picks among the
+// RGN's grasps on the image's own object regions, it leads detect()'s list, and off it is the RGN's best.
+TEST(DsgdDetector, PlacementCheckPicksAmongTheSelectedBranchsGrasps) {
+  auto scene = testing_dsgd::blockScene(128, 128, 64, 64, 100, 12, 0.3);  // a long bar: elongation about 8
+  scene.image.intrinsics = {128, 128, 120.0, 120.0, 63.5, 63.5};
+  scene.image.table_depth = 0.70;
+  DsgdOptions on{.rgn_threshold = 0.0, .threads = 1, .rgn_candidates = 20};
+  on.placement_candidates = 20;  // every RGN grasp may be chosen: an untrained RGN puts its best anywhere
+  on.placement_max_end_offset = 0.2;
+  DsgdDetector with_check(DsgdModel::create(testing_dsgd::tinyConfig(), 4), on);
+  const DsgdResult r = with_check.detectAll(scene.image);
+  ASSERT_EQ(r.selected_branch, "rgn");
+  ASSERT_GE(r.rgn.size(), 2u);
+  const ObjectRegions regions(objectMask(heightAboveSupport(scene.image), on.placement_min_height));
+  const int rank = placementCheckedRank(r.rgn, regions, on);
+  EXPECT_EQ(r.selected_rank, rank);
+  EXPECT_EQ(r.selected.x, r.rgn[size_t(rank)].x);
+  EXPECT_EQ(r.selected.confidence, r.rgn[size_t(rank)].confidence);
+  const auto ranked = with_check.detect(scene.image);
+  ASSERT_FALSE(ranked.empty());
+  EXPECT_EQ(ranked.front().x, r.selected.x);
+  EXPECT_EQ(ranked.size(), r.rgn.size());  // the cascade ran the RGN alone; each of its grasps once
+
+  DsgdOptions off = on;
+  off.placement_candidates = 0;
+  DsgdDetector without(DsgdModel::create(testing_dsgd::tinyConfig(), 4), off);
+  const DsgdResult r0 = without.detectAll(scene.image);
+  EXPECT_EQ(r0.selected_rank, 0);
+  EXPECT_EQ(r0.selected.x, r0.rgn.front().x);
+  // Same weights, same image: the check changes only which grasp is selected.
+  ASSERT_EQ(r0.rgn.size(), r.rgn.size());
+  for (size_t i = 0; i < r.rgn.size(); ++i) EXPECT_EQ(r0.rgn[i].x, r.rgn[i].x);
+}
+
+TEST(DsgdDetector, BadPlacementOptionsThrowNamingThem) {
+  DsgdOptions o{.threads = 1};
+  o.placement_candidates = -1;
+  EXPECT_THROW(DsgdDetector(DsgdModel::create(testing_dsgd::tinyConfig(), 4), o), std::invalid_argument);
+  o.placement_candidates = 5;
+  o.placement_min_elongation = std::nan("");
+  try {
+    DsgdDetector d(DsgdModel::create(testing_dsgd::tinyConfig(), 4), o);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("placement_min_elongation"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

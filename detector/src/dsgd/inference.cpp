@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <utility>
 
 #include "dsgd/denormals.hpp"
@@ -131,6 +132,13 @@ DsgdDetector::DsgdDetector(DsgdModel model, DsgdOptions options) : model_(std::m
       throw std::invalid_argument(std::string("dsgd: ") + name + ": expected in [0, 1], got " + std::to_string(*value));
   if (options_.pgn_candidates < 1) throw std::invalid_argument("dsgd: pgn_candidates: expected >= 1, got " + std::to_string(options_.pgn_candidates));
   if (options_.rgn_candidates < 1) throw std::invalid_argument("dsgd: rgn_candidates: expected >= 1, got " + std::to_string(options_.rgn_candidates));
+  if (options_.placement_candidates < 0)
+    throw std::invalid_argument("dsgd: placement_candidates: expected >= 0, got " + std::to_string(options_.placement_candidates));
+  for (const auto& [name, value, low] : {std::tuple{"placement_min_elongation", options_.placement_min_elongation, 1.0},
+                                         {"placement_max_end_offset", options_.placement_max_end_offset, 0.0},
+                                         {"placement_min_height", options_.placement_min_height, 0.0}})
+    if (!(value >= low && std::isfinite(value)))
+      throw std::invalid_argument(std::string("dsgd: ") + name + ": expected a finite value >= " + std::to_string(low) + ", got " + std::to_string(value));
   const int threads = options_.threads > 0 ? options_.threads : int(std::max(1u, std::thread::hardware_concurrency()));
   torch::set_num_threads(threads);
   limitBlasThreads();
