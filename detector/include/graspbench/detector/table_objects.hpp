@@ -32,7 +32,7 @@ cv::Mat objectMask(const cv::Mat& height, double min_height);
 /// Where a grasp's centre lies on the object region under it.
 struct GraspPlacement {
   bool on_object = false;  ///< an object region lies within the search radius of the centre
-  /// √(λ₁/λ₂) of the region's pixel spread along its principal axes: 1 for a disc or square, about 7 for a
+  /// √(λ₁/λ₂) of the region's pixel spread along its principal axes: 1 for a disc or square, about 6 for a
   /// hammer lying flat.
   double elongation = 0;
   /// Offset of the centre from the region's centroid along its long axis, as a fraction of the region's
