@@ -426,6 +426,20 @@ TEST(DsgdTrainingLoop, TrainAndEvalCommands) {
     }
   }
   EXPECT_EQ(lines, 2);
+  EXPECT_EQ(j.at("placement_candidates").get<int>(), 5);  // the default check
+  EXPECT_LE(j.at("placement_moved").get<int>(), 2);
+  // DSGD options through --param, as trials take them: the check off, and a bad value exits 2 naming the key.
+  ASSERT_EQ(graspbench("eval --model " + (dir / "m.dsgd").string() + d + " --split val --threads 1 --param placement_candidates=0 --out " +
+                           (dir / "eval0.json").string(), log), 0)
+      << slurp(log);
+  const nlohmann::json j0 = nlohmann::json::parse(slurp(dir / "eval0.json"));
+  EXPECT_EQ(j0.at("placement_candidates").get<int>(), 0);
+  EXPECT_EQ(j0.at("placement_moved").get<int>(), 0);
+  EXPECT_EQ(j0.at("accuracy").at("rgn"), j.at("accuracy").at("rgn"));  // the branches do not depend on the check
+  EXPECT_EQ(graspbench("eval --model " + (dir / "m.dsgd").string() + d + " --split val --param placement_max_end_offset=-1", log), 2);
+  EXPECT_NE(slurp(log).find("placement_max_end_offset"), std::string::npos) << slurp(log);
+  EXPECT_EQ(graspbench("eval --model " + (dir / "m.dsgd").string() + d + " --split val --param nonsense", log), 2);
+  EXPECT_NE(slurp(log).find("key=value"), std::string::npos) << slurp(log);
   for (const char* k : {"ggn", "pgn", "rgn", "dsgd"}) {
     const double a = j.at("accuracy").at(k).get<double>();
     EXPECT_TRUE(a >= 0 && a <= 1) << k << " " << a;

@@ -71,6 +71,7 @@ void writePerImage(const std::string& path, const std::vector<DsgdImageOutcome>&
 void runEval(const EvalArgs& a) {
   const MetricOptions metric = parseMetric(a.metric);
   if (a.model.empty() == a.predictions.empty()) throw UsageError("eval: give exactly one of --model FILE and --predictions FILE");
+  if (!a.predictions.empty() && !a.params.empty()) throw UsageError("--param: DSGD options apply to --model only, not to --predictions");
   const Dataset d = loadSplit(a.data, a.split);
   if (d.samples.empty()) throw UsageError(a.data + ": split '" + a.split + "': no samples");
   nlohmann::json j = {{"data", a.data}, {"split", a.split}, {"images", d.size()}, {"metric", a.metric}};
