@@ -1,5 +1,6 @@
 // `graspbench eval`: rectangle-metric accuracy of a DSGD model per branch (the paper's Table II) or of
 // any detector's predictions file; docs/training.md.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -136,7 +137,9 @@ void runEval(const EvalArgs& a) {
   j["pgn_threshold"] = pgn_threshold;
   j["accuracy"] = {{"ggn", r.ggn}, {"pgn", r.pgn}, {"rgn", r.rgn}, {"dsgd", r.dsgd}};
   j["selected"] = r.selected;
-  j["placement_moved"] = r.placement_moved;
+  const auto placement_moved = std::count_if(r.per_image.begin(), r.per_image.end(),
+                                             [](const DsgdImageOutcome& o) { return o.selected_rank > 0; });
+  j["placement_moved"] = placement_moved;
   j["placement_candidates"] = o.placement_candidates;
   j["ms_per_image"] = r.ms_per_image;
   std::printf("%s on %s/%s (%zu images, %s metric)\n", a.model.c_str(), a.data.c_str(), a.split.c_str(), r.images, a.metric.c_str());
@@ -146,7 +149,7 @@ void runEval(const EvalArgs& a) {
   std::printf("selected: ggn %d, pgn %d, rgn %d; %.1f ms per image\n", r.selected.count("ggn") ? r.selected.at("ggn") : 0,
               r.selected.count("pgn") ? r.selected.at("pgn") : 0, r.selected.count("rgn") ? r.selected.at("rgn") : 0,
               r.ms_per_image);
-  std::printf("placement check: took a lower-ranked grasp of the selected branch on %d of %zu images\n", r.placement_moved, r.images);
+  std::printf("placement check: took a lower-ranked grasp of the selected branch on %td of %zu images\n", placement_moved, r.images);
   writeJson(a.out, j);
   if (!a.per_image.empty()) writePerImage(a.per_image, r.per_image);
 #else

@@ -42,7 +42,6 @@ double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>
 struct Tally {
   std::size_t images = 0, ggn = 0, pgn = 0, rgn = 0, dsgd = 0;
   std::map<std::string, int> selected;
-  int placement_moved = 0;
   double seconds = 0;
   std::vector<DsgdImageOutcome> per_image;
 
@@ -59,7 +58,6 @@ struct Tally {
     ++images;
     ggn += o.ggn_correct, pgn += o.pgn_correct, rgn += o.rgn_correct, dsgd += o.dsgd_correct;
     ++selected[r.selected_branch];
-    placement_moved += r.selected_rank > 0;
     per_image.push_back(std::move(o));
   }
 
@@ -69,7 +67,6 @@ struct Tally {
     const double n = std::max<std::size_t>(1, images);
     a.ggn = ggn / n, a.pgn = pgn / n, a.rgn = rgn / n, a.dsgd = dsgd / n;
     a.selected = selected;
-    a.placement_moved = placement_moved;
     a.per_image = per_image;
     a.ms_per_image = images ? 1000.0 * seconds / double(images) : 0.0;
     return a;

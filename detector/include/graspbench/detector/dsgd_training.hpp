@@ -108,7 +108,6 @@ struct DsgdAccuracy {
   std::size_t images = 0;
   double ggn = 0, pgn = 0, rgn = 0, dsgd = 0;  ///< Fractions in [0, 1] (top grasp of each branch; the selection).
   std::map<std::string, int> selected;          ///< How often DSGD selected each branch ("ggn", "pgn", "rgn", "").
-  int placement_moved = 0;                      ///< Images where the placement check selected another than the branch's best.
   double ms_per_image = 0;                      ///< Inference wall time incl. pre/post-processing.
   std::vector<DsgdImageOutcome> per_image;      ///< One entry per image, in dataset order.
 };
