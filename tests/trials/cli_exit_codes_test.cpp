@@ -83,6 +83,9 @@ TEST(Cli, BadShardsAndMergeInputsExitTwoNamingTheProblem) {
       {"trials" + scene + " --shard 4/4", "--shard: expected i/n with 0 <= i < n, got 4/4"},
       {"trials" + scene + " --shard 1-4", "--shard: expected i/n (e.g. 0/2), got '1-4'"},
       {"trials" + scene + " --shard 0/5", "more shards than the 4 trials"},
+      // The clearance must leave the pads somewhere to go inside arm7's 80 mm stroke.
+      {"trials" + scene + " --pad-side-clearance 0.04", "--pad-side-clearance: expected metres in [0, 0.040000)"},
+      {"trials" + scene + " --pad-side-clearance -0.001", "got -0.001000"},
       {"merge --out " + merged + " /nonexistent/shard-0-of-2", "/nonexistent/shard-0-of-2: shard folder not found"},
       {"merge --out " + merged, "give the shard folders"},
       {"merge --datagen /nonexistent/data", "/nonexistent/data: --datagen: no such folder"},

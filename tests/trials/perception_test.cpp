@@ -129,11 +129,61 @@ TEST(RectToPose, PadClearanceWidensTheOpeningUntilThePadsClearTheBox) {
   // (samples 1.2 mm out) one pad's inner samples land on the box's last pixel column at 60 mm and 65 mm is chosen.
   RectToPoseOptions o;
   o.pad_thickness = 0.012;
+  o.pad_side_clearance = 0;  // the pads' own footprint only (the clearance line is tested below)
   const RectPose rp = rectToPose(r, cam, boxDepth(), 0.4, workspace(), o);
   ASSERT_TRUE(rp.pose) << toString(rp.rejection);
   // 50 and 55 mm put the pads' inner faces (±25, ±27.5 mm) over the box; 60 mm (±30 mm) clears it.
   EXPECT_NEAR(rp.pose->opening, 0.060, 1e-9);
   EXPECT_NEAR(rp.pose->position.z(), 0.435, 1e-7);  // the depth is kept when widening suffices
+  EXPECT_FALSE(rp.tight);
+}
+
+// The 60 mm grasp above leaves 1.2 mm between a pad's inner face (±30 mm) and the box top's edge (±28.8 mm); in
+// the simulation a pad that close shoved a mug or a box on the way down. With the default 3 mm side clearance
+// the line 3 mm inside each pad must see the table too. Its points lie at the TCP's depth (0.815 m), where the
+// box top's last column (u = 420) reaches 0.1443 m from the optical axis in the camera frame: at 65 mm the
+// line lies at 0.1424 m (u 419.2, on the box), at 70 mm at 0.1449 m (u 420.9, the 3×3 median sees 3 box pixels
+// of 9), clear. The depth stays, and the grasp is not tight.
+TEST(RectToPose, PadSideClearanceWidensTheOpeningPastTheBoxsEdge) {
+  const sim::PinholeCamera cam = topDownCamera();
+  GraspRect r;
+  r.x = 400, r.y = 300, r.width = 28.515, r.height = 10, r.angle = 0;  // 40 mm + 10 mm margin = 50 mm
+  RectToPoseOptions o;
+  o.pad_thickness = 0.012;
+  ASSERT_DOUBLE_EQ(o.pad_side_clearance, 0.003);
+  const RectPose rp = rectToPose(r, cam, boxDepth(), 0.4, workspace(), o);
+  ASSERT_TRUE(rp.pose) << toString(rp.rejection);
+  EXPECT_NEAR(rp.pose->opening, 0.070, 1e-9);
+  EXPECT_NEAR(rp.pose->position.z(), 0.435, 1e-7);
+  EXPECT_FALSE(rp.tight);
+  // Half the stroke of clearance leaves no opening with room: the pads' own check decides, as without it.
+  o.pad_side_clearance = 0.039;
+  const RectPose none = rectToPose(r, cam, boxDepth(), 0.4, workspace(), o);
+  ASSERT_TRUE(none.pose) << toString(none.rejection);
+  EXPECT_NEAR(none.pose->opening, 0.060, 1e-9);
+  EXPECT_NEAR(none.pose->position.z(), 0.435, 1e-7);
+  EXPECT_TRUE(none.tight);
+}
+
+// A 76.5 mm box top (55 px at 0.80 m) in the 80 mm stroke: only the full stroke clears the pads (±40 mm against
+// ±38.2 mm), with 1.8 mm of room, less than the clearance. The grasp is kept at full depth, marked tight, exactly
+// as the pads' check alone gives it; it is not sent shallower to look for room (a ring's wall slipped so).
+TEST(RectToPose, WithoutRoomForTheClearanceTheGraspIsKeptAndMarkedTight) {
+  const sim::PinholeCamera cam = topDownCamera();
+  cv::Mat d(480, 640, CV_32FC1, cv::Scalar(0.85f));
+  d(cv::Rect(373, 280, 55, 41)).setTo(0.80f);
+  GraspRect r;
+  r.x = 400, r.y = 300, r.width = 45, r.height = 10, r.angle = 0;  // 63 mm + 10 mm margin
+  RectToPoseOptions plain;
+  plain.pad_side_clearance = 0;
+  const RectPose without = rectToPose(r, cam, d, 0.4, workspace(), plain);
+  const RectPose with = rectToPose(r, cam, d, 0.4, workspace());
+  ASSERT_TRUE(without.pose && with.pose) << toString(without.rejection) << ", " << toString(with.rejection);
+  EXPECT_NEAR(without.pose->opening, 0.080, 1e-9);
+  EXPECT_FALSE(without.tight);
+  EXPECT_TRUE(with.tight);
+  EXPECT_EQ(with.pose->opening, without.pose->opening);
+  EXPECT_LT((with.pose->position - without.pose->position).norm(), 1e-12);
 }
 
 // A structured-light sensor drops the pixels on both sides of a depth edge. With the box's left and right edges
@@ -148,6 +198,7 @@ TEST(RectToPose, DropoutBesideAnEdgeBlocksAPadLikeTheEdgeItself) {
   r.x = 400, r.y = 300, r.width = 28.515, r.height = 10, r.angle = 0;  // 40 mm + 10 mm margin = 50 mm
   RectToPoseOptions o;
   o.pad_thickness = 0.012;  // as in PadClearanceWidensTheOpeningUntilThePadsClearTheBox
+  o.pad_side_clearance = 0;  // the pads' own footprint, where holes read as the edge beside them
   const RectPose clean = rectToPose(r, cam, boxDepth(), 0.4, workspace(), o);
   const RectPose robust = rectToPose(r, cam, holes, 0.4, workspace(), o);
   ASSERT_TRUE(clean.pose && robust.pose);
@@ -339,14 +390,18 @@ TEST(RectToPose, FootprintMediansIgnoreSpeckle) {
       if (speckled.at<float>(v, u) > 0.84f) speckled.at<float>(v, u) = 0.78f;
   GraspRect r;
   r.x = 400, r.y = 300, r.width = 28.515, r.height = 10, r.angle = 0;
-  const RectPose clean = rectToPose(r, cam, boxDepth(), 0.4, workspace());
+  // The pads' own footprint: at 70 mm the clearance line's 3×3 window holds 3 box pixels and, with one table
+  // pixel in four speckled, a median at the box's edge could go either way.
+  RectToPoseOptions footprint;
+  footprint.pad_side_clearance = 0;
+  const RectPose clean = rectToPose(r, cam, boxDepth(), 0.4, workspace(), footprint);
   ASSERT_TRUE(clean.pose) << toString(clean.rejection);
-  const RectPose robust = rectToPose(r, cam, speckled, 0.4, workspace());
+  const RectPose robust = rectToPose(r, cam, speckled, 0.4, workspace(), footprint);
   ASSERT_TRUE(robust.pose) << toString(robust.rejection);
   EXPECT_EQ(robust.pose->opening, clean.pose->opening);
   EXPECT_LT((robust.pose->position - clean.pose->position).norm(), 1e-12);
 
-  RectToPoseOptions single_pixels;
+  RectToPoseOptions single_pixels = footprint;
   single_pixels.footprint_window = 0;
   const RectPose fragile = rectToPose(r, cam, speckled, 0.4, workspace(), single_pixels);
   EXPECT_TRUE(!fragile.pose || fragile.pose->opening != clean.pose->opening ||

@@ -68,6 +68,9 @@ void runTrialsCommand(const TrialsArgs& a, bool seed_given) {
   if (!(a.pose.opening_margin >= 0 && a.pose.opening_margin < stroke))
     throw UsageError("--opening-margin: expected metres in [0, " + std::to_string(stroke) + ") (the stroke of " +
                      scene.robot.urdf + "), got " + std::to_string(a.pose.opening_margin));
+  if (!(a.pose.pad_side_clearance >= 0 && a.pose.pad_side_clearance < 0.5 * stroke))
+    throw UsageError("--pad-side-clearance: expected metres in [0, " + std::to_string(0.5 * stroke) +
+                     ") (half the stroke of " + scene.robot.urdf + "), got " + std::to_string(a.pose.pad_side_clearance));
   o.trial.pose = a.pose;
   o.trial.pose.reject_wider_than_stroke = a.reject_wide;
   o.trial.pose.round_top_depth = !a.fixed_grasp_depth;
@@ -146,6 +149,9 @@ void addTrialsCommand(CLI::App& app) {
   t->add_option("--grasp-depth", args->pose.grasp_depth, "TCP beyond the deprojected surface point along the approach, m")
       ->capture_default_str();
   t->add_option("--opening-margin", args->pose.opening_margin, "Added to the rectangle's metric width, m")->capture_default_str();
+  t->add_option("--pad-side-clearance", args->pose.pad_side_clearance,
+                "Free space the pad check wants beside each pad's inner face, m (0 = none)")
+      ->capture_default_str();
   t->add_flag("--fixed-grasp-depth", args->fixed_grasp_depth,
               "Use --grasp-depth on round tops too (default: a round top is grasped at its widest part)");
   t->add_flag("--reject-wide", args->reject_wide, "Skip rectangles wider than the stroke instead of clamping the opening");

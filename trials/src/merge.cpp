@@ -62,6 +62,7 @@ Provenance provenanceOf(const json& rec) {
   o.opening_margin = pose.value("opening_margin", 0.0);
   o.reject_wide = pose.value("reject_wide", false);
   o.round_top_depth = pose.value("round_top_depth", false);  // runs from before it existed used grasp_depth
+  o.pad_side_clearance = pose.value("pad_side_clearance", 0.0);  // and these had no clearance line
   o.seed = rec.value("seed", std::uint64_t{0});
   o.shake = shakeFromProvenance(p);
   return o;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 
@@ -179,18 +180,22 @@ std::optional<double> surfaceDepthAt(const sim::PinholeCamera& camera, const cv:
 /// Whether both pads of `pose` can descend to it: every sampled point of each pad's footprint (a
 /// thickness × length slab just outside the opening) sees, in `depth`, a surface no higher than the pad's
 /// lower edge. A hole reads as the nearest surface beside it (surfaceDepthAt); a wide hole with no valid
-/// pixel within hole_window counts as clear.
+/// pixel within hole_window counts as clear. With `side_clearance` > 0 a line of points that far inside each
+/// pad's inner face is read too, so an object's edge within it blocks the pad; there a hole reads as clear,
+/// since the pad's own samples already treat the sensor's dropout beside an edge as the edge.
 bool padsClear(const sim::GraspPose& pose, const sim::PinholeCamera& camera, const cv::Mat& depth,
-               const RectToPoseOptions& o) {
+               const RectToPoseOptions& o, double side_clearance) {
   const Eigen::Matrix3d axes = pose.orientation();
   const Eigen::Vector3d jaw = axes.col(0), closing = axes.col(1), approach = axes.col(2);
   const Eigen::Isometry3d camera_from_world = camera.world_from_camera.inverse();
+  // Offsets beyond the opening's edge: the clearance line (when asked for), then the pad's own slab.
+  const double offsets[] = {-side_clearance, 0.15 * o.pad_thickness, 0.5 * o.pad_thickness, 0.85 * o.pad_thickness};
   for (int side : {-1, 1})
-    for (double t : {0.15, 0.5, 0.85})
+    for (size_t k = side_clearance > 0 ? 0 : 1; k < std::size(offsets); ++k)
       for (double j : {-0.5, -0.25, 0.0, 0.25, 0.5}) {
-        const Eigen::Vector3d q = pose.position + side * (0.5 * pose.opening + t * o.pad_thickness) * closing +
+        const Eigen::Vector3d q = pose.position + side * (0.5 * pose.opening + offsets[k]) * closing +
                                   j * o.pad_length * jaw;
-        const auto surface = surfaceDepthAt(camera, depth, q, o.footprint_window, o.hole_window);
+        const auto surface = surfaceDepthAt(camera, depth, q, o.footprint_window, k == 0 ? 0 : o.hole_window);
         if (!surface) continue;
         const double pad_edge = (camera_from_world * (q + o.pad_reach * approach)).z();
         if (*surface < pad_edge - o.clearance_tolerance) return false;
@@ -319,16 +324,28 @@ RectPose rectToPose(const GraspRect& rect, const sim::PinholeCamera& camera, con
   }
   if (o.check_pad_clearance) {
     // Wider first (the rectangle's width may understate the object's), then shallower: a rim or a handle
-    // may leave room for the pads only near its top.
+    // may leave room for the pads only near its top. At each depth the narrowest opening that leaves
+    // pad_side_clearance beside both pads is taken; where none within the stroke does (a ring's wall, an object
+    // nearly as wide as the stroke), the narrowest whose pads merely clear it, marked tight. The clearance thus
+    // never moves a grasp to another depth nor rejects one: going shallower to find room let a ring slip.
+    const auto widenUntilClear = [&](sim::GraspPose& p, double side_clearance) {
+      bool ok = padsClear(p, camera, depth, pad_o, side_clearance);
+      while (!ok && p.opening < o.max_opening - 1e-9) {
+        p.opening = std::min(o.max_opening, p.opening + o.widen_step);
+        ok = padsClear(p, camera, depth, pad_o, side_clearance);
+      }
+      return ok;
+    };
     bool clear = false;
     const sim::GraspPose deepest = pose;
     for (double d = grasp_depth; !clear && d >= std::min(grasp_depth, o.min_grasp_depth) - 1e-9; d -= o.widen_step) {
-      pose = deepest;
-      pose.position = deepest.position - (grasp_depth - d) * pose.approach;
-      clear = padsClear(pose, camera, depth, pad_o);
-      while (!clear && pose.opening < o.max_opening - 1e-9) {
-        pose.opening = std::min(o.max_opening, pose.opening + o.widen_step);
-        clear = padsClear(pose, camera, depth, pad_o);
+      sim::GraspPose at_depth = deepest;
+      at_depth.position = deepest.position - (grasp_depth - d) * at_depth.approach;
+      pose = at_depth;
+      clear = widenUntilClear(pose, o.pad_side_clearance);
+      if (!clear && o.pad_side_clearance > 0) {
+        pose = at_depth;
+        clear = out.tight = widenUntilClear(pose, 0.0);
       }
     }
     if (!clear) {

@@ -86,7 +86,7 @@ json provenanceJson(const Provenance& p) {
             {"detector", p.detector}, {"model", p.model_path}, {"model_hash", p.model_hash},
             {"git_commit", p.git_commit}, {"policy", p.policy}, {"clutter", p.clutter},
             {"pose", {{"grasp_depth", p.grasp_depth}, {"opening_margin", p.opening_margin}, {"reject_wide", p.reject_wide},
-                      {"round_top_depth", p.round_top_depth}}}};
+                      {"round_top_depth", p.round_top_depth}, {"pad_side_clearance", p.pad_side_clearance}}}};
   if (p.shake) j["shake"] = shakeJson(*p.shake);
   return j;
 }
@@ -257,6 +257,7 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
   prov.opening_margin = o.trial.pose.opening_margin;
   prov.reject_wide = o.trial.pose.reject_wider_than_stroke;
   prov.round_top_depth = o.trial.pose.round_top_depth;
+  prov.pad_side_clearance = o.trial.pose.pad_side_clearance;
   if (o.trial.execution.shake.enabled) prov.shake = o.trial.execution.shake;
   TrialOptions topt = o.trial;
   topt.clutter = prov.clutter;

@@ -29,22 +29,6 @@ int presentCount(const sim::TrialWorld& world) {
   return n;
 }
 
-/// The order in which candidates are tried, by the policy. Random draws use `policy_rng` only.
-std::vector<int> candidateOrder(const std::vector<GraspRect>& rects, const std::vector<RectPose>& poses,
-                                const SelectionPolicy& policy, std::mt19937_64& policy_rng) {
-  std::vector<int> order;
-  if (policy.kind == SelectionPolicy::Kind::MostConfident) {
-    for (int i = 0; i < static_cast<int>(rects.size()); ++i) order.push_back(i);
-    return order;
-  }
-  for (int i = 0; i < static_cast<int>(rects.size()); ++i)
-    if (rects[size_t(i)].confidence > policy.threshold && poses[size_t(i)].pose) order.push_back(i);
-  // Fisher–Yates with sim::uniformInt (std::shuffle's sequence is implementation-defined): trying the
-  // shuffled list in order is a uniform random choice among the executable candidates.
-  for (int i = static_cast<int>(order.size()) - 1; i > 0; --i) std::swap(order[size_t(i)], order[size_t(sim::uniformInt(policy_rng, 0, i))]);
-  return order;
-}
-
 /// One detect-select-execute attempt in the world as it is.
 void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector, sim::WorldRenderer& renderer,
              std::mt19937_64& noise_rng, std::mt19937_64& policy_rng, std::uint64_t detector_seed,
@@ -152,6 +136,23 @@ void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector
 }
 
 }  // namespace
+
+std::vector<int> candidateOrder(const std::vector<GraspRect>& rects, const std::vector<RectPose>& poses,
+                                const SelectionPolicy& policy, std::mt19937_64& policy_rng) {
+  std::vector<int> order;
+  if (policy.kind == SelectionPolicy::Kind::MostConfident) {
+    for (int i = 0; i < static_cast<int>(rects.size()); ++i) order.push_back(i);
+  } else {
+    for (int i = 0; i < static_cast<int>(rects.size()); ++i)
+      if (rects[size_t(i)].confidence > policy.threshold && poses[size_t(i)].pose) order.push_back(i);
+    // Fisher–Yates with sim::uniformInt (std::shuffle's sequence is implementation-defined): trying the
+    // shuffled list in order is a uniform random choice among the executable candidates.
+    for (int i = static_cast<int>(order.size()) - 1; i > 0; --i) std::swap(order[size_t(i)], order[size_t(sim::uniformInt(policy_rng, 0, i))]);
+  }
+  // Grasps that leave the pads no side clearance come last: they shove the object more often (RectPose::tight).
+  std::stable_partition(order.begin(), order.end(), [&](int i) { return !poses[size_t(i)].tight; });
+  return order;
+}
 
 SelectionPolicy SelectionPolicy::parse(const std::string& text) {
   SelectionPolicy p;

@@ -88,6 +88,13 @@ struct RectToPoseOptions {
   double pad_length = kArm7Jaws.pad_length;        ///< m, a pad's extent along the jaw
   double pad_reach = 0.010;          ///< m the pads reach beyond the TCP along the approach
   double clearance_tolerance = 0.002;  ///< m a surface may rise above the pad's edge (depth noise, mesh facets)
+  /// m of free space wanted beside each pad's inner face: the pad check also reads a line of points this far
+  /// inside the opening, and the opening widens until it is clear too. A pad that comes down within a
+  /// millimetre or two of an object's edge shoves the object in the simulation (a mug's wall, a box's corner
+  /// met diagonally). Where no opening within the stroke leaves this much room, the narrowest one whose pads
+  /// clear the object is taken as without it and the pose is marked RectPose::tight (a trial tries such
+  /// candidates after the others). Holes on the clearance line read as clear. 0: no clearance line.
+  double pad_side_clearance = 0.003;
   double widen_step = 0.005;         ///< m, step of the widened opening and of the shallower grasp depths
   /// When no opening clears the pads at grasp_depth, shallower grasps are tried down to this depth, m.
   double min_grasp_depth = 0.005;
@@ -139,6 +146,9 @@ struct RectPose {
   PoseRejection rejection = PoseRejection::None;
   double depth = 0;                    ///< robust depth used at the centre, metres along the optical axis (0 if none)
   Eigen::Vector3d surface_point = Eigen::Vector3d::Zero();  ///< deprojected centre, world, m
+  /// No opening within the stroke left RectToPoseOptions::pad_side_clearance beside the pads: `pose` is the
+  /// narrowest whose pads clear the object at all.
+  bool tight = false;
 };
 
 /// Median of the valid depths (> 0 and finite) in the (2r+1)² window around pixel (u, v), clipped to the

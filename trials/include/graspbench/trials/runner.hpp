@@ -54,6 +54,7 @@ struct Provenance {
   double grasp_depth = 0, opening_margin = 0;  ///< RectToPoseOptions of the run, m
   bool reject_wide = false;
   bool round_top_depth = false;  ///< RectToPoseOptions::round_top_depth of the run
+  double pad_side_clearance = 0;  ///< RectToPoseOptions::pad_side_clearance of the run, m (0 in records from before it)
   std::uint64_t seed = 0;
   /// The shake's settings when the run shook (`--shake`); unset for the paper's protocol, which records
   /// then carry no `shake` key at all (as before the shake existed).

@@ -33,6 +33,12 @@ struct SelectionPolicy {
   std::string toString() const;
 };
 
+/// The order in which an attempt tries the candidates `rects` (with their poses): MostConfident keeps the
+/// detector's order, RandomAbove shuffles the executable ones above its threshold (draws from `policy_rng`
+/// only). Either way candidates whose pose is RectPose::tight come after the others, in the same relative order.
+std::vector<int> candidateOrder(const std::vector<GraspRect>& rects, const std::vector<RectPose>& poses,
+                                const SelectionPolicy& policy, std::mt19937_64& policy_rng);
+
 struct TrialOptions {
   sim::ExecutionOptions execution;  ///< thresholds and durations of execution and scoring (3 s hold, 1 N, ...)
   RectToPoseOptions pose;           ///< rectangle → grasp pose
