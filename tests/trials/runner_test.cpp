@@ -82,6 +82,7 @@ TEST(Runner, OracleLiftsTheCubeAndJobsDoNotChangeOutcomes) {
     const double opening = j["grasp"]["pose"]["opening"].get<double>();
     EXPECT_GT(opening, 0.05);
     EXPECT_LE(opening, 0.08);
+    EXPECT_EQ(j["grasp"]["tight"], false) << "a ground-truth grasp runs the planner's pose as it is";
   }
   const fs::path dir2 = freshDir("jobs2");
   const RunResult r2 = runTrials(cubeScene(), oracleRun(dir2, 2));

@@ -56,7 +56,8 @@ json attemptJson(const Attempt& a, const TrialResult& r, bool shake) {
     j["grasp"] = {{"candidate", *a.chosen},
                   {"rect", graspRectToJson(a.candidates[size_t(*a.chosen)])},
                   {"pose", {{"position", vec3(a.pose->position)}, {"approach", vec3(a.pose->approach)},
-                            {"yaw", a.pose->yaw}, {"opening", a.pose->opening}}}};
+                            {"yaw", a.pose->yaw}, {"opening", a.pose->opening}}},
+                  {"tight", a.tight}};
   } else {
     j["grasp"] = nullptr;
   }

@@ -66,6 +66,7 @@ void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector
       if (t.rect.x == r.x && t.rect.y == r.y && t.rect.angle == r.angle && t.rect.width == r.width) {
         poses.back().pose = t.pose;
         poses.back().rejection = PoseRejection::None;
+        poses.back().tight = false;  // the planner's pose, not one the depth check widened
         planned_on[poses.size() - 1] = t.object;
       }
   }
@@ -95,6 +96,7 @@ void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector
       }
       a.chosen = ci;
       a.pose = rp.pose;
+      a.tight = rp.tight;
       a.target = target;
       a.object = world.objectAsset(target).spec.name;
       a.success = report.success;

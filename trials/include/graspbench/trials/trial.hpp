@@ -75,6 +75,7 @@ struct Attempt {
   std::vector<GraspRect> candidates;  ///< all rectangles the detector returned, in its order
   std::optional<int> chosen;       ///< index into candidates of the executed rectangle
   std::optional<sim::GraspPose> pose;  ///< its world grasp pose
+  bool tight = false;                  ///< that pose left the pads no side clearance (RectPose::tight)
   int candidates_tried = 0;        ///< candidates considered up to and including the executed one
   sim::ExecutionReport execution;  ///< the executed grasp's report (forces, flags, simulated stage times)
   StageTimes times;
