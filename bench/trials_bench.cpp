@@ -2,6 +2,8 @@
 // Counters: trials per second of wall time, the physics real-time factor and the share of wall time per
 // stage (reset, render, detect, execute), read back from the run's summary.json.
 // Datagen throughput: physics-tested grasps per second of wall time for images of the training scene.
+// RectToPose: one rectangle -> grasp pose conversion on a synthetic frame (a box 5 cm above the table under the
+// default camera) whose pads the opening must be widened to clear, with and without the pads' side clearance.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -10,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "graspbench/trials/datagen.hpp"
+#include "graspbench/trials/perception.hpp"
 #include "graspbench/trials/runner.hpp"
 
 namespace {
@@ -60,8 +63,27 @@ void BM_Datagen(benchmark::State& state) {
   state.counters["grasps_tested_per_s"] = r.tested_per_second;
 }
 
+void BM_RectToPose(benchmark::State& state) {
+  graspbench::sim::PinholeCamera camera;  // the default scene's: 0.85 m above the table top, looking down
+  camera.world_from_camera = graspbench::sim::PinholeCamera::lookAt({0.55, 0.0, 1.25}, {0.55, 0.0, 0.4}, {1, 0, 0});
+  cv::Mat depth(480, 640, CV_32FC1, cv::Scalar(0.85f));
+  depth(cv::Rect(380, 280, 41, 41)).setTo(0.80f);
+  graspbench::GraspRect rect;
+  rect.x = 400, rect.y = 300, rect.width = 28.515, rect.height = 10, rect.angle = 0;  // 50 mm: widened to clear
+  graspbench::trials::RectToPoseOptions o;
+  o.pad_side_clearance = 0.001 * static_cast<double>(state.range(0));
+  double opening = 0;
+  for (auto _ : state) {
+    const auto rp = graspbench::trials::rectToPose(rect, camera, depth, 0.4, {}, o);
+    benchmark::DoNotOptimize(rp);
+    opening = rp.pose ? rp.pose->opening : 0;
+  }
+  state.counters["opening_mm"] = 1000 * opening;
+}
+
 }  // namespace
 
+BENCHMARK(BM_RectToPose)->ArgName("side_clearance_mm")->Arg(0)->Arg(3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Datagen)->Args({8, 2})->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK(BM_AnalyticTrials)->Args({20, 1})->Args({20, 2})->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK_MAIN();
