@@ -5,7 +5,8 @@
 # evaluation on the held-out split. docs/training.md records the wall times measured on a 2-core machine.
 #   scripts/train-shipped-model.sh [BUILD] [WORK]    (WORK: where the dataset and checkpoints go)
 # CLUTTER=1 makes the training images 800 of single objects, 100 packed and 100 piled instead of 900 single ones:
-# the clutter experiment of docs/training.md, whose model is not the shipped one.
+# the clutter experiment of docs/training.md, whose model is not the shipped one. CLEAN=1 makes them 450 noisy and
+# 450 with perfect depth (scenes/train_single_clean.yaml): the clean-depth experiment there, not shipped either.
 set -euo pipefail
 BUILD=${1:-build}
 WORK=${2:-out/shipped-model}
@@ -18,6 +19,8 @@ if [ ! -f "$WORK/data/datagen.json" ]; then
   train=(--scene scenes/train_single.yaml --images 900)
   if [ "${CLUTTER:-0}" = 1 ]; then
     train=(--scene scenes/train_single.yaml scenes/train_packed.yaml scenes/train_pile.yaml --images 800 100 100)
+  elif [ "${CLEAN:-0}" = 1 ]; then
+    train=(--scene scenes/train_single.yaml scenes/train_single_clean.yaml --images 450 450)
   fi
   "$BIN" datagen "${train[@]}" --test-scene scenes/default.yaml --test-images 100 \
       --seed 1 --grasps-per-object 12 --test-grasps-per-object 32 --jobs "$(nproc)" --out "$WORK/data"
