@@ -31,6 +31,14 @@ cv::Mat boxDepth() {
   return d;
 }
 
+/// A rectangle across boxDepth()'s box at its centre, closing along image +u: 28.515 px at 0.80 m = 40 mm, which
+/// the 10 mm margin makes a 50 mm opening.
+GraspRect rectAcrossTheBox() {
+  GraspRect r;
+  r.x = 400, r.y = 300, r.width = 28.515, r.height = 10, r.angle = 0;
+  return r;
+}
+
 sim::Workspace workspace() { return {}; }  // x 0.25..0.85, y −0.35..0.35, z 0.35..1.0
 
 /// The table with a 10 cm tall box (top z = 0.50, depth 0.75, 41 px = 54 mm) centred on pixel (400, 300) ...
@@ -50,8 +58,7 @@ GraspRect rectBesideTallNeighbour() {
 
 TEST(RectToPose, KnownPixelMapsToTheExpectedWorldPointYawAndOpening) {
   const sim::PinholeCamera cam = topDownCamera();
-  GraspRect r;
-  r.x = 400, r.y = 300, r.width = 28.515, r.height = 10, r.angle = 0;  // 28.515 px at 0.80 m = 40 mm
+  GraspRect r = rectAcrossTheBox();
   // The mapping alone: the 50 mm opening is narrower than the 57.5 mm box, which the pad check would widen
   // (tested below).
   RectToPoseOptions mapping;
@@ -122,8 +129,7 @@ TEST(RectToPose, OpeningIsClampedToTheStrokeAndTheTcpStaysAboveTheTable) {
 TEST(RectToPose, PadClearanceWidensTheOpeningUntilThePadsClearTheBox) {
   const sim::PinholeCamera cam = topDownCamera();
   // The box top spans 41 px at 0.80 m: 57.5 mm, i.e. 28.8 mm either side of its centre.
-  GraspRect r;
-  r.x = 400, r.y = 300, r.width = 28.515, r.height = 10, r.angle = 0;  // 40 mm + 10 mm margin = 50 mm
+  GraspRect r = rectAcrossTheBox();
   // Laid out for 12 mm pads, whose inner footprint samples lie 15 % of the thickness (1.8 mm) outside the inner
   // face. The TCP, 15 mm below the box top, projects 1.5 px nearer the principal point, so with arm7's 8 mm pads
   // (samples 1.2 mm out) one pad's inner samples land on the box's last pixel column at 60 mm and 65 mm is chosen.
@@ -146,8 +152,7 @@ TEST(RectToPose, PadClearanceWidensTheOpeningUntilThePadsClearTheBox) {
 // of 9), clear. The depth stays, and the grasp is not tight.
 TEST(RectToPose, PadSideClearanceWidensTheOpeningPastTheBoxsEdge) {
   const sim::PinholeCamera cam = topDownCamera();
-  GraspRect r;
-  r.x = 400, r.y = 300, r.width = 28.515, r.height = 10, r.angle = 0;  // 40 mm + 10 mm margin = 50 mm
+  GraspRect r = rectAcrossTheBox();
   RectToPoseOptions o;
   o.pad_thickness = 0.012;
   ASSERT_DOUBLE_EQ(o.pad_side_clearance, 0.003);
@@ -194,8 +199,7 @@ TEST(RectToPose, DropoutBesideAnEdgeBlocksAPadLikeTheEdgeItself) {
   cv::Mat holes = boxDepth();
   holes(cv::Rect(377, 280, 7, 41)).setTo(0.0f);
   holes(cv::Rect(417, 280, 7, 41)).setTo(0.0f);
-  GraspRect r;
-  r.x = 400, r.y = 300, r.width = 28.515, r.height = 10, r.angle = 0;  // 40 mm + 10 mm margin = 50 mm
+  GraspRect r = rectAcrossTheBox();
   RectToPoseOptions o;
   o.pad_thickness = 0.012;  // as in PadClearanceWidensTheOpeningUntilThePadsClearTheBox
   o.pad_side_clearance = 0;  // the pads' own footprint, where holes read as the edge beside them
@@ -256,8 +260,7 @@ TEST(RectToPose, PadsBlockedAtEveryOpeningAndDepthRejectTheRectangle) {
   cv::Mat d(480, 640, CV_32FC1, cv::Scalar(0.85f));
   const int half = static_cast<int>(std::lround(0.05 * 570.3 / 0.80));
   d(cv::Rect(400 - half, 300 - half, 2 * half + 1, 2 * half + 1)).setTo(0.80f);
-  GraspRect r;
-  r.x = 400, r.y = 300, r.width = 28.515, r.height = 10, r.angle = 0;
+  GraspRect r = rectAcrossTheBox();
   const RectPose rp = rectToPose(r, cam, d, 0.4, workspace());
   EXPECT_FALSE(rp.pose);
   EXPECT_EQ(rp.rejection, PoseRejection::PadsBlocked);
@@ -269,8 +272,7 @@ TEST(RectToPose, LedgesBesideTheObjectMakeTheGraspShallower) {
   cv::Mat d = boxDepth();
   d(cv::Rect(340, 280, 40, 41)).setTo(0.816f);
   d(cv::Rect(421, 280, 40, 41)).setTo(0.816f);
-  GraspRect r;
-  r.x = 400, r.y = 300, r.width = 28.515, r.height = 10, r.angle = 0;
+  GraspRect r = rectAcrossTheBox();
   RectToPoseOptions o;
   o.max_opening = 0.060;  // no opening of this stroke reaches beyond the ledges
   const RectPose rp = rectToPose(r, cam, d, 0.4, workspace(), o);
@@ -388,8 +390,7 @@ TEST(RectToPose, FootprintMediansIgnoreSpeckle) {
   for (int v = 1; v < speckled.rows; v += 2)
     for (int u = 0; u < speckled.cols; u += 2)
       if (speckled.at<float>(v, u) > 0.84f) speckled.at<float>(v, u) = 0.78f;
-  GraspRect r;
-  r.x = 400, r.y = 300, r.width = 28.515, r.height = 10, r.angle = 0;
+  GraspRect r = rectAcrossTheBox();
   // The pads' own footprint: at 70 mm the clearance line's 3×3 window holds 3 box pixels and, with one table
   // pixel in four speckled, a median at the box's edge could go either way.
   RectToPoseOptions footprint;
