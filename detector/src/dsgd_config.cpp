@@ -233,6 +233,17 @@ int placementCheckedRank(const std::vector<GraspRect>& ranked, const ObjectRegio
   return 0;
 }
 
+void applyPlacementCheck(DsgdResult& r, const ObjectRegions& regions, const DsgdOptions& o) {
+  for (const auto& [list, rank] : {std::pair{&r.ggn, &r.ggn_checked_rank}, {&r.pgn, &r.pgn_checked_rank}, {&r.rgn, &r.rgn_checked_rank}})
+    *rank = placementCheckedRank(*list, regions, o);
+  if (r.selected_branch.empty()) return;
+  const auto& [list, rank] = r.selected_branch == "rgn"   ? std::pair{&r.rgn, r.rgn_checked_rank}
+                             : r.selected_branch == "pgn" ? std::pair{&r.pgn, r.pgn_checked_rank}
+                                                          : std::pair{&r.ggn, r.ggn_checked_rank};
+  r.selected_rank = rank;
+  r.selected = (*list)[size_t(rank)];
+}
+
 std::vector<GraspRect> rankedDsgdGrasps(const DsgdResult& r) {
   std::vector<GraspRect> rest;
   for (const auto* list : {&r.rgn, &r.pgn, &r.ggn})

@@ -108,6 +108,29 @@ TEST(DsgdPlacementCheck, ThresholdsAreOptions) {
   EXPECT_EQ(placementCheckedRank(grasps, regions, o), 0);
 }
 
+TEST(DsgdPlacementCheck, EveryBranchIsCheckedAndTheSelectionFollowsItsBranch) {
+  const ObjectRegions regions = barAndSquare();
+  DsgdResult r;
+  r.rgn = {at(430, 240, 0.99), at(320, 240, 0.98)};      // the bar's tip, then its middle: the check takes 1
+  r.pgn = {at(210, 240, 0.9), at(400, 240, 0.8), at(148, 148, 0.7)};  // tip, tip (0.67), the square: 2
+  r.ggn = {at(320, 240, 0.5)};                            // the middle: 0
+  r.selected_branch = "pgn";
+  r.selected = r.pgn.front();
+  applyPlacementCheck(r, regions, DsgdOptions{});
+  EXPECT_EQ(r.rgn_checked_rank, 1);
+  EXPECT_EQ(r.pgn_checked_rank, 2);
+  EXPECT_EQ(r.ggn_checked_rank, 0);
+  EXPECT_EQ(r.selected_rank, 2);
+  EXPECT_EQ(r.selected.x, 148);
+  // Nothing selected: the branches are still checked, and nothing is re-pointed.
+  DsgdResult none;
+  none.rgn = r.rgn;
+  applyPlacementCheck(none, regions, DsgdOptions{});
+  EXPECT_EQ(none.rgn_checked_rank, 1);
+  EXPECT_EQ(none.selected_rank, 0);
+  EXPECT_TRUE(none.selected_branch.empty());
+}
+
 TEST(DsgdRankedGrasps, SelectionFirstThenTheRestByConfidenceEachOnce) {
   DsgdResult r;
   r.rgn = {at(1, 0, 0.9), at(2, 0, 0.8), at(3, 0, 0.7)};

@@ -166,6 +166,49 @@ TEST(DsgdTrainingLoop, CalibratedThresholdsSelectTheBranchThatIsRight) {
   EXPECT_THROW(model.setSelectionThresholds(1.5, 0.9), std::invalid_argument);
 }
 
+TEST(DsgdTrainingLoop, CalibrationJudgesEachBranchByItsPlacementCheckedGrasp) {
+  auto outcome = [](double rgn_conf, bool rgn_top, bool rgn_checked, bool pgn_ok) {
+    DsgdImageOutcome o;
+    GraspRect g;
+    g.confidence = 0.5, o.ggn = g;
+    g.confidence = rgn_conf, o.rgn = g, o.rgn_correct = rgn_top, o.rgn_checked_correct = rgn_checked;
+    g.confidence = 0.95, o.pgn = g, o.pgn_correct = pgn_ok, o.pgn_checked_correct = pgn_ok;
+    return o;
+  };
+  // Six images where the RGN's top grasp is right but the check, taking a lower one, makes it wrong, and
+  // the RGN is unsure there; the PGN is right. Eight where the RGN is sure and right and the PGN wrong. Judged
+  // by its top grasps the RGN alone is perfect; judged as it executes (checked) it gets 8 of 14, and switching
+  // to the PGN below δ_rgn gets all 14: 6 gains, no loss, p = 1/64.
+  std::vector<DsgdImageOutcome> images;
+  for (int i = 0; i < 6; ++i) images.push_back(outcome(0.6, true, false, true));
+  for (int i = 0; i < 8; ++i) images.push_back(outcome(0.97, true, true, false));
+  const DsgdThresholdChoice c = calibrateDsgdThresholds(images);
+  EXPECT_TRUE(c.switching);
+  EXPECT_EQ(c.best_branch, "rgn");
+  EXPECT_DOUBLE_EQ(c.best_branch_accuracy, 8.0 / 14);
+  EXPECT_DOUBLE_EQ(c.accuracy, 1.0);
+  EXPECT_EQ(c.switching_gains, 6);
+  EXPECT_EQ(c.switching_losses, 0);
+  EXPECT_GE(c.rgn_threshold, 0.6);
+  EXPECT_LT(c.rgn_threshold, 0.97);
+  EXPECT_LT(c.pgn_threshold, 0.95);
+  // Without checked verdicts the top grasps count, and the RGN alone is kept.
+  for (auto& o : images) o.rgn_checked_correct.reset(), o.pgn_checked_correct.reset();
+  const DsgdThresholdChoice top = calibrateDsgdThresholds(images);
+  EXPECT_FALSE(top.switching);
+  EXPECT_EQ(top.best_branch, "rgn");
+  EXPECT_DOUBLE_EQ(top.accuracy, 1.0);
+}
+
+TEST(DsgdTrainingLoop, OneSidedSignTest) {
+  EXPECT_DOUBLE_EQ(oneSidedSignTestP(0, 0), 1.0);
+  EXPECT_NEAR(oneSidedSignTestP(5, 0), 1.0 / 32, 1e-12);
+  EXPECT_NEAR(oneSidedSignTestP(1, 1), 0.75, 1e-12);          // P(X >= 1), X ~ B(2, 1/2)
+  EXPECT_NEAR(oneSidedSignTestP(9, 1), 11.0 / 1024, 1e-12);   // (1 + 10) / 2^10
+  EXPECT_NEAR(oneSidedSignTestP(0, 4), 1.0, 1e-12);
+  EXPECT_THROW(oneSidedSignTestP(-1, 2), std::invalid_argument);
+}
+
 TEST(DsgdTrainingLoop, LearningRateDropsTenfoldAtHalfAndThreeQuarters) {
   EXPECT_DOUBLE_EQ(dsgdLearningRate(0, 100), 0.01);
   EXPECT_DOUBLE_EQ(dsgdLearningRate(49, 100), 0.01);   // 49%

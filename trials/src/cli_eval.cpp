@@ -6,6 +6,8 @@
 #include <iostream>
 #include <numbers>
 #include <optional>
+#include <string>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -52,6 +54,33 @@ nlohmann::json candidatesJson(const std::vector<DsgdImageOutcome::Candidate>& li
   return out;
 }
 
+nlohmann::json checkedJson(const std::optional<bool>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
+/// DSGD against the best branch alone with the placement check, image by image (the switching's own gain).
+struct SwitchingGain {
+  std::string branch;
+  double branch_accuracy = 0;
+  int gained = 0, lost = 0;
+  double p = 1;
+};
+
+SwitchingGain switchingGain(const DsgdAccuracy& r) {
+  SwitchingGain s;
+  const std::pair<const char*, double> branches[] = {{"rgn", r.rgn_checked}, {"pgn", r.pgn_checked}, {"ggn", r.ggn_checked}};
+  s.branch = "rgn", s.branch_accuracy = r.rgn_checked;  // ties prefer the RGN, then the PGN
+  for (const auto& [name, acc] : branches)
+    if (acc > s.branch_accuracy + 1e-12) s.branch = name, s.branch_accuracy = acc;
+  for (const auto& o : r.per_image) {
+    const bool b = s.branch == "rgn"   ? o.rgn_checked_correct.value_or(o.rgn_correct)
+                   : s.branch == "pgn" ? o.pgn_checked_correct.value_or(o.pgn_correct)
+                                       : o.ggn_checked_correct.value_or(o.ggn_correct);
+    s.gained += o.dsgd_correct && !b;
+    s.lost += b && !o.dsgd_correct;
+  }
+  s.p = oneSidedSignTestP(s.gained, s.lost);
+  return s;
+}
+
 /// One JSON line per image: each branch's top grasp, whether it is correct, and the selection; then every
 /// candidate of each branch with its verdict.
 void writePerImage(const std::string& path, const std::vector<DsgdImageOutcome>& outcomes) {
@@ -60,6 +89,8 @@ void writePerImage(const std::string& path, const std::vector<DsgdImageOutcome>&
   for (const auto& o : outcomes) {
     const nlohmann::json line = {{"id", o.id}, {"positives", o.positives}, {"selected", o.selected_branch}, {"selected_rank", o.selected_rank},
                                  {"correct", {{"ggn", o.ggn_correct}, {"pgn", o.pgn_correct}, {"rgn", o.rgn_correct}, {"dsgd", o.dsgd_correct}}},
+                                 {"correct_checked", {{"ggn", checkedJson(o.ggn_checked_correct)}, {"pgn", checkedJson(o.pgn_checked_correct)},
+                                                      {"rgn", checkedJson(o.rgn_checked_correct)}}},
                                  {"ggn", rectJson(o.ggn)}, {"pgn", rectJson(o.pgn)}, {"rgn", rectJson(o.rgn)},
                                  {"candidates", {{"ggn", candidatesJson(o.ggn_candidates)}, {"pgn", candidatesJson(o.pgn_candidates)},
                                                  {"rgn", candidatesJson(o.rgn_candidates)}}}};
@@ -136,6 +167,10 @@ void runEval(const EvalArgs& a) {
   j["rgn_threshold"] = rgn_threshold;
   j["pgn_threshold"] = pgn_threshold;
   j["accuracy"] = {{"ggn", r.ggn}, {"pgn", r.pgn}, {"rgn", r.rgn}, {"dsgd", r.dsgd}};
+  j["accuracy_checked"] = {{"ggn", r.ggn_checked}, {"pgn", r.pgn_checked}, {"rgn", r.rgn_checked}};
+  const SwitchingGain gain = switchingGain(r);
+  j["switching"] = {{"best_branch", gain.branch}, {"best_branch_checked", gain.branch_accuracy}, {"gained", gain.gained},
+                    {"lost", gain.lost}, {"sign_test_p", gain.p}};
   j["selected"] = r.selected;
   const auto placement_moved = std::count_if(r.per_image.begin(), r.per_image.end(),
                                              [](const DsgdImageOutcome& o) { return o.selected_rank > 0; });
@@ -143,13 +178,16 @@ void runEval(const EvalArgs& a) {
   j["placement_candidates"] = o.placement_candidates;
   j["ms_per_image"] = r.ms_per_image;
   std::printf("%s on %s/%s (%zu images, %s metric)\n", a.model.c_str(), a.data.c_str(), a.split.c_str(), r.images, a.metric.c_str());
-  std::printf("%-8s %9s\n", "branch", "accuracy");
-  for (const auto& [name, acc] : {std::pair{"GGN", r.ggn}, {"PGN", r.pgn}, {"RGN", r.rgn}, {"DSGD", r.dsgd}})
-    std::printf("%-8s %8.1f%%\n", name, 100 * acc);
+  std::printf("%-8s %9s %14s\n", "branch", "accuracy", "with the check");
+  for (const auto& [name, acc, checked] : {std::tuple{"GGN", r.ggn, r.ggn_checked}, {"PGN", r.pgn, r.pgn_checked}, {"RGN", r.rgn, r.rgn_checked}})
+    std::printf("%-8s %8.1f%% %13.1f%%\n", name, 100 * acc, 100 * checked);
+  std::printf("%-8s %8.1f%%\n", "DSGD", 100 * r.dsgd);
   std::printf("selected: ggn %d, pgn %d, rgn %d; %.1f ms per image\n", r.selected.count("ggn") ? r.selected.at("ggn") : 0,
               r.selected.count("pgn") ? r.selected.at("pgn") : 0, r.selected.count("rgn") ? r.selected.at("rgn") : 0,
               r.ms_per_image);
   std::printf("placement check: took a lower-ranked grasp of the selected branch on %td of %zu images\n", placement_moved, r.images);
+  std::printf("switching: DSGD against the %s alone with the check: %d images gained, %d lost (sign test p = %.2g)\n",
+              gain.branch.c_str(), gain.gained, gain.lost, gain.p);
   writeJson(a.out, j);
   if (!a.per_image.empty()) writePerImage(a.per_image, r.per_image);
 #else

@@ -91,8 +91,9 @@ void addModelCommand(CLI::App& app) {
       throw UsageError(e.what());
     }
     const DsgdAccuracy& b = c.branches;
-    std::printf("%s/%s: %zu images, %s metric; alone: ggn %.1f%%, pgn %.1f%%, rgn %.1f%%\n", args->data.c_str(),
-                args->split.c_str(), b.images, args->metric.c_str(), 100 * b.ggn, 100 * b.pgn, 100 * b.rgn);
+    std::printf("%s/%s: %zu images, %s metric; alone: ggn %.1f%%, pgn %.1f%%, rgn %.1f%%; with the placement check: "
+                "ggn %.1f%%, pgn %.1f%%, rgn %.1f%%\n", args->data.c_str(), args->split.c_str(), b.images, args->metric.c_str(),
+                100 * b.ggn, 100 * b.pgn, 100 * b.rgn, 100 * b.ggn_checked, 100 * b.pgn_checked, 100 * b.rgn_checked);
     std::printf("%s\n", describeDsgdThresholdChoice(c.choice).c_str());
     std::printf("wrote %s\n", args->out.c_str());
   });

@@ -64,14 +64,11 @@ std::vector<GraspRect> pgnGrasps(DsgdNet& net, const DsgdConfig& config, const t
   return out;
 }
 
-/// DsgdOptions' placement check: re-points `r.selected` within the selected branch's list.
+/// DsgdOptions' placement check, on the object regions of the image's depth (applyPlacementCheck).
 void checkPlacement(DsgdResult& r, const RgbdImage& image, const DsgdOptions& o) {
-  const std::vector<GraspRect>& list = r.selected_branch == "rgn" ? r.rgn : r.selected_branch == "pgn" ? r.pgn : r.ggn;
-  if (std::min(o.placement_candidates, int(list.size())) < 2) return;  // nothing to choose from
+  if (o.placement_candidates < 2) return;  // nothing to choose from
   if (!(image.intrinsics.fx > 0 && image.intrinsics.fy > 0)) return;  // no camera model: no heights to read
-  const ObjectRegions regions(objectMask(heightAboveSupport(image, {}, "dsgd"), o.placement_min_height));
-  r.selected_rank = placementCheckedRank(list, regions, o);
-  r.selected = list[size_t(r.selected_rank)];
+  applyPlacementCheck(r, ObjectRegions(objectMask(heightAboveSupport(image, {}, "dsgd"), o.placement_min_height)), o);
 }
 }  // namespace
 

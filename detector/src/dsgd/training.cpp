@@ -22,6 +22,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "dsgd/preprocess.hpp"
+#include "graspbench/detector/table_objects.hpp"
 #include "graspbench/common/atomic_file.hpp"
 #include "graspbench/common/camera_file.hpp"
 #include "graspbench/common/fnv1a.hpp"
@@ -40,23 +41,33 @@ double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>
 
 /// Top grasp of each branch and the selection, scored against the positives.
 struct Tally {
-  std::size_t images = 0, ggn = 0, pgn = 0, rgn = 0, dsgd = 0;
+  std::size_t images = 0, ggn = 0, pgn = 0, rgn = 0, dsgd = 0, ggn_checked = 0, pgn_checked = 0, rgn_checked = 0;
   std::map<std::string, int> selected;
   double seconds = 0;
   std::vector<DsgdImageOutcome> per_image;
 
-  void add(const std::string& id, const DsgdResult& r, const std::vector<GraspRect>& gt, const MetricOptions& m) {
+  /// `checked`: the placement check ran on `r` (its *_checked_rank are set).
+  void add(const std::string& id, const DsgdResult& r, const std::vector<GraspRect>& gt, const MetricOptions& m, bool checked) {
     auto top = [&](const std::vector<GraspRect>& list) { return !list.empty() && graspCorrect(list.front(), gt, m); };
+    auto pick = [&](const std::vector<GraspRect>& list, int rank) {
+      return !list.empty() && graspCorrect(list[size_t(rank)], gt, m);
+    };
     auto first = [](const std::vector<GraspRect>& list) { return list.empty() ? std::nullopt : std::optional(list.front()); };
     DsgdImageOutcome o;
     o.id = id, o.positives = gt.size(), o.selected_branch = r.selected_branch, o.selected_rank = r.selected_rank;
     o.ggn = first(r.ggn), o.pgn = first(r.pgn), o.rgn = first(r.rgn);
     o.ggn_correct = top(r.ggn), o.pgn_correct = top(r.pgn), o.rgn_correct = top(r.rgn);
+    if (checked) {
+      o.ggn_checked_correct = pick(r.ggn, r.ggn_checked_rank), o.pgn_checked_correct = pick(r.pgn, r.pgn_checked_rank);
+      o.rgn_checked_correct = pick(r.rgn, r.rgn_checked_rank);
+    }
     o.dsgd_correct = !r.selected_branch.empty() && graspCorrect(r.selected, gt, m);
     for (const auto& [list, out] : {std::pair{&r.ggn, &o.ggn_candidates}, {&r.pgn, &o.pgn_candidates}, {&r.rgn, &o.rgn_candidates}})
       for (const GraspRect& g : *list) out->push_back({g, graspCorrect(g, gt, m)});
     ++images;
     ggn += o.ggn_correct, pgn += o.pgn_correct, rgn += o.rgn_correct, dsgd += o.dsgd_correct;
+    ggn_checked += o.ggn_checked_correct.value_or(o.ggn_correct), pgn_checked += o.pgn_checked_correct.value_or(o.pgn_correct);
+    rgn_checked += o.rgn_checked_correct.value_or(o.rgn_correct);
     ++selected[r.selected_branch];
     per_image.push_back(std::move(o));
   }
@@ -66,6 +77,7 @@ struct Tally {
     a.images = images;
     const double n = std::max<std::size_t>(1, images);
     a.ggn = ggn / n, a.pgn = pgn / n, a.rgn = rgn / n, a.dsgd = dsgd / n;
+    a.ggn_checked = ggn_checked / n, a.pgn_checked = pgn_checked / n, a.rgn_checked = rgn_checked / n;
     a.selected = selected;
     a.per_image = per_image;
     a.ms_per_image = images ? 1000.0 * seconds / double(images) : 0.0;
@@ -128,9 +140,10 @@ struct CachedView {
   dsgd::CropTransform crop;
   std::vector<GraspRect> positives;  // image pixels
   std::string id;
+  std::optional<ObjectRegions> regions;  // for the placement check; unset without intrinsics or with the check off
 };
 
-std::vector<CachedView> cacheViews(const Dataset& d, const CameraIntrinsics& intr, const DsgdConfig& config) {
+std::vector<CachedView> cacheViews(const Dataset& d, const CameraIntrinsics& intr, const DsgdConfig& config, const DsgdOptions& o) {
   const int input_size = config.input_size;
   std::vector<CachedView> out;
   for (std::size_t i = 0; i < d.size(); ++i) {
@@ -141,6 +154,8 @@ std::vector<CachedView> cacheViews(const Dataset& d, const CameraIntrinsics& int
     v.rgd = dsgd::applyCrop(rgd, v.crop, input_size);
     v.positives = d.samples[i].positives;
     v.id = d.samples[i].id;
+    if (o.placement_candidates >= 2 && intr.fx > 0 && intr.fy > 0)
+      v.regions.emplace(objectMask(heightAboveSupport(img, {}, "dsgd"), o.placement_min_height));
     out.push_back(std::move(v));
   }
   return out;
@@ -154,8 +169,9 @@ DsgdAccuracy scoreViews(DsgdModel& model, const std::vector<CachedView>& views, 
     for (auto* list : {&r.ggn, &r.pgn, &r.rgn})
       for (auto& g : *list) g = v.crop.toOriginal(g);
     if (!r.selected_branch.empty()) r.selected = v.crop.toOriginal(r.selected);
+    if (v.regions) applyPlacementCheck(r, *v.regions, o);
     tally.seconds += secondsSince(t0);
-    tally.add(v.id, r, v.positives, m);
+    tally.add(v.id, r, v.positives, m, v.regions.has_value());
   }
   return tally.accuracy();
 }
@@ -459,7 +475,7 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& o) {
     result.images_with_masks = masks;
     if (dropped) say("note: " + std::to_string(dropped) + " training images have no positive rectangle inside the network's centre crop; skipped");
     if (cache.empty()) throw std::invalid_argument(o.data.string() + ": split '" + o.split + "': no image has a positive rectangle inside the centre crop");
-    if (val) views = cacheViews(*val, intr, model->config());
+    if (val) views = cacheViews(*val, intr, model->config(), o.inference);
     say("loaded " + std::to_string(cache.size()) + " training images (" + std::to_string(masks) + " with object masks) and " +
         std::to_string(views.size()) + " validation images in " + duration(secondsSince(t_load)));
     DsgdOptions inference = o.inference;
@@ -547,7 +563,7 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& o) {
   const int done = result.epochs.empty() ? 0 : result.epochs.back().epoch;
   if (done >= o.epochs) {
     if (val && o.calibrate_thresholds) {
-      if (views.empty()) views = cacheViews(*val, intr, model->config());
+      if (views.empty()) views = cacheViews(*val, intr, model->config(), o.inference);
       DsgdOptions inference = o.inference;
       inference.threads = o.threads;
       const DsgdThresholdChoice c = calibrateOnViews(*model, views, inference, o.metric, 0.05).choice;
@@ -573,6 +589,17 @@ std::string describeDsgdThresholdChoice(const DsgdThresholdChoice& c) {
   return line;
 }
 
+double oneSidedSignTestP(int gains, int losses) {
+  if (gains < 0 || losses < 0)
+    throw std::invalid_argument("oneSidedSignTestP: expected counts >= 0, got " + std::to_string(gains) + " and " + std::to_string(losses));
+  const int trials = gains + losses;
+  if (trials == 0) return 1.0;
+  double p = 0.0;  // P(X >= gains) for X ~ Binomial(trials, 1/2)
+  for (int x = gains; x <= trials; ++x)
+    p += std::exp(std::lgamma(trials + 1.0) - std::lgamma(x + 1.0) - std::lgamma(trials - x + 1.0) - trials * std::log(2.0));
+  return std::min(1.0, p);
+}
+
 DsgdThresholdChoice calibrateDsgdThresholds(const std::vector<DsgdImageOutcome>& images, double step, double significance) {
   if (!(step > 0 && step <= 1)) throw std::invalid_argument("calibrateDsgdThresholds: step: expected in (0, 1], got " + std::to_string(step));
   if (!(significance >= 0 && significance <= 1))
@@ -587,7 +614,9 @@ DsgdThresholdChoice calibrateDsgdThresholds(const std::vector<DsgdImageOutcome>&
   auto right = [&](std::size_t k, double dr, double dp) {
     const DsgdImageOutcome& o = images[k];
     const std::string b = selectDsgdBranch(tops[k].ggn, tops[k].pgn, tops[k].rgn, dr, dp);
-    return (b == "rgn" && o.rgn_correct) || (b == "pgn" && o.pgn_correct) || (b == "ggn" && o.ggn_correct);
+    // Each branch as it would execute: its placement-checked grasp where the image was checked.
+    return (b == "rgn" && o.rgn_checked_correct.value_or(o.rgn_correct)) || (b == "pgn" && o.pgn_checked_correct.value_or(o.pgn_correct)) ||
+           (b == "ggn" && o.ggn_checked_correct.value_or(o.ggn_correct));
   };
   auto accuracy = [&](double dr, double dp) {
     std::size_t correct = 0;
@@ -632,11 +661,7 @@ DsgdThresholdChoice calibrateDsgdThresholds(const std::vector<DsgdImageOutcome>&
     best.switching_gains += s && !b;
     best.switching_losses += b && !s;
   }
-  const int trials = best.switching_gains + best.switching_losses;
-  double p = trials == 0 ? 1.0 : 0.0;  // P(X >= gains) for X ~ Binomial(trials, 1/2)
-  for (int x = best.switching_gains; trials > 0 && x <= trials; ++x)
-    p += std::exp(std::lgamma(trials + 1.0) - std::lgamma(x + 1.0) - std::lgamma(trials - x + 1.0) - trials * std::log(2.0));
-  best.sign_test_p = std::min(1.0, p);
+  best.sign_test_p = oneSidedSignTestP(best.switching_gains, best.switching_losses);
   best.switching = best.sign_test_p < significance;
   if (!best.switching) {
     best.rgn_threshold = single->dr, best.pgn_threshold = single->dp;
@@ -648,7 +673,7 @@ DsgdThresholdChoice calibrateDsgdThresholds(const std::vector<DsgdImageOutcome>&
 DsgdCalibration calibrateDsgdModel(DsgdModel& model, const Dataset& images, const CameraIntrinsics& intrinsics,
                                    const DsgdOptions& options, const MetricOptions& metric, double significance) {
   if (images.size() == 0) throw std::invalid_argument("calibrateDsgdModel: expected at least one image, got none");
-  return calibrateOnViews(model, cacheViews(images, intrinsics, model.config()), options, metric, significance);
+  return calibrateOnViews(model, cacheViews(images, intrinsics, model.config(), options), options, metric, significance);
 }
 
 // ================================================================ evaluation
@@ -661,7 +686,8 @@ DsgdAccuracy evaluateDsgd(DsgdModel model, const Dataset& dataset, const CameraI
     const auto t0 = Clock::now();
     const DsgdResult r = detector.detectAll(image);
     tally.seconds += secondsSince(t0);
-    tally.add(dataset.samples[i].id, r, dataset.samples[i].positives, metric);
+    const bool checked = options.placement_candidates >= 2 && image.intrinsics.fx > 0 && image.intrinsics.fy > 0;
+    tally.add(dataset.samples[i].id, r, dataset.samples[i].positives, metric, checked);
   }
   return tally.accuracy();
 }

@@ -135,6 +135,9 @@ struct DsgdResult {
   GraspRect selected;           ///< The selected grasp (valid when selected_branch is not empty).
   /// Index of `selected` in its branch's list: 0 unless the placement check passed over better-scored grasps.
   int selected_rank = 0;
+  /// The placement check's pick in each branch's list (applyPlacementCheck): what that branch alone would
+  /// execute with the check. 0 where the list is empty or was not checked.
+  int ggn_checked_rank = 0, pgn_checked_rank = 0, rgn_checked_rank = 0;
 };
 
 /// The paper's confidence-switched selection: the best RGN grasp if its confidence > δ_rgn, else the
@@ -149,6 +152,11 @@ std::string selectDsgdBranch(const std::vector<GraspRect>& ggn, const std::vecto
 /// elongated than placement_min_elongation, or within placement_max_end_offset of its centroid; 0 when none
 /// is, or the list is empty.
 int placementCheckedRank(const std::vector<GraspRect>& ranked, const ObjectRegions& regions, const DsgdOptions& options);
+
+/// The placement check on every branch of `result`: sets each *_checked_rank, and re-points `selected` and
+/// `selected_rank` to the selected branch's pick. Each branch is checked, not only the selected one, so a
+/// branch alone and the switched selection are compared with the same check (eval, model calibrate).
+void applyPlacementCheck(DsgdResult& result, const ObjectRegions& regions, const DsgdOptions& options);
 
 /// The ranked list DsgdDetector::detect() returns: the selected grasp, then every other grasp of the three
 /// lists by confidence.

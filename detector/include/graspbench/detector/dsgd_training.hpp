@@ -91,6 +91,9 @@ struct DsgdImageOutcome {
   std::string id;                       ///< Sample id of the dataset.
   std::optional<GraspRect> ggn, pgn, rgn;
   bool ggn_correct = false, pgn_correct = false, rgn_correct = false, dsgd_correct = false;
+  /// Whether each branch alone is right with the placement check (its DsgdResult::*_checked_rank grasp); unset
+  /// where the image was not checked (no intrinsics, or the check off), and then the top grasp's verdict holds.
+  std::optional<bool> ggn_checked_correct, pgn_checked_correct, rgn_checked_correct;
   std::string selected_branch;          ///< "rgn", "pgn", "ggn" or "" (nothing proposed).
   int selected_rank = 0;                ///< DsgdResult::selected_rank: > 0 where the placement check passed over grasps.
   std::size_t positives = 0;            ///< Positive rectangles of the image.
@@ -107,6 +110,9 @@ struct DsgdImageOutcome {
 struct DsgdAccuracy {
   std::size_t images = 0;
   double ggn = 0, pgn = 0, rgn = 0, dsgd = 0;  ///< Fractions in [0, 1] (top grasp of each branch; the selection).
+  /// Each branch alone with the placement check, fractions in [0, 1]: the fair baseline for DSGD, whose
+  /// selection is checked too. Equal to ggn, pgn, rgn where no image was checked.
+  double ggn_checked = 0, pgn_checked = 0, rgn_checked = 0;
   std::map<std::string, int> selected;          ///< How often DSGD selected each branch ("ggn", "pgn", "rgn", "").
   double ms_per_image = 0;                      ///< Inference wall time incl. pre/post-processing.
   std::vector<DsgdImageOutcome> per_image;      ///< One entry per image, in dataset order.
@@ -127,7 +133,8 @@ struct DsgdThresholdChoice {
   std::size_t images = 0;
 };
 
-/// Chooses δ_rgn, δ_pgn on `images` (each branch's top grasp and verdict, as evaluateDsgd records them), in
+/// Chooses δ_rgn, δ_pgn on `images` (each branch's top grasp and verdict, as evaluateDsgd records them; a
+/// branch's placement-checked verdict where the image has one, since that is the grasp it would execute), in
 /// two steps. First the pair on a grid of `step` over [0, 1] that maximises the switched selection's
 /// accuracy; among equally good pairs the one nearest (L1) to the paper's (0.95, 0.90). Then that pair is
 /// compared with the most accurate branch alone, image by image: it is kept only when a one-sided sign test
@@ -136,6 +143,11 @@ struct DsgdThresholdChoice {
 /// selectDsgdBranch's. Throws std::invalid_argument for a step outside (0, 1] or a significance outside [0, 1].
 DsgdThresholdChoice calibrateDsgdThresholds(const std::vector<DsgdImageOutcome>& images, double step = 0.01,
                                             double significance = 0.05);
+
+/// One-sided sign test: P(X >= gains) for X ~ Binomial(gains + losses, 1/2), the chance of gaining at least this
+/// many of the images that differ if gains and losses were equally likely; 1 when none differ. Throws
+/// std::invalid_argument for a negative count.
+double oneSidedSignTestP(int gains, int losses);
 
 /// One line saying what the calibration chose and why (thresholds, accuracies, sign test).
 std::string describeDsgdThresholdChoice(const DsgdThresholdChoice& choice);
