@@ -447,13 +447,20 @@ TEST(DsgdTrainingLoop, TrainAndEvalCommands) {
   const nlohmann::json j = nlohmann::json::parse(slurp(dir / "eval.json"));
   EXPECT_EQ(j.at("images").get<int>(), 2);
   // One line per image; each branch's accuracy is the mean of its per-image verdicts.
-  std::map<std::string, int> correct;
+  std::map<std::string, int> correct, checked;
+  std::vector<nlohmann::json> image_lines;
   int lines = 0;
   {
     std::ifstream in(dir / "per_image.jsonl");
     for (std::string line; std::getline(in, line); ++lines) {
       const auto r = nlohmann::json::parse(line);
+      image_lines.push_back(r);
       for (const char* k : {"ggn", "pgn", "rgn", "dsgd"}) correct[k] += r.at("correct").at(k).get<bool>();
+      // The branch alone with the check; the dataset has intrinsics, so every image is checked.
+      for (const char* k : {"ggn", "pgn", "rgn"}) {
+        ASSERT_TRUE(r.at("correct_checked").at(k).is_boolean()) << k;
+        checked[k] += r.at("correct_checked").at(k).get<bool>();
+      }
       EXPECT_TRUE(r.at("id").is_string());
       // Every candidate of a branch, best first; the first is the branch's top grasp with its verdict.
       for (const char* k : {"ggn", "pgn", "rgn"}) {
@@ -490,6 +497,20 @@ TEST(DsgdTrainingLoop, TrainAndEvalCommands) {
   }
   EXPECT_GT(j.at("ms_per_image").get<double>(), 0);
   EXPECT_EQ(j.at("config").get<std::string>(), "cpu-small");
+  // The switching line: DSGD against the best branch alone with the check, recounted from the per-image lines.
+  for (const char* k : {"ggn", "pgn", "rgn"}) EXPECT_DOUBLE_EQ(j.at("accuracy_checked").at(k).get<double>(), checked[k] / 2.0) << k;
+  const auto& sw = j.at("switching");
+  const std::string best = sw.at("best_branch");
+  EXPECT_DOUBLE_EQ(sw.at("best_branch_checked").get<double>(), j.at("accuracy_checked").at(best).get<double>());
+  for (const char* k : {"ggn", "pgn", "rgn"}) EXPECT_LE(j.at("accuracy_checked").at(k).get<double>(), sw.at("best_branch_checked").get<double>()) << k;
+  int gained = 0, lost = 0;
+  for (const auto& r : image_lines) {
+    const bool d = r.at("correct").at("dsgd"), b = r.at("correct_checked").at(best);
+    gained += d && !b, lost += b && !d;
+  }
+  EXPECT_EQ(sw.at("gained").get<int>(), gained);
+  EXPECT_EQ(sw.at("lost").get<int>(), lost);
+  EXPECT_DOUBLE_EQ(sw.at("sign_test_p").get<double>(), oneSidedSignTestP(gained, lost));
 
   // Predictions made from the ground truth score 1; the same rectangles moved off the bar score 0.
   const Dataset val = datasetSplit(readDataset(data), "val");
@@ -516,7 +537,7 @@ TEST(DsgdTrainingLoop, TrainAndEvalCommands) {
       << slurp(log);
   EXPECT_EQ(DsgdModel::load((dir / "t.dsgd").string()).config().pgn_orientation, "bins");
   // Calibrated in place on every image: eval then reports the stored thresholds and a DSGD accuracy no
-  // lower than any branch's.
+  // lower than any branch's alone with the check (what the calibration compares it with).
   const std::string t = (dir / "t.dsgd").string(), c = (dir / "c.dsgd").string();
   fs::copy_file(t, c);
   ASSERT_EQ(graspbench("model calibrate --model " + c + d + " --split all --threads 1 --out " + c, log), 0) << slurp(log);
@@ -527,7 +548,7 @@ TEST(DsgdTrainingLoop, TrainAndEvalCommands) {
   EXPECT_DOUBLE_EQ(ce.at("rgn_threshold").get<double>(), cm.config().rgn_threshold);
   EXPECT_DOUBLE_EQ(ce.at("pgn_threshold").get<double>(), cm.config().pgn_threshold);
   for (const char* k : {"ggn", "pgn", "rgn"})
-    EXPECT_GE(ce.at("accuracy").at("dsgd").get<double>(), ce.at("accuracy").at(k).get<double>()) << k;
+    EXPECT_GE(ce.at("accuracy").at("dsgd").get<double>(), ce.at("accuracy_checked").at(k).get<double>()) << k;
   EXPECT_EQ(graspbench("model calibrate --model " + c + d + " --split nosuch --out " + c, log), 2);
   EXPECT_NE(slurp(log).find("nosuch"), std::string::npos) << slurp(log);
   EXPECT_EQ(graspbench("model calibrate --model " + (dir / "none.dsgd").string() + d + " --out " + c, log), 2);
