@@ -233,6 +233,10 @@ int placementCheckedRank(const std::vector<GraspRect>& ranked, const ObjectRegio
   return 0;
 }
 
+bool placementCheckRuns(const DsgdOptions& o, const CameraIntrinsics& intrinsics) {
+  return o.placement_candidates >= 2 && intrinsics.fx > 0 && intrinsics.fy > 0;
+}
+
 void applyPlacementCheck(DsgdResult& r, const ObjectRegions& regions, const DsgdOptions& o) {
   for (const auto& [list, rank] : {std::pair{&r.ggn, &r.ggn_checked_rank}, {&r.pgn, &r.pgn_checked_rank}, {&r.rgn, &r.rgn_checked_rank}})
     *rank = placementCheckedRank(*list, regions, o);

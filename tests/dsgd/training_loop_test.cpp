@@ -200,6 +200,18 @@ TEST(DsgdTrainingLoop, CalibrationJudgesEachBranchByItsPlacementCheckedGrasp) {
   EXPECT_DOUBLE_EQ(top.accuracy, 1.0);
 }
 
+TEST(DsgdTrainingLoop, ABranchIsJudgedByTheGraspItWouldExecute) {
+  DsgdImageOutcome o;
+  o.rgn_correct = true, o.pgn_correct = false, o.ggn_correct = true;
+  EXPECT_TRUE(branchCorrectAsExecuted(o, "rgn"));  // not checked: the top grasp's verdict
+  EXPECT_FALSE(branchCorrectAsExecuted(o, "pgn"));
+  o.rgn_checked_correct = false, o.pgn_checked_correct = true, o.ggn_checked_correct = true;
+  EXPECT_FALSE(branchCorrectAsExecuted(o, "rgn"));  // checked: the checked grasp's
+  EXPECT_TRUE(branchCorrectAsExecuted(o, "pgn"));
+  EXPECT_TRUE(branchCorrectAsExecuted(o, "ggn"));
+  EXPECT_FALSE(branchCorrectAsExecuted(o, ""));
+}
+
 TEST(DsgdTrainingLoop, OneSidedSignTest) {
   EXPECT_DOUBLE_EQ(oneSidedSignTestP(0, 0), 1.0);
   EXPECT_NEAR(oneSidedSignTestP(5, 0), 1.0 / 32, 1e-12);

@@ -71,9 +71,7 @@ SwitchingGain switchingGain(const DsgdAccuracy& r) {
   for (const auto& [name, acc] : branches)
     if (acc > s.branch_accuracy + 1e-12) s.branch = name, s.branch_accuracy = acc;
   for (const auto& o : r.per_image) {
-    const bool b = s.branch == "rgn"   ? o.rgn_checked_correct.value_or(o.rgn_correct)
-                   : s.branch == "pgn" ? o.pgn_checked_correct.value_or(o.pgn_correct)
-                                       : o.ggn_checked_correct.value_or(o.ggn_correct);
+    const bool b = branchCorrectAsExecuted(o, s.branch);
     s.gained += o.dsgd_correct && !b;
     s.lost += b && !o.dsgd_correct;
   }

@@ -66,8 +66,7 @@ std::vector<GraspRect> pgnGrasps(DsgdNet& net, const DsgdConfig& config, const t
 
 /// DsgdOptions' placement check, on the object regions of the image's depth (applyPlacementCheck).
 void checkPlacement(DsgdResult& r, const RgbdImage& image, const DsgdOptions& o) {
-  if (o.placement_candidates < 2) return;  // nothing to choose from
-  if (!(image.intrinsics.fx > 0 && image.intrinsics.fy > 0)) return;  // no camera model: no heights to read
+  if (!placementCheckRuns(o, image.intrinsics)) return;
   applyPlacementCheck(r, ObjectRegions(objectMask(heightAboveSupport(image, {}, "dsgd"), o.placement_min_height)), o);
 }
 }  // namespace

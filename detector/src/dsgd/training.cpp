@@ -66,8 +66,8 @@ struct Tally {
       for (const GraspRect& g : *list) out->push_back({g, graspCorrect(g, gt, m)});
     ++images;
     ggn += o.ggn_correct, pgn += o.pgn_correct, rgn += o.rgn_correct, dsgd += o.dsgd_correct;
-    ggn_checked += o.ggn_checked_correct.value_or(o.ggn_correct), pgn_checked += o.pgn_checked_correct.value_or(o.pgn_correct);
-    rgn_checked += o.rgn_checked_correct.value_or(o.rgn_correct);
+    ggn_checked += branchCorrectAsExecuted(o, "ggn"), pgn_checked += branchCorrectAsExecuted(o, "pgn");
+    rgn_checked += branchCorrectAsExecuted(o, "rgn");
     ++selected[r.selected_branch];
     per_image.push_back(std::move(o));
   }
@@ -154,7 +154,7 @@ std::vector<CachedView> cacheViews(const Dataset& d, const CameraIntrinsics& int
     v.rgd = dsgd::applyCrop(rgd, v.crop, input_size);
     v.positives = d.samples[i].positives;
     v.id = d.samples[i].id;
-    if (o.placement_candidates >= 2 && intr.fx > 0 && intr.fy > 0)
+    if (placementCheckRuns(o, intr))
       v.regions.emplace(objectMask(heightAboveSupport(img, {}, "dsgd"), o.placement_min_height));
     out.push_back(std::move(v));
   }
@@ -589,6 +589,13 @@ std::string describeDsgdThresholdChoice(const DsgdThresholdChoice& c) {
   return line;
 }
 
+bool branchCorrectAsExecuted(const DsgdImageOutcome& o, const std::string& branch) {
+  if (branch == "rgn") return o.rgn_checked_correct.value_or(o.rgn_correct);
+  if (branch == "pgn") return o.pgn_checked_correct.value_or(o.pgn_correct);
+  if (branch == "ggn") return o.ggn_checked_correct.value_or(o.ggn_correct);
+  return false;  // "": nothing proposed
+}
+
 double oneSidedSignTestP(int gains, int losses) {
   if (gains < 0 || losses < 0)
     throw std::invalid_argument("oneSidedSignTestP: expected counts >= 0, got " + std::to_string(gains) + " and " + std::to_string(losses));
@@ -614,9 +621,7 @@ DsgdThresholdChoice calibrateDsgdThresholds(const std::vector<DsgdImageOutcome>&
   auto right = [&](std::size_t k, double dr, double dp) {
     const DsgdImageOutcome& o = images[k];
     const std::string b = selectDsgdBranch(tops[k].ggn, tops[k].pgn, tops[k].rgn, dr, dp);
-    // Each branch as it would execute: its placement-checked grasp where the image was checked.
-    return (b == "rgn" && o.rgn_checked_correct.value_or(o.rgn_correct)) || (b == "pgn" && o.pgn_checked_correct.value_or(o.pgn_correct)) ||
-           (b == "ggn" && o.ggn_checked_correct.value_or(o.ggn_correct));
+    return branchCorrectAsExecuted(o, b);
   };
   auto accuracy = [&](double dr, double dp) {
     std::size_t correct = 0;
@@ -686,8 +691,7 @@ DsgdAccuracy evaluateDsgd(DsgdModel model, const Dataset& dataset, const CameraI
     const auto t0 = Clock::now();
     const DsgdResult r = detector.detectAll(image);
     tally.seconds += secondsSince(t0);
-    const bool checked = options.placement_candidates >= 2 && image.intrinsics.fx > 0 && image.intrinsics.fy > 0;
-    tally.add(dataset.samples[i].id, r, dataset.samples[i].positives, metric, checked);
+    tally.add(dataset.samples[i].id, r, dataset.samples[i].positives, metric, placementCheckRuns(options, image.intrinsics));
   }
   return tally.accuracy();
 }

@@ -153,6 +153,10 @@ std::string selectDsgdBranch(const std::vector<GraspRect>& ggn, const std::vecto
 /// is, or the list is empty.
 int placementCheckedRank(const std::vector<GraspRect>& ranked, const ObjectRegions& regions, const DsgdOptions& options);
 
+/// Whether DSGD's placement check runs on an image with `intrinsics` under `options`: at least two candidates
+/// to choose from (placement_candidates >= 2) and a camera model to read heights with.
+bool placementCheckRuns(const DsgdOptions& options, const CameraIntrinsics& intrinsics);
+
 /// The placement check on every branch of `result`: sets each *_checked_rank, and re-points `selected` and
 /// `selected_rank` to the selected branch's pick. Each branch is checked, not only the selected one, so a
 /// branch alone and the switched selection are compared with the same check (eval, model calibrate).

@@ -144,6 +144,10 @@ struct DsgdThresholdChoice {
 DsgdThresholdChoice calibrateDsgdThresholds(const std::vector<DsgdImageOutcome>& images, double step = 0.01,
                                             double significance = 0.05);
 
+/// Whether `branch` ("rgn", "pgn", "ggn") alone is right on the image as it would execute: its placement-checked
+/// grasp's verdict where the image was checked, else its top grasp's. False for "" (nothing proposed).
+bool branchCorrectAsExecuted(const DsgdImageOutcome& outcome, const std::string& branch);
+
 /// One-sided sign test: P(X >= gains) for X ~ Binomial(gains + losses, 1/2), the chance of gaining at least this
 /// many of the images that differ if gains and losses were equally likely; 1 when none differ. Throws
 /// std::invalid_argument for a negative count.
