@@ -49,21 +49,22 @@ struct Tally {
   /// `checked`: the placement check ran on `r` (its *_checked_rank are set).
   void add(const std::string& id, const DsgdResult& r, const std::vector<GraspRect>& gt, const MetricOptions& m, bool checked) {
     auto top = [&](const std::vector<GraspRect>& list) { return !list.empty() && graspCorrect(list.front(), gt, m); };
-    auto pick = [&](const std::vector<GraspRect>& list, int rank) {
-      return !list.empty() && graspCorrect(list[size_t(rank)], gt, m);
+    // The checked pick's verdict, read from the candidates' (each scored once below).
+    auto pick = [](const std::vector<DsgdImageOutcome::Candidate>& list, int rank) {
+      return !list.empty() && list[size_t(rank)].correct;
     };
     auto first = [](const std::vector<GraspRect>& list) { return list.empty() ? std::nullopt : std::optional(list.front()); };
     DsgdImageOutcome o;
     o.id = id, o.positives = gt.size(), o.selected_branch = r.selected_branch, o.selected_rank = r.selected_rank;
     o.ggn = first(r.ggn), o.pgn = first(r.pgn), o.rgn = first(r.rgn);
     o.ggn_correct = top(r.ggn), o.pgn_correct = top(r.pgn), o.rgn_correct = top(r.rgn);
-    if (checked) {
-      o.ggn_checked_correct = pick(r.ggn, r.ggn_checked_rank), o.pgn_checked_correct = pick(r.pgn, r.pgn_checked_rank);
-      o.rgn_checked_correct = pick(r.rgn, r.rgn_checked_rank);
-    }
     o.dsgd_correct = !r.selected_branch.empty() && graspCorrect(r.selected, gt, m);
     for (const auto& [list, out] : {std::pair{&r.ggn, &o.ggn_candidates}, {&r.pgn, &o.pgn_candidates}, {&r.rgn, &o.rgn_candidates}})
       for (const GraspRect& g : *list) out->push_back({g, graspCorrect(g, gt, m)});
+    if (checked) {
+      o.ggn_checked_correct = pick(o.ggn_candidates, r.ggn_checked_rank), o.pgn_checked_correct = pick(o.pgn_candidates, r.pgn_checked_rank);
+      o.rgn_checked_correct = pick(o.rgn_candidates, r.rgn_checked_rank);
+    }
     ++images;
     ggn += o.ggn_correct, pgn += o.pgn_correct, rgn += o.rgn_correct, dsgd += o.dsgd_correct;
     ggn_checked += branchCorrectAsExecuted(o, "ggn"), pgn_checked += branchCorrectAsExecuted(o, "pgn");
