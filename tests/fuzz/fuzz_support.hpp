@@ -27,8 +27,10 @@ namespace graspbench_fuzz {
 inline std::filesystem::path sourceDir() { return GRASPBENCH_SOURCE_DIR; }
 
 /// One scratch folder per process, removed at exit; libFuzzer's -fork/-jobs workers each get their own.
+/// The path is never destroyed: the exit handler is registered while it is being built, so it runs after a
+/// static's destructor would have (exit handlers run in reverse order) and would read a freed string.
 inline const std::filesystem::path& scratchDir() {
-  static const std::filesystem::path dir = [] {
+  static const std::filesystem::path& dir = *new std::filesystem::path([] {
     const char* tmp = std::getenv("TMPDIR");
     std::filesystem::path d = std::filesystem::path(tmp && *tmp ? tmp : "/tmp") /
                               ("graspbench-fuzz-" + std::to_string(::getpid()));
@@ -39,7 +41,7 @@ inline const std::filesystem::path& scratchDir() {
       std::filesystem::remove_all(scratchDir(), ignored);
     });
     return d;
-  }();
+  }());
   return dir;
 }
 
