@@ -1,5 +1,7 @@
 #include "graspbench/sim/robot_model.hpp"
 
+#include "xml_text.hpp"
+
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -358,6 +360,9 @@ RobotModel RobotModel::parseUrdf(const std::string& xml, const std::string& sour
     }
   ctx.packages = std::make_shared<PackageIndex>(std::move(search));
 
+  if (const auto bad = detail::findXmlTextProblem(xml))
+    ctx.fail("malformed XML: line " + std::to_string(bad->line) + ", column " + std::to_string(bad->column) + ": " +
+             bad->message);
   std::string diagnostics;
   urdf::ModelInterfaceSharedPtr model = parseCapturing(xml, diagnostics);
   if (!model) ctx.fail("not a valid URDF" + (diagnostics.empty() ? std::string() : ": " + diagnostics));

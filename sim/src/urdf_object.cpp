@@ -21,6 +21,7 @@
 
 #include "graspbench/sim/object_asset.hpp"
 #include "graspbench/sim/robot_model.hpp"
+#include "xml_text.hpp"
 #include "yaml_reader.hpp"
 
 namespace graspbench::sim {
@@ -396,6 +397,10 @@ ObjectAsset loadUrdfObjectAsset(const std::string& urdf_path) {
   std::ostringstream text;
   text << in.rdbuf();
 
+  if (const auto bad = detail::findXmlTextProblem(text.str())) {
+    problems.add("", bad->line, "malformed XML: column " + std::to_string(bad->column) + ": " + bad->message);
+    problems.raise();
+  }
   // Structure first, with line numbers: one link, an <inertial>, at least one <collision>.
   TiXmlDocument doc;
   doc.Parse(text.str().c_str(), nullptr, TIXML_ENCODING_UTF8);

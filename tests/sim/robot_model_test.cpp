@@ -249,6 +249,24 @@ TEST(RobotModel, RejectsXmlThatIsNotUrdf) {
   EXPECT_EQ(msg.rfind("broken.urdf: not a valid URDF", 0), 0u) << msg;
 }
 
+TEST(RobotModel, RejectsTextThatIsNotUtf8WithItsLineAndColumn) {
+  // TinyXML, under urdfdom, would read past the end of such text; each case must be refused before it parses.
+  const std::pair<std::string, std::string> cases[] = {
+      {"<robot name='x'>\n  <link name='a\xff'/>\n</robot>\n", "line 2, column 16: byte 0xFF"},
+      {"<robot name='x'>\n<link name='\xc3'/></robot>", "line 2, column 13: byte 0xC3"},    // truncated sequence
+      {"<robot name='\xc0\x80'/>", "line 1, column 14: byte 0xC0"},                       // overlong NUL
+      {"<robot name='\xed\xa0\x80'/>", "line 1, column 14: byte 0xED"},                  // a UTF-16 surrogate
+      {std::string("<robot name='x'>\0</robot>", 25), "line 1, column 17: a NUL byte"},
+  };
+  for (const auto& [xml, where] : cases) {
+    const std::string msg = errorOf([&] { gs::RobotModel::parseUrdf(xml, "bytes.urdf"); });
+    EXPECT_EQ(msg.rfind("bytes.urdf: malformed XML: " + where, 0), 0u) << msg;
+  }
+  // Well-formed multi-byte text is XML like any other: a name in Japanese and one with an emoji load.
+  const std::string ok = "<robot name='\xe3\x83\xad\xe3\x83\x9c'><link name='\xf0\x9f\xa4\x96'/></robot>";
+  EXPECT_EQ(gs::RobotModel::parseUrdf(ok, "ok.urdf").links.size(), 1u);
+}
+
 TEST(RobotModel, RejectsJointWithMissingParentLink) {
   const std::string path = kBadDir + "/missing_parent.urdf";
   const std::string msg = errorOf([&] { gs::RobotModel::loadUrdf(path); });

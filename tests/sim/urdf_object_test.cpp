@@ -321,6 +321,11 @@ TEST_F(UrdfFiles, EveryProblemIsReportedAndUrdfdomsOwnErrorsKeepTheFile) {
   const Diagnostic malformed = firstProblem(write("bad.urdf", "<robot name=\"x\">\n  <link name=\"a\">\n</robot>\n"));
   EXPECT_NE(malformed.message.find("malformed XML"), std::string::npos) << malformed.str();
   EXPECT_GE(malformed.line, 1);
+  // TinyXML would read past the end of text that is not UTF-8 (a fuzz finding): refused with its line first.
+  const Diagnostic not_utf8 = firstProblem(write("latin1.urdf", "<robot name=\"x\">\n  <link name=\"caf\xe9\"/>\n</robot>\n"));
+  EXPECT_EQ(not_utf8.line, 2) << not_utf8.str();
+  EXPECT_NE(not_utf8.message.find("malformed XML: column 18: byte 0xE9 is not well-formed UTF-8"), std::string::npos)
+      << not_utf8.str();
   const Diagnostic not_urdf = firstProblem(write("plain.urdf", "<object/>\n"));
   EXPECT_NE(not_urdf.message.find("<robot>"), std::string::npos) << not_urdf.str();
 }
