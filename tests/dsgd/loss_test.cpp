@@ -81,6 +81,21 @@ TEST(DsgdLoss, AngleDistributionIsCircularGaussianOverBins) {
   EXPECT_THROW(dsgd_loss::angleDistribution(0.0, 50, -1.0), std::invalid_argument);
 }
 
+TEST(DsgdLoss, GraspConfidenceLabelsMarkTheRegionsWhoseGraspIsRight) {
+  // One positive, 40 x 20 px at 30 degrees. A region's grasp is right when it is within 30 degrees of it and
+  // overlaps it with Jaccard > 0.25; only regions over a grasp's box can be positive at all.
+  const GraspRect positive{.x = 50, .y = 40, .width = 40, .height = 20, .angle = std::numbers::pi / 6};
+  GraspRect same = positive, shifted = positive, turned = positive, small = positive;
+  shifted.x += 6;                          // Jaccard 0.74
+  turned.angle += std::numbers::pi / 4;    // 45 degrees off
+  small.width = 8, small.height = 4;       // Jaccard 0.04
+  const auto labels = dsgd_loss::graspConfidenceLabels({same, shifted, turned, small, same},
+                                                       {true, true, true, true, false}, {positive});
+  EXPECT_EQ(labels, (std::vector<int>{1, 1, 0, 0, 0}));
+  EXPECT_EQ(dsgd_loss::graspConfidenceLabels({same}, {true}, {}), (std::vector<int>{0}));  // nothing to match
+  EXPECT_THROW(dsgd_loss::graspConfidenceLabels({same}, {true, false}, {positive}), std::invalid_argument);
+}
+
 TEST(DsgdLoss, SoftClassificationIsCrossEntropyAgainstADistribution) {
   // Logits (0, ln 3): p = (1/4, 3/4); target (1/2, 1/2): −(ln ¼ + ln ¾)/2.
   EXPECT_NEAR(dsgd_loss::softClassification({0.0f, float(std::log(3.0))}, {0.5f, 0.5f}),

@@ -423,6 +423,46 @@ TEST(DsgdTrainingLoop, ResumedRunEqualsAStraightRun) {
 }
 
 
+TEST(DsgdTrainingLoop, FineTuningStartsFromTheInitModelAndKeepsItsConfiguration) {
+  const fs::path data = writeBarDataset("init_data", 6, 0, 9);
+  const fs::path dir = testing_dsgd::tempPath("init_out");
+  fs::remove_all(dir);
+  DsgdTrainRunOptions base = tinyRun(data, dir / "base.dsgd", 6);
+  base.val_split = "";
+  base.calibrate_thresholds = false;
+  base.learning_rate = 0.01;
+  const DsgdTrainRunResult trained = trainDsgd(base);
+  ASSERT_TRUE(trained.finished);
+
+  // The run names another configuration: the init model's is kept. At a vanishing step size the tuned run's
+  // loss is the trained model's, not a fresh one's (batch-norm statistics still move, so outputs are not equal).
+  DsgdTrainRunOptions tune = tinyRun(data, dir / "tuned.dsgd", 1);
+  tune.val_split = "";
+  tune.calibrate_thresholds = false;
+  tune.init = dir / "base.dsgd";
+  tune.config = DsgdConfig::named("cpu-small");
+  tune.learning_rate = 1e-12;
+  tune.rgn_confidence_target = "grasp";
+  const DsgdTrainRunResult tuned = trainDsgd(tune);
+  ASSERT_TRUE(tuned.finished);
+  EXPECT_EQ(DsgdModel::load((dir / "tuned.dsgd").string()).config(), DsgdModel::load((dir / "base.dsgd").string()).config());
+  auto total = [](const DsgdLosses& l) { return l.ggpn + l.gen + l.srn + l.pgn; };  // ρ_r's labels differ
+  const double fresh = total(trained.epochs.front().loss), last = total(trained.epochs.back().loss);
+  const double start = total(tuned.epochs.front().loss);
+  ASSERT_LT(last, 0.8 * fresh) << "the base run did not learn";
+  EXPECT_LT(start, 0.5 * (fresh + last)) << "fresh " << fresh << ", trained " << last << ", tuned run's first epoch " << start;
+
+  DsgdTrainRunOptions missing = tune;
+  missing.out = dir / "missing.dsgd";
+  missing.init = dir / "no_such.dsgd";
+  try {
+    trainDsgd(missing);
+    FAIL() << "a missing init file was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such.dsgd: init"), std::string::npos) << e.what();
+  }
+}
+
 /// Runs the graspbench program (built beside the tests) and returns its exit status; output goes to `log`.
 int graspbench(const std::string& args, const fs::path& log) {
   const std::string cmd = std::string(GRASPBENCH_BINARY_DIR) + "/graspbench " + args + " > " + log.string() + " 2>&1";
@@ -450,6 +490,14 @@ TEST(DsgdTrainingLoop, TrainAndEvalCommands) {
   EXPECT_EQ(graspbench("train" + d + " --pgn-orientation degrees --epochs 1 --out " + (dir / "m.dsgd").string(), log), 2);
   EXPECT_NE(slurp(log).find("--pgn-orientation"), std::string::npos) << slurp(log);
   EXPECT_NE(slurp(log).find("degrees"), std::string::npos) << slurp(log);
+  EXPECT_EQ(graspbench("train" + d + " --rgn-confidence box --epochs 1 --out " + (dir / "m.dsgd").string(), log), 2);
+  EXPECT_NE(slurp(log).find("--rgn-confidence"), std::string::npos) << slurp(log);
+  EXPECT_EQ(graspbench("train" + d + " --init " + (dir / "none.dsgd").string() + " --epochs 1 --out " + (dir / "m.dsgd").string(), log), 2);
+  EXPECT_NE(slurp(log).find("none.dsgd: init: no such model file"), std::string::npos) << slurp(log);
+  // A fine-tuned model keeps its starting model's architecture, so naming one as well is refused.
+  EXPECT_EQ(graspbench("train" + d + " --init " + (dir / "none.dsgd").string() + " --config cpu-small --epochs 1 --out " +
+                           (dir / "m.dsgd").string(), log), 2);
+  EXPECT_NE(slurp(log).find("--config: not with --init"), std::string::npos) << slurp(log);
 
   // A freshly initialised model file evaluated per branch: Table II's keys, accuracies in [0, 1].
   ASSERT_EQ(graspbench("model create --config cpu-small --out " + (dir / "m.dsgd").string(), log), 0) << slurp(log);

@@ -56,6 +56,17 @@ TEST_P(PgnOrientation, PixelNetworkLearnsTheOrientationOfBars) {
 }
 INSTANTIATE_TEST_SUITE_P(BinsAndVector, PgnOrientation, ::testing::Values("bins", "vector"));
 
+TEST(DsgdTraining, RejectsAnUnknownRgnConfidenceTarget) {
+  auto model = DsgdModel::create(testing_dsgd::tinyConfig(), 1);
+  try {
+    DsgdTrainer trainer(model, {.rgn_confidence_target = "box"});
+    FAIL() << "an unknown target was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("rgn_confidence_target"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("box"), std::string::npos) << e.what();
+  }
+}
+
 TEST(DsgdTraining, RejectsSamplesWithoutGraspsInView) {
   auto model = DsgdModel::create(testing_dsgd::tinyConfig(), 1);
   DsgdTrainer trainer(model);

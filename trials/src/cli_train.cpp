@@ -16,7 +16,8 @@ namespace graspbench::cli {
 void addTrainCommand(CLI::App& app) {
 #ifdef GRASPBENCH_HAVE_TORCH
   struct Args {
-    std::string data, config = "cpu-small", out, split = "train", val_split = "val", pgn_orientation;
+    std::string data, config = "cpu-small", out, split = "train", val_split = "val", pgn_orientation, init;
+    std::string rgn_confidence = DsgdTrainRunOptions{}.rgn_confidence_target;
     int epochs = 0, batch = 8, threads = 0, limit = 0, stop_after = 0, input_size = 0;
     double crop_fraction = 1.0;
     unsigned long long seed = 0;
@@ -58,10 +59,24 @@ void addTrainCommand(CLI::App& app) {
   t->add_option("--lr", a->learning_rate, "Base ADAM step size (divided by 10 at 50% and 75% of the epochs)")
       ->capture_default_str();
   t->add_option("--weight-decay", a->weight_decay, "L2 decay on weights and biases")->capture_default_str();
+  auto* init = t->add_option("--init", a->init,
+                              "Start from this model's weights and configuration (fine-tuning) instead of fresh ones");
+  t->add_option("--rgn-confidence", a->rgn_confidence,
+                "What the RGN's confidence rho_r learns: 'region' (overlaps a grasp box; the paper's) or 'grasp' (its "
+                "predicted grasp is right by the rectangle metric)")
+      ->capture_default_str();
   t->add_flag("--paper-thresholds", a->paper_thresholds,
               "Keep the paper's selection thresholds (0.95 / 0.90) instead of calibrating them on the validation split");
-  t->callback([a, limit, stop] {
+  t->callback([a, limit, stop, init, t] {
     DsgdTrainRunOptions o;
+    if (init->count())
+      for (const char* architecture : {"--config", "--input-size", "--crop-fraction", "--pgn-orientation"})
+        if (t->get_option(architecture)->count())
+          throw UsageError(std::string(architecture) + ": not with --init (the model's configuration is kept)");
+    if (a->rgn_confidence != "region" && a->rgn_confidence != "grasp")
+      throw UsageError("--rgn-confidence: expected region or grasp, got '" + a->rgn_confidence + "'");
+    o.init = a->init;
+    o.rgn_confidence_target = a->rgn_confidence;
     try {
       o.config = DsgdConfig::named(a->config);
     } catch (const std::invalid_argument& e) {

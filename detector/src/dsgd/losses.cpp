@@ -9,6 +9,7 @@
 
 #include "dsgd/networks.hpp"
 #include "graspbench/detector/dsgd.hpp"
+#include "graspbench/detector/metric.hpp"
 
 namespace graspbench {
 using namespace dsgd;
@@ -70,6 +71,16 @@ double segmentation(const std::vector<float>& logits, const std::vector<float>& 
   if (logits.size() != target.size() || logits.empty())
     throw std::invalid_argument("dsgd_loss::segmentation: expected equal non-empty sizes");
   return segLoss(row(logits), row(target)).item<double>();
+}
+
+std::vector<int> graspConfidenceLabels(const std::vector<GraspRect>& predicted, const std::vector<bool>& over_grasp_box,
+                                       const std::vector<GraspRect>& positives) {
+  if (predicted.size() != over_grasp_box.size())
+    throw std::invalid_argument("dsgd_loss::graspConfidenceLabels: expected one flag per region, got " +
+                                std::to_string(predicted.size()) + " grasps and " + std::to_string(over_grasp_box.size()) + " flags");
+  std::vector<int> labels(predicted.size(), 0);
+  for (size_t k = 0; k < predicted.size(); ++k) labels[k] = over_grasp_box[k] && graspCorrect(predicted[k], positives) ? 1 : 0;
+  return labels;
 }
 
 double ggpn(const std::vector<float>& box, const std::vector<float>& box_target, const std::vector<float>& theta_logits,

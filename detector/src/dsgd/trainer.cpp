@@ -304,9 +304,11 @@ struct DsgdTrainer::Impl {
       auto pidx = torch::nonzero(is_pos).flatten().to(dev);
       auto pos_rois = all_rois.index_select(0, pidx);
       auto pred_rect = regionGrasp(pos_rois.narrow(1, 1, 4), out.box.index_select(0, pidx).select(1, 1)) / double(s);
+      auto rho_lbl = torch::cat(roi_lbl);
+      if (opt.rgn_confidence_target == "grasp") rho_lbl = graspCorrectLabels(pred_rect, out.theta.index_select(0, pidx), pos_rois, b, s, is_pos);
       t.rgpn = regLoss(pred_rect, torch::cat(roi_gt_rect).to(dev)) +
                opt.lambda3 * softClsLoss(out.theta.index_select(0, pidx).select(1, 1), torch::cat(roi_gt_theta).to(dev)) +
-               opt.lambda3 * clsLoss(out.rho, torch::cat(roi_lbl).to(dev));
+               opt.lambda3 * clsLoss(out.rho, rho_lbl.to(dev));
       auto with_mask = torch::nonzero(torch::cat(roi_has_mask)).flatten().to(dev);
       if (with_mask.size(0) > 0) {
         auto mrois = pos_rois.index_select(0, with_mask);
@@ -316,6 +318,29 @@ struct DsgdTrainer::Impl {
       }
     }
     return t;
+  }
+
+  /// ρ_r labels for rgn_confidence_target "grasp" (dsgd_loss::graspConfidenceLabels), one per sampled region of
+  /// every image, in `is_pos`'s order; each region's grasp decoded as inference decodes it (class-1 box, most
+  /// likely θ bin).
+  static torch::Tensor graspCorrectLabels(const torch::Tensor& pred_rect, const torch::Tensor& pos_theta,
+                                          const torch::Tensor& pos_rois, const Batch& b, int s, const torch::Tensor& is_pos) {
+    torch::NoGradGuard guard;
+    const int bins = int(pos_theta.size(2));
+    auto rect = (pred_rect * double(s)).cpu().contiguous();
+    auto theta = pos_theta.select(1, 1).argmax(1).cpu();
+    auto image = pos_rois.select(1, 0).cpu();
+    auto labels = is_pos.clone();
+    auto positives = torch::nonzero(is_pos).flatten();
+    for (int64_t k = 0; k < positives.size(0); ++k) {
+      GraspRect g;
+      g.x = rect[k][0].item<double>(), g.y = rect[k][1].item<double>();
+      g.width = std::abs(rect[k][2].item<double>()), g.height = std::abs(rect[k][3].item<double>());
+      g.angle = dsgd_loss::binAngle(int(theta[k].item<int64_t>()), bins);
+      const auto& gts = b.gts[size_t(image[k].item<double>())];
+      labels[positives[k].item<int64_t>()] = dsgd_loss::graspConfidenceLabels({g}, {true}, gts)[0];
+    }
+    return labels;
   }
 
   static DsgdLosses values(const Terms& t) {
@@ -337,6 +362,9 @@ DsgdTrainer::DsgdTrainer(DsgdModel& model, DsgdTrainOptions options) {
                                 std::to_string(options.angle_label_sigma_bins));
   if (options.srn_anchors_per_image < 2) throw std::invalid_argument("dsgd training: srn_anchors_per_image: expected >= 2");
   if (options.rgpn_rois_per_image < 2) throw std::invalid_argument("dsgd training: rgpn_rois_per_image: expected >= 2");
+  if (options.rgn_confidence_target != "region" && options.rgn_confidence_target != "grasp")
+    throw std::invalid_argument("dsgd training: rgn_confidence_target: expected \"region\" or \"grasp\", got \"" +
+                                options.rgn_confidence_target + "\"");
   impl_ = std::make_unique<Impl>(model, options);
 }
 DsgdTrainer::~DsgdTrainer() = default;

@@ -232,6 +232,8 @@ nlohmann::json runSettings(const DsgdTrainRunOptions& o, const std::string& trai
           {"weight_decay", o.weight_decay},
           {"rotation_max_deg", o.rotation_max_deg},
           {"angle_label_sigma_bins", o.angle_label_sigma_bins},
+          {"rgn_confidence_target", o.rgn_confidence_target},
+          {"init", o.init.empty() ? nlohmann::json() : nlohmann::json(fileFnv1a64(o.init))},
           {"train_ids_fnv1a64", train_ids_hash}};
 }
 
@@ -361,7 +363,8 @@ std::string dsgdEpochCsvRow(const DsgdEpochRecord& r) {
 }
 
 // ================================================================ training
-DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& o) {
+DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& options) {
+  DsgdTrainRunOptions o = options;
   if (o.epochs < 1) throw std::invalid_argument("epochs: expected >= 1, got " + std::to_string(o.epochs));
   if (o.batch < 1) throw std::invalid_argument("batch: expected >= 1, got " + std::to_string(o.batch));
   if (o.threads < 0) throw std::invalid_argument("threads: expected >= 0, got " + std::to_string(o.threads));
@@ -371,6 +374,19 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& o) {
     throw std::invalid_argument("rotation_max_deg: expected in [0, 180], got " + std::to_string(o.rotation_max_deg));
   if (o.out.empty()) throw std::invalid_argument("out: expected a model file path");
   if (!fs::is_directory(o.data)) throw std::invalid_argument(o.data.string() + ": data: no such folder");
+  // A fine-tuned model keeps the architecture of the one it starts from.
+  std::optional<DsgdModel> init_model;
+  if (!o.init.empty()) {
+    if (!fs::is_regular_file(o.init)) throw std::invalid_argument(o.init.string() + ": init: no such model file");
+    try {
+      init_model.emplace(DsgdModel::load(o.init.string()));
+    } catch (const std::runtime_error& e) {
+      throw std::invalid_argument(std::string("init: ") + e.what());
+    }
+    o.config = init_model->config();
+  }
+  if (o.rgn_confidence_target != "region" && o.rgn_confidence_target != "grasp")
+    throw std::invalid_argument("rgn_confidence_target: expected \"region\" or \"grasp\", got \"" + o.rgn_confidence_target + "\"");
   o.config.validate("config");
   std::ostream* log = o.log;
   auto say = [&](const std::string& line) {
@@ -434,11 +450,13 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& o) {
   } else {
     if (fs::exists(state_file))
       throw std::invalid_argument(ckpt.string() + ": a checkpoint exists; pass --resume to continue it or remove the folder");
-    model.emplace(DsgdModel::create(o.config, o.seed));
+    if (init_model) model.emplace(std::move(*init_model));
+    else model.emplace(DsgdModel::create(o.config, o.seed));
   }
   DsgdTrainer trainer(*model, {.learning_rate = o.learning_rate,
                                .weight_decay = o.weight_decay,
                                .angle_label_sigma_bins = o.angle_label_sigma_bins,
+                               .rgn_confidence_target = o.rgn_confidence_target,
                                .seed = o.seed});
   if (o.resume) {
     try {

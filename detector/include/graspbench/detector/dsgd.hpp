@@ -212,6 +212,13 @@ struct DsgdTrainOptions {
   /// rectangles cover one PGN pixel their distributions are summed. 0 = one-hot (the paper's labels).
   /// One-hot labels over 50 bins left the PGN's M_θ near chance (its peaks fell on 3 bins).
   double angle_label_sigma_bins = 2.0;
+  /// What ρ_r, the RGN's confidence, is trained to say of a sampled region. "region" (the paper's): that it
+  /// overlaps a grasp's box (IoU >= rgpn_positive_iou). "grasp": that the grasp the RGPN predicts in it now
+  /// matches a positive rectangle by the rectangle metric (MetricOptions' defaults), so that ρ_r ranks and
+  /// thresholds the RGN's grasps rather than its regions. Either way only regions over a grasp's box learn
+  /// the grasp (box, θ, mask); the paper's ρ_r was at chance at telling the RGN's right grasps from its
+  /// wrong ones (ROC AUC 0.51 on 1,000 calibration images, docs/training.md).
+  std::string rgn_confidence_target = "region";
   unsigned long long seed = 0;     ///< Seeds anchor/ROI sampling and GEN negatives.
 };
 
@@ -329,6 +336,12 @@ double binAngle(int bin, int bins = 50);
 std::vector<float> angleDistribution(double angle, int bins = 50, double sigma = 2.0);
 /// Cross-entropy of softmax(logits) against a target distribution of the same size, −Σ t·log p.
 double softClassification(const std::vector<float>& logits, const std::vector<float>& target);
+/// ρ_r's labels under DsgdTrainOptions::rgn_confidence_target "grasp": 1 for a region over a grasp's box
+/// (`over_grasp_box`) whose predicted grasp matches one of the image's `positives` by the rectangle metric
+/// (default MetricOptions), else 0. `predicted` and `over_grasp_box` have one entry per region. Throws
+/// std::invalid_argument for sizes that differ.
+std::vector<int> graspConfidenceLabels(const std::vector<GraspRect>& predicted, const std::vector<bool>& over_grasp_box,
+                                       const std::vector<GraspRect>& positives);
 }  // namespace dsgd_loss
 
 }  // namespace graspbench

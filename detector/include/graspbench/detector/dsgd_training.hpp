@@ -79,6 +79,11 @@ struct DsgdTrainRunOptions {
   bool calibrate_thresholds = true;
   /// Orientation labels' σ in bins (DsgdTrainOptions::angle_label_sigma_bins); 0 = one-hot.
   double angle_label_sigma_bins = DsgdTrainOptions{}.angle_label_sigma_bins;
+  /// What ρ_r is trained to say (DsgdTrainOptions::rgn_confidence_target): "region" or "grasp".
+  std::string rgn_confidence_target = DsgdTrainOptions{}.rgn_confidence_target;
+  /// Start from this model file's weights and configuration instead of fresh ones (fine-tuning; `config` is
+  /// then not used). Empty = a new model of `config` seeded by `seed`. A resumed run must name the same file.
+  std::filesystem::path init;
   MetricOptions metric;            ///< Validation metric.
   DsgdOptions inference;           ///< Validation inference (thresholds); threads are set from `threads`.
   std::ostream* log = nullptr;     ///< Per-epoch lines (and a progress bar on a terminal) go here.
