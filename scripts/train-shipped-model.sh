@@ -7,6 +7,8 @@
 # CLUTTER=1 makes the training images 800 of single objects, 100 packed and 100 piled instead of 900 single ones:
 # the clutter experiment of docs/training.md, whose model is not the shipped one. CLEAN=1 makes them 450 noisy and
 # 450 with perfect depth (scenes/train_single_clean.yaml): the clean-depth experiment there, not shipped either.
+# RGN_CONFIDENCE=grasp trains rho_r on whether each region's grasp is right (train --rgn-confidence), another
+# experiment of docs/training.md; the default, region, is the paper's and the shipped model's.
 set -euo pipefail
 BUILD=${1:-build}
 WORK=${2:-out/shipped-model}
@@ -30,7 +32,7 @@ t=$SECONDS
 resume=()
 [ -f "$WORK/dsgd-cpu-small.dsgd.ckpt/state.json" ] && resume=(--resume)
 "$BIN" train --data "$WORK/data" --config cpu-small --pgn-orientation vector --epochs "$EPOCHS" --batch 8 --seed 0 --threads "$(nproc)" \
-    --crop-fraction 0.6667 --out "$WORK/dsgd-cpu-small.dsgd" "${resume[@]}"
+    --crop-fraction 0.6667 --rgn-confidence "${RGN_CONFIDENCE:-region}" --out "$WORK/dsgd-cpu-small.dsgd" "${resume[@]}"
 echo "train: $((SECONDS - t)) s"
 t=$SECONDS
 if [ ! -f "$WORK/calibration/datagen.json" ]; then
