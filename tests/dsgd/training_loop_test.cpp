@@ -420,6 +420,31 @@ TEST(DsgdTrainingLoop, ResumedRunEqualsAStraightRun) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("settings.seed"), std::string::npos) << e.what();
   }
+  // ρ_r's labels change the result too, whichever side names them: a region-label checkpoint resumed with grasp
+  // labels, and a grasp-label checkpoint resumed with the default, are both refused.
+  DsgdTrainRunOptions relabelled = half;
+  relabelled.rgn_confidence_target = "grasp";
+  try {
+    trainDsgd(relabelled);
+    FAIL() << "resume with other rho_r labels accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("settings.rgn_confidence_target: the checkpoint has nothing"), std::string::npos) << e.what();
+  }
+  DsgdTrainRunOptions grasp = tinyRun(data, dir / "grasp.dsgd", 2);
+  grasp.val_split = "";
+  grasp.rgn_confidence_target = "grasp";
+  grasp.stop_after = 1;
+  ASSERT_FALSE(trainDsgd(grasp).finished);
+  grasp.stop_after.reset();
+  grasp.resume = true;
+  grasp.rgn_confidence_target = "region";
+  try {
+    trainDsgd(grasp);
+    FAIL() << "a grasp-label checkpoint resumed with region labels";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("settings.rgn_confidence_target: the checkpoint has \"grasp\""), std::string::npos)
+        << e.what();
+  }
 }
 
 

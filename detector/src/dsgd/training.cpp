@@ -189,7 +189,7 @@ DsgdCalibration calibrateOnViews(DsgdModel& model, const std::vector<CachedView>
 
 nlohmann::json toJson(const DsgdEpochRecord& r) {
   nlohmann::json j = {{"epoch", r.epoch},
-                      {"learning_rate", r.learning_rate},
+                  {"learning_rate", r.learning_rate},
                       {"train_images", r.train_images},
                       {"loss", {{"ggpn", r.loss.ggpn}, {"gen", r.loss.gen}, {"srn", r.loss.srn}, {"rgpn", r.loss.rgpn},
                                 {"rgn", r.loss.rgn}, {"pgn", r.loss.pgn}}},
@@ -222,19 +222,22 @@ DsgdEpochRecord recordFromJson(const nlohmann::json& j) {
 
 /// The run settings a checkpoint must share with a resumed run (everything that changes the result).
 nlohmann::json runSettings(const DsgdTrainRunOptions& o, const std::string& train_ids_hash) {
-  return {{"config", nlohmann::json::parse(o.config.toJson())},
-          {"seed", o.seed},
-          {"batch", o.batch},
-          {"split", o.split},
-          {"val_split", o.val_split},
-          {"limit", o.limit ? nlohmann::json(*o.limit) : nlohmann::json()},
-          {"learning_rate", o.learning_rate},
-          {"weight_decay", o.weight_decay},
-          {"rotation_max_deg", o.rotation_max_deg},
-          {"angle_label_sigma_bins", o.angle_label_sigma_bins},
-          {"rgn_confidence_target", o.rgn_confidence_target},
-          {"init", o.init.empty() ? nlohmann::json() : nlohmann::json(fileFnv1a64(o.init))},
-          {"train_ids_fnv1a64", train_ids_hash}};
+  nlohmann::json settings = {
+      {"config", nlohmann::json::parse(o.config.toJson())},
+      {"seed", o.seed},
+      {"batch", o.batch},
+      {"split", o.split},
+      {"val_split", o.val_split},
+      {"limit", o.limit ? nlohmann::json(*o.limit) : nlohmann::json()},
+      {"learning_rate", o.learning_rate},
+      {"weight_decay", o.weight_decay},
+      {"rotation_max_deg", o.rotation_max_deg},
+      {"angle_label_sigma_bins", o.angle_label_sigma_bins},
+      {"train_ids_fnv1a64", train_ids_hash}};
+  // Settings added since the first checkpoints, each only where it is not its default, so those still resume.
+  if (o.rgn_confidence_target != DsgdTrainOptions{}.rgn_confidence_target) settings["rgn_confidence_target"] = o.rgn_confidence_target;
+  if (!o.init.empty()) settings["init_fnv1a64"] = fileFnv1a64(o.init);
+  return settings;
 }
 
 std::string duration(double s) {
@@ -385,8 +388,6 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& options) {
     }
     o.config = init_model->config();
   }
-  if (o.rgn_confidence_target != "region" && o.rgn_confidence_target != "grasp")
-    throw std::invalid_argument("rgn_confidence_target: expected \"region\" or \"grasp\", got \"" + o.rgn_confidence_target + "\"");
   o.config.validate("config");
   std::ostream* log = o.log;
   auto say = [&](const std::string& line) {
@@ -437,6 +438,10 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& options) {
         throw std::invalid_argument(state_file.string() + ": settings." + key + ": the checkpoint has " +
                                     (state["settings"].contains(key) ? state["settings"][key].dump() : "nothing") +
                                     ", this run has " + value.dump() + " (resume with the same settings)");
+    for (const auto& [key, value] : state["settings"].items())
+      if (!settings.contains(key))
+        throw std::invalid_argument(state_file.string() + ": settings." + key + ": the checkpoint has " + value.dump() +
+                                    ", this run has nothing (resume with the same settings)");
     start_epoch = state.at("epoch").get<int>();
     if (state.at("epochs").get<int>() != o.epochs)
       say("note: " + state_file.string() + ": the checkpoint was made for " + state["epochs"].dump() + " epochs, continuing to " +
