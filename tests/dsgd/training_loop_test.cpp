@@ -447,7 +447,6 @@ TEST(DsgdTrainingLoop, ResumedRunEqualsAStraightRun) {
   }
 }
 
-
 TEST(DsgdTrainingLoop, FineTuningStartsFromTheInitModelAndKeepsItsConfiguration) {
   const fs::path data = writeBarDataset("init_data", 6, 0, 9);
   const fs::path dir = testing_dsgd::tempPath("init_out");

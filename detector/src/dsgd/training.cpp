@@ -189,7 +189,7 @@ DsgdCalibration calibrateOnViews(DsgdModel& model, const std::vector<CachedView>
 
 nlohmann::json toJson(const DsgdEpochRecord& r) {
   nlohmann::json j = {{"epoch", r.epoch},
-                  {"learning_rate", r.learning_rate},
+                      {"learning_rate", r.learning_rate},
                       {"train_images", r.train_images},
                       {"loss", {{"ggpn", r.loss.ggpn}, {"gen", r.loss.gen}, {"srn", r.loss.srn}, {"rgpn", r.loss.rgpn},
                                 {"rgn", r.loss.rgn}, {"pgn", r.loss.pgn}}},
