@@ -212,6 +212,67 @@ TEST(DsgdTrainingLoop, ABranchIsJudgedByTheGraspItWouldExecute) {
   EXPECT_FALSE(branchCorrectAsExecuted(o, ""));
 }
 
+TEST(DsgdTrainingLoop, TheMostSignificantPairIsNotTheMostAccurateOne) {
+  auto outcome = [](double rgn_conf, bool rgn_ok, bool pgn_ok) {
+    DsgdImageOutcome o;
+    GraspRect g;
+    g.confidence = 0.5, o.ggn = g, o.ggn_correct = false;
+    g.confidence = rgn_conf, o.rgn = g, o.rgn_correct = rgn_ok;
+    g.confidence = 0.99, o.pgn = g, o.pgn_correct = pgn_ok;
+    return o;
+  };
+  // 10 images where the RGN is sure and right and the PGN wrong; 5 at ρ_r 0.5 where only the PGN is right;
+  // 7 at ρ_r 0.7, 4 where only the PGN is right and 3 where only the RGN is. Switching below 0.7 to 0.99 gains
+  // 9 and loses 3 (p = 299/4096, the most accurate pair); below 0.5 to 0.7 it gains 5 and loses none (p = 1/32).
+  std::vector<DsgdImageOutcome> images;
+  for (int i = 0; i < 10; ++i) images.push_back(outcome(0.99, true, false));
+  for (int i = 0; i < 5; ++i) images.push_back(outcome(0.5, false, true));
+  for (int i = 0; i < 4; ++i) images.push_back(outcome(0.7, false, true));
+  for (int i = 0; i < 3; ++i) images.push_back(outcome(0.7, true, false));
+  const DsgdThresholdChoice accurate = calibrateDsgdThresholds(images);
+  EXPECT_EQ(accurate.switching_gains, 9);
+  EXPECT_EQ(accurate.switching_losses, 3);
+  EXPECT_FALSE(accurate.switching);
+  const DsgdThresholdChoice c = mostSignificantSwitching(images);
+  EXPECT_EQ(c.best_branch, "rgn");
+  EXPECT_DOUBLE_EQ(c.best_branch_accuracy, 13.0 / 22);
+  EXPECT_EQ(c.switching_gains, 5);
+  EXPECT_EQ(c.switching_losses, 0);
+  EXPECT_NEAR(c.sign_test_p, 1.0 / 32, 1e-12);
+  EXPECT_TRUE(c.switching);
+  EXPECT_NEAR(c.rgn_threshold, 0.69, 1e-9);  // of [0.5, 0.7), the nearest to the paper's 0.95 / 0.90
+  EXPECT_NEAR(c.pgn_threshold, 0.90, 1e-9);
+  EXPECT_DOUBLE_EQ(c.accuracy, 18.0 / 22);
+  // Nothing to gain anywhere: the branch alone, p = 1.
+  const DsgdThresholdChoice none = mostSignificantSwitching({outcome(0.97, true, false), outcome(0.3, true, true)});
+  EXPECT_EQ(none.switching_gains, 0);
+  EXPECT_DOUBLE_EQ(none.sign_test_p, 1.0);
+  EXPECT_FALSE(none.switching);
+  EXPECT_DOUBLE_EQ(none.rgn_threshold, 0.0);
+  EXPECT_THROW(mostSignificantSwitching(images, 0.0), std::invalid_argument);
+  EXPECT_THROW(mostSignificantSwitching(images, 0.01, -0.1), std::invalid_argument);
+}
+
+TEST(DsgdTrainingLoop, HeadroomCountsTheBestBranchsMissesThatAnotherBranchGetsRight) {
+  auto outcome = [](bool rgn, bool pgn, bool ggn) {
+    DsgdImageOutcome o;
+    o.rgn_correct = o.pgn_correct = o.ggn_correct = true;  // the top grasps; the checked verdicts decide
+    o.rgn_checked_correct = rgn, o.pgn_checked_correct = pgn, o.ggn_checked_correct = ggn;
+    return o;
+  };
+  // RGN wrong on 4 images: the PGN right on one, the GGN on one, both on one, neither on one.
+  const std::vector<DsgdImageOutcome> images = {outcome(true, false, false), outcome(true, true, true),  outcome(false, true, false),
+                                                outcome(false, false, true), outcome(false, true, true), outcome(false, false, false)};
+  const SwitchingHeadroom rgn = switchingHeadroom(images, "rgn");
+  EXPECT_EQ(rgn.misses, 4);
+  EXPECT_EQ(rgn.recoverable, 3);
+  const SwitchingHeadroom pgn = switchingHeadroom(images, "pgn");
+  EXPECT_EQ(pgn.misses, 3);      // images 0, 3, 5
+  EXPECT_EQ(pgn.recoverable, 2);  // the RGN on 0, the GGN on 3
+  EXPECT_EQ(switchingHeadroom({}, "ggn").misses, 0);
+  EXPECT_THROW(switchingHeadroom(images, "dsgd"), std::invalid_argument);
+}
+
 TEST(DsgdTrainingLoop, OneSidedSignTest) {
   EXPECT_DOUBLE_EQ(oneSidedSignTestP(0, 0), 1.0);
   EXPECT_NEAR(oneSidedSignTestP(5, 0), 1.0 / 32, 1e-12);
@@ -595,6 +656,23 @@ TEST(DsgdTrainingLoop, TrainAndEvalCommands) {
   EXPECT_EQ(sw.at("gained").get<int>(), gained);
   EXPECT_EQ(sw.at("lost").get<int>(), lost);
   EXPECT_DOUBLE_EQ(sw.at("sign_test_p").get<double>(), oneSidedSignTestP(gained, lost));
+  int misses = 0, recoverable = 0;
+  for (const auto& r : image_lines) {
+    if (r.at("correct_checked").at(best).get<bool>()) continue;
+    ++misses;
+    bool other_right = false;
+    for (const char* k : {"ggn", "pgn", "rgn"}) other_right = other_right || (k != best && r.at("correct_checked").at(k).get<bool>());
+    recoverable += other_right;
+  }
+  EXPECT_EQ(sw.at("best_branch_misses").get<int>(), misses);
+  EXPECT_EQ(sw.at("recoverable").get<int>(), recoverable);
+  EXPECT_LE(gained, recoverable);  // no switching gains more than the headroom
+  const auto& in_sample = sw.at("in_sample");
+  EXPECT_LE(in_sample.at("gained").get<int>(), recoverable);
+  EXPECT_DOUBLE_EQ(in_sample.at("sign_test_p").get<double>(),
+                   oneSidedSignTestP(in_sample.at("gained").get<int>(), in_sample.at("lost").get<int>()));
+  EXPECT_LE(in_sample.at("sign_test_p").get<double>(), sw.at("sign_test_p").get<double>() + 1e-12)
+      << "the model's own thresholds are one of the grid's pairs";
 
   // Predictions made from the ground truth score 1; the same rectangles moved off the bar score 0.
   const Dataset val = datasetSplit(readDataset(data), "val");

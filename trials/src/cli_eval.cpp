@@ -62,6 +62,8 @@ struct SwitchingGain {
   double branch_accuracy = 0;
   int gained = 0, lost = 0;
   double p = 1;
+  SwitchingHeadroom headroom;  // of `branch`: the most any switching could gain here
+  DsgdThresholdChoice in_sample;  // the paper's switching at its most significant pair on these very images
 };
 
 SwitchingGain switchingGain(const DsgdAccuracy& r) {
@@ -76,6 +78,8 @@ SwitchingGain switchingGain(const DsgdAccuracy& r) {
     s.lost += b && !o.dsgd_correct;
   }
   s.p = oneSidedSignTestP(s.gained, s.lost);
+  s.headroom = switchingHeadroom(r.per_image, s.branch);
+  s.in_sample = mostSignificantSwitching(r.per_image);
   return s;
 }
 
@@ -168,7 +172,11 @@ void runEval(const EvalArgs& a) {
   j["accuracy_checked"] = {{"ggn", r.ggn_checked}, {"pgn", r.pgn_checked}, {"rgn", r.rgn_checked}};
   const SwitchingGain gain = switchingGain(r);
   j["switching"] = {{"best_branch", gain.branch}, {"best_branch_checked", gain.branch_accuracy}, {"gained", gain.gained},
-                    {"lost", gain.lost}, {"sign_test_p", gain.p}};
+                    {"lost", gain.lost}, {"sign_test_p", gain.p}, {"best_branch_misses", gain.headroom.misses},
+                    {"recoverable", gain.headroom.recoverable},
+                    {"in_sample", {{"rgn_threshold", gain.in_sample.rgn_threshold}, {"pgn_threshold", gain.in_sample.pgn_threshold},
+                                   {"gained", gain.in_sample.switching_gains}, {"lost", gain.in_sample.switching_losses},
+                                   {"sign_test_p", gain.in_sample.sign_test_p}}}};
   j["selected"] = r.selected;
   const auto placement_moved = std::count_if(r.per_image.begin(), r.per_image.end(),
                                              [](const DsgdImageOutcome& o) { return o.selected_rank > 0; });
@@ -186,6 +194,13 @@ void runEval(const EvalArgs& a) {
   std::printf("placement check: took a lower-ranked grasp of the selected branch on %td of %zu images\n", placement_moved, r.images);
   std::printf("switching: DSGD against the %s alone with the check: %d images gained, %d lost (sign test p = %.2g)\n",
               gain.branch.c_str(), gain.gained, gain.lost, gain.p);
+  std::printf("headroom: another branch alone with the check is right on %d of the %d images the %s misses "
+              "(the most any switching could gain)\n",
+              gain.headroom.recoverable, gain.headroom.misses, gain.branch.c_str());
+  std::printf("in sample: the paper's switching at its most significant thresholds on these very images (rgn %.2f, pgn %.2f; "
+              "an upper bound, not a calibration) gains %d and loses %d (sign test p = %.2g)\n",
+              gain.in_sample.rgn_threshold, gain.in_sample.pgn_threshold, gain.in_sample.switching_gains,
+              gain.in_sample.switching_losses, gain.in_sample.sign_test_p);
   writeJson(a.out, j);
   if (!a.per_image.empty()) writePerImage(a.per_image, r.per_image);
 #else

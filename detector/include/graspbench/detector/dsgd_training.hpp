@@ -149,9 +149,32 @@ struct DsgdThresholdChoice {
 DsgdThresholdChoice calibrateDsgdThresholds(const std::vector<DsgdImageOutcome>& images, double step = 0.01,
                                             double significance = 0.05);
 
+/// The threshold pair on a grid of `step` over [0, 1] whose switched selection beats the best branch alone
+/// (as calibrateDsgdThresholds picks that branch) most significantly on `images` themselves: the smallest
+/// one-sided sign-test p of gains against losses, ties broken by the larger net gain, then by nearness to the
+/// paper's pair. Chosen on the images it is scored on, so it bounds from above what any calibration of the
+/// paper's switching could show there; it is not a calibration. Fills every field of DsgdThresholdChoice, with
+/// `switching` true when that p is below `significance`. Throws std::invalid_argument as
+/// calibrateDsgdThresholds does.
+DsgdThresholdChoice mostSignificantSwitching(const std::vector<DsgdImageOutcome>& images, double step = 0.01,
+                                             double significance = 0.05);
+
 /// Whether `branch` ("rgn", "pgn", "ggn") alone is right on the image as it would execute: its placement-checked
 /// grasp's verdict where the image was checked, else its top grasp's. False for "" (nothing proposed).
 bool branchCorrectAsExecuted(const DsgdImageOutcome& outcome, const std::string& branch);
+
+/// What any switching could gain over one branch alone, on a set of images: the images where `branch`, as it would
+/// execute (branchCorrectAsExecuted), is wrong, and how many of those some other branch gets right. A selection
+/// that always picked a right branch where there is one would gain `recoverable` images and lose none; a rule
+/// that reads only the networks' outputs can do no better.
+struct SwitchingHeadroom {
+  int misses = 0;       ///< Images where `branch` alone is wrong.
+  int recoverable = 0;  ///< Of those, the images where another branch alone is right.
+};
+
+/// SwitchingHeadroom of `branch` ("rgn", "pgn" or "ggn") on `images`. Throws std::invalid_argument for another
+/// branch name.
+SwitchingHeadroom switchingHeadroom(const std::vector<DsgdImageOutcome>& images, const std::string& branch);
 
 /// One-sided sign test: P(X >= gains) for X ~ Binomial(gains + losses, 1/2), the chance of gaining at least this
 /// many of the images that differ if gains and losses were equally likely; 1 when none differ. Throws
