@@ -243,8 +243,10 @@ TEST(DsgdTrainingLoop, TheMostSignificantPairIsNotTheMostAccurateOne) {
   EXPECT_NEAR(c.rgn_threshold, 0.69, 1e-9);  // of [0.5, 0.7), the nearest to the paper's 0.95 / 0.90
   EXPECT_NEAR(c.pgn_threshold, 0.90, 1e-9);
   EXPECT_DOUBLE_EQ(c.accuracy, 18.0 / 22);
-  // Nothing to gain anywhere: the branch alone, p = 1.
-  const DsgdThresholdChoice none = mostSignificantSwitching({outcome(0.97, true, false), outcome(0.3, true, true)});
+  // The one image the PGN wins sits above two it loses, so every pair that gains it loses more (1 gained, 2
+  // lost at best; p = 7/8 there, below 1, but it is a loss): the branch alone, p = 1.
+  const DsgdThresholdChoice none = mostSignificantSwitching(
+      {outcome(0.97, true, false), outcome(0.2, false, true), outcome(0.1, true, false), outcome(0.1, true, false)});
   EXPECT_EQ(none.switching_gains, 0);
   EXPECT_DOUBLE_EQ(none.sign_test_p, 1.0);
   EXPECT_FALSE(none.switching);

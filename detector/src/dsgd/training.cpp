@@ -781,10 +781,11 @@ DsgdThresholdChoice mostSignificantSwitching(const std::vector<DsgdImageOutcome>
     const auto [gains, losses] = grid.gainsAndLosses(dr, dp, baseline);
     const double p = oneSidedSignTestP(gains, losses), distance = distanceToThePapersPair(dr, dp);
     const int net = gains - losses, best_net = best.switching_gains - best.switching_losses;
-    // Where no pair gains anything (p = 1 throughout) the branch alone stays the answer.
-    const bool better = p < best.sign_test_p - 1e-12 ||
-                        (p < 1 && std::abs(p - best.sign_test_p) <= 1e-12 &&
-                         (net > best_net || (net == best_net && distance < best_distance - 1e-12)));
+    // Only a pair that gains more images than it loses can show switching earns its keep; where none does,
+    // the branch alone stays the answer.
+    const bool better = net > 0 && (p < best.sign_test_p - 1e-12 ||
+                                    (std::abs(p - best.sign_test_p) <= 1e-12 &&
+                                     (net > best_net || (net == best_net && distance < best_distance - 1e-12))));
     if (better) {
       best.sign_test_p = p, best.switching_gains = gains, best.switching_losses = losses;
       best.rgn_threshold = dr, best.pgn_threshold = dp, best_distance = distance;

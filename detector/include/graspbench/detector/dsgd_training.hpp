@@ -150,9 +150,9 @@ DsgdThresholdChoice calibrateDsgdThresholds(const std::vector<DsgdImageOutcome>&
                                             double significance = 0.05);
 
 /// The threshold pair on a grid of `step` over [0, 1] whose switched selection beats the best branch alone
-/// (as calibrateDsgdThresholds picks that branch) most significantly on `images` themselves: the smallest
-/// one-sided sign-test p of gains against losses, ties broken by the larger net gain, then by nearness to the
-/// paper's pair. Chosen on the images it is scored on, so it bounds from above what any calibration of the
+/// (as calibrateDsgdThresholds picks that branch) most significantly on `images` themselves: of the pairs that
+/// gain more images than they lose, the smallest one-sided sign-test p, ties broken by the larger net gain, then
+/// by nearness to the paper's pair; the branch alone (p = 1) where no pair gains more than it loses. Chosen on the images it is scored on, so it bounds from above what any calibration of the
 /// paper's switching could show there; it is not a calibration. Fills every field of DsgdThresholdChoice, with
 /// `switching` true when that p is below `significance`. Throws std::invalid_argument as
 /// calibrateDsgdThresholds does.
