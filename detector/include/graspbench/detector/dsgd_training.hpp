@@ -152,10 +152,10 @@ DsgdThresholdChoice calibrateDsgdThresholds(const std::vector<DsgdImageOutcome>&
 /// The threshold pair on a grid of `step` over [0, 1] whose switched selection beats the best branch alone
 /// (as calibrateDsgdThresholds picks that branch) most significantly on `images` themselves: of the pairs that
 /// gain more images than they lose, the smallest one-sided sign-test p, ties broken by the larger net gain, then
-/// by nearness to the paper's pair; the branch alone (p = 1) where no pair gains more than it loses. Chosen on the images it is scored on, so it bounds from above what any calibration of the
-/// paper's switching could show there; it is not a calibration. Fills every field of DsgdThresholdChoice, with
-/// `switching` true when that p is below `significance`. Throws std::invalid_argument as
-/// calibrateDsgdThresholds does.
+/// by nearness to the paper's pair; the branch alone (p = 1) where no pair gains more than it loses. Chosen on
+/// the images it is scored on, so it bounds from above what any calibration of the paper's switching could show
+/// there; it is not a calibration. Fills every field of DsgdThresholdChoice, with `switching` true when that p is
+/// below `significance`. Throws std::invalid_argument as calibrateDsgdThresholds does.
 DsgdThresholdChoice mostSignificantSwitching(const std::vector<DsgdImageOutcome>& images, double step = 0.01,
                                              double significance = 0.05);
 
@@ -165,8 +165,8 @@ bool branchCorrectAsExecuted(const DsgdImageOutcome& outcome, const std::string&
 
 /// What any switching could gain over one branch alone, on a set of images: the images where `branch`, as it would
 /// execute (branchCorrectAsExecuted), is wrong, and how many of those some other branch gets right. A selection
-/// that always picked a right branch where there is one would gain `recoverable` images and lose none; a rule
-/// that reads only the networks' outputs can do no better.
+/// that always picked a right branch where there is one would gain `recoverable` images and lose none; no rule
+/// that chooses between the branches' grasps as they would execute can do better.
 struct SwitchingHeadroom {
   int misses = 0;       ///< Images where `branch` alone is wrong.
   int recoverable = 0;  ///< Of those, the images where another branch alone is right.
