@@ -18,7 +18,6 @@ using namespace graspbench;
 
 constexpr double kMachineGflops = 200.0;  // OpenBLAS sgemm ceiling measured on the 2-core machine
 
-
 RgbdImage scene() {
   RgbdImage im;
   im.intrinsics = {640, 480, 570.3, 570.3, 319.5, 239.5};
@@ -124,7 +123,11 @@ int main(int argc, char** argv) {
     }
     if (big) d->Iterations(2), b->Iterations(2);
   }
-  benchmark::RegisterBenchmark("PlacementCheck", placementCheck)->ArgName("table_depth")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("PlacementCheck", placementCheck)
+      ->ArgName("table_depth")
+      ->Arg(0)
+      ->Arg(1)
+      ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("ShippedModel", shippedModel)
       ->ArgNames({"cascade", "placement"})
       ->Args({0, 1})

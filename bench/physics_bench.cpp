@@ -45,7 +45,12 @@ void BM_RenderDefaultSceneFrame(benchmark::State& state) {
   }
   state.counters["cores"] = std::thread::hardware_concurrency();
 }
-BENCHMARK(BM_RenderDefaultSceneFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_RenderDefaultSceneFrame)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 // A whole scripted pick (placement, settle, approach, close, lift, 3 s hold, removal), per seeded placement.
 void BM_GeometricPick(benchmark::State& state) {

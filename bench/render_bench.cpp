@@ -39,9 +39,9 @@ Scene buildScene(Renderer& renderer, int objects) {
   };
   const MeshId table = add(makeBoxMesh({1.2f, 0.8f, 0.05f}, {0.55f, 0.45f, 0.35f, 1.f}));
   const MeshId link = add(makeCylinderMesh(0.06f, 0.3f, 160, {0.9f, 0.9f, 0.92f, 1.f}));  // 640 triangles
-  const MeshId joint = add(makeSphereMesh(0.07f, 48, 24, {0.2f, 0.2f, 0.25f, 1.f}));    // 2208 triangles
+  const MeshId joint = add(makeSphereMesh(0.07f, 48, 24, {0.2f, 0.2f, 0.25f, 1.f}));      // 2208 triangles
   const MeshId finger = add(makeBoxMesh({0.02f, 0.02f, 0.05f}, {0.2f, 0.2f, 0.2f, 1.f}));
-  const MeshId object_meshes[3] = {add(makeSphereMesh(0.04f, 32, 32, {0.8f, 0.2f, 0.2f, 1.f})),  // 1984
+  const MeshId object_meshes[3] = {add(makeSphereMesh(0.04f, 32, 32, {0.8f, 0.2f, 0.2f, 1.f})),        // 1984
                                    add(makeCylinderMesh(0.03f, 0.12f, 500, {0.2f, 0.6f, 0.9f, 1.f})),  // 2000
                                    add(makeSphereMesh(0.05f, 32, 32, {0.3f, 0.8f, 0.3f, 1.f}))};
   draw(table, pose({0, 0, -0.025}), 1);
@@ -125,7 +125,12 @@ void BM_DepthNoise(benchmark::State& state) {
 
 // Real time gives the frame rate; process CPU time (all llvmpipe threads) shows the work per frame.
 BENCHMARK(BM_RenderTabletop)->Arg(1)->Arg(5)->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_RenderTabletopTwoSided)->Arg(1)->Arg(5)->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderTabletopTwoSided)
+    ->Arg(1)
+    ->Arg(5)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderTabletopNewFrame)->Arg(5)->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DepthNoise)->UseRealTime()->Unit(benchmark::kMillisecond);
 

@@ -11,12 +11,16 @@ class RosPackagePath {
  public:
   explicit RosPackagePath(const char* value) {
     if (const char* old = std::getenv("ROS_PACKAGE_PATH")) old_ = old;
-    if (value) setenv("ROS_PACKAGE_PATH", value, 1);
-    else unsetenv("ROS_PACKAGE_PATH");
+    if (value)
+      setenv("ROS_PACKAGE_PATH", value, 1);
+    else
+      unsetenv("ROS_PACKAGE_PATH");
   }
   ~RosPackagePath() {
-    if (old_) setenv("ROS_PACKAGE_PATH", old_->c_str(), 1);
-    else unsetenv("ROS_PACKAGE_PATH");
+    if (old_)
+      setenv("ROS_PACKAGE_PATH", old_->c_str(), 1);
+    else
+      unsetenv("ROS_PACKAGE_PATH");
   }
   RosPackagePath(const RosPackagePath&) = delete;
   RosPackagePath& operator=(const RosPackagePath&) = delete;

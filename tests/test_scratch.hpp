@@ -23,9 +23,9 @@ class ScratchDir {
       test = std::string(info->test_suite_name()) + "." + info->name();
     for (char& c : test)
       if (c == '/') c = '_';  // parameterised test names
-    path_ = std::filesystem::path(::testing::TempDir()) /
-            ("graspbench-" + test + (label.empty() ? "" : "-" + label) + "-" + std::to_string(::getpid()) + "-" +
-             std::to_string(++counter));
+    path_ =
+        std::filesystem::path(::testing::TempDir()) / ("graspbench-" + test + (label.empty() ? "" : "-" + label) + "-" +
+                                                       std::to_string(::getpid()) + "-" + std::to_string(++counter));
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }

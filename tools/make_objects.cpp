@@ -71,8 +71,8 @@ double round_to(double v, double step) { return std::round(v / step) * step; }
 // each copy carries the normal of its own face; closedness is checked on positions.
 // ---------------------------------------------------------------------------------------------
 struct Mesh {
-  std::vector<Vector3d> p;  ///< positions, metres
-  std::vector<Vector3d> n;  ///< unit vertex normals
+  std::vector<Vector3d> p;                      ///< positions, metres
+  std::vector<Vector3d> n;                      ///< unit vertex normals
   std::vector<std::array<std::uint32_t, 3>> f;  ///< counter-clockwise seen from outside
 
   std::uint32_t add(const Vector3d& pos, const Vector3d& nrm) {
@@ -136,9 +136,7 @@ Mesh lathe(const std::vector<ProfilePoint>& prof, int segments) {
     return (seg_n[i - 1] + seg_n[i]).normalized();
   };
   Mesh mesh;
-  auto at = [&](const ProfilePoint& q, double phi) {
-    return Vector3d(q.r * std::cos(phi), q.r * std::sin(phi), q.z);
-  };
+  auto at = [&](const ProfilePoint& q, double phi) { return Vector3d(q.r * std::cos(phi), q.r * std::sin(phi), q.z); };
   auto nrm = [&](const Vector2d& n2, double phi) {
     return Vector3d(n2.x() * std::cos(phi), n2.x() * std::sin(phi), n2.y());
   };
@@ -147,13 +145,15 @@ Mesh lathe(const std::vector<ProfilePoint>& prof, int segments) {
     const auto& b = prof[i + 1];
     const Vector2d na = ring_normal(i, true), nb = ring_normal(i + 1, false);
     std::vector<std::uint32_t> ra, rb;
-    if (a.r == 0.0) ra.push_back(mesh.add(Vector3d(0, 0, a.z), Vector3d(0, 0, na.y() > 0 ? 1 : -1)));
+    if (a.r == 0.0)
+      ra.push_back(mesh.add(Vector3d(0, 0, a.z), Vector3d(0, 0, na.y() > 0 ? 1 : -1)));
     else
       for (int j = 0; j < segments; ++j) {
         const double phi = 2 * kPi * j / segments;
         ra.push_back(mesh.add(at(a, phi), nrm(na, phi)));
       }
-    if (b.r == 0.0) rb.push_back(mesh.add(Vector3d(0, 0, b.z), Vector3d(0, 0, nb.y() > 0 ? 1 : -1)));
+    if (b.r == 0.0)
+      rb.push_back(mesh.add(Vector3d(0, 0, b.z), Vector3d(0, 0, nb.y() > 0 ? 1 : -1)));
     else
       for (int j = 0; j < segments; ++j) {
         const double phi = 2 * kPi * j / segments;
@@ -176,8 +176,7 @@ Mesh lathe(const std::vector<ProfilePoint>& prof, int segments) {
 
 /// Prism: a simple counter-clockwise polygon in the x/y plane, triangulated by `tris` (indices into
 /// `poly`, counter-clockwise), extruded from z0 to z1 > z0. Flat normals on every face.
-Mesh extrude(const std::vector<Vector2d>& poly, const std::vector<std::array<int, 3>>& tris, double z0,
-             double z1) {
+Mesh extrude(const std::vector<Vector2d>& poly, const std::vector<std::array<int, 3>>& tris, double z0, double z1) {
   Mesh mesh;
   const std::size_t m = poly.size();
   std::vector<std::uint32_t> bot(m), top(m);
@@ -229,7 +228,7 @@ SweepRings sweep_rings(const std::vector<Vector3d>& c, const std::vector<double>
   }
   // Parallel-transported frame: no twist along the tube.
   Vector3d nk = std::abs(t[0].z()) < 0.9 ? t[0].cross(Vector3d::UnitZ()).cross(t[0]).normalized()
-                                          : t[0].cross(Vector3d::UnitX()).cross(t[0]).normalized();
+                                         : t[0].cross(Vector3d::UnitX()).cross(t[0]).normalized();
   std::vector<std::vector<Vector3d>> ring(K, std::vector<Vector3d>(sides));
   std::vector<std::vector<Vector3d>> ring_n(K, std::vector<Vector3d>(sides));
   for (std::size_t k = 0; k < K; ++k) {
@@ -246,8 +245,9 @@ SweepRings sweep_rings(const std::vector<Vector3d>& c, const std::vector<double>
   return {ring, ring_n, t};
 }
 
-Mesh sweep(const std::vector<Vector3d>& c, const std::vector<double>& ra, const std::vector<double>& rb, int sides,
-           const std::function<double(double)>& wobble = [](double) { return 1.0; }) {
+Mesh sweep(
+    const std::vector<Vector3d>& c, const std::vector<double>& ra, const std::vector<double>& rb, int sides,
+    const std::function<double(double)>& wobble = [](double) { return 1.0; }) {
   const std::size_t K = c.size();
   const auto [ring, ring_n, t] = sweep_rings(c, ra, rb, sides, wobble);
   Mesh mesh;
@@ -269,8 +269,10 @@ Mesh sweep(const std::vector<Vector3d>& c, const std::vector<double>& ra, const 
     for (int j = 0; j < sides; ++j) r[j] = mesh.add(ring[k][j], cn);
     for (int j = 0; j < sides; ++j) {
       const int q = (j + 1) % sides;
-      if (end == 0) mesh.tri(centre, r[q], r[j]);
-      else mesh.tri(centre, r[j], r[q]);
+      if (end == 0)
+        mesh.tri(centre, r[q], r[j]);
+      else
+        mesh.tri(centre, r[j], r[q]);
     }
   }
   return mesh;
@@ -348,8 +350,10 @@ Mesh loft(const std::vector<std::vector<Vector3d>>& rings) {
     const auto centre = mesh.add(c, c - centroid);
     for (std::size_t j = 0; j < S; ++j) {
       const std::size_t q = (j + 1) % S;
-      if (end == 0) mesh.tri(centre, id[k][q], id[k][j]);
-      else mesh.tri(centre, id[k][j], id[k][q]);
+      if (end == 0)
+        mesh.tri(centre, id[k][q], id[k][j]);
+      else
+        mesh.tri(centre, id[k][j], id[k][q]);
     }
   }
   double v = 0;
@@ -419,8 +423,8 @@ struct Built {
   double spinning_friction = 0;
   double restitution = 0.05;
   Vector3d color{0.5, 0.5, 0.5};
-  bool concave = false;      ///< convex_decomposition if true (and no parts), convex_hull otherwise
-  std::vector<Mesh> parts;   ///< convex collision parts (collision: convex_parts) when not empty
+  bool concave = false;     ///< convex_decomposition if true (and no parts), convex_hull otherwise
+  std::vector<Mesh> parts;  ///< convex collision parts (collision: convex_parts) when not empty
 };
 
 struct Spec {
@@ -594,7 +598,7 @@ Built make_hammer(Rng& rng) {
   for (int k = 0; k <= 6; ++k) {
     const double s = k / 6.0;
     cl.emplace_back(L * s, 0, hh);
-    ra.push_back(hh);   // vertical half-size
+    ra.push_back(hh);                     // vertical half-size
     rb.push_back(hw * (1.0 - 0.15 * s));  // slightly thinner towards the head
   }
   Mesh m = sweep(cl, ra, rb, 16);
@@ -632,7 +636,7 @@ Built make_torus(Rng& rng) {
   for (int i = 0; i < 36; ++i)
     for (int j = 0; j < 16; ++j) rings[i][j] = torus_point(D / 2 - r, r, 36, 16, i, j).first;
   b.parts = tube_parts(rings, 2, true);  // 18 pieces of 20 degrees
-  b.mass = mass_from(b.mesh, 1100);  // rubber ring
+  b.mass = mass_from(b.mesh, 1100);      // rubber ring
   b.friction = 0.8;
   b.rolling_friction = 0.002;
   b.concave = true;
@@ -810,11 +814,11 @@ aiMesh* to_ai_mesh(const Mesh& m, const std::string& name, bool with_normals) {
   mesh->mVertices = new aiVector3D[m.p.size()];
   if (with_normals) mesh->mNormals = new aiVector3D[m.p.size()];
   for (std::size_t i = 0; i < m.p.size(); ++i) {
-    mesh->mVertices[i] = aiVector3D(static_cast<float>(m.p[i].x()), static_cast<float>(m.p[i].y()),
-                                    static_cast<float>(m.p[i].z()));
+    mesh->mVertices[i] =
+        aiVector3D(static_cast<float>(m.p[i].x()), static_cast<float>(m.p[i].y()), static_cast<float>(m.p[i].z()));
     if (with_normals)
-      mesh->mNormals[i] = aiVector3D(static_cast<float>(m.n[i].x()), static_cast<float>(m.n[i].y()),
-                                     static_cast<float>(m.n[i].z()));
+      mesh->mNormals[i] =
+          aiVector3D(static_cast<float>(m.n[i].x()), static_cast<float>(m.n[i].y()), static_cast<float>(m.n[i].z()));
   }
   mesh->mNumFaces = static_cast<unsigned int>(m.f.size());
   mesh->mFaces = new aiFace[m.f.size()];
@@ -839,11 +843,11 @@ std::unique_ptr<aiScene> to_scene(const Mesh& m, const std::string& name, const 
   const aiColor3D diffuse(static_cast<float>(color.x()), static_cast<float>(color.y()), static_cast<float>(color.z()));
   mat->AddProperty(&diffuse, 1, AI_MATKEY_COLOR_DIFFUSE);
   scene->mNumMaterials = 1;
-  scene->mMaterials = new aiMaterial*[1]{mat};
+  scene->mMaterials = new aiMaterial* [1] { mat };
 
   aiMesh* mesh = to_ai_mesh(m, name, true);
   scene->mNumMeshes = 1;
-  scene->mMeshes = new aiMesh*[1]{mesh};
+  scene->mMeshes = new aiMesh* [1] { mesh };
   return scene;
 }
 
@@ -856,7 +860,7 @@ std::unique_ptr<aiScene> parts_scene(const std::vector<Mesh>& parts, const std::
   const aiString mat_name(name + "_collision_material");
   mat->AddProperty(&mat_name, AI_MATKEY_NAME);
   scene->mNumMaterials = 1;
-  scene->mMaterials = new aiMaterial*[1]{mat};
+  scene->mMaterials = new aiMaterial* [1] { mat };
   const auto n = static_cast<unsigned int>(parts.size());
   scene->mNumMeshes = n;
   scene->mMeshes = new aiMesh*[n];
@@ -887,10 +891,10 @@ struct GraspWidths {
 
 /// One of the six candidate resting poses of `fits_every_pose`: an axis of the authored frame points down.
 struct RestingPose {
-  int axis = 2;                ///< the authored axis along the down direction: 0 x, 1 y, 2 z
-  int sign = -1;               ///< down = sign * that axis; (z, -1) is the authored, upright pose
-  double support_margin = 0;   ///< how far the centre of mass projects inside the support polygon, metres (< 0: outside)
-  bool stable = false;         ///< support_margin >= 2 mm; unstable poses are skipped (the object topples out of them)
+  int axis = 2;               ///< the authored axis along the down direction: 0 x, 1 y, 2 z
+  int sign = -1;              ///< down = sign * that axis; (z, -1) is the authored, upright pose
+  double support_margin = 0;  ///< how far the centre of mass projects inside the support polygon, metres (< 0: outside)
+  bool stable = false;        ///< support_margin >= 2 mm; unstable poses are skipped (the object topples out of them)
   /// On the silhouette seen from above in this pose; measured only where it counts: stable poses, or all six
   /// when none is stable.
   std::optional<GraspWidths> grasp;
@@ -901,13 +905,13 @@ struct RestingPose {
 struct Measured {
   std::size_t triangles = 0;
   std::size_t shells = 0;
-  Vector3d lo, hi;                       ///< bounding box, metres
-  double volume = 0;                     ///< m^3 (overlapping shells counted twice)
-  Vector3d centroid = Vector3d::Zero();  ///< volume centroid (uniform density, overlaps counted twice), metres
-  double hull_min_width = 0;             ///< narrowest horizontal extent of the whole object, metres
-  std::optional<double> grasp_width;     ///< narrowest stable top-down grasp opening in [15, 70] mm, metres
-  double narrowest_stable = 0;           ///< narrowest stable top-down opening of any size, metres
-  bool has_normals = true;               ///< every mesh in the file carries vertex normals
+  Vector3d lo, hi;                         ///< bounding box, metres
+  double volume = 0;                       ///< m^3 (overlapping shells counted twice)
+  Vector3d centroid = Vector3d::Zero();    ///< volume centroid (uniform density, overlaps counted twice), metres
+  double hull_min_width = 0;               ///< narrowest horizontal extent of the whole object, metres
+  std::optional<double> grasp_width;       ///< narrowest stable top-down grasp opening in [15, 70] mm, metres
+  double narrowest_stable = 0;             ///< narrowest stable top-down opening of any size, metres
+  bool has_normals = true;                 ///< every mesh in the file carries vertex normals
   std::vector<RestingPose> resting_poses;  ///< the six candidates, authored pose first
 
   /// The `fits_every_pose` measure: fits upright, and every stable resting pose has a grasp in [15, 70] mm. An
@@ -943,7 +947,8 @@ void check_parts_file(const fs::path& file, std::size_t expected) {
     std::vector<std::uint32_t> id(m->mNumVertices);
     for (unsigned i = 0; i < m->mNumVertices; ++i)
       id[i] = weld.emplace(std::array<float, 3>{m->mVertices[i].x, m->mVertices[i].y, m->mVertices[i].z},
-                           static_cast<std::uint32_t>(weld.size())).first->second;
+                           static_cast<std::uint32_t>(weld.size()))
+                  .first->second;
     std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
     double v = 0;
     for (unsigned f = 0; f < m->mNumFaces; ++f) {
@@ -1037,9 +1042,12 @@ GraspWidths grasp_widths(const std::vector<cv::Point2f>& pts, const std::vector<
           if (left[r] < 0) continue;
           const bool touch = is_left ? left[r] <= lo + tolp : right[r] >= hi - tolp;
           if (!touch) continue;
-          if (r < r0 + edgep) first = true;
-          else if (r >= r0 + W - edgep) last = true;
-          else interior = true;
+          if (r < r0 + edgep)
+            first = true;
+          else if (r >= r0 + W - edgep)
+            last = true;
+          else
+            interior = true;
         }
         return interior || (first && last);
       };
@@ -1171,8 +1179,8 @@ Measured check_mesh_file(const fs::path& file, bool require_normals = true) {
     if (count != 1 || rc != 1) {
       std::ostringstream s;
       s << "edge (" << pos[a].x() << ", " << pos[a].y() << ", " << pos[a].z() << ") -> (" << pos[b].x() << ", "
-        << pos[b].y() << ", " << pos[b].z() << ") is used " << count
-        << " time(s) this way and " << rc << " the other: mesh is not closed and consistently wound";
+        << pos[b].y() << ", " << pos[b].z() << ") is used " << count << " time(s) this way and " << rc
+        << " the other: mesh is not closed and consistently wound";
       fail(fname, s.str());
     }
   }
@@ -1243,7 +1251,8 @@ void check_object(const std::string& fname, const Spec& spec, const Built& b, co
   const Vector3d size = m.hi - m.lo;
   for (int i = 0; i < 3; ++i)
     if (size[i] < 0.005 || size[i] > 0.35) {
-      s << "size along " << "xyz"[i] << " is " << size[i] << " m, expected 0.005 to 0.35";
+      s << "size along "
+        << "xyz"[i] << " is " << size[i] << " m, expected 0.005 to 0.35";
       fail(fname, s.str());
     }
   if (b.mass < 0.05 || b.mass > 1.0) {
@@ -1270,8 +1279,8 @@ void write_yaml(const fs::path& file, const std::string& name, const std::string
                 std::uint64_t seed) {
   YAML::Emitter e;
   e.SetDoublePrecision(6);
-  e << YAML::Comment("Generated by make_objects --seed " + std::to_string(seed) + " (family " + spec.family +
-                     ", " + spec.split + "); see docs/objects.md");
+  e << YAML::Comment("Generated by make_objects --seed " + std::to_string(seed) + " (family " + spec.family + ", " +
+                     spec.split + "); see docs/objects.md");
   e << YAML::BeginMap;
   e << YAML::Key << "name" << YAML::Value << name;
   e << YAML::Key << "mesh" << YAML::Value << mesh_file;
@@ -1305,9 +1314,9 @@ void write_yaml(const fs::path& file, const std::string& name, const std::string
 void check_yaml(const fs::path& file, const std::string& name, const Built& b, bool fits_every_pose) {
   const std::string f = file.string();
   const YAML::Node y = YAML::LoadFile(f);
-  static const std::vector<std::string> keys{"name",         "mesh",        "scale",     "mass",      "friction",
-                                             "rolling_friction", "spinning_friction", "restitution", "color",
-                                             "collision",    "tags"};
+  static const std::vector<std::string> keys{
+      "name",        "mesh",  "scale",     "mass", "friction", "rolling_friction", "spinning_friction",
+      "restitution", "color", "collision", "tags"};
   for (const auto& kv : y) {
     const auto k = kv.first.as<std::string>();
     if (std::find(keys.begin(), keys.end(), k) == keys.end() && k != "collision_mesh")
@@ -1326,8 +1335,8 @@ void check_yaml(const fs::path& file, const std::string& name, const Built& b, b
   const auto color = y["color"].as<std::vector<double>>();
   if (color.size() != 3) fail(f, "color: expected 3 values, got " + std::to_string(color.size()));
   for (int i = 0; i < 3; ++i)
-    if (!(color[i] >= 0 && color[i] <= 1)) fail(f, "color[" + std::to_string(i) + "]: expected in [0, 1], got " +
-                                                   std::to_string(color[i]));
+    if (!(color[i] >= 0 && color[i] <= 1))
+      fail(f, "color[" + std::to_string(i) + "]: expected in [0, 1], got " + std::to_string(color[i]));
   const auto tags = y["tags"].as<std::vector<std::string>>();
   const auto n_class = std::count(tags.begin(), tags.end(), "fits") + std::count(tags.begin(), tags.end(), "too_wide");
   if (n_class != 1) fail(f, "tags: expected exactly one of fits / too_wide, got " + std::to_string(n_class));
@@ -1359,9 +1368,12 @@ std::string describe(const RestingPose& pose) {
   s << pose.name() << ": " << (pose.stable ? "stable" : "topples") << ", centre of mass "
     << fmt_mm(std::abs(pose.support_margin)) << " mm " << (pose.support_margin >= 0 ? "inside" : "outside")
     << " the support polygon; ";
-  if (!pose.grasp) s << "silhouette not measured";
-  else if (pose.grasp->fit) s << "grasp " << fmt_mm(*pose.grasp->fit) << " mm";
-  else s << "no grasp in 15-70 mm";
+  if (!pose.grasp)
+    s << "silhouette not measured";
+  else if (pose.grasp->fit)
+    s << "grasp " << fmt_mm(*pose.grasp->fit) << " mm";
+  else
+    s << "no grasp in 15-70 mm";
   if (pose.grasp) s << " (narrowest stable " << fmt_mm(pose.grasp->narrowest_stable) << " mm)";
   return s.str();
 }
@@ -1373,12 +1385,13 @@ int check_files(const std::vector<std::string>& files) {
     try {
       const Measured m = check_mesh_file(f, false);
       const Vector3d size = m.hi - m.lo;
-      std::cout << f << ": closed, outward, " << (m.has_normals ? "" : "no vertex normals, ") << m.triangles << " triangles, " << m.shells << " shell(s), volume "
-                << std::setprecision(4) << m.volume * 1e6 << " cm^3, size " << fmt_mm(size.x()) << " x "
-                << fmt_mm(size.y()) << " x " << fmt_mm(size.z()) << " mm, lowest z " << fmt_mm(m.lo.z(), 2)
-                << " mm, box centre (" << fmt_mm((m.lo.x() + m.hi.x()) / 2, 2) << ", "
-                << fmt_mm((m.lo.y() + m.hi.y()) / 2, 2) << ") mm, narrowest extent " << fmt_mm(m.hull_min_width)
-                << " mm, narrowest stable grasp " << fmt_mm(m.narrowest_stable) << " mm, "
+      std::cout << f << ": closed, outward, " << (m.has_normals ? "" : "no vertex normals, ") << m.triangles
+                << " triangles, " << m.shells << " shell(s), volume " << std::setprecision(4) << m.volume * 1e6
+                << " cm^3, size " << fmt_mm(size.x()) << " x " << fmt_mm(size.y()) << " x " << fmt_mm(size.z())
+                << " mm, lowest z " << fmt_mm(m.lo.z(), 2) << " mm, box centre ("
+                << fmt_mm((m.lo.x() + m.hi.x()) / 2, 2) << ", " << fmt_mm((m.lo.y() + m.hi.y()) / 2, 2)
+                << ") mm, narrowest extent " << fmt_mm(m.hull_min_width) << " mm, narrowest stable grasp "
+                << fmt_mm(m.narrowest_stable) << " mm, "
                 << (m.grasp_width ? "fits" : (m.hull_min_width > 0.09 ? "too_wide" : "neither fits nor too_wide"))
                 << (m.fits_every_pose() ? ", fits_every_pose" : "") << "\n";
       for (const RestingPose& pose : m.resting_poses) std::cout << "  " << describe(pose) << "\n";
@@ -1447,8 +1460,8 @@ int self_test() {
     const Measured m = check_mesh_file(write(cup, "cup.obj"));
     const double exact = kPi * R * R * H - kPi * r * r * (H - t);
     const double poly = exact * std::sin(2 * kPi / 64) / (2 * kPi / 64);  // inscribed 64-gon area ratio
-    expect(near(m.volume, poly, 1e-9), "cup volume " + std::to_string(m.volume * 1e6) + " cm^3 (" +
-                                           std::to_string(poly * 1e6) + ")");
+    expect(near(m.volume, poly, 1e-9),
+           "cup volume " + std::to_string(m.volume * 1e6) + " cm^3 (" + std::to_string(poly * 1e6) + ")");
   }
   // Torus: Pappus, 2 pi^2 R r^2 (polygonal sections make it slightly smaller).
   {
@@ -1463,7 +1476,8 @@ int self_test() {
     mug.mesh.to_bottom_centre();
     const Measured m = check_mesh_file(write(mug.mesh, "mug.obj"));
     expect(m.shells == 2, "mug has " + std::to_string(m.shells) + " shells (2)");
-    expect(near(m.narrowest_stable, 2 * 1.25 * 5.5e-3, 1.5e-3), "mug handle grasp " + mm(m.narrowest_stable) + " (13.75)");
+    expect(near(m.narrowest_stable, 2 * 1.25 * 5.5e-3, 1.5e-3),
+           "mug handle grasp " + mm(m.narrowest_stable) + " (13.75)");
   }
   // fits_every_pose: the six axis poses, which of them are stable, and each stable pose's silhouette.
   auto stable_poses = [](const Measured& m) {
@@ -1619,8 +1633,8 @@ int main(int argc, char** argv) {
     manifest << "name,split,family,mesh,size_x_mm,size_y_mm,size_z_mm,triangles,shells,mass_kg,"
                 "narrowest_grasp_mm,narrowest_extent_mm,fits_every_pose,class\n";
     std::cout << std::left << std::setw(16) << "name" << std::setw(6) << "split" << std::setw(13) << "family"
-              << std::setw(15) << "size mm" << std::setw(6) << "tris" << std::setw(7) << "kg" << std::setw(7)
-              << "grasp" << std::setw(7) << "extent"
+              << std::setw(15) << "size mm" << std::setw(6) << "tris" << std::setw(7) << "kg" << std::setw(7) << "grasp"
+              << std::setw(7) << "extent"
               << "class\n";
     for (std::size_t i = 0; i < specs.size(); ++i) {
       const Spec& spec = specs[i];
@@ -1655,7 +1669,8 @@ int main(int argc, char** argv) {
         collision_file = name + "_collision.obj";
         const auto parts = parts_scene(b.parts, name);
         if (exporter.Export(parts.get(), "objnomtl", (dir / collision_file).string()) != aiReturn_SUCCESS)
-          throw std::runtime_error((dir / collision_file).string() + ": assimp export failed: " + exporter.GetErrorString());
+          throw std::runtime_error((dir / collision_file).string() +
+                                   ": assimp export failed: " + exporter.GetErrorString());
         check_parts_file(dir / collision_file, b.parts.size());
       }
       write_yaml(dir / (name + ".yaml"), name, mesh_file, collision_file, spec, b, every_pose, seed);
@@ -1672,8 +1687,8 @@ int main(int argc, char** argv) {
                 << (every_pose ? ", fits_every_pose" : "") << "\n";
       manifest << name << "," << spec.split << "," << spec.family << "," << spec.split << "/" << mesh_file << ","
                << fmt_mm(size.x()) << "," << fmt_mm(size.y()) << "," << fmt_mm(size.z()) << "," << m.triangles << ","
-               << m.shells << "," << mass.str() << "," << fmt_mm(m.narrowest_stable) << ","
-               << fmt_mm(m.hull_min_width) << "," << (every_pose ? "yes" : "no") << "," << cls << "\n";
+               << m.shells << "," << mass.str() << "," << fmt_mm(m.narrowest_stable) << "," << fmt_mm(m.hull_min_width)
+               << "," << (every_pose ? "yes" : "no") << "," << cls << "\n";
     }
     const fs::path mpath = fs::path(out_dir) / "manifest.csv";
     std::ofstream mf(mpath, std::ios::binary);

@@ -49,8 +49,9 @@ void positiveInteger(const nlohmann::json& j, const std::string& source, const c
 
 CameraFile cameraFileFromJson(const nlohmann::json& j, const std::string& source, const CameraFileOptions& options) {
   if (!j.is_object()) badKey(source, "(top level)", "an object", j);
-  static const char* const kKnown[] = {"width", "height", "fx", "fy", "cx", "cy", "near_m", "far_m",
-                                       "world_from_camera", "depth_png_scale_m", "convention"};
+  static const char* const kKnown[] = {
+      "width",     "height", "fx", "fy", "cx", "cy", "near_m", "far_m", "world_from_camera", "depth_png_scale_m",
+      "convention"};
   for (const auto& [key, value] : j.items()) {
     bool known = false;
     for (const char* k : kKnown) known = known || key == k;
@@ -74,7 +75,8 @@ CameraFile cameraFileFromJson(const nlohmann::json& j, const std::string& source
   }
   if (j.contains("far_m")) {
     c.far_m = finiteNumber(j.at("far_m"), source, "far_m");
-    if (c.near_m && !(*c.far_m > *c.near_m)) badKey(source, "far_m", "> near_m (" + j.at("near_m").dump() + ")", j.at("far_m"));
+    if (c.near_m && !(*c.far_m > *c.near_m))
+      badKey(source, "far_m", "> near_m (" + j.at("near_m").dump() + ")", j.at("far_m"));
   }
   if (j.contains("depth_png_scale_m")) {
     const double scale = finiteNumber(j.at("depth_png_scale_m"), source, "depth_png_scale_m");

@@ -209,7 +209,7 @@ std::vector<GraspRect> AnalyticDetector::detect(const RgbdImage& image) {
           }
           if (lines == 0) continue;
           const double normal_align = align_n ? align_sum / align_n : 0.0;
-          if (normal_align < o.min_normal_alignment) continue;  // outside the friction cone: not antipodal
+          if (normal_align < o.min_normal_alignment) continue;       // outside the friction cone: not antipodal
           const double spread = std::max(fmax - fmin, bmax - bmin);  // jaw not parallel to the edge
           const double consistency = clamp01(1.0 - spread / std::max(1.0, 0.5 * pad_px));
           const double alignment = 0.5 * normal_align + 0.5 * consistency;
@@ -227,8 +227,10 @@ std::vector<GraspRect> AnalyticDetector::detect(const RgbdImage& image) {
                 ++total_n;
                 if (!inside(height, iu, iv)) continue;  // off the image: no room to verify
                 const float h = height.at<float>(iv, iu);
-                if (std::isnan(h)) free_n += 0;  // unknown space counts as occupied
-                else if (h < o.min_height) ++free_n;
+                if (std::isnan(h))
+                  free_n += 0;  // unknown space counts as occupied
+                else if (h < o.min_height)
+                  ++free_n;
               }
           }
           const double clearance = total_n ? double(free_n) / total_n : 0.0;
@@ -255,8 +257,9 @@ std::vector<GraspRect> AnalyticDetector::detect(const RgbdImage& image) {
           g.width = (extent_m + o.margin) / metresPerPixel(k, zc, c, s);
           g.height = o.finger_pad / metresPerPixel(k, zc, -s, c);
           g.angle = theta;
-          g.confidence = clamp01((o.w_clearance * clearance + o.w_alignment * alignment +
-                                  o.w_centrality * centrality + o.w_flatness * flatness) / wsum);
+          g.confidence = clamp01((o.w_clearance * clearance + o.w_alignment * alignment + o.w_centrality * centrality +
+                                  o.w_flatness * flatness) /
+                                 wsum);
           g.branch = "analytic";
           candidates.push_back(g);
         }
@@ -274,7 +277,8 @@ std::vector<GraspRect> AnalyticDetector::detect(const RgbdImage& image) {
   for (const auto& g : candidates) {
     std::size_t owner = kept.size();
     for (std::size_t i = 0; i < kept.size(); ++i)
-      if (std::hypot(g.x - kept[i].x, g.y - kept[i].y) < o.nms_radius && angleDifference(g.angle, kept[i].angle) < kPi / 12) {
+      if (std::hypot(g.x - kept[i].x, g.y - kept[i].y) < o.nms_radius &&
+          angleDifference(g.angle, kept[i].angle) < kPi / 12) {
         owner = i;
         break;
       }
@@ -314,7 +318,8 @@ std::vector<GraspRect> OracleDetector::detect(const RgbdImage& image) {
     sortByConfidence(out);
     return out;
   }
-  if (image.mask.empty()) throw std::invalid_argument("oracle: RgbdImage::mask is empty; the oracle needs ground truth");
+  if (image.mask.empty())
+    throw std::invalid_argument("oracle: RgbdImage::mask is empty; the oracle needs ground truth");
   if (image.mask.type() != CV_16UC1)
     throw std::invalid_argument("oracle: RgbdImage::mask must be CV_16UC1, got OpenCV type " +
                                 std::to_string(image.mask.type()));
@@ -396,7 +401,8 @@ std::vector<GraspRect> RandomDetector::detect(const RgbdImage& image) {
   for (int i = 0; i < options_.count; ++i) {
     GraspRect g;
     if (!candidates.empty()) {
-      const auto& p = candidates[std::min(candidates.size() - 1, static_cast<std::size_t>(uniform() * candidates.size()))];
+      const auto& p =
+          candidates[std::min(candidates.size() - 1, static_cast<std::size_t>(uniform() * candidates.size()))];
       g.x = p.x;
       g.y = p.y;
     } else {
@@ -426,14 +432,17 @@ void registerBuiltinDetectors() {
     auto& registry = DetectorRegistry::instance();
     registry.add("analytic", "antipodal depth-edge pairs above the support plane (no learning)",
                  [](const DetectorConfig& config) {
-                   return std::make_unique<AnalyticDetector>(AnalyticOptions::fromParams(config.params, config.jaws.value_or(kArm7Jaws)));
+                   return std::make_unique<AnalyticDetector>(
+                       AnalyticOptions::fromParams(config.params, config.jaws.value_or(kArm7Jaws)));
                  });
     registry.add("oracle", "ground-truth masks: centroid grasp across the narrow side (upper bound for perception)",
                  [](const DetectorConfig& config) {
-                   return std::make_unique<OracleDetector>(OracleOptions::fromParams(config.params, config.jaws.value_or(kArm7Jaws)));
+                   return std::make_unique<OracleDetector>(
+                       OracleOptions::fromParams(config.params, config.jaws.value_or(kArm7Jaws)));
                  });
     registry.add("random", "uniformly random rectangles (lower bound)", [](const DetectorConfig& config) {
-      return std::make_unique<RandomDetector>(RandomOptions::fromParams(config.params, config.jaws.value_or(kArm7Jaws)), config.seed);
+      return std::make_unique<RandomDetector>(RandomOptions::fromParams(config.params, config.jaws.value_or(kArm7Jaws)),
+                                              config.seed);
     });
     registry.add("exec", "an external program spoken to in JSON lines (params.command; docs/bring-your-own.md)",
                  [](const DetectorConfig& config) { return makeExecDetector(execDetectorOptions(config)); });

@@ -48,8 +48,10 @@ std::string format(double v) {
 }
 
 void emit(const WarningSink& warn, const std::string& message) {
-  if (warn) warn(message);
-  else std::cerr << "warning: " << message << '\n';
+  if (warn)
+    warn(message);
+  else
+    std::cerr << "warning: " << message << '\n';
 }
 
 std::vector<std::string> splitBy(const std::string& line, char sep) {
@@ -216,10 +218,10 @@ cv::Mat readCornellPointCloud(const fs::path& file, int width, int height) {
       if (tok[0] == "FIELDS") fields.assign(tok.begin() + 1, tok.end());
       if (tok[0] == "DATA") {
         if (tok.size() < 2 || tok[1] != "ascii")
-          throw std::runtime_error(file.string() + ":" + std::to_string(line_no) + ": DATA: expected ascii, got '" + t + "'");
+          throw std::runtime_error(file.string() + ":" + std::to_string(line_no) + ": DATA: expected ascii, got '" + t +
+                                   "'");
         const std::vector<std::string> want = {"x", "y", "z", "rgb", "index"};
-        if (fields != want)
-          throw std::runtime_error(file.string() + ": FIELDS: expected 'x y z rgb index'");
+        if (fields != want) throw std::runtime_error(file.string() + ": FIELDS: expected 'x y z rgb index'");
         data = true;
       }
       continue;
@@ -228,11 +230,12 @@ cv::Mat readCornellPointCloud(const fs::path& file, int width, int height) {
     bool ok = tok.size() == 5;
     for (std::size_t i = 0; ok && i < 5; ++i) ok = parseDouble(tok[i], v[i]);
     if (!ok)
-      throw std::runtime_error(file.string() + ":" + std::to_string(line_no) + ": expected 'x y z rgb index', got '" + t + "'");
+      throw std::runtime_error(file.string() + ":" + std::to_string(line_no) + ": expected 'x y z rgb index', got '" +
+                               t + "'");
     const long index = std::lround(v[4]);
     if (index < 0 || index >= static_cast<long>(width) * height)
-      throw std::runtime_error(file.string() + ":" + std::to_string(line_no) + ": index " + tok[4] +
-                               " outside a " + std::to_string(width) + "x" + std::to_string(height) + " image");
+      throw std::runtime_error(file.string() + ":" + std::to_string(line_no) + ": index " + tok[4] + " outside a " +
+                               std::to_string(width) + "x" + std::to_string(height) + " image");
     if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2])) continue;
     range.at<float>(static_cast<int>(index / width), static_cast<int>(index % width)) =
         static_cast<float>(std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) / 1000.0);
@@ -304,8 +307,8 @@ RgbdImage Dataset::loadImage(std::size_t index, const CameraIntrinsics& intrinsi
   image.intrinsics.height = image.rgb.rows;
   image.depth = loadAxialDepth(index, image.intrinsics);
   if (image.depth.size() != image.rgb.size())
-    throw std::runtime_error(samples[index].depth_path.string() + ": depth is " + std::to_string(image.depth.cols) + "x" +
-                             std::to_string(image.depth.rows) + " but the colour image is " +
+    throw std::runtime_error(samples[index].depth_path.string() + ": depth is " + std::to_string(image.depth.cols) +
+                             "x" + std::to_string(image.depth.rows) + " but the colour image is " +
                              std::to_string(image.rgb.cols) + "x" + std::to_string(image.rgb.rows));
   return image;
 }
@@ -421,8 +424,7 @@ Dataset readDataset(const fs::path& root, const DatasetReadOptions& options) {
 
 // ---------------------------------------------------------------------------------------------- writers
 
-CornellWriter::CornellWriter(fs::path root, CornellWriteOptions options)
-    : root_(std::move(root)), options_(options) {
+CornellWriter::CornellWriter(fs::path root, CornellWriteOptions options) : root_(std::move(root)), options_(options) {
   fs::create_directories(root_);
 }
 
@@ -488,8 +490,8 @@ void CornellWriter::finish() {
 void writeJacquardSample(const fs::path& root, const std::string& object, int scene, const cv::Mat& rgb,
                          const cv::Mat& depth, const std::vector<GraspRect>& grasps) {
   if (object.empty() || object.find_first_of("/\\_") != std::string::npos)
-    throw std::invalid_argument(root.string() + ": Jacquard object name must be non-empty without '/', '\\' or '_', got '" +
-                                object + "'");
+    throw std::invalid_argument(
+        root.string() + ": Jacquard object name must be non-empty without '/', '\\' or '_', got '" + object + "'");
   const fs::path dir = root / object;
   fs::create_directories(dir);
   const std::string prefix = std::to_string(scene) + "_" + object;
@@ -515,8 +517,7 @@ Splits makeSplits(const Dataset& dataset, const SplitOptions& options) {
 
   // Units: images or objects, sorted so the result does not depend on directory order.
   std::map<std::string, std::vector<std::string>> members;
-  for (const auto& s : dataset.samples)
-    members[options.kind == SplitKind::kObject ? s.object : s.id].push_back(s.id);
+  for (const auto& s : dataset.samples) members[options.kind == SplitKind::kObject ? s.object : s.id].push_back(s.id);
   std::vector<std::string> units;
   for (const auto& [unit, ids] : members) units.push_back(unit);
   std::mt19937_64 rng(options.seed);
@@ -527,9 +528,10 @@ Splits makeSplits(const Dataset& dataset, const SplitOptions& options) {
   std::size_t begin = 0;
   for (std::size_t k = 0; k < options.fractions.size(); ++k) {
     cumulative += options.fractions[k].second;
-    const std::size_t end = k + 1 == options.fractions.size()
-                                ? units.size()
-                                : std::min(units.size(), static_cast<std::size_t>(std::llround(cumulative * units.size())));
+    const std::size_t end =
+        k + 1 == options.fractions.size()
+            ? units.size()
+            : std::min(units.size(), static_cast<std::size_t>(std::llround(cumulative * units.size())));
     auto& ids = out.ids[options.fractions[k].first];
     for (std::size_t i = begin; i < end; ++i) ids.insert(ids.end(), members[units[i]].begin(), members[units[i]].end());
     std::sort(ids.begin(), ids.end());
@@ -565,11 +567,15 @@ Splits readSplits(const fs::path& file) {
   };
   Splits s;
   const auto& kind = need("kind");
-  if (kind == "image") s.options.kind = SplitKind::kImage;
-  else if (kind == "object") s.options.kind = SplitKind::kObject;
-  else throw std::runtime_error(file.string() + ": kind: expected \"image\" or \"object\", got " + kind.dump());
+  if (kind == "image")
+    s.options.kind = SplitKind::kImage;
+  else if (kind == "object")
+    s.options.kind = SplitKind::kObject;
+  else
+    throw std::runtime_error(file.string() + ": kind: expected \"image\" or \"object\", got " + kind.dump());
   const auto& seed = need("seed");
-  if (!seed.is_number_unsigned()) throw std::runtime_error(file.string() + ": seed: expected an unsigned integer, got " + seed.dump());
+  if (!seed.is_number_unsigned())
+    throw std::runtime_error(file.string() + ": seed: expected an unsigned integer, got " + seed.dump());
   s.options.seed = seed.get<unsigned long long>();
   s.options.fractions.clear();
   const auto& fr = need("fractions");
@@ -577,8 +583,8 @@ Splits readSplits(const fs::path& file) {
   for (std::size_t i = 0; i < fr.size(); ++i) {
     const auto& e = fr[i];
     if (!e.is_array() || e.size() != 2 || !e[0].is_string() || !e[1].is_number())
-      throw std::runtime_error(file.string() + ": fractions[" + std::to_string(i) + "]: expected [name, fraction], got " +
-                               e.dump());
+      throw std::runtime_error(file.string() + ": fractions[" + std::to_string(i) +
+                               "]: expected [name, fraction], got " + e.dump());
     s.options.fractions.emplace_back(e[0].get<std::string>(), e[1].get<double>());
   }
   const auto& sp = need("splits");

@@ -19,7 +19,8 @@ cv::Mat inpaintMissingDepth(const cv::Mat& depth_m, const DepthInpaintOptions& o
                                 std::to_string(depth_m.type()) + " of " + std::to_string(depth_m.cols) + "x" +
                                 std::to_string(depth_m.rows));
   if (!(std::isfinite(options.radius_px) && options.radius_px > 0))
-    throw std::invalid_argument("inpaintMissingDepth: radius_px: expected > 0, got " + std::to_string(options.radius_px));
+    throw std::invalid_argument("inpaintMissingDepth: radius_px: expected > 0, got " +
+                                std::to_string(options.radius_px));
   cv::Mat finite;
   cv::compare(depth_m, depth_m, finite, cv::CMP_EQ);  // false for NaN
   const cv::Mat valid = (depth_m > 0.0f) & finite;

@@ -36,9 +36,9 @@ T get(const nlohmann::json& j, const std::string& key, const std::string& where)
   try {
     return j.at(key).get<T>();
   } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(where + ": " + key + ": " +
-                                (j.contains(key) ? "wrong type (" + std::string(j.at(key).type_name()) + ")"
-                                                 : std::string("missing")));
+    throw std::invalid_argument(
+        where + ": " + key + ": " +
+        (j.contains(key) ? "wrong type (" + std::string(j.at(key).type_name()) + ")" : std::string("missing")));
   }
 }
 
@@ -95,7 +95,8 @@ DsgdConfig DsgdConfig::named(const std::string& name) {
 void DsgdConfig::validate(const std::string& where) const {
   if (input_size < 32 || input_size > 2048 || input_size % 32 != 0)
     bad(where, "input_size", "a multiple of 32 in 32..2048", std::to_string(input_size));
-  if (!(crop_fraction > 0.05 && crop_fraction <= 1.0)) bad(where, "crop_fraction", "in (0.05, 1]", std::to_string(crop_fraction));
+  if (!(crop_fraction > 0.05 && crop_fraction <= 1.0))
+    bad(where, "crop_fraction", "in (0.05, 1]", std::to_string(crop_fraction));
   checkSpec(ggn, where, "ggn");
   checkSpec(pgn, where, "pgn");
   checkSpec(rgn, where, "rgn");
@@ -115,16 +116,22 @@ void DsgdConfig::validate(const std::string& where) const {
   for (size_t i = 0; i < anchor_ratios.size(); ++i)
     if (!(anchor_ratios[i] > 0.0 && anchor_ratios[i] < 100.0))
       bad(where, "anchor_ratios[" + std::to_string(i) + "]", "in (0, 100)", std::to_string(anchor_ratios[i]));
-  if (!(rgn_threshold >= 0 && rgn_threshold <= 1)) bad(where, "rgn_threshold", "in [0, 1]", std::to_string(rgn_threshold));
-  if (!(pgn_threshold >= 0 && pgn_threshold <= 1)) bad(where, "pgn_threshold", "in [0, 1]", std::to_string(pgn_threshold));
+  if (!(rgn_threshold >= 0 && rgn_threshold <= 1))
+    bad(where, "rgn_threshold", "in [0, 1]", std::to_string(rgn_threshold));
+  if (!(pgn_threshold >= 0 && pgn_threshold <= 1))
+    bad(where, "pgn_threshold", "in [0, 1]", std::to_string(pgn_threshold));
   if (pgn_up_channels.size() != 4)
     bad(where, "pgn_up_channels", "4 entries (stride 16 -> 1)", std::to_string(pgn_up_channels.size()) + " entries");
   for (size_t i = 0; i < pgn_up_channels.size(); ++i)
-    if (pgn_up_channels[i] < 1) bad(where, "pgn_up_channels[" + std::to_string(i) + "]", "> 0", std::to_string(pgn_up_channels[i]));
-  if (pgn_orientation != "bins" && pgn_orientation != "vector") bad(where, "pgn_orientation", "\"bins\" or \"vector\"", "\"" + pgn_orientation + "\"");
+    if (pgn_up_channels[i] < 1)
+      bad(where, "pgn_up_channels[" + std::to_string(i) + "]", "> 0", std::to_string(pgn_up_channels[i]));
+  if (pgn_orientation != "bins" && pgn_orientation != "vector")
+    bad(where, "pgn_orientation", "\"bins\" or \"vector\"", "\"" + pgn_orientation + "\"");
   for (int i = 0; i < 3; ++i) {
-    if (!(stdev[i] > 0.0f) || !std::isfinite(stdev[i])) bad(where, "stdev[" + std::to_string(i) + "]", "> 0", std::to_string(stdev[i]));
-    if (!std::isfinite(mean[i])) bad(where, "mean[" + std::to_string(i) + "]", "a finite number", std::to_string(mean[i]));
+    if (!(stdev[i] > 0.0f) || !std::isfinite(stdev[i]))
+      bad(where, "stdev[" + std::to_string(i) + "]", "> 0", std::to_string(stdev[i]));
+    if (!std::isfinite(mean[i]))
+      bad(where, "mean[" + std::to_string(i) + "]", "a finite number", std::to_string(mean[i]));
   }
 }
 
@@ -161,10 +168,11 @@ DsgdConfig DsgdConfig::fromJson(const std::string& text, const std::string& wher
   } catch (const nlohmann::json::parse_error& e) {
     throw std::invalid_argument(where + ": invalid JSON: " + e.what());
   }
-  rejectUnknown(j,
-                {"name", "input_size", "crop_fraction", "ggn", "pgn", "rgn", "bottleneck", "compression", "angle_bins", "regions",
-                 "roi_size", "roi_sampling", "srn_channels", "seg_channels", "anchor_scales", "anchor_ratios",
-                 "pgn_up_channels", "pgn_orientation", "mean", "stdev", "rgn_threshold", "pgn_threshold"},
+  rejectUnknown(j, {"name",          "input_size",      "crop_fraction",   "ggn",          "pgn",
+                    "rgn",           "bottleneck",      "compression",     "angle_bins",   "regions",
+                    "roi_size",      "roi_sampling",    "srn_channels",    "seg_channels", "anchor_scales",
+                    "anchor_ratios", "pgn_up_channels", "pgn_orientation", "mean",         "stdev",
+                    "rgn_threshold", "pgn_threshold"},
                 where);
   DsgdConfig c;
   c.name = get<std::string>(j, "name", where);
@@ -228,7 +236,8 @@ int placementCheckedRank(const std::vector<GraspRect>& ranked, const ObjectRegio
   const int n = std::min(o.placement_candidates, int(ranked.size()));
   for (int i = 0; i < n; ++i) {
     const GraspPlacement p = regions.placement(ranked[size_t(i)].x, ranked[size_t(i)].y, kPlacementSearchRadiusPx);
-    if (!p.on_object || p.elongation < o.placement_min_elongation || p.end_offset <= o.placement_max_end_offset) return i;
+    if (!p.on_object || p.elongation < o.placement_min_elongation || p.end_offset <= o.placement_max_end_offset)
+      return i;
   }
   return 0;
 }
@@ -238,7 +247,8 @@ bool placementCheckRuns(const DsgdOptions& o, const CameraIntrinsics& intrinsics
 }
 
 void applyPlacementCheck(DsgdResult& r, const ObjectRegions& regions, const DsgdOptions& o) {
-  for (const auto& [list, rank] : {std::pair{&r.ggn, &r.ggn_checked_rank}, {&r.pgn, &r.pgn_checked_rank}, {&r.rgn, &r.rgn_checked_rank}})
+  for (const auto& [list, rank] :
+       {std::pair{&r.ggn, &r.ggn_checked_rank}, {&r.pgn, &r.pgn_checked_rank}, {&r.rgn, &r.rgn_checked_rank}})
     *rank = placementCheckedRank(*list, regions, o);
   if (r.selected_branch.empty()) return;
   const auto& [list, rank] = r.selected_branch == "rgn"   ? std::pair{&r.rgn, r.rgn_checked_rank}

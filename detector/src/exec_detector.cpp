@@ -66,8 +66,9 @@ void writeRequestFiles(const RgbdImage& image, const fs::path& rgb, const fs::pa
 
 std::string describeStatus(int status) {
   if (WIFEXITED(status)) return "exited with status " + std::to_string(WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) return std::string("was killed by signal ") + std::to_string(WTERMSIG(status)) + " (" +
-                                  ::strsignal(WTERMSIG(status)) + ")";
+  if (WIFSIGNALED(status))
+    return std::string("was killed by signal ") + std::to_string(WTERMSIG(status)) + " (" +
+           ::strsignal(WTERMSIG(status)) + ")";
   return "stopped";
 }
 
@@ -82,8 +83,7 @@ class ScopedSigpipeBlock {
   }
   ~ScopedSigpipeBlock() {
     const timespec zero{0, 0};
-    while (sigtimedwait(&pipe_, nullptr, &zero) == SIGPIPE) {
-    }
+    while (sigtimedwait(&pipe_, nullptr, &zero) == SIGPIPE) {}
     pthread_sigmask(SIG_SETMASK, &previous_, nullptr);
   }
   ScopedSigpipeBlock(const ScopedSigpipeBlock&) = delete;
@@ -109,7 +109,8 @@ class ExecDetector : public Detector {
     const std::string id = std::to_string(++frames_);
     const fs::path rgb = scratch_ / "rgb.png", depth = scratch_ / "depth.tiff", camera = scratch_ / "camera.json";
     writeRequestFiles(image, rgb, depth, camera);
-    const nlohmann::json request = {{"id", id}, {"rgb", rgb.string()}, {"depth", depth.string()}, {"camera", camera.string()}};
+    const nlohmann::json request = {
+        {"id", id}, {"rgb", rgb.string()}, {"depth", depth.string()}, {"camera", camera.string()}};
     if (pid_ < 0) start();
     const auto deadline =
         Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.timeout_s));
@@ -184,14 +185,14 @@ class ExecDetector : public Detector {
     closeFd(stdin_);
     int status = 0;
     pid_t done = 0;
-    const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(grace_s));
+    const auto until =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(grace_s));
     while ((done = ::waitpid(pid_, &status, WNOHANG)) == 0 && Clock::now() < until)
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     // The group also holds what the shell started; the leader's pid stays reserved until it is reaped.
     ::kill(-pid_, SIGKILL);
     if (done == 0) {
-      while ((done = ::waitpid(pid_, &status, 0)) < 0 && errno == EINTR) {
-      }
+      while ((done = ::waitpid(pid_, &status, 0)) < 0 && errno == EINTR) {}
     }
     drainStderr();
     closeFd(stdout_);
@@ -252,8 +253,8 @@ class ExecDetector : public Detector {
         return line;
       }
       if (pending_.size() > kMaxReplyBytes)
-        throw DetectorFailure("reply to frame " + id + ": no end of line in the first " + std::to_string(kMaxReplyBytes) +
-                              " bytes");
+        throw DetectorFailure("reply to frame " + id + ": no end of line in the first " +
+                              std::to_string(kMaxReplyBytes) + " bytes");
       pollfd fds[2] = {{stdout_, POLLIN, 0}, {stderr_, POLLIN, 0}};
       const int ms = remainingMs(deadline);
       if (ms == 0) failTimeout(id);
@@ -265,9 +266,12 @@ class ExecDetector : public Detector {
       if (fds[0].revents) {
         char buf[65536];
         const ssize_t n = ::read(stdout_, buf, sizeof buf);
-        if (n > 0) pending_.append(buf, static_cast<std::size_t>(n));
-        else if (n == 0) failEnded("before replying to frame " + id);
-        else if (errno != EINTR && errno != EAGAIN && errno != EWOULDBLOCK) throwSystemError("reading from the process");
+        if (n > 0)
+          pending_.append(buf, static_cast<std::size_t>(n));
+        else if (n == 0)
+          failEnded("before replying to frame " + id);
+        else if (errno != EINTR && errno != EAGAIN && errno != EWOULDBLOCK)
+          throwSystemError("reading from the process");
       }
     }
   }
@@ -307,8 +311,9 @@ ExecDetectorOptions execDetectorOptions(const DetectorConfig& config) {
   reader.number("timeout_s", o.timeout_s, 1e-3, 3600.0);
   reader.finish();
   if (o.command.find_first_not_of(" \t") == std::string::npos)
-    throw std::invalid_argument("detector 'exec': params.command: missing; expected the detector's command line, e.g. "
-                                "--param command='python3 tools/detectors/depth_peak_detector.py'");
+    throw std::invalid_argument(
+        "detector 'exec': params.command: missing; expected the detector's command line, e.g. "
+        "--param command='python3 tools/detectors/depth_peak_detector.py'");
   return o;
 }
 
@@ -322,12 +327,14 @@ std::vector<GraspRect> parseExecReply(const std::string& line, const std::string
                           line.substr(0, kQuote) + (line.size() > kQuote ? "...'" : "'") + ")");
   }
   if (reply.id != expected_id)
-    throw DetectorFailure("reply to frame " + expected_id + ": id: expected '" + expected_id + "', got '" + reply.id + "'");
+    throw DetectorFailure("reply to frame " + expected_id + ": id: expected '" + expected_id + "', got '" + reply.id +
+                          "'");
   for (std::size_t i = 0; i < reply.grasps.size(); ++i) {
     const GraspRect& g = reply.grasps[i];
     const std::string where = "reply to frame " + expected_id + ": grasps[" + std::to_string(i) + "]";
     using Field = std::pair<const char*, double>;
-    for (const auto& [key, value] : {Field{"x", g.x}, Field{"y", g.y}, Field{"angle", g.angle}, Field{"confidence", g.confidence}})
+    for (const auto& [key, value] :
+         {Field{"x", g.x}, Field{"y", g.y}, Field{"angle", g.angle}, Field{"confidence", g.confidence}})
       if (!std::isfinite(value))
         throw DetectorFailure(where + "." + key + ": expected a finite number, got " + std::to_string(value));
     for (const auto& [key, value] : {Field{"width", g.width}, Field{"height", g.height}})

@@ -13,10 +13,8 @@ std::array<std::array<double, 2>, 4> GraspRect::corners() const {
   const double jx = -sw * hh, jy = cw * hh;  // half jaw vector
   const double ox = cw * hw, oy = sw * hw;   // half opening vector
   // Jaw 1 at centre - opening, jaw 2 at centre + opening.
-  return {{{x - ox + jx, y - oy + jy},
-           {x - ox - jx, y - oy - jy},
-           {x + ox - jx, y + oy - jy},
-           {x + ox + jx, y + oy + jy}}};
+  return {
+      {{x - ox + jx, y - oy + jy}, {x - ox - jx, y - oy - jy}, {x + ox - jx, y + oy - jy}, {x + ox + jx, y + oy + jy}}};
 }
 
 GraspRect GraspRect::fromCorners(const std::array<std::array<double, 2>, 4>& c) {

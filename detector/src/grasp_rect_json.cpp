@@ -5,7 +5,7 @@
 namespace graspbench {
 
 nlohmann::json graspRectToJson(const GraspRect& r) {
-  nlohmann::json j = {{"x", r.x},         {"y", r.y},         {"width", r.width},
+  nlohmann::json j = {{"x", r.x},           {"y", r.y},         {"width", r.width},
                       {"height", r.height}, {"angle", r.angle}, {"confidence", r.confidence}};
   if (!r.branch.empty()) j["branch"] = r.branch;
   return j;
@@ -18,7 +18,8 @@ GraspRect graspRectFromJson(const nlohmann::json& j, const std::string& where) {
       if (required) throw std::invalid_argument(where + "." + key + ": missing");
       return fallback;
     }
-    if (!j[key].is_number()) throw std::invalid_argument(where + "." + key + ": expected a number, got " + j[key].dump());
+    if (!j[key].is_number())
+      throw std::invalid_argument(where + "." + key + ": expected a number, got " + j[key].dump());
     return j[key].get<double>();
   };
   GraspRect r;
@@ -29,7 +30,8 @@ GraspRect graspRectFromJson(const nlohmann::json& j, const std::string& where) {
   r.angle = number("angle", true, 0);
   r.confidence = number("confidence", false, 0);
   if (j.contains("branch")) {
-    if (!j["branch"].is_string()) throw std::invalid_argument(where + ".branch: expected a string, got " + j["branch"].dump());
+    if (!j["branch"].is_string())
+      throw std::invalid_argument(where + ".branch: expected a string, got " + j["branch"].dump());
     r.branch = j["branch"].get<std::string>();
   }
   return r;

@@ -60,9 +60,15 @@ double rasterisedIou(const std::array<std::array<double, 2>, 4>& a, const std::a
   };
   std::size_t inter = 0;
   for (auto ia = pa.begin(), ib = pb.begin(); ia != pa.end() && ib != pb.end();) {
-    if (less(*ia, *ib)) ++ia;
-    else if (less(*ib, *ia)) ++ib;
-    else { ++inter; ++ia; ++ib; }
+    if (less(*ia, *ib))
+      ++ia;
+    else if (less(*ib, *ia))
+      ++ib;
+    else {
+      ++inter;
+      ++ia;
+      ++ib;
+    }
   }
   const std::size_t uni = pa.size() + pb.size() - inter;
   return uni == 0 ? 0.0 : static_cast<double>(inter) / static_cast<double>(uni);

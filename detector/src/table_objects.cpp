@@ -16,10 +16,12 @@ cv::Mat heightAboveSupport(const RgbdImage& image, const SupportPlaneOptions& op
   const cv::Mat& depth = image.depth;
   if (depth.empty()) throw std::invalid_argument(who + ": RgbdImage::depth is empty");
   if (depth.type() != CV_32FC1)
-    throw std::invalid_argument(who + ": RgbdImage::depth must be CV_32FC1 metres, got OpenCV type " + std::to_string(depth.type()));
+    throw std::invalid_argument(who + ": RgbdImage::depth must be CV_32FC1 metres, got OpenCV type " +
+                                std::to_string(depth.type()));
   const auto& k = image.intrinsics;
   if (!(k.fx > 0) || !(k.fy > 0))
-    throw std::invalid_argument(who + ": intrinsics fx, fy must be > 0, got " + std::to_string(k.fx) + ", " + std::to_string(k.fy));
+    throw std::invalid_argument(who + ": intrinsics fx, fy must be > 0, got " + std::to_string(k.fx) + ", " +
+                                std::to_string(k.fy));
   cv::Mat height(depth.size(), CV_32F, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
   if (image.table_depth) {
     const double table = *image.table_depth;  // subtract in double, then round once, as the heights always were
@@ -81,7 +83,8 @@ cv::Mat heightAboveSupport(const RgbdImage& image, const SupportPlaneOptions& op
 
 cv::Mat objectMask(const cv::Mat& height, double min_height) {
   if (height.type() != CV_32FC1)
-    throw std::invalid_argument("objectMask: height must be CV_32FC1 metres, got OpenCV type " + std::to_string(height.type()));
+    throw std::invalid_argument("objectMask: height must be CV_32FC1 metres, got OpenCV type " +
+                                std::to_string(height.type()));
   cv::Mat objects = height > min_height;  // NaN compares false: missing depth is not object
   const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, {3, 3});
   cv::morphologyEx(objects, objects, cv::MORPH_OPEN, kernel);
@@ -128,7 +131,8 @@ const ObjectRegions::Shape& ObjectRegions::shape(int label) const {
   double n = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
   for (int y = y0; y < y1; ++y)
     for (int x = x0; x < x1; ++x)
-      if (labels_.at<int>(y, x) == label) n += 1, sx += x, sy += y, sxx += double(x) * x, syy += double(y) * y, sxy += double(x) * y;
+      if (labels_.at<int>(y, x) == label)
+        n += 1, sx += x, sy += y, sxx += double(x) * x, syy += double(y) * y, sxy += double(x) * y;
   s.cx = sx / n, s.cy = sy / n;
   Eigen::Matrix2d cov;
   cov << sxx / n - s.cx * s.cx, sxy / n - s.cx * s.cy, sxy / n - s.cx * s.cy, syy / n - s.cy * s.cy;

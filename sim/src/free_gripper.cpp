@@ -24,9 +24,9 @@ namespace {
 
 constexpr const char* kMountLink = "gripper_mount";
 constexpr const char* kApproachJoint = "approach";
-constexpr double kApproachTravel = 0.5;     // m either way of q = 0 (the start pose)
-constexpr double kApproachEffort = 300.0;   // N: lifts the hand and a 1 kg object with a wide margin
-constexpr double kApproachVelocity = 1.0;   // m/s
+constexpr double kApproachTravel = 0.5;    // m either way of q = 0 (the start pose)
+constexpr double kApproachEffort = 300.0;  // N: lifts the hand and a 1 kg object with a wide margin
+constexpr double kApproachVelocity = 1.0;  // m/s
 
 /// Ancestor links of `link`, from itself up to the root.
 std::vector<int> ancestors(const RobotModel& m, int link) {
@@ -49,8 +49,9 @@ RobotModel handModel(const Scene& scene) {
     try {
       joint = arm.jointIndex(scene.robot.finger_joints.at(f));
     } catch (const std::exception&) {
-      throw std::invalid_argument(where + ": no finger joint '" +
-                                  (f < static_cast<int>(scene.robot.finger_joints.size()) ? scene.robot.finger_joints[f] : "") + "'");
+      throw std::invalid_argument(
+          where + ": no finger joint '" +
+          (f < static_cast<int>(scene.robot.finger_joints.size()) ? scene.robot.finger_joints[f] : "") + "'");
     }
     finger_parent[f] = arm.joints[joint].parent_link;
   }
@@ -74,8 +75,10 @@ RobotModel handModel(const Scene& scene) {
   const std::vector<int> tcp_chain = ancestors(arm, tcp);
   if (hand < 0 || std::find(tcp_chain.begin(), tcp_chain.end(), hand) == tcp_chain.end())
     throw std::invalid_argument(where + ": the TCP link '" + scene.robot.tcp_link +
-                                "' is not below the link that holds both finger joints ('" + arm.links[hand].name + "')");
-  if (hand == 0) throw std::invalid_argument(where + ": the finger joints hang from the root link; there is no hand to cut off");
+                                "' is not below the link that holds both finger joints ('" + arm.links[hand].name +
+                                "')");
+  if (hand == 0)
+    throw std::invalid_argument(where + ": the finger joints hang from the root link; there is no hand to cut off");
 
   // hand link <- TCP frame at the joints' zero positions.
   Eigen::Isometry3d hand_from_tcp = tcp_link_from_frame;
@@ -110,7 +113,7 @@ RobotModel handModel(const Scene& scene) {
       j.name = kApproachJoint;
       j.type = JointType::Prismatic;
       j.parent_link = 0;
-      j.origin = hand_from_tcp.inverse();  // mount (= TCP at q = 0) <- hand
+      j.origin = hand_from_tcp.inverse();                   // mount (= TCP at q = 0) <- hand
       j.axis = hand_from_tcp.linear().col(2).normalized();  // the TCP's z axis in the hand frame: +q approaches
       j.lower = -kApproachTravel;
       j.upper = kApproachTravel;
@@ -164,7 +167,8 @@ FreeGripperResult FreeGripper::test(const std::vector<ObjectState>& objects, int
                                     const FreeGripperOptions& o) const {
   const std::string where = "FreeGripper::test: ";
   if (target < 0 || target >= static_cast<int>(objects.size()))
-    throw std::out_of_range(where + "target " + std::to_string(target) + " not in [0, " + std::to_string(objects.size()) + ")");
+    throw std::out_of_range(where + "target " + std::to_string(target) + " not in [0, " +
+                            std::to_string(objects.size()) + ")");
   auto check = [&](const char* key, double v, double lo, double hi) {
     if (!(v >= lo && v <= hi))
       throw std::invalid_argument(where + "options." + key + ": expected in [" + std::to_string(lo) + ", " +
@@ -173,7 +177,8 @@ FreeGripperResult FreeGripper::test(const std::vector<ObjectState>& objects, int
   check("start_distance", o.start_distance, 0.0, kApproachTravel);
   check("lift_height", o.lift_height, 0.0, 2 * kApproachTravel);
   if (o.start_distance - o.lift_height < -kApproachTravel)
-    throw std::invalid_argument(where + "options.lift_height - start_distance: expected <= " + std::to_string(kApproachTravel) +
+    throw std::invalid_argument(where +
+                                "options.lift_height - start_distance: expected <= " + std::to_string(kApproachTravel) +
                                 " m, got " + std::to_string(o.lift_height - o.start_distance));
   check("approach_speed", o.approach_speed, 1e-3, kApproachVelocity);
   check("lift_speed", o.lift_speed, 1e-3, kApproachVelocity);
@@ -196,8 +201,8 @@ FreeGripperResult FreeGripper::test(const std::vector<ObjectState>& objects, int
     if (!objects[k].pose.matrix().allFinite())
       throw std::invalid_argument(where + "objects[" + std::to_string(k) + "].pose is not finite");
 
-  if (!grasp.position.allFinite() || !grasp.approach.allFinite() || grasp.approach.norm() < 1e-9 || !std::isfinite(grasp.yaw) ||
-      !std::isfinite(grasp.opening)) {
+  if (!grasp.position.allFinite() || !grasp.approach.allFinite() || grasp.approach.norm() < 1e-9 ||
+      !std::isfinite(grasp.yaw) || !std::isfinite(grasp.opening)) {
     result.reason = FailureReason::CollisionOnApproach;
     result.detail = "grasp pose is not finite";
     return result;
@@ -237,13 +242,15 @@ FreeGripperResult FreeGripper::test(const std::vector<ObjectState>& objects, int
       if (auto f = step(watch)) return f;
       if (stall && std::abs(q() - target_q) > o.stall_tolerance)
         return Failure{FailureReason::CollisionOnApproach,
-                       w.robotTouches(target, true) ? "the hand was stopped on the object " + std::to_string(goal - q()) + " m short of the grasp"
-                                                    : "the hand was stopped (table or another object) " + std::to_string(goal - q()) +
-                                                          " m short of the grasp"};
+                       w.robotTouches(target, true) ? "the hand was stopped on the object " +
+                                                          std::to_string(goal - q()) + " m short of the grasp"
+                                                    : "the hand was stopped (table or another object) " +
+                                                          std::to_string(goal - q()) + " m short of the grasp"};
     }
     robot.setArmTargets(Eigen::VectorXd::Constant(1, goal), Eigen::VectorXd::Zero(1));
     for (double t = 0; t < o.settle_time - 1e-9; t += dt) {
-      if (std::abs(q() - goal) < 0.5 * o.stall_tolerance && std::abs(robot.armVelocities()[0]) < 0.01) return std::nullopt;
+      if (std::abs(q() - goal) < 0.5 * o.stall_tolerance && std::abs(robot.armVelocities()[0]) < 0.01)
+        return std::nullopt;
       if (auto f = step(watch)) return f;
     }
     if (stall)
@@ -259,7 +266,8 @@ FreeGripperResult FreeGripper::test(const std::vector<ObjectState>& objects, int
     if (auto f = watch.approach("hand")) return Failure{f->reason, f->detail};
     return std::nullopt;
   };
-  if (auto f = move(o.start_distance, o.approach_speed, approach_watch, true)) return fail(f->reason, f->detail + " (approach)", w);
+  if (auto f = move(o.start_distance, o.approach_speed, approach_watch, true))
+    return fail(f->reason, f->detail + " (approach)", w);
 
   // ---- Close under the force limit, the hand holding still.
   if (auto f = watch.close(result.after_close))
@@ -270,7 +278,8 @@ FreeGripperResult FreeGripper::test(const std::vector<ObjectState>& objects, int
     if (auto f = watch.contact(FailureReason::SlippedDuringHold)) return Failure{f->reason, f->detail};
     return std::nullopt;
   };
-  if (auto f = move(o.start_distance - o.lift_height, o.lift_speed, contact_watch, false)) return fail(f->reason, f->detail + " (lift)", w);
+  if (auto f = move(o.start_distance - o.lift_height, o.lift_speed, contact_watch, false))
+    return fail(f->reason, f->detail + " (lift)", w);
   if (!watch.startHold()) return fail(FailureReason::SlippedDuringHold, "the object did not leave the table", w);
   auto hold_watch = [&]() -> std::optional<Failure> {
     if (auto f = watch.hold()) return Failure{f->reason, f->detail};

@@ -51,10 +51,12 @@ class Executor {
       : world_(world), robot_(world.robot()), target_(target), o_(options) {}
 
   /// Joint-space move with a cosine time scaling, as short as the joint bounds allow, then waits for the arm to arrive.
-  std::optional<Failure> moveJoints(const Eigen::VectorXd& goal, const std::function<std::optional<Failure>()>& watch = {}) {
+  std::optional<Failure> moveJoints(const Eigen::VectorXd& goal,
+                                    const std::function<std::optional<Failure>()>& watch = {}) {
     const Eigen::VectorXd start = robot_.armPositions();
-    return timeScaled(jointSpanDuration(goal - start), [&](double s) { return Eigen::VectorXd(start + s * (goal - start)); },
-                      [&](double) { return Eigen::VectorXd(goal - start); }, goal, watch);
+    return timeScaled(
+        jointSpanDuration(goal - start), [&](double s) { return Eigen::VectorXd(start + s * (goal - start)); },
+        [&](double) { return Eigen::VectorXd(goal - start); }, goal, watch);
   }
 
   /// Straight-line TCP move through pre-solved joint waypoints (piecewise linear in joint space), with a cosine
@@ -118,7 +120,8 @@ class Executor {
         return std::nullopt;
       if (auto f = stepAndCheck(watch)) return f;
     }
-    return Failure{FailureReason::Timeout, "the arm did not reach its waypoint within " + std::to_string(o_.settle_time) + " s"};
+    return Failure{FailureReason::Timeout,
+                   "the arm did not reach its waypoint within " + std::to_string(o_.settle_time) + " s"};
   }
 
   std::optional<Failure> wait(double seconds, const std::function<std::optional<Failure>()>& watch = {}) {
@@ -168,11 +171,11 @@ bool solvePath(const ArmKinematics& kin, const Eigen::Isometry3d& base_from_worl
 /// cycles, their derivatives by φ, and the frequency that keeps every joint within its bounds.
 struct PlannedShake {
   ShakeSegment segment;
-  Eigen::Vector3d axis;                  ///< world direction of the translation, or of the rotation's axis
+  Eigen::Vector3d axis;  ///< world direction of the translation, or of the rotation's axis
   bool rotation = false;
-  double phase_step = 0;                 ///< rad of φ between knots
-  std::vector<Eigen::VectorXd> q, dq;    ///< postures and dq/dφ at the knots
-  double omega = 0;                      ///< 2πf, rad/s
+  double phase_step = 0;               ///< rad of φ between knots
+  std::vector<Eigen::VectorXd> q, dq;  ///< postures and dq/dφ at the knots
+  double omega = 0;                    ///< 2πf, rad/s
   int cycles = 0;
 
   /// The side of the excursion at phase φ: +1 on even cycles, −1 on odd ones.
@@ -193,7 +196,8 @@ void validateShake(const ShakeOptions& s) {
   positive("rotation_frequency", s.rotation_frequency);
   if (s.cycles < 1) throw std::invalid_argument("ShakeOptions.cycles: expected > 0, got " + std::to_string(s.cycles));
   if (s.knots_per_cycle < 8)
-    throw std::invalid_argument("ShakeOptions.knots_per_cycle: expected >= 8, got " + std::to_string(s.knots_per_cycle));
+    throw std::invalid_argument("ShakeOptions.knots_per_cycle: expected >= 8, got " +
+                                std::to_string(s.knots_per_cycle));
 }
 
 /// Solves the shake's three segments about the TCP pose `hold` (posture `seed`) and lowers each segment's
@@ -207,7 +211,11 @@ bool planShake(const ArmKinematics& kin, const Eigen::Isometry3d& base_from_worl
   // along the closing direction: there the pads push the object instead of holding it by friction, and the
   // simulated fingers, each pushed with its own force, would float together within the stroke.
   const Eigen::Matrix3d tcp = hold.linear();
-  struct Axis { const char* name; Eigen::Vector3d dir; bool rotation; };
+  struct Axis {
+    const char* name;
+    Eigen::Vector3d dir;
+    bool rotation;
+  };
   const Axis axes[] = {{"approach", tcp.col(2), false}, {"jaw", tcp.col(0), false}, {"rotation", tcp.col(1), true}};
   // Tighter than the waypoints' tolerances: the knots are differentiated twice, and a knot that stops anywhere
   // inside 0.1 mm would show as accelerations the arm is not asked for. Accepted within the usual tolerances.
@@ -239,10 +247,13 @@ bool planShake(const ArmKinematics& kin, const Eigen::Isometry3d& base_from_worl
       // The knot that ends a cycle belongs to it (φ/2π would already count the next one).
       const double d = p.side(phi - 0.5 * p.phase_step) * p.segment.amplitude * (1 - std::cos(phi));
       Eigen::Isometry3d target = hold;
-      if (axis.rotation) target.linear() = Eigen::AngleAxisd(d, axis.dir).toRotationMatrix() * hold.linear();
-      else target.translation() += d * axis.dir;
+      if (axis.rotation)
+        target.linear() = Eigen::AngleAxisd(d, axis.dir).toRotationMatrix() * hold.linear();
+      else
+        target.translation() += d * axis.dir;
       const IkResult r = kin.inverse(base_from_world * target, q, ik);
-      if (!(r.position_error <= o.ik.position_tolerance && r.orientation_error <= o.ik.orientation_tolerance)) return false;
+      if (!(r.position_error <= o.ik.position_tolerance && r.orientation_error <= o.ik.orientation_tolerance))
+        return false;
       worst_error = std::max(worst_error, r.position_error);
       q = r.q;
       p.q.push_back(q);
@@ -298,7 +309,8 @@ ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& gra
     report.detail = detail;
     return report;
   };
-  if (!grasp.position.allFinite() || !grasp.approach.allFinite() || grasp.approach.norm() < 1e-9 || !std::isfinite(grasp.yaw))
+  if (!grasp.position.allFinite() || !grasp.approach.allFinite() || grasp.approach.norm() < 1e-9 ||
+      !std::isfinite(grasp.yaw))
     return fail(FailureReason::Unreachable, "grasp pose is not finite");
 
   // ---- Plan every waypoint first: an unreachable grasp costs no simulation time.
@@ -327,7 +339,8 @@ ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& gra
   std::vector<PlannedShake> shake;
   if (o.shake.enabled) {
     validateShake(o.shake);
-    if (!planShake(kin, base_from_world, lifted, lift.back(), robot.armVelocityLimits(), o, shake, report.max_ik_position_error))
+    if (!planShake(kin, base_from_world, lifted, lift.back(), robot.armVelocityLimits(), o, shake,
+                   report.max_ik_position_error))
       return fail(FailureReason::Unreachable, "no IK solution along the shake");
   }
 
@@ -382,7 +395,8 @@ ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& gra
   if (auto f = ex.followPath(lift, o.lift_height, contact_watch(FailureReason::SlippedDuringHold)))
     return fail_after(report.sim_hold, f->reason, f->detail + " (lift)");
   report.lifted = watch.startHold();
-  if (!report.lifted) return fail_after(report.sim_hold, FailureReason::SlippedDuringHold, "the object did not leave the table");
+  if (!report.lifted)
+    return fail_after(report.sim_hold, FailureReason::SlippedDuringHold, "the object did not leave the table");
   auto hold_watch = [&]() -> std::optional<Failure> {
     if (auto f = watch.hold()) return Failure{f->reason, f->detail};
     return std::nullopt;
@@ -423,13 +437,15 @@ ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& gra
         };
         const double d = along(start, world.objectPose(target));
         p.segment.object_peak_displacement = std::max(p.segment.object_peak_displacement, std::abs(d));
-        p.segment.tcp_peak_displacement = std::max(p.segment.tcp_peak_displacement, std::abs(along(tcp_start, robot.tcpPose())));
+        p.segment.tcp_peak_displacement =
+            std::max(p.segment.tcp_peak_displacement, std::abs(along(tcp_start, robot.tcpPose())));
         fundamental += d * p.side(phi) * std::cos(phi) * dt;
       }
       // d = ±A(1 − cos φ) projects on ±cos φ as −A·duration/2.
       p.segment.object_acceleration = -2 * fundamental / duration * p.omega * p.omega;
       report.shake.push_back(p.segment);
-      if (auto f = ex.settle(p.q.back(), shake_watch)) return fail(f->reason, f->detail + " (shake " + p.segment.axis + ")");
+      if (auto f = ex.settle(p.q.back(), shake_watch))
+        return fail(f->reason, f->detail + " (shake " + p.segment.axis + ")");
     }
     report.after_shake = world.fingerContact(target);
     report.shaken = true;
@@ -445,10 +461,12 @@ ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& gra
   const bool outside = !scene.workspace.contains(world.objectPose(target).translation());
   report.removed = outside && report.after_removal.both(o.contact_force_threshold);
   if (!report.removed)
-    return fail(FailureReason::DroppedDuringRemoval, outside ? "contact lost at the removal point" : "the object is still inside the workspace");
+    return fail(FailureReason::DroppedDuringRemoval,
+                outside ? "contact lost at the removal point" : "the object is still inside the workspace");
   report.success = true;
   report.reason = FailureReason::None;
-  report.detail = "grasped, held for " + std::to_string(o.hold_time) + " s" + (o.shake.enabled ? ", shaken" : "") + " and removed";
+  report.detail =
+      "grasped, held for " + std::to_string(o.hold_time) + " s" + (o.shake.enabled ? ", shaken" : "") + " and removed";
   return report;
 }
 
@@ -462,7 +480,8 @@ struct Chord {
 
 /// Cross-section of the object's convex collision pieces at height z: one convex polygon per piece that the
 /// plane cuts (the section of a convex polytope is the hull of where its point pairs straddle the plane).
-std::vector<std::vector<Eigen::Vector2d>> sectionPolygons(const std::vector<std::vector<Eigen::Vector3d>>& pieces, double z) {
+std::vector<std::vector<Eigen::Vector2d>> sectionPolygons(const std::vector<std::vector<Eigen::Vector3d>>& pieces,
+                                                          double z) {
   std::vector<std::vector<Eigen::Vector2d>> polygons;
   for (const auto& piece : pieces) {
     std::vector<cv::Point2d> cut;
@@ -496,7 +515,8 @@ std::vector<Chord> lineChords(const std::vector<std::vector<Eigen::Vector2d>>& p
     // Cyrus-Beck clipping against each edge's half-plane.
     double lo = -1e9, hi = 1e9, cos_lo = 0, cos_hi = 0;
     double area = 0;
-    for (size_t k = 0; k < poly.size(); ++k) area += poly[k].x() * poly[(k + 1) % poly.size()].y() - poly[(k + 1) % poly.size()].x() * poly[k].y();
+    for (size_t k = 0; k < poly.size(); ++k)
+      area += poly[k].x() * poly[(k + 1) % poly.size()].y() - poly[(k + 1) % poly.size()].x() * poly[k].y();
     const double orient = area >= 0 ? 1.0 : -1.0;
     bool empty = false;
     for (size_t k = 0; k < poly.size() && !empty; ++k) {
@@ -542,7 +562,8 @@ std::vector<GraspPose> geometricGraspCandidates(const TrialWorld& world, int tar
                             std::to_string(world.objectCount()) + ")");
   auto positive = [](const char* key, double v) {
     if (!(v > 0) || !std::isfinite(v))
-      throw std::invalid_argument(std::string("GraspCandidateOptions.") + key + ": expected > 0, got " + std::to_string(v));
+      throw std::invalid_argument(std::string("GraspCandidateOptions.") + key + ": expected > 0, got " +
+                                  std::to_string(v));
   };
   positive("angle_step_deg", o.angle_step_deg);
   positive("offset_step", o.offset_step);
@@ -550,7 +571,8 @@ std::vector<GraspPose> geometricGraspCandidates(const TrialWorld& world, int tar
   if (!(o.margin >= 0) || !std::isfinite(o.margin))
     throw std::invalid_argument("GraspCandidateOptions.margin: expected >= 0, got " + std::to_string(o.margin));
   if (!(o.friction_cone_deg > 0 && o.friction_cone_deg < 90))
-    throw std::invalid_argument("GraspCandidateOptions.friction_cone_deg: expected in (0, 90), got " + std::to_string(o.friction_cone_deg));
+    throw std::invalid_argument("GraspCandidateOptions.friction_cone_deg: expected in (0, 90), got " +
+                                std::to_string(o.friction_cone_deg));
   if (o.max_candidates && *o.max_candidates == 0) return {};
 
   const ObjectAsset& asset = world.objectAsset(target);
@@ -609,15 +631,17 @@ std::vector<GraspPose> geometricGraspCandidates(const TrialWorld& world, int tar
   std::vector<Candidate> candidates;
   // Horizontal sections of a set of pieces, computed once per height (0.1 mm keys).
   using Sections = std::map<long, std::vector<std::vector<Eigen::Vector2d>>>;
-  auto sectionOf = [](Sections& cache, const std::vector<std::vector<Eigen::Vector3d>>& of, double z)
-      -> const std::vector<std::vector<Eigen::Vector2d>>& {
+  auto sectionOf = [](Sections& cache, const std::vector<std::vector<Eigen::Vector3d>>& of,
+                      double z) -> const std::vector<std::vector<Eigen::Vector2d>>& {
     const long key = std::lround(z * 1e4);
     auto it = cache.find(key);
     if (it == cache.end()) it = cache.emplace(key, sectionPolygons(of, key * 1e-4)).first;
     return it->second;
   };
   Sections sections, other_sections;
-  auto sectionAt = [&](double z) -> const std::vector<std::vector<Eigen::Vector2d>>& { return sectionOf(sections, pieces, z); };
+  auto sectionAt = [&](double z) -> const std::vector<std::vector<Eigen::Vector2d>>& {
+    return sectionOf(sections, pieces, z);
+  };
   for (double z : heights) {
     const auto& section = sectionAt(z);
     if (section.empty()) continue;
@@ -631,22 +655,23 @@ std::vector<GraspPose> geometricGraspCandidates(const TrialWorld& world, int tar
         // The jaws close on the outer ends of a run of chords: one solid stretch, or several with gaps
         // between (across a bowl's or a mug's cavity, through a torus's hole, over an L's inner corner).
         for (size_t first = 0; first < chords.size(); ++first)
-        for (size_t last = first; last < chords.size(); ++last) {
-          const Chord c{chords[first].lo, chords[last].hi, chords[first].cos_lo, chords[last].cos_hi};
-          const double width = c.hi - c.lo;
-          if (width + o.min_margin > stroke) break;
-          if (width < 0.005) continue;
-          // Antipodal: both contact normals within the friction cone's half-angle of the closing line.
-          if (c.cos_lo < cos_cone || c.cos_hi < cos_cone) continue;
-          const Eigen::Vector2d centre = origin + 0.5 * (c.lo + c.hi) * d;
-          // Near the centre of mass (less torque on the grip), high on the object, and not too thin.
-          const double score = (centre - com).norm() + 0.3 * (z_high - z) + 0.5 * std::max(0.0, 0.025 - width);
-          candidates.push_back({score, z, a, std::min(stroke, width + o.margin), centre, d, n});
-        }
+          for (size_t last = first; last < chords.size(); ++last) {
+            const Chord c{chords[first].lo, chords[last].hi, chords[first].cos_lo, chords[last].cos_hi};
+            const double width = c.hi - c.lo;
+            if (width + o.min_margin > stroke) break;
+            if (width < 0.005) continue;
+            // Antipodal: both contact normals within the friction cone's half-angle of the closing line.
+            if (c.cos_lo < cos_cone || c.cos_hi < cos_cone) continue;
+            const Eigen::Vector2d centre = origin + 0.5 * (c.lo + c.hi) * d;
+            // Near the centre of mass (less torque on the grip), high on the object, and not too thin.
+            const double score = (centre - com).norm() + 0.3 * (z_high - z) + 0.5 * std::max(0.0, 0.025 - width);
+            candidates.push_back({score, z, a, std::min(stroke, width + o.margin), centre, d, n});
+          }
       }
     }
   }
-  std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) { return x.score < y.score; });
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& x, const Candidate& y) { return x.score < y.score; });
 
   // The pads sweep down from above: no solid between the pads' lower edge and the object's top may lie
   // under a pad (between its inner and outer face) anywhere across the pad's width. Checked in score order
@@ -664,7 +689,8 @@ std::vector<GraspPose> geometricGraspCandidates(const TrialWorld& world, int tar
   auto padsClear = [&](const Candidate& c) { return padSlabsClear(sections, pieces, c, top); };
   // Neighbours: nothing of theirs under a pad's slab between the pads' lower edge and the hand's underside,
   // nor under the hand's footprint from there up to the tallest of them (the hand comes down from above it).
-  const double hand_half_width = 0.5 * std::max(gripper.hand_width, 0.0), hand_half_length = 0.5 * std::max(gripper.hand_length, 0.0);
+  const double hand_half_width = 0.5 * std::max(gripper.hand_width, 0.0),
+               hand_half_length = 0.5 * std::max(gripper.hand_length, 0.0);
   auto neighboursClear = [&](const Candidate& c) {
     if (others.empty()) return true;
     const double hand_bottom = c.z + gripper.hand_standoff;

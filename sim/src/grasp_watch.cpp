@@ -8,7 +8,8 @@ GraspWatch::GraspWatch(TrialWorld& world, int target, const GripOptions& options
     : world_(world), target_(target), o_(options), object_start_(world.objectPose(target).translation()) {}
 
 std::optional<GraspFailure> GraspWatch::approach(const std::string& hitter) const {
-  if (world_.robotTouches(target_, false)) return GraspFailure{FailureReason::CollisionOnApproach, "the " + hitter + " hit the object"};
+  if (world_.robotTouches(target_, false))
+    return GraspFailure{FailureReason::CollisionOnApproach, "the " + hitter + " hit the object"};
   if ((world_.objectPose(target_).translation() - object_start_).norm() > o_.shove_tolerance)
     return GraspFailure{FailureReason::CollisionOnApproach, "the object was pushed before the fingers closed"};
   return std::nullopt;
@@ -24,14 +25,17 @@ std::optional<GraspFailure> GraspWatch::close(FingerContact& after_close) {
   robot.holdFingersWithForce(force);
   after_close = world_.fingerContact(target_);
   if (!after_close.both(o_.contact_force_threshold))
-    return GraspFailure{FailureReason::NoContact, "after closing the fingers press with " + std::to_string(after_close.left_n) +
-                                                      " N and " + std::to_string(after_close.right_n) + " N"};
+    return GraspFailure{FailureReason::NoContact, "after closing the fingers press with " +
+                                                      std::to_string(after_close.left_n) + " N and " +
+                                                      std::to_string(after_close.right_n) + " N"};
   return std::nullopt;
 }
 
 std::optional<GraspFailure> GraspWatch::contact(FailureReason reason) {
-  if (world_.fingerContact(target_).both(o_.contact_force_threshold)) lost_for_ = 0;
-  else lost_for_ += world_.scene().physics.timestep;
+  if (world_.fingerContact(target_).both(o_.contact_force_threshold))
+    lost_for_ = 0;
+  else
+    lost_for_ += world_.scene().physics.timestep;
   if (lost_for_ > o_.contact_loss_grace) return GraspFailure{reason, "finger contact lost"};
   return std::nullopt;
 }
@@ -59,11 +63,13 @@ void GraspWatch::startShake() {
 }
 
 std::optional<GraspFailure> GraspWatch::shake() {
-  if (auto f = contact(FailureReason::DroppedDuringShake)) return GraspFailure{f->reason, f->detail + " during the shake"};
+  if (auto f = contact(FailureReason::DroppedDuringShake))
+    return GraspFailure{f->reason, f->detail + " during the shake"};
   const Eigen::Vector3d now = world_.robot().tcpPose().inverse() * world_.objectPose(target_).translation();
   if ((now - object_in_tcp_).norm() > o_.hold_slip_tolerance)
-    return GraspFailure{FailureReason::DroppedDuringShake, "the object slid " + std::to_string((now - object_in_tcp_).norm()) +
-                                                               " m in the gripper during the shake"};
+    return GraspFailure{
+        FailureReason::DroppedDuringShake,
+        "the object slid " + std::to_string((now - object_in_tcp_).norm()) + " m in the gripper during the shake"};
   if (world_.objectBottomZ(target_) < world_.scene().table.topZ() + o_.clearance)
     return GraspFailure{FailureReason::DroppedDuringShake, "the object came down to the table during the shake"};
   return std::nullopt;

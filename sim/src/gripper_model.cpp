@@ -18,9 +18,12 @@ double micrometres(double metres) { return std::round(metres * 1e6) / 1e6; }
 
 std::string jointKind(JointType t) {
   switch (t) {
-    case JointType::Fixed: return "fixed";
-    case JointType::Revolute: return "revolute";
-    case JointType::Prismatic: return "prismatic";
+    case JointType::Fixed:
+      return "fixed";
+    case JointType::Revolute:
+      return "revolute";
+    case JointType::Prismatic:
+      return "prismatic";
   }
   return "?";
 }
@@ -38,9 +41,15 @@ std::vector<Eigen::Vector3d> boundingPoints(const Geometry& g, const Eigen::Isom
   std::vector<Eigen::Vector3d> local;
   Eigen::Vector3d half = Eigen::Vector3d::Zero();
   switch (g.type) {
-    case Geometry::Type::Box: half = 0.5 * g.box_size; break;
-    case Geometry::Type::Cylinder: half = Eigen::Vector3d(g.radius, g.radius, 0.5 * g.length); break;
-    case Geometry::Type::Sphere: half = Eigen::Vector3d::Constant(g.radius); break;
+    case Geometry::Type::Box:
+      half = 0.5 * g.box_size;
+      break;
+    case Geometry::Type::Cylinder:
+      half = Eigen::Vector3d(g.radius, g.radius, 0.5 * g.length);
+      break;
+    case Geometry::Type::Sphere:
+      half = Eigen::Vector3d::Constant(g.radius);
+      break;
     case Geometry::Type::Mesh:
       for (const auto& v : loadMesh(g.mesh_path, 1.0).vertices) local.push_back(v.cwiseProduct(g.mesh_scale));
       break;
@@ -72,21 +81,22 @@ GripperModel GripperModel::fromRobot(const RobotModel& m, const RobotSettings& r
   const Joint* finger[2] = {&m.joints[g.finger_joints[0]], &m.joints[g.finger_joints[1]]};
   if (g.finger_joints[0] == g.finger_joints[1]) fail("the two finger joints are the same joint");
   if (finger[0]->type != JointType::Prismatic || finger[1]->type != JointType::Prismatic)
-    fail("joint '" + finger[0]->name + "' is " + jointKind(finger[0]->type) + " and joint '" + finger[1]->name + "' is " +
-         jointKind(finger[1]->type) +
+    fail("joint '" + finger[0]->name + "' is " + jointKind(finger[0]->type) + " and joint '" + finger[1]->name +
+         "' is " + jointKind(finger[1]->type) +
          ": the harness drives a parallel-jaw gripper, two prismatic finger joints closing along one line; a "
          "revolute finger linkage cannot be driven (model its fingers as prismatic joints)");
   for (int f = 0; f < 2; ++f) {
     const Joint& j = *finger[f];
     if (!j.mimic) continue;
     if (j.mimic->joint != g.finger_joints[1 - f])
-      fail("joint '" + j.name + "' mimics joint '" + m.joints[j.mimic->joint].name + "'; a finger may only mimic the other finger ('" +
-           finger[1 - f]->name + "')");
+      fail("joint '" + j.name + "' mimics joint '" + m.joints[j.mimic->joint].name +
+           "'; a finger may only mimic the other finger ('" + finger[1 - f]->name + "')");
     if (g.mimic_follower >= 0) fail("joints '" + finger[0]->name + "' and '" + finger[1]->name + "' mimic each other");
     g.mimic_follower = f;
     g.mimic_multiplier = j.mimic->multiplier;
     g.mimic_offset = j.mimic->offset;
-    if (!(g.mimic_multiplier > 0)) fail("joint '" + j.name + "': mimic multiplier: expected > 0 (both fingers open together)");
+    if (!(g.mimic_multiplier > 0))
+      fail("joint '" + j.name + "': mimic multiplier: expected > 0 (both fingers open together)");
   }
   for (const Joint& j : m.joints)
     if (j.mimic && &j != finger[0] && &j != finger[1])
@@ -122,7 +132,8 @@ GripperModel GripperModel::fromRobot(const RobotModel& m, const RobotSettings& r
   double inner[2], outer[2], length_lo = 1e9, length_hi = -1e9, height_lo = 1e9, reach = -1e9;
   for (int f = 0; f < 2; ++f) {
     const Link& link = m.links[finger[f]->child_link];
-    if (link.collisions.empty()) fail("link '" + link.name + "' of joint '" + finger[f]->name + "' has no collision shape");
+    if (link.collisions.empty())
+      fail("link '" + link.name + "' of joint '" + finger[f]->name + "' has no collision shape");
     const Eigen::Isometry3d tcp_from_link = tcp_from_root * root_from[finger[f]->child_link];
     std::vector<Eigen::Vector3d> pad;
     double best = -std::numeric_limits<double>::infinity();
@@ -168,7 +179,8 @@ GripperModel GripperModel::fromRobot(const RobotModel& m, const RobotSettings& r
   }
   g.min_opening = micrometres(g.closed_gap + lower[0] + lower[1]);
   g.max_opening = micrometres(g.closed_gap + upper[0] + upper[1]);
-  if (g.min_opening < 0) fail("the pads cross each other at the fingers' lower limits (opening " + std::to_string(g.min_opening) + " m)");
+  if (g.min_opening < 0)
+    fail("the pads cross each other at the fingers' lower limits (opening " + std::to_string(g.min_opening) + " m)");
   if (!(g.max_opening > g.min_opening)) fail("the stroke is empty (the finger joints' limits allow no opening)");
   g.max_force = std::min(finger[0]->effort, finger[1]->effort);
   g.max_finger_speed = std::min(finger[0]->velocity, finger[1]->velocity);

@@ -139,7 +139,7 @@ std::vector<Eigen::Isometry3d> ArmKinematics::linkPoses(const Eigen::VectorXd& q
 }
 
 Eigen::Matrix<double, 6, Eigen::Dynamic> ArmKinematics::jacobianFrom(const std::vector<Eigen::Isometry3d>& frames,
-                                                                      const Eigen::Vector3d& tip) const {
+                                                                     const Eigen::Vector3d& tip) const {
   Eigen::Matrix<double, 6, Eigen::Dynamic> j(6, dof());
   for (int k = 0; k < dof(); ++k) {
     const Eigen::Vector3d z = frames[static_cast<size_t>(k)].linear() * segments_[static_cast<size_t>(k)].axis;

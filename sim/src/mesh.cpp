@@ -28,11 +28,9 @@ const aiScene* readScene(Assimp::Importer& importer, const std::string& path, do
   if (!fs::exists(path)) throw std::runtime_error(path + ": mesh file not found");
   if (!(scale > 0) || !std::isfinite(scale))
     throw std::runtime_error(path + ": scale must be a finite number > 0, got " + std::to_string(scale));
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |
-                aiProcess_SortByPType | flags);
-  if (!scene || !scene->mRootNode)
-    throw std::runtime_error(path + ": cannot read mesh: " + importer.GetErrorString());
+  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                                     aiProcess_GenSmoothNormals | aiProcess_SortByPType | flags);
+  if (!scene || !scene->mRootNode) throw std::runtime_error(path + ": cannot read mesh: " + importer.GetErrorString());
   return scene;
 }
 
@@ -99,7 +97,8 @@ void collectParts(const aiScene* scene, const aiNode* node, const aiMatrix4x4& p
     finishMesh(part, part.source);
     parts.push_back(std::move(part));
   }
-  for (unsigned c = 0; c < node->mNumChildren; ++c) collectParts(scene, node->mChildren[c], transform, scale, path, parts);
+  for (unsigned c = 0; c < node->mNumChildren; ++c)
+    collectParts(scene, node->mChildren[c], transform, scale, path, parts);
 }
 
 }  // namespace
@@ -192,7 +191,8 @@ ConvexPiece simplifiedHull(const ConvexPiece& piece, double tolerance) {
     hull.compute(coords.data(), 3 * sizeof(double), static_cast<int>(selected.size()), 0, 0);
     if (hull.faces.size() < 4) return piece;  // flat so far: keep the exact piece
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-    for (int i = 0; i < hull.vertices.size(); ++i) centre += Eigen::Vector3d(hull.vertices[i].x(), hull.vertices[i].y(), hull.vertices[i].z());
+    for (int i = 0; i < hull.vertices.size(); ++i)
+      centre += Eigen::Vector3d(hull.vertices[i].x(), hull.vertices[i].y(), hull.vertices[i].z());
     centre /= hull.vertices.size();
     std::vector<Eigen::Vector3d> normals, origins;
     for (int f = 0; f < hull.faces.size(); ++f) {

@@ -28,8 +28,9 @@ ObjectSpec parseObjectSpec(const std::string& yaml_path) {
     r.error("", *root, "expected a mapping of object properties");
     throw InputError(r.diagnostics());
   }
-  r.checkKeys(*root, "", {"name", "mesh", "scale", "mass", "density", "friction", "rolling_friction",
-                          "spinning_friction", "restitution", "color", "collision", "collision_mesh", "tags"});
+  r.checkKeys(*root, "",
+              {"name", "mesh", "scale", "mass", "density", "friction", "rolling_friction", "spinning_friction",
+               "restitution", "color", "collision", "collision_mesh", "tags"});
   spec.name = r.scalar<std::string>(*root, "", "name", false, "a string").value_or(fs::path(yaml_path).stem().string());
   if (auto mesh = r.scalar<std::string>(*root, "", "mesh", true, "a mesh file path")) {
     fs::path p = fs::path(yaml_path).parent_path() / *mesh;
@@ -39,7 +40,8 @@ ObjectSpec parseObjectSpec(const std::string& yaml_path) {
   spec.scale = r.number(*root, "", "scale", 1.0, false, 0.0, true);
   if ((*root)["mass"]) spec.mass = r.number(*root, "", "mass", 0.0, false, 0.0, true);
   if ((*root)["density"]) spec.density = r.number(*root, "", "density", 0.0, false, 0.0, true);
-  if ((*root)["mass"] && (*root)["density"]) r.error("mass", (*root)["density"], "give either mass or density, not both");
+  if ((*root)["mass"] && (*root)["density"])
+    r.error("mass", (*root)["density"], "give either mass or density, not both");
   if (!(*root)["mass"] && !(*root)["density"]) r.error("mass", *root, "missing: give mass (kg) or density (kg/m^3)");
   spec.friction = r.number(*root, "", "friction", spec.friction, false, 0.0, false);
   spec.rolling_friction = r.number(*root, "", "rolling_friction", 0.0, false, 0.0);
@@ -50,10 +52,14 @@ ObjectSpec parseObjectSpec(const std::string& yaml_path) {
     r.error("color", (*root)["color"], "expected RGB components in [0, 1]");
   const std::string collision_models = "convex_hull, convex_decomposition or convex_parts";
   if (auto c = r.scalar<std::string>(*root, "", "collision", false, collision_models.c_str())) {
-    if (*c == "convex_hull") spec.collision = CollisionModel::ConvexHull;
-    else if (*c == "convex_decomposition") spec.collision = CollisionModel::ConvexDecomposition;
-    else if (*c == "convex_parts") spec.collision = CollisionModel::ConvexParts;
-    else r.error("collision", (*root)["collision"], "expected " + collision_models + ", got '" + *c + "'");
+    if (*c == "convex_hull")
+      spec.collision = CollisionModel::ConvexHull;
+    else if (*c == "convex_decomposition")
+      spec.collision = CollisionModel::ConvexDecomposition;
+    else if (*c == "convex_parts")
+      spec.collision = CollisionModel::ConvexParts;
+    else
+      r.error("collision", (*root)["collision"], "expected " + collision_models + ", got '" + *c + "'");
   }
   if (auto file = r.scalar<std::string>(*root, "", "collision_mesh", false, "a mesh file path")) {
     if (spec.collision != CollisionModel::ConvexParts) {
@@ -61,18 +67,23 @@ ObjectSpec parseObjectSpec(const std::string& yaml_path) {
     } else {
       spec.collision_mesh_path = fs::absolute(fs::path(yaml_path).parent_path() / *file).lexically_normal().string();
       if (!detail::pathExists(spec.collision_mesh_path))
-        r.error("collision_mesh", (*root)["collision_mesh"], "collision mesh file not found: " + spec.collision_mesh_path);
+        r.error("collision_mesh", (*root)["collision_mesh"],
+                "collision mesh file not found: " + spec.collision_mesh_path);
     }
   } else if (spec.collision == CollisionModel::ConvexParts) {
-    r.error("collision_mesh", (*root)["collision"], "missing: collision: convex_parts needs collision_mesh, a file "
-                                                     "whose meshes are the convex parts");
+    r.error("collision_mesh", (*root)["collision"],
+            "missing: collision: convex_parts needs collision_mesh, a file "
+            "whose meshes are the convex parts");
   }
   if (const YAML::Node tags = (*root)["tags"]) {
-    if (!tags.IsSequence()) r.error("tags", tags, "expected a list of strings");
+    if (!tags.IsSequence())
+      r.error("tags", tags, "expected a list of strings");
     else
       for (std::size_t i = 0; i < tags.size(); ++i) {
-        if (!tags[i].IsScalar()) r.error("tags[" + std::to_string(i) + "]", tags[i], "expected a tag name");
-        else spec.tags.push_back(tags[i].as<std::string>());
+        if (!tags[i].IsScalar())
+          r.error("tags[" + std::to_string(i) + "]", tags[i], "expected a tag name");
+        else
+          spec.tags.push_back(tags[i].as<std::string>());
       }
   }
   // A negative mass (or any invalid value) has been reported above; the mass may not be left unset.
@@ -108,7 +119,11 @@ std::string decompositionKey(const ObjectSpec& spec, const DecompositionOptions&
   std::ifstream in(spec.mesh_path, std::ios::binary);
   h.add(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
   const int version = 1;
-  h.addValue(version).addValue(spec.scale).addValue(o.min_clusters).addValue(o.concavity).addValue(o.max_vertices_per_hull);
+  h.addValue(version)
+      .addValue(spec.scale)
+      .addValue(o.min_clusters)
+      .addValue(o.concavity)
+      .addValue(o.max_vertices_per_hull);
   return h.hex();
 }
 
@@ -212,8 +227,9 @@ std::string shippedDecompositionPath(const ObjectSpec& spec) { return spec.mesh_
 
 bool writeShippedDecomposition(const ObjectAsset& asset) {
   if (asset.spec.collision != CollisionModel::ConvexDecomposition) return false;
-  writeFileAtomically(shippedDecompositionPath(asset.spec),
-                      "key " + decompositionKey(asset.spec, DecompositionOptions{}) + "\n" + piecesText(asset.collision_pieces));
+  writeFileAtomically(
+      shippedDecompositionPath(asset.spec),
+      "key " + decompositionKey(asset.spec, DecompositionOptions{}) + "\n" + piecesText(asset.collision_pieces));
   return true;
 }
 
@@ -234,9 +250,15 @@ ObjectAsset loadObjectAsset(const std::string& yaml_path) {
   for (auto& v : mesh.vertices) v -= props.center_of_mass;
   asset.extent = mesh.bounds().sizes();
   switch (asset.spec.collision) {
-    case CollisionModel::ConvexDecomposition: asset.collision_pieces = cachedDecomposition(asset.spec, mesh); break;
-    case CollisionModel::ConvexParts: asset.collision_pieces = authoredParts(asset.spec, mesh, props.center_of_mass); break;
-    case CollisionModel::ConvexHull: asset.collision_pieces = {convexHull(mesh)}; break;
+    case CollisionModel::ConvexDecomposition:
+      asset.collision_pieces = cachedDecomposition(asset.spec, mesh);
+      break;
+    case CollisionModel::ConvexParts:
+      asset.collision_pieces = authoredParts(asset.spec, mesh, props.center_of_mass);
+      break;
+    case CollisionModel::ConvexHull:
+      asset.collision_pieces = {convexHull(mesh)};
+      break;
   }
   for (const auto& piece : asset.collision_pieces) asset.collision_hulls.push_back(simplifiedHull(piece));
   if (!asset.spec.mesh_path.empty() && !mesh.material_color) mesh.material_color = asset.spec.color;

@@ -73,9 +73,7 @@ std::string num(double v) {
   return s.str();
 }
 
-std::string fmtVec(const Eigen::Vector3d& v) {
-  return num(v.x()) + " " + num(v.y()) + " " + num(v.z());
-}
+std::string fmtVec(const Eigen::Vector3d& v) { return num(v.x()) + " " + num(v.y()) + " " + num(v.z()); }
 
 Eigen::Isometry3d toIsometry(const urdf::Pose& p) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
@@ -176,16 +174,18 @@ std::string resolveMeshPath(Context& ctx, const std::string& where, const std::s
       const fs::path p = (dir / rest).lexically_normal();
       if (fs::is_regular_file(p, ec)) {
         if (ctx.fallback_packages.insert(package).second)
-          ctx.warnings.push_back(ctx.source + ": package '" + package + "' not found (" + ctx.packages->describe() +
-                                 "); its package:// paths are resolved relative to the URDF's folder, as pybullet does (" +
-                                 (dir / package).lexically_normal().string() + ")");
+          ctx.warnings.push_back(
+              ctx.source + ": package '" + package + "' not found (" + ctx.packages->describe() +
+              "); its package:// paths are resolved relative to the URDF's folder, as pybullet does (" +
+              (dir / package).lexically_normal().string() + ")");
         return p.string();
       }
       if (tried.size() < 600) tried += (tried.empty() ? "" : ", ") + p.string();
       if (dir == dir.parent_path() || dir.empty()) break;
     }
     ctx.fail(where + ": mesh file '" + filename + "': package '" + package + "' not found (" +
-             ctx.packages->describe() + ") and the pybullet-style fallback found no " + rest + " (tried " + tried + ")");
+             ctx.packages->describe() + ") and the pybullet-style fallback found no " + rest + " (tried " + tried +
+             ")");
   }
   if (f.rfind("file://", 0) == 0) f = f.substr(7);
   fs::path p(f);
@@ -216,8 +216,8 @@ Geometry convertGeometry(Context& ctx, const std::string& where, const urdf::Geo
       out.radius = cyl->radius;
       out.length = cyl->length;
       if (!(out.radius > 0) || !(out.length > 0))
-        ctx.fail(where + ": cylinder radius and length: expected > 0, got radius " + num(out.radius) +
-                 ", length " + num(out.length));
+        ctx.fail(where + ": cylinder radius and length: expected > 0, got radius " + num(out.radius) + ", length " +
+                 num(out.length));
       break;
     }
     case urdf::Geometry::SPHERE: {
@@ -259,8 +259,7 @@ Link convertLink(Context& ctx, const urdf::Link& in) {
     const auto& v = in.visual_array[k];
     Geometry g = convertGeometry(ctx, where + ": visual[" + std::to_string(k) + "]", v->geometry, v->origin);
     if (v->material)
-      g.rgba = Eigen::Vector4d(v->material->color.r, v->material->color.g, v->material->color.b,
-                               v->material->color.a);
+      g.rgba = Eigen::Vector4d(v->material->color.r, v->material->color.g, v->material->color.b, v->material->color.a);
     out.visuals.push_back(std::move(g));
   }
   return out;
@@ -287,8 +286,8 @@ void validateInertial(const Context& ctx, const Link& link, bool has_inertial, b
   if (!(smallest > 0)) {
     std::ostringstream s;
     s << where << ": inertia: expected positive definite, got principal moments " << eig.eigenvalues().transpose()
-      << " kg*m^2 (ixx " << I(0, 0) << ", iyy " << I(1, 1) << ", izz " << I(2, 2) << ", ixy " << I(0, 1)
-      << ", ixz " << I(0, 2) << ", iyz " << I(1, 2) << ")";
+      << " kg*m^2 (ixx " << I(0, 0) << ", iyy " << I(1, 1) << ", izz " << I(2, 2) << ", ixy " << I(0, 1) << ", ixz "
+      << I(0, 2) << ", iyz " << I(1, 2) << ")";
     ctx.fail(s.str());
   }
 }
@@ -298,14 +297,23 @@ Joint convertJoint(const Context& ctx, const urdf::Joint& in) {
   out.name = in.name;
   const std::string where = "joint '" + in.name + "'";
   switch (in.type) {
-    case urdf::Joint::FIXED: out.type = JointType::Fixed; break;
-    case urdf::Joint::REVOLUTE: out.type = JointType::Revolute; break;
-    case urdf::Joint::PRISMATIC: out.type = JointType::Prismatic; break;
+    case urdf::Joint::FIXED:
+      out.type = JointType::Fixed;
+      break;
+    case urdf::Joint::REVOLUTE:
+      out.type = JointType::Revolute;
+      break;
+    case urdf::Joint::PRISMATIC:
+      out.type = JointType::Prismatic;
+      break;
     case urdf::Joint::CONTINUOUS:
       ctx.fail(where + ": type 'continuous' is not supported (use 'revolute' with limits)");
-    case urdf::Joint::FLOATING: ctx.fail(where + ": type 'floating' is not supported");
-    case urdf::Joint::PLANAR: ctx.fail(where + ": type 'planar' is not supported");
-    default: ctx.fail(where + ": unknown joint type");
+    case urdf::Joint::FLOATING:
+      ctx.fail(where + ": type 'floating' is not supported");
+    case urdf::Joint::PLANAR:
+      ctx.fail(where + ": type 'planar' is not supported");
+    default:
+      ctx.fail(where + ": unknown joint type");
   }
   out.origin = toIsometry(in.parent_to_joint_origin_transform);
   const Eigen::Vector3d axis(in.axis.x, in.axis.y, in.axis.z);
@@ -325,8 +333,7 @@ Joint convertJoint(const Context& ctx, const urdf::Joint& in) {
   out.effort = in.limits->effort;
   out.velocity = in.limits->velocity;
   if (!std::isfinite(out.lower) || !std::isfinite(out.upper) || out.lower > out.upper)
-    ctx.fail(where + ": limit: expected lower <= upper, got lower " + num(out.lower) + ", upper " +
-             num(out.upper));
+    ctx.fail(where + ": limit: expected lower <= upper, got lower " + num(out.lower) + ", upper " + num(out.upper));
   if (!(out.effort > 0)) ctx.fail(where + ": limit effort: expected > 0, got " + num(out.effort));
   if (!(out.velocity > 0)) ctx.fail(where + ": limit velocity: expected > 0, got " + num(out.velocity));
   return out;
@@ -417,7 +424,8 @@ RobotModel RobotModel::parseUrdf(const std::string& xml, const std::string& sour
           } else {
             if (massless && j.type == JointType::Fixed) converted.inertial = Inertial{};  // a massless frame link
             j.child_link = index;
-            validateInertial(ctx, converted, static_cast<bool>(link->inertial) && !(massless && j.type == JointType::Fixed),
+            validateInertial(ctx, converted,
+                             static_cast<bool>(link->inertial) && !(massless && j.type == JointType::Fixed),
                              j.type != JointType::Fixed, j.name);
             // A moving link without colliders drops out of Bullet's simulation islands and its motor is skipped.
             if (j.type != JointType::Fixed && converted.collisions.empty())

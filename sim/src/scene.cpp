@@ -20,7 +20,8 @@ using detail::YamlReader;
 
 namespace {
 
-Eigen::Isometry3d poseFromYaml(YamlReader& r, const YAML::Node& parent, const std::string& path, const std::string& key) {
+Eigen::Isometry3d poseFromYaml(YamlReader& r, const YAML::Node& parent, const std::string& path,
+                               const std::string& key) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   YAML::Node node = r.map(parent, path, key, false);
   if (!node.IsMap()) return pose;
@@ -29,10 +30,10 @@ Eigen::Isometry3d poseFromYaml(YamlReader& r, const YAML::Node& parent, const st
   const Eigen::Vector3d p = r.vector<3>(node, full, "position", Eigen::Vector3d::Zero());
   const Eigen::Vector3d rpy = r.vector<3>(node, full, "rpy", Eigen::Vector3d::Zero());
   pose.translation() = p;
-  pose.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-                   Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-                   Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-                      .toRotationMatrix();
+  pose.linear() =
+      (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
   return pose;
 }
 
@@ -75,7 +76,8 @@ std::vector<std::string> tagList(YamlReader& r, const YAML::Node& node, const st
   for (size_t i = 0; i < node.size(); ++i) {
     if (!node[i].IsScalar() || node[i].Scalar().empty())
       r.error(key + "[" + std::to_string(i) + "]", node[i], "expected a tag name");
-    else tags.push_back(node[i].as<std::string>());
+    else
+      tags.push_back(node[i].as<std::string>());
   }
   return tags;
 }
@@ -92,8 +94,10 @@ void addPoolEntry(Scene& s, YamlReader& r, const fs::path& base, const YAML::Nod
     const bool one_file = urdf->find_first_of("*?[") == std::string::npos && !detail::isDirectory(base / *urdf);
     std::vector<std::string> files;
     for (const std::string& f : expandPoolEntry(base, *urdf)) {
-      if (isUrdfFile(f)) files.push_back(f);
-      else if (one_file) r.error(key + ".urdf", entry["urdf"], "expected a URDF file (.urdf), got " + f);
+      if (isUrdfFile(f))
+        files.push_back(f);
+      else if (one_file)
+        r.error(key + ".urdf", entry["urdf"], "expected a URDF file (.urdf), got " + f);
     }
     if (files.empty() && !(one_file && detail::pathExists(base / *urdf)))
       r.error(key + ".urdf", entry["urdf"], "matches no URDF file: " + (base / *urdf).string());
@@ -113,8 +117,10 @@ void addPoolEntry(Scene& s, YamlReader& r, const fs::path& base, const YAML::Nod
   auto files = expandPoolEntry(base, text);
   if (files.empty()) r.error(key, entry, "matches no object file: " + (base / text).string());
   for (const std::string& f : files) {
-    if (isTagsSidecar(f)) r.error(key, entry, f + " is a URDF object's tags sidecar, not an object: name its .urdf file");
-    else s.object_files.push_back(f);
+    if (isTagsSidecar(f))
+      r.error(key, entry, f + " is a URDF object's tags sidecar, not an object: name its .urdf file");
+    else
+      s.object_files.push_back(f);
   }
 }
 
@@ -134,12 +140,14 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
   if (YAML::Node n = r.map(root, "", "physics", false); n.IsMap()) {
     r.checkKeys(n, "physics", {"timestep", "solver_iterations", "gravity"});
     s.physics.timestep = r.number(n, "physics", "timestep", s.physics.timestep, false, 0.0, true, 0.02);
-    s.physics.solver_iterations = r.integer(n, "physics", "solver_iterations", s.physics.solver_iterations, false, 1, 10000);
+    s.physics.solver_iterations =
+        r.integer(n, "physics", "solver_iterations", s.physics.solver_iterations, false, 1, 10000);
     s.physics.gravity = r.vector<3>(n, "physics", "gravity", s.physics.gravity);
   }
 
   if (YAML::Node n = r.map(root, "", "robot", true); n.IsMap()) {
-    r.checkKeys(n, "robot", {"urdf", "base_pose", "home", "arm_base_link", "tcp_link", "finger_joints", "package_paths"});
+    r.checkKeys(n, "robot",
+                {"urdf", "base_pose", "home", "arm_base_link", "tcp_link", "finger_joints", "package_paths"});
     if (auto urdf = r.scalar<std::string>(n, "robot", "urdf", true, "a URDF file path")) {
       s.robot.urdf = fs::absolute(base / *urdf).lexically_normal().string();
       if (!detail::pathExists(s.robot.urdf)) r.error("robot.urdf", n["urdf"], "file not found: " + s.robot.urdf);
@@ -149,12 +157,14 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
       if (auto home = r.numberList(n["home"], "robot.home"))
         s.robot.home = Eigen::Map<const Eigen::VectorXd>(home->data(), static_cast<Eigen::Index>(home->size()));
     }
-    s.robot.arm_base_link = r.scalar<std::string>(n, "robot", "arm_base_link", false, "a link name").value_or(s.robot.arm_base_link);
+    s.robot.arm_base_link =
+        r.scalar<std::string>(n, "robot", "arm_base_link", false, "a link name").value_or(s.robot.arm_base_link);
     s.robot.tcp_link = r.scalar<std::string>(n, "robot", "tcp_link", false, "a link name").value_or(s.robot.tcp_link);
     if (YAML::Node f = n["finger_joints"]) {
       if (!f.IsSequence() || f.size() != 2 || !f[0].IsScalar() || !f[1].IsScalar())
         r.error("robot.finger_joints", f, "expected a list of two joint names");
-      else s.robot.finger_joints = {f[0].as<std::string>(), f[1].as<std::string>()};
+      else
+        s.robot.finger_joints = {f[0].as<std::string>(), f[1].as<std::string>()};
     }
     if (YAML::Node pp = n["package_paths"]) {
       if (!pp.IsSequence()) {
@@ -193,7 +203,8 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
   }
 
   if (YAML::Node n = r.map(root, "", "camera", false); n.IsMap()) {
-    r.checkKeys(n, "camera", {"width", "height", "fx", "fy", "cx", "cy", "near", "far", "position", "look_at", "up", "noise"});
+    r.checkKeys(n, "camera",
+                {"width", "height", "fx", "fy", "cx", "cy", "near", "far", "position", "look_at", "up", "noise"});
     PinholeCamera& c = s.camera;
     c.width = r.integer(n, "camera", "width", c.width, false, -1000000, 1000000);
     c.height = r.integer(n, "camera", "height", c.height, false, -1000000, 1000000);
@@ -206,9 +217,12 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
     const Eigen::Vector3d eye = r.vector<3>(n, "camera", "position", Eigen::Vector3d(0.55, 0.0, 1.25));
     const Eigen::Vector3d target = r.vector<3>(n, "camera", "look_at", Eigen::Vector3d(0.55, 0.0, 0.4));
     const Eigen::Vector3d up = r.vector<3>(n, "camera", "up", Eigen::Vector3d(-1, 0, 0));
-    if ((eye - target).norm() < 1e-6) r.error("camera.look_at", n, "must differ from camera.position");
-    else if (up.cross(target - eye).norm() < 1e-9) r.error("camera.up", n, "must not be parallel to the viewing direction");
-    else c.world_from_camera = PinholeCamera::lookAt(eye, target, up);
+    if ((eye - target).norm() < 1e-6)
+      r.error("camera.look_at", n, "must differ from camera.position");
+    else if (up.cross(target - eye).norm() < 1e-9)
+      r.error("camera.up", n, "must not be parallel to the viewing direction");
+    else
+      c.world_from_camera = PinholeCamera::lookAt(eye, target, up);
     try {
       c.validate();
     } catch (const std::invalid_argument& e) {
@@ -217,10 +231,10 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
       r.error("camera", n, what);
     }
     if (YAML::Node noise = r.map(n, "camera", "noise", false); noise.IsMap()) {
-      r.checkKeys(noise, "camera.noise", {"enabled", "axial_base", "axial_quadratic", "axial_z0", "lateral_sigma_px",
-                                          "disparity_step_px", "baseline", "discontinuity_relative_jump",
-                                          "discontinuity_dilation_px", "discontinuity_drop_probability",
-                                          "min_range", "max_range", "projector_shadows", "projector_side"});
+      r.checkKeys(noise, "camera.noise",
+                  {"enabled", "axial_base", "axial_quadratic", "axial_z0", "lateral_sigma_px", "disparity_step_px",
+                   "baseline", "discontinuity_relative_jump", "discontinuity_dilation_px",
+                   "discontinuity_drop_probability", "min_range", "max_range", "projector_shadows", "projector_side"});
       DepthNoiseOptions& o = s.noise;
       const std::string np = "camera.noise";
       if (auto e = r.scalar<bool>(noise, np, "enabled", false, "true or false")) o.enabled = *e;
@@ -228,14 +242,17 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
       o.axial_quadratic_per_m = r.number(noise, np, "axial_quadratic", o.axial_quadratic_per_m, false, 0.0);
       o.axial_z0_m = r.number(noise, np, "axial_z0", o.axial_z0_m);
       o.lateral_sigma_px = r.number(noise, np, "lateral_sigma_px", o.lateral_sigma_px, false, 0.0);
-      if (noise["disparity_step_px"]) o.disparity_step_px = r.number(noise, np, "disparity_step_px", 0.125, false, 0.0, true);
+      if (noise["disparity_step_px"])
+        o.disparity_step_px = r.number(noise, np, "disparity_step_px", 0.125, false, 0.0, true);
       o.baseline_m = r.number(noise, np, "baseline", o.baseline_m, false, 0.0, true);
       if (noise["discontinuity_relative_jump"])
         o.discontinuity_relative_jump = r.number(noise, np, "discontinuity_relative_jump", 0.02, false, 0.0, true);
-      o.discontinuity_dilation_px = r.integer(noise, np, "discontinuity_dilation_px", o.discontinuity_dilation_px, false, 0, 50);
-      o.discontinuity_drop_probability =
-          r.number(noise, np, "discontinuity_drop_probability", o.discontinuity_drop_probability, false, 0.0, false, 1.0);
-      if (auto shadows = r.scalar<bool>(noise, np, "projector_shadows", false, "true or false")) o.projector_shadows = *shadows;
+      o.discontinuity_dilation_px =
+          r.integer(noise, np, "discontinuity_dilation_px", o.discontinuity_dilation_px, false, 0, 50);
+      o.discontinuity_drop_probability = r.number(noise, np, "discontinuity_drop_probability",
+                                                  o.discontinuity_drop_probability, false, 0.0, false, 1.0);
+      if (auto shadows = r.scalar<bool>(noise, np, "projector_shadows", false, "true or false"))
+        o.projector_shadows = *shadows;
       o.projector_side = r.integer(noise, np, "projector_side", o.projector_side, false, -1, 1);
       if (noise["min_range"]) o.min_range_m = r.number(noise, np, "min_range", 0.4, false, 0.0);
       if (noise["max_range"]) o.max_range_m = r.number(noise, np, "max_range", 4.5, false, 0.0, true);
@@ -251,10 +268,12 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
     r.checkKeys(n, "objects", {"pool", "count", "require_tags"});
     if (YAML::Node tags = n["require_tags"]) s.require_tags = tagList(r, tags, "objects.require_tags");
     YAML::Node pool = n["pool"];
-    if (!pool) r.error("objects.pool", n, "missing required key (expected a list of object files, folders or globs)");
+    if (!pool)
+      r.error("objects.pool", n, "missing required key (expected a list of object files, folders or globs)");
     else {
       if (!pool.IsSequence()) pool = YAML::Node(std::vector<YAML::Node>{pool});
-      for (size_t i = 0; i < pool.size(); ++i) addPoolEntry(s, r, base, pool[i], "objects.pool[" + std::to_string(i) + "]");
+      for (size_t i = 0; i < pool.size(); ++i)
+        addPoolEntry(s, r, base, pool[i], "objects.pool[" + std::to_string(i) + "]");
       std::sort(s.object_files.begin(), s.object_files.end());
       s.object_files.erase(std::unique(s.object_files.begin(), s.object_files.end()), s.object_files.end());
     }
@@ -274,20 +293,26 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
   }
 
   if (YAML::Node n = r.map(root, "", "placement", false); n.IsMap()) {
-    r.checkKeys(n, "placement", {"mode", "region", "yaw", "drop_height", "settle_time", "rest_speed", "rest_time",
-                                 "min_separation", "pile_wall_height"});
+    r.checkKeys(n, "placement",
+                {"mode", "region", "yaw", "drop_height", "settle_time", "rest_speed", "rest_time", "min_separation",
+                 "pile_wall_height"});
     PlacementSettings& p = s.placement;
     if (auto mode = r.scalar<std::string>(n, "placement", "mode", false, "scatter, packed or pile")) {
-      if (*mode == "scatter") p.mode = PlacementMode::Scatter;
-      else if (*mode == "packed") p.mode = PlacementMode::Packed;
-      else if (*mode == "pile") p.mode = PlacementMode::Pile;
-      else r.error("placement.mode", n["mode"], "expected scatter, packed or pile, got '" + *mode + "'");
+      if (*mode == "scatter")
+        p.mode = PlacementMode::Scatter;
+      else if (*mode == "packed")
+        p.mode = PlacementMode::Packed;
+      else if (*mode == "pile")
+        p.mode = PlacementMode::Pile;
+      else
+        r.error("placement.mode", n["mode"], "expected scatter, packed or pile, got '" + *mode + "'");
     }
     if (YAML::Node region = r.map(n, "placement", "region", false); region.IsMap()) {
       r.checkKeys(region, "placement.region", {"min", "max"});
       p.region_min = r.vector<2>(region, "placement.region", "min", p.region_min, true);
       p.region_max = r.vector<2>(region, "placement.region", "max", p.region_max, true);
-      if ((p.region_min.array() > p.region_max.array()).any()) r.error("placement.region", region, "expected min <= max");
+      if ((p.region_min.array() > p.region_max.array()).any())
+        r.error("placement.region", region, "expected min <= max");
     }
     if (n["yaw"]) {
       Eigen::Vector2d yaw = r.vector<2>(n, "placement", "yaw", Eigen::Vector2d(p.yaw_min, p.yaw_max));
@@ -307,7 +332,8 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
 
 /// Object assets are shared between scenes in one process (a test or a datagen run loads several). An asset with
 /// tags added by a pool entry is a copy of the file's asset, cached under the file and those tags.
-std::shared_ptr<const ObjectAsset> cachedObjectAsset(const std::string& file, const std::vector<std::string>& extra_tags) {
+std::shared_ptr<const ObjectAsset> cachedObjectAsset(const std::string& file,
+                                                     const std::vector<std::string>& extra_tags) {
   static std::mutex mutex;
   static std::map<std::string, std::shared_ptr<const ObjectAsset>> cache;
   std::string key = file;
@@ -384,8 +410,8 @@ void loadAssets(Scene& s, std::vector<Diagnostic>& diagnostics) {
   if (diagnostics.empty() && !s.object_files.empty() && kept_files.empty()) {
     std::string tags;
     for (const auto& t : s.require_tags) tags += (tags.empty() ? "" : ", ") + t;
-    diagnostics.push_back({s.path, "objects.require_tags", 0,
-                           "no object of the pool carries every tag of [" + tags + "]"});
+    diagnostics.push_back(
+        {s.path, "objects.require_tags", 0, "no object of the pool carries every tag of [" + tags + "]"});
   }
   if (diagnostics.empty()) s.object_files = kept_files;
 }
@@ -402,8 +428,10 @@ std::vector<Diagnostic> parseAndLoad(const std::string& path, Scene& out) {
     return r.diagnostics();
   }
   diagnostics = r.diagnostics();
-  if (!out.robot.urdf.empty() && detail::pathExists(out.robot.urdf)) loadAssets(out, diagnostics);
-  else if (diagnostics.empty()) diagnostics.push_back({path, "robot.urdf", 0, "no robot URDF given"});
+  if (!out.robot.urdf.empty() && detail::pathExists(out.robot.urdf))
+    loadAssets(out, diagnostics);
+  else if (diagnostics.empty())
+    diagnostics.push_back({path, "robot.urdf", 0, "no robot URDF given"});
   if (out.robot_model && out.robot.home.size() > 0) {
     // The home posture must match the arm's joint count; checked against the model's movable arm joints.
     int arm_joints = 0;
@@ -413,9 +441,9 @@ std::vector<Diagnostic> parseAndLoad(const std::string& path, Scene& out) {
       if (j.type != JointType::Fixed && !finger) ++arm_joints;
     }
     if (out.robot.home.size() != arm_joints)
-      diagnostics.push_back({path, "robot.home", 0,
-                             "expected " + std::to_string(arm_joints) + " joint values, got " +
-                                 std::to_string(out.robot.home.size())});
+      diagnostics.push_back(
+          {path, "robot.home", 0,
+           "expected " + std::to_string(arm_joints) + " joint values, got " + std::to_string(out.robot.home.size())});
   }
   return diagnostics;
 }
@@ -460,8 +488,10 @@ std::vector<std::string> meshDependencies(const std::string& mesh) {
       std::vector<std::string> rest;
       for (std::string w; words >> w;) rest.push_back(w);
       if (rest.empty()) continue;
-      if (all_words) names.insert(names.end(), rest.begin(), rest.end());
-      else names.push_back(rest.back());  // map_Kd [-options ...] file
+      if (all_words)
+        names.insert(names.end(), rest.begin(), rest.end());
+      else
+        names.push_back(rest.back());  // map_Kd [-options ...] file
     }
     for (auto& n : names) n = (file.parent_path() / n).lexically_normal().string();
     return names;

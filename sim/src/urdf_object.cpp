@@ -102,10 +102,11 @@ ContactValues readContact(const TiXmlElement* link, const std::string& link_key,
   const auto contacts = childElements(link, "contact");
   if (contacts.empty()) return values;
   if (contacts.size() > 1)
-    problems.warn(link_key + " <contact>", contacts[1]->Row(), "a second <contact> is ignored (pybullet reads the first)");
+    problems.warn(link_key + " <contact>", contacts[1]->Row(),
+                  "a second <contact> is ignored (pybullet reads the first)");
   // What pybullet also reads but graspbench's contact model has no counterpart for.
-  static const std::set<std::string> unmodelled = {"inertia_scaling", "contact_cfm", "contact_erp", "stiffness",
-                                                   "damping", "friction_anchor"};
+  static const std::set<std::string> unmodelled = {"inertia_scaling", "contact_cfm", "contact_erp",
+                                                   "stiffness",       "damping",     "friction_anchor"};
   std::set<std::string> seen;
   for (const TiXmlElement* e = contacts[0]->FirstChildElement(); e; e = e->NextSiblingElement()) {
     const std::string tag = e->Value();
@@ -156,16 +157,20 @@ void readTagsSidecar(const std::string& path, ObjectSpec& spec) {
     }
     r.checkKeys(*root, "", {"name", "tags"});
     if (auto name = r.scalar<std::string>(*root, "", "name", false, "a string")) {
-      if (name->empty()) r.error("name", (*root)["name"], "expected a non-empty string");
-      else spec.name = *name;
+      if (name->empty())
+        r.error("name", (*root)["name"], "expected a non-empty string");
+      else
+        spec.name = *name;
     }
     if (const YAML::Node tags = (*root)["tags"]) {
-      if (!tags.IsSequence()) r.error("tags", tags, "expected a list of strings");
+      if (!tags.IsSequence())
+        r.error("tags", tags, "expected a list of strings");
       else
         for (std::size_t i = 0; i < tags.size(); ++i) {
           if (!tags[i].IsScalar() || tags[i].Scalar().empty())
             r.error("tags[" + std::to_string(i) + "]", tags[i], "expected a tag name");
-          else spec.tags.push_back(tags[i].as<std::string>());
+          else
+            spec.tags.push_back(tags[i].as<std::string>());
         }
     }
   } catch (const YAML::Exception& e) {
@@ -211,8 +216,10 @@ TriangleMesh boxMesh(const Eigen::Vector3d& size) {
       du[u] = h[u];
       dv[v] = h[v];
       const Eigen::Vector3d c = sign * h[axis] * Eigen::Vector3d::Unit(axis);
-      if (sign > 0) addQuad(m, c - du - dv, c + du - dv, c + du + dv, c - du + dv, n);
-      else addQuad(m, c - du - dv, c - du + dv, c + du + dv, c + du - dv, n);
+      if (sign > 0)
+        addQuad(m, c - du - dv, c + du - dv, c + du + dv, c - du + dv, n);
+      else
+        addQuad(m, c - du - dv, c - du + dv, c + du + dv, c + du - dv, n);
     }
   return m;
 }
@@ -251,8 +258,10 @@ TriangleMesh cylinderMesh(double radius, double length) {
     }
     for (int k = 0; k < n; ++k) {
       const int a = centre + 1 + k, b = centre + 1 + (k + 1) % n;
-      if (cap) m.triangles.emplace_back(centre, a, b);
-      else m.triangles.emplace_back(centre, b, a);
+      if (cap)
+        m.triangles.emplace_back(centre, a, b);
+      else
+        m.triangles.emplace_back(centre, b, a);
     }
   }
   return m;
@@ -266,7 +275,8 @@ TriangleMesh sphereMesh(double radius) {
     const double polar = kPi * i / stacks;
     for (int j = 0; j <= slices; ++j) {
       const double azimuth = 2 * kPi * j / slices;
-      const Eigen::Vector3d n(std::sin(polar) * std::cos(azimuth), std::sin(polar) * std::sin(azimuth), std::cos(polar));
+      const Eigen::Vector3d n(std::sin(polar) * std::cos(azimuth), std::sin(polar) * std::sin(azimuth),
+                              std::cos(polar));
       m.vertices.push_back(radius * n);
       m.normals.push_back(n);
     }
@@ -282,10 +292,14 @@ TriangleMesh sphereMesh(double radius) {
 
 std::string geometryName(const Geometry& g) {
   switch (g.type) {
-    case Geometry::Type::Box: return "box";
-    case Geometry::Type::Cylinder: return "cylinder";
-    case Geometry::Type::Sphere: return "sphere";
-    case Geometry::Type::Mesh: return "mesh " + g.mesh_path;
+    case Geometry::Type::Box:
+      return "box";
+    case Geometry::Type::Cylinder:
+      return "cylinder";
+    case Geometry::Type::Sphere:
+      return "sphere";
+    case Geometry::Type::Mesh:
+      return "mesh " + g.mesh_path;
   }
   return "geometry";
 }
@@ -294,10 +308,17 @@ std::string geometryName(const Geometry& g) {
 TriangleMesh primitiveMesh(const Geometry& g) {
   TriangleMesh m;
   switch (g.type) {
-    case Geometry::Type::Box: m = boxMesh(g.box_size); break;
-    case Geometry::Type::Cylinder: m = cylinderMesh(g.radius, g.length); break;
-    case Geometry::Type::Sphere: m = sphereMesh(g.radius); break;
-    case Geometry::Type::Mesh: break;
+    case Geometry::Type::Box:
+      m = boxMesh(g.box_size);
+      break;
+    case Geometry::Type::Cylinder:
+      m = cylinderMesh(g.radius, g.length);
+      break;
+    case Geometry::Type::Sphere:
+      m = sphereMesh(g.radius);
+      break;
+    case Geometry::Type::Mesh:
+      break;
   }
   transformMesh(m, Eigen::Vector3d::Ones(), g.origin);
   return m;
@@ -318,14 +339,16 @@ TriangleMesh geometryMesh(const Geometry& g, const std::string& source) {
 /// Appends `part` to `mesh`. Texture coordinates (and so the texture) survive only when every part has them.
 void appendMesh(TriangleMesh& mesh, const TriangleMesh& part) {
   const bool first = mesh.vertices.empty();
-  const bool texcoords = part.texcoords.size() == part.vertices.size() &&
-                         (first || mesh.texcoords.size() == mesh.vertices.size());
+  const bool texcoords =
+      part.texcoords.size() == part.vertices.size() && (first || mesh.texcoords.size() == mesh.vertices.size());
   const int base = static_cast<int>(mesh.vertices.size());
   mesh.vertices.insert(mesh.vertices.end(), part.vertices.begin(), part.vertices.end());
   mesh.normals.insert(mesh.normals.end(), part.normals.begin(), part.normals.end());
   for (const auto& t : part.triangles) mesh.triangles.emplace_back(t + Eigen::Vector3i::Constant(base));
-  if (texcoords) mesh.texcoords.insert(mesh.texcoords.end(), part.texcoords.begin(), part.texcoords.end());
-  else mesh.texcoords.clear();
+  if (texcoords)
+    mesh.texcoords.insert(mesh.texcoords.end(), part.texcoords.begin(), part.texcoords.end());
+  else
+    mesh.texcoords.clear();
   if (!mesh.material_color) mesh.material_color = part.material_color;
   if (mesh.texture_path.empty()) mesh.texture_path = part.texture_path;
   if (mesh.texcoords.empty()) mesh.texture_path.clear();
@@ -416,7 +439,8 @@ ObjectAsset loadUrdfObjectAsset(const std::string& urdf_path) {
   const auto links = childElements(robot, "link");
   if (links.size() != 1) {
     std::string names;
-    for (const auto* l : links) names += std::string(names.empty() ? "" : ", ") + (l->Attribute("name") ? l->Attribute("name") : "?");
+    for (const auto* l : links)
+      names += std::string(names.empty() ? "" : ", ") + (l->Attribute("name") ? l->Attribute("name") : "?");
     problems.add("<robot>", robot->Row(),
                  std::to_string(links.size()) + " links" + (names.empty() ? "" : " (" + names + ")") +
                      ", expected exactly one: an object is one rigid body (merge the links into one, or load the "
@@ -424,7 +448,8 @@ ObjectAsset loadUrdfObjectAsset(const std::string& urdf_path) {
     problems.raise();
   }
   const TiXmlElement* link_xml = links[0];
-  const std::string link_key = "link '" + std::string(link_xml->Attribute("name") ? link_xml->Attribute("name") : "") + "'";
+  const std::string link_key =
+      "link '" + std::string(link_xml->Attribute("name") ? link_xml->Attribute("name") : "") + "'";
   const TiXmlElement* inertial_xml = link_xml->FirstChildElement("inertial");
   if (!inertial_xml)
     problems.add(link_key, link_xml->Row(),
@@ -455,9 +480,10 @@ ObjectAsset loadUrdfObjectAsset(const std::string& urdf_path) {
   for (const auto& [list, xml, tag] : {std::tuple{&link.visuals, &visuals_xml, " <visual>"},
                                        std::tuple{&link.collisions, &collisions_xml, " <collision>"}})
     for (size_t k = 0; k < list->size(); ++k)
-      if (const std::string bad = badNumbers((*list)[k]); !bad.empty()) problems.add(link_key + tag, rowOf(*xml, k), bad);
-  if (inertial_xml && (!inertial.origin.matrix().allFinite() ||
-                       inertial.origin.translation().cwiseAbs().maxCoeff() > kMaxLength))
+      if (const std::string bad = badNumbers((*list)[k]); !bad.empty())
+        problems.add(link_key + tag, rowOf(*xml, k), bad);
+  if (inertial_xml &&
+      (!inertial.origin.matrix().allFinite() || inertial.origin.translation().cwiseAbs().maxCoeff() > kMaxLength))
     problems.add(link_key + " <inertial><origin>", inertial_xml->Row(), "expected finite values within +-100 m");
   if (!inertial_xml) {
     // Reported above.
@@ -498,8 +524,8 @@ ObjectAsset loadUrdfObjectAsset(const std::string& urdf_path) {
   spec.collision = CollisionModel::ConvexParts;
   for (const auto* list : {&link.visuals, &link.collisions})
     for (const Geometry& g : *list)
-      if (g.type == Geometry::Type::Mesh &&
-          std::find(spec.urdf_mesh_paths.begin(), spec.urdf_mesh_paths.end(), g.mesh_path) == spec.urdf_mesh_paths.end())
+      if (g.type == Geometry::Type::Mesh && std::find(spec.urdf_mesh_paths.begin(), spec.urdf_mesh_paths.end(),
+                                                      g.mesh_path) == spec.urdf_mesh_paths.end())
         spec.urdf_mesh_paths.push_back(g.mesh_path);
   for (const Geometry& g : link.visuals)
     if (g.type == Geometry::Type::Mesh) {
@@ -558,7 +584,8 @@ ObjectAsset loadUrdfObjectAsset(const std::string& urdf_path) {
         for (auto& part : parts) transformMesh(part, g.mesh_scale, g.origin);
       } else {
         parts.push_back(primitiveMesh(g));
-        parts.back().source = path + ": " + link_key + " <collision> " + std::to_string(k) + " (" + geometryName(g) + ")";
+        parts.back().source =
+            path + ": " + link_key + " <collision> " + std::to_string(k) + " (" + geometryName(g) + ")";
       }
       for (auto& part : parts) {
         for (auto& v : part.vertices) v -= com;

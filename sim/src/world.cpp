@@ -26,7 +26,9 @@ btQuaternion toBt(const Eigen::Matrix3d& r) {
   q.normalize();
   return btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w()));
 }
-btTransform toBt(const Eigen::Isometry3d& t) { return btTransform(toBt(Eigen::Matrix3d(t.linear())), toBt(Eigen::Vector3d(t.translation()))); }
+btTransform toBt(const Eigen::Isometry3d& t) {
+  return btTransform(toBt(Eigen::Matrix3d(t.linear())), toBt(Eigen::Vector3d(t.translation())));
+}
 Eigen::Isometry3d toEigen(const btTransform& t) {
   const btQuaternion q = t.getRotation();
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
@@ -45,10 +47,13 @@ std::pair<Eigen::Matrix3d, Eigen::Vector3d> principalAxes(const Eigen::Matrix3d&
 
 std::unique_ptr<btCollisionShape> geometryShape(const Geometry& g) {
   switch (g.type) {
-    case Geometry::Type::Box: return std::make_unique<btBoxShape>(toBt(Eigen::Vector3d(0.5 * g.box_size)));
+    case Geometry::Type::Box:
+      return std::make_unique<btBoxShape>(toBt(Eigen::Vector3d(0.5 * g.box_size)));
     case Geometry::Type::Cylinder:
-      return std::make_unique<btCylinderShapeZ>(btVector3(btScalar(g.radius), btScalar(g.radius), btScalar(0.5 * g.length)));
-    case Geometry::Type::Sphere: return std::make_unique<btSphereShape>(btScalar(g.radius));
+      return std::make_unique<btCylinderShapeZ>(
+          btVector3(btScalar(g.radius), btScalar(g.radius), btScalar(0.5 * g.length)));
+    case Geometry::Type::Sphere:
+      return std::make_unique<btSphereShape>(btScalar(g.radius));
     case Geometry::Type::Mesh: {
       TriangleMesh mesh = loadMesh(g.mesh_path, 1.0);
       auto hull = std::make_unique<btConvexHullShape>();
@@ -61,9 +66,9 @@ std::unique_ptr<btCollisionShape> geometryShape(const Geometry& g) {
   return nullptr;
 }
 
-constexpr double kPadFriction = 1.0;       // fingers' rubber pads; Bullet multiplies it with the object's μ
+constexpr double kPadFriction = 1.0;            // fingers' rubber pads; Bullet multiplies it with the object's μ
 constexpr double kPadSpinningFriction = 0.003;  // torsional friction (m) keeps a pinched object from pivoting
-constexpr double kMaxSaneSpeed = 50.0;     // m/s; beyond this the simulation has blown up
+constexpr double kMaxSaneSpeed = 50.0;          // m/s; beyond this the simulation has blown up
 
 }  // namespace
 
@@ -89,8 +94,10 @@ struct TrialWorld::Bullet {
     for (auto& c : constraints) world->removeMultiBodyConstraint(c.get());
     if (robot) world->removeMultiBody(robot.get());
     for (auto& o : objects) {
-      if (auto* rb = btRigidBody::upcast(o.get())) world->removeRigidBody(rb);
-      else world->removeCollisionObject(o.get());
+      if (auto* rb = btRigidBody::upcast(o.get()))
+        world->removeRigidBody(rb);
+      else
+        world->removeCollisionObject(o.get());
     }
   }
 };
@@ -214,7 +221,9 @@ Eigen::Isometry3d Robot::linkPose(int link) const {
   return toEigen(world_from_com) * com_from_link_[link];
 }
 
-Eigen::Isometry3d Robot::tcpPose() const { return tcp_offset_ ? linkPose(tcp_link_) * *tcp_offset_ : linkPose(tcp_link_); }
+Eigen::Isometry3d Robot::tcpPose() const {
+  return tcp_offset_ ? linkPose(tcp_link_) * *tcp_offset_ : linkPose(tcp_link_);
+}
 Eigen::Isometry3d Robot::armBasePose() const {
   return arm_base_offset_ ? linkPose(arm_base_link_) * *arm_base_offset_ : linkPose(arm_base_link_);
 }
@@ -266,7 +275,8 @@ void TrialWorld::buildRobot() {
   if (m.links[arm_base.link].name != rs.arm_base_link) r.arm_base_offset_ = arm_base.link_from_frame;
   for (const Joint& j : m.joints)
     if (j.mimic && j.name != rs.finger_joints[0] && j.name != rs.finger_joints[1])
-      throw std::invalid_argument(m.source_path + ": joint '" + j.name + "' has a <mimic>; only a finger joint may mimic");
+      throw std::invalid_argument(m.source_path + ": joint '" + j.name +
+                                  "' has a <mimic>; only a finger joint may mimic");
 
   // Each link's Bullet frame is its centre of mass with principal axes.
   const int n_links = static_cast<int>(m.links.size());
@@ -315,8 +325,8 @@ void TrialWorld::buildRobot() {
                              toBt(parent_com_to_pivot), toBt(pivot_to_com), true);
         break;
       case JointType::Fixed:
-        body->setupFixed(k, btScalar(mass[child]), toBt(inertia_diag[child]), bt_parent, q,
-                         toBt(parent_com_to_pivot), toBt(pivot_to_com), true);
+        body->setupFixed(k, btScalar(mass[child]), toBt(inertia_diag[child]), bt_parent, q, toBt(parent_com_to_pivot),
+                         toBt(pivot_to_com), true);
         break;
     }
     body->getLink(k).m_jointDamping = btScalar(j.damping);
@@ -352,8 +362,10 @@ void TrialWorld::buildRobot() {
       collider->setSpinningFriction(btScalar(kPadSpinningFriction));
       collider->setCollisionFlags(collider->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
     }
-    if (i == 0) body->setBaseCollider(collider.get());
-    else body->getLink(i - 1).m_collider = collider.get();
+    if (i == 0)
+      body->setBaseCollider(collider.get());
+    else
+      body->getLink(i - 1).m_collider = collider.get();
     if (i == 0) {
       // The base is fixed: contacts between it and the static table could never move anything, yet the bolted-down
       // base plate touches the table top every step and its contact rows cost solver iterations. Objects still hit it.
@@ -413,9 +425,9 @@ void TrialWorld::buildRobot() {
     // <mimic>: a gear constraint holds q_follower = multiplier · q_driver + offset (Bullet's row reads
     // q_A·1 + q_B·ratio = target, with A the follower and B the driver).
     const int follower = finger_joint[fo], driver = finger_joint[1 - fo];
-    auto gear = std::make_unique<btMultiBodyGearConstraint>(body.get(), follower, body.get(), driver, btVector3(0, 0, 0),
-                                                            btVector3(0, 0, 0), btMatrix3x3::getIdentity(),
-                                                            btMatrix3x3::getIdentity());
+    auto gear = std::make_unique<btMultiBodyGearConstraint>(body.get(), follower, body.get(), driver,
+                                                            btVector3(0, 0, 0), btVector3(0, 0, 0),
+                                                            btMatrix3x3::getIdentity(), btMatrix3x3::getIdentity());
     gear->setGearRatio(btScalar(-r.gripper_.mimic_multiplier));
     gear->setRelativePositionTarget(btScalar(r.gripper_.mimic_offset));
     gear->setErp(btScalar(0.2));
@@ -442,7 +454,8 @@ int TrialWorld::addObject(int asset_index, const Eigen::Isometry3d& world_from_o
   const Eigen::Isometry3d body_from_object = object_from_body.inverse();
   for (const auto& piece : asset.collision_hulls.empty() ? asset.collision_pieces : asset.collision_hulls) {
     auto hull = std::make_unique<btConvexHullShape>();
-    hull->setMargin(btScalar(kObjectCollisionMargin));  // before the AABB is cached: Bullet's default 4 cm would inflate it
+    hull->setMargin(
+        btScalar(kObjectCollisionMargin));  // before the AABB is cached: Bullet's default 4 cm would inflate it
     for (const auto& v : piece) hull->addPoint(toBt(Eigen::Vector3d(body_from_object * v)), false);
     hull->recalcLocalAabb();
     compound->addChildShape(btTransform::getIdentity(), hull.get());
@@ -487,9 +500,15 @@ void TrialWorld::placeObjects(std::mt19937_64& rng) {
   if (scene_.objects.empty()) throw std::runtime_error(scene_.path + ": the object pool is empty");
   const int count = uniformInt(rng, scene_.object_count_min, scene_.object_count_max);
   switch (scene_.placement.mode) {
-    case PlacementMode::Scatter: placeStanding(rng, count, false); break;
-    case PlacementMode::Packed: placeStanding(rng, count, true); break;
-    case PlacementMode::Pile: placePile(rng, count); break;
+    case PlacementMode::Scatter:
+      placeStanding(rng, count, false);
+      break;
+    case PlacementMode::Packed:
+      placeStanding(rng, count, true);
+      break;
+    case PlacementMode::Pile:
+      placePile(rng, count);
+      break;
   }
 }
 
@@ -512,7 +531,8 @@ void TrialWorld::placeStanding(std::mt19937_64& rng, int count, bool packed) {
         const double distance = other_radius + radius + p.min_separation * (1.0 + unit(rng));
         xy = centre + distance * Eigen::Vector2d(std::cos(direction), std::sin(direction));
       } else {
-        xy = Eigen::Vector2d(uniform(rng, p.region_min.x(), p.region_max.x()), uniform(rng, p.region_min.y(), p.region_max.y()));
+        xy = Eigen::Vector2d(uniform(rng, p.region_min.x(), p.region_max.x()),
+                             uniform(rng, p.region_min.y(), p.region_max.y()));
       }
       yaw = uniform(rng, p.yaw_min, p.yaw_max);
       bool clear = (xy.array() >= p.region_min.array()).all() && (xy.array() <= p.region_max.array()).all();
@@ -541,7 +561,8 @@ void TrialWorld::placePile(std::mt19937_64& rng, int count) {
   auto addWall = [&](const Eigen::Vector2d& xy, const Eigen::Vector2d& half_xy) {
     auto shape = std::make_unique<btBoxShape>(toBt(Eigen::Vector3d(half_xy.x(), half_xy.y(), 0.5 * height)));
     btRigidBody::btRigidBodyConstructionInfo info(0, nullptr, shape.get());
-    info.m_startWorldTransform = btTransform(btQuaternion::getIdentity(), toBt(Eigen::Vector3d(xy.x(), xy.y(), top + 0.5 * height)));
+    info.m_startWorldTransform =
+        btTransform(btQuaternion::getIdentity(), toBt(Eigen::Vector3d(xy.x(), xy.y(), top + 0.5 * height)));
     info.m_friction = btScalar(0.5);
     auto wall = std::make_unique<btRigidBody>(info);
     bt_->world->addRigidBody(wall.get());
@@ -629,7 +650,9 @@ Eigen::Isometry3d TrialWorld::objectPose(int i) const {
   return toEigen(o.body->getWorldTransform()) * o.body_from_object;
 }
 
-Eigen::Vector3d TrialWorld::objectLinearVelocity(int i) const { return toEigen(objects_.at(i).body->getLinearVelocity()); }
+Eigen::Vector3d TrialWorld::objectLinearVelocity(int i) const {
+  return toEigen(objects_.at(i).body->getLinearVelocity());
+}
 
 double TrialWorld::objectTopZ(int i) const {
   const Eigen::Isometry3d pose = objectPose(i);
@@ -657,7 +680,8 @@ void TrialWorld::step(int n) {
     // There is no floor: an object that fell off the table would fall for ever and, at 50 m/s, look like a
     // solver blow-up. Half a metre below the table top it is out of the experiment.
     for (int i = 0; i < objectCount(); ++i)
-      if (!objects_[i].removed && objects_[i].body->getWorldTransform().getOrigin().z() < scene_.table.topZ() - kFallenBelowTable)
+      if (!objects_[i].removed &&
+          objects_[i].body->getWorldTransform().getOrigin().z() < scene_.table.topZ() - kFallenBelowTable)
         removeObject(i);
   }
 }
@@ -667,7 +691,8 @@ bool TrialWorld::unstable() const {
     if (o.removed) continue;
     const btVector3 v = o.body->getLinearVelocity(), w = o.body->getAngularVelocity();
     const btVector3 p = o.body->getWorldTransform().getOrigin();
-    if (!std::isfinite(v.length()) || !std::isfinite(p.length()) || v.length() > kMaxSaneSpeed || w.length() > 500) return true;
+    if (!std::isfinite(v.length()) || !std::isfinite(p.length()) || v.length() > kMaxSaneSpeed || w.length() > 500)
+      return true;
   }
   for (int k = 0; k < robot_.body_->getNumLinks(); ++k)
     if (!std::isfinite(robot_.body_->getJointVel(k)) || std::abs(robot_.body_->getJointVel(k)) > 100) return true;
@@ -711,10 +736,13 @@ bool TrialWorld::robotTouches(int i, bool include_fingers) const {
   const int n = bt_->dispatcher.getNumManifolds();
   for (int k = 0; k < n; ++k) {
     const btPersistentManifold* m = bt_->dispatcher.getManifoldByIndexInternal(k);
-    const btCollisionObject* other = m->getBody0() == target ? m->getBody1() : (m->getBody1() == target ? m->getBody0() : nullptr);
+    const btCollisionObject* other =
+        m->getBody0() == target ? m->getBody1() : (m->getBody1() == target ? m->getBody0() : nullptr);
     if (!other || !robot_.isRobotCollider(other)) continue;
-    const bool finger = std::find(robot_.left_colliders_.begin(), robot_.left_colliders_.end(), other) != robot_.left_colliders_.end() ||
-                        std::find(robot_.right_colliders_.begin(), robot_.right_colliders_.end(), other) != robot_.right_colliders_.end();
+    const bool finger = std::find(robot_.left_colliders_.begin(), robot_.left_colliders_.end(), other) !=
+                            robot_.left_colliders_.end() ||
+                        std::find(robot_.right_colliders_.begin(), robot_.right_colliders_.end(), other) !=
+                            robot_.right_colliders_.end();
     if (finger && !include_fingers) continue;
     for (int c = 0; c < m->getNumContacts(); ++c)
       if (m->getContactPoint(c).getDistance() < 0.001) return true;

@@ -13,7 +13,8 @@ RenderMesh toRenderMesh(const ObjectAsset& asset) {
   out.positions.reserve(m.vertices.size());
   for (const auto& v : m.vertices) out.positions.push_back(v.cast<float>());
   for (const auto& n : m.normals) out.normals.push_back(n.cast<float>());
-  for (const auto& t : m.triangles) out.indices.insert(out.indices.end(), {uint32_t(t[0]), uint32_t(t[1]), uint32_t(t[2])});
+  for (const auto& t : m.triangles)
+    out.indices.insert(out.indices.end(), {uint32_t(t[0]), uint32_t(t[1]), uint32_t(t[2])});
   const Eigen::Vector3d c = m.material_color.value_or(asset.spec.color);
   out.color = Eigen::Vector4f(float(c.x()), float(c.y()), float(c.z()), 1.f);
   if (!m.texture_path.empty() && !m.texcoords.empty()) {
@@ -32,15 +33,19 @@ RenderMesh geometryMesh(const Geometry& g, Eigen::Vector3d& scale) {
   const Eigen::Vector4f color = g.rgba.cast<float>();
   scale = Eigen::Vector3d::Ones();
   switch (g.type) {
-    case Geometry::Type::Box: return makeBoxMesh(g.box_size.cast<float>(), color);
-    case Geometry::Type::Cylinder: return makeCylinderMesh(float(g.radius), float(g.length), 32, color);
-    case Geometry::Type::Sphere: return makeSphereMesh(float(g.radius), 24, 12, color);
+    case Geometry::Type::Box:
+      return makeBoxMesh(g.box_size.cast<float>(), color);
+    case Geometry::Type::Cylinder:
+      return makeCylinderMesh(float(g.radius), float(g.length), 32, color);
+    case Geometry::Type::Sphere:
+      return makeSphereMesh(float(g.radius), 24, 12, color);
     case Geometry::Type::Mesh: {
       TriangleMesh mesh = loadMesh(g.mesh_path, 1.0);
       RenderMesh out;
       for (const auto& v : mesh.vertices) out.positions.push_back(v.cast<float>());
       for (const auto& n : mesh.normals) out.normals.push_back(n.cast<float>());
-      for (const auto& t : mesh.triangles) out.indices.insert(out.indices.end(), {uint32_t(t[0]), uint32_t(t[1]), uint32_t(t[2])});
+      for (const auto& t : mesh.triangles)
+        out.indices.insert(out.indices.end(), {uint32_t(t[0]), uint32_t(t[1]), uint32_t(t[2])});
       out.color = color;
       scale = g.mesh_scale;
       return out;
@@ -51,14 +56,16 @@ RenderMesh geometryMesh(const Geometry& g, Eigen::Vector3d& scale) {
 
 }  // namespace
 
-WorldRenderer::WorldRenderer(const Scene& scene, const RendererOptions& options) : scene_(scene), renderer_([&] {
-  RendererOptions o = options;
-  o.width = scene.camera.width;
-  o.height = scene.camera.height;
-  return o;
-}()) {
+WorldRenderer::WorldRenderer(const Scene& scene, const RendererOptions& options)
+    : scene_(scene), renderer_([&] {
+        RendererOptions o = options;
+        o.width = scene.camera.width;
+        o.height = scene.camera.height;
+        return o;
+      }()) {
   const Eigen::Vector3d tc = scene.table.color;
-  table_ = renderer_.addMesh(makeBoxMesh(scene.table.size.cast<float>(), Eigen::Vector4f(float(tc.x()), float(tc.y()), float(tc.z()), 1.f)));
+  table_ = renderer_.addMesh(
+      makeBoxMesh(scene.table.size.cast<float>(), Eigen::Vector4f(float(tc.x()), float(tc.y()), float(tc.z()), 1.f)));
   const RobotModel& model = *scene.robot_model;
   for (int l = 0; l < static_cast<int>(model.links.size()); ++l)
     for (const Geometry& g : model.links[l].visuals) {

@@ -18,14 +18,22 @@ size_t sequenceLength(std::string_view text, size_t i) {
   if (lead < 0x80) return 1;
   size_t n = 0;
   unsigned char lo = 0x80, hi = 0xBF;  // the range of the second byte
-  if (lead >= 0xC2 && lead <= 0xDF) n = 2;
-  else if (lead == 0xE0) n = 3, lo = 0xA0;
-  else if (lead == 0xED) n = 3, hi = 0x9F;  // no UTF-16 surrogates
-  else if (lead >= 0xE1 && lead <= 0xEF) n = 3;
-  else if (lead == 0xF0) n = 4, lo = 0x90;
-  else if (lead == 0xF4) n = 4, hi = 0x8F;  // nothing above U+10FFFF
-  else if (lead >= 0xF1 && lead <= 0xF3) n = 4;
-  else return 0;
+  if (lead >= 0xC2 && lead <= 0xDF)
+    n = 2;
+  else if (lead == 0xE0)
+    n = 3, lo = 0xA0;
+  else if (lead == 0xED)
+    n = 3, hi = 0x9F;  // no UTF-16 surrogates
+  else if (lead >= 0xE1 && lead <= 0xEF)
+    n = 3;
+  else if (lead == 0xF0)
+    n = 4, lo = 0x90;
+  else if (lead == 0xF4)
+    n = 4, hi = 0x8F;  // nothing above U+10FFFF
+  else if (lead >= 0xF1 && lead <= 0xF3)
+    n = 4;
+  else
+    return 0;
   if (i + n > text.size()) return 0;
   if (at(i + 1) < lo || at(i + 1) > hi) return 0;
   for (size_t k = 2; k < n; ++k)
@@ -43,8 +51,10 @@ std::optional<XmlTextProblem> findXmlTextProblem(std::string_view text) {
     const size_t n = sequenceLength(text, i);
     if (n == 0)
       return XmlTextProblem{line, column, "byte " + hexByte(byte) + " is not well-formed UTF-8 (XML files are UTF-8)"};
-    if (byte == '\n') ++line, column = 1;
-    else ++column;
+    if (byte == '\n')
+      ++line, column = 1;
+    else
+      ++column;
     i += n;
   }
   return std::nullopt;

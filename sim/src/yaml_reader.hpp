@@ -118,8 +118,9 @@ class YamlReader {
     auto v = scalar<long long>(parent, path, key, required, "an integer");
     if (!v) return fallback;
     if (*v < lo || *v > hi) {
-      error(join(path, key), parent[key],
-            "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(*v));
+      error(
+          join(path, key), parent[key],
+          "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(*v));
       return fallback;
     }
     return static_cast<int>(*v);
@@ -160,7 +161,8 @@ class YamlReader {
         out.push_back(v);
       } catch (const YAML::Exception&) {
         error(full + "[" + std::to_string(i) + "]", node[i],
-              "expected a finite number, got '" + (node[i].IsScalar() ? node[i].Scalar() : std::string("a collection")) + "'");
+              "expected a finite number, got '" +
+                  (node[i].IsScalar() ? node[i].Scalar() : std::string("a collection")) + "'");
         return std::nullopt;
       }
     }

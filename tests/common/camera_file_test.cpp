@@ -25,7 +25,8 @@ std::string errorOf(const nlohmann::json& j, CameraFileOptions o = {}) {
 CameraFile full() {
   CameraFile c;
   c.width = 64, c.height = 48, c.fx = 60, c.fy = 61, c.cx = 31.5, c.cy = 23.5, c.near_m = 0.1, c.far_m = 3.0;
-  c.world_from_camera = std::array<std::array<double, 4>, 4>{{{1, 0, 0, 0.4}, {0, -1, 0, 0}, {0, 0, -1, 1.2}, {0, 0, 0, 1}}};
+  c.world_from_camera =
+      std::array<std::array<double, 4>, 4>{{{1, 0, 0, 0.4}, {0, -1, 0, 0}, {0, 0, -1, 1.2}, {0, 0, 0, 1}}};
   return c;
 }
 

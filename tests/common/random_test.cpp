@@ -47,7 +47,7 @@ TEST(Random, UniformStaysInRangeWithTheRightMoments) {
     sum += x, sum2 += x * x;
   }
   const double mean = sum / kDraws, var = sum2 / kDraws - mean * mean;
-  EXPECT_NEAR(mean, 0.5, 0.02);          // σ of the mean: 1.44 / √1e5 ≈ 0.0046
+  EXPECT_NEAR(mean, 0.5, 0.02);  // σ of the mean: 1.44 / √1e5 ≈ 0.0046
   EXPECT_NEAR(var, 25.0 / 12.0, 0.03);
 }
 
@@ -74,15 +74,19 @@ TEST(Random, StandardNormalHasZeroMeanAndUnitVariance) {
     beyond2 += std::abs(x) > 2.0;
   }
   const double mean = sum / kDraws, var = sum2 / kDraws - mean * mean;
-  EXPECT_NEAR(mean, 0.0, 0.015);  // σ of the mean ≈ 0.0032
-  EXPECT_NEAR(var, 1.0, 0.02);    // σ of the variance ≈ 0.0045
+  EXPECT_NEAR(mean, 0.0, 0.015);         // σ of the mean ≈ 0.0032
+  EXPECT_NEAR(var, 1.0, 0.02);           // σ of the variance ≈ 0.0045
   EXPECT_NEAR(sum4 / kDraws, 3.0, 0.1);  // a normal's fourth moment
   EXPECT_NEAR(beyond2 / double(kDraws), 0.0455, 0.004);
   std::mt19937_64 again(3);
-  EXPECT_NEAR(normal(again, 10.0, 0.5), 10.0 + 0.5 * [] {
-    std::mt19937_64 r(3);
-    return standardNormal(r);
-  }(), 1e-15);
+  EXPECT_NEAR(
+      normal(again, 10.0, 0.5),
+      10.0 + 0.5 *
+                 [] {
+                   std::mt19937_64 r(3);
+                   return standardNormal(r);
+                 }(),
+      1e-15);
 }
 
 TEST(Random, BernoulliHitsItsProbability) {
@@ -123,8 +127,8 @@ TEST(Random, UniformQuaternionsAreUnitAndCoverTheSphereEvenly) {
     mean_abs_z += std::abs(zz) / kDraws;
     mean_w += std::abs(w) / kDraws;
   }
-  EXPECT_NEAR(mean_z, 0.0, 0.015);      // σ of the mean ≈ 0.0029
-  EXPECT_NEAR(mean_abs_z, 0.5, 0.01);   // σ ≈ 0.0014
+  EXPECT_NEAR(mean_z, 0.0, 0.015);     // σ of the mean ≈ 0.0029
+  EXPECT_NEAR(mean_abs_z, 0.5, 0.01);  // σ ≈ 0.0014
   // w of a uniform point on S³ has density (2/π)√(1 − w²): E|w| = 4/(3π) = 0.4244.
   EXPECT_NEAR(mean_w, 4 / (3 * 3.14159265358979), 0.01);
 }

@@ -19,7 +19,8 @@ namespace {
 TEST(WorkerPool, EveryItemRunsExactlyOnce) {
   constexpr std::size_t kItems = 1000;
   std::vector<std::atomic<int>> runs(kItems);
-  forEachOnWorkers(4, kItems, [](int) { return 0; }, [&](int&, int, std::size_t item) { runs[item]++; });
+  forEachOnWorkers(
+      4, kItems, [](int) { return 0; }, [&](int&, int, std::size_t item) { runs[item]++; });
   for (std::size_t i = 0; i < kItems; ++i) ASSERT_EQ(runs[i].load(), 1) << "item " << i;
 }
 
@@ -51,13 +52,15 @@ TEST(WorkerPool, EachWorkerStaysOnOneThreadAndItsStateIsMadeThere) {
 
 TEST(WorkerPool, NeverMoreWorkersThanItems) {
   std::atomic<int> states{0};
-  forEachOnWorkers(8, 2, [&](int) { return ++states; }, [](int&, int w, std::size_t) { EXPECT_LT(w, 2); });
+  forEachOnWorkers(
+      8, 2, [&](int) { return ++states; }, [](int&, int w, std::size_t) { EXPECT_LT(w, 2); });
   EXPECT_EQ(states.load(), 2);
 }
 
 TEST(WorkerPool, NoItemsStartsNoWorker) {
   std::atomic<int> states{0};
-  forEachOnWorkers(4, 0, [&](int) { return ++states; }, [](int&, int, std::size_t) { FAIL(); });
+  forEachOnWorkers(
+      4, 0, [&](int) { return ++states; }, [](int&, int, std::size_t) { FAIL(); });
   EXPECT_EQ(states.load(), 0);
 }
 
@@ -74,11 +77,13 @@ TEST(WorkerPool, FirstFailureReachesTheCallerAndStopsNewItems) {
   constexpr std::size_t kItems = 10000;
   std::atomic<std::size_t> started{0};
   try {
-    forEachOnWorkers(2, kItems, [](int) { return 0; }, [&](int&, int, std::size_t item) {
-      started++;
-      if (item == 3) throw std::runtime_error("item 3 failed");
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
-    });
+    forEachOnWorkers(
+        2, kItems, [](int) { return 0; },
+        [&](int&, int, std::size_t item) {
+          started++;
+          if (item == 3) throw std::runtime_error("item 3 failed");
+          std::this_thread::sleep_for(std::chrono::microseconds(200));
+        });
     FAIL() << "expected the task's exception";
   } catch (const std::runtime_error& e) {
     EXPECT_STREQ(e.what(), "item 3 failed");

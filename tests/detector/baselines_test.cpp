@@ -12,10 +12,10 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 struct BoxScene {
-  double x = 0.0, y = 0.0;        // box centre on the table, camera frame, metres
-  double yaw = 0.0;               // direction of the 40 mm side from +x towards +y, radians
+  double x = 0.0, y = 0.0;  // box centre on the table, camera frame, metres
+  double yaw = 0.0;         // direction of the 40 mm side from +x towards +y, radians
   double sx = 0.04, sy = 0.12, sz = 0.05;
-  double table = 0.8;             // table depth (camera looks straight down), metres
+  double table = 0.8;  // table depth (camera looks straight down), metres
 };
 
 // Ray-casts a table plane and boxes into a 640x480 depth image (fx = fy = 570); mask id i + 1 = boxes[i].

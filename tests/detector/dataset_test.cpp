@@ -18,7 +18,6 @@ namespace {
 
 const CameraIntrinsics kSmall{64, 48, 60.0, 62.0, 31.5, 23.5};
 
-
 cv::Mat makeRgb(int seed) {
   cv::Mat rgb(48, 64, CV_8UC3);
   for (int v = 0; v < 48; ++v)
@@ -132,8 +131,8 @@ TEST(Cornell, DepthFromThePointCloudWhenTheTiffIsMissing) {
 
   // Without the fallback the sample is reported and skipped; strict mode makes that an error.
   std::vector<std::string> warnings;
-  const Dataset none = readCornell(root, {.warn = [&](const std::string& m) { warnings.push_back(m); },
-                                          .depth_from_point_cloud = false});
+  const Dataset none = readCornell(
+      root, {.warn = [&](const std::string& m) { warnings.push_back(m); }, .depth_from_point_cloud = false});
   EXPECT_EQ(none.size(), 0u);
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_NE(warnings[0].find("pcd0300d.tiff"), std::string::npos) << warnings[0];
@@ -149,7 +148,7 @@ TEST(Cornell, MalformedAndNanRectangles) {
   const fs::path file = root / "pcd0001cpos.txt";
   {
     std::ofstream out(file);
-    out << "10 20\n40 20\n40 30\n10 30\n"    // good
+    out << "10 20\n40 20\n40 30\n10 30\n"   // good
         << "NaN NaN\nNaN NaN\n1 2\n3 4\n"   // NaN block
         << "50 60\n80 60\n80 70\n50 70\n";  // good
   }
@@ -331,12 +330,18 @@ TEST(Predictions, RoundTripAndEvaluate) {
   EXPECT_NEAR(*r.per_image[0].best_iou, 1.0, 1e-5);
   EXPECT_EQ(evaluate(ds, back, {.mode = IouMode::kRasterised}).correct, 2u);
 
-  { std::ofstream(file) << R"({"id": "a", "grasps": []})" << "\n" << R"({"id": "b", "grasps": [{"x": 1, "y": 2}]})" << "\n"; }
+  {
+    std::ofstream(file) << R"({"id": "a", "grasps": []})"
+                        << "\n"
+                        << R"({"id": "b", "grasps": [{"x": 1, "y": 2}]})"
+                        << "\n";
+  }
   try {
     readPredictions(file);
     FAIL() << "expected std::runtime_error";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("predictions.jsonl:2: grasps[0].width: missing"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("predictions.jsonl:2: grasps[0].width: missing"), std::string::npos)
+        << e.what();
   }
 }
 

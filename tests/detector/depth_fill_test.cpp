@@ -26,9 +26,9 @@ TEST(DepthFill, FillsHolesInAPlaneWithThePlanesDepth) {
   for (int v = 0; v < plane.rows; ++v)
     for (int u = 0; u < plane.cols; ++u) plane.at<float>(v, u) = 0.70f + 0.0002f * u + 0.0001f * v;
   cv::Mat holey = plane.clone();
-  holey(cv::Rect(40, 30, 4, 50)).setTo(0.0f);                                         // a shadow band
-  holey(cv::Rect(100, 60, 3, 3)).setTo(std::numeric_limits<float>::quiet_NaN());    // NaNs count as missing
-  holey(cv::Rect(0, 0, 2, 120)).setTo(0.0f);                                          // a hole along the border
+  holey(cv::Rect(40, 30, 4, 50)).setTo(0.0f);                                     // a shadow band
+  holey(cv::Rect(100, 60, 3, 3)).setTo(std::numeric_limits<float>::quiet_NaN());  // NaNs count as missing
+  holey(cv::Rect(0, 0, 2, 120)).setTo(0.0f);                                      // a hole along the border
   holey.at<float>(90, 120) = -1.0f;
   const cv::Mat filled = inpaintMissingDepth(holey);
   EXPECT_EQ(missing(filled), 0);

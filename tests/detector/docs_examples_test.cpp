@@ -98,7 +98,8 @@ TEST(DocsExamples, DatasetsMd) {
 
   // --- docs/datasets.md: reading, splitting, scoring
   const Dataset dataset = readCornell(root);
-  const Splits splits = makeSplits(dataset, {.kind = SplitKind::kObject, .fractions = {{"train", 0.5}, {"test", 0.5}}, .seed = 1});
+  const Splits splits =
+      makeSplits(dataset, {.kind = SplitKind::kObject, .fractions = {{"train", 0.5}, {"test", 0.5}}, .seed = 1});
   writeSplits(root / "splits.json", splits);
   const Dataset test = dataset.subset(readSplits(root / "splits.json").ids.at("test"));
 

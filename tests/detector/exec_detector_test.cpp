@@ -32,7 +32,7 @@ RgbdImage smallFrame() {
   image.intrinsics = CameraIntrinsics{.width = 64, .height = 48, .fx = 57.0, .fy = 58.0, .cx = 31.5, .cy = 23.5};
   image.rgb = cv::Mat(48, 64, CV_8UC3, cv::Scalar(200, 100, 50));  // R, G, B
   image.depth = cv::Mat(48, 64, CV_32F, cv::Scalar(0.85f));
-  image.depth.at<float>(10, 20) = 0.0f;       // missing
+  image.depth.at<float>(10, 20) = 0.0f;        // missing
   image.depth.at<float>(30, 40) = 0.7312345f;  // not a whole millimetre: float metres survive the file
   return image;
 }
@@ -136,20 +136,23 @@ TEST(ExecDetector, RequestFilesAreWhatRenderWrites) {
   fs::create_directories(keep);
   const std::string command = program(dir, "copy.py", "python3",
                                       "import json, shutil, sys\n"
-                                      "keep = '" + keep.string() + "'\n"
-                                      "for line in sys.stdin:\n"
-                                      "    open(keep + '/request.json', 'w').write(line)\n"
-                                      "    req = json.loads(line)\n"
-                                      "    for key in ('rgb', 'depth', 'camera'):\n"
-                                      "        shutil.copy(req[key], keep)\n"
-                                      "    print(json.dumps({'id': req['id'], 'grasps': []}), flush=True)\n");
+                                      "keep = '" +
+                                          keep.string() +
+                                          "'\n"
+                                          "for line in sys.stdin:\n"
+                                          "    open(keep + '/request.json', 'w').write(line)\n"
+                                          "    req = json.loads(line)\n"
+                                          "    for key in ('rgb', 'depth', 'camera'):\n"
+                                          "        shutil.copy(req[key], keep)\n"
+                                          "    print(json.dumps({'id': req['id'], 'grasps': []}), flush=True)\n");
   auto detector = execDetector(command);
   const RgbdImage frame = smallFrame();
   EXPECT_TRUE(detector->detect(frame).empty());
 
   const nlohmann::json request = nlohmann::json::parse(std::ifstream(keep / "request.json"));
   EXPECT_EQ(request.at("id"), "1");
-  for (const char* key : {"rgb", "depth", "camera"}) EXPECT_TRUE(fs::path(request.at(key).get<std::string>()).is_absolute());
+  for (const char* key : {"rgb", "depth", "camera"})
+    EXPECT_TRUE(fs::path(request.at(key).get<std::string>()).is_absolute());
   EXPECT_EQ(fs::path(request.at("rgb").get<std::string>()).filename(), "rgb.png");
   EXPECT_EQ(fs::path(request.at("depth").get<std::string>()).filename(), "depth.tiff");
   EXPECT_EQ(fs::path(request.at("camera").get<std::string>()).filename(), "camera.json");
@@ -169,23 +172,26 @@ TEST(ExecDetector, CrashIsAFailureAndTheNextFrameRestarts) {
   // Replies to the first frame of each process, exits with status 1 on the second; counts its starts.
   graspbench_test::ScratchDir dir;
   const std::string starts = (dir / "starts").string();
-  auto detector = execDetector(program(dir, "crash.py", "python3",
-                                       "import json, sys\n"
-                                       "open('" + starts + "', 'a').write('x')\n"
-                                       "for n, line in enumerate(sys.stdin):\n"
-                                       "    if n == 1:\n"
-                                       "        print('segmentation fault (pretend)', file=sys.stderr, flush=True)\n"
-                                       "        sys.exit(1)\n"
-                                       "    req = json.loads(line)\n"
-                                       "    print(json.dumps({'id': req['id'], 'grasps': []}), flush=True)\n"));
+  auto detector =
+      execDetector(program(dir, "crash.py", "python3",
+                           "import json, sys\n"
+                           "open('" +
+                               starts +
+                               "', 'a').write('x')\n"
+                               "for n, line in enumerate(sys.stdin):\n"
+                               "    if n == 1:\n"
+                               "        print('segmentation fault (pretend)', file=sys.stderr, flush=True)\n"
+                               "        sys.exit(1)\n"
+                               "    req = json.loads(line)\n"
+                               "    print(json.dumps({'id': req['id'], 'grasps': []}), flush=True)\n"));
   EXPECT_TRUE(detector->detect(smallFrame()).empty());
   const std::string message = failureOf([&] { detector->detect(smallFrame()); });
   EXPECT_TRUE(contains(message, "exited with status 1")) << message;
   EXPECT_TRUE(contains(message, "frame 2")) << message;
   EXPECT_TRUE(contains(message, "segmentation fault (pretend)")) << message;  // the stderr tail
   EXPECT_TRUE(contains(message, "crash.py")) << message;                      // the command
-  EXPECT_TRUE(noChildLeft());                                                  // reaped
-  EXPECT_TRUE(detector->detect(smallFrame()).empty());  // a new process
+  EXPECT_TRUE(noChildLeft());                                                 // reaped
+  EXPECT_TRUE(detector->detect(smallFrame()).empty());                        // a new process
   std::ifstream in(starts);
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "xx");
 }
@@ -195,13 +201,16 @@ TEST(ExecDetector, HangIsKilledAfterTheTimeoutAndTheNextFrameRestarts) {
   graspbench_test::ScratchDir dir;
   const std::string marker = (dir / "hung-once").string(), pids = (dir / "pids").string();
   auto detector = execDetector(program(dir, "hang.sh", "/bin/sh",
-                                       "echo $$ > '" + pids + "'\n"
-                                       "if [ ! -e '" + marker + "' ]; then touch '" + marker + "'; sleep 60; fi\n"
-                                       "while read -r line; do\n"
-                                       "  id=$(echo \"$line\" | sed 's/.*\"id\": *\\(\"[^\"]*\"\\).*/\\1/')\n"
-                                       "  echo \"{\\\"id\\\": $id, \\\"grasps\\\": [{\\\"x\\\": 1, \\\"y\\\": 2, "
-                                       "\\\"width\\\": 3, \\\"height\\\": 4, \\\"angle\\\": 0}]}\"\n"
-                                       "done\n"),
+                                       "echo $$ > '" + pids +
+                                           "'\n"
+                                           "if [ ! -e '" +
+                                           marker + "' ]; then touch '" + marker +
+                                           "'; sleep 60; fi\n"
+                                           "while read -r line; do\n"
+                                           "  id=$(echo \"$line\" | sed 's/.*\"id\": *\\(\"[^\"]*\"\\).*/\\1/')\n"
+                                           "  echo \"{\\\"id\\\": $id, \\\"grasps\\\": [{\\\"x\\\": 1, \\\"y\\\": 2, "
+                                           "\\\"width\\\": 3, \\\"height\\\": 4, \\\"angle\\\": 0}]}\"\n"
+                                           "done\n"),
                                "0.5");
   const auto t0 = Clock::now();
   const std::string message = failureOf([&] { detector->detect(smallFrame()); });
@@ -234,7 +243,8 @@ TEST(ExecDetector, GarbageRepliesAreFailures) {
       {"grasps not an array", R"({"id": "{id}", "grasps": {"x": 1}})", "grasps: expected an array"},
       {"rectangle key missing", R"({"id": "{id}", "grasps": [{"x": 1, "y": 2, "width": 3, "angle": 0}]})",
        "grasps[0].height: missing"},
-      {"rectangle key not a number", R"({"id": "{id}", "grasps": [{"x": "1", "y": 2, "width": 3, "height": 4, "angle": 0}]})",
+      {"rectangle key not a number",
+       R"({"id": "{id}", "grasps": [{"x": "1", "y": 2, "width": 3, "height": 4, "angle": 0}]})",
        "grasps[0].x: expected a number"},
       {"negative width", R"({"id": "{id}", "grasps": [{"x": 1, "y": 2, "width": -3, "height": 4, "angle": 0}]})",
        "grasps[0].width: expected a finite number > 0"},
@@ -257,10 +267,13 @@ TEST(ExecDetector, GarbageRepliesAreFailures) {
     py_reply += "'";
     auto detector = execDetector(program(dir, "garbage.py", "python3",
                                          "import json, os, sys\n"
-                                         "open('" + pids + "', 'w').write(str(os.getpid()))\n"
-                                         "for line in sys.stdin:\n"
-                                         "    req = json.loads(line)\n"
-                                         "    print(" + py_reply + ", flush=True)\n"));
+                                         "open('" +
+                                             pids +
+                                             "', 'w').write(str(os.getpid()))\n"
+                                             "for line in sys.stdin:\n"
+                                             "    req = json.loads(line)\n"
+                                             "    print(" +
+                                             py_reply + ", flush=True)\n"));
     const std::string message = failureOf([&] { detector->detect(smallFrame()); });
     EXPECT_TRUE(contains(message, c.expected)) << message;
     EXPECT_TRUE(contains(message, "reply to frame 1")) << message;
@@ -273,12 +286,14 @@ TEST(ExecDetector, GarbageRepliesAreFailures) {
 
 TEST(ExecDetector, ParseExecReplyChecksRectangles) {
   EXPECT_EQ(parseExecReply(R"({"id": "7", "grasps": []})", "7").size(), 0u);
-  const auto one = parseExecReply(R"({"id": "7", "grasps": [{"x": 1, "y": 2, "width": 3, "height": 4, "angle": 5}]})", "7");
+  const auto one =
+      parseExecReply(R"({"id": "7", "grasps": [{"x": 1, "y": 2, "width": 3, "height": 4, "angle": 5}]})", "7");
   ASSERT_EQ(one.size(), 1u);
   EXPECT_EQ(one[0].angle, 5.0);
   // A number JSON cannot hold in a double overflows to infinity.
-  EXPECT_THROW(parseExecReply(R"({"id": "7", "grasps": [{"x": 1e999, "y": 2, "width": 3, "height": 4, "angle": 5}]})", "7"),
-               DetectorFailure);
+  EXPECT_THROW(
+      parseExecReply(R"({"id": "7", "grasps": [{"x": 1e999, "y": 2, "width": 3, "height": 4, "angle": 5}]})", "7"),
+      DetectorFailure);
   EXPECT_THROW(parseExecReply(R"({"id": "7", "grasps": [{"x": 1, "y": 2, "width": 3, "height": 0, "angle": 5}]})", "7"),
                DetectorFailure);
   EXPECT_THROW(parseExecReply(R"([1, 2])", "7"), DetectorFailure);
@@ -325,8 +340,10 @@ TEST(ExecDetector, DestructorRemovesTheScratchFolderAndReapsTheProcess) {
                                          "import json, sys\n"
                                          "for line in sys.stdin:\n"
                                          "    req = json.loads(line)\n"
-                                         "    open('" + seen + "', 'w').write(req['rgb'])\n"
-                                         "    print(json.dumps({'id': req['id'], 'grasps': []}), flush=True)\n"));
+                                         "    open('" +
+                                             seen +
+                                             "', 'w').write(req['rgb'])\n"
+                                             "    print(json.dumps({'id': req['id'], 'grasps': []}), flush=True)\n"));
     detector->detect(smallFrame());
     std::ifstream in(seen);
     std::string rgb;

@@ -58,9 +58,9 @@ TEST(TableObjects, MaskDropsSpeckleAndKeepsObjectsWithTheirDropouts) {
   RgbdImage img = tableImage();
   img.table_depth = kTable;
   addBar(img, {200, 200}, 60, 60, 0, 0.03);
-  img.depth.at<float>(200, 200) = 0;  // a dropout inside the object
+  img.depth.at<float>(200, 200) = 0;                     // a dropout inside the object
   img.depth.at<float>(400, 500) = float(kTable - 0.03);  // one noisy pixel on the table
-  img.depth.at<float>(50, 50) = 0;  // a dropout on the table
+  img.depth.at<float>(50, 50) = 0;                       // a dropout on the table
   const cv::Mat m = objectMask(heightAboveSupport(img), 0.005);
   EXPECT_EQ(m.at<uchar>(200, 200), 255);
   EXPECT_EQ(m.at<uchar>(185, 215), 255);

@@ -16,9 +16,9 @@ namespace {
 TEST(DsgdRgd, BlueChannelIsNormalisedDepth) {
   cv::Mat rgb(4, 4, CV_8UC3, cv::Scalar(10, 20, 30));
   cv::Mat depth(4, 4, CV_32FC1, cv::Scalar(0.8f));
-  depth.at<float>(0, 0) = 0.6f;   // nearest -> 0
-  depth.at<float>(1, 1) = 0.7f;   // halfway -> 127.5
-  depth.at<float>(2, 2) = 0.0f;   // missing -> 255 (far)
+  depth.at<float>(0, 0) = 0.6f;  // nearest -> 0
+  depth.at<float>(1, 1) = 0.7f;  // halfway -> 127.5
+  depth.at<float>(2, 2) = 0.0f;  // missing -> 255 (far)
   const cv::Mat rgd = makeRgdImage(rgb, depth);
   EXPECT_EQ(rgd.at<cv::Vec3b>(0, 0), cv::Vec3b(10, 20, 0));
   EXPECT_NEAR(rgd.at<cv::Vec3b>(1, 1)[2], 127.5, 1.0);
@@ -78,7 +78,8 @@ TEST(DsgdDetector, ThresholdsSwitchBranches) {
   auto scene = testing_dsgd::blockScene(64, 64, 30, 30, 25, 8, 0.0);
   DsgdDetector always_rgn(DsgdModel::create(testing_dsgd::tinyConfig(), 4), {.rgn_threshold = 0.0, .threads = 1});
   EXPECT_EQ(always_rgn.detectAll(scene.image).selected_branch, "rgn");
-  DsgdDetector always_pgn(DsgdModel::create(testing_dsgd::tinyConfig(), 4), {.rgn_threshold = 1.0, .pgn_threshold = 0.0, .threads = 1});
+  DsgdDetector always_pgn(DsgdModel::create(testing_dsgd::tinyConfig(), 4),
+                          {.rgn_threshold = 1.0, .pgn_threshold = 0.0, .threads = 1});
   EXPECT_EQ(always_pgn.detectAll(scene.image).selected_branch, "pgn");
   DsgdDetector always_ggn(std::move(model), {.rgn_threshold = 1.0, .pgn_threshold = 1.0, .threads = 1});
   const auto r = always_ggn.detectAll(scene.image);
@@ -174,7 +175,6 @@ TEST(DsgdDetector, RegisteredWithTheRegistry) {
   EXPECT_THROW(reg.create("dsgd", DetectorConfig{}), std::invalid_argument);  // no model_path
   std::filesystem::remove(path);
 }
-
 
 // The placement check through the detector: the selected grasp is the one placementCheckedRank picks among the
 // RGN's grasps on the image's own object regions, it leads detect()'s list, and off it is the RGN's best.

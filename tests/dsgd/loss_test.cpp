@@ -46,7 +46,7 @@ TEST(DsgdLoss, AngleBinsCoverHalfTurn) {
   EXPECT_EQ(dsgd_loss::angleBin(-pi / 2, 50), 0);
   EXPECT_EQ(dsgd_loss::angleBin(0.0, 50), 25);
   EXPECT_EQ(dsgd_loss::angleBin(pi / 2 - 1e-9, 50), 49);
-  EXPECT_EQ(dsgd_loss::angleBin(pi / 2, 50), 0);        // modulo π
+  EXPECT_EQ(dsgd_loss::angleBin(pi / 2, 50), 0);  // modulo π
   EXPECT_EQ(dsgd_loss::angleBin(0.3 + pi, 50), dsgd_loss::angleBin(0.3, 50));
   EXPECT_EQ(dsgd_loss::angleBin(0.3 - 3 * pi, 50), dsgd_loss::angleBin(0.3, 50));
   for (int b = 0; b < 50; ++b) {
@@ -86,9 +86,9 @@ TEST(DsgdLoss, GraspConfidenceLabelsMarkTheRegionsWhoseGraspIsRight) {
   // overlaps it with Jaccard > 0.25; only regions over a grasp's box can be positive at all.
   const GraspRect positive{.x = 50, .y = 40, .width = 40, .height = 20, .angle = std::numbers::pi / 6};
   GraspRect same = positive, shifted = positive, turned = positive, small = positive;
-  shifted.x += 6;                          // Jaccard 0.74
-  turned.angle += std::numbers::pi / 4;    // 45 degrees off
-  small.width = 8, small.height = 4;       // Jaccard 0.04
+  shifted.x += 6;                        // Jaccard 0.74
+  turned.angle += std::numbers::pi / 4;  // 45 degrees off
+  small.width = 8, small.height = 4;     // Jaccard 0.04
   const auto labels = dsgd_loss::graspConfidenceLabels({same, shifted, turned, small, same},
                                                        {true, true, true, true, false}, {positive});
   EXPECT_EQ(labels, (std::vector<int>{1, 1, 0, 0, 0}));

@@ -64,7 +64,8 @@ class DsgdModelFile : public ::testing::Test {
  protected:
   void SetUp() override {
     // One file per test: ctest runs the fixture's tests as parallel processes.
-    path_ = tempPath(std::string("model_io_") + ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".dsgd");
+    path_ =
+        tempPath(std::string("model_io_") + ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".dsgd");
     auto model = slightlyTrained(testing_dsgd::tinyConfig());
     expected_ = model.inferRgd(testRgd(64), {.pgn_candidates = 5, .rgn_candidates = 5});
     model.save(path_);
@@ -154,9 +155,7 @@ TEST_F(DsgdModelFile, UnsupportedVersionAndBadConfigAreRejected) {
   expectLoadError(path_, "angle_bins");
 }
 
-TEST(DsgdModelFileMissing, NamesThePath) {
-  expectLoadError(tempPath("does_not_exist.dsgd"), "cannot open");
-}
+TEST(DsgdModelFileMissing, NamesThePath) { expectLoadError(tempPath("does_not_exist.dsgd"), "cannot open"); }
 
 }  // namespace
 }  // namespace graspbench

@@ -85,8 +85,8 @@ TEST(DsgdNetworks, BaseMacsMatchDenseNetArithmetic) {
   auto model = DsgdModel::create(c, 0);
   // stem: 32²·8·3·49; block1 (16², in 8): 16²·(8·16 + 16·4·9); trans1: 16²·12·6;
   // block2 (8², in 6): 8²·(6·16 + 576); trans2: 8²·10·5; block3 (4², in 5): 4²·(5·16 + 576).
-  const double one = 32.0 * 32 * 8 * 3 * 49 + 256.0 * (128 + 576) + 256.0 * 72 + 64.0 * (96 + 576) + 64.0 * 50 +
-                     16.0 * (80 + 576);
+  const double one =
+      32.0 * 32 * 8 * 3 * 49 + 256.0 * (128 + 576) + 256.0 * 72 + 64.0 * (96 + 576) + 64.0 * 50 + 16.0 * (80 + 576);
   EXPECT_DOUBLE_EQ(model.baseNetworkMacs(), 4 * one);  // four base networks
 }
 

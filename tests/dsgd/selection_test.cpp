@@ -20,7 +20,8 @@ std::vector<GraspRect> ranked(const std::string& branch, std::vector<double> con
 }
 
 TEST(DsgdSelection, RegionGraspWinsAboveItsThreshold) {
-  EXPECT_EQ(selectDsgdBranch(ranked("ggn", {0.99}), ranked("pgn", {0.99}), ranked("rgn", {0.96, 0.5}), 0.95, 0.90), "rgn");
+  EXPECT_EQ(selectDsgdBranch(ranked("ggn", {0.99}), ranked("pgn", {0.99}), ranked("rgn", {0.96, 0.5}), 0.95, 0.90),
+            "rgn");
 }
 
 TEST(DsgdSelection, PixelGraspWhenRegionIsNotConfidentEnough) {
@@ -35,8 +36,10 @@ TEST(DsgdSelection, GlobalGraspWhenNeitherLocalBranchIsConfident) {
 TEST(DsgdSelection, ThresholdsAreStrict) {
   // Exactly at the threshold does not "exceed" it.
   EXPECT_EQ(selectDsgdBranch(ranked("ggn", {0.5}), ranked("pgn", {0.90}), ranked("rgn", {0.95}), 0.95, 0.90), "ggn");
-  EXPECT_EQ(selectDsgdBranch(ranked("ggn", {0.5}), ranked("pgn", {0.9000001}), ranked("rgn", {0.95}), 0.95, 0.90), "pgn");
-  EXPECT_EQ(selectDsgdBranch(ranked("ggn", {0.5}), ranked("pgn", {0.90}), ranked("rgn", {0.9500001}), 0.95, 0.90), "rgn");
+  EXPECT_EQ(selectDsgdBranch(ranked("ggn", {0.5}), ranked("pgn", {0.9000001}), ranked("rgn", {0.95}), 0.95, 0.90),
+            "pgn");
+  EXPECT_EQ(selectDsgdBranch(ranked("ggn", {0.5}), ranked("pgn", {0.90}), ranked("rgn", {0.9500001}), 0.95, 0.90),
+            "rgn");
 }
 
 TEST(DsgdSelection, ThresholdsAreOptions) {
@@ -49,7 +52,8 @@ TEST(DsgdSelection, ThresholdsAreOptions) {
 
 TEST(DsgdSelection, OnlyTheBestCandidateOfEachBranchCounts) {
   // Lists are ranked; a confident second entry does not change the decision.
-  EXPECT_EQ(selectDsgdBranch(ranked("ggn", {0.3}), ranked("pgn", {0.5, 0.99}), ranked("rgn", {0.5, 0.99}), 0.95, 0.90), "ggn");
+  EXPECT_EQ(selectDsgdBranch(ranked("ggn", {0.3}), ranked("pgn", {0.5, 0.99}), ranked("rgn", {0.5, 0.99}), 0.95, 0.90),
+            "ggn");
 }
 
 TEST(DsgdSelection, EmptyBranches) {
@@ -57,7 +61,6 @@ TEST(DsgdSelection, EmptyBranches) {
   EXPECT_EQ(selectDsgdBranch({}, ranked("pgn", {0.3}), ranked("rgn", {0.4}), 0.95, 0.90), "rgn");
   EXPECT_EQ(selectDsgdBranch(ranked("ggn", {0.3}), {}, {}, 0.95, 0.90), "ggn");
 }
-
 
 // A 240 × 24 px bar lying along x at (320, 240) and a 60 px square at (120, 120): the mask placementCheckedRank reads.
 ObjectRegions barAndSquare() {
@@ -78,7 +81,9 @@ TEST(DsgdPlacementCheck, PassesOverGraspsNearAnElongatedObjectsTip) {
   DsgdOptions o;  // defaults: 5 candidates, elongation >= 3, end offset > 0.6 fails
   // The bar reaches 120 px from its middle: x = 430 is at 0.92 of it, x = 400 at 0.67, x = 380 at 0.51, x = 210
   // at 0.92.
-  EXPECT_EQ(placementCheckedRank({at(430, 240, 0.99), at(210, 240, 0.98), at(400, 240, 0.97), at(380, 240, 0.96)}, regions, o), 3);
+  EXPECT_EQ(placementCheckedRank({at(430, 240, 0.99), at(210, 240, 0.98), at(400, 240, 0.97), at(380, 240, 0.96)},
+                                 regions, o),
+            3);
   // The first that passes wins, even if a later one is nearer the middle.
   EXPECT_EQ(placementCheckedRank({at(380, 240, 0.99), at(320, 240, 0.98)}, regions, o), 0);
   // The square is not elongated: its corner passes.
@@ -111,9 +116,9 @@ TEST(DsgdPlacementCheck, ThresholdsAreOptions) {
 TEST(DsgdPlacementCheck, EveryBranchIsCheckedAndTheSelectionFollowsItsBranch) {
   const ObjectRegions regions = barAndSquare();
   DsgdResult r;
-  r.rgn = {at(430, 240, 0.99), at(320, 240, 0.98)};      // the bar's tip, then its middle: the check takes 1
+  r.rgn = {at(430, 240, 0.99), at(320, 240, 0.98)};  // the bar's tip, then its middle: the check takes 1
   r.pgn = {at(210, 240, 0.9), at(400, 240, 0.8), at(148, 148, 0.7)};  // tip, tip (0.67), the square: 2
-  r.ggn = {at(320, 240, 0.5)};                            // the middle: 0
+  r.ggn = {at(320, 240, 0.5)};                                        // the middle: 0
   r.selected_branch = "pgn";
   r.selected = r.pgn.front();
   applyPlacementCheck(r, regions, DsgdOptions{});
@@ -149,10 +154,11 @@ TEST(DsgdRankedGrasps, SelectionFirstThenTheRestByConfidenceEachOnce) {
   EXPECT_EQ(rankedDsgdGrasps(r).size(), 6u);  // nothing selected: everything by confidence
 }
 
-
 TEST(DsgdPlacementCheck, OptionsFromDetectorParams) {
   DetectorConfig c;
-  c.params = {{"placement_candidates", "3"}, {"placement_min_elongation", "2.5"}, {"placement_max_end_offset", "0.6"},
+  c.params = {{"placement_candidates", "3"},
+              {"placement_min_elongation", "2.5"},
+              {"placement_max_end_offset", "0.6"},
               {"placement_min_height", "0.01"}};
   const DsgdOptions o = dsgdOptionsFromParams(c);
   EXPECT_EQ(o.placement_candidates, 3);

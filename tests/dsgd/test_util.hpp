@@ -35,7 +35,8 @@ inline DsgdSample blockScene(int w, int h, double cx, double cy, double length, 
   s.image.rgb = cv::Mat(h, w, CV_8UC3, cv::Scalar(90, 90, 90));
   s.image.depth = cv::Mat(h, w, CV_32FC1, cv::Scalar(0.70f));
   s.object_mask = cv::Mat(h, w, CV_8UC1, cv::Scalar(0));
-  const cv::RotatedRect block({float(cx), float(cy)}, {float(length), float(breadth)}, float(angle * 180 / std::numbers::pi));
+  const cv::RotatedRect block({float(cx), float(cy)}, {float(length), float(breadth)},
+                              float(angle * 180 / std::numbers::pi));
   cv::Point2f p[4];
   block.points(p);
   std::vector<cv::Point> poly(p, p + 4);

@@ -108,7 +108,8 @@ TEST(TorchScriptDetector, BadFilesAndOutputsAreReported) {
     EXPECT_NE(std::string(e.what()).find("output"), std::string::npos) << e.what();
   }
   std::filesystem::remove(path);
-  EXPECT_THROW(saveTorchScriptModule(path, "def forward(self, x):\n    return undefined_name\n"), std::invalid_argument);
+  EXPECT_THROW(saveTorchScriptModule(path, "def forward(self, x):\n    return undefined_name\n"),
+               std::invalid_argument);
   DetectorConfig bad;
   bad.params["input"] = "thermal";
   EXPECT_THROW(TorchScriptDetector(path, torchScriptOptionsFromParams(bad)), std::invalid_argument);

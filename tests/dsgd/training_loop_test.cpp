@@ -53,7 +53,8 @@ fs::path writeBarDataset(const std::string& name, int n, int n_val, unsigned lon
   {
     CornellWriter writer(root, {.write_point_cloud = false});
     for (int i = 0; i < n; ++i) {
-      const DsgdSample s = barScene(64 + 16 * (u(rng) - 0.5), 48 + 12 * (u(rng) - 0.5), 40 + 10 * u(rng), 10 + 4 * u(rng), u(rng) * kPi);
+      const DsgdSample s =
+          barScene(64 + 16 * (u(rng) - 0.5), 48 + 12 * (u(rng) - 0.5), 40 + 10 * u(rng), 10 + 4 * u(rng), u(rng) * kPi);
       writer.add(100 + i, s.image.rgb, s.image.depth, testCamera(), s.grasps, {}, "bar" + std::to_string(i));
       char id[16];
       std::snprintf(id, sizeof id, "pcd%04d", 100 + i);
@@ -64,7 +65,9 @@ fs::path writeBarDataset(const std::string& name, int n, int n_val, unsigned lon
   }
   writeSplits(root / "splits.json", splits);
   const CameraIntrinsics c = testCamera();
-  std::ofstream(root / "camera.json") << nlohmann::json{{"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}, {"width", c.width}, {"height", c.height}}.dump();
+  std::ofstream(root / "camera.json") << nlohmann::json{{"fx", c.fx}, {"fy", c.fy},       {"cx", c.cx},
+                                                        {"cy", c.cy}, {"width", c.width}, {"height", c.height}}
+                                             .dump();
   return root;
 }
 
@@ -134,7 +137,8 @@ TEST(DsgdTrainingLoop, CalibratedThresholdsSelectTheBranchThatIsRight) {
   // Five images where only the RGN is right (confident) and five where only the PGN is (the RGN less so):
   // each alone gets 5 of 10, switching all 10. Five gains, no loss: p = 1/32 < 0.05, switching is kept.
   std::vector<DsgdImageOutcome> halves;
-  for (int i = 0; i < 5; ++i) halves.push_back(outcome(0.97, true, 0.50, false)), halves.push_back(outcome(0.60, false, 0.95, true));
+  for (int i = 0; i < 5; ++i)
+    halves.push_back(outcome(0.97, true, 0.50, false)), halves.push_back(outcome(0.60, false, 0.95, true));
   const DsgdThresholdChoice both = calibrateDsgdThresholds(halves);
   EXPECT_TRUE(both.switching);
   EXPECT_EQ(both.switching_gains, 5);
@@ -144,7 +148,8 @@ TEST(DsgdTrainingLoop, CalibratedThresholdsSelectTheBranchThatIsRight) {
   EXPECT_LT(both.rgn_threshold, 0.97);
   EXPECT_LT(both.pgn_threshold, 0.95);
   // When the PGN alone is best, its thresholds select it on every image.
-  const DsgdThresholdChoice pgn = calibrateDsgdThresholds({outcome(0.97, false, 0.2, true), outcome(0.97, false, 0.3, true)});
+  const DsgdThresholdChoice pgn =
+      calibrateDsgdThresholds({outcome(0.97, false, 0.2, true), outcome(0.97, false, 0.3, true)});
   EXPECT_EQ(pgn.best_branch, "pgn");
   EXPECT_DOUBLE_EQ(pgn.accuracy, 1.0);
   EXPECT_DOUBLE_EQ(pgn.rgn_threshold, 1.0);
@@ -263,13 +268,14 @@ TEST(DsgdTrainingLoop, HeadroomCountsTheBestBranchsMissesThatAnotherBranchGetsRi
     return o;
   };
   // RGN wrong on 4 images: the PGN right on one, the GGN on one, both on one, neither on one.
-  const std::vector<DsgdImageOutcome> images = {outcome(true, false, false), outcome(true, true, true),  outcome(false, true, false),
-                                                outcome(false, false, true), outcome(false, true, true), outcome(false, false, false)};
+  const std::vector<DsgdImageOutcome> images = {outcome(true, false, false), outcome(true, true, true),
+                                                outcome(false, true, false), outcome(false, false, true),
+                                                outcome(false, true, true),  outcome(false, false, false)};
   const SwitchingHeadroom rgn = switchingHeadroom(images, "rgn");
   EXPECT_EQ(rgn.misses, 4);
   EXPECT_EQ(rgn.recoverable, 3);
   const SwitchingHeadroom pgn = switchingHeadroom(images, "pgn");
-  EXPECT_EQ(pgn.misses, 3);      // images 0, 3, 5
+  EXPECT_EQ(pgn.misses, 3);       // images 0, 3, 5
   EXPECT_EQ(pgn.recoverable, 2);  // the RGN on 0, the GGN on 3
   EXPECT_EQ(switchingHeadroom({}, "ggn").misses, 0);
   EXPECT_THROW(switchingHeadroom(images, "dsgd"), std::invalid_argument);
@@ -278,8 +284,8 @@ TEST(DsgdTrainingLoop, HeadroomCountsTheBestBranchsMissesThatAnotherBranchGetsRi
 TEST(DsgdTrainingLoop, OneSidedSignTest) {
   EXPECT_DOUBLE_EQ(oneSidedSignTestP(0, 0), 1.0);
   EXPECT_NEAR(oneSidedSignTestP(5, 0), 1.0 / 32, 1e-12);
-  EXPECT_NEAR(oneSidedSignTestP(1, 1), 0.75, 1e-12);          // P(X >= 1), X ~ B(2, 1/2)
-  EXPECT_NEAR(oneSidedSignTestP(9, 1), 11.0 / 1024, 1e-12);   // (1 + 10) / 2^10
+  EXPECT_NEAR(oneSidedSignTestP(1, 1), 0.75, 1e-12);         // P(X >= 1), X ~ B(2, 1/2)
+  EXPECT_NEAR(oneSidedSignTestP(9, 1), 11.0 / 1024, 1e-12);  // (1 + 10) / 2^10
   EXPECT_NEAR(oneSidedSignTestP(0, 4), 1.0, 1e-12);
   EXPECT_THROW(oneSidedSignTestP(-1, 2), std::invalid_argument);
 }
@@ -362,12 +368,17 @@ TEST(DsgdTrainingLoop, LossesFallAndTheCsvHasOneRowPerEpoch) {
   ASSERT_EQ(r.epochs.size(), 12u);
   EXPECT_EQ(r.images_with_masks, 6u);
   auto total = [](const DsgdLosses& l) { return l.ggpn + l.gen + l.rgn + l.pgn; };
-  const double first = total(r.epochs[0].loss) + total(r.epochs[1].loss), last = total(r.epochs[10].loss) + total(r.epochs[11].loss);
+  const double first = total(r.epochs[0].loss) + total(r.epochs[1].loss),
+               last = total(r.epochs[10].loss) + total(r.epochs[11].loss);
   EXPECT_LT(last, 0.9 * first) << "first two epochs " << first << ", last two " << last;
-  for (auto [name, field] : std::initializer_list<std::pair<const char*, double DsgdLosses::*>>{
-           {"ggpn", &DsgdLosses::ggpn}, {"gen", &DsgdLosses::gen}, {"srn", &DsgdLosses::srn},
-           {"rgpn", &DsgdLosses::rgpn}, {"pgn", &DsgdLosses::pgn}}) {
-    const double a = r.epochs[0].loss.*field + r.epochs[1].loss.*field, b = r.epochs[10].loss.*field + r.epochs[11].loss.*field;
+  for (auto [name, field] :
+       std::initializer_list<std::pair<const char*, double DsgdLosses::*>>{{"ggpn", &DsgdLosses::ggpn},
+                                                                           {"gen", &DsgdLosses::gen},
+                                                                           {"srn", &DsgdLosses::srn},
+                                                                           {"rgpn", &DsgdLosses::rgpn},
+                                                                           {"pgn", &DsgdLosses::pgn}}) {
+    const double a = r.epochs[0].loss.*field + r.epochs[1].loss.*field,
+                 b = r.epochs[10].loss.*field + r.epochs[11].loss.*field;
     EXPECT_LT(b, a) << name << ": first two epochs " << a << ", last two " << b;
   }
   for (const auto& e : r.epochs) {
@@ -384,8 +395,9 @@ TEST(DsgdTrainingLoop, LossesFallAndTheCsvHasOneRowPerEpoch) {
   for (std::string l; std::getline(csv, l);) lines.push_back(l);
   ASSERT_EQ(lines.size(), 13u);
   EXPECT_EQ(lines[0], dsgdEpochCsvHeader());
-  EXPECT_EQ(lines[0], "epoch,learning_rate,train_images,loss_ggpn,loss_gen,loss_srn,loss_rgpn,loss_rgn,loss_pgn,"
-                      "val_images,val_ggn,val_pgn,val_rgn,val_dsgd,seconds");
+  EXPECT_EQ(lines[0],
+            "epoch,learning_rate,train_images,loss_ggpn,loss_gen,loss_srn,loss_rgpn,loss_rgn,loss_pgn,"
+            "val_images,val_ggn,val_pgn,val_rgn,val_dsgd,seconds");
   for (int i = 1; i <= 12; ++i) {
     const auto f = splitCsv(lines[size_t(i)]);
     ASSERT_EQ(f.size(), 15u) << lines[size_t(i)];
@@ -440,7 +452,8 @@ TEST(DsgdTrainingLoop, LossesFallAndTheCsvHasOneRowPerEpoch) {
     EXPECT_DOUBLE_EQ(calibrated.config().rgn_threshold, c.choice.rgn_threshold);
     EXPECT_DOUBLE_EQ(calibrated.config().pgn_threshold, c.choice.pgn_threshold);
     const DsgdAccuracy after = evaluateDsgd(std::move(calibrated), relabelled, testCamera(), one_thread);
-    EXPECT_DOUBLE_EQ(after.dsgd, 1.0) << branch << ": thresholds " << c.choice.rgn_threshold << " / " << c.choice.pgn_threshold;
+    EXPECT_DOUBLE_EQ(after.dsgd, 1.0) << branch << ": thresholds " << c.choice.rgn_threshold << " / "
+                                      << c.choice.pgn_threshold;
   }
   DsgdModel again = DsgdModel::load(out.string());
   EXPECT_THROW(calibrateDsgdModel(again, Dataset{}, testCamera()), std::invalid_argument);
@@ -491,7 +504,9 @@ TEST(DsgdTrainingLoop, ResumedRunEqualsAStraightRun) {
     trainDsgd(relabelled);
     FAIL() << "resume with other rho_r labels accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("settings.rgn_confidence_target: the checkpoint has nothing"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("settings.rgn_confidence_target: the checkpoint has nothing"),
+              std::string::npos)
+        << e.what();
   }
   DsgdTrainRunOptions grasp = tinyRun(data, dir / "grasp.dsgd", 2);
   grasp.val_split = "";
@@ -505,7 +520,8 @@ TEST(DsgdTrainingLoop, ResumedRunEqualsAStraightRun) {
     trainDsgd(grasp);
     FAIL() << "a grasp-label checkpoint resumed with region labels";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("settings.rgn_confidence_target: the checkpoint has \"grasp\""), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("settings.rgn_confidence_target: the checkpoint has \"grasp\""),
+              std::string::npos)
         << e.what();
   }
 }
@@ -532,12 +548,14 @@ TEST(DsgdTrainingLoop, FineTuningStartsFromTheInitModelAndKeepsItsConfiguration)
   tune.rgn_confidence_target = "grasp";
   const DsgdTrainRunResult tuned = trainDsgd(tune);
   ASSERT_TRUE(tuned.finished);
-  EXPECT_EQ(DsgdModel::load((dir / "tuned.dsgd").string()).config(), DsgdModel::load((dir / "base.dsgd").string()).config());
+  EXPECT_EQ(DsgdModel::load((dir / "tuned.dsgd").string()).config(),
+            DsgdModel::load((dir / "base.dsgd").string()).config());
   auto total = [](const DsgdLosses& l) { return l.ggpn + l.gen + l.srn + l.pgn; };  // ρ_r's labels differ
   const double fresh = total(trained.epochs.front().loss), last = total(trained.epochs.back().loss);
   const double start = total(tuned.epochs.front().loss);
   ASSERT_LT(last, 0.8 * fresh) << "the base run did not learn";
-  EXPECT_LT(start, 0.5 * (fresh + last)) << "fresh " << fresh << ", trained " << last << ", tuned run's first epoch " << start;
+  EXPECT_LT(start, 0.5 * (fresh + last)) << "fresh " << fresh << ", trained " << last << ", tuned run's first epoch "
+                                         << start;
 
   DsgdTrainRunOptions missing = tune;
   missing.out = dir / "missing.dsgd";
@@ -558,7 +576,8 @@ int graspbench(const std::string& args, const fs::path& log) {
 }
 
 TEST(DsgdTrainingLoop, TrainAndEvalCommands) {
-  if (!fs::exists(fs::path(GRASPBENCH_BINARY_DIR) / "graspbench")) GTEST_SKIP() << "the graspbench program is not built";
+  if (!fs::exists(fs::path(GRASPBENCH_BINARY_DIR) / "graspbench"))
+    GTEST_SKIP() << "the graspbench program is not built";
   const fs::path data = writeBarDataset("cli_data", 5, 2, 12);
   const fs::path dir = testing_dsgd::tempPath("cli_out");
   fs::remove_all(dir);
@@ -572,24 +591,34 @@ TEST(DsgdTrainingLoop, TrainAndEvalCommands) {
   EXPECT_NE(slurp(log).find("--epochs"), std::string::npos) << slurp(log);
   EXPECT_EQ(graspbench("train" + d + " --split nosuch --epochs 1 --out " + (dir / "m.dsgd").string(), log), 2);
   EXPECT_NE(slurp(log).find("nosuch"), std::string::npos) << slurp(log);
-  EXPECT_EQ(graspbench("train --data " + (dir / "missing").string() + " --epochs 1 --out " + (dir / "m.dsgd").string(), log), 2);
+  EXPECT_EQ(
+      graspbench("train --data " + (dir / "missing").string() + " --epochs 1 --out " + (dir / "m.dsgd").string(), log),
+      2);
   EXPECT_NE(slurp(log).find("missing"), std::string::npos) << slurp(log);
-  EXPECT_EQ(graspbench("train" + d + " --pgn-orientation degrees --epochs 1 --out " + (dir / "m.dsgd").string(), log), 2);
+  EXPECT_EQ(graspbench("train" + d + " --pgn-orientation degrees --epochs 1 --out " + (dir / "m.dsgd").string(), log),
+            2);
   EXPECT_NE(slurp(log).find("--pgn-orientation"), std::string::npos) << slurp(log);
   EXPECT_NE(slurp(log).find("degrees"), std::string::npos) << slurp(log);
   EXPECT_EQ(graspbench("train" + d + " --rgn-confidence box --epochs 1 --out " + (dir / "m.dsgd").string(), log), 2);
   EXPECT_NE(slurp(log).find("--rgn-confidence"), std::string::npos) << slurp(log);
-  EXPECT_EQ(graspbench("train" + d + " --init " + (dir / "none.dsgd").string() + " --epochs 1 --out " + (dir / "m.dsgd").string(), log), 2);
+  EXPECT_EQ(graspbench("train" + d + " --init " + (dir / "none.dsgd").string() + " --epochs 1 --out " +
+                           (dir / "m.dsgd").string(),
+                       log),
+            2);
   EXPECT_NE(slurp(log).find("none.dsgd: init: no such model file"), std::string::npos) << slurp(log);
   // A fine-tuned model keeps its starting model's architecture, so naming one as well is refused.
-  EXPECT_EQ(graspbench("train" + d + " --init " + (dir / "none.dsgd").string() + " --config cpu-small --epochs 1 --out " +
-                           (dir / "m.dsgd").string(), log), 2);
+  EXPECT_EQ(graspbench("train" + d + " --init " + (dir / "none.dsgd").string() +
+                           " --config cpu-small --epochs 1 --out " + (dir / "m.dsgd").string(),
+                       log),
+            2);
   EXPECT_NE(slurp(log).find("--config: not with --init"), std::string::npos) << slurp(log);
 
   // A freshly initialised model file evaluated per branch: Table II's keys, accuracies in [0, 1].
   ASSERT_EQ(graspbench("model create --config cpu-small --out " + (dir / "m.dsgd").string(), log), 0) << slurp(log);
-  ASSERT_EQ(graspbench("eval --model " + (dir / "m.dsgd").string() + d + " --split val --threads 1 --out " + (dir / "eval.json").string() +
-                           " --per-image " + (dir / "per_image.jsonl").string(), log), 0)
+  ASSERT_EQ(graspbench("eval --model " + (dir / "m.dsgd").string() + d + " --split val --threads 1 --out " +
+                           (dir / "eval.json").string() + " --per-image " + (dir / "per_image.jsonl").string(),
+                       log),
+            0)
       << slurp(log);
   const nlohmann::json j = nlohmann::json::parse(slurp(dir / "eval.json"));
   EXPECT_EQ(j.at("images").get<int>(), 2);
@@ -617,7 +646,8 @@ TEST(DsgdTrainingLoop, TrainAndEvalCommands) {
         EXPECT_EQ(list.front().at("x"), r.at(k).at("x")) << k;
         EXPECT_EQ(list.front().at("correct"), r.at("correct").at(k)) << k;
         for (size_t i = 1; i < list.size(); ++i)
-          EXPECT_LE(list[i].at("confidence").get<double>(), list[i - 1].at("confidence").get<double>()) << k << " " << i;
+          EXPECT_LE(list[i].at("confidence").get<double>(), list[i - 1].at("confidence").get<double>())
+              << k << " " << i;
       }
       EXPECT_EQ(r.at("candidates").at("ggn").size(), 1u);
     }
@@ -626,14 +656,20 @@ TEST(DsgdTrainingLoop, TrainAndEvalCommands) {
   EXPECT_EQ(j.at("placement_candidates").get<int>(), 5);  // the default check
   EXPECT_LE(j.at("placement_moved").get<int>(), 2);
   // DSGD options through --param, as trials take them: the check off, and a bad value exits 2 naming the key.
-  ASSERT_EQ(graspbench("eval --model " + (dir / "m.dsgd").string() + d + " --split val --threads 1 --param placement_candidates=0 --out " +
-                           (dir / "eval0.json").string(), log), 0)
+  ASSERT_EQ(
+      graspbench("eval --model " + (dir / "m.dsgd").string() + d +
+                     " --split val --threads 1 --param placement_candidates=0 --out " + (dir / "eval0.json").string(),
+                 log),
+      0)
       << slurp(log);
   const nlohmann::json j0 = nlohmann::json::parse(slurp(dir / "eval0.json"));
   EXPECT_EQ(j0.at("placement_candidates").get<int>(), 0);
   EXPECT_EQ(j0.at("placement_moved").get<int>(), 0);
   EXPECT_EQ(j0.at("accuracy").at("rgn"), j.at("accuracy").at("rgn"));  // the branches do not depend on the check
-  EXPECT_EQ(graspbench("eval --model " + (dir / "m.dsgd").string() + d + " --split val --param placement_max_end_offset=-1", log), 2);
+  EXPECT_EQ(
+      graspbench("eval --model " + (dir / "m.dsgd").string() + d + " --split val --param placement_max_end_offset=-1",
+                 log),
+      2);
   EXPECT_NE(slurp(log).find("placement_max_end_offset"), std::string::npos) << slurp(log);
   EXPECT_EQ(graspbench("eval --model " + (dir / "m.dsgd").string() + d + " --split val --param nonsense", log), 2);
   EXPECT_NE(slurp(log).find("key=value"), std::string::npos) << slurp(log);
@@ -645,11 +681,13 @@ TEST(DsgdTrainingLoop, TrainAndEvalCommands) {
   EXPECT_GT(j.at("ms_per_image").get<double>(), 0);
   EXPECT_EQ(j.at("config").get<std::string>(), "cpu-small");
   // The switching line: DSGD against the best branch alone with the check, recounted from the per-image lines.
-  for (const char* k : {"ggn", "pgn", "rgn"}) EXPECT_DOUBLE_EQ(j.at("accuracy_checked").at(k).get<double>(), checked[k] / 2.0) << k;
+  for (const char* k : {"ggn", "pgn", "rgn"})
+    EXPECT_DOUBLE_EQ(j.at("accuracy_checked").at(k).get<double>(), checked[k] / 2.0) << k;
   const auto& sw = j.at("switching");
   const std::string best = sw.at("best_branch");
   EXPECT_DOUBLE_EQ(sw.at("best_branch_checked").get<double>(), j.at("accuracy_checked").at(best).get<double>());
-  for (const char* k : {"ggn", "pgn", "rgn"}) EXPECT_LE(j.at("accuracy_checked").at(k).get<double>(), sw.at("best_branch_checked").get<double>()) << k;
+  for (const char* k : {"ggn", "pgn", "rgn"})
+    EXPECT_LE(j.at("accuracy_checked").at(k).get<double>(), sw.at("best_branch_checked").get<double>()) << k;
   int gained = 0, lost = 0;
   for (const auto& r : image_lines) {
     const bool d = r.at("correct").at("dsgd"), b = r.at("correct_checked").at(best);
@@ -663,7 +701,8 @@ TEST(DsgdTrainingLoop, TrainAndEvalCommands) {
     if (r.at("correct_checked").at(best).get<bool>()) continue;
     ++misses;
     bool other_right = false;
-    for (const char* k : {"ggn", "pgn", "rgn"}) other_right = other_right || (k != best && r.at("correct_checked").at(k).get<bool>());
+    for (const char* k : {"ggn", "pgn", "rgn"})
+      other_right = other_right || (k != best && r.at("correct_checked").at(k).get<bool>());
     recoverable += other_right;
   }
   EXPECT_EQ(sw.at("best_branch_misses").get<int>(), misses);
@@ -689,7 +728,10 @@ TEST(DsgdTrainingLoop, TrainAndEvalCommands) {
   writePredictions(dir / "shifted.jsonl", shifted);
   for (const auto& [file, expected] : {std::pair{"truth", 1.0}, {"shifted", 0.0}}) {
     ASSERT_EQ(graspbench("eval --predictions " + (dir / (std::string(file) + ".jsonl")).string() + d +
-                             " --split val --out " + (dir / "p.json").string(), log), 0) << slurp(log);
+                             " --split val --out " + (dir / "p.json").string(),
+                         log),
+              0)
+        << slurp(log);
     const nlohmann::json p = nlohmann::json::parse(slurp(dir / "p.json"));
     EXPECT_EQ(p.at("images").get<int>(), 2);
     EXPECT_DOUBLE_EQ(p.at("accuracy").at("predictions").get<double>(), expected) << file;
@@ -697,16 +739,21 @@ TEST(DsgdTrainingLoop, TrainAndEvalCommands) {
   }
 
   // Two epochs from the command line: the model file, a CSV row per epoch and the checkpoint.
-  ASSERT_EQ(graspbench("train" + d + " --config cpu-small --epochs 2 --batch 2 --limit 2 --threads 1 --out " + (dir / "t.dsgd").string(), log), 0)
+  ASSERT_EQ(graspbench("train" + d + " --config cpu-small --epochs 2 --batch 2 --limit 2 --threads 1 --out " +
+                           (dir / "t.dsgd").string(),
+                       log),
+            0)
       << slurp(log);
   EXPECT_EQ(DsgdModel::load((dir / "t.dsgd").string()).config().pgn_orientation, "bins");
   // Calibrated in place on every image: eval then reports the stored thresholds and a DSGD accuracy no
   // lower than any branch's alone with the check (what the calibration compares it with).
   const std::string t = (dir / "t.dsgd").string(), c = (dir / "c.dsgd").string();
   fs::copy_file(t, c);
-  ASSERT_EQ(graspbench("model calibrate --model " + c + d + " --split all --threads 1 --out " + c, log), 0) << slurp(log);
+  ASSERT_EQ(graspbench("model calibrate --model " + c + d + " --split all --threads 1 --out " + c, log), 0)
+      << slurp(log);
   EXPECT_NE(slurp(log).find("selection thresholds: rgn"), std::string::npos) << slurp(log);
-  ASSERT_EQ(graspbench("eval --model " + c + d + " --split all --threads 1 --out " + (dir / "c.json").string(), log), 0) << slurp(log);
+  ASSERT_EQ(graspbench("eval --model " + c + d + " --split all --threads 1 --out " + (dir / "c.json").string(), log), 0)
+      << slurp(log);
   const nlohmann::json ce = nlohmann::json::parse(slurp(dir / "c.json"));
   const DsgdModel cm = DsgdModel::load(c);
   EXPECT_DOUBLE_EQ(ce.at("rgn_threshold").get<double>(), cm.config().rgn_threshold);
@@ -720,8 +767,12 @@ TEST(DsgdTrainingLoop, TrainAndEvalCommands) {
   EXPECT_EQ(graspbench("model calibrate --model " + c + d + " --metric pixels --out " + c, log), 2);
   EXPECT_NE(slurp(log).find("--metric"), std::string::npos) << slurp(log);
   // The same with the vector orientation: it is stored in the model file.
-  ASSERT_EQ(graspbench("train" + d + " --config cpu-small --pgn-orientation vector --epochs 1 --batch 2 --limit 2 --threads 1 --out " +
-                           (dir / "v.dsgd").string(), log), 0)
+  ASSERT_EQ(
+      graspbench("train" + d +
+                     " --config cpu-small --pgn-orientation vector --epochs 1 --batch 2 --limit 2 --threads 1 --out " +
+                     (dir / "v.dsgd").string(),
+                 log),
+      0)
       << slurp(log);
   EXPECT_EQ(DsgdModel::load((dir / "v.dsgd").string()).config().pgn_orientation, "vector");
   std::ifstream csv(dir / "t.dsgd.csv");

@@ -21,9 +21,13 @@ TEST(DsgdTraining, FiftyStepsLowerEveryBranchLoss) {
     for (int i = from; i < from + 5; ++i) s += history[size_t(i)].*field;
     return s / 5;
   };
-  for (auto [name, field] : std::initializer_list<std::pair<const char*, double DsgdLosses::*>>{
-           {"ggpn", &DsgdLosses::ggpn}, {"gen", &DsgdLosses::gen}, {"srn", &DsgdLosses::srn},
-           {"rgpn", &DsgdLosses::rgpn}, {"rgn", &DsgdLosses::rgn}, {"pgn", &DsgdLosses::pgn}}) {
+  for (auto [name, field] :
+       std::initializer_list<std::pair<const char*, double DsgdLosses::*>>{{"ggpn", &DsgdLosses::ggpn},
+                                                                           {"gen", &DsgdLosses::gen},
+                                                                           {"srn", &DsgdLosses::srn},
+                                                                           {"rgpn", &DsgdLosses::rgpn},
+                                                                           {"rgn", &DsgdLosses::rgn},
+                                                                           {"pgn", &DsgdLosses::pgn}}) {
     const double first = mean(0, field), last = mean(45, field);
     EXPECT_LT(last, 0.9 * first) << name << ": first " << first << ", last " << last;
     EXPECT_TRUE(std::isfinite(last)) << name;

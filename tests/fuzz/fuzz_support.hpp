@@ -32,8 +32,8 @@ inline std::filesystem::path sourceDir() { return GRASPBENCH_SOURCE_DIR; }
 inline const std::filesystem::path& scratchDir() {
   static const std::filesystem::path& dir = *new std::filesystem::path([] {
     const char* tmp = std::getenv("TMPDIR");
-    std::filesystem::path d = std::filesystem::path(tmp && *tmp ? tmp : "/tmp") /
-                              ("graspbench-fuzz-" + std::to_string(::getpid()));
+    std::filesystem::path d =
+        std::filesystem::path(tmp && *tmp ? tmp : "/tmp") / ("graspbench-fuzz-" + std::to_string(::getpid()));
     std::filesystem::remove_all(d);
     std::filesystem::create_directories(d);
     std::atexit([] {

@@ -111,24 +111,24 @@ TEST(FreeGripper, FrictionLimitedHoldFollowsCoulomb) {
   const std::vector<Scene> scenes = atShippedSolverIterations(cubeScene());
   ASSERT_FALSE(scenes.empty());
   for (const Scene& scene : scenes) {
-  SCOPED_TRACE("solver_iterations " + std::to_string(scene.physics.solver_iterations));
-  const FreeGripper free_gripper(scene);
-  const CubeCase c = cubeCase();
-  const ObjectAsset& cube = *cubeScene().objects[0];
-  const double mu = cube.spec.friction * 1.0, mg = cube.mass * 9.81;
-  ASSERT_NEAR(mu, 0.5, 1e-12);
-  const double threshold = mg / (2 * mu);
-  FreeGripperOptions o;
-  o.grip_force = 0.5 * threshold;
-  const FreeGripperResult weak = free_gripper.test(c.objects, 0, c.grasp, o);
-  EXPECT_FALSE(weak.success) << "F = " << o.grip_force << " N should slip";
-  EXPECT_EQ(weak.reason, FailureReason::SlippedDuringHold) << toString(weak.reason) << ": " << weak.detail;
-  // It did close on the cube (contact), it just could not carry it.
-  EXPECT_GT(weak.after_close.left_n, 1.0);
-  o.grip_force = 1.5 * threshold;
-  const FreeGripperResult strong = free_gripper.test(c.objects, 0, c.grasp, o);
-  EXPECT_TRUE(strong.success) << "F = " << o.grip_force << " N: " << toString(strong.reason) << ": " << strong.detail;
-  EXPECT_NEAR(strong.after_hold.left_n, o.grip_force, 0.2 * o.grip_force);
+    SCOPED_TRACE("solver_iterations " + std::to_string(scene.physics.solver_iterations));
+    const FreeGripper free_gripper(scene);
+    const CubeCase c = cubeCase();
+    const ObjectAsset& cube = *cubeScene().objects[0];
+    const double mu = cube.spec.friction * 1.0, mg = cube.mass * 9.81;
+    ASSERT_NEAR(mu, 0.5, 1e-12);
+    const double threshold = mg / (2 * mu);
+    FreeGripperOptions o;
+    o.grip_force = 0.5 * threshold;
+    const FreeGripperResult weak = free_gripper.test(c.objects, 0, c.grasp, o);
+    EXPECT_FALSE(weak.success) << "F = " << o.grip_force << " N should slip";
+    EXPECT_EQ(weak.reason, FailureReason::SlippedDuringHold) << toString(weak.reason) << ": " << weak.detail;
+    // It did close on the cube (contact), it just could not carry it.
+    EXPECT_GT(weak.after_close.left_n, 1.0);
+    o.grip_force = 1.5 * threshold;
+    const FreeGripperResult strong = free_gripper.test(c.objects, 0, c.grasp, o);
+    EXPECT_TRUE(strong.success) << "F = " << o.grip_force << " N: " << toString(strong.reason) << ": " << strong.detail;
+    EXPECT_NEAR(strong.after_hold.left_n, o.grip_force, 0.2 * o.grip_force);
   }
 }
 
@@ -249,7 +249,8 @@ TEST(GraspCandidates, CubeCandidatesFollowItsFaces) {
   // A narrower cone keeps only lines closer to the face normals.
   o = {};
   o.friction_cone_deg = 5;
-  for (const GraspPose& g : geometricGraspCandidates(world, i, o)) EXPECT_LE(relativeToFacesDeg(g.yaw, cube_yaw), 5.0 + 1e-6);
+  for (const GraspPose& g : geometricGraspCandidates(world, i, o))
+    EXPECT_LE(relativeToFacesDeg(g.yaw, cube_yaw), 5.0 + 1e-6);
   o = {};
   o.angle_step_deg = 0;
   EXPECT_THROW(geometricGraspCandidates(world, i, o), std::invalid_argument);

@@ -40,7 +40,7 @@ TEST(GraspExecution, GeometricGraspClosesAcrossTheCube) {
   const int i = placeCube(world, 0.3);
   GraspPose grasp;
   ASSERT_TRUE(geometricGrasp(world, i, grasp));
-  EXPECT_NEAR(grasp.opening, 0.05 + 0.02, 2e-3);  // the cube's 50 mm side plus the margin
+  EXPECT_NEAR(grasp.opening, 0.05 + 0.02, 2e-3);                       // the cube's 50 mm side plus the margin
   const double off = std::fmod(grasp.yaw - 0.3 + 2 * M_PI, M_PI / 2);  // square: either face pair
   EXPECT_LT(std::min(off, M_PI / 2 - off), 0.03);
   EXPECT_NEAR(grasp.position.x(), 0.55, 2e-3);
@@ -89,7 +89,8 @@ TEST(GraspExecution, GraspsClearTheNeighbours) {
   // Alone on the table the option changes nothing.
   TrialWorld alone(cubeScene());
   const int i = placeCube(alone, 0.0);
-  const auto alone_blind = geometricGraspCandidates(alone, i, blind), alone_aware = geometricGraspCandidates(alone, i, aware);
+  const auto alone_blind = geometricGraspCandidates(alone, i, blind),
+             alone_aware = geometricGraspCandidates(alone, i, aware);
   ASSERT_EQ(alone_blind.size(), 1u);
   ASSERT_EQ(alone_aware.size(), 1u);
   EXPECT_EQ(alone_blind[0].yaw, alone_aware[0].yaw);
@@ -99,8 +100,10 @@ TEST(GraspExecution, GraspsClearTheNeighbours) {
     TrialWorld world(cubeScene());
     const int target = twoCubes(world);
     const ExecutionReport r = executeGrasp(world, target, clear ? a[0] : b[0]);
-    if (clear) EXPECT_TRUE(r.success) << toString(r.reason) << ": " << r.detail;
-    else EXPECT_FALSE(r.success) << "a pad came down on the neighbour, yet: " << r.detail;
+    if (clear)
+      EXPECT_TRUE(r.success) << toString(r.reason) << ": " << r.detail;
+    else
+      EXPECT_FALSE(r.success) << "a pad came down on the neighbour, yet: " << r.detail;
   }
 }
 
@@ -110,25 +113,25 @@ TEST(GraspExecution, FrictionLimitedHoldFollowsCoulomb) {
   const std::vector<Scene> scenes = atShippedSolverIterations(cubeScene());
   ASSERT_FALSE(scenes.empty());
   for (const Scene& scene : scenes) {
-  SCOPED_TRACE("solver_iterations " + std::to_string(scene.physics.solver_iterations));
-  const double mu = 0.5, mg = 1.0 * 9.81;
-  auto hold = [&](double force) {
-    TrialWorld world(scene);
-    const int i = placeCube(world, 0.0);
-    GraspPose grasp;
-    EXPECT_TRUE(geometricGrasp(world, i, grasp));
-    ExecutionOptions o;
-    o.grip_force = force;
-    o.cartesian_speed = 0.05;  // slow lift: inertial forces stay small against the margins
-    return executeGrasp(world, i, grasp, o);
-  };
-  const double holding = 1.5 * mg / (2 * mu) * 1.02;  // 2μF = 1.53 mg
-  const double slipping = 0.5 * mg / (2 * mu) * 0.98;  // 2μF = 0.49 mg
-  const ExecutionReport strong = hold(holding);
-  EXPECT_TRUE(strong.held) << "F = " << holding << " N: " << toString(strong.reason) << ": " << strong.detail;
-  const ExecutionReport weak = hold(slipping);
-  EXPECT_FALSE(weak.held) << "F = " << slipping << " N should slip";
-  EXPECT_EQ(weak.reason, FailureReason::SlippedDuringHold) << toString(weak.reason) << ": " << weak.detail;
+    SCOPED_TRACE("solver_iterations " + std::to_string(scene.physics.solver_iterations));
+    const double mu = 0.5, mg = 1.0 * 9.81;
+    auto hold = [&](double force) {
+      TrialWorld world(scene);
+      const int i = placeCube(world, 0.0);
+      GraspPose grasp;
+      EXPECT_TRUE(geometricGrasp(world, i, grasp));
+      ExecutionOptions o;
+      o.grip_force = force;
+      o.cartesian_speed = 0.05;  // slow lift: inertial forces stay small against the margins
+      return executeGrasp(world, i, grasp, o);
+    };
+    const double holding = 1.5 * mg / (2 * mu) * 1.02;   // 2μF = 1.53 mg
+    const double slipping = 0.5 * mg / (2 * mu) * 0.98;  // 2μF = 0.49 mg
+    const ExecutionReport strong = hold(holding);
+    EXPECT_TRUE(strong.held) << "F = " << holding << " N: " << toString(strong.reason) << ": " << strong.detail;
+    const ExecutionReport weak = hold(slipping);
+    EXPECT_FALSE(weak.held) << "F = " << slipping << " N should slip";
+    EXPECT_EQ(weak.reason, FailureReason::SlippedDuringHold) << toString(weak.reason) << ": " << weak.detail;
   }
 }
 
@@ -137,15 +140,20 @@ TEST(GraspExecution, FrictionLimitedHoldFollowsCoulomb) {
 TEST(GraspExecution, GeometricGraspsSpanCavitiesOfAuthoredParts) {
   const std::string src = GRASPBENCH_SOURCE_DIR;
   const std::vector<std::string> names{"bowl_01", "mug_01", "torus_01", "lshape_01"};
-  std::string yaml = "name: parts_scene\nphysics: {timestep: 0.004166666666666667, solver_iterations: 50, gravity: [0, 0, -9.81]}\n"
-                     "robot:\n  urdf: " + src + "/assets/robots/arm7/arm7.urdf\n"
-                     "  base_pose: {position: [0.0, 0.0, 0.4], rpy: [0, 0, 0]}\n"
-                     "  home: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]\n"
-                     "table: {size: [0.8, 1.0, 0.05], position: [0.55, 0.0, 0.375], friction: 0.8}\n"
-                     "workspace: {min: [0.25, -0.35, 0.35], max: [0.85, 0.35, 1.2]}\n"
-                     "objects:\n  pool:\n";
+  std::string yaml =
+      "name: parts_scene\nphysics: {timestep: 0.004166666666666667, solver_iterations: 50, gravity: [0, 0, -9.81]}\n"
+      "robot:\n  urdf: " +
+      src +
+      "/assets/robots/arm7/arm7.urdf\n"
+      "  base_pose: {position: [0.0, 0.0, 0.4], rpy: [0, 0, 0]}\n"
+      "  home: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]\n"
+      "table: {size: [0.8, 1.0, 0.05], position: [0.55, 0.0, 0.375], friction: 0.8}\n"
+      "workspace: {min: [0.25, -0.35, 0.35], max: [0.85, 0.35, 1.2]}\n"
+      "objects:\n  pool:\n";
   for (const auto& n : names) yaml += "    - " + src + "/assets/objects/train/" + n + ".yaml\n";
-  yaml += "  count: 1\nplacement: {region: {min: [0.5, -0.05], max: [0.6, 0.05]}, yaw: [0, 0], drop_height: 0.0, settle_time: 0.5}\nseed: 1\n";
+  yaml +=
+      "  count: 1\nplacement: {region: {min: [0.5, -0.05], max: [0.6, 0.05]}, yaw: [0, 0], drop_height: 0.0, "
+      "settle_time: 0.5}\nseed: 1\n";
   const graspbench_test::ScratchDir scratch;
   const std::string file = (scratch / "parts_scene.yaml").string();
   std::ofstream(file) << yaml;
@@ -212,7 +220,8 @@ TEST(GraspExecution, PackageArmPicksTheCubeHoweverItsPackageIsFound) {
     EXPECT_EQ(scene.gripper.mimic_follower, 1) << how;
     const ExecutionReport r = pickCube(scene);
     EXPECT_TRUE(r.success) << how << ": " << toString(r.reason) << ": " << r.detail;
-    EXPECT_TRUE(r.after_close.both(1.0)) << how << ": " << r.after_close.left_n << " N, " << r.after_close.right_n << " N";
+    EXPECT_TRUE(r.after_close.both(1.0)) << how << ": " << r.after_close.left_n << " N, " << r.after_close.right_n
+                                         << " N";
     EXPECT_TRUE(r.lifted && r.held) << how;
     EXPECT_NEAR(r.after_hold.left_n, 70.0, 10.0) << how;
     EXPECT_NEAR(r.after_hold.right_n, 70.0, 10.0) << how;

@@ -67,7 +67,8 @@ TEST(GripperModel, Arm7NumbersComeFromItsUrdf) {
   // The hand: its box's underside 103.4 − 50 mm behind the TCP, 60 × 200 mm.
   const gs::Geometry& hand = m.links[m.linkIndex("hand")].collisions.front();
   const double tcp_z = m.joints[m.jointIndex("tcp_joint")].origin.translation().z();
-  EXPECT_DOUBLE_EQ(g.hand_standoff, std::round((tcp_z - (hand.origin.translation().z() + 0.5 * hand.box_size.z())) * 1e6) / 1e6);
+  EXPECT_DOUBLE_EQ(g.hand_standoff,
+                   std::round((tcp_z - (hand.origin.translation().z() + 0.5 * hand.box_size.z())) * 1e6) / 1e6);
   EXPECT_DOUBLE_EQ(g.hand_standoff, 0.0534);
   EXPECT_DOUBLE_EQ(g.hand_length, hand.box_size.x());
   EXPECT_DOUBLE_EQ(g.hand_width, hand.box_size.y());
@@ -77,8 +78,8 @@ TEST(GripperModel, Arm7NumbersComeFromItsUrdf) {
 TEST(GripperModel, PackageArmWithMimicHasTheSameGripper) {
   gs::UrdfLoadOptions o;
   o.package_paths = {kSource + "/tests/data/urdf/ros_ws"};
-  const gs::GripperModel ros =
-      gripperOf(gs::RobotModel::loadUrdf(kSource + "/tests/data/urdf/ros_ws/src/graspbench_test_arm/urdf/arm7_ros.urdf", o));
+  const gs::GripperModel ros = gripperOf(
+      gs::RobotModel::loadUrdf(kSource + "/tests/data/urdf/ros_ws/src/graspbench_test_arm/urdf/arm7_ros.urdf", o));
   const gs::GripperModel arm7 = gripperOf(gs::RobotModel::loadUrdf(kArm7));
   EXPECT_EQ(ros.mimic_follower, 1);
   EXPECT_DOUBLE_EQ(ros.mimic_multiplier, 1.0);
@@ -96,19 +97,27 @@ TEST(GripperModel, WiderFingerLimitsWidenTheStroke) {
 
 TEST(GripperModel, GrippersTheHarnessCannotDriveAreErrorsNamingTheJoints) {
   const std::string arm7 = readFile(kArm7);
-  auto replaced = [&](const std::string& from, const std::string& to) { return std::regex_replace(arm7, std::regex(from), to); };
+  auto replaced = [&](const std::string& from, const std::string& to) {
+    return std::regex_replace(arm7, std::regex(from), to);
+  };
   // A revolute finger linkage.
-  const std::string revolute = errorOf(replaced(R"re(<joint name="(finger_joint_\w+)" type="prismatic">)re", R"re(<joint name="$1" type="revolute">)re"));
-  EXPECT_NE(revolute.find("joint 'finger_joint_left' is revolute and joint 'finger_joint_right' is revolute"), std::string::npos) << revolute;
+  const std::string revolute = errorOf(replaced(R"re(<joint name="(finger_joint_\w+)" type="prismatic">)re",
+                                                R"re(<joint name="$1" type="revolute">)re"));
+  EXPECT_NE(revolute.find("joint 'finger_joint_left' is revolute and joint 'finger_joint_right' is revolute"),
+            std::string::npos)
+      << revolute;
   EXPECT_NE(revolute.find("cannot be driven"), std::string::npos) << revolute;
-  EXPECT_EQ(revolute.rfind(kArm7 + ": gripper (robot.finger_joints 'finger_joint_left', 'finger_joint_right')", 0), 0u) << revolute;
+  EXPECT_EQ(revolute.rfind(kArm7 + ": gripper (robot.finger_joints 'finger_joint_left', 'finger_joint_right')", 0), 0u)
+      << revolute;
   // Fingers that move the same way instead of toward each other.
   const std::string parallel = errorOf(replaced(R"(<axis xyz="0 -1 0"/>)", R"(<axis xyz="0 1 0"/>)"));
   EXPECT_NE(parallel.find("axes are not opposite"), std::string::npos) << parallel;
   // A finger mimicking an arm joint, and an arm joint mimicking a finger.
-  const std::string finger_mimics_arm = errorOf(std::regex_replace(
-      arm7, std::regex(R"re((<child link="finger_right"/>[\s\S]*?)</joint>)re"), R"re($1<mimic joint="joint7"/></joint>)re"));
-  EXPECT_NE(finger_mimics_arm.find("joint 'finger_joint_right' mimics joint 'joint7'"), std::string::npos) << finger_mimics_arm;
+  const std::string finger_mimics_arm =
+      errorOf(std::regex_replace(arm7, std::regex(R"re((<child link="finger_right"/>[\s\S]*?)</joint>)re"),
+                                 R"re($1<mimic joint="joint7"/></joint>)re"));
+  EXPECT_NE(finger_mimics_arm.find("joint 'finger_joint_right' mimics joint 'joint7'"), std::string::npos)
+      << finger_mimics_arm;
   const std::string arm_mimics = errorOf(std::regex_replace(
       arm7, std::regex(R"re((<child link="link7"/>[\s\S]*?)</joint>)re"), R"re($1<mimic joint="joint6"/></joint>)re"));
   EXPECT_NE(arm_mimics.find("joint 'joint7' has a <mimic>"), std::string::npos) << arm_mimics;
@@ -120,6 +129,8 @@ TEST(GripperModel, GrippersTheHarnessCannotDriveAreErrorsNamingTheJoints) {
     gs::GripperModel::fromRobot(m, s);
     ADD_FAILURE() << "arm joints accepted as fingers";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("joint 'joint6' is revolute and joint 'joint7' is revolute"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("joint 'joint6' is revolute and joint 'joint7' is revolute"),
+              std::string::npos)
+        << e.what();
   }
 }

@@ -58,8 +58,7 @@ TEST(ArmKinematics, ChainStructure) {
   const gs::ArmKinematics k(arm7(), "base", "tcp");
   EXPECT_EQ(k.dof(), 7);
   ASSERT_EQ(k.jointIndices().size(), 7u);
-  for (int i = 0; i < 7; ++i)
-    EXPECT_EQ(arm7().joints[k.jointIndices()[i]].name, "joint" + std::to_string(i + 1));
+  for (int i = 0; i < 7; ++i) EXPECT_EQ(arm7().joints[k.jointIndices()[i]].name, "joint" + std::to_string(i + 1));
   EXPECT_DOUBLE_EQ(k.lowerLimits()[3], -3.0718);
   EXPECT_DOUBLE_EQ(k.upperLimits()[5], 3.7525);
   // base, link1..link7, hand, tcp
@@ -108,8 +107,8 @@ TEST(ArmKinematics, ForwardAtRandomPosturesMatchesTheDhTable) {
     const Eigen::Isometry3d flange = dhFlange(q);
     const Eigen::Isometry3d hand = k.forward(q);
     ASSERT_NEAR((hand.translation() - flange.translation()).norm(), 0, 1e-9) << q.transpose();
-    ASSERT_LT(rotationAngle(hand.linear(),
-                            flange.linear() * Eigen::AngleAxisd(-M_PI / 4, Eigen::Vector3d::UnitZ())), 1e-9);
+    ASSERT_LT(rotationAngle(hand.linear(), flange.linear() * Eigen::AngleAxisd(-M_PI / 4, Eigen::Vector3d::UnitZ())),
+              1e-9);
   }
 }
 
@@ -204,9 +203,8 @@ TEST(ArmKinematics, InverseReachesFiftyRandomReachablePoses) {
                     << " rad, iterations " << r.iterations;
   }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  std::cout << "IK: " << successes << "/" << n << " solved, mean " << double(total_iterations) / n
-            << " iterations, " << ms / n << " ms per solve, worst " << worst_p * 1e3 << " mm / " << worst_o * 180 / M_PI
-            << " deg\n";
+  std::cout << "IK: " << successes << "/" << n << " solved, mean " << double(total_iterations) / n << " iterations, "
+            << ms / n << " ms per solve, worst " << worst_p * 1e3 << " mm / " << worst_o * 180 / M_PI << " deg\n";
   RecordProperty("ik_success", successes);
   RecordProperty("ik_mean_iterations", std::to_string(double(total_iterations) / n));
   RecordProperty("ik_ms_per_solve", std::to_string(ms / n));

@@ -116,7 +116,9 @@ HalfSpaces halfSpaces(const ConvexPiece& piece) {
   for (const auto& v : piece) coords.insert(coords.end(), {v.x(), v.y(), v.z()});
   btConvexHullComputer hull;
   hull.compute(coords.data(), 3 * sizeof(double), static_cast<int>(piece.size()), 0, 0);
-  auto vertex = [&](int i) { return Eigen::Vector3d(hull.vertices[i].x(), hull.vertices[i].y(), hull.vertices[i].z()); };
+  auto vertex = [&](int i) {
+    return Eigen::Vector3d(hull.vertices[i].x(), hull.vertices[i].y(), hull.vertices[i].z());
+  };
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   for (int i = 0; i < hull.vertices.size(); ++i) centre += vertex(i);
   centre /= hull.vertices.size();
@@ -172,7 +174,7 @@ TEST(ObjectAsset, AuthoredPartsKeepTheLShapesInnerCornerEmpty) {
   EXPECT_FALSE(collision.solidAt({box.max().x() - 5 * mm, box.max().y() - 5 * mm, mid_z}));
   EXPECT_TRUE(collision.solidAt({box.max().x() - 5 * mm, box.min().y() + 5 * mm, mid_z}));  // in one arm
   EXPECT_TRUE(collision.solidAt({box.min().x() + 5 * mm, box.max().y() - 5 * mm, mid_z}));  // in the other
-  EXPECT_NEAR(collision.volume / l.volume, 1.0, 1e-3);  // two boxes, exactly the L
+  EXPECT_NEAR(collision.volume / l.volume, 1.0, 1e-3);                                      // two boxes, exactly the L
 }
 
 TEST(ObjectAsset, AuthoredPartsKeepTheMugsCavityOpen) {
@@ -202,7 +204,8 @@ TEST(ObjectAsset, AuthoredPartsCoverTheBowlAndTorusWithinAFewPercent) {
     EXPECT_LT(collision.volume / asset.volume, 1.08) << name;
     // Both are open in the middle of the top view: a bowl's cavity, a torus's hole.
     const Eigen::AlignedBox3d box = asset.mesh.bounds();
-    EXPECT_FALSE(collision.solidAt({box.center().x(), box.center().y(), box.min().z() + 0.7 * box.sizes().z()})) << name;
+    EXPECT_FALSE(collision.solidAt({box.center().x(), box.center().y(), box.min().z() + 0.7 * box.sizes().z()}))
+        << name;
   }
 }
 
@@ -221,8 +224,9 @@ TEST(ObjectAsset, ConvexPartsNeedACollisionMeshInTheMeshsUnits) {
     return "";
   };
   EXPECT_NE(message("mesh: cube.obj\nmass: 0.1\ncollision: convex_parts\n").find("collision_mesh"), std::string::npos);
-  EXPECT_NE(message("mesh: cube.obj\nmass: 0.1\ncollision_mesh: cube.obj\n").find("only used with collision: convex_parts"),
-            std::string::npos);
+  EXPECT_NE(
+      message("mesh: cube.obj\nmass: 0.1\ncollision_mesh: cube.obj\n").find("only used with collision: convex_parts"),
+      std::string::npos);
   EXPECT_NE(message("mesh: cube.obj\nmass: 0.1\ncollision: convex_parts\ncollision_mesh: none.obj\n").find("not found"),
             std::string::npos);
   // The same cube as its own single part loads; scaled to millimetres it reaches far outside the mesh.
@@ -240,7 +244,8 @@ TEST(ObjectAsset, ConvexPartsNeedACollisionMeshInTheMeshsUnits) {
     }
   }
   big.close();
-  const std::string units = message("mesh: cube.obj\nmass: 0.1\ncollision: convex_parts\ncollision_mesh: cube_mm.obj\n");
+  const std::string units =
+      message("mesh: cube.obj\nmass: 0.1\ncollision: convex_parts\ncollision_mesh: cube_mm.obj\n");
   EXPECT_NE(units.find("cube_mm.obj"), std::string::npos) << units;
   EXPECT_NE(units.find("outside the bounding box"), std::string::npos) << units;
 }

@@ -14,7 +14,8 @@ namespace {
 const Scene& shippedScene(const std::string& name) {
   static std::map<std::string, Scene> scenes;
   auto it = scenes.find(name);
-  if (it == scenes.end()) it = scenes.emplace(name, Scene::load(std::string(GRASPBENCH_SOURCE_DIR) + "/scenes/" + name + ".yaml")).first;
+  if (it == scenes.end())
+    it = scenes.emplace(name, Scene::load(std::string(GRASPBENCH_SOURCE_DIR) + "/scenes/" + name + ".yaml")).first;
   return it->second;
 }
 
@@ -39,7 +40,8 @@ TEST(Placement, PackedObjectsStandUprightSideBySideWithoutOverlap) {
       const Eigen::Isometry3d pose = world.objectPose(i);
       // Upright as authored: the object's z axis still points up, and it rests on the table.
       // Curved objects (the banana) rock onto their resting point; a toppled one would lie at about 90°.
-      EXPECT_GT(pose.linear().col(2).z(), std::cos(20 * M_PI / 180)) << "trial " << trial << " object " << i << " " << world.objectAsset(i).spec.name;
+      EXPECT_GT(pose.linear().col(2).z(), std::cos(20 * M_PI / 180))
+          << "trial " << trial << " object " << i << " " << world.objectAsset(i).spec.name;
       EXPECT_NEAR(world.objectBottomZ(i), scene.table.topZ(), 0.005) << "trial " << trial << " object " << i;
       double nearest_gap = 1e9;
       for (int j = 0; j < n; ++j) {
@@ -87,8 +89,9 @@ TEST(Placement, PileObjectsAreDroppedIntoABoxWhoseWallsAreThenGone) {
       const Eigen::Vector3d e = scene.objects[probe_asset]->extent;
       Eigen::Isometry3d at_wall = Eigen::Isometry3d::Identity();
       // Its +x face 5 mm short of the box's inside: 2 cm of it over where the 5 cm wall stood.
-      at_wall.translation() = Eigen::Vector3d(p.region_min.x() - 0.005 - 0.5 * e.x(), 0.5 * (p.region_min.y() + p.region_max.y()),
-                                              scene.table.topZ() + 0.5 * e.z() + 0.05);
+      at_wall.translation() =
+          Eigen::Vector3d(p.region_min.x() - 0.005 - 0.5 * e.x(), 0.5 * (p.region_min.y() + p.region_max.y()),
+                          scene.table.topZ() + 0.5 * e.z() + 0.05);
       const int probe = world.addObject(probe_asset, at_wall);
       world.stepFor(1.0);
       EXPECT_LT(world.objectBottomZ(probe), scene.table.topZ() + 0.02);

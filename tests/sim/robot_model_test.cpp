@@ -51,10 +51,14 @@ std::string errorOf(F&& f) {
 /// Volume and inertia about its own centre, in its own frame, of a solid primitive of mass m.
 double volumeOf(const gs::Geometry& g) {
   switch (g.type) {
-    case gs::Geometry::Type::Box: return g.box_size.prod();
-    case gs::Geometry::Type::Cylinder: return M_PI * g.radius * g.radius * g.length;
-    case gs::Geometry::Type::Sphere: return 4.0 / 3.0 * M_PI * std::pow(g.radius, 3);
-    default: return 0;
+    case gs::Geometry::Type::Box:
+      return g.box_size.prod();
+    case gs::Geometry::Type::Cylinder:
+      return M_PI * g.radius * g.radius * g.length;
+    case gs::Geometry::Type::Sphere:
+      return 4.0 / 3.0 * M_PI * std::pow(g.radius, 3);
+    default:
+      return 0;
   }
 }
 Eigen::Matrix3d solidInertia(const gs::Geometry& g, double m) {
@@ -70,7 +74,8 @@ Eigen::Matrix3d solidInertia(const gs::Geometry& g, double m) {
       d = Eigen::Vector3d(t, t, m * g.radius * g.radius / 2);
       break;
     }
-    default: d.setConstant(0.4 * m * g.radius * g.radius);
+    default:
+      d.setConstant(0.4 * m * g.radius * g.radius);
   }
   return d.asDiagonal();
 }
@@ -83,9 +88,11 @@ std::string writeTemp(const std::string& name, const std::string& text) {
 }
 
 /// A minimal valid two-link robot; `joint` and `child_inertial` are spliced in.
-std::string twoLink(const std::string& joint, const std::string& child_inertial =
-                                                  R"(<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>)",
-                    const std::string& child_extra = "") {
+std::string twoLink(
+    const std::string& joint,
+    const std::string& child_inertial =
+        R"(<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>)",
+    const std::string& child_extra = "") {
   return R"(<robot name="two"><link name="a"/><link name="b">)" + child_inertial + child_extra + "</link>" + joint +
          "</robot>";
 }
@@ -200,8 +207,8 @@ void expectInertiasMatchGeometry(const gs::RobotModel& m, double tol) {
     EXPECT_NEAR((link.inertial.origin.translation() - com).norm(), 0, 1e-9) << m.name << ": " << link.name;
     EXPECT_TRUE(link.inertial.origin.linear().isIdentity(1e-12)) << m.name << ": " << link.name;
     EXPECT_LT((link.inertial.inertia - inertia).norm(), tol * inertia.norm()) << m.name << ": " << link.name << "\n"
-                                                                            << link.inertial.inertia << "\nvs\n"
-                                                                            << inertia;
+                                                                              << link.inertial.inertia << "\nvs\n"
+                                                                              << inertia;
   }
 }
 
@@ -253,9 +260,9 @@ TEST(RobotModel, RejectsTextThatIsNotUtf8WithItsLineAndColumn) {
   // TinyXML, under urdfdom, would read past the end of such text; each case must be refused before it parses.
   const std::pair<std::string, std::string> cases[] = {
       {"<robot name='x'>\n  <link name='a\xff'/>\n</robot>\n", "line 2, column 16: byte 0xFF"},
-      {"<robot name='x'>\n<link name='\xc3'/></robot>", "line 2, column 13: byte 0xC3"},    // truncated sequence
+      {"<robot name='x'>\n<link name='\xc3'/></robot>", "line 2, column 13: byte 0xC3"},  // truncated sequence
       {"<robot name='\xc0\x80'/>", "line 1, column 14: byte 0xC0"},                       // overlong NUL
-      {"<robot name='\xed\xa0\x80'/>", "line 1, column 14: byte 0xED"},                  // a UTF-16 surrogate
+      {"<robot name='\xed\xa0\x80'/>", "line 1, column 14: byte 0xED"},                   // a UTF-16 surrogate
       {std::string("<robot name='x'>\0</robot>", 25), "line 1, column 17: a NUL byte"},
   };
   for (const auto& [xml, where] : cases) {
@@ -304,11 +311,14 @@ TEST(RobotModel, RejectsOtherBadInputWithNamedValues) {
   struct Case {
     std::string xml, expect;
   };
-  const std::string inertial = R"(<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>)";
+  const std::string inertial =
+      R"(<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>)";
   const Case cases[] = {
-      {twoLink(R"(<joint name="j" type="revolute"><parent link="a"/><child link="b"/><limit lower="-1" upper="1" effort="0" velocity="1"/></joint>)"),
+      {twoLink(
+           R"(<joint name="j" type="revolute"><parent link="a"/><child link="b"/><limit lower="-1" upper="1" effort="0" velocity="1"/></joint>)"),
        "joint 'j': limit effort: expected > 0, got 0"},
-      {twoLink(R"(<joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>)"),
+      {twoLink(
+           R"(<joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>)"),
        "joint 'j': axis: expected non-zero"},
       {twoLink(R"(<joint name="j" type="continuous"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/></joint>)"),
        "joint 'j': type 'continuous' is not supported"},
@@ -316,13 +326,13 @@ TEST(RobotModel, RejectsOtherBadInputWithNamedValues) {
        "joint 'j': type 'floating' is not supported"},
       {twoLink(R"(<joint name="j" type="planar"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/></joint>)"),
        "joint 'j': type 'planar' is not supported"},
-      {twoLink(kGoodJoint,
-               R"(<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="-0.01" iyz="0" izz="0.01"/></inertial>)"),
+      {twoLink(
+           kGoodJoint,
+           R"(<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="-0.01" iyz="0" izz="0.01"/></inertial>)"),
        "link 'b': inertia: expected positive definite"},
       {twoLink(kGoodJoint, ""), "link 'b': has no <inertial> but moves (joint 'j'"},
       {twoLink(kGoodJoint), "link 'b': has no <collision> but moves (joint 'j'"},
-      {twoLink(kGoodJoint, inertial,
-               R"(<collision><geometry><box size="0.1 0 0.1"/></geometry></collision>)"),
+      {twoLink(kGoodJoint, inertial, R"(<collision><geometry><box size="0.1 0 0.1"/></geometry></collision>)"),
        "link 'b': collision[0]: box size: expected > 0 in every axis, got 0.1 0 0.1"},
       {twoLink(kGoodJoint, inertial,
                R"(<collision><geometry><mesh filename="package://some_pkg/m.stl"/></geometry></collision>)"),
@@ -335,9 +345,8 @@ TEST(RobotModel, RejectsOtherBadInputWithNamedValues) {
     EXPECT_NE(msg.find(c.expect), std::string::npos) << "expected '" << c.expect << "' in: " << msg;
   }
   // Two roots: urdfdom's own diagnostic names both.
-  const std::string two_roots = errorOf([] {
-    gs::RobotModel::parseUrdf(R"(<robot name="r"><link name="a"/><link name="b"/></robot>)", "inline.urdf");
-  });
+  const std::string two_roots = errorOf(
+      [] { gs::RobotModel::parseUrdf(R"(<robot name="r"><link name="a"/><link name="b"/></robot>)", "inline.urdf"); });
   EXPECT_NE(two_roots.find("root"), std::string::npos) << two_roots;
 }
 
@@ -441,7 +450,8 @@ TEST(RobotModel, PackagesAreNamedByTheirPackageXml) {
   graspbench_test::ScratchDir dir;
   const fs::path pkg = dir / "ws" / "nested" / "folder_name";
   fs::create_directories(pkg / "meshes");
-  std::ofstream(pkg / "package.xml") << "<package format=\"2\"><!-- <name>not_this</name> -->\n  <name> real_name </name></package>\n";
+  std::ofstream(pkg / "package.xml")
+      << "<package format=\"2\"><!-- <name>not_this</name> -->\n  <name> real_name </name></package>\n";
   std::ofstream(pkg / "meshes" / "m.stl") << "solid m\nendsolid m\n";
   // A package of the same name that sorts first but lies below a CATKIN_IGNORE is not searched.
   fs::create_directories(dir / "ws" / "a_ignored" / "pkg" / "meshes");
@@ -452,8 +462,10 @@ TEST(RobotModel, PackagesAreNamedByTheirPackageXml) {
   fs::create_directories(dir / "ws" / "real_name" / "meshes");
   std::ofstream(dir / "ws" / "real_name" / "meshes" / "m.stl") << "solid decoy\nendsolid decoy\n";
   auto urdf = [&](const std::string& package) {
-    return twoLink(kGoodJoint, R"(<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>)",
-                   R"(<collision><geometry><mesh filename="package://)" + package + R"(/meshes/m.stl"/></geometry></collision>)");
+    return twoLink(
+        kGoodJoint,
+        R"(<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>)",
+        R"(<collision><geometry><mesh filename="package://)" + package + R"(/meshes/m.stl"/></geometry></collision>)");
   };
   gs::UrdfLoadOptions o;
   o.package_paths = {(dir / "ws").string()};
@@ -462,14 +474,19 @@ TEST(RobotModel, PackagesAreNamedByTheirPackageXml) {
   EXPECT_TRUE(m.warnings.empty());
   // The package's own files only: a missing one is an error naming the package folder, not a fallback.
   const std::string missing = errorOf([&] {
-    gs::RobotModel::parseUrdf(twoLink(kGoodJoint, R"(<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>)",
-                                      R"(<collision><geometry><mesh filename="package://real_name/meshes/none.stl"/></geometry></collision>)"),
-                              (dir / "robot.urdf").string(), o);
+    gs::RobotModel::parseUrdf(
+        twoLink(
+            kGoodJoint,
+            R"(<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>)",
+            R"(<collision><geometry><mesh filename="package://real_name/meshes/none.stl"/></geometry></collision>)"),
+        (dir / "robot.urdf").string(), o);
   });
   EXPECT_NE(missing.find("package 'real_name' is " + pkg.lexically_normal().string()), std::string::npos) << missing;
   // Found nowhere, by neither search: the error lists what was searched and tried.
-  const std::string nowhere = errorOf([&] { gs::RobotModel::parseUrdf(urdf("no_such_pkg"), (dir / "robot.urdf").string(), o); });
-  EXPECT_NE(nowhere.find("package 'no_such_pkg' not found (searched " + (dir / "ws").string()), std::string::npos) << nowhere;
+  const std::string nowhere =
+      errorOf([&] { gs::RobotModel::parseUrdf(urdf("no_such_pkg"), (dir / "robot.urdf").string(), o); });
+  EXPECT_NE(nowhere.find("package 'no_such_pkg' not found (searched " + (dir / "ws").string()), std::string::npos)
+      << nowhere;
   EXPECT_NE(nowhere.find("tried " + (dir / "no_such_pkg/meshes/m.stl").string()), std::string::npos) << nowhere;
 }
 
@@ -524,12 +541,17 @@ TEST(RobotModel, MimicIsReadAndCheckedAndMasslessMovingLinksStayErrors) {
          <joint name="jb" type="prismatic"><parent link="a"/><child link="b"/><axis xyz="0 1 0"/><limit lower="0" upper="0.04" effort="10" velocity="1"/></joint>
          <joint name="jc" type="prismatic"><parent link="a"/><child link="c"/><axis xyz="0 -1 0"/><limit lower="0" upper="0.04" effort="10" velocity="1"/>MIMIC</joint></robot>)";
   auto with = [&](const std::string& mimic) { return std::regex_replace(three, std::regex("MIMIC"), mimic); };
-  EXPECT_NE(errorOf([&] { gs::RobotModel::parseUrdf(with(R"(<mimic joint="nope"/>)"), "m.urdf"); }).find("joint 'jc': mimic: joint 'nope' not found"),
+  EXPECT_NE(errorOf([&] {
+              gs::RobotModel::parseUrdf(with(R"(<mimic joint="nope"/>)"), "m.urdf");
+            }).find("joint 'jc': mimic: joint 'nope' not found"),
             std::string::npos);
-  EXPECT_NE(errorOf([&] { gs::RobotModel::parseUrdf(with(R"(<mimic joint="jb" multiplier="0"/>)"), "m.urdf"); })
-                .find("expected a finite non-zero multiplier"),
+  EXPECT_NE(errorOf([&] {
+              gs::RobotModel::parseUrdf(with(R"(<mimic joint="jb" multiplier="0"/>)"), "m.urdf");
+            }).find("expected a finite non-zero multiplier"),
             std::string::npos);
-  EXPECT_NE(errorOf([&] { gs::RobotModel::parseUrdf(with(R"(<mimic joint="jc"/>)"), "m.urdf"); }).find("expected another movable joint"),
+  EXPECT_NE(errorOf([&] {
+              gs::RobotModel::parseUrdf(with(R"(<mimic joint="jc"/>)"), "m.urdf");
+            }).find("expected another movable joint"),
             std::string::npos);
   const auto ok = gs::RobotModel::parseUrdf(with(R"(<mimic joint="jb" multiplier="2" offset="0.001"/>)"), "m.urdf");
   EXPECT_DOUBLE_EQ(ok.joints[ok.jointIndex("jc")].mimic->multiplier, 2.0);
@@ -538,9 +560,11 @@ TEST(RobotModel, MimicIsReadAndCheckedAndMasslessMovingLinksStayErrors) {
   // Only a fixed joint may carry a massless link: on a movable joint a zero mass stays an error.
   const std::string err = errorOf([&] {
     gs::RobotModel::parseUrdf(
-        twoLink(kGoodJoint, R"(<inertial><mass value="0"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>)",
+        twoLink(kGoodJoint,
+                R"(<inertial><mass value="0"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>)",
                 R"(<collision><geometry><sphere radius="0.01"/></geometry></collision>)"),
         "z.urdf");
   });
-  EXPECT_NE(err.find("z.urdf: link 'b': inertial mass: expected > 0, got 0: joint 'j' moves it"), std::string::npos) << err;
+  EXPECT_NE(err.find("z.urdf: link 'b': inertial mass: expected > 0, got 0: joint 'j' moves it"), std::string::npos)
+      << err;
 }

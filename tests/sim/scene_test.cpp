@@ -29,7 +29,8 @@ class BadInput : public ::testing::Test {
   void write(const std::string& name, const std::string& text) { std::ofstream(dir_ / name) << text; }
   std::string sceneWith(const std::string& object_yaml, const std::string& extra = "") {
     write("object.yaml", object_yaml);
-    write("scene.yaml", "robot:\n  urdf: " + kSource + "/assets/robots/arm7/arm7.urdf\nobjects:\n  pool: [object.yaml]\n" + extra);
+    write("scene.yaml",
+          "robot:\n  urdf: " + kSource + "/assets/robots/arm7/arm7.urdf\nobjects:\n  pool: [object.yaml]\n" + extra);
     return (dir_ / "scene.yaml").string();
   }
   static std::string all(const std::vector<Diagnostic>& d) {
@@ -79,10 +80,12 @@ TEST(Scene, TrainValAndTestScenesDrawFromDisjointObjectSets) {
   EXPECT_EQ(generated.at("test").size(), 14u);
   std::map<std::string, std::set<std::string>> names;
   for (const std::string split : {"train", "val", "default"}) {
-    const Scene scene = Scene::load(kSource + "/scenes/" + (split == "default" ? "default" : split + "_single") + ".yaml");
+    const Scene scene =
+        Scene::load(kSource + "/scenes/" + (split == "default" ? "default" : split + "_single") + ".yaml");
     for (const auto& o : scene.objects) names[split].insert(o->spec.name);
     for (const auto& file : scene.object_files)
-      EXPECT_NE(file.find(split == "default" ? "/objects/test/" : "/objects/" + split + "/"), std::string::npos) << file;
+      EXPECT_NE(file.find(split == "default" ? "/objects/test/" : "/objects/" + split + "/"), std::string::npos)
+          << file;
     for (const auto& n : generated.at(split == "default" ? "test" : split))
       EXPECT_EQ(names[split].count(n), 1u) << n << " is missing from the " << split << " scene";
   }
@@ -140,8 +143,9 @@ TEST_F(BadInput, NonScalarKeysAndListItemsAreDiagnosticsNotExceptions) {
   EXPECT_EQ(d[1].key, "tags[1]");
   EXPECT_EQ(d[1].line, 3);
   EXPECT_THROW(Scene::load(scene), InputError);
-  write("scene2.yaml", "robot:\n  urdf: " + kSource + "/assets/robots/arm7/arm7.urdf\n  finger_joints: [{a: 1}, b]\n"
-                       "objects:\n  pool: [object.yaml]\n");
+  write("scene2.yaml", "robot:\n  urdf: " + kSource +
+                           "/assets/robots/arm7/arm7.urdf\n  finger_joints: [{a: 1}, b]\n"
+                           "objects:\n  pool: [object.yaml]\n");
   const auto d2 = Scene::validate((dir_ / "scene2.yaml").string());
   ASSERT_FALSE(d2.empty());
   EXPECT_EQ(d2[0].key, "robot.finger_joints") << all(d2);
@@ -159,7 +163,8 @@ TEST_F(BadInput, OverlongFileNamesAreNotFoundNotExceptions) {
   EXPECT_NE(d[0].message.find("file not found"), std::string::npos) << all(d);
   EXPECT_EQ(d[1].key, "objects.pool[1]");
   EXPECT_THROW(Scene::load((dir_ / "scene.yaml").string()), InputError);
-  write("scene.yaml", "robot:\n  urdf: " + kSource + "/assets/robots/arm7/arm7.urdf\nobjects:\n  pool: [object.yaml]\n");
+  write("scene.yaml",
+        "robot:\n  urdf: " + kSource + "/assets/robots/arm7/arm7.urdf\nobjects:\n  pool: [object.yaml]\n");
   const auto m = Scene::validate((dir_ / "scene.yaml").string());
   ASSERT_EQ(m.size(), 1u) << all(m);
   EXPECT_EQ(m[0].key, "mesh");
@@ -190,7 +195,8 @@ TEST_F(BadInput, ZeroVolumeMeshIsRejected) {
 
 TEST_F(BadInput, UrdfJointWithMissingParentIsReported) {
   sceneWith(kGoodObject);
-  write("scene.yaml", "robot:\n  urdf: " + kSource + "/tests/data/urdf/missing_parent.urdf\nobjects:\n  pool: [object.yaml]\n");
+  write("scene.yaml",
+        "robot:\n  urdf: " + kSource + "/tests/data/urdf/missing_parent.urdf\nobjects:\n  pool: [object.yaml]\n");
   const auto d = Scene::validate((dir_ / "scene.yaml").string());
   ASSERT_FALSE(d.empty());
   EXPECT_NE(all(d).find("missing_parent.urdf"), std::string::npos) << all(d);
@@ -205,7 +211,8 @@ TEST_F(BadInput, BadCameraIsRejectedAtLoad) {
 }
 
 TEST_F(BadInput, EveryProblemIsReportedNotOnlyTheFirst) {
-  const auto d = Scene::validate(sceneWith(kGoodObject, "physics:\n  timestep: 0\n  solver_iterations: -3\nplacement:\n  settle: 1\n"));
+  const auto d = Scene::validate(
+      sceneWith(kGoodObject, "physics:\n  timestep: 0\n  solver_iterations: -3\nplacement:\n  settle: 1\n"));
   EXPECT_EQ(d.size(), 3u) << all(d);
 }
 
@@ -216,12 +223,12 @@ TEST_F(BadInput, ContentHashCoversEveryFileTheSceneLoads) {
   std::string urdf((std::istreambuf_iterator<char>(arm)), std::istreambuf_iterator<char>());
   const std::string base = "<link name=\"base\">";
   ASSERT_NE(urdf.find(base), std::string::npos);
-  urdf.insert(urdf.find(base) + base.size(),
-              "<visual><geometry><mesh filename=\"part.obj\"/></geometry></visual>");
+  urdf.insert(urdf.find(base) + base.size(), "<visual><geometry><mesh filename=\"part.obj\"/></geometry></visual>");
   write("arm.urdf", urdf);
   fs::copy_file(dir_ / "cube.obj", dir_ / "part.obj");
   std::ifstream cube(dir_ / "cube.obj");
-  write("cube.obj", "mtllib cube.mtl\n" + std::string((std::istreambuf_iterator<char>(cube)), std::istreambuf_iterator<char>()));
+  write("cube.obj",
+        "mtllib cube.mtl\n" + std::string((std::istreambuf_iterator<char>(cube)), std::istreambuf_iterator<char>()));
   write("cube.mtl", "newmtl blue\nKd 0.1 0.2 0.9\n");
   write("object.yaml", kGoodObject);
   write("scene.yaml", "robot:\n  urdf: arm.urdf\nobjects:\n  pool: [object.yaml]\n");
@@ -230,13 +237,15 @@ TEST_F(BadInput, ContentHashCoversEveryFileTheSceneLoads) {
   const Scene scene = Scene::load(scene_file);
   std::set<std::string> names;
   for (const auto& f : scene.loadedFiles()) names.insert(f.filename().string());
-  EXPECT_EQ(names, (std::set<std::string>{"scene.yaml", "arm.urdf", "part.obj", "object.yaml", "cube.obj", "cube.mtl"}));
+  EXPECT_EQ(names,
+            (std::set<std::string>{"scene.yaml", "arm.urdf", "part.obj", "object.yaml", "cube.obj", "cube.mtl"}));
 
   std::set<std::string> hashes{scene.contentHash()};
   EXPECT_EQ(Scene::load(scene_file).contentHash(), scene.contentHash());  // unchanged files, same hash
   for (const char* file : {"scene.yaml", "arm.urdf", "part.obj", "object.yaml", "cube.obj", "cube.mtl"}) {
     // A comment: the file still loads the same way, only its bytes differ.
-    std::ofstream(dir_ / file, std::ios::app) << (fs::path(file).extension() == ".urdf" ? "\n<!-- changed -->\n" : "\n# changed\n");
+    std::ofstream(dir_ / file, std::ios::app)
+        << (fs::path(file).extension() == ".urdf" ? "\n<!-- changed -->\n" : "\n# changed\n");
     EXPECT_TRUE(hashes.insert(Scene::load(scene_file).contentHash()).second) << file << " did not change the hash";
   }
 }
@@ -250,12 +259,14 @@ TEST_F(BadInput, PackagePathsMustBeAListOfExistingFolders) {
     return (dir_ / "scene.yaml").string();
   };
   EXPECT_EQ(all(Scene::validate(scene("[ws]"))), "");
-  EXPECT_EQ(Scene::load(scene("[ws]")).robot.package_paths, std::vector<std::string>{(dir_ / "ws").lexically_normal().string()});
+  EXPECT_EQ(Scene::load(scene("[ws]")).robot.package_paths,
+            std::vector<std::string>{(dir_ / "ws").lexically_normal().string()});
   const auto missing = Scene::validate(scene("[ws, no_such_folder]"));
   ASSERT_EQ(missing.size(), 1u) << all(missing);
   EXPECT_EQ(missing[0].key, "robot.package_paths[1]");
   EXPECT_EQ(missing[0].line, 3);
-  EXPECT_NE(missing[0].message.find("folder not found: " + (dir_ / "no_such_folder").string()), std::string::npos) << all(missing);
+  EXPECT_NE(missing[0].message.find("folder not found: " + (dir_ / "no_such_folder").string()), std::string::npos)
+      << all(missing);
   const auto not_a_list = Scene::validate(scene("ws"));
   ASSERT_EQ(not_a_list.size(), 1u) << all(not_a_list);
   EXPECT_EQ(not_a_list[0].key, "robot.package_paths");

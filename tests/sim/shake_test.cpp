@@ -76,14 +76,16 @@ TEST(Shake, GripWithLittleFrictionToSpareHoldsStillButIsLostInTheShake) {
   const double weak = 1.15 * mg / (2 * mu);    // 2μF = 1.15 mg: above the hold's mg, below the shake's 1.25 mg
   const double strong = 1.40 * mg / (2 * mu);  // 2μF = 1.40 mg: above both
   const ExecutionReport still = pickAndShake(weak, false);
-  EXPECT_TRUE(still.success) << "F = " << weak << " N without the shake: " << toString(still.reason) << ": " << still.detail;
+  EXPECT_TRUE(still.success) << "F = " << weak << " N without the shake: " << toString(still.reason) << ": "
+                             << still.detail;
   const ExecutionReport shaken = pickAndShake(weak, true);
   EXPECT_FALSE(shaken.success);
   EXPECT_TRUE(shaken.held) << "the static hold must pass before the shake: " << shaken.detail;
   EXPECT_FALSE(shaken.shaken);
   EXPECT_EQ(shaken.reason, FailureReason::DroppedDuringShake) << toString(shaken.reason) << ": " << shaken.detail;
   const ExecutionReport firm = pickAndShake(strong, true);
-  EXPECT_TRUE(firm.success) << "F = " << strong << " N with the shake: " << toString(firm.reason) << ": " << firm.detail;
+  EXPECT_TRUE(firm.success) << "F = " << strong << " N with the shake: " << toString(firm.reason) << ": "
+                            << firm.detail;
 }
 
 // A segment asked to go faster than the joints allow runs at the fastest frequency the joint bounds allow:
@@ -119,5 +121,3 @@ TEST(Shake, BadOptionsAreRefusedNamingTheKey) {
   o.shake.rotation_frequency = -1;
   EXPECT_THROW(executeGrasp(world, i, grasp, o), std::invalid_argument);
 }
-
-

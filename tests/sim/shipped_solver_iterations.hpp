@@ -15,7 +15,8 @@ inline std::set<int> shippedSolverIterations() {
   std::set<int> counts;
   for (const auto& entry : std::filesystem::directory_iterator(std::string(GRASPBENCH_SOURCE_DIR) + "/scenes"))
     if (entry.path().extension() == ".yaml")
-      if (const YAML::Node n = YAML::LoadFile(entry.path().string())["physics"]["solver_iterations"]) counts.insert(n.as<int>());
+      if (const YAML::Node n = YAML::LoadFile(entry.path().string())["physics"]["solver_iterations"])
+        counts.insert(n.as<int>());
   return counts;
 }
 

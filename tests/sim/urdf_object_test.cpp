@@ -66,7 +66,8 @@ class UrdfFiles : public ::testing::Test {
   static std::string basics(const std::string& extra = "") {
     return "    <inertial>\n      <mass value=\"0.5\"/>\n"
            "      <inertia ixx=\"1e-4\" ixy=\"0\" ixz=\"0\" iyy=\"1e-4\" iyz=\"0\" izz=\"1e-4\"/>\n    </inertial>\n"
-           "    <collision><geometry><mesh filename=\"cube.obj\"/></geometry></collision>\n" + extra;
+           "    <collision><geometry><mesh filename=\"cube.obj\"/></geometry></collision>\n" +
+           extra;
   }
   /// The first diagnostic of loading `file`; fails the test when it loads.
   Diagnostic firstProblem(const std::string& file) {
@@ -93,8 +94,8 @@ TEST(UrdfObject, StepBlockReadsItsInertialExactlyAndItsTwoCollisionGroupsAsTwoHu
   EXPECT_EQ(a.spec.tags, (std::vector<std::string>{"block", "fits"}));
   EXPECT_EQ(a.spec.tags_path, (kSet / "step_block.tags.yaml").string());
   EXPECT_EQ(a.spec.sourcePath(), (kSet / "step_block.urdf").string());
-  EXPECT_EQ(a.spec.urdf_mesh_paths,
-            (std::vector<std::string>{(kSet / "step_block.obj").string(), (kSet / "step_block_collision.obj").string()}));
+  EXPECT_EQ(a.spec.urdf_mesh_paths, (std::vector<std::string>{(kSet / "step_block.obj").string(),
+                                                              (kSet / "step_block_collision.obj").string()}));
   // The numbers of the file, bit for bit.
   EXPECT_EQ(a.mass, 0.1);
   EXPECT_EQ(a.mesh_offset, Eigen::Vector3d(0.008571429, 0, 0.02071429));
@@ -114,7 +115,8 @@ TEST(UrdfObject, StepBlockReadsItsInertialExactlyAndItsTwoCollisionGroupsAsTwoHu
   expectBox(boundsOf(a.collision_pieces[1], a.mesh_offset), {0, -0.02, 0.02}, {0.04, 0.02, 0.05}, 1e-7);
   EXPECT_EQ(a.collision_pieces[0].size(), 8u);
   // The visual is the L mesh, coloured by its material library.
-  expectBox(a.mesh.bounds(), Eigen::Vector3d(-0.04, -0.02, 0) - a.mesh_offset, Eigen::Vector3d(0.04, 0.02, 0.05) - a.mesh_offset, 1e-7);
+  expectBox(a.mesh.bounds(), Eigen::Vector3d(-0.04, -0.02, 0) - a.mesh_offset,
+            Eigen::Vector3d(0.04, 0.02, 0.05) - a.mesh_offset, 1e-7);
   EXPECT_NEAR((a.extent - Eigen::Vector3d(0.08, 0.04, 0.05)).norm(), 0.0, 1e-7);
   ASSERT_TRUE(a.mesh.material_color);
   EXPECT_LT((*a.mesh.material_color - Eigen::Vector3d(0.72, 0.52, 0.30)).norm(), 1e-6);
@@ -129,7 +131,8 @@ TEST(UrdfObject, StepBlockReadsItsInertialExactlyAndItsTwoCollisionGroupsAsTwoHu
   for (int k = 0; k < 2; ++k) {
     const double m = 0.1 * volume[k] / (volume[0] + volume[1]);
     const Eigen::Vector3d s2 = size[k].cwiseAbs2(), d = centre[k] - com;
-    expected += m / 12 * Eigen::Vector3d(s2.y() + s2.z(), s2.x() + s2.z(), s2.x() + s2.y()).asDiagonal().toDenseMatrix();
+    expected +=
+        m / 12 * Eigen::Vector3d(s2.y() + s2.z(), s2.x() + s2.z(), s2.x() + s2.y()).asDiagonal().toDenseMatrix();
     expected += m * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
   }
   EXPECT_LT((expected - a.inertia).cwiseAbs().maxCoeff(), 1e-11);
@@ -178,7 +181,8 @@ TEST(UrdfObject, CylinderPrimitiveIsA64GonPrismAndAMaterialByNameColoursIt) {
     EXPECT_NEAR(std::hypot(v.x(), v.y()), 0.03, 1e-15);
   }
   ASSERT_TRUE(a.mesh.material_color);
-  EXPECT_LT((*a.mesh.material_color - Eigen::Vector3d(0.8, 0.15, 0.1)).norm(), 1e-7);  // robot-level <material name="red">
+  EXPECT_LT((*a.mesh.material_color - Eigen::Vector3d(0.8, 0.15, 0.1)).norm(),
+            1e-7);  // robot-level <material name="red">
   // A closed prism: its enclosed volume is the 64-gon's area times the length.
   const double polygon_area = 0.5 * 64 * 0.03 * 0.03 * std::sin(2 * M_PI / 64);
   EXPECT_NEAR(signedVolume(a.mesh), polygon_area * 0.1, 1e-12);
@@ -187,7 +191,8 @@ TEST(UrdfObject, CylinderPrimitiveIsA64GonPrismAndAMaterialByNameColoursIt) {
 TEST_F(UrdfFiles, InertialOriginRotatesTheTensorIntoTheLinkFrame) {
   // Principal moments 1, 2, 3 (x 1e-4) in an <inertial> frame turned 90 degrees about z: x and y swap.
   const std::string file = urdf(
-      "    <inertial>\n      <origin xyz=\"0.01 -0.02 0.03\" rpy=\"0 0 1.5707963267948966\"/>\n      <mass value=\"2\"/>\n"
+      "    <inertial>\n      <origin xyz=\"0.01 -0.02 0.03\" rpy=\"0 0 1.5707963267948966\"/>\n      <mass "
+      "value=\"2\"/>\n"
       "      <inertia ixx=\"1e-4\" ixy=\"0\" ixz=\"0\" iyy=\"2e-4\" iyz=\"0\" izz=\"3e-4\"/>\n    </inertial>\n"
       "    <collision><geometry><box size=\"0.04 0.06 0.08\"/></geometry></collision>\n");
   const ObjectAsset a = loadUrdfObjectAsset(file);
@@ -206,14 +211,17 @@ TEST_F(UrdfFiles, InertialOriginRotatesTheTensorIntoTheLinkFrame) {
 TEST_F(UrdfFiles, MeshScaleIsPerAxisAndAMirroringScaleKeepsTheMeshOutward) {
   // The 50 mm cube (origin at its bottom centre) stretched to 100 x 50 x 25 mm and mirrored in z.
   const std::string file = urdf(
-      "    <inertial><mass value=\"0.3\"/><inertia ixx=\"1e-4\" ixy=\"0\" ixz=\"0\" iyy=\"1e-4\" iyz=\"0\" izz=\"1e-4\"/></inertial>\n"
-      "    <visual><origin xyz=\"0 0 0.1\"/><geometry><mesh filename=\"cube.obj\" scale=\"2 1 -0.5\"/></geometry></visual>\n"
-      "    <collision><origin xyz=\"0 0 0.1\"/><geometry><mesh filename=\"cube.obj\" scale=\"2 1 -0.5\"/></geometry></collision>\n");
+      "    <inertial><mass value=\"0.3\"/><inertia ixx=\"1e-4\" ixy=\"0\" ixz=\"0\" iyy=\"1e-4\" iyz=\"0\" "
+      "izz=\"1e-4\"/></inertial>\n"
+      "    <visual><origin xyz=\"0 0 0.1\"/><geometry><mesh filename=\"cube.obj\" scale=\"2 1 "
+      "-0.5\"/></geometry></visual>\n"
+      "    <collision><origin xyz=\"0 0 0.1\"/><geometry><mesh filename=\"cube.obj\" scale=\"2 1 "
+      "-0.5\"/></geometry></collision>\n");
   const ObjectAsset a = loadUrdfObjectAsset(file);
   expectBox(a.mesh.bounds(), {-0.05, -0.025, 0.075}, {0.05, 0.025, 0.1}, 1e-7);
   expectBox(boundsOf(a.collision_pieces.at(0)), {-0.05, -0.025, 0.075}, {0.05, 0.025, 0.1}, 1e-7);
   EXPECT_NEAR(signedVolume(a.mesh), 0.1 * 0.05 * 0.025, 1e-9);  // positive: still wound outward
-  for (size_t i = 0; i < a.mesh.vertices.size(); ++i) {  // normals follow the mirror: the bottom face looks down
+  for (size_t i = 0; i < a.mesh.vertices.size(); ++i) {         // normals follow the mirror: the bottom face looks down
     const Eigen::Vector3d& n = a.mesh.normals[i];
     EXPECT_NEAR(n.norm(), 1.0, 1e-9);
     if (std::abs(a.mesh.vertices[i].z() - 0.075) < 1e-7 && std::abs(n.z()) > 0.5) {
@@ -228,18 +236,20 @@ TEST_F(UrdfFiles, ObjGroupsWrittenWithGAreConvexPartsToo) {
   std::string obj, line;
   while (std::getline(in, line)) obj += (line.rfind("o ", 0) == 0 ? "g " + line.substr(2) : line) + "\n";
   write("parts.obj", obj);
-  const ObjectAsset a = loadUrdfObjectAsset(urdf(
-      "    <inertial><mass value=\"0.1\"/><inertia ixx=\"1e-4\" ixy=\"0\" ixz=\"0\" iyy=\"1e-4\" iyz=\"0\" izz=\"1e-4\"/></inertial>\n"
-      "    <collision><geometry><mesh filename=\"parts.obj\"/></geometry></collision>\n"));
+  const ObjectAsset a =
+      loadUrdfObjectAsset(urdf("    <inertial><mass value=\"0.1\"/><inertia ixx=\"1e-4\" ixy=\"0\" ixz=\"0\" "
+                               "iyy=\"1e-4\" iyz=\"0\" izz=\"1e-4\"/></inertial>\n"
+                               "    <collision><geometry><mesh filename=\"parts.obj\"/></geometry></collision>\n"));
   ASSERT_EQ(a.collision_pieces.size(), 2u);
   expectBox(boundsOf(a.collision_pieces[0]), {-0.04, -0.02, 0}, {0.04, 0.02, 0.02}, 1e-7);
   expectBox(boundsOf(a.collision_pieces[1]), {0, -0.02, 0.02}, {0.04, 0.02, 0.05}, 1e-7);
 }
 
 TEST_F(UrdfFiles, SpherePrimitiveLiesOnItsRadius) {
-  const ObjectAsset a = loadUrdfObjectAsset(urdf(
-      "    <inertial><mass value=\"0.1\"/><inertia ixx=\"1e-5\" ixy=\"0\" ixz=\"0\" iyy=\"1e-5\" iyz=\"0\" izz=\"1e-5\"/></inertial>\n"
-      "    <collision><geometry><sphere radius=\"0.025\"/></geometry></collision>\n"));
+  const ObjectAsset a =
+      loadUrdfObjectAsset(urdf("    <inertial><mass value=\"0.1\"/><inertia ixx=\"1e-5\" ixy=\"0\" ixz=\"0\" "
+                               "iyy=\"1e-5\" iyz=\"0\" izz=\"1e-5\"/></inertial>\n"
+                               "    <collision><geometry><sphere radius=\"0.025\"/></geometry></collision>\n"));
   ASSERT_EQ(a.collision_pieces.size(), 1u);
   for (const auto& v : a.collision_pieces[0]) EXPECT_NEAR(v.norm(), 0.025, 1e-15);
   EXPECT_NEAR(boundsOf(a.collision_pieces[0]).min().z(), -0.025, 1e-15);  // poles included: it rests at its radius
@@ -247,17 +257,19 @@ TEST_F(UrdfFiles, SpherePrimitiveLiesOnItsRadius) {
 }
 
 TEST_F(UrdfFiles, UnmodelledContactElementsAreIgnoredAndTheFirstValueWins) {
-  const ObjectAsset a = loadUrdfObjectAsset(urdf(
-      "    <contact>\n      <lateral_friction value=\"1.2\"/>\n      <lateral_friction value=\"0.1\"/>\n"
-      "      <contact_erp value=\"0.2\"/>\n      <stiffness value=\"3000\"/>\n    </contact>\n" + basics()));
+  const ObjectAsset a = loadUrdfObjectAsset(
+      urdf("    <contact>\n      <lateral_friction value=\"1.2\"/>\n      <lateral_friction value=\"0.1\"/>\n"
+           "      <contact_erp value=\"0.2\"/>\n      <stiffness value=\"3000\"/>\n    </contact>\n" +
+           basics()));
   EXPECT_EQ(a.spec.friction, 1.2);
   EXPECT_EQ(a.spec.rolling_friction, 0.0);
 }
 
 TEST_F(UrdfFiles, MultiLinkUrdfIsRefusedWithTheFileAndTheLinkCount) {
-  const std::string file = write(
-      "two.urdf", "<robot name=\"pair\">\n  <link name=\"a\"/>\n  <link name=\"b\"/>\n"
-                  "  <joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>\n</robot>\n");
+  const std::string file =
+      write("two.urdf",
+            "<robot name=\"pair\">\n  <link name=\"a\"/>\n  <link name=\"b\"/>\n"
+            "  <joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>\n</robot>\n");
   const Diagnostic d = firstProblem(file);
   EXPECT_EQ(d.file, file);
   EXPECT_EQ(d.line, 1);
@@ -270,8 +282,8 @@ TEST_F(UrdfFiles, ErrorsNameTheElementItsLineAndWhatWasExpected) {
     int line;
   };
   const std::vector<Case> cases = {
-      {"    <contact><lateral_friction value=\"-0.2\"/></contact>\n" + basics(), "link 'thing' <contact><lateral_friction>",
-       "value: expected a number >= 0, got '-0.2'", 4},
+      {"    <contact><lateral_friction value=\"-0.2\"/></contact>\n" + basics(),
+       "link 'thing' <contact><lateral_friction>", "value: expected a number >= 0, got '-0.2'", 4},
       {"    <contact>\n      <rolling_friction value=\"0.1x\"/>\n    </contact>\n" + basics(),
        "link 'thing' <contact><rolling_friction>", "value: expected a number >= 0, got '0.1x'", 5},
       {"    <contact><spinning_friction/></contact>\n" + basics(), "link 'thing' <contact><spinning_friction>",
@@ -280,15 +292,19 @@ TEST_F(UrdfFiles, ErrorsNameTheElementItsLineAndWhatWasExpected) {
        "value: expected a number in [0, 1], got '1.5'", 4},
       {"    <collision><geometry><mesh filename=\"cube.obj\"/></geometry></collision>\n", "link 'thing'",
        "missing <inertial>", 3},
-      {"    <inertial><mass value=\"0.5\"/><inertia ixx=\"1e-4\" ixy=\"0\" ixz=\"0\" iyy=\"1e-4\" iyz=\"0\" izz=\"1e-4\"/></inertial>\n",
+      {"    <inertial><mass value=\"0.5\"/><inertia ixx=\"1e-4\" ixy=\"0\" ixz=\"0\" iyy=\"1e-4\" iyz=\"0\" "
+       "izz=\"1e-4\"/></inertial>\n",
        "link 'thing'", "missing <collision>", 3},
-      {"    <inertial>\n      <mass value=\"0\"/>\n      <inertia ixx=\"1e-4\" ixy=\"0\" ixz=\"0\" iyy=\"1e-4\" iyz=\"0\" izz=\"1e-4\"/>\n"
+      {"    <inertial>\n      <mass value=\"0\"/>\n      <inertia ixx=\"1e-4\" ixy=\"0\" ixz=\"0\" iyy=\"1e-4\" "
+       "iyz=\"0\" izz=\"1e-4\"/>\n"
        "    </inertial>\n    <collision><geometry><box size=\"0.1 0.1 0.1\"/></geometry></collision>\n",
        "link 'thing' <inertial><mass>", "value: expected a mass > 0 kg, got 0", 5},
-      {"    <inertial>\n      <mass value=\"1\"/>\n      <inertia ixx=\"1e-4\" ixy=\"2e-4\" ixz=\"0\" iyy=\"1e-4\" iyz=\"0\" izz=\"1e-4\"/>\n"
+      {"    <inertial>\n      <mass value=\"1\"/>\n      <inertia ixx=\"1e-4\" ixy=\"2e-4\" ixz=\"0\" iyy=\"1e-4\" "
+       "iyz=\"0\" izz=\"1e-4\"/>\n"
        "    </inertial>\n    <collision><geometry><box size=\"0.1 0.1 0.1\"/></geometry></collision>\n",
        "link 'thing' <inertial><inertia>", "expected a positive definite tensor, got principal moments -0.0001", 6},
-      {"    <inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial>\n"
+      {"    <inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" "
+       "izz=\"1\"/></inertial>\n"
        "    <collision><geometry><box size=\"1e300 0.1 0.1\"/></geometry></collision>\n",
        "link 'thing' <collision>", "size: expected finite lengths within 100 m", 5},
   };
@@ -309,12 +325,15 @@ TEST_F(UrdfFiles, EveryProblemIsReportedAndUrdfdomsOwnErrorsKeepTheFile) {
     EXPECT_EQ(e.diagnostics().size(), 4u) << all(e);  // no inertial, no collision, two contact values
   }
   try {
-    loadUrdfObjectAsset(urdf("    <inertial><mass value=\"0\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial>\n"));
+    loadUrdfObjectAsset(
+        urdf("    <inertial><mass value=\"0\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" "
+             "izz=\"1\"/></inertial>\n"));
     FAIL() << "loaded";
   } catch (const InputError& e) {
     EXPECT_EQ(e.diagnostics().size(), 2u) << all(e);  // no collision, and mass 0
   }
-  const Diagnostic missing_mesh = firstProblem(urdf(basics("    <visual><geometry><mesh filename=\"nowhere.obj\"/></geometry></visual>\n")));
+  const Diagnostic missing_mesh =
+      firstProblem(urdf(basics("    <visual><geometry><mesh filename=\"nowhere.obj\"/></geometry></visual>\n")));
   EXPECT_EQ(missing_mesh.file, (dir_ / "thing.urdf").string());
   EXPECT_NE(missing_mesh.message.find("nowhere.obj"), std::string::npos) << missing_mesh.str();
   EXPECT_NE(missing_mesh.message.find("not found"), std::string::npos) << missing_mesh.str();
@@ -322,7 +341,8 @@ TEST_F(UrdfFiles, EveryProblemIsReportedAndUrdfdomsOwnErrorsKeepTheFile) {
   EXPECT_NE(malformed.message.find("malformed XML"), std::string::npos) << malformed.str();
   EXPECT_GE(malformed.line, 1);
   // TinyXML would read past the end of text that is not UTF-8 (a fuzz finding): refused with its line first.
-  const Diagnostic not_utf8 = firstProblem(write("latin1.urdf", "<robot name=\"x\">\n  <link name=\"caf\xe9\"/>\n</robot>\n"));
+  const Diagnostic not_utf8 =
+      firstProblem(write("latin1.urdf", "<robot name=\"x\">\n  <link name=\"caf\xe9\"/>\n</robot>\n"));
   EXPECT_EQ(not_utf8.line, 2) << not_utf8.str();
   EXPECT_NE(not_utf8.message.find("malformed XML: column 18: byte 0xE9 is not well-formed UTF-8"), std::string::npos)
       << not_utf8.str();
@@ -360,7 +380,7 @@ TEST(UrdfObjectScene, PoolEntriesAddTagsAndRequireTagsSeesThem) {
   ASSERT_EQ(scene.objects.size(), 3u);
   std::map<std::string, std::vector<std::string>> tags;
   for (const auto& o : scene.objects) tags[o->spec.name] = o->spec.tags;
-  EXPECT_EQ(tags["can"], (std::vector<std::string>{"can", "fits"}));  // from the pool entry
+  EXPECT_EQ(tags["can"], (std::vector<std::string>{"can", "fits"}));        // from the pool entry
   EXPECT_EQ(tags["soap_bar"], (std::vector<std::string>{"soap", "fits"}));  // from its sidecar
   EXPECT_EQ(tags["step_block"], (std::vector<std::string>{"block", "fits"}));
 }
@@ -393,7 +413,8 @@ TEST_F(UrdfScene, FolderEntryTakesTheUrdfsNotTheirSidecarsAndRequireTagsFilters)
   ASSERT_EQ(fits.objects.size(), 2u);
   for (const auto& o : fits.objects) EXPECT_NE(o->spec.name, "can");
   // Tags from the scene and from the sidecar together.
-  const Scene both = Scene::load(scene("  pool:\n    - {urdf: set/step_block.urdf, tags: [wooden, fits]}\n  require_tags: [block, wooden]\n"));
+  const Scene both = Scene::load(
+      scene("  pool:\n    - {urdf: set/step_block.urdf, tags: [wooden, fits]}\n  require_tags: [block, wooden]\n"));
   ASSERT_EQ(both.objects.size(), 1u);
   EXPECT_EQ(both.objects[0]->spec.tags, (std::vector<std::string>{"block", "fits", "wooden"}));
   // A glob over the folder's *.yaml matches only sidecars, which are never objects.
@@ -404,9 +425,10 @@ TEST_F(UrdfScene, FolderEntryTakesTheUrdfsNotTheirSidecarsAndRequireTagsFilters)
 }
 
 TEST_F(UrdfScene, BadPoolEntriesAreNamed) {
-  const auto d = Scene::validate(scene("  pool:\n    - set/soap_bar.tags.yaml\n    - {urdf: set/can.urdf, tgs: [x]}\n"
-                                       "    - {urdf: set/step_block.obj}\n    - {urdf: set/none.urdf}\n    - {tags: [a]}\n"
-                                       "    - {urdf: set/can.urdf, tags: [[a]]}\n"));
+  const auto d =
+      Scene::validate(scene("  pool:\n    - set/soap_bar.tags.yaml\n    - {urdf: set/can.urdf, tgs: [x]}\n"
+                            "    - {urdf: set/step_block.obj}\n    - {urdf: set/none.urdf}\n    - {tags: [a]}\n"
+                            "    - {urdf: set/can.urdf, tags: [[a]]}\n"));
   ASSERT_EQ(d.size(), 6u) << all(d);
   EXPECT_EQ(d[0].key, "objects.pool[0]");
   EXPECT_NE(d[0].message.find("tags sidecar, not an object"), std::string::npos) << all(d);
@@ -426,9 +448,17 @@ TEST_F(UrdfScene, ContentHashCoversTheUrdfItsSidecarAndEveryMesh) {
   const Scene loaded = Scene::load(file);
   std::set<std::string> names;
   for (const auto& f : loaded.loadedFiles()) names.insert(f.filename().string());
-  const std::set<std::string> expected = {"scene.yaml", "arm7.urdf", "step_block.urdf", "step_block.tags.yaml",
-                                          "step_block.obj", "step_block.mtl", "step_block_collision.obj",
-                                          "soap_bar.urdf", "soap_bar.tags.yaml", "soap_bar.obj", "can.urdf"};
+  const std::set<std::string> expected = {"scene.yaml",
+                                          "arm7.urdf",
+                                          "step_block.urdf",
+                                          "step_block.tags.yaml",
+                                          "step_block.obj",
+                                          "step_block.mtl",
+                                          "step_block_collision.obj",
+                                          "soap_bar.urdf",
+                                          "soap_bar.tags.yaml",
+                                          "soap_bar.obj",
+                                          "can.urdf"};
   for (const auto& n : expected) EXPECT_EQ(names.count(n), 1u) << n << " is not hashed";
   std::set<std::string> hashes{loaded.contentHash()};
   for (const char* f : {"step_block.urdf", "step_block.tags.yaml", "step_block.obj", "step_block.mtl",

@@ -2,7 +2,6 @@
 // them (from the repository root), with what they print checked.
 #include <gtest/gtest.h>
 
-
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -28,9 +27,11 @@ struct Result {
 /// is cleared unless the command sets it.
 Result shell(std::string command) {
   const std::string placeholder = "build/graspbench";
-  for (size_t at = command.find(placeholder); at != std::string::npos; at = command.find(placeholder, at + kProgram.size()))
+  for (size_t at = command.find(placeholder); at != std::string::npos;
+       at = command.find(placeholder, at + kProgram.size()))
     command.replace(at, placeholder.size(), kProgram);
-  const graspbench_test::CliResult run = graspbench_test::runCommand("cd '" + kSource + "' && unset ROS_PACKAGE_PATH && " + command + " 2>&1");
+  const graspbench_test::CliResult run =
+      graspbench_test::runCommand("cd '" + kSource + "' && unset ROS_PACKAGE_PATH && " + command + " 2>&1");
   return Result{run.code, run.output};
 }
 
@@ -47,7 +48,9 @@ TEST(BringYourOwnRobot, PackageArmPicksThroughEachPackageSearch) {
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(has(r, "held 3 of 3 (100.0%)")) << r.output;
 
-  r = shell("ROS_PACKAGE_PATH=$PWD/tests/data/urdf/ros_ws build/graspbench pick --scene tests/data/scenes/ros_arm_scene_no_paths.yaml --count 1");
+  r = shell(
+      "ROS_PACKAGE_PATH=$PWD/tests/data/urdf/ros_ws build/graspbench pick --scene "
+      "tests/data/scenes/ros_arm_scene_no_paths.yaml --count 1");
   EXPECT_TRUE(has(r, "held 1 of 1 (100.0%)")) << r.output;
   EXPECT_FALSE(has(r, "warning")) << r.output;
 
@@ -75,7 +78,9 @@ TEST(BringYourOwnRobot, RevoluteFingersExitTwoNamingTheJoints) {
   ASSERT_EQ(r.code, 0) << r.output;
   r = shell("build/graspbench scene validate '" + scene + "'");
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_TRUE(has(r, "robot.finger_joints: " + urdf + ": gripper (robot.finger_joints 'finger_joint_left', 'finger_joint_right')")) << r.output;
+  EXPECT_TRUE(has(
+      r, "robot.finger_joints: " + urdf + ": gripper (robot.finger_joints 'finger_joint_left', 'finger_joint_right')"))
+      << r.output;
   EXPECT_TRUE(has(r, "joint 'finger_joint_left' is revolute and joint 'finger_joint_right' is revolute")) << r.output;
   EXPECT_TRUE(has(r, "a revolute finger linkage cannot be driven")) << r.output;
 }

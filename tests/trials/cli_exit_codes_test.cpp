@@ -23,7 +23,8 @@ class CliBadInput : public ::testing::Test {
     dir_ = scratch_.path();
     fs::copy_file(kSource + "/tests/data/objects/cube_50mm.obj", dir_ / "cube.obj");
   }
-  std::string scene(const std::string& object_yaml, const std::string& urdf = kSource + "/assets/robots/arm7/arm7.urdf") {
+  std::string scene(const std::string& object_yaml,
+                    const std::string& urdf = kSource + "/assets/robots/arm7/arm7.urdf") {
     std::ofstream(dir_ / "object.yaml") << object_yaml;
     std::ofstream(dir_ / "scene.yaml") << "robot:\n  urdf: " << urdf << "\nobjects:\n  pool: [object.yaml]\n";
     return (dir_ / "scene.yaml").string();
@@ -52,12 +53,14 @@ TEST_F(CliBadInput, EachBadInputExitsTwoNamingTheProblem) {
       {"mesh: cube.obj\nmass: -1\n", "", urdf, "object.yaml", "mass: expected > 0, got -1"},
       {"mesh: nan.obj\nmass: 0.5\n", "v 0 0 0\nv 1 0 0\nv 0 nan 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n", urdf,
        "nan.obj", "not finite"},
-      {"mesh: flat.obj\nmass: 0.5\n", "v 0 0 0\nv 0.1 0 0\nv 0.1 0.1 0\nv 0 0.1 0\nf 1 2 3\nf 1 3 4\n", urdf, "flat.obj",
-       "encloses no volume"},
-      {"mesh: cube.obj\nmass: 0.5\n", "", kSource + "/tests/data/urdf/missing_parent.urdf", "missing_parent.urdf", "parent"},
+      {"mesh: flat.obj\nmass: 0.5\n", "v 0 0 0\nv 0.1 0 0\nv 0.1 0.1 0\nv 0 0.1 0\nf 1 2 3\nf 1 3 4\n", urdf,
+       "flat.obj", "encloses no volume"},
+      {"mesh: cube.obj\nmass: 0.5\n", "", kSource + "/tests/data/urdf/missing_parent.urdf", "missing_parent.urdf",
+       "parent"},
   };
   for (const Case& c : cases) {
-    if (!c.mesh.empty()) std::ofstream(dir_ / (c.object_yaml.find("nan.obj") != std::string::npos ? "nan.obj" : "flat.obj")) << c.mesh;
+    if (!c.mesh.empty())
+      std::ofstream(dir_ / (c.object_yaml.find("nan.obj") != std::string::npos ? "nan.obj" : "flat.obj")) << c.mesh;
     const Result r = run("scene validate " + scene(c.object_yaml, c.urdf));
     EXPECT_EQ(r.code, 2) << c.expect_text << "\n" << r.output;
     EXPECT_NE(r.output.find(c.expect_file), std::string::npos) << r.output;
@@ -75,7 +78,8 @@ TEST(Cli, MissingSceneAndBadArgumentsExitTwo) {
 TEST(Cli, BadShardsAndMergeInputsExitTwoNamingTheProblem) {
   const graspbench_test::ScratchDir scratch("cli_shard");
   const std::string merged = (scratch / "merged").string();
-  const std::string scene = " --scene " + kSource + "/scenes/default.yaml --trials 4 --out " + (scratch / "shard").string();
+  const std::string scene =
+      " --scene " + kSource + "/scenes/default.yaml --trials 4 --out " + (scratch / "shard").string();
   struct Case {
     std::string args, expect;
   };
@@ -90,7 +94,8 @@ TEST(Cli, BadShardsAndMergeInputsExitTwoNamingTheProblem) {
       {"merge --out " + merged, "give the shard folders"},
       {"merge --datagen /nonexistent/data", "/nonexistent/data: --datagen: no such folder"},
       {"merge --datagen " + kSource + "/scenes", "no shard-i-of-n folders"},
-      {"datagen --scene " + kSource + "/scenes/default.yaml " + kSource + "/scenes/packed.yaml --images 2 --out " + merged,
+      {"datagen --scene " + kSource + "/scenes/default.yaml " + kSource + "/scenes/packed.yaml --images 2 --out " +
+           merged,
        "--images: expected one count per --scene (2), got 1"},
       {"datagen --scene " + kSource + "/scenes/default.yaml " + kSource +
            "/tests/data/scenes/cube_scene_camera.yaml --images 1 1 --out " + merged,
@@ -113,10 +118,13 @@ TEST(Cli, BadCompareInputsExitTwoNamingTheProblem) {
       {"compare" + out, "give run folders (DIR or LABEL=DIR) or --detectors with --scenes"},
       {"compare" + out + " /nonexistent/run", "/nonexistent/run/summary.json: no such file"},
       {"compare" + out + " --detectors analytic", "--detectors needs --scenes"},
-      {"compare" + out + " --detectors nosuch --scenes " + kSource + "/scenes/default.yaml", "unknown detector 'nosuch'"},
-      {"compare" + out + " --detectors analytic --scenes " + kSource + "/scenes/default.yaml --model dsgd=/nonexistent.dsgd",
+      {"compare" + out + " --detectors nosuch --scenes " + kSource + "/scenes/default.yaml",
+       "unknown detector 'nosuch'"},
+      {"compare" + out + " --detectors analytic --scenes " + kSource +
+           "/scenes/default.yaml --model dsgd=/nonexistent.dsgd",
        "/nonexistent.dsgd: --model dsgd: no such file"},
-      {"compare" + out + " --detectors analytic --scenes " + kSource + "/scenes/default.yaml --trials 0", "--trials: expected > 0, got 0"},
+      {"compare" + out + " --detectors analytic --scenes " + kSource + "/scenes/default.yaml --trials 0",
+       "--trials: expected > 0, got 0"},
       {"compare" + out + " " + kSource + "/scenes --alpha 1.5", "--alpha: expected (0, 1), got 1.5"},
   };
   for (const Case& c : cases) {

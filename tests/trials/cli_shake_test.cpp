@@ -120,17 +120,21 @@ TEST_F(CliShake, MergeCompareCheckAndResumeRefuseToMixShakenAndUnshakenRuns) {
   EXPECT_EQ(merged.code, 2) << merged.output;
   EXPECT_NE(merged.output.find("provenance.shake"), std::string::npos) << merged.output;
 
-  const auto compared = run("compare a=" + shaken_.string() + " b=" + still_.string() + " --out " + (out / "compared").string());
+  const auto compared =
+      run("compare a=" + shaken_.string() + " b=" + still_.string() + " --out " + (out / "compared").string());
   EXPECT_EQ(compared.code, 2) << compared.output;
   EXPECT_NE(compared.output.find("shaken"), std::string::npos) << compared.output;
 
-  const auto checked = run("check " + (shaken_ / "summary.json").string() + " --baseline " + (still_ / "summary.json").string());
+  const auto checked =
+      run("check " + (shaken_ / "summary.json").string() + " --baseline " + (still_ / "summary.json").string());
   EXPECT_EQ(checked.code, 2) << checked.output;
   EXPECT_NE(checked.output.find("--shake"), std::string::npos) << checked.output;
 
   // Resuming the unshaken shard with --shake would append shaken records to it.
-  const auto resumed = run("trials --scene " + kScene + " --detector oracle --trials 2 --seed 11 --no-thumbnails --shard 1/2 "
-                           "--shake --resume --out " + still_.string());
+  const auto resumed = run("trials --scene " + kScene +
+                           " --detector oracle --trials 2 --seed 11 --no-thumbnails --shard 1/2 "
+                           "--shake --resume --out " +
+                           still_.string());
   EXPECT_EQ(resumed.code, 2) << resumed.output;
   EXPECT_NE(resumed.output.find("provenance.shake"), std::string::npos) << resumed.output;
 

@@ -23,7 +23,8 @@ std::string versionOutput() {
 TEST(CliVersion, PrintsTheBuildCommit) {
   const std::string out = versionOutput();
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(^graspbench \S+ commit ([0-9a-f]{40}|unknown)(-dirty)?\n$)"))) << out;
+  ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(^graspbench \S+ commit ([0-9a-f]{40}|unknown)(-dirty)?\n$)")))
+      << out;
   EXPECT_EQ(m[1].str(), graspbench::buildGitCommit());
   EXPECT_EQ(m[2].matched, graspbench::buildGitDirty());
   if (m[1].str() == "unknown") EXPECT_FALSE(m[2].matched);

@@ -18,7 +18,8 @@ using namespace graspbench::trials;
 namespace fs = std::filesystem;
 
 TEST(Clutter, OracleClearsTwoCubesOneAttemptEach) {
-  const sim::Scene scene = sim::Scene::load(std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/two_cubes_camera.yaml");
+  const sim::Scene scene =
+      sim::Scene::load(std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/two_cubes_camera.yaml");
   ASSERT_EQ(scene.object_count_max, 2);
   registerAvailableDetectors();
   auto detector = DetectorRegistry::instance().create("oracle", {});
@@ -38,7 +39,8 @@ TEST(Clutter, OracleClearsTwoCubesOneAttemptEach) {
 }
 
 TEST(Clutter, RunnerReportsAttemptsAndPercentCleared) {
-  const sim::Scene scene = sim::Scene::load(std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/two_cubes_camera.yaml");
+  const sim::Scene scene =
+      sim::Scene::load(std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/two_cubes_camera.yaml");
   const graspbench_test::ScratchDir scratch;
   const fs::path dir = scratch / "run";
   RunOptions o;

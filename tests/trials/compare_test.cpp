@@ -71,7 +71,10 @@ TEST(Compare, PairwiseTestsAreHolmCorrectedWithinAProtocol) {
   // A stricter family-wise rate turns A vs B (adjusted 0.0248) into no claim.
   CompareOptions strict;
   strict.alpha = 0.01;
-  EXPECT_FALSE(buildComparison({constructed("A", 45, 50), constructed("B", 35, 50), constructed("C", 30, 50)}, strict)[0].tests[0].significant);
+  EXPECT_FALSE(
+      buildComparison({constructed("A", 45, 50), constructed("B", 35, 50), constructed("C", 30, 50)}, strict)[0]
+          .tests[0]
+          .significant);
 }
 
 TEST(Compare, ClutterProtocolsAlsoTestPercentClearedAndScenesStayApart) {
@@ -96,9 +99,13 @@ TEST(Compare, ClutterProtocolsAlsoTestPercentClearedAndScenesStayApart) {
 TEST(Compare, RefusesWhatIsNotOneProtocol) {
   ComparedRun other_file = constructed("B", 30, 50);
   other_file.scene_hash = "something-else";
-  EXPECT_NE(messageOf([&] { buildComparison({constructed("A", 40, 50), other_file}); }).find("has hash something-else"),
+  EXPECT_NE(messageOf([&] {
+              buildComparison({constructed("A", 40, 50), other_file});
+            }).find("has hash something-else"),
             std::string::npos);
-  EXPECT_NE(messageOf([&] { buildComparison({constructed("A", 40, 50), constructed("A", 30, 50)}); }).find("give them different labels"),
+  EXPECT_NE(messageOf([&] {
+              buildComparison({constructed("A", 40, 50), constructed("A", 30, 50)});
+            }).find("give them different labels"),
             std::string::npos);
   EXPECT_NE(messageOf([&] { buildComparison({}); }).find("at least one run"), std::string::npos);
 }
@@ -146,8 +153,9 @@ TEST(Compare, ReadsRealRunsAndNamesTheBadKey) {
   s["successes"] = "three";
   std::ofstream(broken / "summary.json") << s.dump();
   const std::string msg = messageOf([&] { readComparedRun(broken); });
-  EXPECT_NE(msg.find((broken / "summary.json").string() + ": successes: expected a non-negative integer, got \"three\""),
-            std::string::npos)
+  EXPECT_NE(
+      msg.find((broken / "summary.json").string() + ": successes: expected a non-negative integer, got \"three\""),
+      std::string::npos)
       << msg;
   EXPECT_NE(messageOf([&] { readComparedRun(broken / "nowhere"); }).find("no such file"), std::string::npos);
 }

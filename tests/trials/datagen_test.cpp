@@ -81,7 +81,8 @@ TEST(Datagen, PerturbedCandidatesAcrossTheCubeAreMostlyNegatives) {
     if (!g.success) {
       EXPECT_NE(g.reasonCode(), "none");
       EXPECT_EQ(g.reason == sim::FailureReason::None, !g.executable);
-      EXPECT_EQ(g.reasonCode(), g.executable ? sim::toString(g.reason) : "not_executable: " + trials::toString(g.rejection));
+      EXPECT_EQ(g.reasonCode(),
+                g.executable ? sim::toString(g.reason) : "not_executable: " + trials::toString(g.rejection));
     }
   }
   // Turned 30–90° off a face normal, or moved 15–30 mm off the centre of a 50 mm cube: most cannot hold.

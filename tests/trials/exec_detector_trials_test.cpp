@@ -41,9 +41,12 @@ std::vector<json> records(const fs::path& dir) {
 TEST(ExecDetectorTrials, PythonExampleAnswersARequestByHand) {
   // docs/bring-your-own.md: one exchange with a frame that `render` wrote.
   graspbench_test::ScratchDir dir;
-  const CliResult rendered = runGraspbench("render --scene " + kSource + "/scenes/default.yaml --seed 1 --out " + dir.str());
+  const CliResult rendered =
+      runGraspbench("render --scene " + kSource + "/scenes/default.yaml --seed 1 --out " + dir.str());
   ASSERT_EQ(rendered.code, 0) << rendered.output;
-  const json request = {{"id", "1"}, {"rgb", (dir / "rgb.png").string()}, {"depth", (dir / "depth.tiff").string()},
+  const json request = {{"id", "1"},
+                        {"rgb", (dir / "rgb.png").string()},
+                        {"depth", (dir / "depth.tiff").string()},
                         {"camera", (dir / "camera.json").string()}};
   const CliResult r = graspbench_test::runCommand("echo '" + request.dump() + "' | " + kPython + " " + kSource +
                                                   "/tools/detectors/depth_peak_detector.py");
@@ -51,7 +54,8 @@ TEST(ExecDetectorTrials, PythonExampleAnswersARequestByHand) {
   ASSERT_FALSE(r.output.empty());
   EXPECT_EQ(r.output.back(), '\n');
   EXPECT_EQ(r.output.find('\n'), r.output.size() - 1);  // exactly one line
-  const std::vector<graspbench::GraspRect> grasps = graspbench::parseExecReply(r.output.substr(0, r.output.size() - 1), "1");
+  const std::vector<graspbench::GraspRect> grasps =
+      graspbench::parseExecReply(r.output.substr(0, r.output.size() - 1), "1");
   ASSERT_FALSE(grasps.empty());
   // The object stands about 0.85 m below the camera (fx 570.3): no rectangle opens wider than the 80 mm stroke.
   for (std::size_t i = 0; i < grasps.size(); ++i) {
@@ -66,15 +70,17 @@ TEST(ExecDetectorTrials, PythonExampleAnswersARequestByHand) {
 TEST(ExecDetectorTrials, PythonExampleDrivesRealTrials) {
   // The command of docs/bring-your-own.md's worked example.
   graspbench_test::ScratchDir dir;
-  const CliResult r = runGraspbench("trials --scene " + kSource + "/scenes/default.yaml --detector exec --param command='" + kPython +
-                       " " + kSource + "/tools/detectors/depth_peak_detector.py' --trials 4 --seed 1 --jobs 1 "
-                       "--no-thumbnails --out " + dir.str());
+  const CliResult r = runGraspbench("trials --scene " + kSource +
+                                    "/scenes/default.yaml --detector exec --param command='" + kPython + " " + kSource +
+                                    "/tools/detectors/depth_peak_detector.py' --trials 4 --seed 1 --jobs 1 "
+                                    "--no-thumbnails --out " +
+                                    dir.str());
   ASSERT_EQ(r.code, 0) << r.output;
   const std::vector<json> recs = records(dir.path());
   ASSERT_EQ(recs.size(), 4u) << r.output;
   // Outcomes decided by physics: a rectangle was executed and simulated, whatever the result.
-  const std::set<std::string> physical = {"none",       "collision_on_approach", "no_contact",
-                                          "slipped_during_hold", "dropped_during_removal"};
+  const std::set<std::string> physical = {"none", "collision_on_approach", "no_contact", "slipped_during_hold",
+                                          "dropped_during_removal"};
   int successes = 0;
   for (const json& rec : recs) {
     SCOPED_TRACE(rec.dump());
@@ -95,9 +101,12 @@ TEST(ExecDetectorTrials, PythonExampleDrivesRealTrials) {
 TEST(ExecDetectorTrials, CrashingDetectorGivesDetectorErrorAndTheRunCompletes) {
   graspbench_test::ScratchDir dir;
   // Reads its request, says why on stderr and exits 3 without replying: every frame, in every new process.
-  const CliResult r = runGraspbench("trials --scene " + kSource + "/scenes/default.yaml --detector exec --param "
-                       "command='read -r request; echo \"model file not found\" >&2; exit 3' --trials 3 --seed 1 "
-                       "--jobs 2 --no-thumbnails --out " + dir.str());
+  const CliResult r =
+      runGraspbench("trials --scene " + kSource +
+                    "/scenes/default.yaml --detector exec --param "
+                    "command='read -r request; echo \"model file not found\" >&2; exit 3' --trials 3 --seed 1 "
+                    "--jobs 2 --no-thumbnails --out " +
+                    dir.str());
   ASSERT_EQ(r.code, 0) << r.output;
   const std::vector<json> recs = records(dir.path());
   ASSERT_EQ(recs.size(), 3u) << r.output;
@@ -120,12 +129,14 @@ TEST(ExecDetectorTrials, CrashingDetectorGivesDetectorErrorAndTheRunCompletes) {
 
 TEST(ExecDetectorTrials, BadParamsExitTwoBeforeAnyTrial) {
   graspbench_test::ScratchDir dir;
-  const std::string base = "trials --scene " + kSource + "/scenes/default.yaml --detector exec --trials 2 --out " + dir.str();
+  const std::string base =
+      "trials --scene " + kSource + "/scenes/default.yaml --detector exec --trials 2 --out " + dir.str();
   CliResult r = runGraspbench(base);
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("params.command: missing"), std::string::npos) << r.output;
   r = runGraspbench(base + " --param command=true --param timeout_s=0");
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("params.timeout_s: expected a value in [0.001, 3600], got '0'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("params.timeout_s: expected a value in [0.001, 3600], got '0'"), std::string::npos)
+      << r.output;
   EXPECT_FALSE(fs::exists(dir / "trials.jsonl"));
 }

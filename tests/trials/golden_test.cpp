@@ -31,7 +31,8 @@ constexpr int kGoldenTrials = 3;
 const std::string kGoldenFile = std::string(GRASPBENCH_SOURCE_DIR) + "/tests/trials/data/golden_hashes.json";
 
 const sim::Scene& goldenScene() {
-  static const sim::Scene scene = sim::Scene::load(std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/golden.yaml");
+  static const sim::Scene scene =
+      sim::Scene::load(std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/golden.yaml");
   return scene;
 }
 
@@ -94,7 +95,8 @@ void updateIfAsked(const std::string& section, const json& values) {
   if (!update || std::string(update) != "1") return;
   json all = committedValues();
   all[section] = values;
-  all["reference_platform"] = "x86-64 with AVX2 and FMA; Debian 12: glibc 2.36, Mesa llvmpipe 22.3, Bullet 3.24, gcc 12";
+  all["reference_platform"] =
+      "x86-64 with AVX2 and FMA; Debian 12: glibc 2.36, Mesa llvmpipe 22.3, Bullet 3.24, gcc 12";
   std::ofstream(kGoldenFile) << all.dump(2) << '\n';
 }
 
@@ -124,8 +126,9 @@ TEST(Golden, TrialRecordsOfAFixedRunMatchTheCommittedHashes) {
   const json want = committedValues().value("trials", json::object());
   for (const auto& [trial, part] : by_trial) {
     const std::string key = std::to_string(trial);
-    EXPECT_EQ(actual[key], want.value(key, json())) << "trial " << trial << " of seed " << kGoldenSeed
-                                                   << " changed; its record now reads:\n" << part.dump(2);
+    EXPECT_EQ(actual[key], want.value(key, json()))
+        << "trial " << trial << " of seed " << kGoldenSeed << " changed; its record now reads:\n"
+        << part.dump(2);
   }
 }
 
@@ -142,7 +145,8 @@ TEST(Golden, NoisyFrameOfAFixedPlacementMatchesTheCommittedHashes) {
   const sim::Frame frame = renderer.render(world, noise);
   ASSERT_EQ(frame.depth.type(), CV_32FC1);
 
-  const json actual = {{"rgb", hashByteImage(frame.rgb)}, {"depth", hashFloatImage(frame.depth)}, {"mask", hashByteImage(frame.mask)}};
+  const json actual = {
+      {"rgb", hashByteImage(frame.rgb)}, {"depth", hashFloatImage(frame.depth)}, {"mask", hashByteImage(frame.mask)}};
   updateIfAsked("frame", actual);
   const json want = committedValues().value("frame", json::object());
   for (const char* key : {"rgb", "depth", "mask"})

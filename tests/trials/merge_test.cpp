@@ -3,7 +3,6 @@
 // messages that name the key, both values and both places; --allow-partial records what is missing.
 #include <gtest/gtest.h>
 
-
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -40,11 +39,24 @@ json record(int t) {
           {"reason", ok ? "none" : "slipped_during_hold"},
           {"detail", ""},
           {"candidates_tried", 1},
-          {"times", {{"reset", 0.1}, {"render", 0.01}, {"detect", 0.02}, {"execute", 0.5}, {"execute_sim", 6.0}, {"reset_sim", 1.0}}},
+          {"times",
+           {{"reset", 0.1},
+            {"render", 0.01},
+            {"detect", 0.02},
+            {"execute", 0.5},
+            {"execute_sim", 6.0},
+            {"reset_sim", 1.0}}},
           {"wall_seconds", 0.63},
           {"provenance",
-           {{"scene", "scenes/default.yaml"}, {"scene_name", "default"}, {"scene_hash", "00000000000000aa"}, {"detector", "analytic"},
-            {"model", ""}, {"model_hash", ""}, {"git_commit", std::string(40, 'c')}, {"policy", "most-confident"}, {"clutter", false},
+           {{"scene", "scenes/default.yaml"},
+            {"scene_name", "default"},
+            {"scene_hash", "00000000000000aa"},
+            {"detector", "analytic"},
+            {"model", ""},
+            {"model_hash", ""},
+            {"git_commit", std::string(40, 'c')},
+            {"policy", "most-confident"},
+            {"clutter", false},
             {"pose", {{"grasp_depth", 0.015}, {"opening_margin", 0.01}, {"reject_wide", false}}}}}};
 }
 
@@ -70,10 +82,10 @@ class Merge : public ::testing::Test {
       out << r.dump() << '\n';
     }
     if (summary)
-      std::ofstream(d / "summary.json") << json{{"shard", {{"index", i}, {"count", count}, {"run_trials", n}}},
-                                                {"wall_seconds", 10.0 + i},
-                                                {"ground_truth", false}}
-                                               .dump();
+      std::ofstream(d / "summary.json") << json{
+          {"shard", {{"index", i}, {"count", count}, {"run_trials", n}}},
+          {"wall_seconds", 10.0 + i},
+          {"ground_truth", false}}.dump();
     return d.string();
   }
 
@@ -112,7 +124,8 @@ TEST_F(Merge, JoinsShardsInTrialOrderWithTheWholeRunsSummary) {
   const MergeResult r = mergeRuns(options({shard(1, 3, n), shard(0, 3, n), shard(2, 3, n)}));
   std::vector<std::string> lines = readRecordLines((root_ / "merged" / "trials.jsonl").string());
   ASSERT_EQ(lines.size(), size_t(n));
-  for (int t = 0; t < n; ++t) EXPECT_EQ(lines[size_t(t)], record(t).dump()) << "line " << t + 1 << " is not trial " << t << " verbatim";
+  for (int t = 0; t < n; ++t)
+    EXPECT_EQ(lines[size_t(t)], record(t).dump()) << "line " << t + 1 << " is not trial " << t << " verbatim";
   EXPECT_EQ(r.run_trials, n);
   EXPECT_TRUE(r.missing.empty());
   EXPECT_EQ(r.run.trials, n);
@@ -139,7 +152,8 @@ TEST_F(Merge, JoinsShardsInTrialOrderWithTheWholeRunsSummary) {
   EXPECT_CONTAINS(ss.str(), "trial 6");
 
   // A second merge into the same folder needs --overwrite.
-  MergeOptions again = options({(root_ / "shard0of3").string(), (root_ / "shard1of3").string(), (root_ / "shard2of3").string()});
+  MergeOptions again =
+      options({(root_ / "shard0of3").string(), (root_ / "shard1of3").string(), (root_ / "shard2of3").string()});
   EXPECT_CONTAINS(refusal(again), "pass --overwrite");
   again.overwrite = true;
   EXPECT_NO_THROW(mergeRuns(again));
@@ -152,8 +166,8 @@ TEST_F(Merge, RefusesRecordsOfDifferentRunsNamingKeyValuesAndPlaces) {
     std::string theirs, ours;
   };
   const std::vector<Case> cases = {
-      {"provenance.scene_hash", [](json& r) { r["provenance"]["scene_hash"] = "00000000000000bb"; }, "\"00000000000000bb\"",
-       "\"00000000000000aa\""},
+      {"provenance.scene_hash", [](json& r) { r["provenance"]["scene_hash"] = "00000000000000bb"; },
+       "\"00000000000000bb\"", "\"00000000000000aa\""},
       {"provenance.detector", [](json& r) { r["provenance"]["detector"] = "oracle"; }, "\"oracle\"", "\"analytic\""},
       {"provenance.model_hash", [](json& r) { r["provenance"]["model_hash"] = "1234"; }, "\"1234\"", "\"\""},
       {"provenance.policy", [](json& r) { r["provenance"]["policy"] = "random-above:0.9"; }, "\"random-above:0.9\"",
@@ -176,10 +190,10 @@ TEST_F(Merge, RefusesRecordsOfDifferentRunsNamingKeyValuesAndPlaces) {
   }
   // The commit, the scene's and the model's paths may differ (another checkout, another cluster path).
   SetUp();
-  const std::string a = shard(0, 2, 6), b = shard(1, 2, 6, [](json& r) {
-    r["provenance"]["git_commit"] = std::string(40, 'd');
-    r["provenance"]["scene"] = "/cluster/scenes/default.yaml";
-  });
+  const std::string a = shard(0, 2, 6), b = shard(1, 2, 6, [](json&r) {
+                                          r["provenance"]["git_commit"] = std::string(40, 'd');
+                                          r["provenance"]["scene"] = "/cluster/scenes/default.yaml";
+                                        });
   const MergeResult r = mergeRuns(options({a, b}));
   EXPECT_EQ(r.git_commits.size(), 2u);
   EXPECT_EQ(mergedSummary()["merge"]["git_commits"].size(), 2u);
@@ -251,9 +265,11 @@ TEST_F(Merge, TheRunsLengthComesFromTheSummariesOrTrials) {
 }
 
 TEST_F(Merge, BadFoldersAreNamed) {
-  EXPECT_CONTAINS(refusal(options({(root_ / "nowhere").string()})), (root_ / "nowhere").string() + ": shard folder not found");
+  EXPECT_CONTAINS(refusal(options({(root_ / "nowhere").string()})),
+                  (root_ / "nowhere").string() + ": shard folder not found");
   fs::create_directories(root_ / "empty");
-  EXPECT_CONTAINS(refusal(options({(root_ / "empty").string()})), (root_ / "empty" / "trials.jsonl").string() + ": not found");
+  EXPECT_CONTAINS(refusal(options({(root_ / "empty").string()})),
+                  (root_ / "empty" / "trials.jsonl").string() + ": not found");
   const std::string a = shard(0, 1, 3);
   std::ofstream(fs::path(a) / "trials.jsonl", std::ios::app) << "{not json\n" << record(9).dump() << '\n';
   EXPECT_CONTAINS(refusal(options({a})), a + "/trials.jsonl: line 4: not a trial record");

@@ -201,7 +201,7 @@ TEST(RectToPose, DropoutBesideAnEdgeBlocksAPadLikeTheEdgeItself) {
   holes(cv::Rect(417, 280, 7, 41)).setTo(0.0f);
   GraspRect r = rectAcrossTheBox();
   RectToPoseOptions o;
-  o.pad_thickness = 0.012;  // as in PadClearanceWidensTheOpeningUntilThePadsClearTheBox
+  o.pad_thickness = 0.012;   // as in PadClearanceWidensTheOpeningUntilThePadsClearTheBox
   o.pad_side_clearance = 0;  // the pads' own footprint, where holes read as the edge beside them
   const RectPose clean = rectToPose(r, cam, boxDepth(), 0.4, workspace(), o);
   const RectPose robust = rectToPose(r, cam, holes, 0.4, workspace(), o);
@@ -250,7 +250,8 @@ TEST(RectToPose, BlockedOnlyByHolesTheSecondPassReadsThemAsClear) {
   holes_clear.hole_window = 0;
   std::vector<RectPose> again{rectToPose(rects[0], cam, d, 0.4, workspace(), holes_clear)};
   EXPECT_TRUE(again[0].pose);
-  EXPECT_EQ(retryBlockedWithHolesClear({rects[0]}, again, cam, d, 0.4, workspace(), holes_clear), std::vector<bool>{false});
+  EXPECT_EQ(retryBlockedWithHolesClear({rects[0]}, again, cam, d, 0.4, workspace(), holes_clear),
+            std::vector<bool>{false});
   EXPECT_THROW(retryBlockedWithHolesClear(rects, again, cam, d, 0.4, workspace(), {}), std::invalid_argument);
 }
 
@@ -465,8 +466,8 @@ namespace {
 /// and under column 400: each pixel's ray is intersected with the cylinder in the camera's x–z plane.
 cv::Mat lyingCylinderDepth(double r) {
   cv::Mat d(480, 640, CV_32FC1, cv::Scalar(0.85f));
-  const double zc = 0.85 - r;                       // the axis's depth
-  const double xc = (400 - 319.5) / 570.3 * zc;     // and its camera x
+  const double zc = 0.85 - r;                    // the axis's depth
+  const double xc = (400 - 319.5) / 570.3 * zc;  // and its camera x
   for (int v = 260; v <= 340; ++v)
     for (int u = 330; u <= 470; ++u) {
       const double a = (u - 319.5) / 570.3;  // ray (a, ·, 1)

@@ -135,7 +135,7 @@ TEST(Runner, ResumeAfterACutOffLastLineEndsWithExactlyNDistinctTrials) {
 
   o.detector = "oracle";
   const RunResult r = runTrials(cubeScene(), o);
-  EXPECT_EQ(r.ran, 2);     // the cut-off trial and the missing one
+  EXPECT_EQ(r.ran, 2);  // the cut-off trial and the missing one
   EXPECT_EQ(r.trials, 4);
   const auto got = outcomes(dir);
   ASSERT_EQ(got.size(), 4u);
@@ -166,7 +166,8 @@ TEST(Runner, ResumeRefusesARecordWhoseReasonIsNotACode) {
     FAIL() << "expected an exception";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("line 2: reason: expected a reason code (docs/trials.md), got \"slipped\""),
-              std::string::npos) << e.what();
+              std::string::npos)
+        << e.what();
   }
 }
 

@@ -2,7 +2,6 @@
 // records of those indices, the shards merge back into the unsharded run, and --resume keeps to its shard.
 #include <gtest/gtest.h>
 
-
 #include <algorithm>
 #include <cstdint>
 #include <filesystem>
@@ -74,8 +73,10 @@ TEST(ShardTrials, ShardsPartitionTheIndices) {
         largest = std::max(largest, s.size());
       }
       ASSERT_EQ(all.size(), size_t(n_trials)) << n_trials << " trials, " << count << " shards";
-      for (int t = 0; t < n_trials; ++t) EXPECT_EQ(all.count(t), 1u) << "trial " << t << " of " << n_trials << ", " << count << " shards";
-      EXPECT_LE(largest - smallest, 1u) << "shards of " << n_trials << " trials by " << count << " differ by more than one trial";
+      for (int t = 0; t < n_trials; ++t)
+        EXPECT_EQ(all.count(t), 1u) << "trial " << t << " of " << n_trials << ", " << count << " shards";
+      EXPECT_LE(largest - smallest, 1u) << "shards of " << n_trials << " trials by " << count
+                                        << " differ by more than one trial";
     }
   }
   EXPECT_EQ(shardTrials(10, 1, 4), (std::vector<int>{1, 5, 9}));
@@ -129,13 +130,15 @@ TEST(ShardedRun, ShardRecordsEqualTheUnshardedRunAndMergeBackIntoIt) {
   ASSERT_EQ(merged.size(), ref.size());
   for (const auto& [t, j] : ref) EXPECT_EQ(merged.at(t).dump(), j.dump()) << "trial " << t;
   std::vector<int> order;
-  for (const std::string& line : readRecordLines(m.out_dir + "/trials.jsonl")) order.push_back(json::parse(line)["trial"].get<int>());
+  for (const std::string& line : readRecordLines(m.out_dir + "/trials.jsonl"))
+    order.push_back(json::parse(line)["trial"].get<int>());
   EXPECT_EQ(order, (std::vector<int>{0, 1, 2, 3}));
 
   // The merged summary has the unsharded run's figures; only the timings and the merge bookkeeping differ.
   const json a = readJson(whole / "summary.json"), b = readJson(fs::path(m.out_dir) / "summary.json");
-  for (const char* key : {"trials", "successes", "success_rate", "wilson95", "reasons", "per_object", "per_tag", "sim_seconds",
-                          "candidates_tried_mean", "detector", "ground_truth", "scene", "seed", "policy", "clutter", "shard"})
+  for (const char* key :
+       {"trials", "successes", "success_rate", "wilson95", "reasons", "per_object", "per_tag", "sim_seconds",
+        "candidates_tried_mean", "detector", "ground_truth", "scene", "seed", "policy", "clutter", "shard"})
     EXPECT_EQ(a[key], b[key]) << key;
   EXPECT_FALSE(b["merge"]["partial"].get<bool>());
   EXPECT_EQ(b["merge"]["shards"].size(), 3u);

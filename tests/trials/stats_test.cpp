@@ -36,7 +36,7 @@ TEST(Wilson, EmptyRunAndBadCounts) {
 }
 
 TEST(Binomial, CdfExactValues) {
-  EXPECT_NEAR(binomialCdf(1, 3, 0.5), 0.5, 1e-12);        // (1 + 3) / 8
+  EXPECT_NEAR(binomialCdf(1, 3, 0.5), 0.5, 1e-12);          // (1 + 3) / 8
   EXPECT_NEAR(binomialCdf(0, 4, 0.25), 0.31640625, 1e-12);  // 0.75^4
   EXPECT_NEAR(binomialCdf(36, 40, 0.95), 0.13815, 1e-4);
   EXPECT_NEAR(binomialCdf(35, 40, 0.95), 0.04803, 1e-4);

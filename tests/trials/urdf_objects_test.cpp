@@ -4,7 +4,6 @@
 // pybullet contact coefficients.
 #include <gtest/gtest.h>
 
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -115,7 +114,8 @@ TEST(UrdfObjectTrials, DocumentedFilesAreTheTestSet) {
   EXPECT_NE(fileText(kScene).find(blocks[2].text), std::string::npos) << "not in " << kScene << ":\n" << blocks[2].text;
   EXPECT_EQ(blocks[3].language, "sh");
   EXPECT_EQ(urdfScene().seed, kSeed);
-  const graspbench_test::CliResult validate = runInSource(documentedCommand(blocks[3].text, "scene").replace(0, 16, kProgram));
+  const graspbench_test::CliResult validate =
+      runInSource(documentedCommand(blocks[3].text, "scene").replace(0, 16, kProgram));
   EXPECT_EQ(validate.code, 0) << validate.output;
   EXPECT_NE(validate.output.find("tests/data/scenes/urdf_objects.yaml: valid"), std::string::npos) << validate.output;
   EXPECT_EQ(blocks[4].text.rfind("analytic on urdf_objects: ", 0), 0u) << blocks[4].text;

@@ -30,10 +30,11 @@ std::pair<int, int> parseShard(const std::string& text) {
   return {std::stoi(m[1]), std::stoi(m[2])};
 }
 
-void printOutcome(const trials::RunResult& r, const std::string& detector, const std::string& scene_name, bool clutter) {
-  std::printf("%s on %s: %d of %d %s successful (%.1f%%, Wilson 95%% [%.1f%%, %.1f%%])\n", detector.c_str(), scene_name.c_str(),
-              r.successes, r.attempts, clutter ? "grasp attempts" : "trials", 100 * r.success_rate, 100 * r.wilson95.first,
-              100 * r.wilson95.second);
+void printOutcome(const trials::RunResult& r, const std::string& detector, const std::string& scene_name,
+                  bool clutter) {
+  std::printf("%s on %s: %d of %d %s successful (%.1f%%, Wilson 95%% [%.1f%%, %.1f%%])\n", detector.c_str(),
+              scene_name.c_str(), r.successes, r.attempts, clutter ? "grasp attempts" : "trials", 100 * r.success_rate,
+              100 * r.wilson95.first, 100 * r.wilson95.second);
   if (clutter) std::printf("percent cleared: %.1f%% over %d rounds\n", r.percent_cleared, r.trials);
   std::printf("failure reasons:");
   bool any = false;
@@ -64,7 +65,8 @@ Dataset loadSplit(const std::string& root, const std::string& split) {
   }
   if (split == "all") return all;
   const auto file = std::filesystem::path(root) / "splits.json";
-  if (!std::filesystem::exists(file)) throw UsageError(file.string() + ": not found (needed for --split " + split + "; --split all uses every image)");
+  if (!std::filesystem::exists(file))
+    throw UsageError(file.string() + ": not found (needed for --split " + split + "; --split all uses every image)");
   Splits s;
   try {
     s = readSplits(file);
@@ -86,9 +88,12 @@ Dataset loadSplit(const std::string& root, const std::string& split) {
 
 MetricOptions parseMetric(const std::string& name) {
   MetricOptions metric;
-  if (name == "exact") metric.mode = IouMode::kExact;
-  else if (name == "rasterised") metric.mode = IouMode::kRasterised;
-  else throw UsageError("--metric: expected exact or rasterised, got '" + name + "'");
+  if (name == "exact")
+    metric.mode = IouMode::kExact;
+  else if (name == "rasterised")
+    metric.mode = IouMode::kRasterised;
+  else
+    throw UsageError("--metric: expected exact or rasterised, got '" + name + "'");
   return metric;
 }
 

@@ -87,7 +87,8 @@ std::vector<std::pair<std::string, fs::path>> runGrid(const CompareArgs& a, bool
 
 void runCompareCommand(const CompareArgs& a, bool seed_given) {
   if (a.runs.empty() == a.detectors.empty())
-    throw UsageError("compare: give run folders (DIR or LABEL=DIR) or --detectors with --scenes, not both and not neither");
+    throw UsageError(
+        "compare: give run folders (DIR or LABEL=DIR) or --detectors with --scenes, not both and not neither");
   if (!(a.alpha > 0 && a.alpha < 1)) throw UsageError("--alpha: expected (0, 1), got " + std::to_string(a.alpha));
   ensureWritableDirectory(a.out);
 
@@ -98,8 +99,10 @@ void runCompareCommand(const CompareArgs& a, bool seed_given) {
     for (const std::string& item : a.runs) {
       // LABEL=DIR, unless the whole argument is a folder (a folder name may hold '=').
       const auto eq = item.find('=');
-      if (eq != std::string::npos && eq > 0 && !fs::is_directory(item)) dirs.emplace_back(item.substr(0, eq), item.substr(eq + 1));
-      else dirs.emplace_back("", item);
+      if (eq != std::string::npos && eq > 0 && !fs::is_directory(item))
+        dirs.emplace_back(item.substr(0, eq), item.substr(eq + 1));
+      else
+        dirs.emplace_back("", item);
     }
   }
   std::vector<trials::ComparedRun> runs;
@@ -128,7 +131,8 @@ void runCompareCommand(const CompareArgs& a, bool seed_given) {
                   100.0 * r.successes / r.attempts, 100.0 * r.objects_cleared / r.objects_placed);
     int significant = 0;
     for (const trials::PairwiseTest& test : t.tests) significant += test.significant;
-    std::printf("  %d of %zu pairwise tests significant after Holm at alpha %.2f\n", significant, t.tests.size(), a.alpha);
+    std::printf("  %d of %zu pairwise tests significant after Holm at alpha %.2f\n", significant, t.tests.size(),
+                a.alpha);
   }
   std::printf("wrote %s, %s, %s\n", (out / "comparison.md").c_str(), (out / "comparison.html").c_str(),
               (out / "comparison.json").c_str());
@@ -138,7 +142,8 @@ void runCompareCommand(const CompareArgs& a, bool seed_given) {
 
 void addCompareCommand(CLI::App& app) {
   auto a = std::make_shared<CompareArgs>();
-  auto* c = app.add_subcommand("compare", "Compare runs (or detectors x scenes): tables with 95% intervals and Holm-corrected pairwise tests");
+  auto* c = app.add_subcommand(
+      "compare", "Compare runs (or detectors x scenes): tables with 95% intervals and Holm-corrected pairwise tests");
   c->add_option("runs", a->runs, "Output folders of `graspbench trials` or `merge`, as DIR or LABEL=DIR");
   c->add_option("--detectors", a->detectors, "Run mode: detectors to run on every --scenes file")->delimiter(',');
   c->add_option("--scenes", a->scenes, "Run mode: scene files")->delimiter(',');
@@ -147,7 +152,8 @@ void addCompareCommand(CLI::App& app) {
   auto* seed = c->add_option("--seed", a->seed, "Run mode: run seed (default: each scene's seed)");
   c->add_option("--jobs", a->jobs, "Run mode: worker threads")->capture_default_str();
   c->add_option("--alpha", a->alpha, "Family-wise error rate of each protocol's pairwise tests")->capture_default_str();
-  c->add_option("--out", a->out, "Folder for comparison.md, comparison.html, comparison.json (and runs/ in run mode)")->required();
+  c->add_option("--out", a->out, "Folder for comparison.md, comparison.html, comparison.json (and runs/ in run mode)")
+      ->required();
   c->callback([a, seed] { runCompareCommand(*a, seed->count() > 0); });
 }
 

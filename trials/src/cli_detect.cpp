@@ -22,9 +22,8 @@ struct DetectArgs {
   std::string model, rgb, depth, camera, out;
   int threads = 0;
   std::optional<double> rgn_threshold, pgn_threshold;  // unset: the model's
-  int crop_size = 0;  // 0 = the largest centred square
+  int crop_size = 0;                                   // 0 = the largest centred square
 };
-
 
 cv::Mat readRgb(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw UsageError(path + ": --rgb: no such file");
@@ -41,10 +40,13 @@ cv::Mat readDepth(const std::string& path) {
   cv::Mat raw = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
   if (raw.empty()) throw UsageError(path + ": --depth: not a readable image");
   cv::Mat m;
-  if (raw.type() == CV_16UC1) raw.convertTo(m, CV_32FC1, 0.001);
-  else if (raw.type() == CV_32FC1) m = raw;
+  if (raw.type() == CV_16UC1)
+    raw.convertTo(m, CV_32FC1, 0.001);
+  else if (raw.type() == CV_32FC1)
+    m = raw;
   else
-    throw UsageError(path + ": --depth: expected a 16-bit PNG (millimetres) or a float32 TIFF (metres), got OpenCV type " +
+    throw UsageError(path +
+                     ": --depth: expected a 16-bit PNG (millimetres) or a float32 TIFF (metres), got OpenCV type " +
                      std::to_string(raw.type()));
   return m;
 }
@@ -70,14 +72,17 @@ CameraIntrinsics readCamera(const std::string& path, cv::Size size) {
   }
   if (cam.width != size.width || cam.height != size.height)
     throw UsageError(path + ": width/height: expected the image size " + std::to_string(size.width) + "x" +
-                     std::to_string(size.height) + ", got " + std::to_string(cam.width) + "x" + std::to_string(cam.height));
+                     std::to_string(size.height) + ", got " + std::to_string(cam.width) + "x" +
+                     std::to_string(cam.height));
   k.fx = cam.fx, k.fy = cam.fy, k.cx = cam.cx, k.cy = cam.cy;
   return k;
 }
 
 void drawGrasp(cv::Mat& bgr, const GraspRect& g, const cv::Scalar& colour, int thickness) {
   const auto c = g.corners();
-  auto pt = [&](int i) { return cv::Point(int(std::lround(c[size_t(i)][0] * 16)), int(std::lround(c[size_t(i)][1] * 16))); };
+  auto pt = [&](int i) {
+    return cv::Point(int(std::lround(c[size_t(i)][0] * 16)), int(std::lround(c[size_t(i)][1] * 16)));
+  };
   // Jaw edges (0-1, 2-3) thick, opening edges (1-2, 3-0) thin.
   cv::line(bgr, pt(0), pt(1), colour, thickness + 1, cv::LINE_AA, 4);
   cv::line(bgr, pt(2), pt(3), colour, thickness + 1, cv::LINE_AA, 4);
@@ -161,7 +166,8 @@ void runDetect(const DetectArgs& a) {
   }
   int y = 16;
   for (const auto& [name, list] : {std::pair{"ggn", &result.ggn}, {"pgn", &result.pgn}, {"rgn", &result.rgn}}) {
-    const std::string text = std::string(name) + (list->empty() ? " -" : " " + cv::format("%.3f", list->front().confidence)) +
+    const std::string text = std::string(name) +
+                             (list->empty() ? " -" : " " + cv::format("%.3f", list->front().confidence)) +
                              (name == result.selected_branch ? " (selected)" : "");
     cv::putText(bgr, text, {6, y}, cv::FONT_HERSHEY_SIMPLEX, 0.45, colours.at(name), 1, cv::LINE_AA);
     y += 16;
@@ -184,9 +190,11 @@ void addDetectCommand(CLI::App& app) {
   cmd->add_option("--camera", args->camera, "camera.json as written by `graspbench render` (optional)");
   cmd->add_option("--out", args->out, "Output directory")->required();
   cmd->add_option("--threads", args->threads, "Intra-op threads (0 = all cores)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--rgn-threshold", args->rgn_threshold, "δ_rgn: select the RGN grasp above this confidence (default: the model's)")
+  cmd->add_option("--rgn-threshold", args->rgn_threshold,
+                  "δ_rgn: select the RGN grasp above this confidence (default: the model's)")
       ->check(CLI::Range(0.0, 1.0));
-  cmd->add_option("--pgn-threshold", args->pgn_threshold, "δ_pgn: else the PGN grasp above this confidence (default: the model's)")
+  cmd->add_option("--pgn-threshold", args->pgn_threshold,
+                  "δ_pgn: else the PGN grasp above this confidence (default: the model's)")
       ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--crop-size", args->crop_size, "Side of the centred square crop, pixels (0 = the largest)")
       ->check(CLI::NonNegativeNumber);

@@ -43,7 +43,8 @@ void mergeTrials(const MergeArgs& a, bool trials_given) {
   std::ifstream in(m.run.summary_path);
   const nlohmann::json s = nlohmann::json::parse(in);
   std::printf("merged %zu shard folders: %d of %d trials", a.shard_dirs.size(), m.run.trials, m.run_trials);
-  if (!m.missing.empty()) std::printf(" (missing %zu: %s)", m.missing.size(), trials::formatIndexRanges(m.missing).c_str());
+  if (!m.missing.empty())
+    std::printf(" (missing %zu: %s)", m.missing.size(), trials::formatIndexRanges(m.missing).c_str());
   std::printf("\n");
   printOutcome(m.run, s.value("detector", ""), s["scene"].value("name", ""), s.value("clutter", false));
   std::printf("longest shard %.1f s wall, %.1f s summed over the shards\n", s.value("wall_seconds", 0.0),
@@ -67,11 +68,13 @@ void mergeDatagen(const std::string& dir) {
     const std::string name = e.path().filename().string();
     if (e.is_directory() && std::regex_match(name, m, name_re)) found[std::stoi(m[2])].insert(std::stoi(m[1]));
   }
-  if (found.empty()) throw UsageError(dir + ": --datagen: no shard-i-of-n folders (not a `graspbench datagen --out` folder?)");
+  if (found.empty())
+    throw UsageError(dir + ": --datagen: no shard-i-of-n folders (not a `graspbench datagen --out` folder?)");
   if (found.size() > 1) {
     std::string counts;
     for (const auto& [n, idx] : found) counts += (counts.empty() ? "" : ", ") + std::to_string(n);
-    throw UsageError(dir + ": --datagen: shards of different counts (of " + counts + "); keep one run's shards in a folder");
+    throw UsageError(dir + ": --datagen: shards of different counts (of " + counts +
+                     "); keep one run's shards in a folder");
   }
   const int n = found.begin()->first;
   std::string missing;
@@ -81,12 +84,14 @@ void mergeDatagen(const std::string& dir) {
   }
   if (!missing.empty()) throw UsageError("--datagen: unfinished shards (no shard.json): " + missing);
   try {
-    if (!trials::combineDatagenShards(dir, n)) throw UsageError(dir + ": --datagen: a shard of " + std::to_string(n) + " is unfinished");
+    if (!trials::combineDatagenShards(dir, n))
+      throw UsageError(dir + ": --datagen: a shard of " + std::to_string(n) + " is unfinished");
   } catch (const std::runtime_error& e) {
     if (dynamic_cast<const UsageError*>(&e)) throw;
     throw UsageError(e.what());
   }
-  std::printf("dataset complete: %s from %d shards (objects.json, splits.json, camera.json, datagen.json)\n", dir.c_str(), n);
+  std::printf("dataset complete: %s from %d shards (objects.json, splits.json, camera.json, datagen.json)\n",
+              dir.c_str(), n);
 }
 
 }  // namespace
@@ -97,14 +102,18 @@ void addMergeCommand(CLI::App& app) {
   auto* out = c->add_option("--out", a->out, "Folder of the merged trials.jsonl, summary.json and report.html");
   auto* dirs = c->add_option("shard_dirs", a->shard_dirs, "Output folders of `graspbench trials --shard i/n`");
   auto* trials = c->add_option("--trials", a->trials, "The run's trial count (default: from the shards' summary.json)");
-  auto* partial = c->add_flag("--allow-partial", a->allow_partial, "Merge although trials are missing (the summary lists them)");
+  auto* partial =
+      c->add_flag("--allow-partial", a->allow_partial, "Merge although trials are missing (the summary lists them)");
   auto* overwrite = c->add_flag("--overwrite", a->overwrite, "Replace an earlier merge in --out");
   auto* no_thumbs = c->add_flag("--no-thumbnails", a->no_thumbnails, "Do not copy the shards' thumbnails");
-  auto* datagen = c->add_option("--datagen", a->datagen, "Write the root files of a datagen --out folder whose shards all finished");
+  auto* datagen = c->add_option("--datagen", a->datagen,
+                                "Write the root files of a datagen --out folder whose shards all finished");
   for (CLI::Option* opt : {out, dirs, trials, partial, overwrite, no_thumbs}) datagen->excludes(opt);
   c->callback([a, trials, datagen] {
-    if (datagen->count()) mergeDatagen(a->datagen);
-    else mergeTrials(*a, trials->count() > 0);
+    if (datagen->count())
+      mergeDatagen(a->datagen);
+    else
+      mergeTrials(*a, trials->count() > 0);
   });
 }
 

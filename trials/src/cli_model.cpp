@@ -44,7 +44,8 @@ void addModelCommand(CLI::App& app) {
     } catch (const std::exception& e) {
       throw UsageError(e.what());
     }
-    std::cout << "wrote " << args->out << ": configuration " << args->config << ", " << m.parameterCount() << " parameters\n";
+    std::cout << "wrote " << args->out << ": configuration " << args->config << ", " << m.parameterCount()
+              << " parameters\n";
   });
   auto* info = model->add_subcommand("info", "Print a model file's configuration and parameter counts");
   info->add_option("file", args->file, "Model file")->required();
@@ -53,8 +54,8 @@ void addModelCommand(CLI::App& app) {
       const DsgdModel m = DsgdModel::load(args->file);
       std::cout << args->file << ": configuration " << m.config().name << ", input " << m.config().input_size << " px, "
                 << m.parameterCount() << " parameters\n"
-                << "crop fraction " << m.config().crop_fraction << ", selection thresholds rgn " << m.config().rgn_threshold
-                << " pgn " << m.config().pgn_threshold << "\n";
+                << "crop fraction " << m.config().crop_fraction << ", selection thresholds rgn "
+                << m.config().rgn_threshold << " pgn " << m.config().pgn_threshold << "\n";
     } catch (const std::exception& e) {
       throw UsageError(e.what());
     }
@@ -67,8 +68,9 @@ void addModelCommand(CLI::App& app) {
   calibrate->add_option("--out", args->out, "Model file to write (may be --model itself)")->required();
   calibrate->add_option("--threads", args->threads, "Intra-op threads (0 = all cores)")->capture_default_str();
   calibrate->add_option("--metric", args->metric, "IoU: exact or rasterised")->capture_default_str();
-  calibrate->add_option("--significance", args->significance,
-                        "Keep switching only if a sign test against the best branch alone gives p below this")
+  calibrate
+      ->add_option("--significance", args->significance,
+                   "Keep switching only if a sign test against the best branch alone gives p below this")
       ->capture_default_str();
   calibrate->callback([args] {
     const MetricOptions metric = parseMetric(args->metric);
@@ -91,9 +93,11 @@ void addModelCommand(CLI::App& app) {
       throw UsageError(e.what());
     }
     const DsgdAccuracy& b = c.branches;
-    std::printf("%s/%s: %zu images, %s metric; alone: ggn %.1f%%, pgn %.1f%%, rgn %.1f%%; with the placement check: "
-                "ggn %.1f%%, pgn %.1f%%, rgn %.1f%%\n", args->data.c_str(), args->split.c_str(), b.images, args->metric.c_str(),
-                100 * b.ggn, 100 * b.pgn, 100 * b.rgn, 100 * b.ggn_checked, 100 * b.pgn_checked, 100 * b.rgn_checked);
+    std::printf(
+        "%s/%s: %zu images, %s metric; alone: ggn %.1f%%, pgn %.1f%%, rgn %.1f%%; with the placement check: "
+        "ggn %.1f%%, pgn %.1f%%, rgn %.1f%%\n",
+        args->data.c_str(), args->split.c_str(), b.images, args->metric.c_str(), 100 * b.ggn, 100 * b.pgn, 100 * b.rgn,
+        100 * b.ggn_checked, 100 * b.pgn_checked, 100 * b.rgn_checked);
     std::printf("%s\n", describeDsgdThresholdChoice(c.choice).c_str());
     std::printf("wrote %s\n", args->out.c_str());
   });

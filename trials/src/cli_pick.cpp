@@ -17,10 +17,12 @@ void addPickCommand(CLI::App& app) {
     bool seed_given = false;
   };
   auto args = std::make_shared<Args>();
-  auto* pick = app.add_subcommand("pick", "Place objects from a seed and pick one with a grasp computed from its geometry");
+  auto* pick =
+      app.add_subcommand("pick", "Place objects from a seed and pick one with a grasp computed from its geometry");
   pick->add_option("--scene", args->scene, "Scene YAML file")->required();
   auto* seed_opt = pick->add_option("--seed", args->seed, "Run seed (default: the scene's seed)");
-  pick->add_option("--count", args->count, "Number of seeded placements (trial indices 0..count-1)")->check(CLI::Range(1, 100000));
+  pick->add_option("--count", args->count, "Number of seeded placements (trial indices 0..count-1)")
+      ->check(CLI::Range(1, 100000));
   pick->callback([args, seed_opt] {
     const sim::Scene scene = loadSceneOrThrow(args->scene);
     const unsigned long long seed = seed_opt->count() ? args->seed : scene.seed;
@@ -40,12 +42,15 @@ void addPickCommand(CLI::App& app) {
         const sim::ExecutionReport r = sim::executeGrasp(world, target, grasp);
         ok = r.held;
         char forces[96];
-        std::snprintf(forces, sizeof forces, " (finger forces %.1f N / %.1f N)", r.after_close.left_n, r.after_close.right_n);
-        outcome = std::string(r.held ? "lifted and held 3.0 s" : "not held: " + sim::toString(r.reason) + ", " + r.detail) + forces;
+        std::snprintf(forces, sizeof forces, " (finger forces %.1f N / %.1f N)", r.after_close.left_n,
+                      r.after_close.right_n);
+        outcome =
+            std::string(r.held ? "lifted and held 3.0 s" : "not held: " + sim::toString(r.reason) + ", " + r.detail) +
+            forces;
       }
       held += ok;
-      std::cout << "placement " << trial << " (seed " << seed << "), object " << world.objectAsset(target).spec.name << ": "
-                << outcome << "\n";
+      std::cout << "placement " << trial << " (seed " << seed << "), object " << world.objectAsset(target).spec.name
+                << ": " << outcome << "\n";
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::printf("held %d of %d (%.1f%%) in %.1f s\n", held, args->count, 100.0 * held / args->count, wall);

@@ -31,7 +31,8 @@ void addRenderCommand(CLI::App& app) {
     auto noise = sim::trialRng(seed, args->trial, "noise");
     const sim::Frame frame = renderer.render(world, noise);
     sim::writeFrameSet(args->out, frame);
-    std::cout << "wrote rgb.png, depth.png, depth.tiff, mask.png, camera.json, depth_preview.png to " << args->out << "\n";
+    std::cout << "wrote rgb.png, depth.png, depth.tiff, mask.png, camera.json, depth_preview.png to " << args->out
+              << "\n";
   });
 }
 

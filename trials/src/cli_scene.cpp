@@ -27,8 +27,9 @@ void addSceneCommand(CLI::App& app) {
   });
 
   auto* decompose = scene->add_subcommand(
-      "decompose", "Write <mesh>.hulls beside the mesh of every convex_decomposition object the scenes load, so that "
-                   "no later load runs HACD (docs/objects.md)");
+      "decompose",
+      "Write <mesh>.hulls beside the mesh of every convex_decomposition object the scenes load, so that "
+      "no later load runs HACD (docs/objects.md)");
   auto decompose_files = std::make_shared<std::vector<std::string>>();
   decompose->add_option("files", *decompose_files, "Scene YAML files")->required();
   decompose->callback([decompose_files] {
@@ -38,7 +39,8 @@ void addSceneCommand(CLI::App& app) {
       for (const auto& asset : scene.objects)
         if (!written.count(asset->spec.mesh_path) && sim::writeShippedDecomposition(*asset)) {
           written.insert(asset->spec.mesh_path);
-          std::cout << sim::shippedDecompositionPath(asset->spec) << ": " << asset->collision_pieces.size() << " pieces\n";
+          std::cout << sim::shippedDecompositionPath(asset->spec) << ": " << asset->collision_pieces.size()
+                    << " pieces\n";
         }
     }
     std::cout << written.size() << " decomposition(s) written\n";

@@ -38,19 +38,22 @@ void addTrainCommand(CLI::App& app) {
   t->add_option("--crop-fraction", a->crop_fraction,
                 "Side of the centred square cut from each image, as a fraction of its shorter side (1 = largest)")
       ->capture_default_str();
-  t->add_option("--pgn-orientation", a->pgn_orientation,
-                "PGN orientation output: bins (the paper's M_theta) or vector ((cos 2theta, sin 2theta) on its own path); "
-                "default: the configuration's");
+  t->add_option(
+      "--pgn-orientation", a->pgn_orientation,
+      "PGN orientation output: bins (the paper's M_theta) or vector ((cos 2theta, sin 2theta) on its own path); "
+      "default: the configuration's");
   t->add_option("--epochs", a->epochs, "Total epochs (>= 1)")->required();
   t->add_option("--out", a->out, "Model file to write when training ends")->required();
   t->add_flag("--resume", a->resume, "Continue from MODEL.ckpt/ with the same settings");
   t->add_option("--batch", a->batch, "Images per optimisation step")->capture_default_str();
-  t->add_option("--seed", a->seed, "Seed of initialisation, batch order, augmentation and sampling")->capture_default_str();
+  t->add_option("--seed", a->seed, "Seed of initialisation, batch order, augmentation and sampling")
+      ->capture_default_str();
   t->add_option("--threads", a->threads, "Intra-op threads (0 = all cores)")->capture_default_str();
   t->add_option("--split", a->split, "Training split in splits.json ('all' = every image)")->capture_default_str();
   t->add_option("--val-split", a->val_split, "Validation split ('none' = no validation)")->capture_default_str();
   auto* limit = t->add_option("--limit", a->limit, "Use at most N images of each split (the first by id)");
-  auto* stop = t->add_option("--stop-after", a->stop_after, "Stop after N epochs in total, leaving a resumable checkpoint");
+  auto* stop =
+      t->add_option("--stop-after", a->stop_after, "Stop after N epochs in total, leaving a resumable checkpoint");
   t->add_option("--rotation", a->rotation, "Augmentation: uniform random rotation in [-X, X) degrees (0 = none)")
       ->capture_default_str();
   t->add_option("--angle-sigma", a->angle_sigma,
@@ -60,13 +63,14 @@ void addTrainCommand(CLI::App& app) {
       ->capture_default_str();
   t->add_option("--weight-decay", a->weight_decay, "L2 decay on weights and biases")->capture_default_str();
   auto* init = t->add_option("--init", a->init,
-                              "Start from this model's weights and configuration (fine-tuning) instead of fresh ones");
+                             "Start from this model's weights and configuration (fine-tuning) instead of fresh ones");
   t->add_option("--rgn-confidence", a->rgn_confidence,
                 "What the RGN's confidence rho_r learns: 'region' (overlaps a grasp box; the paper's) or 'grasp' (its "
                 "predicted grasp is right by the rectangle metric)")
       ->capture_default_str();
-  t->add_flag("--paper-thresholds", a->paper_thresholds,
-              "Keep the paper's selection thresholds (0.95 / 0.90) instead of calibrating them on the validation split");
+  t->add_flag(
+      "--paper-thresholds", a->paper_thresholds,
+      "Keep the paper's selection thresholds (0.95 / 0.90) instead of calibrating them on the validation split");
   t->callback([a, limit, stop, init, t] {
     DsgdTrainRunOptions o;
     if (init->count())
@@ -149,8 +153,8 @@ void addTrainCommand(CLI::App& app) {
       throw UsageError(e.what());
     }
     if (r.finished)
-      std::printf("wrote %s (%d epochs), %s, checkpoint %s\n", r.model.c_str(), r.epochs.empty() ? 0 : r.epochs.back().epoch,
-                  r.csv.c_str(), r.checkpoint.c_str());
+      std::printf("wrote %s (%d epochs), %s, checkpoint %s\n", r.model.c_str(),
+                  r.epochs.empty() ? 0 : r.epochs.back().epoch, r.csv.c_str(), r.checkpoint.c_str());
     else
       std::printf("stopped after %d of %d epochs; resume with --resume (checkpoint %s, log %s)\n",
                   r.epochs.empty() ? 0 : r.epochs.back().epoch, o.epochs, r.checkpoint.c_str(), r.csv.c_str());

@@ -52,7 +52,8 @@ void runTrialsCommand(const TrialsArgs& a, bool seed_given) {
     throw UsageError("--detector: unknown detector '" + a.detector + "' (known: " + known + ")");
   }
   for (const auto& [key, value] : parseParams(a.params)) o.detector_params[key] = value;
-  if (!a.model.empty() && !std::filesystem::is_regular_file(a.model)) throw UsageError(a.model + ": --model: no such file");
+  if (!a.model.empty() && !std::filesystem::is_regular_file(a.model))
+    throw UsageError(a.model + ": --model: no such file");
   const sim::Scene scene = loadSceneOrThrow(a.scene);
   ensureWritableDirectory(a.out);
   o.detector = a.detector;
@@ -70,7 +71,8 @@ void runTrialsCommand(const TrialsArgs& a, bool seed_given) {
                      scene.robot.urdf + "), got " + std::to_string(a.pose.opening_margin));
   if (!(a.pose.pad_side_clearance >= 0 && a.pose.pad_side_clearance < 0.5 * stroke))
     throw UsageError("--pad-side-clearance: expected metres in [0, " + std::to_string(0.5 * stroke) +
-                     ") (half the stroke of " + scene.robot.urdf + "), got " + std::to_string(a.pose.pad_side_clearance));
+                     ") (half the stroke of " + scene.robot.urdf + "), got " +
+                     std::to_string(a.pose.pad_side_clearance));
   o.trial.pose = a.pose;
   o.trial.pose.reject_wider_than_stroke = a.reject_wide;
   o.trial.pose.round_top_depth = !a.fixed_grasp_depth;
@@ -91,18 +93,19 @@ void runTrialsCommand(const TrialsArgs& a, bool seed_given) {
   std::ifstream in(r.summary_path);
   const nlohmann::json s = nlohmann::json::parse(in);
   if (o.shard_count > 1)
-    std::printf("shard %d/%d: trials t with t mod %d = %d (%d of %d)\n", o.shard_index, o.shard_count, o.shard_count, o.shard_index,
-                r.trials, a.trials);
+    std::printf("shard %d/%d: trials t with t mod %d = %d (%d of %d)\n", o.shard_index, o.shard_count, o.shard_count,
+                o.shard_index, r.trials, a.trials);
   printOutcome(r, a.detector, scene.name, s.value("clutter", false));
   if (r.held_and_survived_shake) {
     const auto [held, survived] = *r.held_and_survived_shake;
     std::printf("survived shake: %d of %d held (%.1f%%)\n", survived, held, held ? 100.0 * survived / held : 0.0);
   }
-  std::printf("ran %d trials (%d resumed) in %.1f s wall; stages: reset %.0f%%, render %.0f%%, detect %.0f%%, execute %.0f%%; "
-              "physics %.2fx real time\n",
-              r.ran, r.trials - r.ran, r.wall_seconds, 100 * s["stage_share"].value("reset", 0.0),
-              100 * s["stage_share"].value("render", 0.0), 100 * s["stage_share"].value("detect", 0.0),
-              100 * s["stage_share"].value("execute", 0.0), s.value("real_time_factor", 0.0));
+  std::printf(
+      "ran %d trials (%d resumed) in %.1f s wall; stages: reset %.0f%%, render %.0f%%, detect %.0f%%, execute %.0f%%; "
+      "physics %.2fx real time\n",
+      r.ran, r.trials - r.ran, r.wall_seconds, 100 * s["stage_share"].value("reset", 0.0),
+      100 * s["stage_share"].value("render", 0.0), 100 * s["stage_share"].value("detect", 0.0),
+      100 * s["stage_share"].value("execute", 0.0), s.value("real_time_factor", 0.0));
   std::printf("wrote %s, %s, %s\n", r.records_path.c_str(), r.summary_path.c_str(), r.report_path.c_str());
 }
 
@@ -119,9 +122,12 @@ std::pair<int, int> counts(const nlohmann::json& j, const std::string& path) {
   const char* n_key = j.contains("attempts") ? "attempts" : "trials";
   for (const char* key : {"successes", n_key})
     if (!j.contains(key) || !j[key].is_number_integer() || j[key].get<long long>() < 0)
-      throw UsageError(path + ": " + key + ": expected a non-negative integer, got " + (j.contains(key) ? j[key].dump() : "nothing"));
+      throw UsageError(path + ": " + key + ": expected a non-negative integer, got " +
+                       (j.contains(key) ? j[key].dump() : "nothing"));
   const int s = j["successes"].get<int>(), n = j[n_key].get<int>();
-  if (s > n) throw UsageError(path + ": successes: expected <= " + std::string(n_key) + " (" + std::to_string(n) + "), got " + std::to_string(s));
+  if (s > n)
+    throw UsageError(path + ": successes: expected <= " + std::string(n_key) + " (" + std::to_string(n) + "), got " +
+                     std::to_string(s));
   if (n == 0) throw UsageError(path + ": " + n_key + ": expected > 0, got 0");
   return {s, n};
 }
@@ -130,33 +136,41 @@ std::pair<int, int> counts(const nlohmann::json& j, const std::string& path) {
 
 void addTrialsCommand(CLI::App& app) {
   auto args = std::make_shared<TrialsArgs>();
-  auto* t = app.add_subcommand("trials", "Run seeded grasp trials with a detector and write trials.jsonl, summary.json, report.html");
+  auto* t = app.add_subcommand(
+      "trials", "Run seeded grasp trials with a detector and write trials.jsonl, summary.json, report.html");
   t->add_option("--scene", args->scene, "Scene YAML file")->required();
-  t->add_option("--detector", args->detector, "Detector name (analytic, oracle, random, exec, dsgd, ...)")->capture_default_str();
+  t->add_option("--detector", args->detector, "Detector name (analytic, oracle, random, exec, dsgd, ...)")
+      ->capture_default_str();
   t->add_option("--model", args->model, "Model file for learned detectors");
   t->add_option("--param", args->params, "Detector option key=value (repeatable)");
   t->add_option("--trials", args->trials, "Number of trials (> 0)")->capture_default_str();
-  t->add_option("--shard", args->shard, "Run only the trials t with t mod n == i (i/n); `graspbench merge` joins the shards")
+  t->add_option("--shard", args->shard,
+                "Run only the trials t with t mod n == i (i/n); `graspbench merge` joins the shards")
       ->capture_default_str();
   auto* seed_opt = t->add_option("--seed", args->seed, "Run seed (default: the scene's seed)");
   t->add_option("--jobs", args->jobs, "Worker threads; results do not depend on it")->capture_default_str();
   t->add_option("--out", args->out, "Output folder")->required();
   auto* resume = t->add_flag("--resume", args->resume, "Continue an interrupted run in --out");
-  t->add_flag("--overwrite", args->overwrite, "Replace an earlier run's trials.jsonl and thumbs/ in --out")->excludes(resume);
+  t->add_flag("--overwrite", args->overwrite, "Replace an earlier run's trials.jsonl and thumbs/ in --out")
+      ->excludes(resume);
   t->add_option("--policy", args->policy, "most-confident | random-above:<threshold>")->capture_default_str();
   t->add_flag("--clutter", args->clutter, "Clutter rounds (default when the scene places more than one object)");
   t->add_flag("--single", args->single, "One attempt per trial even in a multi-object scene");
-  t->add_option("--grasp-depth", args->pose.grasp_depth, "TCP beyond the deprojected surface point along the approach, m")
+  t->add_option("--grasp-depth", args->pose.grasp_depth,
+                "TCP beyond the deprojected surface point along the approach, m")
       ->capture_default_str();
-  t->add_option("--opening-margin", args->pose.opening_margin, "Added to the rectangle's metric width, m")->capture_default_str();
+  t->add_option("--opening-margin", args->pose.opening_margin, "Added to the rectangle's metric width, m")
+      ->capture_default_str();
   t->add_option("--pad-side-clearance", args->pose.pad_side_clearance,
                 "Free space the pad check wants beside each pad's inner face, m (0 = none)")
       ->capture_default_str();
   t->add_flag("--fixed-grasp-depth", args->fixed_grasp_depth,
               "Use --grasp-depth on round tops too (default: a round top is grasped at its widest part)");
-  t->add_flag("--reject-wide", args->reject_wide, "Skip rectangles wider than the stroke instead of clamping the opening");
+  t->add_flag("--reject-wide", args->reject_wide,
+              "Skip rectangles wider than the stroke instead of clamping the opening");
   t->add_flag("--no-thumbnails", args->no_thumbnails, "Do not write thumbs/ (report without images)");
-  t->add_flag("--shake", args->shake, "Shake each held object after the hold (docs/trials.md, Shake test); off: the paper's protocol");
+  t->add_flag("--shake", args->shake,
+              "Shake each held object after the hold (docs/trials.md, Shake test); off: the paper's protocol");
   t->callback([args, seed_opt] { runTrialsCommand(*args, seed_opt->count() > 0); });
 
   struct CheckArgs {
@@ -173,7 +187,8 @@ void addTrialsCommand(CLI::App& app) {
   base->excludes(min);
   c->callback([c_args, base, min] {
     if (!base->count() && !min->count()) throw UsageError("check: give --baseline FILE or --min-success X");
-    if (!(c_args->alpha > 0 && c_args->alpha < 1)) throw UsageError("--alpha: expected in (0, 1), got " + std::to_string(c_args->alpha));
+    if (!(c_args->alpha > 0 && c_args->alpha < 1))
+      throw UsageError("--alpha: expected in (0, 1), got " + std::to_string(c_args->alpha));
     const nlohmann::json run = readSummary(c_args->summary, "summary");
     const auto [s, n] = counts(run, c_args->summary);
     trials::CheckResult r;
@@ -181,13 +196,14 @@ void addTrialsCommand(CLI::App& app) {
       const nlohmann::json b = readSummary(c_args->baseline, "--baseline");
       // A shaken run's successes also survived the shake: against a baseline without one it would look worse.
       if (run.contains("shake") != b.contains("shake"))
-        throw UsageError(c_args->summary + (run.contains("shake") ? " shook the held objects (--shake)" : " did not shake") +
-                         " but the baseline " + c_args->baseline + (b.contains("shake") ? " did (--shake)" : " did not") +
-                         ": compare runs of one protocol");
+        throw UsageError(c_args->summary +
+                         (run.contains("shake") ? " shook the held objects (--shake)" : " did not shake") +
+                         " but the baseline " + c_args->baseline +
+                         (b.contains("shake") ? " did (--shake)" : " did not") + ": compare runs of one protocol");
       const auto [bs, bn] = counts(b, c_args->baseline);
       r = trials::checkAgainstBaseline(s, n, bs, bn, c_args->alpha);
-      std::printf("run      %s: %d/%d = %.1f%%\nbaseline %s: %d/%d = %.1f%%\n", c_args->summary.c_str(), s, n, 100.0 * s / n,
-                  c_args->baseline.c_str(), bs, bn, 100.0 * bs / bn);
+      std::printf("run      %s: %d/%d = %.1f%%\nbaseline %s: %d/%d = %.1f%%\n", c_args->summary.c_str(), s, n,
+                  100.0 * s / n, c_args->baseline.c_str(), bs, bn, 100.0 * bs / bn);
     } else {
       if (!(c_args->min_success >= 0 && c_args->min_success <= 1))
         throw UsageError("--min-success: expected a rate in [0, 1], got " + std::to_string(c_args->min_success));

@@ -74,7 +74,9 @@ class SummaryReader {
 };
 
 double successRate(const ComparedRun& r) { return r.attempts ? double(r.successes) / r.attempts : 0.0; }
-double clearedRate(const ComparedRun& r) { return r.objects_placed ? double(r.objects_cleared) / r.objects_placed : 0.0; }
+double clearedRate(const ComparedRun& r) {
+  return r.objects_placed ? double(r.objects_cleared) / r.objects_placed : 0.0;
+}
 
 /// The three most frequent failure reasons, "no_contact 12, collision_on_approach 5".
 std::string topReasons(const ComparedRun& r) {
@@ -83,7 +85,8 @@ std::string topReasons(const ComparedRun& r) {
     if (n > 0) v.emplace_back(code, n);
   std::stable_sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
   std::string out;
-  for (std::size_t i = 0; i < v.size() && i < 3; ++i) out += (i ? ", " : "") + v[i].first + " " + std::to_string(v[i].second);
+  for (std::size_t i = 0; i < v.size() && i < 3; ++i)
+    out += (i ? ", " : "") + v[i].first + " " + std::to_string(v[i].second);
   return out.empty() ? "none" : out;
 }
 
@@ -92,7 +95,8 @@ std::string rowLabel(const ComparedRun& r) { return r.label + (r.ground_truth ? 
 std::string verdict(const PairwiseTest& t, const ProtocolTable& table) {
   if (!t.significant) return "no significant difference";
   const bool a_wins = t.rate_a > t.rate_b;
-  return (a_wins ? table.runs[t.a].label : table.runs[t.b].label) + " > " + (a_wins ? table.runs[t.b].label : table.runs[t.a].label);
+  return (a_wins ? table.runs[t.a].label : table.runs[t.b].label) + " > " +
+         (a_wins ? table.runs[t.b].label : table.runs[t.a].label);
 }
 
 std::string protocolTitle(const ProtocolTable& t) {
@@ -105,7 +109,8 @@ std::string methodSentence(const CompareOptions& o) {
          "pooled two-proportion z-test, once for the success rate (successes / grasp attempts) and, in clutter, once "
          "for the percent cleared (objects removed / objects placed; objects of one round are counted as independent, "
          "an approximation). The p-values of each protocol and metric are Holm-adjusted as one family; \"A > B\" means "
-         "the adjusted p-value is below " + num(o.alpha, 2) + ".";
+         "the adjusted p-value is below " +
+         num(o.alpha, 2) + ".";
 }
 
 /// Notes on what makes a protocol's rows less comparable than they look.
@@ -114,12 +119,16 @@ std::vector<std::string> protocolNotes(const ProtocolTable& t) {
   std::set<std::uint64_t> seeds;
   std::set<int> sizes;
   for (const ComparedRun& r : t.runs) seeds.insert(r.seed), sizes.insert(r.trials);
-  if (seeds.size() > 1) notes.push_back("The runs used different seeds, so their placements differ (unpaired samples).");
+  if (seeds.size() > 1)
+    notes.push_back("The runs used different seeds, so their placements differ (unpaired samples).");
   if (sizes.size() > 1) notes.push_back("The runs have different numbers of trials.");
   if (!t.clutter)
-    notes.push_back("One object per trial: it is cleared exactly when the grasp succeeds, so percent cleared equals the success rate.");
+    notes.push_back(
+        "One object per trial: it is cleared exactly when the grasp succeeds, so percent cleared equals the success "
+        "rate.");
   for (const ComparedRun& r : t.runs)
-    if (r.ground_truth) notes.push_back(r.label + " reads the simulator's ground truth: an upper bound, not a competitor.");
+    if (r.ground_truth)
+      notes.push_back(r.label + " reads the simulator's ground truth: an upper bound, not a competitor.");
   return notes;
 }
 
@@ -133,8 +142,8 @@ std::string barChart(const ProtocolTable& t, const std::string& metric) {
   for (int tick = 0; tick <= 100; tick += 20) {
     const double x = label_w + chart_w * tick / 100.0;
     h << "<line x1=\"" << x << "\" y1=\"" << top << "\" x2=\"" << x << "\" y2=\"" << height - axis_h
-      << "\" stroke=\"#ddd\"/><text x=\"" << x << "\" y=\"" << height - 8 << "\" font-size=\"11\" text-anchor=\"middle\">" << tick
-      << "%</text>\n";
+      << "\" stroke=\"#ddd\"/><text x=\"" << x << "\" y=\"" << height - 8
+      << "\" font-size=\"11\" text-anchor=\"middle\">" << tick << "%</text>\n";
   }
   for (std::size_t i = 0; i < t.runs.size(); ++i) {
     const ComparedRun& r = t.runs[i];
@@ -143,14 +152,19 @@ std::string barChart(const ProtocolTable& t, const std::string& metric) {
     const double rate = n ? double(k) / n : 0.0;
     const auto [lo, hi] = wilsonInterval(k, n);
     const double y = top + bar_h * static_cast<double>(i);
-    h << "<text x=\"" << label_w - 8 << "\" y=\"" << y + 16 << "\" font-size=\"12\" text-anchor=\"end\">" << htmlEscape(r.label) << "</text>\n"
+    h << "<text x=\"" << label_w - 8 << "\" y=\"" << y + 16 << "\" font-size=\"12\" text-anchor=\"end\">"
+      << htmlEscape(r.label) << "</text>\n"
       << "<rect x=\"" << label_w << "\" y=\"" << y + 4 << "\" width=\"" << chart_w * rate << "\" height=\"" << bar_h - 8
       << "\" fill=\"" << (r.ground_truth ? "#9e9e9e" : "#3b6ea5") << "\"/>\n";
     const double x_lo = label_w + chart_w * lo, x_hi = label_w + chart_w * hi, y_mid = y + bar_h / 2.0;
-    h << "<line x1=\"" << x_lo << "\" y1=\"" << y_mid << "\" x2=\"" << x_hi << "\" y2=\"" << y_mid << "\" stroke=\"#111\" stroke-width=\"1.5\"/>"
-      << "<line x1=\"" << x_lo << "\" y1=\"" << y_mid - 6 << "\" x2=\"" << x_lo << "\" y2=\"" << y_mid + 6 << "\" stroke=\"#111\" stroke-width=\"1.5\"/>"
-      << "<line x1=\"" << x_hi << "\" y1=\"" << y_mid - 6 << "\" x2=\"" << x_hi << "\" y2=\"" << y_mid + 6 << "\" stroke=\"#111\" stroke-width=\"1.5\"/>\n"
-      << "<text x=\"" << std::max(x_hi, label_w + chart_w * rate) + 6 << "\" y=\"" << y + 16 << "\" font-size=\"12\">" << percent(rate) << "</text>\n";
+    h << "<line x1=\"" << x_lo << "\" y1=\"" << y_mid << "\" x2=\"" << x_hi << "\" y2=\"" << y_mid
+      << "\" stroke=\"#111\" stroke-width=\"1.5\"/>"
+      << "<line x1=\"" << x_lo << "\" y1=\"" << y_mid - 6 << "\" x2=\"" << x_lo << "\" y2=\"" << y_mid + 6
+      << "\" stroke=\"#111\" stroke-width=\"1.5\"/>"
+      << "<line x1=\"" << x_hi << "\" y1=\"" << y_mid - 6 << "\" x2=\"" << x_hi << "\" y2=\"" << y_mid + 6
+      << "\" stroke=\"#111\" stroke-width=\"1.5\"/>\n"
+      << "<text x=\"" << std::max(x_hi, label_w + chart_w * rate) + 6 << "\" y=\"" << y + 16 << "\" font-size=\"12\">"
+      << percent(rate) << "</text>\n";
   }
   h << "</svg>\n";
   return h.str();
@@ -161,7 +175,8 @@ std::string barChart(const ProtocolTable& t, const std::string& metric) {
 ComparedRun readComparedRun(const fs::path& dir, const std::string& label) {
   const fs::path file = dir / "summary.json";
   if (!fs::is_regular_file(file))
-    throw std::invalid_argument(file.string() + ": no such file (expected the output folder of `graspbench trials` or `merge`)");
+    throw std::invalid_argument(file.string() +
+                                ": no such file (expected the output folder of `graspbench trials` or `merge`)");
   std::ifstream in(file);
   const json j = json::parse(in, nullptr, false);
   if (j.is_discarded() || !j.is_object()) throw std::invalid_argument(file.string() + ": expected a JSON object");
@@ -189,12 +204,15 @@ ComparedRun readComparedRun(const fs::path& dir, const std::string& label) {
     r.objects_cleared = r.successes;
   }
   if (r.attempts == 0) read.fail("attempts", "> 0 (a run with grasp attempts)", "0");
-  if (r.successes > r.attempts) read.fail("successes", "<= attempts (" + std::to_string(r.attempts) + ")", std::to_string(r.successes));
+  if (r.successes > r.attempts)
+    read.fail("successes", "<= attempts (" + std::to_string(r.attempts) + ")", std::to_string(r.successes));
   if (r.objects_cleared > r.objects_placed)
-    read.fail("objects_cleared", "<= objects_placed (" + std::to_string(r.objects_placed) + ")", std::to_string(r.objects_cleared));
+    read.fail("objects_cleared", "<= objects_placed (" + std::to_string(r.objects_placed) + ")",
+              std::to_string(r.objects_cleared));
   const json& reasons = read.at(j, "reasons", "");
   if (!reasons.is_object()) read.fail("reasons", "an object of counts", reasons.dump());
-  for (const auto& [code, n] : reasons.items()) r.reasons[code] = static_cast<int>(read.count(code, &reasons, "reasons."));
+  for (const auto& [code, n] : reasons.items())
+    r.reasons[code] = static_cast<int>(read.count(code, &reasons, "reasons."));
 
   r.label = label;
   if (r.label.empty()) r.label = r.detector + (r.model.empty() ? "" : " (" + fs::path(r.model).stem().string() + ")");
@@ -203,31 +221,33 @@ ComparedRun readComparedRun(const fs::path& dir, const std::string& label) {
 
 std::vector<ProtocolTable> buildComparison(const std::vector<ComparedRun>& runs, const CompareOptions& o) {
   if (runs.empty()) throw std::invalid_argument("compare: expected at least one run, got none");
-  if (!(o.alpha > 0 && o.alpha < 1)) throw std::invalid_argument("compare: alpha: expected (0, 1), got " + std::to_string(o.alpha));
+  if (!(o.alpha > 0 && o.alpha < 1))
+    throw std::invalid_argument("compare: alpha: expected (0, 1), got " + std::to_string(o.alpha));
   std::vector<ProtocolTable> tables;
   for (const ComparedRun& r : runs) {
-    auto it = std::find_if(tables.begin(), tables.end(), [&](const ProtocolTable& t) { return t.scene_name == r.scene_name; });
+    auto it = std::find_if(tables.begin(), tables.end(),
+                           [&](const ProtocolTable& t) { return t.scene_name == r.scene_name; });
     if (it == tables.end()) {
       tables.push_back({r.scene_name, r.scene_hash, r.clutter, r.shake, {}, {}});
       it = std::prev(tables.end());
     }
     const ComparedRun& first = it->runs.empty() ? r : it->runs.front();
     if (r.scene_hash != first.scene_hash)
-      throw std::invalid_argument(r.dir + ": scene '" + r.scene_name + "' has hash " + r.scene_hash + ", but " + first.dir +
-                                  " ran a scene of that name with hash " + first.scene_hash +
+      throw std::invalid_argument(r.dir + ": scene '" + r.scene_name + "' has hash " + r.scene_hash + ", but " +
+                                  first.dir + " ran a scene of that name with hash " + first.scene_hash +
                                   ": different scene files (or assets) under one name are not one protocol");
     if (r.clutter != first.clutter)
-      throw std::invalid_argument(r.dir + ": clutter " + (r.clutter ? "true" : "false") + " but " + first.dir + " on scene '" +
-                                  r.scene_name + "' has clutter " + (first.clutter ? "true" : "false"));
+      throw std::invalid_argument(r.dir + ": clutter " + (r.clutter ? "true" : "false") + " but " + first.dir +
+                                  " on scene '" + r.scene_name + "' has clutter " + (first.clutter ? "true" : "false"));
     // A shaken run's successes had to survive one more stage: its rate is not the same measurement.
     if (r.shake != first.shake)
-      throw std::invalid_argument(r.dir + ": " + (r.shake ? "shaken after the hold (--shake)" : "not shaken") + " but " +
-                                  first.dir + " on scene '" + r.scene_name + "' was " +
+      throw std::invalid_argument(r.dir + ": " + (r.shake ? "shaken after the hold (--shake)" : "not shaken") +
+                                  " but " + first.dir + " on scene '" + r.scene_name + "' was " +
                                   (first.shake ? "shaken (--shake)" : "not shaken") + "; compare runs of one protocol");
     for (const ComparedRun& other : it->runs)
       if (other.label == r.label)
-        throw std::invalid_argument(r.dir + " and " + other.dir + ": both are '" + r.label + "' on scene '" + r.scene_name +
-                                    "'; give them different labels (NAME=DIR)");
+        throw std::invalid_argument(r.dir + " and " + other.dir + ": both are '" + r.label + "' on scene '" +
+                                    r.scene_name + "'; give them different labels (NAME=DIR)");
     it->runs.push_back(r);
   }
   for (ProtocolTable& t : tables) {
@@ -275,12 +295,12 @@ std::string comparisonMarkdown(const std::vector<ProtocolTable>& tables, const C
     for (const ComparedRun& r : t.runs) {
       const auto [slo, shi] = wilsonInterval(r.successes, r.attempts);
       const auto [clo, chi] = wilsonInterval(r.objects_cleared, r.objects_placed);
-      m << "| " << cell(rowLabel(r)) << " | " << r.trials << (t.clutter ? " | " + std::to_string(r.attempts) : "") << " | "
-        << percent(successRate(r)) << " (" << r.successes << "/" << r.attempts << ") | " << percent(slo) << " – " << percent(shi)
-        << " | ";
+      m << "| " << cell(rowLabel(r)) << " | " << r.trials << (t.clutter ? " | " + std::to_string(r.attempts) : "")
+        << " | " << percent(successRate(r)) << " (" << r.successes << "/" << r.attempts << ") | " << percent(slo)
+        << " – " << percent(shi) << " | ";
       if (t.clutter)
-        m << percent(clearedRate(r)) << " (" << r.objects_cleared << "/" << r.objects_placed << ") | " << percent(clo) << " – "
-          << percent(chi) << " | ";
+        m << percent(clearedRate(r)) << " (" << r.objects_cleared << "/" << r.objects_placed << ") | " << percent(clo)
+          << " – " << percent(chi) << " | ";
       m << cell(topReasons(r)) << " |\n";
     }
     for (const std::string& note : protocolNotes(t)) m << "\n" << note << "\n";
@@ -288,37 +308,45 @@ std::string comparisonMarkdown(const std::vector<ProtocolTable>& tables, const C
       m << "\nOne run: nothing to compare it with.\n";
       continue;
     }
-    m << "\n| metric | A | B | rate A | rate B | z | p | p (Holm) | verdict |\n|---|---|---|---:|---:|---:|---:|---:|---|\n";
+    m << "\n| metric | A | B | rate A | rate B | z | p | p (Holm) | verdict "
+         "|\n|---|---|---|---:|---:|---:|---:|---:|---|\n";
     for (const PairwiseTest& test : t.tests)
       m << "| " << test.metric << " | " << cell(t.runs[test.a].label) << " | " << cell(t.runs[test.b].label) << " | "
-        << percent(test.rate_a) << " | " << percent(test.rate_b) << " | " << num(test.z, 2) << " | " << pValue(test.p) << " | "
-        << pValue(test.p_holm) << " | " << cell(verdict(test, t)) << " |\n";
+        << percent(test.rate_a) << " | " << percent(test.rate_b) << " | " << num(test.z, 2) << " | " << pValue(test.p)
+        << " | " << pValue(test.p_holm) << " | " << cell(verdict(test, t)) << " |\n";
   }
   m << "\nRuns:\n\n";
   for (const ProtocolTable& t : tables)
     for (const ComparedRun& r : t.runs)
-      m << "- " << r.scene_name << " / " << r.label << ": `" << r.dir << "` (seed " << r.seed << ", scene hash " << r.scene_hash << ")\n";
+      m << "- " << r.scene_name << " / " << r.label << ": `" << r.dir << "` (seed " << r.seed << ", scene hash "
+        << r.scene_hash << ")\n";
   return m.str();
 }
 
 std::string comparisonHtml(const std::vector<ProtocolTable>& tables, const CompareOptions& o) {
   std::ostringstream h;
-  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>graspbench comparison</title>\n<style>\n"
-       "body{font-family:sans-serif;margin:1.5em;color:#222;max-width:1100px}table{border-collapse:collapse;margin:0.6em 0}"
-       "td,th{padding:3px 10px;border-bottom:1px solid #ddd;text-align:left}td.n{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}"
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>graspbench "
+       "comparison</title>\n<style>\n"
+       "body{font-family:sans-serif;margin:1.5em;color:#222;max-width:1100px}table{border-collapse:collapse;margin:0."
+       "6em 0}"
+       "td,th{padding:3px 10px;border-bottom:1px solid "
+       "#ddd;text-align:left}td.n{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}"
        "tr.sig td{background:#eef6ee}.note{color:#555;font-size:13px}.method{font-size:13px;color:#444;max-width:900px}"
        "h2{margin-top:1.6em;border-top:1px solid #ccc;padding-top:0.8em}\n</style></head><body>\n"
-       "<h1>Grasp success by detector and protocol</h1>\n<p class=\"method\">" << htmlEscape(methodSentence(o)) << "</p>\n";
+       "<h1>Grasp success by detector and protocol</h1>\n<p class=\"method\">"
+    << htmlEscape(methodSentence(o)) << "</p>\n";
   for (const ProtocolTable& t : tables) {
-    h << "<h2>" << htmlEscape(protocolTitle(t)) << "</h2>\n<table>\n<tr><th>detector</th>" << (t.clutter ? "<th>rounds</th><th>attempts</th>" : "<th>trials</th>")
-      << "<th>success rate</th><th>95% interval</th>" << (t.clutter ? "<th>percent cleared</th><th>95% interval</th>" : "")
-      << "<th>main failure reasons</th></tr>\n";
+    h << "<h2>" << htmlEscape(protocolTitle(t)) << "</h2>\n<table>\n<tr><th>detector</th>"
+      << (t.clutter ? "<th>rounds</th><th>attempts</th>" : "<th>trials</th>")
+      << "<th>success rate</th><th>95% interval</th>"
+      << (t.clutter ? "<th>percent cleared</th><th>95% interval</th>" : "") << "<th>main failure reasons</th></tr>\n";
     for (const ComparedRun& r : t.runs) {
       const auto [slo, shi] = wilsonInterval(r.successes, r.attempts);
       const auto [clo, chi] = wilsonInterval(r.objects_cleared, r.objects_placed);
       h << "<tr><td>" << htmlEscape(rowLabel(r)) << "</td><td class=\"n\">" << r.trials << "</td>"
-        << (t.clutter ? "<td class=\"n\">" + std::to_string(r.attempts) + "</td>" : "") << "<td class=\"n\">" << percent(successRate(r))
-        << " (" << r.successes << "/" << r.attempts << ")</td><td class=\"n\">" << percent(slo) << " – " << percent(shi) << "</td>";
+        << (t.clutter ? "<td class=\"n\">" + std::to_string(r.attempts) + "</td>" : "") << "<td class=\"n\">"
+        << percent(successRate(r)) << " (" << r.successes << "/" << r.attempts << ")</td><td class=\"n\">"
+        << percent(slo) << " – " << percent(shi) << "</td>";
       if (t.clutter)
         h << "<td class=\"n\">" << percent(clearedRate(r)) << " (" << r.objects_cleared << "/" << r.objects_placed
           << ")</td><td class=\"n\">" << percent(clo) << " – " << percent(chi) << "</td>";
@@ -332,20 +360,25 @@ std::string comparisonHtml(const std::vector<ProtocolTable>& tables, const Compa
       h << "<p class=\"note\">One run: nothing to compare it with.</p>\n";
       continue;
     }
-    h << "<h3>Pairwise tests</h3>\n<table>\n<tr><th>metric</th><th>A</th><th>B</th><th>rate A</th><th>rate B</th><th>z</th><th>p</th>"
+    h << "<h3>Pairwise tests</h3>\n<table>\n<tr><th>metric</th><th>A</th><th>B</th><th>rate A</th><th>rate "
+         "B</th><th>z</th><th>p</th>"
          "<th>p (Holm)</th><th>verdict</th></tr>\n";
     for (const PairwiseTest& test : t.tests)
-      h << "<tr" << (test.significant ? " class=\"sig\"" : "") << "><td>" << htmlEscape(test.metric) << "</td><td>" << htmlEscape(t.runs[test.a].label)
-        << "</td><td>" << htmlEscape(t.runs[test.b].label) << "</td><td class=\"n\">" << percent(test.rate_a) << "</td><td class=\"n\">"
-        << percent(test.rate_b) << "</td><td class=\"n\">" << num(test.z, 2) << "</td><td class=\"n\">" << htmlEscape(pValue(test.p))
-        << "</td><td class=\"n\">" << htmlEscape(pValue(test.p_holm)) << "</td><td>" << htmlEscape(verdict(test, t)) << "</td></tr>\n";
+      h << "<tr" << (test.significant ? " class=\"sig\"" : "") << "><td>" << htmlEscape(test.metric) << "</td><td>"
+        << htmlEscape(t.runs[test.a].label) << "</td><td>" << htmlEscape(t.runs[test.b].label)
+        << "</td><td class=\"n\">" << percent(test.rate_a) << "</td><td class=\"n\">" << percent(test.rate_b)
+        << "</td><td class=\"n\">" << num(test.z, 2) << "</td><td class=\"n\">" << htmlEscape(pValue(test.p))
+        << "</td><td class=\"n\">" << htmlEscape(pValue(test.p_holm)) << "</td><td>" << htmlEscape(verdict(test, t))
+        << "</td></tr>\n";
     h << "</table>\n";
   }
-  h << "<h2>Runs</h2>\n<table>\n<tr><th>scene</th><th>detector</th><th>folder</th><th>seed</th><th>scene hash</th></tr>\n";
+  h << "<h2>Runs</h2>\n<table>\n<tr><th>scene</th><th>detector</th><th>folder</th><th>seed</th><th>scene "
+       "hash</th></tr>\n";
   for (const ProtocolTable& t : tables)
     for (const ComparedRun& r : t.runs)
-      h << "<tr><td>" << htmlEscape(r.scene_name) << "</td><td>" << htmlEscape(r.label) << "</td><td>" << htmlEscape(r.dir) << "</td><td class=\"n\">"
-        << r.seed << "</td><td>" << htmlEscape(r.scene_hash) << "</td></tr>\n";
+      h << "<tr><td>" << htmlEscape(r.scene_name) << "</td><td>" << htmlEscape(r.label) << "</td><td>"
+        << htmlEscape(r.dir) << "</td><td class=\"n\">" << r.seed << "</td><td>" << htmlEscape(r.scene_hash)
+        << "</td></tr>\n";
   h << "</table>\n</body></html>\n";
   return h.str();
 }
@@ -357,17 +390,39 @@ json comparisonJson(const std::vector<ProtocolTable>& tables, const CompareOptio
     for (const ComparedRun& r : t.runs) {
       const auto [slo, shi] = wilsonInterval(r.successes, r.attempts);
       const auto [clo, chi] = wilsonInterval(r.objects_cleared, r.objects_placed);
-      runs.push_back({{"label", r.label}, {"dir", r.dir}, {"detector", r.detector}, {"model", r.model},
-                      {"ground_truth", r.ground_truth}, {"seed", r.seed}, {"trials", r.trials}, {"attempts", r.attempts},
-                      {"successes", r.successes}, {"success_rate", successRate(r)}, {"success_wilson95", {slo, shi}},
-                      {"objects_placed", r.objects_placed}, {"objects_cleared", r.objects_cleared},
-                      {"percent_cleared", 100 * clearedRate(r)}, {"cleared_wilson95", {clo, chi}}, {"reasons", r.reasons}});
+      runs.push_back({{"label", r.label},
+                      {"dir", r.dir},
+                      {"detector", r.detector},
+                      {"model", r.model},
+                      {"ground_truth", r.ground_truth},
+                      {"seed", r.seed},
+                      {"trials", r.trials},
+                      {"attempts", r.attempts},
+                      {"successes", r.successes},
+                      {"success_rate", successRate(r)},
+                      {"success_wilson95", {slo, shi}},
+                      {"objects_placed", r.objects_placed},
+                      {"objects_cleared", r.objects_cleared},
+                      {"percent_cleared", 100 * clearedRate(r)},
+                      {"cleared_wilson95", {clo, chi}},
+                      {"reasons", r.reasons}});
     }
     for (const PairwiseTest& test : t.tests)
-      tests.push_back({{"metric", test.metric}, {"a", t.runs[test.a].label}, {"b", t.runs[test.b].label}, {"rate_a", test.rate_a},
-                       {"rate_b", test.rate_b}, {"z", test.z}, {"p", test.p}, {"p_holm", test.p_holm},
-                       {"significant", test.significant}, {"verdict", verdict(test, t)}});
-    json protocol = {{"scene", t.scene_name}, {"scene_hash", t.scene_hash}, {"clutter", t.clutter}, {"runs", runs}, {"tests", tests}};
+      tests.push_back({{"metric", test.metric},
+                       {"a", t.runs[test.a].label},
+                       {"b", t.runs[test.b].label},
+                       {"rate_a", test.rate_a},
+                       {"rate_b", test.rate_b},
+                       {"z", test.z},
+                       {"p", test.p},
+                       {"p_holm", test.p_holm},
+                       {"significant", test.significant},
+                       {"verdict", verdict(test, t)}});
+    json protocol = {{"scene", t.scene_name},
+                     {"scene_hash", t.scene_hash},
+                     {"clutter", t.clutter},
+                     {"runs", runs},
+                     {"tests", tests}};
     if (t.shake) protocol["shake"] = true;
     protocols.push_back(std::move(protocol));
   }

@@ -109,17 +109,20 @@ void validateDatagenOptions(const DatagenOptions& o, bool has_test_scene) {
   auto fail = [](const std::string& what) { throw std::invalid_argument("datagen: " + what); };
   if (o.images < 0 || o.test_images < 0 || o.images + o.test_images <= 0)
     fail("expected images + test_images > 0, got " + std::to_string(o.images) + " + " + std::to_string(o.test_images));
-  if (o.images + o.test_images > 10000) fail("Cornell numbering holds at most 10000 images, asked for " +
-                                             std::to_string(o.images + o.test_images));
+  if (o.images + o.test_images > 10000)
+    fail("Cornell numbering holds at most 10000 images, asked for " + std::to_string(o.images + o.test_images));
   if (o.test_images > 0 && !has_test_scene) fail("test_images > 0 needs a test scene");
   if (o.grasps_per_object < 1) fail("grasps_per_object: expected >= 1, got " + std::to_string(o.grasps_per_object));
   if (o.test_grasps_per_object < 0)
-    fail("test_grasps_per_object: expected >= 0 (0 = grasps_per_object), got " + std::to_string(o.test_grasps_per_object));
+    fail("test_grasps_per_object: expected >= 0 (0 = grasps_per_object), got " +
+         std::to_string(o.test_grasps_per_object));
   if (!(o.perturbed_fraction >= 0 && o.perturbed_fraction <= 1))
     fail("perturbed_fraction: expected in [0, 1], got " + std::to_string(o.perturbed_fraction));
-  if (!(o.val_fraction >= 0 && o.val_fraction <= 1)) fail("val_fraction: expected in [0, 1], got " + std::to_string(o.val_fraction));
+  if (!(o.val_fraction >= 0 && o.val_fraction <= 1))
+    fail("val_fraction: expected in [0, 1], got " + std::to_string(o.val_fraction));
   if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count)
-    fail("shard: expected 0 <= index < count, got " + std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count));
+    fail("shard: expected 0 <= index < count, got " + std::to_string(o.shard_index) + "/" +
+         std::to_string(o.shard_count));
   if (o.jobs < 1) fail("jobs: expected >= 1, got " + std::to_string(o.jobs));
   if (!o.scene_images.empty()) {
     long sum = 0;
@@ -128,8 +131,8 @@ void validateDatagenOptions(const DatagenOptions& o, bool has_test_scene) {
       sum += n;
     }
     if (sum != o.images)
-      fail("scene_images: the training scenes' counts sum to " + std::to_string(sum) + ", expected images = " +
-           std::to_string(o.images));
+      fail("scene_images: the training scenes' counts sum to " + std::to_string(sum) +
+           ", expected images = " + std::to_string(o.images));
   }
 }
 
@@ -147,7 +150,8 @@ std::string TestedGrasp::reasonCode() const {
 }
 
 int GeneratedImage::tested() const {
-  return static_cast<int>(std::count_if(grasps.begin(), grasps.end(), [](const TestedGrasp& g) { return g.executable; }));
+  return static_cast<int>(
+      std::count_if(grasps.begin(), grasps.end(), [](const TestedGrasp& g) { return g.executable; }));
 }
 int GeneratedImage::positives() const {
   return static_cast<int>(std::count_if(grasps.begin(), grasps.end(), [](const TestedGrasp& g) { return g.success; }));
@@ -192,7 +196,8 @@ GeneratedImage generateImage(const sim::Scene& scene, const sim::FreeGripper& gr
     std::vector<std::pair<sim::GraspPose, bool>> drawn;
     const int antipodal = std::min<int>(per_object - perturbed, static_cast<int>(pool.size()));
     for (int k = 0; k < antipodal; ++k) {
-      std::swap(pool[static_cast<std::size_t>(k)], pool[static_cast<std::size_t>(k) + uniformIndex(candidate_rng, pool.size() - k)]);
+      std::swap(pool[static_cast<std::size_t>(k)],
+                pool[static_cast<std::size_t>(k) + uniformIndex(candidate_rng, pool.size() - k)]);
       drawn.emplace_back(pool[static_cast<std::size_t>(k)], false);
     }
     for (int k = 0; k < per_object - antipodal; ++k)
@@ -206,8 +211,8 @@ GeneratedImage generateImage(const sim::Scene& scene, const sim::FreeGripper& gr
       if (!rect) continue;
       t.rect = *rect;
       t.rect.branch = "datagen";
-      const RectPose rp =
-          rectToPose(t.rect, camera, img.frame.depth, scene.table.topZ(), scene.workspace, withGripper(o.pose, scene.gripper));
+      const RectPose rp = rectToPose(t.rect, camera, img.frame.depth, scene.table.topZ(), scene.workspace,
+                                     withGripper(o.pose, scene.gripper));
       if (!rp.pose) {
         t.rejection = rp.rejection;
       } else {
@@ -282,7 +287,10 @@ DatagenSummary runDatagen(const std::vector<const sim::Scene*>& train_scenes, co
     std::unique_ptr<sim::WorldRenderer> test;
   };
   forEachOnWorkers(
-      o.jobs, numbers.size(), [&](int) { return Renderers{std::vector<std::unique_ptr<sim::WorldRenderer>>(train_scenes.size()), nullptr}; },
+      o.jobs, numbers.size(),
+      [&](int) {
+        return Renderers{std::vector<std::unique_ptr<sim::WorldRenderer>>(train_scenes.size()), nullptr};
+      },
       [&](Renderers& renderers, int, std::size_t i) {
         const int number = numbers[i];
         const bool is_test = number >= o.images;
@@ -296,9 +304,11 @@ DatagenSummary runDatagen(const std::vector<const sim::Scene*>& train_scenes, co
         json grasps = json::array();
         for (const TestedGrasp& g : img.grasps) {
           (g.success ? positives : negatives).push_back(g.rect);
-          json jg = {{"rect", graspRectToJson(g.rect)}, {"object", img.object_names.at(static_cast<std::size_t>(g.object))},
-                     {"object_index", g.object}, {"perturbed", g.perturbed}, {"executable", g.executable},
-                     {"success", g.success}, {"reason", g.reasonCode()}};
+          json jg = {
+              {"rect", graspRectToJson(g.rect)}, {"object", img.object_names.at(static_cast<std::size_t>(g.object))},
+              {"object_index", g.object},        {"perturbed", g.perturbed},
+              {"executable", g.executable},      {"success", g.success},
+              {"reason", g.reasonCode()}};
           if (g.executable) jg["pose"] = poseJson(g.pose);
           grasps.push_back(std::move(jg));
         }
@@ -324,18 +334,27 @@ DatagenSummary runDatagen(const std::vector<const sim::Scene*>& train_scenes, co
         std::snprintf(folder, sizeof folder, "%02d", number / 100);
         const fs::path mask_file = shard_dir / folder / (sampleId(number) + "mask.png");
         if (!cv::imwrite(mask_file.string(), mask)) throw std::runtime_error(mask_file.string() + ": cannot write");
-        records[number] = {{"id", sampleId(number)}, {"number", number}, {"split", img.split},
-                           {"scene", scene.path}, {"objects", objects}, {"grasps", grasps},
-                           {"positives", positives.size()}, {"negatives", negatives.size()},
-                           {"tested", img.tested()}, {"wall_seconds", img.wall_seconds}};
+        records[number] = {{"id", sampleId(number)},
+                           {"number", number},
+                           {"split", img.split},
+                           {"scene", scene.path},
+                           {"objects", objects},
+                           {"grasps", grasps},
+                           {"positives", positives.size()},
+                           {"negatives", negatives.size()},
+                           {"tested", img.tested()},
+                           {"wall_seconds", img.wall_seconds}};
         summary.images++;
         summary.tested += img.tested();
         summary.positives += img.positives();
         for (const TestedGrasp& g : img.grasps) {
-          if (!g.executable) summary.not_executable++;
-          else if (!g.success) summary.reasons[g.reason]++;
+          if (!g.executable)
+            summary.not_executable++;
+          else if (!g.success)
+            summary.reasons[g.reason]++;
         }
-        bar.update("grasps tested " + std::to_string(summary.tested) + ", positive " + std::to_string(summary.positives));
+        bar.update("grasps tested " + std::to_string(summary.tested) + ", positive " +
+                   std::to_string(summary.positives));
       });
   writer.finish();
 
@@ -348,19 +367,31 @@ DatagenSummary runDatagen(const std::vector<const sim::Scene*>& train_scenes, co
   }
   json scenes = json::array();
   for (std::size_t k = 0; k < train_scenes.size(); ++k)
-    scenes.push_back({{"path", train_scenes[k]->path}, {"hash", train_scenes[k]->contentHash()},
-                      {"images", scene_counts[k]}});
-  json shard = {{"shard_index", o.shard_index}, {"shard_count", o.shard_count}, {"seed", o.seed},
-                {"images", o.images}, {"test_images", o.test_images}, {"grasps_per_object", o.grasps_per_object},
+    scenes.push_back(
+        {{"path", train_scenes[k]->path}, {"hash", train_scenes[k]->contentHash()}, {"images", scene_counts[k]}});
+  json shard = {{"shard_index", o.shard_index},
+                {"shard_count", o.shard_count},
+                {"seed", o.seed},
+                {"images", o.images},
+                {"test_images", o.test_images},
+                {"grasps_per_object", o.grasps_per_object},
                 {"test_grasps_per_object", o.graspsPerObject(o.images)},
-                {"perturbed_fraction", o.perturbed_fraction}, {"val_fraction", o.val_fraction},
-                {"jobs", o.jobs}, {"train_scene", train_scene.path}, {"train_scene_hash", train_scene.contentHash()},
+                {"perturbed_fraction", o.perturbed_fraction},
+                {"val_fraction", o.val_fraction},
+                {"jobs", o.jobs},
+                {"train_scene", train_scene.path},
+                {"train_scene_hash", train_scene.contentHash()},
                 {"train_scenes", scenes},
                 {"test_scene", test_scene ? test_scene->path : ""},
-                {"test_scene_hash", test_scene ? test_scene->contentHash() : ""}, {"git_commit", buildGitDescription()},
-                {"made", summary.images}, {"tested", summary.tested}, {"positives", summary.positives},
-                {"not_executable", summary.not_executable}, {"failure_reasons", reasonCounts(summary.reasons)},
-                {"wall_seconds", summary.wall_seconds}, {"tested_per_second", summary.tested_per_second},
+                {"test_scene_hash", test_scene ? test_scene->contentHash() : ""},
+                {"git_commit", buildGitDescription()},
+                {"made", summary.images},
+                {"tested", summary.tested},
+                {"positives", summary.positives},
+                {"not_executable", summary.not_executable},
+                {"failure_reasons", reasonCounts(summary.reasons)},
+                {"wall_seconds", summary.wall_seconds},
+                {"tested_per_second", summary.tested_per_second},
                 {"camera", cameraJson(train_scene.camera)}};
   json splits = json::object();
   for (const auto& [number, record] : records) splits[record["split"].get<std::string>()].push_back(sampleId(number));

@@ -9,8 +9,8 @@
 int main(int argc, char** argv) {
   CLI::App app{"graspbench: physics-simulated benchmark for robotic grasp detection"};
   // The commit is the one this binary was built from (fixed at build time), "-dirty" when tracked files differed.
-  app.set_version_flag("--version", std::string("graspbench ") + GRASPBENCH_VERSION + " commit " +
-                                        graspbench::buildGitDescription());
+  app.set_version_flag(
+      "--version", std::string("graspbench ") + GRASPBENCH_VERSION + " commit " + graspbench::buildGitDescription());
   app.require_subcommand(1);
   graspbench::cli::addSceneCommand(app);
   graspbench::cli::addPickCommand(app);

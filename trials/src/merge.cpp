@@ -61,7 +61,7 @@ Provenance provenanceOf(const json& rec) {
   o.grasp_depth = pose.value("grasp_depth", 0.0);
   o.opening_margin = pose.value("opening_margin", 0.0);
   o.reject_wide = pose.value("reject_wide", false);
-  o.round_top_depth = pose.value("round_top_depth", false);  // runs from before it existed used grasp_depth
+  o.round_top_depth = pose.value("round_top_depth", false);      // runs from before it existed used grasp_depth
   o.pad_side_clearance = pose.value("pad_side_clearance", 0.0);  // and these had no clearance line
   o.seed = rec.value("seed", std::uint64_t{0});
   o.shake = shakeFromProvenance(p);
@@ -100,7 +100,8 @@ std::string formatIndexRanges(const std::vector<int>& v) {
 MergeResult mergeRuns(const MergeOptions& o) {
   if (o.shard_dirs.empty()) throw std::invalid_argument("merge: expected at least one shard folder, got none");
   if (o.out_dir.empty()) throw std::invalid_argument("--out: expected a folder, got an empty path");
-  if (o.trials && *o.trials <= 0) throw std::invalid_argument("--trials: expected > 0, got " + std::to_string(*o.trials));
+  if (o.trials && *o.trials <= 0)
+    throw std::invalid_argument("--trials: expected > 0, got " + std::to_string(*o.trials));
   std::vector<Shard> shards;
   for (const std::string& d : o.shard_dirs) shards.push_back(readShard(d));
 
@@ -116,13 +117,14 @@ MergeResult mergeRuns(const MergeOptions& o) {
       n = rt.get<int>();
       n_from = file;
     } else if (rt.get<int>() != *n) {
-      throw std::invalid_argument(file + ": shard.run_trials: " + rt.dump() + ", but " + n_from + " says " + std::to_string(*n) +
-                                  " (shards of runs of different lengths)");
+      throw std::invalid_argument(file + ": shard.run_trials: " + rt.dump() + ", but " + n_from + " says " +
+                                  std::to_string(*n) + " (shards of runs of different lengths)");
     }
   }
   if (!n)
-    throw std::invalid_argument("merge: no shard has a summary.json with shard.run_trials (all were killed before "
-                                "finishing?); give the run's trial count with --trials N");
+    throw std::invalid_argument(
+        "merge: no shard has a summary.json with shard.run_trials (all were killed before "
+        "finishing?); give the run's trial count with --trials N");
 
   // One pass over every record: same run, index in range, no index twice.
   std::optional<json> ref;  // the first record: every other one must belong to its run
@@ -135,8 +137,8 @@ MergeResult mergeRuns(const MergeOptions& o) {
       const json rec = json::parse(s.lines[li]);
       const int t = rec["trial"].get<int>();
       if (t < 0 || t >= *n)
-        throw std::invalid_argument(where(s, li) + ": trial: expected 0.." + std::to_string(*n - 1) + " (" + n_from + ": " +
-                                    std::to_string(*n) + " trials), got " + std::to_string(t));
+        throw std::invalid_argument(where(s, li) + ": trial: expected 0.." + std::to_string(*n - 1) + " (" + n_from +
+                                    ": " + std::to_string(*n) + " trials), got " + std::to_string(t));
       if (auto it = owner.find(t); it != owner.end())
         throw std::invalid_argument(where(s, li) + ": trial " + std::to_string(t) + " is also in " +
                                     where(shards[it->second.first], it->second.second) +
@@ -152,11 +154,13 @@ MergeResult mergeRuns(const MergeOptions& o) {
       const json rp = ref->value("provenance", json::object());
       for (const char* key : kRunIdentityKeys)
         if (p.value(key, json()) != rp.value(key, json()))
-          throw std::invalid_argument(where(s, li) + ": provenance." + key + ": " + p.value(key, json()).dump() + ", but " +
-                                      ref_where + " has " + rp.value(key, json()).dump() + " (records of different runs)");
+          throw std::invalid_argument(where(s, li) + ": provenance." + key + ": " + p.value(key, json()).dump() +
+                                      ", but " + ref_where + " has " + rp.value(key, json()).dump() +
+                                      " (records of different runs)");
       if (rec.value("seed", json()) != ref->value("seed", json()))
-        throw std::invalid_argument(where(s, li) + ": seed: " + rec.value("seed", json()).dump() + ", but " + ref_where +
-                                    " has " + ref->value("seed", json()).dump() + " (records of different runs)");
+        throw std::invalid_argument(where(s, li) + ": seed: " + rec.value("seed", json()).dump() + ", but " +
+                                    ref_where + " has " + ref->value("seed", json()).dump() +
+                                    " (records of different runs)");
     }
   }
   if (!ref) throw std::invalid_argument("merge: the shard folders hold no trial records");
@@ -177,7 +181,8 @@ MergeResult mergeRuns(const MergeOptions& o) {
   const fs::path out(o.out_dir);
   for (const Shard& s : shards)
     if (fs::equivalent(out, s.dir))
-      throw std::invalid_argument("--out: " + o.out_dir + " is the shard folder " + s.dir.string() + "; choose another folder");
+      throw std::invalid_argument("--out: " + o.out_dir + " is the shard folder " + s.dir.string() +
+                                  "; choose another folder");
   const fs::path records = out / "trials.jsonl";
   if (fs::exists(records) && !o.overwrite)
     throw std::invalid_argument(records.string() + ": exists; pass --overwrite to replace it, or choose another --out");
@@ -218,10 +223,14 @@ MergeResult mergeRuns(const MergeOptions& o) {
     }
     shard_list.push_back(std::move(e));
   }
-  const json extra = {
-      {"shard", {{"index", 0}, {"count", 1}, {"run_trials", *n}}},
-      {"merge", {{"shards", shard_list}, {"missing", res.missing}, {"missing_ranges", formatIndexRanges(res.missing)},
-                 {"partial", !res.missing.empty()}, {"git_commits", res.git_commits}, {"wall_seconds_sum", wall_sum}}}};
+  const json extra = {{"shard", {{"index", 0}, {"count", 1}, {"run_trials", *n}}},
+                      {"merge",
+                       {{"shards", shard_list},
+                        {"missing", res.missing},
+                        {"missing_ranges", formatIndexRanges(res.missing)},
+                        {"partial", !res.missing.empty()},
+                        {"git_commits", res.git_commits},
+                        {"wall_seconds_sum", wall_sum}}}};
   res.run = writeSummaryAndReport(out, lines, provenanceOf(*ref), ground_truth, wall_max, any_thumbs, extra);
   return res;
 }

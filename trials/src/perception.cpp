@@ -87,7 +87,8 @@ int nearestObject(const sim::TrialWorld& world, const Eigen::Vector3d& point) {
   return best;
 }
 
-int aimedObject(const sim::TrialWorld& world, const cv::Mat& mask, const GraspRect& rect, const Eigen::Vector3d& grasp_point) {
+int aimedObject(const sim::TrialWorld& world, const cv::Mat& mask, const GraspRect& rect,
+                const Eigen::Vector3d& grasp_point) {
   if (mask.empty() || mask.type() != CV_16UC1) return nearestObject(world, grasp_point);
   std::vector<int> pixels(static_cast<size_t>(world.objectCount()), 0);
   for (const auto& [col, row] : rasterisePixels(rect)) {
@@ -102,13 +103,20 @@ int aimedObject(const sim::TrialWorld& world, const cv::Mat& mask, const GraspRe
 
 std::string toString(PoseRejection r) {
   switch (r) {
-    case PoseRejection::None: return "none";
-    case PoseRejection::NoDepth: return "no valid depth at the rectangle's centre";
-    case PoseRejection::OutsideImage: return "rectangle centre outside the image";
-    case PoseRejection::OutsideWorkspace: return "grasp point outside the workspace";
-    case PoseRejection::WiderThanStroke: return "rectangle wider than the gripper's stroke";
-    case PoseRejection::PadsBlocked: return "a pad's footprint is blocked in the depth image at every opening";
-    case PoseRejection::HandBlocked: return "a taller neighbour under the hand keeps the pads above the object";
+    case PoseRejection::None:
+      return "none";
+    case PoseRejection::NoDepth:
+      return "no valid depth at the rectangle's centre";
+    case PoseRejection::OutsideImage:
+      return "rectangle centre outside the image";
+    case PoseRejection::OutsideWorkspace:
+      return "grasp point outside the workspace";
+    case PoseRejection::WiderThanStroke:
+      return "rectangle wider than the gripper's stroke";
+    case PoseRejection::PadsBlocked:
+      return "a pad's footprint is blocked in the depth image at every opening";
+    case PoseRejection::HandBlocked:
+      return "a taller neighbour under the hand keeps the pads above the object";
   }
   return "unknown";
 }
@@ -193,8 +201,8 @@ bool padsClear(const sim::GraspPose& pose, const sim::PinholeCamera& camera, con
   for (int side : {-1, 1})
     for (size_t k = side_clearance > 0 ? 0 : 1; k < std::size(offsets); ++k)
       for (double j : {-0.5, -0.25, 0.0, 0.25, 0.5}) {
-        const Eigen::Vector3d q = pose.position + side * (0.5 * pose.opening + offsets[k]) * closing +
-                                  j * o.pad_length * jaw;
+        const Eigen::Vector3d q =
+            pose.position + side * (0.5 * pose.opening + offsets[k]) * closing + j * o.pad_length * jaw;
         const auto surface = surfaceDepthAt(camera, depth, q, o.footprint_window, k == 0 ? 0 : o.hole_window);
         if (!surface) continue;
         const double pad_edge = (camera_from_world * (q + o.pad_reach * approach)).z();
@@ -235,8 +243,8 @@ double padOverlap(const sim::GraspPose& pose, const sim::PinholeCamera& camera, 
   constexpr int kSteps = 16;
   for (int k = -kSteps; k <= kSteps; ++k)
     for (double j : {-0.25, 0.0, 0.25}) {
-      const Eigen::Vector3d tip = pose.position + o.pad_reach * approach + (0.5 * pose.opening * k / kSteps) * closing +
-                                  j * o.pad_length * jaw;
+      const Eigen::Vector3d tip =
+          pose.position + o.pad_reach * approach + (0.5 * pose.opening * k / kSteps) * closing + j * o.pad_length * jaw;
       const auto surface = surfaceDepthAt(camera, depth, tip, o.footprint_window, o.hole_window);
       if (surface) overlap = std::max(overlap, (camera_from_world * tip).z() - *surface);
     }
@@ -272,8 +280,8 @@ std::optional<double> roundTopGraspDepth(const GraspRect& rect, const sim::Pinho
   return std::clamp(0.5 * width, o.grasp_depth, std::max(o.grasp_depth, o.max_grasp_depth));
 }
 
-RectPose rectToPose(const GraspRect& rect, const sim::PinholeCamera& camera, const cv::Mat& depth,
-                    double table_top_z, const sim::Workspace& workspace, const RectToPoseOptions& o) {
+RectPose rectToPose(const GraspRect& rect, const sim::PinholeCamera& camera, const cv::Mat& depth, double table_top_z,
+                    const sim::Workspace& workspace, const RectToPoseOptions& o) {
   RectPose out;
   if (!(rect.x >= -0.5 && rect.x <= camera.width - 0.5 && rect.y >= -0.5 && rect.y <= camera.height - 0.5)) {
     out.rejection = PoseRejection::OutsideImage;

@@ -10,14 +10,22 @@ std::string formatDuration(double s) {
   char buf[32];
   if (!std::isfinite(s) || s < 0) return "?";
   const int t = int(std::lround(s));
-  if (t >= 3600) std::snprintf(buf, sizeof buf, "%dh%02dm", t / 3600, (t / 60) % 60);
-  else if (t >= 60) std::snprintf(buf, sizeof buf, "%dm%02ds", t / 60, t % 60);
-  else std::snprintf(buf, sizeof buf, "%ds", t);
+  if (t >= 3600)
+    std::snprintf(buf, sizeof buf, "%dh%02dm", t / 3600, (t / 60) % 60);
+  else if (t >= 60)
+    std::snprintf(buf, sizeof buf, "%dm%02ds", t / 60, t % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%ds", t);
   return buf;
 }
 
 ProgressBar::ProgressBar(std::ostream* out, bool tty, std::string label, int total, int already)
-    : out_(out), tty_(tty), label_(std::move(label)), total_(total), done_(already), start_done_(already),
+    : out_(out),
+      tty_(tty),
+      label_(std::move(label)),
+      total_(total),
+      done_(already),
+      start_done_(already),
       start_(std::chrono::steady_clock::now()) {}
 
 void ProgressBar::update(const std::string& status) {

@@ -42,31 +42,38 @@ std::vector<const json*> attemptsOf(const json& rec) {
 sim::FailureReason recordedReason(const json& attempt, const json& record) {
   const std::string code = attempt.value("reason", sim::toString(sim::FailureReason::Error));
   if (auto reason = sim::parseFailureReason(code)) return *reason;
-  throw std::invalid_argument("trial " + record.value("trial", json()).dump() + ": reason: unknown code '" + code + "'");
+  throw std::invalid_argument("trial " + record.value("trial", json()).dump() + ": reason: unknown code '" + code +
+                              "'");
 }
 
 }  // namespace
 
 json shakeJson(const sim::ShakeOptions& o) {
-  return {{"translation_amplitude", o.translation_amplitude}, {"translation_frequency", o.translation_frequency},
-          {"rotation_amplitude", o.rotation_amplitude},       {"rotation_frequency", o.rotation_frequency},
-          {"cycles", o.cycles},                               {"knots_per_cycle", o.knots_per_cycle}};
+  return {{"translation_amplitude", o.translation_amplitude},
+          {"translation_frequency", o.translation_frequency},
+          {"rotation_amplitude", o.rotation_amplitude},
+          {"rotation_frequency", o.rotation_frequency},
+          {"cycles", o.cycles},
+          {"knots_per_cycle", o.knots_per_cycle}};
 }
 
 std::optional<sim::ShakeOptions> shakeFromProvenance(const json& provenance) {
   if (!provenance.is_object() || !provenance.contains("shake")) return std::nullopt;
   const json& j = provenance["shake"];
-  if (!j.is_object()) throw std::invalid_argument("provenance.shake: expected an object of shake settings, got " + j.dump());
+  if (!j.is_object())
+    throw std::invalid_argument("provenance.shake: expected an object of shake settings, got " + j.dump());
   sim::ShakeOptions o;
   o.enabled = true;
   auto number = [&](const char* key, double& out) {
     if (!j.contains(key) || !j[key].is_number())
-      throw std::invalid_argument(std::string("provenance.shake.") + key + ": expected a number, got " + (j.contains(key) ? j[key].dump() : "nothing"));
+      throw std::invalid_argument(std::string("provenance.shake.") + key + ": expected a number, got " +
+                                  (j.contains(key) ? j[key].dump() : "nothing"));
     out = j[key].get<double>();
   };
   auto integer = [&](const char* key, int& out) {
     if (!j.contains(key) || !j[key].is_number_integer())
-      throw std::invalid_argument(std::string("provenance.shake.") + key + ": expected an integer, got " + (j.contains(key) ? j[key].dump() : "nothing"));
+      throw std::invalid_argument(std::string("provenance.shake.") + key + ": expected an integer, got " +
+                                  (j.contains(key) ? j[key].dump() : "nothing"));
     out = j[key].get<int>();
   };
   number("translation_amplitude", o.translation_amplitude);
@@ -83,7 +90,8 @@ json summarize(const std::vector<json>& records, const Provenance& p, bool groun
   json reasons = json::object();
   for (sim::FailureReason r : sim::allFailureReasons())
     // Without a shake its reason cannot occur and is left out: such summaries stay as they were.
-    if (r != sim::FailureReason::None && (shake || r != sim::FailureReason::DroppedDuringShake)) reasons[sim::toString(r)] = 0;
+    if (r != sim::FailureReason::None && (shake || r != sim::FailureReason::DroppedDuringShake))
+      reasons[sim::toString(r)] = 0;
   std::map<std::string, std::pair<int, int>> per_object, per_tag;  // name -> (attempts, successes)
   std::map<std::string, std::pair<int, int>> per_object_shake;     // name -> (held, survived the shake)
   int attempts = 0, successes = 0, tried = 0, placed = 0, cleared = 0, rounds_cleared = 0;
@@ -142,7 +150,8 @@ json summarize(const std::vector<json>& records, const Provenance& p, bool groun
   s["reasons"] = reasons;
   json po = json::object();
   for (const auto& [name, c] : per_object) {
-    po[name] = {{"trials", c.first}, {"successes", c.second}, {"success_rate", c.first ? double(c.second) / c.first : 0.0}};
+    po[name] = {
+        {"trials", c.first}, {"successes", c.second}, {"success_rate", c.first ? double(c.second) / c.first : 0.0}};
     if (shake) {
       po[name]["held"] = per_object_shake[name].first;
       po[name]["survived_shake"] = per_object_shake[name].second;
@@ -152,11 +161,14 @@ json summarize(const std::vector<json>& records, const Provenance& p, bool groun
   if (shake) {
     // Of the attempts that passed the hold, how many also survived the shake (a success needs both).
     s["shake"] = shakeJson(*p.shake);
-    s["shake_survival"] = {{"held", held}, {"survived", survived_shake}, {"rate", held ? double(survived_shake) / held : 0.0}};
+    s["shake_survival"] = {
+        {"held", held}, {"survived", survived_shake}, {"rate", held ? double(survived_shake) / held : 0.0}};
   }
   json pt = json::object();
   for (const auto& [name, c] : per_tag)
-    pt[name] = {{"trials", c.first}, {"successes", c.second}, {"success_rate", c.first ? double(c.second) / c.first : 0.0},
+    pt[name] = {{"trials", c.first},
+                {"successes", c.second},
+                {"success_rate", c.first ? double(c.second) / c.first : 0.0},
                 {"wilson95", {wilsonInterval(c.second, c.first).first, wilsonInterval(c.second, c.first).second}}};
   s["per_tag"] = pt;
   if (p.clutter) {
@@ -170,7 +182,9 @@ json summarize(const std::vector<json>& records, const Provenance& p, bool groun
   const double stage_total = t_reset + t_render + t_detect + t_execute;
   s["stage_seconds"] = {{"reset", t_reset}, {"render", t_render}, {"detect", t_detect}, {"execute", t_execute}};
   auto share = [&](double v) { return stage_total > 0 ? v / stage_total : 0.0; };
-  s["stage_share"] = {{"reset", share(t_reset)}, {"render", share(t_render)}, {"detect", share(t_detect)},
+  s["stage_share"] = {{"reset", share(t_reset)},
+                      {"render", share(t_render)},
+                      {"detect", share(t_detect)},
                       {"execute", share(t_execute)}};
   s["sim_seconds"] = sim_exec + sim_reset;
   s["real_time_factor"] = (t_reset + t_execute) > 0 ? (sim_exec + sim_reset) / (t_reset + t_execute) : 0.0;
@@ -187,15 +201,17 @@ json summarize(const std::vector<json>& records, const Provenance& p, bool groun
   return s;
 }
 
-RunResult writeSummaryAndReport(const std::filesystem::path& dir, const std::vector<std::string>& lines, const Provenance& p,
-                                bool ground_truth, double wall_seconds, bool thumbnails, const json& extra) {
+RunResult writeSummaryAndReport(const std::filesystem::path& dir, const std::vector<std::string>& lines,
+                                const Provenance& p, bool ground_truth, double wall_seconds, bool thumbnails,
+                                const json& extra) {
   std::vector<json> recs;
   std::set<int> seen;
   for (const std::string& line : lines) {
     json j = json::parse(line);
     if (seen.insert(j["trial"].get<int>()).second) recs.push_back(std::move(j));
   }
-  std::sort(recs.begin(), recs.end(), [](const json& a, const json& b) { return a["trial"].get<int>() < b["trial"].get<int>(); });
+  std::sort(recs.begin(), recs.end(),
+            [](const json& a, const json& b) { return a["trial"].get<int>() < b["trial"].get<int>(); });
 
   json summary = summarize(recs, p, ground_truth, wall_seconds);
   for (const auto& [k, v] : extra.items()) summary[k] = v;
@@ -209,7 +225,8 @@ RunResult writeSummaryAndReport(const std::filesystem::path& dir, const std::vec
   for (auto& [k, v] : summary["reasons"].items()) res.reasons[sim::parseFailureReason(k).value()] = v.get<int>();
   res.percent_cleared = summary.value("percent_cleared", 0.0);
   if (summary.contains("shake_survival"))
-    res.held_and_survived_shake = std::make_pair(summary["shake_survival"]["held"].get<int>(), summary["shake_survival"]["survived"].get<int>());
+    res.held_and_survived_shake =
+        std::make_pair(summary["shake_survival"]["held"].get<int>(), summary["shake_survival"]["survived"].get<int>());
   res.records_path = (dir / "trials.jsonl").string();
   res.summary_path = (dir / "summary.json").string();
   res.report_path = (dir / "report.html").string();
@@ -230,56 +247,63 @@ std::string reportHtml(const json& s, const std::vector<json>& records, bool thu
   std::ostringstream h;
   const bool clutter = s.value("clutter", false);
   const std::string detector = s.value("detector", "");
-  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>graspbench trials: " << esc(detector) << " on "
-    << esc(s["scene"].value("name", "")) << "</title>\n<style>\n"
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>graspbench trials: " << esc(detector)
+    << " on " << esc(s["scene"].value("name", "")) << "</title>\n<style>\n"
     << "body{font-family:sans-serif;margin:1.5em;color:#222}table{border-collapse:collapse}td,th{padding:2px 10px;"
        "border-bottom:1px solid #ddd;text-align:left}.grid{display:flex;flex-wrap:wrap;gap:10px}.card{width:250px;"
-       "font-size:12px}.card img{width:250px;display:block}.ok{color:#1a7f37}.bad{color:#c62828}\n</style></head><body>\n";
+       "font-size:12px}.card "
+       "img{width:250px;display:block}.ok{color:#1a7f37}.bad{color:#c62828}\n</style></head><body>\n";
   h << "<h1>" << esc(detector) << (s.value("ground_truth", false) ? " (ground truth: an upper bound)" : "") << " on "
     << esc(s["scene"].value("name", "")) << "</h1>\n<table>\n";
   const int successes = s.value("successes", 0);
   const int attempts = s.value("attempts", s.value("trials", 0));
-  auto row = [&](const std::string& k, const std::string& v) { h << "<tr><th>" << esc(k) << "</th><td>" << esc(v) << "</td></tr>\n"; };
+  auto row = [&](const std::string& k, const std::string& v) {
+    h << "<tr><th>" << esc(k) << "</th><td>" << esc(v) << "</td></tr>\n";
+  };
   row(clutter ? "rounds" : "trials", std::to_string(s.value("trials", 0)));
   if (clutter) row("grasp attempts", std::to_string(attempts));
   row("successes", std::to_string(successes));
-  row("success rate", num(100 * s.value("success_rate", 0.0), 1) + "% (Wilson 95%: " + num(100 * s["wilson95"][0].get<double>(), 1) +
-                          "% to " + num(100 * s["wilson95"][1].get<double>(), 1) + "%)");
+  row("success rate", num(100 * s.value("success_rate", 0.0), 1) +
+                          "% (Wilson 95%: " + num(100 * s["wilson95"][0].get<double>(), 1) + "% to " +
+                          num(100 * s["wilson95"][1].get<double>(), 1) + "%)");
   if (clutter) row("percent cleared", num(s.value("percent_cleared", 0.0), 1) + "%");
   const bool shake = s.contains("shake_survival");
   if (shake) {
     const json& sv = s["shake_survival"];
     const json& sh = s["shake"];
-    row("survived shake", std::to_string(sv.value("survived", 0)) + " of " + std::to_string(sv.value("held", 0)) + " held (" +
-                              num(100 * sv.value("rate", 0.0), 1) + "%)");
+    row("survived shake", std::to_string(sv.value("survived", 0)) + " of " + std::to_string(sv.value("held", 0)) +
+                              " held (" + num(100 * sv.value("rate", 0.0), 1) + "%)");
     row("shake", "x, y, z: " + num(100 * sh.value("translation_amplitude", 0.0), 1) + " cm at " +
-                     num(sh.value("translation_frequency", 0.0), 2) + " Hz; about the closing axis: " +
-                     num(sh.value("rotation_amplitude", 0.0), 2) + " rad at " + num(sh.value("rotation_frequency", 0.0), 2) +
-                     " Hz; " + std::to_string(sh.value("cycles", 0)) + " cycles each");
+                     num(sh.value("translation_frequency", 0.0), 2) +
+                     " Hz; about the closing axis: " + num(sh.value("rotation_amplitude", 0.0), 2) + " rad at " +
+                     num(sh.value("rotation_frequency", 0.0), 2) + " Hz; " + std::to_string(sh.value("cycles", 0)) +
+                     " cycles each");
   }
   row("policy", s.value("policy", ""));
   row("seed", std::to_string(s.value("seed", 0ull)));
   row("scene", s["scene"].value("path", "") + " (hash " + s["scene"].value("hash", "") + ")");
-  if (!s.value("model", std::string()).empty()) row("model", s.value("model", "") + " (hash " + s.value("model_hash", "") + ")");
+  if (!s.value("model", std::string()).empty())
+    row("model", s.value("model", "") + " (hash " + s.value("model_hash", "") + ")");
   row("git commit", s.value("git_commit", ""));
   if (s.contains("merge")) {  // graspbench merge: the shards ran elsewhere
     const json& m = s["merge"];
     row("merged from", std::to_string(m.value("shards", json::array()).size()) + " shard folders");
     if (m.value("partial", false))
-      row("missing trials", m.value("missing_ranges", std::string()) + " (" + std::to_string(m["missing"].size()) + " of " +
-                                std::to_string(s["shard"].value("run_trials", 0)) + ")");
-    row("wall time", num(s.value("wall_seconds", 0.0), 1) + " s (the longest shard; " + num(m.value("wall_seconds_sum", 0.0), 1) +
-                         " s summed over the shards)");
+      row("missing trials", m.value("missing_ranges", std::string()) + " (" + std::to_string(m["missing"].size()) +
+                                " of " + std::to_string(s["shard"].value("run_trials", 0)) + ")");
+    row("wall time", num(s.value("wall_seconds", 0.0), 1) + " s (the longest shard; " +
+                         num(m.value("wall_seconds_sum", 0.0), 1) + " s summed over the shards)");
   } else {
     row("wall time", num(s.value("wall_seconds", 0.0), 1) + " s (this invocation)");
   }
   if (const json sh = s.value("shard", json::object()); sh.value("count", 1) > 1)
     row("shard", std::to_string(sh.value("index", 0)) + "/" + std::to_string(sh.value("count", 1)) + " of " +
-                     std::to_string(sh.value("run_trials", 0)) + " trials (indices t with t mod " + std::to_string(sh.value("count", 1)) +
-                     " = " + std::to_string(sh.value("index", 0)) + ")");
+                     std::to_string(sh.value("run_trials", 0)) + " trials (indices t with t mod " +
+                     std::to_string(sh.value("count", 1)) + " = " + std::to_string(sh.value("index", 0)) + ")");
   const json sh = s["stage_share"];
-  row("time per stage", "reset " + num(100 * sh.value("reset", 0.0), 1) + "%, render " + num(100 * sh.value("render", 0.0), 1) +
-                            "%, detect " + num(100 * sh.value("detect", 0.0), 1) + "%, execute " +
+  row("time per stage", "reset " + num(100 * sh.value("reset", 0.0), 1) + "%, render " +
+                            num(100 * sh.value("render", 0.0), 1) + "%, detect " +
+                            num(100 * sh.value("detect", 0.0), 1) + "%, execute " +
                             num(100 * sh.value("execute", 0.0), 1) + "%");
   row("physics real-time factor", num(s.value("real_time_factor", 0.0), 2) + "x");
   h << "</table>\n";
@@ -289,25 +313,27 @@ std::string reportHtml(const json& s, const std::vector<json>& records, bool thu
   for (const auto& [k, v] : s["reasons"].items())
     if (v.get<int>() > 0) bars.emplace_back(k, v.get<int>());
   const int bar_h = 22, label_w = 190, chart_w = 420;
-  const int max_count = std::max(1, std::max_element(bars.begin(), bars.end(), [](auto& a, auto& b) { return a.second < b.second; })->second);
-  h << "<h2>Outcomes</h2>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << label_w + chart_w + 80 << "\" height=\""
-    << bar_h * int(bars.size()) + 10 << "\" role=\"img\" aria-label=\"outcome counts\">\n";
+  const int max_count = std::max(
+      1, std::max_element(bars.begin(), bars.end(), [](auto& a, auto& b) { return a.second < b.second; })->second);
+  h << "<h2>Outcomes</h2>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << label_w + chart_w + 80
+    << "\" height=\"" << bar_h * int(bars.size()) + 10 << "\" role=\"img\" aria-label=\"outcome counts\">\n";
   for (size_t i = 0; i < bars.size(); ++i) {
     const int y = int(i) * bar_h + 5;
     const int w = int(std::lround(double(chart_w) * bars[i].second / max_count));
     const char* colour = i == 0 ? "#2e7d32" : "#c62828";
-    h << "<text x=\"" << label_w - 6 << "\" y=\"" << y + 15 << "\" text-anchor=\"end\" font-size=\"13\">" << esc(bars[i].first)
-      << "</text><rect x=\"" << label_w << "\" y=\"" << y << "\" width=\"" << w << "\" height=\"" << bar_h - 4 << "\" fill=\""
-      << colour << "\"/><text x=\"" << label_w + w + 5 << "\" y=\"" << y + 15 << "\" font-size=\"13\">" << bars[i].second << " ("
-      << num(attempts ? 100.0 * bars[i].second / attempts : 0.0, 1) << "%)</text>\n";
+    h << "<text x=\"" << label_w - 6 << "\" y=\"" << y + 15 << "\" text-anchor=\"end\" font-size=\"13\">"
+      << esc(bars[i].first) << "</text><rect x=\"" << label_w << "\" y=\"" << y << "\" width=\"" << w << "\" height=\""
+      << bar_h - 4 << "\" fill=\"" << colour << "\"/><text x=\"" << label_w + w + 5 << "\" y=\"" << y + 15
+      << "\" font-size=\"13\">" << bars[i].second << " (" << num(attempts ? 100.0 * bars[i].second / attempts : 0.0, 1)
+      << "%)</text>\n";
   }
   h << "</svg>\n";
 
   h << "<h2>Per object</h2>\n<table><tr><th>object</th><th>" << (clutter ? "attempts" : "trials")
     << "</th><th>successes</th><th>rate</th>" << (shake ? "<th>survived shake</th>" : "") << "</tr>\n";
   for (const auto& [name, v] : s["per_object"].items()) {
-    h << "<tr><td>" << esc(name) << "</td><td>" << v.value("trials", 0) << "</td><td>" << v.value("successes", 0) << "</td><td>"
-      << num(100 * v.value("success_rate", 0.0), 1) << "%</td>";
+    h << "<tr><td>" << esc(name) << "</td><td>" << v.value("trials", 0) << "</td><td>" << v.value("successes", 0)
+      << "</td><td>" << num(100 * v.value("success_rate", 0.0), 1) << "%</td>";
     if (shake) h << "<td>" << v.value("survived_shake", 0) << " of " << v.value("held", 0) << " held</td>";
     h << "</tr>\n";
   }
@@ -316,13 +342,15 @@ std::string reportHtml(const json& s, const std::vector<json>& records, bool thu
     h << "<h2>Per object tag</h2>\n<table><tr><th>tag</th><th>" << (clutter ? "attempts" : "trials")
       << "</th><th>successes</th><th>rate (Wilson 95%)</th></tr>\n";
     for (const auto& [name, v] : s["per_tag"].items())
-      h << "<tr><td>" << esc(name) << "</td><td>" << v.value("trials", 0) << "</td><td>" << v.value("successes", 0) << "</td><td>"
-        << num(100 * v.value("success_rate", 0.0), 1) << "% (" << num(100 * v["wilson95"][0].get<double>(), 1) << "% to "
-        << num(100 * v["wilson95"][1].get<double>(), 1) << "%)</td></tr>\n";
+      h << "<tr><td>" << esc(name) << "</td><td>" << v.value("trials", 0) << "</td><td>" << v.value("successes", 0)
+        << "</td><td>" << num(100 * v.value("success_rate", 0.0), 1) << "% ("
+        << num(100 * v["wilson95"][0].get<double>(), 1) << "% to " << num(100 * v["wilson95"][1].get<double>(), 1)
+        << "%)</td></tr>\n";
     h << "</table>\n";
   }
 
-  h << "<h2>Trials</h2>\n<p>Yellow: all candidates; green/red: the executed grasp (success/failure).</p>\n<div class=\"grid\">\n";
+  h << "<h2>Trials</h2>\n<p>Yellow: all candidates; green/red: the executed grasp (success/failure).</p>\n<div "
+       "class=\"grid\">\n";
   for (const json& r : records) {
     const int t = r.value("trial", 0);
     char name[32];
@@ -330,8 +358,8 @@ std::string reportHtml(const json& s, const std::vector<json>& records, bool thu
     const bool ok = r.value("outcome", "") == "success";
     h << "<div class=\"card\">";
     if (thumbnails) h << "<img src=\"" << name << "\" alt=\"trial " << t << "\" loading=\"lazy\">";
-    h << "<b>trial " << t << "</b> " << esc(r.value("object", "")) << "<br><span class=\"" << (ok ? "ok" : "bad") << "\">"
-      << (ok ? "success" : esc(r.value("reason", ""))) << "</span>";
+    h << "<b>trial " << t << "</b> " << esc(r.value("object", "")) << "<br><span class=\"" << (ok ? "ok" : "bad")
+      << "\">" << (ok ? "success" : esc(r.value("reason", ""))) << "</span>";
     if (clutter) h << " — cleared " << r.value("cleared", 0) << "/" << r.value("objects_placed", json::array()).size();
     if (!ok && !r.value("detail", std::string()).empty()) h << "<br>" << esc(r.value("detail", ""));
     h << "<br>candidates tried " << r.value("candidates_tried", 0) << "</div>\n";

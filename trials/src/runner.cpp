@@ -55,8 +55,11 @@ json attemptJson(const Attempt& a, const TrialResult& r, bool shake) {
   if (a.chosen && a.pose) {
     j["grasp"] = {{"candidate", *a.chosen},
                   {"rect", graspRectToJson(a.candidates[size_t(*a.chosen)])},
-                  {"pose", {{"position", vec3(a.pose->position)}, {"approach", vec3(a.pose->approach)},
-                            {"yaw", a.pose->yaw}, {"opening", a.pose->opening}}},
+                  {"pose",
+                   {{"position", vec3(a.pose->position)},
+                    {"approach", vec3(a.pose->approach)},
+                    {"yaw", a.pose->yaw},
+                    {"opening", a.pose->opening}}},
                   {"tight", a.tight}};
   } else {
     j["grasp"] = nullptr;
@@ -66,28 +69,43 @@ json attemptJson(const Attempt& a, const TrialResult& r, bool shake) {
   j["finger_forces"] = {{"after_close", forces(a.execution.after_close)},
                         {"after_hold", forces(a.execution.after_hold)},
                         {"after_removal", forces(a.execution.after_removal)}};
-  j["stages"] = {{"contact", a.execution.contact}, {"lifted", a.execution.lifted}, {"held", a.execution.held},
+  j["stages"] = {{"contact", a.execution.contact},
+                 {"lifted", a.execution.lifted},
+                 {"held", a.execution.held},
                  {"removed", a.execution.removed}};
   if (shake) {  // only then: records of runs without a shake stay as they were
     j["finger_forces"]["after_shake"] = forces(a.execution.after_shake);
     j["stages"]["shaken"] = a.execution.shaken;
     json segments = json::array();
     for (const sim::ShakeSegment& s : a.execution.shake)
-      segments.push_back({{"axis", s.axis}, {"frequency", s.frequency}, {"peak_acceleration", s.peak_acceleration},
-                          {"object_peak_displacement", s.object_peak_displacement}, {"object_acceleration", s.object_acceleration}});
+      segments.push_back({{"axis", s.axis},
+                          {"frequency", s.frequency},
+                          {"peak_acceleration", s.peak_acceleration},
+                          {"object_peak_displacement", s.object_peak_displacement},
+                          {"object_acceleration", s.object_acceleration}});
     j["shake"] = segments;
   }
-  j["times"] = {{"reset", a.times.reset}, {"render", a.times.render}, {"detect", a.times.detect},
+  j["times"] = {{"reset", a.times.reset},     {"render", a.times.render},           {"detect", a.times.detect},
                 {"execute", a.times.execute}, {"execute_sim", a.times.execute_sim}, {"reset_sim", a.times.reset_sim}};
   return j;
 }
 
 json provenanceJson(const Provenance& p) {
-  json j = {{"scene", p.scene_path}, {"scene_name", p.scene_name}, {"scene_hash", p.scene_hash},
-            {"detector", p.detector}, {"model", p.model_path}, {"model_hash", p.model_hash},
-            {"git_commit", p.git_commit}, {"policy", p.policy}, {"clutter", p.clutter},
-            {"pose", {{"grasp_depth", p.grasp_depth}, {"opening_margin", p.opening_margin}, {"reject_wide", p.reject_wide},
-                      {"round_top_depth", p.round_top_depth}, {"pad_side_clearance", p.pad_side_clearance}}}};
+  json j = {{"scene", p.scene_path},
+            {"scene_name", p.scene_name},
+            {"scene_hash", p.scene_hash},
+            {"detector", p.detector},
+            {"model", p.model_path},
+            {"model_hash", p.model_hash},
+            {"git_commit", p.git_commit},
+            {"policy", p.policy},
+            {"clutter", p.clutter},
+            {"pose",
+             {{"grasp_depth", p.grasp_depth},
+              {"opening_margin", p.opening_margin},
+              {"reject_wide", p.reject_wide},
+              {"round_top_depth", p.round_top_depth},
+              {"pad_side_clearance", p.pad_side_clearance}}}};
   if (p.shake) j["shake"] = shakeJson(*p.shake);
   return j;
 }
@@ -111,7 +129,8 @@ cv::Mat thumbnail(const Attempt& a, int width) {
   if (a.chosen) draw(a.candidates[size_t(*a.chosen)], a.success ? cv::Scalar(0, 200, 0) : cv::Scalar(0, 0, 230), 2);
   if (width > 0 && width < bgr.cols) {
     cv::Mat small;
-    cv::resize(bgr, small, cv::Size(width, int(std::lround(bgr.rows * double(width) / bgr.cols))), 0, 0, cv::INTER_AREA);
+    cv::resize(bgr, small, cv::Size(width, int(std::lround(bgr.rows * double(width) / bgr.cols))), 0, 0,
+               cv::INTER_AREA);
     return small;
   }
   return bgr;
@@ -145,7 +164,9 @@ std::string recordLine(const TrialResult& r, const Provenance& p) {
   json j;
   j["trial"] = r.trial;
   j["seed"] = r.run_seed;
-  j["seeds"] = {{"placement", r.placement_seed}, {"noise", r.noise_seed}, {"detector", r.detector_seed},
+  j["seeds"] = {{"placement", r.placement_seed},
+                {"noise", r.noise_seed},
+                {"detector", r.detector_seed},
                 {"policy", r.policy_seed}};
   j["objects_placed"] = r.placed;
   const Attempt& first = r.attempts.front();
@@ -206,7 +227,8 @@ std::vector<std::string> readRecordLines(const std::string& path, std::uintmax_t
     const bool ok = !j.is_discarded() && j.is_object() && j.contains("trial") && j["trial"].is_number_integer();
     if (!ok) {
       if (last) break;  // killed mid-write: drop it, it is redone
-      throw std::invalid_argument(path + ": line " + std::to_string(line_no) + ": not a trial record (invalid JSON or no integer 'trial')");
+      throw std::invalid_argument(path + ": line " + std::to_string(line_no) +
+                                  ": not a trial record (invalid JSON or no integer 'trial')");
     }
     if (nl == std::string::npos) break;  // complete JSON without its newline: also a cut-off write, redo it
     lines.push_back(line);
@@ -220,10 +242,12 @@ std::vector<std::string> readRecordLines(const std::string& path, std::uintmax_t
 std::vector<int> shardTrials(int trials, int index, int count) {
   if (trials <= 0) throw std::invalid_argument("--trials: expected > 0, got " + std::to_string(trials));
   if (count < 1 || index < 0 || index >= count)
-    throw std::invalid_argument("--shard: expected i/n with 0 <= i < n, got " + std::to_string(index) + "/" + std::to_string(count));
+    throw std::invalid_argument("--shard: expected i/n with 0 <= i < n, got " + std::to_string(index) + "/" +
+                                std::to_string(count));
   if (count > trials)
-    throw std::invalid_argument("--shard: " + std::to_string(index) + "/" + std::to_string(count) + ": more shards than the " +
-                                std::to_string(trials) + " trials (--trials); some shards would be empty");
+    throw std::invalid_argument("--shard: " + std::to_string(index) + "/" + std::to_string(count) +
+                                ": more shards than the " + std::to_string(trials) +
+                                " trials (--trials); some shards would be empty");
   std::vector<int> out;
   for (int t = index; t < trials; t += count) out.push_back(t);
   return out;
@@ -293,7 +317,9 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
   std::set<int> done;
   if (fs::exists(records)) {
     if (!o.resume)
-      throw std::invalid_argument(records.string() + ": exists; pass --resume to continue that run, --overwrite to replace it, or choose another --out");
+      throw std::invalid_argument(
+          records.string() +
+          ": exists; pass --resume to continue that run, --overwrite to replace it, or choose another --out");
     std::uintmax_t valid = 0;
     const auto lines = readRecordLines(records.string(), &valid);
     const json want_prov = provenanceJson(prov);
@@ -304,8 +330,9 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
       const json p = j.value("provenance", json::object());
       auto expect = [&](const char* key, const json& want) {  // a key missing on either side is null
         if (p.value(key, json()) != want)
-          throw std::invalid_argument(records.string() + ": line " + std::to_string(line_no) + ": provenance." + key + ": expected " +
-                                      want.dump() + " for this run, got " + p.value(key, json()).dump());
+          throw std::invalid_argument(records.string() + ": line " + std::to_string(line_no) + ": provenance." + key +
+                                      ": expected " + want.dump() + " for this run, got " +
+                                      p.value(key, json()).dump());
       };
       for (const char* key : kRunIdentityKeys) expect(key, want_prov.value(key, json()));
       if (j.value("seed", json()) != json(o.seed))
@@ -322,11 +349,13 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
       const int t = j["trial"].get<int>();
       if (t < 0 || t >= o.trials)
         throw std::invalid_argument(records.string() + ": line " + std::to_string(line_no) + ": trial: expected 0.." +
-                                    std::to_string(o.trials - 1) + " (--trials " + std::to_string(o.trials) + "), got " + std::to_string(t));
+                                    std::to_string(o.trials - 1) + " (--trials " + std::to_string(o.trials) +
+                                    "), got " + std::to_string(t));
       if (t % o.shard_count != o.shard_index)
-        throw std::invalid_argument(records.string() + ": line " + std::to_string(line_no) + ": trial " + std::to_string(t) +
-                                    " is not in --shard " + shard_name + " (trial mod " + std::to_string(o.shard_count) +
-                                    " == " + std::to_string(o.shard_index) + "); that folder holds another shard");
+        throw std::invalid_argument(records.string() + ": line " + std::to_string(line_no) + ": trial " +
+                                    std::to_string(t) + " is not in --shard " + shard_name + " (trial mod " +
+                                    std::to_string(o.shard_count) + " == " + std::to_string(o.shard_index) +
+                                    "); that folder holds another shard");
       done.insert(t);
     }
     fs::resize_file(records, valid);  // drops a cut-off last line
@@ -341,7 +370,8 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
   if (!out) throw std::runtime_error(records.string() + ": cannot open for appending");
 
   const int jobs = std::max(1, std::min<int>(o.jobs, static_cast<int>(todo.size())));
-  if (jobs != std::max(1, std::min(o.jobs, shard_size))) detectors.front() = makeDetector(jobs);  // a resume left fewer trials
+  if (jobs != std::max(1, std::min(o.jobs, shard_size)))
+    detectors.front() = makeDetector(jobs);  // a resume left fewer trials
   while (static_cast<int>(detectors.size()) < jobs) detectors.push_back(makeDetector(jobs));
   const bool ground_truth = detectors.empty() ? false : detectors.front()->usesGroundTruth();
 
@@ -350,12 +380,14 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
   int run_successes = 0, run_done = 0;
   // Records are appended as trials finish, in any order: the summary sorts them by trial.
   forEachOnWorkers(
-      jobs, todo.size(), [&](int) { return std::make_unique<sim::WorldRenderer>(scene); },  // an OSMesa context per thread
+      jobs, todo.size(),
+      [&](int) { return std::make_unique<sim::WorldRenderer>(scene); },  // an OSMesa context per thread
       [&](std::unique_ptr<sim::WorldRenderer>& renderer, int w, std::size_t k) {
         const TrialResult r = runTrial(scene, *detectors[size_t(w)], *renderer, o.seed, todo[k], topt);
         if (o.thumbnails) {
           const cv::Mat thumb = thumbnail(r.attempts.front(), o.thumbnail_width);
-          if (!thumb.empty() && !cv::imwrite((dir / thumbName(r.trial)).string(), thumb, {cv::IMWRITE_JPEG_QUALITY, 85}))
+          if (!thumb.empty() &&
+              !cv::imwrite((dir / thumbName(r.trial)).string(), thumb, {cv::IMWRITE_JPEG_QUALITY, 85}))
             throw std::runtime_error((dir / thumbName(r.trial)).string() + ": cannot write the thumbnail");
         }
         const std::string line = recordLine(r, prov);
@@ -370,7 +402,8 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
   // Everything in trials.jsonl (earlier runs included) makes the summary and the report.
   const double wall = std::chrono::duration<double>(Clock::now() - t_start).count();
   const json extra = {{"shard", {{"index", o.shard_index}, {"count", o.shard_count}, {"run_trials", o.trials}}}};
-  RunResult res = writeSummaryAndReport(dir, readRecordLines(records.string()), prov, ground_truth, wall, o.thumbnails, extra);
+  RunResult res =
+      writeSummaryAndReport(dir, readRecordLines(records.string()), prov, ground_truth, wall, o.thumbnails, extra);
   res.ran = static_cast<int>(todo.size());
   return res;
 }

@@ -9,8 +9,8 @@ namespace graspbench::trials {
 namespace {
 void checkCounts(int successes, int trials, const char* what) {
   if (trials < 0 || successes < 0 || successes > trials)
-    throw std::invalid_argument(std::string(what) + ": expected 0 <= successes <= trials, got " + std::to_string(successes) +
-                                " of " + std::to_string(trials));
+    throw std::invalid_argument(std::string(what) + ": expected 0 <= successes <= trials, got " +
+                                std::to_string(successes) + " of " + std::to_string(trials));
 }
 std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 0) {
   char buf[256];
@@ -61,7 +61,8 @@ double twoProportionPValue(int s1, int n1, int s2, int n2) {
 
 std::vector<double> holmAdjust(const std::vector<double>& p) {
   for (double v : p)
-    if (!(v >= 0 && v <= 1)) throw std::invalid_argument("Holm adjustment: p-value: expected [0, 1], got " + std::to_string(v));
+    if (!(v >= 0 && v <= 1))
+      throw std::invalid_argument("Holm adjustment: p-value: expected [0, 1], got " + std::to_string(v));
   std::vector<std::size_t> order(p.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p[a] < p[b]; });
@@ -88,8 +89,8 @@ CheckResult checkAgainstBaseline(int s1, int n1, int s0, int n0, double alpha) {
   const bool rates_agree_exactly = s1 + s0 == 0 || s1 + s0 == n1 + n0;  // no variance: nothing to test
   r.p_value = rates_agree_exactly ? 1.0 : normalCdf(r.statistic);
   r.regression = r.p_value < alpha;
-  r.explanation = fmt("success rate %.4f vs baseline %.4f: z = %.3f, one-sided p = %.4f", r.rate, r.reference, r.statistic,
-                      r.p_value) +
+  r.explanation = fmt("success rate %.4f vs baseline %.4f: z = %.3f, one-sided p = %.4f", r.rate, r.reference,
+                      r.statistic, r.p_value) +
                   (r.regression ? fmt(" < alpha %.3g: significantly below the baseline", alpha)
                                 : fmt(" >= alpha %.3g: not significantly below the baseline", alpha));
   return r;

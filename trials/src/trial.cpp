@@ -84,8 +84,9 @@ void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector
         last_skip = "candidate " + std::to_string(ci) + ": " + toString(rp.rejection);
         continue;
       }
-      const int target = planned_on[size_t(ci)] >= 0 ? planned_on[size_t(ci)]
-                                                     : aimedObject(world, frame.mask, a.candidates[size_t(ci)], rp.pose->position);
+      const int target = planned_on[size_t(ci)] >= 0
+                             ? planned_on[size_t(ci)]
+                             : aimedObject(world, frame.mask, a.candidates[size_t(ci)], rp.pose->position);
       if (target < 0) return false;
       sim::ExecutionReport report = sim::executeGrasp(world, target, *rp.pose, o.execution);
       // Unreachable is decided before anything is simulated: the world is untouched, try the next one.
@@ -116,8 +117,8 @@ void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector
   // Holes in the depth image were read as the surface beside them (RectToPoseOptions::hole_window). When that
   // left nothing executable, the candidates whose pads it blocked get a second pass with holes read as clear:
   // a grasp the sensor cannot confirm is tried rather than none.
-  const std::vector<bool> retried =
-      retryBlockedWithHolesClear(a.candidates, poses, frame.camera, frame.depth, scene.table.topZ(), scene.workspace, o.pose);
+  const std::vector<bool> retried = retryBlockedWithHolesClear(a.candidates, poses, frame.camera, frame.depth,
+                                                               scene.table.topZ(), scene.workspace, o.pose);
   if (std::find(retried.begin(), retried.end(), true) != retried.end()) {
     std::vector<int> retry = candidateOrder(a.candidates, poses, o.policy, policy_rng);
     retry.erase(std::remove_if(retry.begin(), retry.end(), [&](int i) { return !retried[size_t(i)]; }), retry.end());
@@ -149,7 +150,8 @@ std::vector<int> candidateOrder(const std::vector<GraspRect>& rects, const std::
       if (rects[size_t(i)].confidence > policy.threshold && poses[size_t(i)].pose) order.push_back(i);
     // Fisher–Yates with sim::uniformInt (std::shuffle's sequence is implementation-defined): trying the
     // shuffled list in order is a uniform random choice among the executable candidates.
-    for (int i = static_cast<int>(order.size()) - 1; i > 0; --i) std::swap(order[size_t(i)], order[size_t(sim::uniformInt(policy_rng, 0, i))]);
+    for (int i = static_cast<int>(order.size()) - 1; i > 0; --i)
+      std::swap(order[size_t(i)], order[size_t(sim::uniformInt(policy_rng, 0, i))]);
   }
   // Grasps that leave the pads no side clearance come last: they shove the object more often (RectPose::tight).
   std::stable_partition(order.begin(), order.end(), [&](int i) { return !poses[size_t(i)].tight; });
@@ -170,7 +172,8 @@ SelectionPolicy SelectionPolicy::parse(const std::string& text) {
       used = 0;
     }
     if (used != num.size() || num.empty() || !(t >= 0 && t < 1))
-      throw std::invalid_argument("--policy: " + text + ": expected a threshold in [0, 1) after 'random-above:', got '" + num + "'");
+      throw std::invalid_argument("--policy: " + text +
+                                  ": expected a threshold in [0, 1) after 'random-above:', got '" + num + "'");
     p.kind = Kind::RandomAbove;
     p.threshold = t;
     return p;
@@ -185,8 +188,8 @@ std::string SelectionPolicy::toString() const {
   return buf;
 }
 
-TrialResult runTrial(const sim::Scene& scene, Detector& detector, sim::WorldRenderer& renderer,
-                     std::uint64_t run_seed, int trial_index, const TrialOptions& options) {
+TrialResult runTrial(const sim::Scene& scene, Detector& detector, sim::WorldRenderer& renderer, std::uint64_t run_seed,
+                     int trial_index, const TrialOptions& options) {
   TrialOptions o = options;
   o.pose = withGripper(options.pose, scene.gripper);  // the gripper read from the scene's URDF
   const auto t_start = Clock::now();
@@ -235,7 +238,8 @@ TrialResult runTrial(const sim::Scene& scene, Detector& detector, sim::WorldRend
   int consecutive_failures = 0;
   for (int k = 0; k < max_attempts; ++k) {
     Attempt a = k == 0 ? std::move(first) : Attempt{};
-    const std::uint64_t detector_seed = k == 0 ? r.detector_seed : sim::mixSeed(r.detector_seed + static_cast<std::uint64_t>(k));
+    const std::uint64_t detector_seed =
+        k == 0 ? r.detector_seed : sim::mixSeed(r.detector_seed + static_cast<std::uint64_t>(k));
     try {
       attempt(scene, *world, detector, renderer, noise_rng, policy_rng, detector_seed, o, a);
     } catch (const DetectorFailure& e) {

@@ -24,7 +24,8 @@ std::vector<GraspRect> ggnGrasps(DsgdNet& net, const DsgdConfig& config, const t
   const int s = config.input_size, bins = config.angle_bins;
   auto g = net->ggpn->forward(x);
   auto box = g[0][0].to(torch::kCPU).contiguous();
-  GraspRect global = boxToRect(box.data_ptr<float>(), dsgd_loss::binAngle(int(g[1][0].argmax().item<int64_t>()), bins), s);
+  GraspRect global =
+      boxToRect(box.data_ptr<float>(), dsgd_loss::binAngle(int(g[1][0].argmax().item<int64_t>()), bins), s);
   auto rho_g = torch::softmax(net->gen->forward(graspImage(x, {global}, config))[0], 1);
   global.confidence = rho_g[0][1].item<double>();
   global.branch = "ggn";
@@ -45,8 +46,10 @@ std::vector<GraspRect> pgnGrasps(DsgdNet& net, const DsgdConfig& config, const t
   vals = vals.cpu(), idx = idx.cpu();
   auto mw = p.w[0][0].cpu(), mh = p.h[0][0].cpu();
   torch::Tensor mt, mv;  // M_θ's bin per pixel, or its (cos 2θ, sin 2θ)
-  if (p.theta.defined()) mt = p.theta[0].argmax(0).cpu();
-  else mv = p.theta_vector[0].cpu();
+  if (p.theta.defined())
+    mt = p.theta[0].argmax(0).cpu();
+  else
+    mv = p.theta_vector[0].cpu();
   for (int64_t i = 0; i < n_peaks; ++i) {
     const float v = vals[i].item<float>();
     if (!(v > 0.0f)) break;
@@ -112,9 +115,12 @@ DsgdResult DsgdModel::Impl::infer(const torch::Tensor& x, const DsgdOptions& o, 
   if (!cascade || !(rgn_decides || pgn_decides)) res.ggn = ggnGrasps(net, config, x);
 
   res.selected_branch = selectDsgdBranch(res.ggn, res.pgn, res.rgn, rgn_threshold, pgn_threshold);
-  if (res.selected_branch == "rgn") res.selected = res.rgn.front();
-  else if (res.selected_branch == "pgn") res.selected = res.pgn.front();
-  else if (res.selected_branch == "ggn") res.selected = res.ggn.front();
+  if (res.selected_branch == "rgn")
+    res.selected = res.rgn.front();
+  else if (res.selected_branch == "pgn")
+    res.selected = res.pgn.front();
+  else if (res.selected_branch == "ggn")
+    res.selected = res.ggn.front();
   return res;
 }
 
@@ -123,18 +129,23 @@ DsgdResult DsgdModel::inferRgd(const cv::Mat& rgd, const DsgdOptions& options) {
 }
 
 DsgdDetector::DsgdDetector(DsgdModel model, DsgdOptions options) : model_(std::move(model)), options_(options) {
-  for (const auto& [name, value] : {std::pair{"rgn_threshold", options_.rgn_threshold}, {"pgn_threshold", options_.pgn_threshold}})
+  for (const auto& [name, value] :
+       {std::pair{"rgn_threshold", options_.rgn_threshold}, {"pgn_threshold", options_.pgn_threshold}})
     if (value && !(*value >= 0 && *value <= 1))
       throw std::invalid_argument(std::string("dsgd: ") + name + ": expected in [0, 1], got " + std::to_string(*value));
-  if (options_.pgn_candidates < 1) throw std::invalid_argument("dsgd: pgn_candidates: expected >= 1, got " + std::to_string(options_.pgn_candidates));
-  if (options_.rgn_candidates < 1) throw std::invalid_argument("dsgd: rgn_candidates: expected >= 1, got " + std::to_string(options_.rgn_candidates));
+  if (options_.pgn_candidates < 1)
+    throw std::invalid_argument("dsgd: pgn_candidates: expected >= 1, got " + std::to_string(options_.pgn_candidates));
+  if (options_.rgn_candidates < 1)
+    throw std::invalid_argument("dsgd: rgn_candidates: expected >= 1, got " + std::to_string(options_.rgn_candidates));
   if (options_.placement_candidates < 0)
-    throw std::invalid_argument("dsgd: placement_candidates: expected >= 0, got " + std::to_string(options_.placement_candidates));
+    throw std::invalid_argument("dsgd: placement_candidates: expected >= 0, got " +
+                                std::to_string(options_.placement_candidates));
   for (const auto& [name, value, low] : {std::tuple{"placement_min_elongation", options_.placement_min_elongation, 1.0},
                                          {"placement_max_end_offset", options_.placement_max_end_offset, 0.0},
                                          {"placement_min_height", options_.placement_min_height, 0.0}})
     if (!(value >= low && std::isfinite(value)))
-      throw std::invalid_argument(std::string("dsgd: ") + name + ": expected a finite value >= " + std::to_string(low) + ", got " + std::to_string(value));
+      throw std::invalid_argument(std::string("dsgd: ") + name + ": expected a finite value >= " + std::to_string(low) +
+                                  ", got " + std::to_string(value));
   const int threads = options_.threads > 0 ? options_.threads : int(std::max(1u, std::thread::hardware_concurrency()));
   torch::set_num_threads(threads);
   limitBlasThreads();
@@ -157,6 +168,8 @@ DsgdResult DsgdDetector::run(const RgbdImage& image, bool cascade) {
   return r;
 }
 
-std::vector<GraspRect> DsgdDetector::detect(const RgbdImage& image) { return rankedDsgdGrasps(run(image, options_.cascade)); }
+std::vector<GraspRect> DsgdDetector::detect(const RgbdImage& image) {
+  return rankedDsgdGrasps(run(image, options_.cascade));
+}
 
 }  // namespace graspbench

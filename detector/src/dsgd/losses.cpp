@@ -25,9 +25,11 @@ int angleBin(double angle, int bins) {
 double binAngle(int bin, int bins) { return -std::numbers::pi / 2 + (bin + 0.5) * std::numbers::pi / bins; }
 
 std::vector<float> angleDistribution(double angle, int bins, double sigma) {
-  if (bins < 2) throw std::invalid_argument("dsgd_loss::angleDistribution: bins: expected >= 2, got " + std::to_string(bins));
+  if (bins < 2)
+    throw std::invalid_argument("dsgd_loss::angleDistribution: bins: expected >= 2, got " + std::to_string(bins));
   if (!(sigma >= 0 && std::isfinite(sigma)))
-    throw std::invalid_argument("dsgd_loss::angleDistribution: sigma: expected a finite value >= 0, got " + std::to_string(sigma));
+    throw std::invalid_argument("dsgd_loss::angleDistribution: sigma: expected a finite value >= 0, got " +
+                                std::to_string(sigma));
   const int centre = angleBin(angle, bins);
   std::vector<float> p(size_t(bins), 0.0f);
   if (sigma == 0) {
@@ -48,22 +50,22 @@ static torch::Tensor row(const std::vector<float>& v) { return torch::tensor(v).
 
 double regression(const std::vector<float>& pred, const std::vector<float>& target) {
   if (pred.size() != target.size() || pred.empty())
-    throw std::invalid_argument("dsgd_loss::regression: expected equal non-empty sizes, got " + std::to_string(pred.size()) +
-                                " and " + std::to_string(target.size()));
+    throw std::invalid_argument("dsgd_loss::regression: expected equal non-empty sizes, got " +
+                                std::to_string(pred.size()) + " and " + std::to_string(target.size()));
   return regLoss(row(pred), row(target)).item<double>();
 }
 
 double classification(const std::vector<float>& logits, int label) {
   if (label < 0 || label >= int(logits.size()))
-    throw std::invalid_argument("dsgd_loss::classification: label: expected 0.." + std::to_string(int(logits.size()) - 1) +
-                                ", got " + std::to_string(label));
+    throw std::invalid_argument("dsgd_loss::classification: label: expected 0.." +
+                                std::to_string(int(logits.size()) - 1) + ", got " + std::to_string(label));
   return clsLoss(row(logits), torch::tensor(std::vector<int64_t>{label}, torch::kLong)).item<double>();
 }
 
 double softClassification(const std::vector<float>& logits, const std::vector<float>& target) {
   if (logits.size() != target.size() || logits.empty())
-    throw std::invalid_argument("dsgd_loss::softClassification: expected equal non-empty sizes, got " + std::to_string(logits.size()) +
-                                " and " + std::to_string(target.size()));
+    throw std::invalid_argument("dsgd_loss::softClassification: expected equal non-empty sizes, got " +
+                                std::to_string(logits.size()) + " and " + std::to_string(target.size()));
   return softClsLoss(row(logits), row(target)).item<double>();
 }
 
@@ -77,9 +79,11 @@ std::vector<int> graspConfidenceLabels(const std::vector<GraspRect>& predicted, 
                                        const std::vector<GraspRect>& positives) {
   if (predicted.size() != over_grasp_box.size())
     throw std::invalid_argument("dsgd_loss::graspConfidenceLabels: expected one flag per region, got " +
-                                std::to_string(predicted.size()) + " grasps and " + std::to_string(over_grasp_box.size()) + " flags");
+                                std::to_string(predicted.size()) + " grasps and " +
+                                std::to_string(over_grasp_box.size()) + " flags");
   std::vector<int> labels(predicted.size(), 0);
-  for (size_t k = 0; k < predicted.size(); ++k) labels[k] = over_grasp_box[k] && graspCorrect(predicted[k], positives) ? 1 : 0;
+  for (size_t k = 0; k < predicted.size(); ++k)
+    labels[k] = over_grasp_box[k] && graspCorrect(predicted[k], positives) ? 1 : 0;
   return labels;
 }
 

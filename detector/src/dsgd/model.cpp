@@ -36,10 +36,14 @@ void DsgdModel::setSelectionThresholds(double rgn_threshold, double pgn_threshol
 
 std::int64_t DsgdModel::parameterCount(const std::string& part) const {
   torch::nn::Module* m = impl_->net.get();
-  if (part == "ggpn") m = impl_->net->ggpn.get();
-  else if (part == "gen") m = impl_->net->gen.get();
-  else if (part == "pgn") m = impl_->net->pgn.get();
-  else if (part == "rgn") m = impl_->net->rgn.get();
+  if (part == "ggpn")
+    m = impl_->net->ggpn.get();
+  else if (part == "gen")
+    m = impl_->net->gen.get();
+  else if (part == "pgn")
+    m = impl_->net->pgn.get();
+  else if (part == "rgn")
+    m = impl_->net->rgn.get();
   else if (!part.empty())
     throw std::invalid_argument("parameterCount: part: expected '', ggpn, gen, pgn or rgn, got '" + part + "'");
   std::int64_t n = 0;
@@ -102,7 +106,8 @@ double DsgdModel::timeBaseForwardMs(int repeats) {
   for (int i = 0; i < repeats; ++i) {
     n->ggpn->base(x), n->gen->base(x), n->pgn->base(x), n->rgn->base(x);
   }
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / std::max(1, repeats);
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /
+         std::max(1, repeats);
 }
 
 }  // namespace graspbench

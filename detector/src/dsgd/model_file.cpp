@@ -56,13 +56,15 @@ DsgdModel DsgdModel::load(const std::string& path) {
   auto assign = [&](const std::string& name, torch::Tensor& dst) {
     auto it = stored.find(name);
     if (it == stored.end())
-      throw std::runtime_error(path + ": weights: '" + name + "' missing (configuration '" + config.name + "' needs it)");
+      throw std::runtime_error(path + ": weights: '" + name + "' missing (configuration '" + config.name +
+                               "' needs it)");
     if (it->second.sizes() != dst.sizes())
       throw std::runtime_error(path + ": weights: '" + name + "': expected shape " + shapeString(dst) +
                                " for configuration '" + config.name + "', got " + shapeString(it->second));
     if (it->second.scalar_type() != dst.scalar_type())
-      throw std::runtime_error(path + ": weights: '" + name + "': expected dtype " + std::string(c10::toString(dst.scalar_type())) +
-                               ", got " + c10::toString(it->second.scalar_type()));
+      throw std::runtime_error(path + ": weights: '" + name + "': expected dtype " +
+                               std::string(c10::toString(dst.scalar_type())) + ", got " +
+                               c10::toString(it->second.scalar_type()));
     dst.copy_(it->second);
     ++used;
   };
@@ -73,7 +75,10 @@ DsgdModel DsgdModel::load(const std::string& path) {
     auto params = model.impl_->net->named_parameters(true);
     auto buffers = model.impl_->net->named_buffers(true);
     for (const auto& [name, t] : stored)
-      if (!params.contains(name) && !buffers.contains(name)) { extra = name; break; }
+      if (!params.contains(name) && !buffers.contains(name)) {
+        extra = name;
+        break;
+      }
     throw std::runtime_error(path + ": weights: '" + extra + "' is not part of configuration '" + config.name + "'");
   }
   return model;

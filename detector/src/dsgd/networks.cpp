@@ -66,7 +66,8 @@ BaseNetImpl::BaseNetImpl(const DenseNetSpec& s, int bn, double comp) : spec(s), 
   block3 = register_module("block3", DenseBlock(c2, s.base_blocks[2], g, bn));
   out_channels = block3->out_channels;
   for (auto& m : modules(false))
-    if (auto* c = m->as<torch::nn::Conv2dImpl>()) torch::nn::init::kaiming_normal_(c->weight, 0.0, torch::kFanOut, torch::kReLU);
+    if (auto* c = m->as<torch::nn::Conv2dImpl>())
+      torch::nn::init::kaiming_normal_(c->weight, 0.0, torch::kFanOut, torch::kReLU);
 }
 
 torch::Tensor BaseNetImpl::forward(const torch::Tensor& x) {
@@ -117,10 +118,14 @@ void initHead(torch::nn::Module& m) {
   torch::NoGradGuard guard;
   for (auto& sub : m.modules(true)) {
     torch::Tensor w, b;
-    if (auto* c = sub->as<torch::nn::Conv2dImpl>()) w = c->weight, b = c->bias;
-    else if (auto* t = sub->as<torch::nn::ConvTranspose2dImpl>()) w = t->weight, b = t->bias;
-    else if (auto* l = sub->as<torch::nn::LinearImpl>()) w = l->weight, b = l->bias;
-    else continue;
+    if (auto* c = sub->as<torch::nn::Conv2dImpl>())
+      w = c->weight, b = c->bias;
+    else if (auto* t = sub->as<torch::nn::ConvTranspose2dImpl>())
+      w = t->weight, b = t->bias;
+    else if (auto* l = sub->as<torch::nn::LinearImpl>())
+      w = l->weight, b = l->bias;
+    else
+      continue;
     w.normal_(0.0, 0.01);
     if (b.defined()) b.zero_();
   }
@@ -149,7 +154,8 @@ namespace {
 torch::nn::Sequential upsamplingPath(int in, const std::vector<int>& channels) {
   torch::nn::Sequential path;
   for (int ch : channels) {
-    path->push_back(torch::nn::ConvTranspose2d(torch::nn::ConvTranspose2dOptions(in, ch, 4).stride(2).padding(1).bias(false)));
+    path->push_back(
+        torch::nn::ConvTranspose2d(torch::nn::ConvTranspose2dOptions(in, ch, 4).stride(2).padding(1).bias(false)));
     path->push_back(torch::nn::BatchNorm2d(ch));
     path->push_back(torch::nn::ReLU());
     in = ch;
@@ -180,8 +186,10 @@ PgnOutputs PgnImpl::forward(const torch::Tensor& x) {
   auto f = head(base(x));
   auto y = out(up->forward(f));
   PgnOutputs o{y.narrow(1, 0, 1), y.narrow(1, 1, 1), y.narrow(1, 2, 1), {}, {}};
-  if (theta_out) o.theta_vector = theta_out(theta_up->forward(f));
-  else o.theta = y.narrow(1, 3, bins);
+  if (theta_out)
+    o.theta_vector = theta_out(theta_up->forward(f));
+  else
+    o.theta = y.narrow(1, 3, bins);
   return o;
 }
 
@@ -201,11 +209,12 @@ RgnImpl::RgnImpl(const DsgdConfig& c)
   fc_r = register_module("fc_r", torch::nn::Linear(ch, 4 * 2));
   fc_theta = register_module("fc_theta", torch::nn::Linear(ch, c.angle_bins * 2));
   fc_rho = register_module("fc_rho", torch::nn::Linear(ch, 2));
-  seg_up = register_module("seg_up", torch::nn::ConvTranspose2d(torch::nn::ConvTranspose2dOptions(ch, c.seg_channels, 2).stride(2)));
+  seg_up = register_module(
+      "seg_up", torch::nn::ConvTranspose2d(torch::nn::ConvTranspose2dOptions(ch, c.seg_channels, 2).stride(2)));
   seg_out = register_module("seg_out", conv(c.seg_channels, 2, 1, 1, 0, true));
-  for (torch::nn::Module* m : std::initializer_list<torch::nn::Module*>{
-           srn_conv.get(), srn_cls.get(), srn_reg.get(), head.get(), fc_r.get(), fc_theta.get(), fc_rho.get(),
-           seg_up.get(), seg_out.get()})
+  for (torch::nn::Module* m :
+       std::initializer_list<torch::nn::Module*>{srn_conv.get(), srn_cls.get(), srn_reg.get(), head.get(), fc_r.get(),
+                                                 fc_theta.get(), fc_rho.get(), seg_up.get(), seg_out.get()})
     initHead(*m);
 }
 
@@ -281,19 +290,21 @@ torch::Tensor decodeBoxes(const torch::Tensor& boxes, const torch::Tensor& delta
 torch::Tensor regionGrasp(const torch::Tensor& regions, const torch::Tensor& deltas) {
   static const double kMaxLog = std::log(1000.0 / 16.0);
   auto a = toCentreSize(regions);
-  return torch::stack({a.select(1, 0) + deltas.select(1, 0) * a.select(1, 2),
-                       a.select(1, 1) + deltas.select(1, 1) * a.select(1, 3),
-                       a.select(1, 2) * torch::exp(deltas.select(1, 2).clamp_max(kMaxLog)),
-                       a.select(1, 3) * torch::exp(deltas.select(1, 3).clamp_max(kMaxLog))},
-                      1);
+  return torch::stack(
+      {a.select(1, 0) + deltas.select(1, 0) * a.select(1, 2), a.select(1, 1) + deltas.select(1, 1) * a.select(1, 3),
+       a.select(1, 2) * torch::exp(deltas.select(1, 2).clamp_max(kMaxLog)),
+       a.select(1, 3) * torch::exp(deltas.select(1, 3).clamp_max(kMaxLog))},
+      1);
 }
 
 torch::Tensor boxIou(const torch::Tensor& a, const torch::Tensor& b) {
   auto area = [](const torch::Tensor& t) {
     return (t.select(1, 2) - t.select(1, 0)).clamp_min(0) * (t.select(1, 3) - t.select(1, 1)).clamp_min(0);
   };
-  auto lt = torch::max(a.index({Slice(), torch::indexing::None, Slice(0, 2)}), b.index({torch::indexing::None, Slice(), Slice(0, 2)}));
-  auto rb = torch::min(a.index({Slice(), torch::indexing::None, Slice(2, 4)}), b.index({torch::indexing::None, Slice(), Slice(2, 4)}));
+  auto lt = torch::max(a.index({Slice(), torch::indexing::None, Slice(0, 2)}),
+                       b.index({torch::indexing::None, Slice(), Slice(0, 2)}));
+  auto rb = torch::min(a.index({Slice(), torch::indexing::None, Slice(2, 4)}),
+                       b.index({torch::indexing::None, Slice(), Slice(2, 4)}));
   auto wh = (rb - lt).clamp_min(0);
   auto inter = wh.select(2, 0) * wh.select(2, 1);
   auto uni = area(a).unsqueeze(1) + area(b).unsqueeze(0) - inter;
@@ -336,7 +347,8 @@ torch::Tensor nms(const torch::Tensor& boxes, const torch::Tensor& scores, doubl
 namespace {
 /// Bilinear ROI Align weights along one axis: [K, out, size] = the mean over `sampling` samples per
 /// cell of each sample's two interpolation weights (pixels outside the map contribute zero).
-torch::Tensor axisWeights(const torch::Tensor& start, const torch::Tensor& length, int64_t size, int out, int sampling) {
+torch::Tensor axisWeights(const torch::Tensor& start, const torch::Tensor& length, int64_t size, int out,
+                          int sampling) {
   const int n = out * sampling;
   const auto t = (torch::arange(n, start.options()) + 0.5) / double(n);
   // Sample positions in continuous coordinates (pixel centres at i + 0.5), shifted to centre-at-i.
@@ -380,8 +392,8 @@ torch::Tensor roiAlign(const torch::Tensor& features, const torch::Tensor& rois,
   return pooled.index_select(0, inverse);
 }
 
-std::pair<torch::Tensor, torch::Tensor> proposals(const DsgdConfig& c, const SrnOutputs& srn, const torch::Tensor& anchors,
-                                                  int64_t b, int k) {
+std::pair<torch::Tensor, torch::Tensor> proposals(const DsgdConfig& c, const SrnOutputs& srn,
+                                                  const torch::Tensor& anchors, int64_t b, int k) {
   auto prob = torch::softmax(srn.scores[b], 1).select(1, 1);
   auto boxes = decodeBoxes(anchors, srn.deltas[b]).clamp(0.0, double(c.input_size));
   auto wh = boxes.narrow(1, 2, 2) - boxes.narrow(1, 0, 2);
@@ -426,7 +438,8 @@ torch::Tensor toInput(const std::vector<cv::Mat>& rgd, const DsgdConfig& c) {
                                   std::to_string(c.input_size) + ", got type " + std::to_string(m.type()) + " " +
                                   std::to_string(m.cols) + "x" + std::to_string(m.rows));
     cv::Mat cont = m.isContinuous() ? m : m.clone();
-    items.push_back(torch::from_blob(cont.data, {m.rows, m.cols, 3}, torch::kUInt8).permute({2, 0, 1}).to(torch::kFloat32));
+    items.push_back(
+        torch::from_blob(cont.data, {m.rows, m.cols, 3}, torch::kUInt8).permute({2, 0, 1}).to(torch::kFloat32));
   }
   auto x = torch::stack(items) / 255.0;
   auto mean = torch::tensor(std::vector<float>(c.mean.begin(), c.mean.end())).view({1, 3, 1, 1});

@@ -160,14 +160,13 @@ torch::Tensor nms(const torch::Tensor& boxes, const torch::Tensor& scores, doubl
 /// `scale` = feature pixels per input pixel -> [K, C, out, out]; each cell averages
 /// sampling×sampling bilinear samples (torchvision's aligned=True convention; samples' neighbours
 /// outside the map read zero).
-torch::Tensor roiAlign(const torch::Tensor& features, const torch::Tensor& rois, double scale, int out,
-                       int sampling);
+torch::Tensor roiAlign(const torch::Tensor& features, const torch::Tensor& rois, double scale, int out, int sampling);
 /// SRN proposals for image `b`: [k, 4] boxes and [k] graspable probabilities after NMS.
 std::pair<torch::Tensor, torch::Tensor> proposals(const DsgdConfig& c, const SrnOutputs& srn,
                                                   const torch::Tensor& anchors, int64_t b, int k);
 
 /// Loss primitives (means over the leading dimension).
-torch::Tensor regLoss(const torch::Tensor& pred, const torch::Tensor& target);  ///< [N, D] each.
+torch::Tensor regLoss(const torch::Tensor& pred, const torch::Tensor& target);    ///< [N, D] each.
 torch::Tensor clsLoss(const torch::Tensor& logits, const torch::Tensor& labels);  ///< [N, C], [N] int64.
 torch::Tensor segLoss(const torch::Tensor& logits, const torch::Tensor& target);  ///< [N, ...] each.
 /// Cross-entropy against target distributions over dim 1 ([N, C] or [N, C, H, W]), averaged over the rows

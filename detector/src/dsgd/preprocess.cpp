@@ -63,11 +63,12 @@ GraspRect CropTransform::toNetwork(GraspRect r) const {
 }
 
 CropTransform squareCrop(int width, int height, int input_size, std::optional<int> crop_size) {
-  if (width <= 0 || height <= 0) throw std::invalid_argument("image: empty (" + std::to_string(width) + "x" + std::to_string(height) + ")");
+  if (width <= 0 || height <= 0)
+    throw std::invalid_argument("image: empty (" + std::to_string(width) + "x" + std::to_string(height) + ")");
   const int side = crop_size.value_or(std::min(width, height));
   if (side <= 0 || side > std::min(width, height))
-    throw std::invalid_argument("crop_size: expected 1.." + std::to_string(std::min(width, height)) +
-                                " for a " + std::to_string(width) + "x" + std::to_string(height) + " image, got " +
+    throw std::invalid_argument("crop_size: expected 1.." + std::to_string(std::min(width, height)) + " for a " +
+                                std::to_string(width) + "x" + std::to_string(height) + " image, got " +
                                 std::to_string(side));
   CropTransform t;
   t.scale = double(side) / input_size;

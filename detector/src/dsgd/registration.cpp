@@ -50,15 +50,18 @@ DsgdOptions dsgdOptionsFromParams(const DetectorConfig& c) {
 
 void registerTorchDetectors() {
   auto& reg = DetectorRegistry::instance();
-  reg.add("dsgd", "DSGD: DenseNet global/pixel/region grasp networks with confidence-switched selection (model_path = .dsgd file)",
-          [](const DetectorConfig& c) -> std::unique_ptr<Detector> {
-            if (c.model_path.empty()) throw std::invalid_argument("dsgd: model_path: required (a DSGD model file)");
-            const DsgdOptions o = dsgdOptionsFromParams(c);
-            return std::make_unique<DsgdDetector>(DsgdModel::load(c.model_path), o);
-          });
+  reg.add(
+      "dsgd",
+      "DSGD: DenseNet global/pixel/region grasp networks with confidence-switched selection (model_path = .dsgd file)",
+      [](const DetectorConfig& c) -> std::unique_ptr<Detector> {
+        if (c.model_path.empty()) throw std::invalid_argument("dsgd: model_path: required (a DSGD model file)");
+        const DsgdOptions o = dsgdOptionsFromParams(c);
+        return std::make_unique<DsgdDetector>(DsgdModel::load(c.model_path), o);
+      });
   reg.add("torchscript", "TorchScript model predicting quality/cos2θ/sin2θ/width maps (GG-CNN, GR-ConvNet exports)",
           [](const DetectorConfig& c) -> std::unique_ptr<Detector> {
-            if (c.model_path.empty()) throw std::invalid_argument("torchscript: model_path: required (a TorchScript file)");
+            if (c.model_path.empty())
+              throw std::invalid_argument("torchscript: model_path: required (a TorchScript file)");
             return std::make_unique<TorchScriptDetector>(c.model_path, torchScriptOptionsFromParams(c));
           });
 }

@@ -24,17 +24,25 @@ struct TorchScriptDetector::Impl {
   torch::jit::Module module;
 };
 
-TorchScriptDetector::TorchScriptDetector(const std::string& path, TorchScriptOptions o) : impl_(std::make_unique<Impl>()) {
+TorchScriptDetector::TorchScriptDetector(const std::string& path, TorchScriptOptions o)
+    : impl_(std::make_unique<Impl>()) {
   const std::string w = "torchscript: ";
   if (o.input != "depth" && o.input != "rgbd" && o.input != "rgb")
     throw std::invalid_argument(w + "input: expected depth, rgbd or rgb, got '" + o.input + "'");
-  if (o.input_size < 8 || o.input_size > 4096) throw std::invalid_argument(w + "input_size: expected 8..4096, got " + std::to_string(o.input_size));
-  if (!(o.width_scale > 0)) throw std::invalid_argument(w + "width_scale: expected > 0, got " + std::to_string(o.width_scale));
-  if (!(o.jaw_ratio > 0)) throw std::invalid_argument(w + "jaw_ratio: expected > 0, got " + std::to_string(o.jaw_ratio));
-  if (o.angle_sign != 1.0 && o.angle_sign != -1.0) throw std::invalid_argument(w + "angle_sign: expected 1 or -1, got " + std::to_string(o.angle_sign));
-  if (!(o.blur_sigma >= 0)) throw std::invalid_argument(w + "blur_sigma: expected >= 0, got " + std::to_string(o.blur_sigma));
-  if (o.peak_radius < 0) throw std::invalid_argument(w + "peak_radius: expected >= 0, got " + std::to_string(o.peak_radius));
-  if (o.max_grasps < 1) throw std::invalid_argument(w + "max_grasps: expected >= 1, got " + std::to_string(o.max_grasps));
+  if (o.input_size < 8 || o.input_size > 4096)
+    throw std::invalid_argument(w + "input_size: expected 8..4096, got " + std::to_string(o.input_size));
+  if (!(o.width_scale > 0))
+    throw std::invalid_argument(w + "width_scale: expected > 0, got " + std::to_string(o.width_scale));
+  if (!(o.jaw_ratio > 0))
+    throw std::invalid_argument(w + "jaw_ratio: expected > 0, got " + std::to_string(o.jaw_ratio));
+  if (o.angle_sign != 1.0 && o.angle_sign != -1.0)
+    throw std::invalid_argument(w + "angle_sign: expected 1 or -1, got " + std::to_string(o.angle_sign));
+  if (!(o.blur_sigma >= 0))
+    throw std::invalid_argument(w + "blur_sigma: expected >= 0, got " + std::to_string(o.blur_sigma));
+  if (o.peak_radius < 0)
+    throw std::invalid_argument(w + "peak_radius: expected >= 0, got " + std::to_string(o.peak_radius));
+  if (o.max_grasps < 1)
+    throw std::invalid_argument(w + "max_grasps: expected >= 1, got " + std::to_string(o.max_grasps));
   impl_->path = path;
   impl_->opt = o;
   try {
@@ -96,8 +104,8 @@ std::vector<GraspRect> TorchScriptDetector::detect(const RgbdImage& image) {
       out = impl_->module.forward({x});
     } catch (const std::exception& e) {
       const std::string what = e.what();
-      throw std::runtime_error(path + ": forward failed on a 1x" + std::to_string(x.size(1)) + "x" + std::to_string(s) + "x" +
-                               std::to_string(s) + " input (" + what.substr(0, what.find('\n')) + ")");
+      throw std::runtime_error(path + ": forward failed on a 1x" + std::to_string(x.size(1)) + "x" + std::to_string(s) +
+                               "x" + std::to_string(s) + " input (" + what.substr(0, what.find('\n')) + ")");
     }
     if (out.isTuple()) {
       for (const auto& e : out.toTuple()->elements())
@@ -111,9 +119,11 @@ std::vector<GraspRect> TorchScriptDetector::detect(const RgbdImage& image) {
         for (int i = 0; i < 4; ++i) maps.push_back(y.narrow(1, i, 1));
     }
     if (maps.size() != 4)
-      throw std::runtime_error(path + ": output: expected (quality, cos2θ, sin2θ, width) as 4 tensors or one 1x4xHxW tensor");
+      throw std::runtime_error(path +
+                               ": output: expected (quality, cos2θ, sin2θ, width) as 4 tensors or one 1x4xHxW tensor");
     for (size_t i = 0; i < 4; ++i)
-      if (maps[i].dim() < 2 || maps[i].numel() != maps[i].size(-1) * maps[i].size(-2) || maps[i].sizes() != maps[0].sizes())
+      if (maps[i].dim() < 2 || maps[i].numel() != maps[i].size(-1) * maps[i].size(-2) ||
+          maps[i].sizes() != maps[0].sizes())
         throw std::runtime_error(path + ": output " + std::to_string(i) + ": expected 1x1xHxW maps of one size");
   }
   cv::Mat q = toMat(maps[0]), cos2 = toMat(maps[1]), sin2 = toMat(maps[2]), width = toMat(maps[3]);

@@ -31,7 +31,8 @@ torch::Tensor boundingBoxes(const std::vector<GraspRect>& rects) {
       x1 = std::min(x1, p[0]), y1 = std::min(y1, p[1]);
       x2 = std::max(x2, p[0]), y2 = std::max(y2, p[1]);
     }
-    acc[int64_t(i)][0] = float(x1), acc[int64_t(i)][1] = float(y1), acc[int64_t(i)][2] = float(x2), acc[int64_t(i)][3] = float(y2);
+    acc[int64_t(i)][0] = float(x1), acc[int64_t(i)][1] = float(y1), acc[int64_t(i)][2] = float(x2),
+    acc[int64_t(i)][3] = float(y2);
   }
   return out;
 }
@@ -69,10 +70,10 @@ struct DsgdTrainer::Impl {
         adam(m.impl_->net->parameters(), torch::optim::AdamOptions(o.learning_rate).weight_decay(o.weight_decay)) {}
 
   struct Batch {
-    torch::Tensor x;                            // [B, 3, S, S]
-    std::vector<std::vector<GraspRect>> gts;    // network pixels
-    std::vector<std::vector<GraspRect>> negs;   // known failures, network pixels (may be empty)
-    torch::Tensor masks;                        // [B, 1, S, S] float 0/1
+    torch::Tensor x;                           // [B, 3, S, S]
+    std::vector<std::vector<GraspRect>> gts;   // network pixels
+    std::vector<std::vector<GraspRect>> negs;  // known failures, network pixels (may be empty)
+    torch::Tensor masks;                       // [B, 1, S, S] float 0/1
     std::vector<bool> has_mask;
   };
 
@@ -166,8 +167,10 @@ struct DsgdTrainer::Impl {
         const auto& negs = b.negs[size_t(i)];
         GraspRect pos = gts[random::uniformIndex(rng, gts.size())];
         GraspRect neg = pos;
-        if (!negs.empty()) neg = negs[random::uniformIndex(rng, negs.size())];
-        else neg.angle += std::numbers::pi / 2 + random::uniform(rng, -std::numbers::pi / 12, std::numbers::pi / 12);
+        if (!negs.empty())
+          neg = negs[random::uniformIndex(rng, negs.size())];
+        else
+          neg.angle += std::numbers::pi / 2 + random::uniform(rng, -std::numbers::pi / 12, std::numbers::pi / 12);
         rects.push_back(pos), rects.push_back(neg);
         rows.push_back(i), rows.push_back(i);
         labels.push_back(1), labels.push_back(0);
@@ -187,21 +190,26 @@ struct DsgdTrainer::Impl {
           GraspRect core = g;
           core.width = std::max(1.0, g.width / 3.0);
           std::vector<cv::Point> pts;
-          for (const auto& p : core.corners()) pts.emplace_back(int(std::lround(p[0] * 16)), int(std::lround(p[1] * 16)));
+          for (const auto& p : core.corners())
+            pts.emplace_back(int(std::lround(p[0] * 16)), int(std::lround(p[1] * 16)));
           cv::Mat cover(s, s, CV_8UC1, cv::Scalar(0));
           cv::fillConvexPoly(cover, pts, cv::Scalar(1), cv::LINE_8, 4);
           cv::fillConvexPoly(mxy, pts, cv::Scalar(1.0), cv::LINE_8, 4);
           cv::fillConvexPoly(mw, pts, cv::Scalar(g.width / s), cv::LINE_8, 4);
           cv::fillConvexPoly(mh, pts, cv::Scalar(g.height / s), cv::LINE_8, 4);
           auto c = torch::from_blob(cover.data, {1, s, s}, torch::kUInt8).to(torch::kFloat32);
-          auto d = vector ? torch::tensor({float(std::cos(2 * g.angle)), float(std::sin(2 * g.angle)), 1.0f}).view({3, 1, 1})
-                          : torch::tensor(dsgd_loss::angleDistribution(g.angle, bins, opt.angle_label_sigma_bins)).view({bins, 1, 1});
+          auto d =
+              vector ? torch::tensor({float(std::cos(2 * g.angle)), float(std::sin(2 * g.angle)), 1.0f}).view({3, 1, 1})
+                     : torch::tensor(dsgd_loss::angleDistribution(g.angle, bins, opt.angle_label_sigma_bins))
+                           .view({bins, 1, 1});
           theta += d * c;
         }
         auto tensor = [&](const cv::Mat& m) { return torch::from_blob(m.data, {1, s, s}, torch::kFloat32).clone(); };
         xy.push_back(tensor(mxy)), w.push_back(tensor(mw)), h.push_back(tensor(mh));
-        if (vector) th.push_back(theta.narrow(0, 0, 2) / theta.narrow(0, 2, 1).clamp_min(1.0));  // mean direction
-        else th.push_back(theta / theta.sum(0, true).clamp_min(1e-12));
+        if (vector)
+          th.push_back(theta.narrow(0, 0, 2) / theta.narrow(0, 2, 1).clamp_min(1.0));  // mean direction
+        else
+          th.push_back(theta / theta.sum(0, true).clamp_min(1e-12));
       }
       auto p = net->pgn->forward(b.x);
       // M_xy: class-balanced binary cross-entropy. The relative L2 of the sigmoid map (the paper's L_reg)
@@ -215,12 +223,16 @@ struct DsgdTrainer::Impl {
       const double n_pos = std::max(1.0, positive.sum().item<double>());
       const double pos_weight = std::clamp((double(positive.numel()) - n_pos) / n_pos, 1.0, 1e4);
       auto bce = torch::nn::functional::binary_cross_entropy_with_logits(
-          p.xy, target_xy, torch::nn::functional::BinaryCrossEntropyWithLogitsFuncOptions().pos_weight(torch::full({1}, pos_weight, p.xy.options())));
+          p.xy, target_xy,
+          torch::nn::functional::BinaryCrossEntropyWithLogitsFuncOptions().pos_weight(
+              torch::full({1}, pos_weight, p.xy.options())));
       // M_θ: only pixels some rectangle covers carry an orientation. The vector's target is the mean of the
       // covering rectangles' (cos 2θ, sin 2θ): shorter where they disagree (a round rim), zero for a cross.
-      auto theta_term = vector ? ((p.theta_vector - torch::stack(th).to(dev)).pow(2).sum(1) * positive.squeeze(1)).sum() / n_pos
-                               : softClsLoss(p.theta, torch::stack(th).to(dev), positive.squeeze(1));
-      t.pgn = bce + regLoss(p.w * positive, torch::stack(w).to(dev)) + regLoss(p.h * positive, torch::stack(h).to(dev)) + theta_term;
+      auto theta_term =
+          vector ? ((p.theta_vector - torch::stack(th).to(dev)).pow(2).sum(1) * positive.squeeze(1)).sum() / n_pos
+                 : softClsLoss(p.theta, torch::stack(th).to(dev), positive.squeeze(1));
+      t.pgn = bce + regLoss(p.w * positive, torch::stack(w).to(dev)) +
+              regLoss(p.h * positive, torch::stack(h).to(dev)) + theta_term;
     }
     // ---- RGN: SRN over sampled anchors, RGPN over sampled regions.
     {
@@ -248,8 +260,10 @@ struct DsgdTrainer::Impl {
         std::vector<int64_t> pos, neg;
         auto la = lbl.accessor<int64_t, 1>();
         for (int64_t a = 0; a < lbl.size(0); ++a) {
-          if (la[a] == 1) pos.push_back(a);
-          else if (la[a] == 0) neg.push_back(a);
+          if (la[a] == 1)
+            pos.push_back(a);
+          else if (la[a] == 0)
+            neg.push_back(a);
         }
         const size_t n = size_t(opt.srn_anchors_per_image);
         pos = sample(pos, n / 2);
@@ -258,10 +272,13 @@ struct DsgdTrainer::Impl {
         auto nidx = torch::tensor(neg, torch::kLong).to(dev);
         auto decoded = decodeBoxes(anchors.index_select(0, pidx), srn.deltas[i].index_select(0, pidx));
         reg_pred.push_back(toCentreSize(decoded) / double(s));
-        reg_tgt.push_back(toCentreSize(gt_boxes.index_select(0, match_c.index_select(0, pidx.cpu()).to(dev))) / double(s));
+        reg_tgt.push_back(toCentreSize(gt_boxes.index_select(0, match_c.index_select(0, pidx.cpu()).to(dev))) /
+                          double(s));
         auto all = torch::cat({pidx, nidx});
         cls_logit.push_back(srn.scores[i].index_select(0, all));
-        cls_lbl.push_back(torch::cat({torch::ones({int64_t(pos.size())}, torch::kLong), torch::zeros({int64_t(neg.size())}, torch::kLong)}).to(dev));
+        cls_lbl.push_back(torch::cat({torch::ones({int64_t(pos.size())}, torch::kLong),
+                                      torch::zeros({int64_t(neg.size())}, torch::kLong)})
+                              .to(dev));
 
         // Regions: current proposals plus the ground-truth boxes, labelled by IoU with the grasps' boxes.
         torch::Tensor props;
@@ -275,7 +292,8 @@ struct DsgdTrainer::Impl {
         auto [rbest, rmatch] = riou.max(1);
         auto rbest_c = rbest.cpu();
         std::vector<int64_t> rpos, rneg;
-        for (int64_t r = 0; r < regions.size(0); ++r) (rbest_c[r].item<float>() >= opt.rgpn_positive_iou ? rpos : rneg).push_back(r);
+        for (int64_t r = 0; r < regions.size(0); ++r)
+          (rbest_c[r].item<float>() >= opt.rgpn_positive_iou ? rpos : rneg).push_back(r);
         const size_t nr = size_t(opt.rgpn_rois_per_image);
         rpos = sample(rpos, nr / 2);
         rneg = sample(rneg, nr - rpos.size());
@@ -284,7 +302,8 @@ struct DsgdTrainer::Impl {
         auto cidx = torch::tensor(chosen, torch::kLong).to(dev);
         auto sel = regions.index_select(0, cidx);
         rois.push_back(torch::cat({torch::full({sel.size(0), 1}, double(i), sel.options()), sel}, 1));
-        roi_lbl.push_back(torch::cat({torch::ones({int64_t(rpos.size())}, torch::kLong), torch::zeros({int64_t(rneg.size())}, torch::kLong)}));
+        roi_lbl.push_back(torch::cat(
+            {torch::ones({int64_t(rpos.size())}, torch::kLong), torch::zeros({int64_t(rneg.size())}, torch::kLong)}));
         std::vector<GraspRect> matched;
         auto rmatch_c = rmatch.cpu();
         for (int64_t r : rpos) matched.push_back(gts[size_t(rmatch_c[r].item<int64_t>())]);
@@ -305,10 +324,12 @@ struct DsgdTrainer::Impl {
       auto pos_rois = all_rois.index_select(0, pidx);
       auto pred_rect = regionGrasp(pos_rois.narrow(1, 1, 4), out.box.index_select(0, pidx).select(1, 1)) / double(s);
       auto rho_lbl = torch::cat(roi_lbl);
-      if (opt.rgn_confidence_target == "grasp") rho_lbl = graspCorrectLabels(pred_rect, out.theta.index_select(0, pidx), pos_rois, b, s, is_pos);
-      t.rgpn = regLoss(pred_rect, torch::cat(roi_gt_rect).to(dev)) +
-               opt.lambda3 * softClsLoss(out.theta.index_select(0, pidx).select(1, 1), torch::cat(roi_gt_theta).to(dev)) +
-               opt.lambda3 * clsLoss(out.rho, rho_lbl.to(dev));
+      if (opt.rgn_confidence_target == "grasp")
+        rho_lbl = graspCorrectLabels(pred_rect, out.theta.index_select(0, pidx), pos_rois, b, s, is_pos);
+      t.rgpn =
+          regLoss(pred_rect, torch::cat(roi_gt_rect).to(dev)) +
+          opt.lambda3 * softClsLoss(out.theta.index_select(0, pidx).select(1, 1), torch::cat(roi_gt_theta).to(dev)) +
+          opt.lambda3 * clsLoss(out.rho, rho_lbl.to(dev));
       auto with_mask = torch::nonzero(torch::cat(roi_has_mask)).flatten().to(dev);
       if (with_mask.size(0) > 0) {
         auto mrois = pos_rois.index_select(0, with_mask);
@@ -324,7 +345,8 @@ struct DsgdTrainer::Impl {
   /// every image, in `is_pos`'s order; each region's grasp decoded as inference decodes it (class-1 box, most
   /// likely θ bin).
   static torch::Tensor graspCorrectLabels(const torch::Tensor& pred_rect, const torch::Tensor& pos_theta,
-                                          const torch::Tensor& pos_rois, const Batch& b, int s, const torch::Tensor& is_pos) {
+                                          const torch::Tensor& pos_rois, const Batch& b, int s,
+                                          const torch::Tensor& is_pos) {
     torch::NoGradGuard guard;
     const int bins = int(pos_theta.size(2));
     auto rect = (pred_rect * double(s)).cpu().contiguous();
@@ -356,11 +378,14 @@ struct DsgdTrainer::Impl {
 };
 
 DsgdTrainer::DsgdTrainer(DsgdModel& model, DsgdTrainOptions options) {
-  if (!(options.learning_rate > 0)) throw std::invalid_argument("dsgd training: learning_rate: expected > 0, got " + std::to_string(options.learning_rate));
+  if (!(options.learning_rate > 0))
+    throw std::invalid_argument("dsgd training: learning_rate: expected > 0, got " +
+                                std::to_string(options.learning_rate));
   if (!(options.angle_label_sigma_bins >= 0 && std::isfinite(options.angle_label_sigma_bins)))
     throw std::invalid_argument("dsgd training: angle_label_sigma_bins: expected a finite value >= 0, got " +
                                 std::to_string(options.angle_label_sigma_bins));
-  if (options.srn_anchors_per_image < 2) throw std::invalid_argument("dsgd training: srn_anchors_per_image: expected >= 2");
+  if (options.srn_anchors_per_image < 2)
+    throw std::invalid_argument("dsgd training: srn_anchors_per_image: expected >= 2");
   if (options.rgpn_rois_per_image < 2) throw std::invalid_argument("dsgd training: rgpn_rois_per_image: expected >= 2");
   if (options.rgn_confidence_target != "region" && options.rgn_confidence_target != "grasp")
     throw std::invalid_argument("dsgd training: rgn_confidence_target: expected \"region\" or \"grasp\", got \"" +

@@ -49,22 +49,27 @@ struct Tally {
   std::vector<DsgdImageOutcome> per_image;
 
   /// `checked`: the placement check ran on `r` (its *_checked_rank are set).
-  void add(const std::string& id, const DsgdResult& r, const std::vector<GraspRect>& gt, const MetricOptions& m, bool checked) {
+  void add(const std::string& id, const DsgdResult& r, const std::vector<GraspRect>& gt, const MetricOptions& m,
+           bool checked) {
     auto top = [&](const std::vector<GraspRect>& list) { return !list.empty() && graspCorrect(list.front(), gt, m); };
     // The checked pick's verdict, read from the candidates' (each scored once below).
     auto pick = [](const std::vector<DsgdImageOutcome::Candidate>& list, int rank) {
       return !list.empty() && list[size_t(rank)].correct;
     };
-    auto first = [](const std::vector<GraspRect>& list) { return list.empty() ? std::nullopt : std::optional(list.front()); };
+    auto first = [](const std::vector<GraspRect>& list) {
+      return list.empty() ? std::nullopt : std::optional(list.front());
+    };
     DsgdImageOutcome o;
     o.id = id, o.positives = gt.size(), o.selected_branch = r.selected_branch, o.selected_rank = r.selected_rank;
     o.ggn = first(r.ggn), o.pgn = first(r.pgn), o.rgn = first(r.rgn);
     o.ggn_correct = top(r.ggn), o.pgn_correct = top(r.pgn), o.rgn_correct = top(r.rgn);
     o.dsgd_correct = !r.selected_branch.empty() && graspCorrect(r.selected, gt, m);
-    for (const auto& [list, out] : {std::pair{&r.ggn, &o.ggn_candidates}, {&r.pgn, &o.pgn_candidates}, {&r.rgn, &o.rgn_candidates}})
+    for (const auto& [list, out] :
+         {std::pair{&r.ggn, &o.ggn_candidates}, {&r.pgn, &o.pgn_candidates}, {&r.rgn, &o.rgn_candidates}})
       for (const GraspRect& g : *list) out->push_back({g, graspCorrect(g, gt, m)});
     if (checked) {
-      o.ggn_checked_correct = pick(o.ggn_candidates, r.ggn_checked_rank), o.pgn_checked_correct = pick(o.pgn_candidates, r.pgn_checked_rank);
+      o.ggn_checked_correct = pick(o.ggn_candidates, r.ggn_checked_rank),
+      o.pgn_checked_correct = pick(o.pgn_candidates, r.pgn_checked_rank);
       o.rgn_checked_correct = pick(o.rgn_candidates, r.rgn_checked_rank);
     }
     ++images;
@@ -96,11 +101,13 @@ void setThreads(int threads) {
 /// A training image at the scale where the network's square crop needs no resizing: the crop (the
 /// configuration's crop_fraction of the shorter side) becomes input_size; the rest of the image is kept so
 /// that rotations bring real pixels into the crop. Grasps follow the same pixel-centre mapping x' = (x + 0.5)·s − 0.5.
-DsgdSample scaledSample(const RgbdImage& image, const std::vector<GraspRect>& positives, const std::vector<GraspRect>& negatives,
-                        const cv::Mat& mask, int input_size, double crop_fraction) {
+DsgdSample scaledSample(const RgbdImage& image, const std::vector<GraspRect>& positives,
+                        const std::vector<GraspRect>& negatives, const cv::Mat& mask, int input_size,
+                        double crop_fraction) {
   const int w = image.rgb.cols, h = image.rgb.rows;
   const double scale = crop_fraction * std::min(w, h) / input_size;  // original pixels per scaled pixel
-  const int w2 = std::max(input_size, int(std::lround(w / scale))), h2 = std::max(input_size, int(std::lround(h / scale)));
+  const int w2 = std::max(input_size, int(std::lround(w / scale))),
+            h2 = std::max(input_size, int(std::lround(h / scale)));
   DsgdSample s;
   s.image.intrinsics = image.intrinsics;
   cv::resize(image.rgb, s.image.rgb, {w2, h2}, 0, 0, scale > 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
@@ -115,13 +122,14 @@ DsgdSample scaledSample(const RgbdImage& image, const std::vector<GraspRect>& po
 
 /// The objects' mask written beside a Cornell sample (`pcdNNNNmask.png`, nonzero on objects) when present
 /// and of the image's size, for the RGN's segmentation loss; empty otherwise (the loss is then left out).
-cv::Mat sampleMask(const GraspSample& sample, const cv::Size& size, const std::function<void(const std::string&)>& say) {
+cv::Mat sampleMask(const GraspSample& sample, const cv::Size& size,
+                   const std::function<void(const std::string&)>& say) {
   const fs::path file = sample.rgb_path.parent_path() / (sample.id + "mask.png");
   if (!fs::exists(file)) return {};
   cv::Mat m = cv::imread(file.string(), cv::IMREAD_GRAYSCALE);
   if (m.empty() || m.size() != size) {
-    say("note: " + file.string() + ": unreadable or not " + std::to_string(size.width) + "x" + std::to_string(size.height) +
-        "; no segmentation target for this image");
+    say("note: " + file.string() + ": unreadable or not " + std::to_string(size.width) + "x" +
+        std::to_string(size.height) + "; no segmentation target for this image");
     return {};
   }
   return m > 0;
@@ -146,7 +154,8 @@ struct CachedView {
   std::optional<ObjectRegions> regions;  // for the placement check; unset without intrinsics or with the check off
 };
 
-std::vector<CachedView> cacheViews(const Dataset& d, const CameraIntrinsics& intr, const DsgdConfig& config, const DsgdOptions& o) {
+std::vector<CachedView> cacheViews(const Dataset& d, const CameraIntrinsics& intr, const DsgdConfig& config,
+                                   const DsgdOptions& o) {
   const int input_size = config.input_size;
   std::vector<CachedView> out;
   for (std::size_t i = 0; i < d.size(); ++i) {
@@ -164,7 +173,8 @@ std::vector<CachedView> cacheViews(const Dataset& d, const CameraIntrinsics& int
   return out;
 }
 
-DsgdAccuracy scoreViews(DsgdModel& model, const std::vector<CachedView>& views, const DsgdOptions& o, const MetricOptions& m) {
+DsgdAccuracy scoreViews(DsgdModel& model, const std::vector<CachedView>& views, const DsgdOptions& o,
+                        const MetricOptions& m) {
   Tally tally;
   for (const auto& v : views) {
     const auto t0 = Clock::now();
@@ -193,12 +203,22 @@ nlohmann::json toJson(const DsgdEpochRecord& r) {
   nlohmann::json j = {{"epoch", r.epoch},
                       {"learning_rate", r.learning_rate},
                       {"train_images", r.train_images},
-                      {"loss", {{"ggpn", r.loss.ggpn}, {"gen", r.loss.gen}, {"srn", r.loss.srn}, {"rgpn", r.loss.rgpn},
-                                {"rgn", r.loss.rgn}, {"pgn", r.loss.pgn}}},
+                      {"loss",
+                       {{"ggpn", r.loss.ggpn},
+                        {"gen", r.loss.gen},
+                        {"srn", r.loss.srn},
+                        {"rgpn", r.loss.rgpn},
+                        {"rgn", r.loss.rgn},
+                        {"pgn", r.loss.pgn}}},
                       {"seconds", r.seconds}};
   if (r.val)
-    j["val"] = {{"images", r.val->images}, {"ggn", r.val->ggn}, {"pgn", r.val->pgn}, {"rgn", r.val->rgn},
-                {"dsgd", r.val->dsgd}, {"selected", r.val->selected}, {"ms_per_image", r.val->ms_per_image}};
+    j["val"] = {{"images", r.val->images},
+                {"ggn", r.val->ggn},
+                {"pgn", r.val->pgn},
+                {"rgn", r.val->rgn},
+                {"dsgd", r.val->dsgd},
+                {"selected", r.val->selected},
+                {"ms_per_image", r.val->ms_per_image}};
   return j;
 }
 
@@ -224,20 +244,20 @@ DsgdEpochRecord recordFromJson(const nlohmann::json& j) {
 
 /// The run settings a checkpoint must share with a resumed run (everything that changes the result).
 nlohmann::json runSettings(const DsgdTrainRunOptions& o, const std::string& train_ids_hash) {
-  nlohmann::json settings = {
-      {"config", nlohmann::json::parse(o.config.toJson())},
-      {"seed", o.seed},
-      {"batch", o.batch},
-      {"split", o.split},
-      {"val_split", o.val_split},
-      {"limit", o.limit ? nlohmann::json(*o.limit) : nlohmann::json()},
-      {"learning_rate", o.learning_rate},
-      {"weight_decay", o.weight_decay},
-      {"rotation_max_deg", o.rotation_max_deg},
-      {"angle_label_sigma_bins", o.angle_label_sigma_bins},
-      {"train_ids_fnv1a64", train_ids_hash}};
+  nlohmann::json settings = {{"config", nlohmann::json::parse(o.config.toJson())},
+                             {"seed", o.seed},
+                             {"batch", o.batch},
+                             {"split", o.split},
+                             {"val_split", o.val_split},
+                             {"limit", o.limit ? nlohmann::json(*o.limit) : nlohmann::json()},
+                             {"learning_rate", o.learning_rate},
+                             {"weight_decay", o.weight_decay},
+                             {"rotation_max_deg", o.rotation_max_deg},
+                             {"angle_label_sigma_bins", o.angle_label_sigma_bins},
+                             {"train_ids_fnv1a64", train_ids_hash}};
   // Settings added since the first checkpoints, each only where it is not its default, so those still resume.
-  if (o.rgn_confidence_target != DsgdTrainOptions{}.rgn_confidence_target) settings["rgn_confidence_target"] = o.rgn_confidence_target;
+  if (o.rgn_confidence_target != DsgdTrainOptions{}.rgn_confidence_target)
+    settings["rgn_confidence_target"] = o.rgn_confidence_target;
   if (!o.init.empty()) settings["init_fnv1a64"] = fileFnv1a64(o.init);
   return settings;
 }
@@ -245,9 +265,12 @@ nlohmann::json runSettings(const DsgdTrainRunOptions& o, const std::string& trai
 std::string duration(double s) {
   if (!std::isfinite(s)) return "?";
   char b[32];
-  if (s < 60) std::snprintf(b, sizeof b, "%.0fs", s);
-  else if (s < 3600) std::snprintf(b, sizeof b, "%dm%02ds", int(s) / 60, int(s) % 60);
-  else std::snprintf(b, sizeof b, "%dh%02dm", int(s) / 3600, int(s) % 3600 / 60);
+  if (s < 60)
+    std::snprintf(b, sizeof b, "%.0fs", s);
+  else if (s < 3600)
+    std::snprintf(b, sizeof b, "%dm%02ds", int(s) / 60, int(s) % 60);
+  else
+    std::snprintf(b, sizeof b, "%dh%02dm", int(s) / 3600, int(s) % 3600 / 60);
   return b;
 }
 
@@ -303,8 +326,12 @@ DsgdSample rotateSample(const DsgdSample& s, double angle) {
 
 double augmentationAngle(unsigned long long seed, int epoch, std::size_t index, double max_angle) {
   if (!(max_angle > 0)) return 0.0;
-  std::seed_seq seq{std::uint32_t(seed), std::uint32_t(seed >> 32), std::uint32_t(epoch), std::uint32_t(index),
-                    std::uint32_t(std::uint64_t(index) >> 32), 0x726f74u /* "rot" */};
+  std::seed_seq seq{std::uint32_t(seed),
+                    std::uint32_t(seed >> 32),
+                    std::uint32_t(epoch),
+                    std::uint32_t(index),
+                    std::uint32_t(std::uint64_t(index) >> 32),
+                    0x726f74u /* "rot" */};
   std::mt19937_64 rng(seq);
   return random::uniform(rng, -max_angle, max_angle);
 }
@@ -314,7 +341,8 @@ CameraIntrinsics readDatasetCamera(const fs::path& root, std::string* note) {
   CameraIntrinsics c;
   if (!fs::exists(file)) {
     if (note)
-      *note = file.string() + ": not found; using the Kinect intrinsics fx = fy = 570.3, cx = 319.5, cy = 239.5, 640x480";
+      *note =
+          file.string() + ": not found; using the Kinect intrinsics fx = fy = 570.3, cx = 319.5, cy = 239.5, 640x480";
     return c;
   }
   // The format `render` writes; a dataset's file may give only some of the intrinsics (the rest: Kinect's).
@@ -327,7 +355,8 @@ Dataset datasetSplit(const Dataset& dataset, const std::string& split) {
   if (split == "all") return dataset;
   const fs::path file = dataset.root / "splits.json";
   if (!fs::exists(file))
-    throw std::invalid_argument(file.string() + ": not found (needed for split '" + split + "'; use split 'all' for every image)");
+    throw std::invalid_argument(file.string() + ": not found (needed for split '" + split +
+                                "'; use split 'all' for every image)");
   Splits s;
   try {
     s = readSplits(file);
@@ -354,11 +383,12 @@ std::string dsgdEpochCsvHeader() {
 
 std::string dsgdEpochCsvRow(const DsgdEpochRecord& r) {
   char b[512];
-  std::snprintf(b, sizeof b, "%d,%.6g,%zu,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,", r.epoch, r.learning_rate, r.train_images, r.loss.ggpn,
-                r.loss.gen, r.loss.srn, r.loss.rgpn, r.loss.rgn, r.loss.pgn);
+  std::snprintf(b, sizeof b, "%d,%.6g,%zu,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,", r.epoch, r.learning_rate, r.train_images,
+                r.loss.ggpn, r.loss.gen, r.loss.srn, r.loss.rgpn, r.loss.rgn, r.loss.pgn);
   std::string s = b;
   if (r.val) {
-    std::snprintf(b, sizeof b, "%zu,%.4f,%.4f,%.4f,%.4f,", r.val->images, r.val->ggn, r.val->pgn, r.val->rgn, r.val->dsgd);
+    std::snprintf(b, sizeof b, "%zu,%.4f,%.4f,%.4f,%.4f,", r.val->images, r.val->ggn, r.val->pgn, r.val->rgn,
+                  r.val->dsgd);
     s += b;
   } else {
     s += ",,,,,";
@@ -374,7 +404,8 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& options) {
   if (o.batch < 1) throw std::invalid_argument("batch: expected >= 1, got " + std::to_string(o.batch));
   if (o.threads < 0) throw std::invalid_argument("threads: expected >= 0, got " + std::to_string(o.threads));
   if (o.limit && *o.limit < 1) throw std::invalid_argument("limit: expected >= 1, got " + std::to_string(*o.limit));
-  if (o.stop_after && *o.stop_after < 1) throw std::invalid_argument("stop_after: expected >= 1, got " + std::to_string(*o.stop_after));
+  if (o.stop_after && *o.stop_after < 1)
+    throw std::invalid_argument("stop_after: expected >= 1, got " + std::to_string(*o.stop_after));
   if (!(o.rotation_max_deg >= 0 && o.rotation_max_deg <= 180))
     throw std::invalid_argument("rotation_max_deg: expected in [0, 180], got " + std::to_string(o.rotation_max_deg));
   if (o.out.empty()) throw std::invalid_argument("out: expected a model file path");
@@ -427,14 +458,15 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& options) {
   int start_epoch = 0;
   nlohmann::json state = nlohmann::json::object();
   if (o.resume) {
-    if (!fs::exists(state_file)) throw std::invalid_argument(state_file.string() + ": no checkpoint to resume (train without --resume first)");
+    if (!fs::exists(state_file))
+      throw std::invalid_argument(state_file.string() + ": no checkpoint to resume (train without --resume first)");
     std::ifstream in(state_file);
     state = nlohmann::json::parse(in, nullptr, false);
     if (state.is_discarded() || !state.is_object() || state.value("format", "") != kCheckpointFormat)
       throw std::invalid_argument(state_file.string() + ": not a DSGD checkpoint state file");
     if (state.value("version", 0) != kCheckpointVersion)
-      throw std::invalid_argument(state_file.string() + ": version: expected " + std::to_string(kCheckpointVersion) + ", got " +
-                                  state["version"].dump());
+      throw std::invalid_argument(state_file.string() + ": version: expected " + std::to_string(kCheckpointVersion) +
+                                  ", got " + state["version"].dump());
     for (const auto& [key, value] : settings.items())
       if (!state["settings"].contains(key) || state["settings"][key] != value)
         throw std::invalid_argument(state_file.string() + ": settings." + key + ": the checkpoint has " +
@@ -446,8 +478,8 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& options) {
                                     ", this run has nothing (resume with the same settings)");
     start_epoch = state.at("epoch").get<int>();
     if (state.at("epochs").get<int>() != o.epochs)
-      say("note: " + state_file.string() + ": the checkpoint was made for " + state["epochs"].dump() + " epochs, continuing to " +
-          std::to_string(o.epochs) + " (the learning-rate schedule follows the new total)");
+      say("note: " + state_file.string() + ": the checkpoint was made for " + state["epochs"].dump() +
+          " epochs, continuing to " + std::to_string(o.epochs) + " (the learning-rate schedule follows the new total)");
     try {
       model.emplace(DsgdModel::load((ckpt / state.at("model").get<std::string>()).string()));
     } catch (const std::runtime_error& e) {
@@ -456,9 +488,12 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& options) {
     for (const auto& r : state.at("history")) result.epochs.push_back(recordFromJson(r));
   } else {
     if (fs::exists(state_file))
-      throw std::invalid_argument(ckpt.string() + ": a checkpoint exists; pass --resume to continue it or remove the folder");
-    if (init_model) model.emplace(std::move(*init_model));
-    else model.emplace(DsgdModel::create(o.config, o.seed));
+      throw std::invalid_argument(ckpt.string() +
+                                  ": a checkpoint exists; pass --resume to continue it or remove the folder");
+    if (init_model)
+      model.emplace(std::move(*init_model));
+    else
+      model.emplace(DsgdModel::create(o.config, o.seed));
   }
   DsgdTrainer trainer(*model, {.learning_rate = o.learning_rate,
                                .weight_decay = o.weight_decay,
@@ -486,8 +521,9 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& options) {
     std::size_t dropped = 0, masks = 0;
     for (std::size_t i = 0; i < train.size(); ++i) {
       const RgbdImage img = train.loadImage(i, intr);
-      DsgdSample smp = scaledSample(img, train.samples[i].positives, train.samples[i].negatives,
-                                    sampleMask(train.samples[i], img.rgb.size(), say), s, model->config().crop_fraction);
+      DsgdSample smp =
+          scaledSample(img, train.samples[i].positives, train.samples[i].negatives,
+                       sampleMask(train.samples[i], img.rgb.size(), say), s, model->config().crop_fraction);
       masks += !smp.object_mask.empty();
       smp.grasps = inView(smp.grasps, smp.image.rgb.cols, smp.image.rgb.rows, s);
       smp.negatives = inView(smp.negatives, smp.image.rgb.cols, smp.image.rgb.rows, s);
@@ -499,11 +535,16 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& options) {
       cache_index.push_back(i);
     }
     result.images_with_masks = masks;
-    if (dropped) say("note: " + std::to_string(dropped) + " training images have no positive rectangle inside the network's centre crop; skipped");
-    if (cache.empty()) throw std::invalid_argument(o.data.string() + ": split '" + o.split + "': no image has a positive rectangle inside the centre crop");
+    if (dropped)
+      say("note: " + std::to_string(dropped) +
+          " training images have no positive rectangle inside the network's centre crop; skipped");
+    if (cache.empty())
+      throw std::invalid_argument(o.data.string() + ": split '" + o.split +
+                                  "': no image has a positive rectangle inside the centre crop");
     if (val) views = cacheViews(*val, intr, model->config(), o.inference);
-    say("loaded " + std::to_string(cache.size()) + " training images (" + std::to_string(masks) + " with object masks) and " +
-        std::to_string(views.size()) + " validation images in " + duration(secondsSince(t_load)));
+    say("loaded " + std::to_string(cache.size()) + " training images (" + std::to_string(masks) +
+        " with object masks) and " + std::to_string(views.size()) + " validation images in " +
+        duration(secondsSince(t_load)));
     DsgdOptions inference = o.inference;
     inference.threads = o.threads;
 
@@ -516,7 +557,8 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& options) {
       trainer.setLearningRate(rec.learning_rate);
       std::vector<std::size_t> order(cache.size());
       std::iota(order.begin(), order.end(), 0);
-      std::seed_seq seq{std::uint32_t(o.seed), std::uint32_t(o.seed >> 32), std::uint32_t(epoch), 0x6f7264u /* "ord" */};
+      std::seed_seq seq{std::uint32_t(o.seed), std::uint32_t(o.seed >> 32), std::uint32_t(epoch),
+                        0x6f7264u /* "ord" */};
       std::mt19937_64 shuffle_rng(seq);
       random::shuffle(order.begin(), order.end(), shuffle_rng);
       const std::size_t batches = (order.size() + size_t(o.batch) - 1) / size_t(o.batch);
@@ -539,14 +581,15 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& options) {
           const int width = 30, filled = int(width * (b + 1) / batches);
           char line[256];
           std::snprintf(line, sizeof line, "\r[%s%s] epoch %d/%d batch %zu/%zu  loss %.3f  elapsed %s  ETA %s   ",
-                        std::string(size_t(filled), '#').c_str(), std::string(size_t(width - filled), '.').c_str(), rec.epoch,
-                        o.epochs, b + 1, batches, l.ggpn + l.gen + l.rgn + l.pgn, duration(el).c_str(),
+                        std::string(size_t(filled), '#').c_str(), std::string(size_t(width - filled), '.').c_str(),
+                        rec.epoch, o.epochs, b + 1, batches, l.ggpn + l.gen + l.rgn + l.pgn, duration(el).c_str(),
                         duration(el / double(b + 1) * double(batches - b - 1)).c_str());
           *log << line << std::flush;
         }
       }
       const double n = double(rec.train_images);
-      rec.loss.ggpn /= n, rec.loss.gen /= n, rec.loss.srn /= n, rec.loss.rgpn /= n, rec.loss.rgn /= n, rec.loss.pgn /= n;
+      rec.loss.ggpn /= n, rec.loss.gen /= n, rec.loss.srn /= n, rec.loss.rgpn /= n, rec.loss.rgn /= n,
+          rec.loss.pgn /= n;
       if (val) rec.val = scoreViews(*model, views, inference, o.metric);
       rec.seconds = secondsSince(t0);
       result.epochs.push_back(rec);
@@ -555,14 +598,17 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& options) {
       fs::create_directories(ckpt);
       char tag[32];
       std::snprintf(tag, sizeof tag, "%04d", rec.epoch);
-      const std::string model_name = std::string("model-") + tag + ".dsgd", trainer_name = std::string("trainer-") + tag + ".pt";
+      const std::string model_name = std::string("model-") + tag + ".dsgd",
+                        trainer_name = std::string("trainer-") + tag + ".pt";
       model->save((ckpt / model_name).string());
       trainer.saveState((ckpt / trainer_name).string());
       nlohmann::json history = nlohmann::json::array();
       for (const auto& r : result.epochs) history.push_back(toJson(r));
       const std::string old_model = state.value("model", ""), old_trainer = state.value("trainer", "");
-      state = {{"format", kCheckpointFormat}, {"version", kCheckpointVersion}, {"epoch", rec.epoch}, {"epochs", o.epochs},
-               {"settings", settings},        {"model", model_name},          {"trainer", trainer_name}, {"history", history}};
+      state = {{"format", kCheckpointFormat}, {"version", kCheckpointVersion},
+               {"epoch", rec.epoch},          {"epochs", o.epochs},
+               {"settings", settings},        {"model", model_name},
+               {"trainer", trainer_name},     {"history", history}};
       writeFileAtomically(state_file, state.dump(1) + "\n");
       std::error_code ec;
       if (!old_model.empty() && old_model != model_name) fs::remove(ckpt / old_model, ec);
@@ -573,12 +619,13 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& options) {
 
       if (log) {
         char line[512];
-        std::snprintf(line, sizeof line, "%sepoch %d/%d  lr %.3g  loss ggpn %.4f gen %.4f srn %.4f rgpn %.4f pgn %.4f", o.log_tty ? "\r" : "",
-                      rec.epoch, o.epochs, rec.learning_rate, rec.loss.ggpn, rec.loss.gen, rec.loss.srn, rec.loss.rgpn, rec.loss.pgn);
+        std::snprintf(line, sizeof line, "%sepoch %d/%d  lr %.3g  loss ggpn %.4f gen %.4f srn %.4f rgpn %.4f pgn %.4f",
+                      o.log_tty ? "\r" : "", rec.epoch, o.epochs, rec.learning_rate, rec.loss.ggpn, rec.loss.gen,
+                      rec.loss.srn, rec.loss.rgpn, rec.loss.pgn);
         std::string out = line;
         if (rec.val) {
-          std::snprintf(line, sizeof line, "  val ggn %.3f pgn %.3f rgn %.3f dsgd %.3f (%zu images)", rec.val->ggn, rec.val->pgn,
-                        rec.val->rgn, rec.val->dsgd, rec.val->images);
+          std::snprintf(line, sizeof line, "  val ggn %.3f pgn %.3f rgn %.3f dsgd %.3f (%zu images)", rec.val->ggn,
+                        rec.val->pgn, rec.val->rgn, rec.val->dsgd, rec.val->images);
           out += line;
         }
         std::snprintf(line, sizeof line, "  %.1f s", rec.seconds);
@@ -605,13 +652,14 @@ DsgdTrainRunResult trainDsgd(const DsgdTrainRunOptions& options) {
 // ================================================================ selection thresholds
 std::string describeDsgdThresholdChoice(const DsgdThresholdChoice& c) {
   char line[512];
-  std::snprintf(line, sizeof line,
-                "selection thresholds: rgn %.2f, pgn %.2f (dsgd %.1f%%). Best switching %.1f%% (%.1f%% with the paper's "
-                "0.95 / 0.90), %s alone %.1f%%: switching right on %d images where the %s is wrong and wrong on %d, "
-                "sign test p = %.3f, %s",
-                c.rgn_threshold, c.pgn_threshold, 100 * c.accuracy, 100 * c.switching_accuracy, 100 * c.paper_accuracy,
-                c.best_branch.c_str(), 100 * c.best_branch_accuracy, c.switching_gains, c.best_branch.c_str(),
-                c.switching_losses, c.sign_test_p, c.switching ? "switching kept" : ("not significant, so the " + c.best_branch + " alone").c_str());
+  std::snprintf(
+      line, sizeof line,
+      "selection thresholds: rgn %.2f, pgn %.2f (dsgd %.1f%%). Best switching %.1f%% (%.1f%% with the paper's "
+      "0.95 / 0.90), %s alone %.1f%%: switching right on %d images where the %s is wrong and wrong on %d, "
+      "sign test p = %.3f, %s",
+      c.rgn_threshold, c.pgn_threshold, 100 * c.accuracy, 100 * c.switching_accuracy, 100 * c.paper_accuracy,
+      c.best_branch.c_str(), 100 * c.best_branch_accuracy, c.switching_gains, c.best_branch.c_str(), c.switching_losses,
+      c.sign_test_p, c.switching ? "switching kept" : ("not significant, so the " + c.best_branch + " alone").c_str());
   return line;
 }
 
@@ -630,28 +678,33 @@ SwitchingHeadroom switchingHeadroom(const std::vector<DsgdImageOutcome>& images,
   for (const auto& o : images) {
     if (branchCorrectAsExecuted(o, branch)) continue;
     ++h.misses;
-    h.recoverable += std::any_of(std::begin(names), std::end(names),
-                                 [&](const std::string& other) { return other != branch && branchCorrectAsExecuted(o, other); });
+    h.recoverable += std::any_of(std::begin(names), std::end(names), [&](const std::string& other) {
+      return other != branch && branchCorrectAsExecuted(o, other);
+    });
   }
   return h;
 }
 
 double oneSidedSignTestP(int gains, int losses) {
   if (gains < 0 || losses < 0)
-    throw std::invalid_argument("oneSidedSignTestP: expected counts >= 0, got " + std::to_string(gains) + " and " + std::to_string(losses));
+    throw std::invalid_argument("oneSidedSignTestP: expected counts >= 0, got " + std::to_string(gains) + " and " +
+                                std::to_string(losses));
   const int trials = gains + losses;
   if (trials == 0) return 1.0;
   double p = 0.0;  // P(X >= gains) for X ~ Binomial(trials, 1/2)
   for (int x = gains; x <= trials; ++x)
-    p += std::exp(std::lgamma(trials + 1.0) - std::lgamma(x + 1.0) - std::lgamma(trials - x + 1.0) - trials * std::log(2.0));
+    p += std::exp(std::lgamma(trials + 1.0) - std::lgamma(x + 1.0) - std::lgamma(trials - x + 1.0) -
+                  trials * std::log(2.0));
   return std::min(1.0, p);
 }
 
 namespace {
 void checkGridArguments(const char* where, double step, double significance) {
-  if (!(step > 0 && step <= 1)) throw std::invalid_argument(std::string(where) + ": step: expected in (0, 1], got " + std::to_string(step));
+  if (!(step > 0 && step <= 1))
+    throw std::invalid_argument(std::string(where) + ": step: expected in (0, 1], got " + std::to_string(step));
   if (!(significance >= 0 && significance <= 1))
-    throw std::invalid_argument(std::string(where) + ": significance: expected in [0, 1], got " + std::to_string(significance));
+    throw std::invalid_argument(std::string(where) + ": significance: expected in [0, 1], got " +
+                                std::to_string(significance));
 }
 
 /// The paper's switching rule (selectDsgdBranch) on each image's top grasps, scored as each branch would execute,
@@ -665,7 +718,9 @@ class SwitchingGrid {
 
   explicit SwitchingGrid(const std::vector<DsgdImageOutcome>& images) : images_(images) {
     // Each image's top grasps as the one-element lists selectDsgdBranch takes, built once for the whole grid.
-    auto one = [](const std::optional<GraspRect>& g) { return g ? std::vector<GraspRect>{*g} : std::vector<GraspRect>{}; };
+    auto one = [](const std::optional<GraspRect>& g) {
+      return g ? std::vector<GraspRect>{*g} : std::vector<GraspRect>{};
+    };
     for (const auto& o : images) tops_.push_back({one(o.ggn), one(o.pgn), one(o.rgn)});
   }
 
@@ -730,7 +785,8 @@ double distanceToThePapersPair(double dr, double dp) {
 }
 }  // namespace
 
-DsgdThresholdChoice calibrateDsgdThresholds(const std::vector<DsgdImageOutcome>& images, double step, double significance) {
+DsgdThresholdChoice calibrateDsgdThresholds(const std::vector<DsgdImageOutcome>& images, double step,
+                                            double significance) {
   checkGridArguments("calibrateDsgdThresholds", step, significance);
   const SwitchingGrid grid(images);
   const DsgdConfig paper;
@@ -754,7 +810,8 @@ DsgdThresholdChoice calibrateDsgdThresholds(const std::vector<DsgdImageOutcome>&
   // Switching is kept only when it beats that branch on significantly more images than it loses (one-sided sign
   // test): on a few hundred images the best grid point is otherwise mostly noise, and a noisy switch away from
   // the strongest branch costs more on new objects than it gains (docs/training.md).
-  std::tie(best.switching_gains, best.switching_losses) = grid.gainsAndLosses(best.rgn_threshold, best.pgn_threshold, grid.verdicts(single));
+  std::tie(best.switching_gains, best.switching_losses) =
+      grid.gainsAndLosses(best.rgn_threshold, best.pgn_threshold, grid.verdicts(single));
   best.sign_test_p = oneSidedSignTestP(best.switching_gains, best.switching_losses);
   best.switching = best.sign_test_p < significance;
   if (!best.switching) {
@@ -764,7 +821,8 @@ DsgdThresholdChoice calibrateDsgdThresholds(const std::vector<DsgdImageOutcome>&
   return best;
 }
 
-DsgdThresholdChoice mostSignificantSwitching(const std::vector<DsgdImageOutcome>& images, double step, double significance) {
+DsgdThresholdChoice mostSignificantSwitching(const std::vector<DsgdImageOutcome>& images, double step,
+                                             double significance) {
   checkGridArguments("mostSignificantSwitching", step, significance);
   const SwitchingGrid grid(images);
   const SwitchingGrid::Single single = grid.bestSingle();
@@ -799,7 +857,8 @@ DsgdThresholdChoice mostSignificantSwitching(const std::vector<DsgdImageOutcome>
 DsgdCalibration calibrateDsgdModel(DsgdModel& model, const Dataset& images, const CameraIntrinsics& intrinsics,
                                    const DsgdOptions& options, const MetricOptions& metric, double significance) {
   if (images.size() == 0) throw std::invalid_argument("calibrateDsgdModel: expected at least one image, got none");
-  return calibrateOnViews(model, cacheViews(images, intrinsics, model.config(), options), options, metric, significance);
+  return calibrateOnViews(model, cacheViews(images, intrinsics, model.config(), options), options, metric,
+                          significance);
 }
 
 // ================================================================ evaluation
@@ -812,7 +871,8 @@ DsgdAccuracy evaluateDsgd(DsgdModel model, const Dataset& dataset, const CameraI
     const auto t0 = Clock::now();
     const DsgdResult r = detector.detectAll(image);
     tally.seconds += secondsSince(t0);
-    tally.add(dataset.samples[i].id, r, dataset.samples[i].positives, metric, placementCheckRuns(options, image.intrinsics));
+    tally.add(dataset.samples[i].id, r, dataset.samples[i].positives, metric,
+              placementCheckRuns(options, image.intrinsics));
   }
   return tally.accuracy();
 }

@@ -32,8 +32,7 @@ void PinholeCamera::validate() const {
   if (!std::isfinite(cy) || cy < -0.5 || cy > height - 0.5)
     fail("cy", "within the image [-0.5, " + std::to_string(height) + " - 0.5]", cy);
   if (!std::isfinite(near_m) || near_m <= 0) fail("near_m", "finite and > 0", near_m);
-  if (!std::isfinite(far_m) || far_m <= near_m)
-    fail("far_m", "finite and > near_m (" + shortest(near_m) + ")", far_m);
+  if (!std::isfinite(far_m) || far_m <= near_m) fail("far_m", "finite and > near_m (" + shortest(near_m) + ")", far_m);
   const Eigen::Matrix4d& m = world_from_camera.matrix();
   if (!m.allFinite()) fail("world_from_camera", "finite entries", std::nan(""));
   const Eigen::Matrix3d r = m.topLeftCorner<3, 3>();

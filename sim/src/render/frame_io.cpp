@@ -24,9 +24,9 @@ cv::Mat readImage(const fs::path& path, int flags, int expected_type, const Pinh
     throw std::runtime_error(path.string() + ": unexpected pixel type (OpenCV type " + std::to_string(image.type()) +
                              ", expected " + std::to_string(expected_type) + ")");
   if (image.cols != camera.width || image.rows != camera.height)
-    throw std::runtime_error(path.string() + ": size " + std::to_string(image.cols) + "x" +
-                             std::to_string(image.rows) + " differs from camera.json's " +
-                             std::to_string(camera.width) + "x" + std::to_string(camera.height));
+    throw std::runtime_error(path.string() + ": size " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                             " differs from camera.json's " + std::to_string(camera.width) + "x" +
+                             std::to_string(camera.height));
   return image;
 }
 
@@ -41,8 +41,15 @@ void checkImage(const cv::Mat& image, int type, const PinholeCamera& camera, con
 }  // namespace
 
 nlohmann::json cameraToJson(const PinholeCamera& c) {
-  CameraFile f{.width = c.width, .height = c.height, .fx = c.fx, .fy = c.fy, .cx = c.cx, .cy = c.cy,
-               .near_m = c.near_m, .far_m = c.far_m, .world_from_camera = std::array<std::array<double, 4>, 4>{}};
+  CameraFile f{.width = c.width,
+               .height = c.height,
+               .fx = c.fx,
+               .fy = c.fy,
+               .cx = c.cx,
+               .cy = c.cy,
+               .near_m = c.near_m,
+               .far_m = c.far_m,
+               .world_from_camera = std::array<std::array<double, 4>, 4>{}};
   for (int r = 0; r < 4; ++r)
     for (int k = 0; k < 4; ++k) (*f.world_from_camera)[r][k] = c.world_from_camera.matrix()(r, k);
   return cameraFileToJson(f);

@@ -23,9 +23,8 @@ void addQuad(RenderMesh& m, const Eigen::Vector3f& a, const Eigen::Vector3f& b, 
 
 RenderMesh makeBoxMesh(const Eigen::Vector3f& size, const Eigen::Vector4f& color) {
   if (!(size.minCoeff() > 0.f) || !size.allFinite())
-    throw std::invalid_argument("makeBoxMesh: size: expected > 0 on every axis, got (" +
-                                std::to_string(size.x()) + ", " + std::to_string(size.y()) + ", " +
-                                std::to_string(size.z()) + ")");
+    throw std::invalid_argument("makeBoxMesh: size: expected > 0 on every axis, got (" + std::to_string(size.x()) +
+                                ", " + std::to_string(size.y()) + ", " + std::to_string(size.z()) + ")");
   RenderMesh m;
   m.color = color;
   const Eigen::Vector3f h = size / 2.f;
@@ -72,7 +71,7 @@ RenderMesh makeSphereMesh(float radius, int segments, int rings, const Eigen::Ve
   for (int r = 0; r < rings; ++r) {
     for (int s = 0; s < segments; ++s) {
       const uint32_t a = r * row + s, b = a + 1, c = a + row, d = c + 1;
-      if (r != 0) m.indices.insert(m.indices.end(), {a, c, b});            // skip degenerate pole triangles
+      if (r != 0) m.indices.insert(m.indices.end(), {a, c, b});  // skip degenerate pole triangles
       if (r != rings - 1) m.indices.insert(m.indices.end(), {b, c, d});
     }
   }

@@ -37,70 +37,70 @@ using PfnFinish = decltype(&::glFinish);
 
 // Every GL function the renderer calls, loaded through OSMesaGetProcAddress so that calls reach OSMesa's
 // dispatch even if another libGL (GLVND/GLX) is loaded into the process.
-#define GRASPBENCH_GL_FUNCTIONS(X)                                    \
-  X(PfnViewport, Viewport)                                            \
-  X(PfnEnable, Enable)                                                \
-  X(PfnDisable, Disable)                                              \
-  X(PfnDepthFunc, DepthFunc)                                          \
-  X(PfnFrontFace, FrontFace)                                          \
-  X(PfnCullFace, CullFace)                                            \
-  X(PfnReadPixels, ReadPixels)                                        \
-  X(PfnPixelStorei, PixelStorei)                                      \
-  X(PfnReadBuffer, ReadBuffer)                                        \
-  X(PfnGetString, GetString)                                          \
-  X(PfnGetError, GetError)                                            \
-  X(PfnDrawElements, DrawElements)                                    \
-  X(PfnGenTextures, GenTextures)                                      \
-  X(PfnBindTexture, BindTexture)                                      \
-  X(PfnTexImage2D, TexImage2D)                                        \
-  X(PfnTexParameteri, TexParameteri)                                  \
-  X(PfnDeleteTextures, DeleteTextures)                                \
-  X(PfnFinish, Finish)                                                \
-  X(PFNGLACTIVETEXTUREPROC, ActiveTexture)                            \
-  X(PFNGLGENERATEMIPMAPPROC, GenerateMipmap)                          \
-  X(PFNGLDRAWBUFFERSPROC, DrawBuffers)                                \
-  X(PFNGLCLEARBUFFERFVPROC, ClearBufferfv)                            \
-  X(PFNGLCLEARBUFFERUIVPROC, ClearBufferuiv)                          \
-  X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers)                        \
-  X(PFNGLBINDFRAMEBUFFERPROC, BindFramebuffer)                        \
-  X(PFNGLDELETEFRAMEBUFFERSPROC, DeleteFramebuffers)                  \
-  X(PFNGLFRAMEBUFFERRENDERBUFFERPROC, FramebufferRenderbuffer)        \
-  X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, CheckFramebufferStatus)          \
-  X(PFNGLGENRENDERBUFFERSPROC, GenRenderbuffers)                      \
-  X(PFNGLBINDRENDERBUFFERPROC, BindRenderbuffer)                      \
-  X(PFNGLRENDERBUFFERSTORAGEPROC, RenderbufferStorage)                \
-  X(PFNGLDELETERENDERBUFFERSPROC, DeleteRenderbuffers)                \
-  X(PFNGLCREATESHADERPROC, CreateShader)                              \
-  X(PFNGLSHADERSOURCEPROC, ShaderSource)                              \
-  X(PFNGLCOMPILESHADERPROC, CompileShader)                            \
-  X(PFNGLGETSHADERIVPROC, GetShaderiv)                                \
-  X(PFNGLGETSHADERINFOLOGPROC, GetShaderInfoLog)                      \
-  X(PFNGLDELETESHADERPROC, DeleteShader)                              \
-  X(PFNGLCREATEPROGRAMPROC, CreateProgram)                            \
-  X(PFNGLATTACHSHADERPROC, AttachShader)                              \
-  X(PFNGLLINKPROGRAMPROC, LinkProgram)                                \
-  X(PFNGLGETPROGRAMIVPROC, GetProgramiv)                              \
-  X(PFNGLGETPROGRAMINFOLOGPROC, GetProgramInfoLog)                    \
-  X(PFNGLDELETEPROGRAMPROC, DeleteProgram)                            \
-  X(PFNGLUSEPROGRAMPROC, UseProgram)                                  \
-  X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)                  \
-  X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)                      \
-  X(PFNGLUNIFORMMATRIX3FVPROC, UniformMatrix3fv)                      \
-  X(PFNGLUNIFORM4FVPROC, Uniform4fv)                                  \
-  X(PFNGLUNIFORM3FVPROC, Uniform3fv)                                  \
-  X(PFNGLUNIFORM1UIPROC, Uniform1ui)                                  \
-  X(PFNGLUNIFORM1IPROC, Uniform1i)                                    \
-  X(PFNGLUNIFORM1FPROC, Uniform1f)                                    \
-  X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                        \
-  X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                        \
-  X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays)                  \
-  X(PFNGLGENBUFFERSPROC, GenBuffers)                                  \
-  X(PFNGLBINDBUFFERPROC, BindBuffer)                                  \
-  X(PFNGLBUFFERDATAPROC, BufferData)                                  \
-  X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                            \
-  X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)                \
-  X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)        \
-  X(PFNGLVERTEXATTRIB3FPROC, VertexAttrib3f)                          \
+#define GRASPBENCH_GL_FUNCTIONS(X)                             \
+  X(PfnViewport, Viewport)                                     \
+  X(PfnEnable, Enable)                                         \
+  X(PfnDisable, Disable)                                       \
+  X(PfnDepthFunc, DepthFunc)                                   \
+  X(PfnFrontFace, FrontFace)                                   \
+  X(PfnCullFace, CullFace)                                     \
+  X(PfnReadPixels, ReadPixels)                                 \
+  X(PfnPixelStorei, PixelStorei)                               \
+  X(PfnReadBuffer, ReadBuffer)                                 \
+  X(PfnGetString, GetString)                                   \
+  X(PfnGetError, GetError)                                     \
+  X(PfnDrawElements, DrawElements)                             \
+  X(PfnGenTextures, GenTextures)                               \
+  X(PfnBindTexture, BindTexture)                               \
+  X(PfnTexImage2D, TexImage2D)                                 \
+  X(PfnTexParameteri, TexParameteri)                           \
+  X(PfnDeleteTextures, DeleteTextures)                         \
+  X(PfnFinish, Finish)                                         \
+  X(PFNGLACTIVETEXTUREPROC, ActiveTexture)                     \
+  X(PFNGLGENERATEMIPMAPPROC, GenerateMipmap)                   \
+  X(PFNGLDRAWBUFFERSPROC, DrawBuffers)                         \
+  X(PFNGLCLEARBUFFERFVPROC, ClearBufferfv)                     \
+  X(PFNGLCLEARBUFFERUIVPROC, ClearBufferuiv)                   \
+  X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers)                 \
+  X(PFNGLBINDFRAMEBUFFERPROC, BindFramebuffer)                 \
+  X(PFNGLDELETEFRAMEBUFFERSPROC, DeleteFramebuffers)           \
+  X(PFNGLFRAMEBUFFERRENDERBUFFERPROC, FramebufferRenderbuffer) \
+  X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, CheckFramebufferStatus)   \
+  X(PFNGLGENRENDERBUFFERSPROC, GenRenderbuffers)               \
+  X(PFNGLBINDRENDERBUFFERPROC, BindRenderbuffer)               \
+  X(PFNGLRENDERBUFFERSTORAGEPROC, RenderbufferStorage)         \
+  X(PFNGLDELETERENDERBUFFERSPROC, DeleteRenderbuffers)         \
+  X(PFNGLCREATESHADERPROC, CreateShader)                       \
+  X(PFNGLSHADERSOURCEPROC, ShaderSource)                       \
+  X(PFNGLCOMPILESHADERPROC, CompileShader)                     \
+  X(PFNGLGETSHADERIVPROC, GetShaderiv)                         \
+  X(PFNGLGETSHADERINFOLOGPROC, GetShaderInfoLog)               \
+  X(PFNGLDELETESHADERPROC, DeleteShader)                       \
+  X(PFNGLCREATEPROGRAMPROC, CreateProgram)                     \
+  X(PFNGLATTACHSHADERPROC, AttachShader)                       \
+  X(PFNGLLINKPROGRAMPROC, LinkProgram)                         \
+  X(PFNGLGETPROGRAMIVPROC, GetProgramiv)                       \
+  X(PFNGLGETPROGRAMINFOLOGPROC, GetProgramInfoLog)             \
+  X(PFNGLDELETEPROGRAMPROC, DeleteProgram)                     \
+  X(PFNGLUSEPROGRAMPROC, UseProgram)                           \
+  X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)           \
+  X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)               \
+  X(PFNGLUNIFORMMATRIX3FVPROC, UniformMatrix3fv)               \
+  X(PFNGLUNIFORM4FVPROC, Uniform4fv)                           \
+  X(PFNGLUNIFORM3FVPROC, Uniform3fv)                           \
+  X(PFNGLUNIFORM1UIPROC, Uniform1ui)                           \
+  X(PFNGLUNIFORM1IPROC, Uniform1i)                             \
+  X(PFNGLUNIFORM1FPROC, Uniform1f)                             \
+  X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                 \
+  X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                 \
+  X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays)           \
+  X(PFNGLGENBUFFERSPROC, GenBuffers)                           \
+  X(PFNGLBINDBUFFERPROC, BindBuffer)                           \
+  X(PFNGLBUFFERDATAPROC, BufferData)                           \
+  X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                     \
+  X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)         \
+  X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray) \
+  X(PFNGLVERTEXATTRIB3FPROC, VertexAttrib3f)                   \
   X(PFNGLVERTEXATTRIB2FPROC, VertexAttrib2f)
 
 struct Gl {
@@ -109,8 +109,8 @@ struct Gl {
 #undef GRASPBENCH_GL_MEMBER
 
   void load() {
-#define GRASPBENCH_GL_LOAD(type, name)                                                        \
-  name = reinterpret_cast<type>(OSMesaGetProcAddress("gl" #name));                             \
+#define GRASPBENCH_GL_LOAD(type, name)                             \
+  name = reinterpret_cast<type>(OSMesaGetProcAddress("gl" #name)); \
   if (name == nullptr) throw std::runtime_error("renderer: OSMesaGetProcAddress(\"gl" #name "\") failed");
     GRASPBENCH_GL_FUNCTIONS(GRASPBENCH_GL_LOAD)
 #undef GRASPBENCH_GL_LOAD
@@ -350,10 +350,21 @@ Renderer::Renderer(const RendererOptions& options) : options_(options), impl_(st
   Impl& m = *impl_;
   m.width = options.width;
   m.height = options.height;
-  const int attribs[] = {OSMESA_FORMAT,        OSMESA_RGBA,         OSMESA_DEPTH_BITS, 0,
-                         OSMESA_STENCIL_BITS,  0,                   OSMESA_ACCUM_BITS, 0,
-                         OSMESA_PROFILE,       OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 3,
-                         OSMESA_CONTEXT_MINOR_VERSION, 3,           0};
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS,
+                         0,
+                         OSMESA_STENCIL_BITS,
+                         0,
+                         OSMESA_ACCUM_BITS,
+                         0,
+                         OSMESA_PROFILE,
+                         OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION,
+                         3,
+                         OSMESA_CONTEXT_MINOR_VERSION,
+                         3,
+                         0};
   m.context = OSMesaCreateContextAttribs(attribs, nullptr);
   if (m.context == nullptr)
     throw std::runtime_error("renderer: OSMesaCreateContextAttribs failed to create an OpenGL 3.3 core context");
@@ -432,8 +443,7 @@ MeshId Renderer::addMesh(const RenderMesh& mesh) {
   if (!mesh.normals.empty() && mesh.normals.size() != n)
     bad("normals: expected 0 or " + std::to_string(n) + " entries, got " + std::to_string(mesh.normals.size()));
   if (!mesh.texcoords.empty() && mesh.texcoords.size() != n)
-    bad("texcoords: expected 0 or " + std::to_string(n) + " entries, got " +
-        std::to_string(mesh.texcoords.size()));
+    bad("texcoords: expected 0 or " + std::to_string(n) + " entries, got " + std::to_string(mesh.texcoords.size()));
   if (!mesh.texture.empty() && mesh.texture.type() != CV_8UC3)
     bad("texture: expected CV_8UC3 (RGB), got OpenCV type " + std::to_string(mesh.texture.type()));
   if (!mesh.texture.empty() && mesh.texcoords.empty()) bad("texture given without texcoords");
@@ -504,8 +514,7 @@ MeshId Renderer::addMesh(const RenderMesh& mesh) {
     gl.EnableVertexAttribArray(2);
   }
   gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.buffers[3]);
-  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, data.indices.size() * sizeof(uint32_t), data.indices.data(),
-                GL_STATIC_DRAW);
+  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, data.indices.size() * sizeof(uint32_t), data.indices.data(), GL_STATIC_DRAW);
   gl.BindVertexArray(0);
   if (g.textured) {
     const cv::Mat tex = mesh.texture.isContinuous() ? mesh.texture : mesh.texture.clone();
@@ -591,8 +600,7 @@ void Renderer::render(const PinholeCamera& camera, const std::vector<DrawItem>& 
         (camera_from_world * item.world_from_mesh).matrix() * Eigen::Affine3d(item.scale.asDiagonal()).matrix();
     const Eigen::Matrix4f mv = camera_from_mesh.cast<float>();
     const Eigen::Matrix4f mvp = (clip_from_camera * camera_from_mesh).cast<float>();
-    const Eigen::Matrix3f normal_matrix =
-        camera_from_mesh.topLeftCorner<3, 3>().inverse().transpose().cast<float>();
+    const Eigen::Matrix3f normal_matrix = camera_from_mesh.topLeftCorner<3, 3>().inverse().transpose().cast<float>();
     const Program* wanted = g.textured ? &m.textured : &m.plain;
     if (wanted != current) {
       gl.UseProgram(wanted->id);

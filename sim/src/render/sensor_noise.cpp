@@ -28,7 +28,8 @@ namespace {
 double normalQuantile(double p) {
   const double q = p < 0.5 ? p : 1.0 - p;
   const double t = std::sqrt(-2.0 * std::log(q));
-  double x = t - (2.515517 + 0.802853 * t + 0.010328 * t * t) / (1.0 + 1.432788 * t + 0.189269 * t * t + 0.001308 * t * t * t);
+  double x =
+      t - (2.515517 + 0.802853 * t + 0.010328 * t * t) / (1.0 + 1.432788 * t + 0.189269 * t * t + 0.001308 * t * t * t);
   if (p < 0.5) x = -x;
   for (int k = 0; k < 2; ++k) {
     const double cdf = 0.5 * std::erfc(-x / std::sqrt(2.0));
@@ -71,7 +72,8 @@ void DepthNoiseOptions::validate() const {
   if (disparity_step_px && (!std::isfinite(*disparity_step_px) || *disparity_step_px <= 0))
     fail("disparity_step_px", "> 0", *disparity_step_px);
   if (disparity_step_px && (!std::isfinite(baseline_m) || baseline_m <= 0)) fail("baseline_m", "> 0", baseline_m);
-  if (discontinuity_relative_jump && (!std::isfinite(*discontinuity_relative_jump) || *discontinuity_relative_jump <= 0))
+  if (discontinuity_relative_jump &&
+      (!std::isfinite(*discontinuity_relative_jump) || *discontinuity_relative_jump <= 0))
     fail("discontinuity_relative_jump", "> 0", *discontinuity_relative_jump);
   if (projector_shadows && (!std::isfinite(baseline_m) || baseline_m <= 0)) fail("baseline_m", "> 0", baseline_m);
   if (projector_side != 1 && projector_side != -1) fail("projector_side", "+1 or -1", projector_side);
@@ -153,8 +155,10 @@ void applyDepthNoise(Frame& frame, const DepthNoiseOptions& options, std::mt1993
         if (!(z > 0.f)) continue;  // no surface: casts nothing, receives nothing
         // In the walking direction, u_p·side decreases for points the projector reaches in turn.
         const double column = side * (u - side * fx_b / z);
-        if (column > least + kToleranceColumns) hole[u] = 255;
-        else least = std::min(least, column);
+        if (column > least + kToleranceColumns)
+          hole[u] = 255;
+        else
+          least = std::min(least, column);
       }
     }
   }

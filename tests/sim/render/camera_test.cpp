@@ -107,7 +107,11 @@ TEST(PinholeCamera, RejectsBadSettingsWithValues) {
       {[](PinholeCamera& c) { c.cy = -3; }, "cy: expected within the image [-0.5, 480 - 0.5], got -3"},
       {[](PinholeCamera& c) { c.width = 0; }, "width: expected > 0, got 0"},
       {[](PinholeCamera& c) { c.height = -2; }, "height: expected > 0, got -2"},
-      {[](PinholeCamera& c) { c.near_m = 2.0; c.far_m = 2.0; }, "far_m: expected finite and > near_m (2), got 2"},
+      {[](PinholeCamera& c) {
+         c.near_m = 2.0;
+         c.far_m = 2.0;
+       },
+       "far_m: expected finite and > near_m (2), got 2"},
       {[](PinholeCamera& c) { c.near_m = 0; }, "near_m: expected finite and > 0, got 0"},
       {[](PinholeCamera& c) { c.world_from_camera.matrix()(0, 0) = 2.0; }, "world_from_camera: expected a rotation"},
   };

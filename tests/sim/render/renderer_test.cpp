@@ -21,8 +21,7 @@ Eigen::Isometry3d at(double x, double y, double z) {
 }
 
 bool sameBytes(const cv::Mat& a, const cv::Mat& b) {
-  return a.size == b.size && a.type() == b.type() &&
-         std::equal(a.datastart, a.dataend, b.datastart);
+  return a.size == b.size && a.type() == b.type() && std::equal(a.datastart, a.dataend, b.datastart);
 }
 
 // Projected corners of an axis-aligned box (size, centre) in the camera's image: its convex hull is the silhouette.
@@ -141,11 +140,11 @@ TEST(Renderer, MaskIdsMatchDrawnItemsAndOcclusion) {
   const MeshId ball = renderer.addMesh(makeSphereMesh(0.05f, 48, 24));
   const MeshId wall = renderer.addMesh(makeBoxMesh({10.f, 10.f, 0.02f}));
   const std::vector<DrawItem> items = {
-      {wall, at(0, 0, 2.01), Eigen::Vector3d::Ones(), 0},          // background-class wall (id 0)
+      {wall, at(0, 0, 2.01), Eigen::Vector3d::Ones(), 0},  // background-class wall (id 0)
       {box, at(-0.3, 0.0, 1.0), Eigen::Vector3d::Ones(), 3},
       {ball, at(0.3, 0.1, 1.0), Eigen::Vector3d::Ones(), 7},
       {box, at(0.0, -0.2, 1.2), Eigen::Vector3d(2.0, 1.0, 1.0), 11},  // 0.2 m wide: scaled
-      {ball, at(0.05, -0.2, 0.8), Eigen::Vector3d::Ones(), 12},      // in front of item 11, overlapping it
+      {ball, at(0.05, -0.2, 0.8), Eigen::Vector3d::Ones(), 12},       // in front of item 11, overlapping it
   };
   const Frame frame = renderer.render(camera, items);
   std::map<int, int> counts;
@@ -164,14 +163,15 @@ TEST(Renderer, MaskIdsMatchDrawnItemsAndOcclusion) {
   // The ray to the ball's centre c meets it at |c| − r along the ray: depth (|c| − r)·c_z/|c|.
   const double c_norm = Eigen::Vector3d(0.3, 0.1, 1.0).norm();
   EXPECT_NEAR(frame.depth.at<float>(pixel({0.3, 0.1, 1.0})), (c_norm - 0.05) / c_norm, 1e-3);
-  EXPECT_EQ(frame.mask.at<uint16_t>(pixel({0.05, -0.2, 0.8})), 12);       // the ball hides the scaled box
-  EXPECT_EQ(frame.mask.at<uint16_t>(pixel({-0.07, -0.2, 1.1})), 11);      // the scaled box reaches x = -0.1
+  EXPECT_EQ(frame.mask.at<uint16_t>(pixel({0.05, -0.2, 0.8})), 12);   // the ball hides the scaled box
+  EXPECT_EQ(frame.mask.at<uint16_t>(pixel({-0.07, -0.2, 1.1})), 11);  // the scaled box reaches x = -0.1
   EXPECT_EQ(frame.mask.at<uint16_t>(pixel({-0.13, -0.2, 1.1})), 0);
   EXPECT_NEAR(frame.depth.at<float>(pixel({0.0, 0.3, 2.0})), 2.0, 1e-3);
 
   // The sphere of radius r at distance d covers a disc of radius f·r / sqrt(d² − r²) pixels.
   const double r_px = camera.fx * 0.05 / std::sqrt(1.0 - 0.05 * 0.05);
-  EXPECT_NEAR(counts[7], std::numbers::pi * r_px * r_px, 2.0 * std::numbers::pi * r_px * 0.5 + 0.01 * std::numbers::pi * r_px * r_px);
+  EXPECT_NEAR(counts[7], std::numbers::pi * r_px * r_px,
+              2.0 * std::numbers::pi * r_px * 0.5 + 0.01 * std::numbers::pi * r_px * r_px);
 }
 
 TEST(Renderer, LambertShadingOfAFacingPlane) {
@@ -224,8 +224,9 @@ TEST(Renderer, TextureOrientation) {
   texture(cv::Rect(0, 32, 32, 32)).setTo(cv::Scalar(0, 255, 0));
   texture(cv::Rect(32, 32, 32, 32)).setTo(cv::Scalar(0, 0, 255));
   RenderMesh quad;
-  quad.positions = {{-1, 1, 0}, {1, 1, 0}, {1, -1, 0}, {-1, -1, 0}};      // bottom-left, bottom-right, top-right, top-left in the image
-  quad.texcoords = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};                      // OBJ convention: v = 0 at the bottom
+  quad.positions = {
+      {-1, 1, 0}, {1, 1, 0}, {1, -1, 0}, {-1, -1, 0}};  // bottom-left, bottom-right, top-right, top-left in the image
+  quad.texcoords = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};    // OBJ convention: v = 0 at the bottom
   quad.indices = {0, 1, 2, 0, 2, 3};
   quad.texture = texture;
   const MeshId id = renderer.addMesh(quad);
@@ -341,8 +342,8 @@ TEST(Renderer, FrustumCullingNeverChangesTheImage) {
     // A grid of items in, across and beyond every side of the view, behind the camera and past the far plane.
     for (double x = -2.0; x <= 2.0; x += 0.25)
       for (double y = -1.5; y <= 1.5; y += 0.25) items.push_back({ball, at(x, y, 0.05), Eigen::Vector3d::Ones(), id++});
-    items.push_back({ball, at(1.2, 0.0, 1.0), Eigen::Vector3d::Ones(), id++});  // behind the camera
-    items.push_back({ball, at(-6.0, 0.0, -2.0), Eigen::Vector3d::Ones(), id++});  // beyond far
+    items.push_back({ball, at(1.2, 0.0, 1.0), Eigen::Vector3d::Ones(), id++});         // behind the camera
+    items.push_back({ball, at(-6.0, 0.0, -2.0), Eigen::Vector3d::Ones(), id++});       // beyond far
     items.push_back({rod, at(0.0, 0.45, 0.1), Eigen::Vector3d(1.0, 1.0, 3.0), id++});  // scaled, crossing a border
   }
   const Frame fa = a.render(camera, items), fb = b.render(camera, items);

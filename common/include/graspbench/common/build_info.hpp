@@ -16,8 +16,6 @@ const char* buildGitCommit();
 bool buildGitDirty();
 
 /// buildGitCommit() with "-dirty" appended when buildGitDirty(): the form every record's git_commit takes.
-inline std::string buildGitDescription() {
-  return std::string(buildGitCommit()) + (buildGitDirty() ? "-dirty" : "");
-}
+inline std::string buildGitDescription() { return std::string(buildGitCommit()) + (buildGitDirty() ? "-dirty" : ""); }
 
 }  // namespace graspbench

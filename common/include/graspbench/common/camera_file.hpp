@@ -25,12 +25,12 @@ inline constexpr const char* kCameraConvention =
 
 /// The contents of a camera.json. Defaults are the Kinect depth intrinsics used where a dataset has no camera.json.
 struct CameraFile {
-  int width = 640;    ///< Image width, pixels.
-  int height = 480;   ///< Image height, pixels.
-  double fx = 570.3;  ///< Focal length along u, pixels.
-  double fy = 570.3;  ///< Focal length along v, pixels.
-  double cx = 319.5;  ///< Principal point u, pixels.
-  double cy = 239.5;  ///< Principal point v, pixels.
+  int width = 640;               ///< Image width, pixels.
+  int height = 480;              ///< Image height, pixels.
+  double fx = 570.3;             ///< Focal length along u, pixels.
+  double fy = 570.3;             ///< Focal length along v, pixels.
+  double cx = 319.5;             ///< Principal point u, pixels.
+  double cy = 239.5;             ///< Principal point v, pixels.
   std::optional<double> near_m;  ///< Near clipping plane, metres; unset when the file has none.
   std::optional<double> far_m;   ///< Far clipping plane, metres; unset when the file has none.
   /// Pose of the camera frame in the world, row-major 4×4; unset when the file has none.
@@ -45,7 +45,8 @@ struct CameraFileOptions {
 
 /// Parses a camera.json object. Throws std::invalid_argument starting with `source` (a file name) and naming
 /// the key and the bad value, e.g. "frames/0/camera.json: fx: expected a number, got \"abc\"".
-CameraFile cameraFileFromJson(const nlohmann::json& json, const std::string& source, const CameraFileOptions& options = {});
+CameraFile cameraFileFromJson(const nlohmann::json& json, const std::string& source,
+                              const CameraFileOptions& options = {});
 
 /// The camera as a camera.json object (every key; the optional ones only when set), with depth_png_scale_m
 /// and convention.

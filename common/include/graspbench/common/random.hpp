@@ -60,7 +60,8 @@ inline std::array<double, 4> uniformQuaternion(std::mt19937_64& rng) {
 /// Fisher–Yates shuffle of [first, last) with uniformIndex(): std::shuffle's order is implementation-defined.
 template <class RandomIt>
 void shuffle(RandomIt first, RandomIt last, std::mt19937_64& rng) {
-  for (auto i = last - first; i > 1; --i) std::swap(first[i - 1], first[uniformIndex(rng, static_cast<std::size_t>(i))]);
+  for (auto i = last - first; i > 1; --i)
+    std::swap(first[i - 1], first[uniformIndex(rng, static_cast<std::size_t>(i))]);
 }
 
 }  // namespace graspbench::random

@@ -56,7 +56,8 @@ struct AnalyticOptions {
   static double fingerClearance(const JawGeometry& jaws);
   /// The gripper sizes from `jaws`, then `params` (e.g. {"max_opening", "0.085"}); throws std::invalid_argument
   /// naming the key and value.
-  static AnalyticOptions fromParams(const std::map<std::string, std::string>& params, const JawGeometry& jaws = kArm7Jaws);
+  static AnalyticOptions fromParams(const std::map<std::string, std::string>& params,
+                                    const JawGeometry& jaws = kArm7Jaws);
 };
 
 /// Options of the `oracle` detector (max_opening and finger_pad: as AnalyticOptions).
@@ -65,7 +66,8 @@ struct OracleOptions {
   double margin = 0.01;                        ///< Added to the object's narrow extent, metres.
   double finger_pad = kArm7Jaws.pad_length;    ///< Rectangle height, metres.
   int min_region = 10;                         ///< Mask blobs smaller than this (pixels) are ignored.
-  static OracleOptions fromParams(const std::map<std::string, std::string>& params, const JawGeometry& jaws = kArm7Jaws);
+  static OracleOptions fromParams(const std::map<std::string, std::string>& params,
+                                  const JawGeometry& jaws = kArm7Jaws);
 };
 
 /// Options of the `random` detector (max_opening and finger_pad: as AnalyticOptions).
@@ -76,7 +78,8 @@ struct RandomOptions {
   double finger_pad = kArm7Jaws.pad_length;  ///< Rectangle height, metres.
   /// Draw centres only among pixels above the table when RgbdImage::table_depth is given.
   bool above_table = true;
-  static RandomOptions fromParams(const std::map<std::string, std::string>& params, const JawGeometry& jaws = kArm7Jaws);
+  static RandomOptions fromParams(const std::map<std::string, std::string>& params,
+                                  const JawGeometry& jaws = kArm7Jaws);
 };
 
 /// Antipodal depth-edge detector: finds what stands above the support plane, casts closing lines

@@ -123,8 +123,7 @@ class CornellWriter {
   ~CornellWriter();  ///< Calls finish() if it was not called (errors are then printed, not thrown).
   /// `rgb`: CV_8UC3 RGB; `depth`: CV_32FC1 axial metres (0 = missing), same size. N in [0, 9999].
   void add(int number, const cv::Mat& rgb, const cv::Mat& depth, const CameraIntrinsics& intrinsics,
-           const std::vector<GraspRect>& positives, const std::vector<GraspRect>& negatives,
-           const std::string& object);
+           const std::vector<GraspRect>& positives, const std::vector<GraspRect>& negatives, const std::string& object);
   void finish();
 
  private:

@@ -23,33 +23,33 @@ namespace graspbench {
 /// base dense blocks 1–3 separated by transition layers (output stride 16), then the branch's own
 /// head dense block (block 4 for the RGN, 5 for the GGN, 6 for the GEN, 7 for the PGN).
 struct DenseNetSpec {
-  int growth = 32;                          ///< Growth rate 𝒲: channels each dense layer adds.
+  int growth = 32;                            ///< Growth rate 𝒲: channels each dense layer adds.
   std::array<int, 3> base_blocks{6, 12, 24};  ///< Dense layers in blocks 1, 2, 3 (N_l1, N_l2, N_l3).
-  int head_block = 16;                      ///< Dense layers in the branch's head block.
+  int head_block = 16;                        ///< Dense layers in the branch's head block.
   bool operator==(const DenseNetSpec&) const = default;
 };
 
 /// The architecture of a DSGD model. Everything that determines tensor shapes is here, so a model
 /// file's configuration alone rebuilds the network its weights belong to.
 struct DsgdConfig {
-  std::string name = "dsgd-lite";   ///< Configuration name (informational once built).
-  int input_size = 224;             ///< Side of the square network input, pixels (multiple of 32).
+  std::string name = "dsgd-lite";  ///< Configuration name (informational once built).
+  int input_size = 224;            ///< Side of the square network input, pixels (multiple of 32).
   /// Side of the centred square cut from the camera image before it is resized to input_size, as a
   /// fraction of the image's shorter side (1 = the largest centred square). A tabletop scene whose objects
   /// lie near the image centre keeps more detail per object with a smaller crop; training and inference
   /// use the same value, which the model file stores. DsgdOptions::crop_size overrides it at inference.
   double crop_fraction = 1.0;
-  DenseNetSpec ggn;                 ///< GGPN's network; the GEN uses the same spec with its own weights.
-  DenseNetSpec pgn;                 ///< PGN's network (head = dense block 7).
-  DenseNetSpec rgn;                 ///< RGN's network (head = dense block 4, run on ROI features).
-  int bottleneck = 4;               ///< Dense layer 1×1 conv width = bottleneck × growth.
-  double compression = 0.5;         ///< Transition layers keep this fraction of channels.
-  int angle_bins = 50;              ///< N_θ: orientation classes over [−π/2, π/2).
-  int regions = 128;                ///< k: proposals kept by the SRN for the RGPN at inference.
-  int roi_size = 7;                 ///< ROI Align output side (the RGPN's dense block 4 input), cells.
-  int roi_sampling = 2;             ///< ROI Align samples per cell side (averaged).
-  int srn_channels = 256;           ///< Width of the SRN's 3×3 conv.
-  int seg_channels = 256;           ///< Width of the segmentation head's first upsampling layer (S_R1).
+  DenseNetSpec ggn;          ///< GGPN's network; the GEN uses the same spec with its own weights.
+  DenseNetSpec pgn;          ///< PGN's network (head = dense block 7).
+  DenseNetSpec rgn;          ///< RGN's network (head = dense block 4, run on ROI features).
+  int bottleneck = 4;        ///< Dense layer 1×1 conv width = bottleneck × growth.
+  double compression = 0.5;  ///< Transition layers keep this fraction of channels.
+  int angle_bins = 50;       ///< N_θ: orientation classes over [−π/2, π/2).
+  int regions = 128;         ///< k: proposals kept by the SRN for the RGPN at inference.
+  int roi_size = 7;          ///< ROI Align output side (the RGPN's dense block 4 input), cells.
+  int roi_sampling = 2;      ///< ROI Align samples per cell side (averaged).
+  int srn_channels = 256;    ///< Width of the SRN's 3×3 conv.
+  int seg_channels = 256;    ///< Width of the segmentation head's first upsampling layer (S_R1).
   /// Anchor sides as fractions of input_size (the SRN predicts one box per anchor and feature cell).
   std::vector<double> anchor_scales{0.1, 0.2, 0.4};
   /// Anchor aspect ratios (width / height).
@@ -62,7 +62,7 @@ struct DsgdConfig {
   /// class everywhere (docs/training.md). Model files without the key are "bins"; every named
   /// configuration uses "bins" (`graspbench train --pgn-orientation vector` chooses the vector).
   std::string pgn_orientation = "bins";
-  std::array<float, 3> mean{0.485f, 0.456f, 0.406f};  ///< Input normalisation, per RGD channel in [0, 1].
+  std::array<float, 3> mean{0.485f, 0.456f, 0.406f};   ///< Input normalisation, per RGD channel in [0, 1].
   std::array<float, 3> stdev{0.229f, 0.224f, 0.225f};  ///< Input normalisation, per RGD channel.
   /// δ_rgn and δ_pgn of the confidence-switched selection this model was made for: the paper's 0.95 and
   /// 0.90 unless training or `model calibrate` calibrated them (docs/training.md). DsgdOptions overrides them.
@@ -89,10 +89,10 @@ struct DsgdOptions {
   std::optional<double> rgn_threshold;
   /// δ_pgn: otherwise the best PGN grasp if its confidence exceeds this; unset = the model's.
   std::optional<double> pgn_threshold;
-  int threads = 0;              ///< Intra-op threads; 0 = all hardware cores.
-  int pgn_candidates = 20;      ///< Most PGN peaks returned (local maxima of M_xy).
-  int pgn_peak_radius = 0;      ///< Peak suppression radius in network pixels; 0 = input_size / 32.
-  int rgn_candidates = 20;      ///< Most RGN grasps returned (highest ρ_r among the k regions).
+  int threads = 0;          ///< Intra-op threads; 0 = all hardware cores.
+  int pgn_candidates = 20;  ///< Most PGN peaks returned (local maxima of M_xy).
+  int pgn_peak_radius = 0;  ///< Peak suppression radius in network pixels; 0 = input_size / 32.
+  int rgn_candidates = 20;  ///< Most RGN grasps returned (highest ρ_r among the k regions).
   /// Side of the centred square cropped from the camera image before resizing to input_size, pixels;
   /// unset = the model's DsgdConfig::crop_fraction of the image's shorter side.
   std::optional<int> crop_size;
@@ -128,9 +128,9 @@ DsgdOptions dsgdOptionsFromParams(const DetectorConfig& config);
 
 /// What each branch proposes for one image, in original image pixels, each list ranked by confidence.
 struct DsgdResult {
-  std::vector<GraspRect> ggn;  ///< One global grasp; confidence = ρ_g from the GEN.
-  std::vector<GraspRect> pgn;  ///< Pixel grasps; confidence = M_xy at the peak.
-  std::vector<GraspRect> rgn;  ///< Region grasps; confidence = ρ_r of the region.
+  std::vector<GraspRect> ggn;   ///< One global grasp; confidence = ρ_g from the GEN.
+  std::vector<GraspRect> pgn;   ///< Pixel grasps; confidence = M_xy at the peak.
+  std::vector<GraspRect> rgn;   ///< Region grasps; confidence = ρ_r of the region.
   std::string selected_branch;  ///< "rgn", "pgn" or "ggn" (empty if every list is empty).
   GraspRect selected;           ///< The selected grasp (valid when selected_branch is not empty).
   /// Index of `selected` in its branch's list: 0 unless the placement check passed over better-scored grasps.
@@ -151,7 +151,8 @@ std::string selectDsgdBranch(const std::vector<GraspRect>& ggn, const std::vecto
 /// best `options.placement_candidates` whose centre is off every object region of `regions`, on an object less
 /// elongated than placement_min_elongation, or within placement_max_end_offset of its centroid; 0 when none
 /// is, or the list is empty.
-int placementCheckedRank(const std::vector<GraspRect>& ranked, const ObjectRegions& regions, const DsgdOptions& options);
+int placementCheckedRank(const std::vector<GraspRect>& ranked, const ObjectRegions& regions,
+                         const DsgdOptions& options);
 
 /// Whether DSGD's placement check runs on an image with `intrinsics` under `options`: at least two candidates
 /// to choose from (placement_candidates >= 2) and a camera model to read heights with.
@@ -184,7 +185,7 @@ struct DsgdSample {
   /// Rectangles known to fail (Cornell's cneg; physics failures from datagen): the GEN's invalid
   /// examples. Where an image has none, a positive turned by 90° ± 15° stands in.
   std::vector<GraspRect> negatives;
-  cv::Mat object_mask;            ///< H×W CV_8UC1, nonzero on objects; empty = no segmentation loss.
+  cv::Mat object_mask;  ///< H×W CV_8UC1, nonzero on objects; empty = no segmentation loss.
 };
 
 /// Loss values (means over the batch), as in the paper's equations.
@@ -199,8 +200,8 @@ struct DsgdLosses {
 
 /// Training options (defaults from the paper's Section IV-E).
 struct DsgdTrainOptions {
-  double learning_rate = 0.01;  ///< ADAM step size.
-  double weight_decay = 5e-4;   ///< L2 decay on weights and biases.
+  double learning_rate = 0.01;                         ///< ADAM step size.
+  double weight_decay = 5e-4;                          ///< L2 decay on weights and biases.
   double lambda1 = 0.4, lambda2 = 0.4, lambda3 = 0.4;  ///< Classification weights λ1–λ3.
   int srn_anchors_per_image = 64;  ///< Anchors sampled per image for the SRN loss (≤ half positive).
   int rgpn_rois_per_image = 32;    ///< Regions sampled per image for the RGPN loss (≤ half positive).
@@ -219,7 +220,7 @@ struct DsgdTrainOptions {
   /// the grasp (box, θ, mask); the paper's ρ_r was at chance at telling the RGN's right grasps from its
   /// wrong ones (ROC AUC 0.51 on 1,000 calibration images, docs/training.md).
   std::string rgn_confidence_target = "region";
-  unsigned long long seed = 0;     ///< Seeds anchor/ROI sampling and GEN negatives.
+  unsigned long long seed = 0;  ///< Seeds anchor/ROI sampling and GEN negatives.
 };
 
 class DsgdTrainer;
@@ -324,8 +325,8 @@ double classification(const std::vector<float>& logits, int label);
 /// L_seg: mean pixel-wise binary cross-entropy of sigmoid(logits) against 0/1 targets.
 double segmentation(const std::vector<float>& logits, const std::vector<float>& target);
 /// (1−λ1)·L_reg(R, R*) + λ1·L_cls(θ_logits, θ*).
-double ggpn(const std::vector<float>& box, const std::vector<float>& box_target,
-            const std::vector<float>& theta_logits, int theta_bin, double lambda1 = 0.4);
+double ggpn(const std::vector<float>& box, const std::vector<float>& box_target, const std::vector<float>& theta_logits,
+            int theta_bin, double lambda1 = 0.4);
 /// Angle bin of a closing direction (radians, any range, modulo π) among `bins` over [−π/2, π/2).
 int angleBin(double angle, int bins = 50);
 /// Centre angle of a bin.

@@ -60,20 +60,20 @@ Dataset datasetSplit(const Dataset& dataset, const std::string& split);
 struct DsgdTrainRunOptions {
   std::filesystem::path data;  ///< Dataset root (Cornell or Jacquard layout, splits.json, camera.json).
   DsgdConfig config = DsgdConfig::named("cpu-small");  ///< Architecture of a new model.
-  int epochs = 150;            ///< Total epochs (the learning-rate schedule is relative to this).
-  std::filesystem::path out;   ///< Final model file; `<out>.csv` and the `<out>.ckpt/` folder go beside it.
-  bool resume = false;         ///< Continue from `<out>.ckpt/` (the run's settings must match it).
-  int batch = 8;               ///< Images per optimisation step (the last batch of an epoch may be smaller).
-  unsigned long long seed = 0; ///< Seeds initialisation, batch order, augmentation and the trainer's sampling.
-  int threads = 0;             ///< Intra-op threads; 0 = all hardware cores.
-  std::string split = "train";     ///< Training split in splits.json ("all" = every sample).
-  std::string val_split = "val";   ///< Validation split; empty = no validation.
-  std::optional<int> limit;        ///< Use at most this many images of each split (the first by id).
+  int epochs = 150;               ///< Total epochs (the learning-rate schedule is relative to this).
+  std::filesystem::path out;      ///< Final model file; `<out>.csv` and the `<out>.ckpt/` folder go beside it.
+  bool resume = false;            ///< Continue from `<out>.ckpt/` (the run's settings must match it).
+  int batch = 8;                  ///< Images per optimisation step (the last batch of an epoch may be smaller).
+  unsigned long long seed = 0;    ///< Seeds initialisation, batch order, augmentation and the trainer's sampling.
+  int threads = 0;                ///< Intra-op threads; 0 = all hardware cores.
+  std::string split = "train";    ///< Training split in splits.json ("all" = every sample).
+  std::string val_split = "val";  ///< Validation split; empty = no validation.
+  std::optional<int> limit;       ///< Use at most this many images of each split (the first by id).
   /// Stop after this many completed epochs in total (the checkpoint stays resumable); unset = run all.
   std::optional<int> stop_after;
-  double learning_rate = 0.01;     ///< Base ADAM step size (divided by 10 at 50% and 75% of the epochs).
-  double weight_decay = 5e-4;      ///< L2 decay on weights and biases.
-  double rotation_max_deg = 180;   ///< Augmentation: uniform rotation in [−max, max) degrees; 0 = none.
+  double learning_rate = 0.01;    ///< Base ADAM step size (divided by 10 at 50% and 75% of the epochs).
+  double weight_decay = 5e-4;     ///< L2 decay on weights and biases.
+  double rotation_max_deg = 180;  ///< Augmentation: uniform rotation in [−max, max) degrees; 0 = none.
   /// When the last epoch is done, set the model's δ_rgn and δ_pgn by calibrateDsgdThresholds on the
   /// validation split (significance 0.05); false, or no validation split, keeps the paper's.
   bool calibrate_thresholds = true;
@@ -84,24 +84,24 @@ struct DsgdTrainRunOptions {
   /// Start from this model file's weights and configuration instead of fresh ones (fine-tuning; `config` is
   /// then not used). Empty = a new model of `config` seeded by `seed`. A resumed run must name the same file.
   std::filesystem::path init;
-  MetricOptions metric;            ///< Validation metric.
-  DsgdOptions inference;           ///< Validation inference (thresholds); threads are set from `threads`.
-  std::ostream* log = nullptr;     ///< Per-epoch lines (and a progress bar on a terminal) go here.
-  bool log_tty = false;            ///< `log` is a terminal: redraw a progress bar within each epoch.
+  MetricOptions metric;         ///< Validation metric.
+  DsgdOptions inference;        ///< Validation inference (thresholds); threads are set from `threads`.
+  std::ostream* log = nullptr;  ///< Per-epoch lines (and a progress bar on a terminal) go here.
+  bool log_tty = false;         ///< `log` is a terminal: redraw a progress bar within each epoch.
 };
 
 /// What one image got from each branch: the top grasp of every branch (unset when the branch proposed
 /// none) and whether it matches a positive rectangle, and the switched selection.
 struct DsgdImageOutcome {
-  std::string id;                       ///< Sample id of the dataset.
+  std::string id;  ///< Sample id of the dataset.
   std::optional<GraspRect> ggn, pgn, rgn;
   bool ggn_correct = false, pgn_correct = false, rgn_correct = false, dsgd_correct = false;
   /// Whether each branch alone is right with the placement check (its DsgdResult::*_checked_rank grasp); unset
   /// where the image was not checked (no intrinsics, or the check off), and then the top grasp's verdict holds.
   std::optional<bool> ggn_checked_correct, pgn_checked_correct, rgn_checked_correct;
-  std::string selected_branch;          ///< "rgn", "pgn", "ggn" or "" (nothing proposed).
-  int selected_rank = 0;                ///< DsgdResult::selected_rank: > 0 where the placement check passed over grasps.
-  std::size_t positives = 0;            ///< Positive rectangles of the image.
+  std::string selected_branch;  ///< "rgn", "pgn", "ggn" or "" (nothing proposed).
+  int selected_rank = 0;        ///< DsgdResult::selected_rank: > 0 where the placement check passed over grasps.
+  std::size_t positives = 0;    ///< Positive rectangles of the image.
   /// Every grasp a branch proposed, best first, and whether it matches a positive: what an analysis of the
   /// selection needs beyond the top grasps (`eval --per-image` writes them).
   struct Candidate {
@@ -118,9 +118,9 @@ struct DsgdAccuracy {
   /// Each branch alone with the placement check, fractions in [0, 1]: the fair baseline for DSGD, whose
   /// selection is checked too. Equal to ggn, pgn, rgn where no image was checked.
   double ggn_checked = 0, pgn_checked = 0, rgn_checked = 0;
-  std::map<std::string, int> selected;          ///< How often DSGD selected each branch ("ggn", "pgn", "rgn", "").
-  double ms_per_image = 0;                      ///< Inference wall time incl. pre/post-processing.
-  std::vector<DsgdImageOutcome> per_image;      ///< One entry per image, in dataset order.
+  std::map<std::string, int> selected;      ///< How often DSGD selected each branch ("ggn", "pgn", "rgn", "").
+  double ms_per_image = 0;                  ///< Inference wall time incl. pre/post-processing.
+  std::vector<DsgdImageOutcome> per_image;  ///< One entry per image, in dataset order.
 };
 
 /// Selection thresholds chosen on a set of images.
@@ -133,8 +133,8 @@ struct DsgdThresholdChoice {
   double best_branch_accuracy = 0;
   /// Images the best grid pair gets right and the best branch alone wrong, and the reverse.
   int switching_gains = 0, switching_losses = 0;
-  double sign_test_p = 1;         ///< One-sided sign test of gains against losses.
-  bool switching = false;         ///< The best grid pair was kept (p < significance); else the best branch alone.
+  double sign_test_p = 1;  ///< One-sided sign test of gains against losses.
+  bool switching = false;  ///< The best grid pair was kept (p < significance); else the best branch alone.
   std::size_t images = 0;
 };
 
@@ -200,12 +200,12 @@ DsgdCalibration calibrateDsgdModel(DsgdModel& model, const Dataset& images, cons
 
 /// One row of `<out>.csv`.
 struct DsgdEpochRecord {
-  int epoch = 0;                 ///< 1-based.
+  int epoch = 0;  ///< 1-based.
   double learning_rate = 0;
   std::size_t train_images = 0;
-  DsgdLosses loss;               ///< Means over the epoch's training images.
+  DsgdLosses loss;                  ///< Means over the epoch's training images.
   std::optional<DsgdAccuracy> val;  ///< Unset without a validation split.
-  double seconds = 0;            ///< Wall time of the epoch (training + validation).
+  double seconds = 0;               ///< Wall time of the epoch (training + validation).
 };
 
 /// The CSV header line (no newline) and one record's line.
@@ -215,7 +215,7 @@ std::string dsgdEpochCsvRow(const DsgdEpochRecord& record);
 struct DsgdTrainRunResult {
   std::vector<DsgdEpochRecord> epochs;  ///< Every epoch so far, including those before a resume.
   std::filesystem::path model, csv, checkpoint;
-  bool finished = false;                ///< All epochs done and the model file written.
+  bool finished = false;  ///< All epochs done and the model file written.
   /// Training images that had an object mask (`pcdNNNNmask.png`) for the segmentation loss (0 when no
   /// epoch ran in this call).
   std::size_t images_with_masks = 0;

@@ -10,11 +10,12 @@ namespace graspbench {
 /// A grasp in image space, as in the Cornell/Jacquard convention.
 /// The two jaws close along the rectangle's `width` direction; `height` is the jaw (finger pad) size.
 struct GraspRect {
-  double x = 0.0;        ///< Centre column, pixels (0 = left edge of the first pixel's centre).
-  double y = 0.0;        ///< Centre row, pixels (down is +y).
-  double width = 0.0;    ///< Opening width along the closing direction, pixels.
-  double height = 0.0;   ///< Jaw size, perpendicular to the closing direction, pixels.
-  double angle = 0.0;    ///< Closing direction in radians, from +x towards +y (image axes), any range; equivalent modulo pi.
+  double x = 0.0;       ///< Centre column, pixels (0 = left edge of the first pixel's centre).
+  double y = 0.0;       ///< Centre row, pixels (down is +y).
+  double width = 0.0;   ///< Opening width along the closing direction, pixels.
+  double height = 0.0;  ///< Jaw size, perpendicular to the closing direction, pixels.
+  double angle =
+      0.0;  ///< Closing direction in radians, from +x towards +y (image axes), any range; equivalent modulo pi.
   double confidence = 0.0;  ///< Detector score in [0, 1]; higher is better.
   std::string branch;       ///< Which detector branch produced it ("ggn", "pgn", "rgn", "analytic", ...).
 

@@ -85,9 +85,12 @@ class ParamReader {
   void boolean(const std::string& key, bool& value) {
     const std::string* text = find(key);
     if (!text) return;
-    if (*text == "true" || *text == "1") value = true;
-    else if (*text == "false" || *text == "0") value = false;
-    else fail(key, *text, "expected true or false");
+    if (*text == "true" || *text == "1")
+      value = true;
+    else if (*text == "false" || *text == "0")
+      value = false;
+    else
+      fail(key, *text, "expected true or false");
   }
 
   /// Throws when `params` holds a key that no reader call asked for (catches typos).

@@ -40,17 +40,17 @@ Predictions readPredictions(const std::filesystem::path& file);
 
 struct ImageEvaluation {
   std::string id;
-  bool predicted = false;         ///< The predictions held at least one grasp for this image.
-  bool correct = false;           ///< Its top grasp matches a positive rectangle.
-  std::optional<double> best_iou; ///< Best IoU of the top grasp among positives within the angle threshold.
+  bool predicted = false;          ///< The predictions held at least one grasp for this image.
+  bool correct = false;            ///< Its top grasp matches a positive rectangle.
+  std::optional<double> best_iou;  ///< Best IoU of the top grasp among positives within the angle threshold.
 };
 
 struct EvaluationResult {
-  double accuracy = 0.0;        ///< correct / images, in [0, 1]; 0 for an empty dataset.
-  std::size_t images = 0;       ///< Samples of the dataset scored.
+  double accuracy = 0.0;   ///< correct / images, in [0, 1]; 0 for an empty dataset.
+  std::size_t images = 0;  ///< Samples of the dataset scored.
   std::size_t correct = 0;
-  std::size_t missing = 0;      ///< Samples without predictions (counted as wrong).
-  std::size_t unknown = 0;      ///< Prediction ids that are not in the dataset (ignored).
+  std::size_t missing = 0;                 ///< Samples without predictions (counted as wrong).
+  std::size_t unknown = 0;                 ///< Prediction ids that are not in the dataset (ignored).
   std::vector<ImageEvaluation> per_image;  ///< In dataset order.
 };
 

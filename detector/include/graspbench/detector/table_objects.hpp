@@ -14,15 +14,16 @@ namespace graspbench {
 
 /// How the support plane is found when RgbdImage::table_depth is not given.
 struct SupportPlaneOptions {
-  int ransac_iterations = 200;     ///< RANSAC draws of three points (a fixed seed: the result is deterministic)
-  double ransac_threshold = 0.004; ///< inlier distance from the plane, metres
+  int ransac_iterations = 200;      ///< RANSAC draws of three points (a fixed seed: the result is deterministic)
+  double ransac_threshold = 0.004;  ///< inlier distance from the plane, metres
 };
 
 /// Height above the support plane in metres (CV_32F, H×W; NaN where depth is missing), from
 /// RgbdImage::table_depth when given (height = table_depth − depth, a camera looking straight down) or from a
 /// RANSAC plane fitted to the deprojected depth, refitted by least squares on its inliers. Throws
 /// std::invalid_argument for an empty or non-CV_32FC1 depth or non-positive focal lengths, naming `who`.
-cv::Mat heightAboveSupport(const RgbdImage& image, const SupportPlaneOptions& options = {}, const std::string& who = "table_objects");
+cv::Mat heightAboveSupport(const RgbdImage& image, const SupportPlaneOptions& options = {},
+                           const std::string& who = "table_objects");
 
 /// Object pixels (CV_8U, 255 on objects): height above `min_height` metres, opened by a 3×3 square so single
 /// noisy pixels drop out, plus the missing pixels that a 3×3 closing covers (sensor dropouts inside an object

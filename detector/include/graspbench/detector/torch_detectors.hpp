@@ -22,16 +22,16 @@ struct TorchScriptOptions {
   /// "rgbd": 1×4×S×S, that depth channel then RGB in [0, 1] minus its mean (GR-ConvNet);
   /// "rgb": 1×3×S×S, RGB in [0, 1] minus its mean.
   std::string input = "depth";
-  int input_size = 300;       ///< Side of the centred square crop fed to the model, pixels (resized).
+  int input_size = 300;          ///< Side of the centred square crop fed to the model, pixels (resized).
   std::optional<int> crop_size;  ///< Side of the centred crop from the camera image; unset = largest square.
-  double width_scale = 150.0; ///< Width map value × width_scale = opening width in network pixels.
-  double jaw_ratio = 0.5;     ///< Rectangle height = jaw_ratio × width.
-  double angle_sign = 1.0;    ///< −1 for models whose angle is measured with y up.
-  double blur_sigma = 2.0;    ///< Gaussian blur of the quality map before peak finding, pixels; 0 = none.
-  int peak_radius = 10;       ///< Non-maximum suppression radius, network pixels.
-  double min_quality = 0.05;  ///< Peaks below this quality are dropped.
-  int max_grasps = 20;        ///< Most rectangles returned.
-  int threads = 0;            ///< Intra-op threads; 0 = all cores.
+  double width_scale = 150.0;    ///< Width map value × width_scale = opening width in network pixels.
+  double jaw_ratio = 0.5;        ///< Rectangle height = jaw_ratio × width.
+  double angle_sign = 1.0;       ///< −1 for models whose angle is measured with y up.
+  double blur_sigma = 2.0;       ///< Gaussian blur of the quality map before peak finding, pixels; 0 = none.
+  int peak_radius = 10;          ///< Non-maximum suppression radius, network pixels.
+  double min_quality = 0.05;     ///< Peaks below this quality are dropped.
+  int max_grasps = 20;           ///< Most rectangles returned.
+  int threads = 0;               ///< Intra-op threads; 0 = all cores.
 };
 
 /// Builds TorchScriptOptions from DetectorConfig::params (keys = field names: input one of depth, rgbd, rgb;

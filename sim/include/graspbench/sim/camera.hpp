@@ -15,12 +15,12 @@ namespace graspbench::sim {
 
 /// An ideal pinhole camera (no lens distortion) with its pose in the world.
 struct PinholeCamera {
-  int width = 640;   ///< image width, pixels (> 0)
-  int height = 480;  ///< image height, pixels (> 0)
-  double fx = 570.3; ///< focal length along u, pixels (> 0)
-  double fy = 570.3; ///< focal length along v, pixels (> 0)
-  double cx = 319.5; ///< principal point u, pixels, within [-0.5, width - 0.5]
-  double cy = 239.5; ///< principal point v, pixels, within [-0.5, height - 0.5]
+  int width = 640;       ///< image width, pixels (> 0)
+  int height = 480;      ///< image height, pixels (> 0)
+  double fx = 570.3;     ///< focal length along u, pixels (> 0)
+  double fy = 570.3;     ///< focal length along v, pixels (> 0)
+  double cx = 319.5;     ///< principal point u, pixels, within [-0.5, width - 0.5]
+  double cy = 239.5;     ///< principal point v, pixels, within [-0.5, height - 0.5]
   double near_m = 0.05;  ///< near clipping plane, metres along the optical axis (> 0)
   double far_m = 5.0;    ///< far clipping plane, metres (> near_m); nothing beyond it is drawn
   /// Pose of the camera frame (x right, y down, z forward) in the world frame. Must be rigid.

@@ -30,11 +30,12 @@ std::vector<ObjectState> objectStates(const TrialWorld& world);
 /// The free hand's test: GripOptions (as the arm's, so labels and trials agree; lift_height is along −approach)
 /// and the hand's own motions.
 struct FreeGripperOptions : GripOptions {
-  double start_distance = 0.08;         ///< m behind the grasp along the approach where the hand starts, open
-  double approach_speed = 0.20;         ///< m/s while descending (cosine profile lasting 1.5 × distance / speed: peak ≈ 1.05 × speed)
-  double lift_speed = 0.20;             ///< m/s (same profile as the descent: no jerk on the held object)
-  double stall_tolerance = 0.005;       ///< m the hand may lag its commanded descent before it counts as blocked
-  double settle_time = 0.5;             ///< s allowed for the hand to come to rest after each move
+  double start_distance = 0.08;  ///< m behind the grasp along the approach where the hand starts, open
+  double approach_speed =
+      0.20;  ///< m/s while descending (cosine profile lasting 1.5 × distance / speed: peak ≈ 1.05 × speed)
+  double lift_speed = 0.20;        ///< m/s (same profile as the descent: no jerk on the held object)
+  double stall_tolerance = 0.005;  ///< m the hand may lag its commanded descent before it counts as blocked
+  double settle_time = 0.5;        ///< s allowed for the hand to come to rest after each move
 };
 
 struct FreeGripperResult {
@@ -42,8 +43,8 @@ struct FreeGripperResult {
   FailureReason reason = FailureReason::None;  ///< CollisionOnApproach, NoContact, SlippedDuringHold, PhysicsUnstable
   std::string detail;                          ///< a sentence on what happened
   FingerContact after_close, after_hold;
-  double sim_seconds = 0;                      ///< simulated time of the whole test
-  double object_rise = 0;                      ///< m the target's centre rose (world z) by the end of the hold; 0 on failure
+  double sim_seconds = 0;  ///< simulated time of the whole test
+  double object_rise = 0;  ///< m the target's centre rose (world z) by the end of the hold; 0 on failure
 };
 
 /// Built once per scene (finds the hand: the subtree of the robot that holds both finger joints and the

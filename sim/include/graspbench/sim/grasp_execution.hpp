@@ -19,8 +19,8 @@ namespace graspbench::sim {
 struct GraspPose {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< TCP (centre between the pads) at the grasp, world, m
   Eigen::Vector3d approach{0, 0, -1};                  ///< unit direction of travel into the grasp (TCP z axis)
-  double yaw = 0;          ///< closing direction's angle in the world xy plane, rad (projected normal to approach)
-  double opening = 0;      ///< finger opening before closing, m (clamped to the gripper's stroke, GripperModel)
+  double yaw = 0;      ///< closing direction's angle in the world xy plane, rad (projected normal to approach)
+  double opening = 0;  ///< finger opening before closing, m (clamped to the gripper's stroke, GripperModel)
 
   /// World <- TCP rotation: z = approach, y = closing direction.
   Eigen::Matrix3d orientation() const;
@@ -30,20 +30,20 @@ struct GraspPose {
 /// What the arm's execution (ExecutionOptions) and the free gripper of datagen (FreeGripperOptions) share: how
 /// the fingers close and what counts as contact, a lift and a hold, so that both judge a grasp alike.
 struct GripOptions {
-  double grip_force = 70.0;          ///< N per finger while closing and holding (capped at GripperModel::max_force)
-  double close_speed = 0.05;         ///< m/s per finger while closing
+  double grip_force = 70.0;   ///< N per finger while closing and holding (capped at GripperModel::max_force)
+  double close_speed = 0.05;  ///< m/s per finger while closing
   /// s allowed for the fingers to close and settle; closing ends earlier, once both fingers have stood still
   /// (below close_rest_speed) for close_rest_time, since nothing changes after that.
   double close_time = 1.0;
-  double close_rest_speed = 0.002;   ///< m/s per finger
-  double close_rest_time = 0.05;     ///< s
+  double close_rest_speed = 0.002;       ///< m/s per finger
+  double close_rest_time = 0.05;         ///< s
   double contact_force_threshold = 1.0;  ///< N, per finger, for "force contact"
-  double lift_height = 0.20;         ///< m lifted after closing
-  double hold_time = 3.0;            ///< s held in the air with contact kept
-  double clearance = 0.01;           ///< m between the object's lowest point and the table to count as lifted
-  double hold_slip_tolerance = 0.05; ///< m the object's centre may move relative to the TCP during the hold
-  double contact_loss_grace = 0.1;   ///< s contact may drop (solver chatter) before it counts as lost
-  double shove_tolerance = 0.02;     ///< m the object may be pushed before closing without failing the approach
+  double lift_height = 0.20;             ///< m lifted after closing
+  double hold_time = 3.0;                ///< s held in the air with contact kept
+  double clearance = 0.01;               ///< m between the object's lowest point and the table to count as lifted
+  double hold_slip_tolerance = 0.05;     ///< m the object's centre may move relative to the TCP during the hold
+  double contact_loss_grace = 0.1;       ///< s contact may drop (solver chatter) before it counts as lost
+  double shove_tolerance = 0.02;         ///< m the object may be pushed before closing without failing the approach
 };
 
 /// The optional shake after the hold (off by default: the paper's protocol has none), a robustness check in
@@ -59,38 +59,38 @@ struct GripOptions {
 /// frequency is lowered until it does not (ShakeSegment::frequency).
 struct ShakeOptions {
   bool enabled = false;
-  double translation_amplitude = 0.04;    ///< A of the approach and jaw segments, m
-  double translation_frequency = 1.25;    ///< f of the approach and jaw segments, Hz
-  double rotation_amplitude = 0.15;       ///< A of the rotation about the closing axis, rad
-  double rotation_frequency = 0.75;       ///< its f, Hz
-  int cycles = 2;                         ///< excursions per segment (> 0; even: as many to each side)
-  int knots_per_cycle = 48;               ///< IK solutions per cycle; joint targets are interpolated between them
+  double translation_amplitude = 0.04;  ///< A of the approach and jaw segments, m
+  double translation_frequency = 1.25;  ///< f of the approach and jaw segments, Hz
+  double rotation_amplitude = 0.15;     ///< A of the rotation about the closing axis, rad
+  double rotation_frequency = 0.75;     ///< its f, Hz
+  int cycles = 2;                       ///< excursions per segment (> 0; even: as many to each side)
+  int knots_per_cycle = 48;             ///< IK solutions per cycle; joint targets are interpolated between them
 };
 
 /// The arm's grasp: GripOptions and the arm's motions.
 struct ExecutionOptions : GripOptions {
-  double pregrasp_distance = 0.10;   ///< m behind the grasp along the approach
+  double pregrasp_distance = 0.10;  ///< m behind the grasp along the approach
   /// Free moves and straight-line moves use a cosine (half-sine velocity) time scaling whose duration is the least
   /// that keeps every joint within these bounds (docs/trials.md compares them with a Panda's published limits).
-  double joint_velocity_scale = 0.95;    ///< peak joint speed as a fraction of each joint's URDF velocity limit
-  double joint_acceleration = 7.5;       ///< rad/s², peak joint acceleration of every arm joint (the Panda's least)
-  double cartesian_speed = 0.25;         ///< m/s, peak TCP speed of the descent and the lift
-  double cartesian_acceleration = 1.5;   ///< m/s², peak TCP acceleration of the descent and the lift
-  double waypoint_spacing = 0.01;    ///< m between IK waypoints of straight-line moves
-  double removal_margin = 0.10;      ///< m beyond the workspace's +y boundary where the object is carried
-  double settle_time = 1.0;          ///< s allowed for the arm to converge on a waypoint
-  double tracking_tolerance = 0.02;  ///< rad, joint error at which a free move counts as arrived
-  IkOptions ik;                      ///< for every waypoint
-  ShakeOptions shake;                ///< off by default
+  double joint_velocity_scale = 0.95;   ///< peak joint speed as a fraction of each joint's URDF velocity limit
+  double joint_acceleration = 7.5;      ///< rad/s², peak joint acceleration of every arm joint (the Panda's least)
+  double cartesian_speed = 0.25;        ///< m/s, peak TCP speed of the descent and the lift
+  double cartesian_acceleration = 1.5;  ///< m/s², peak TCP acceleration of the descent and the lift
+  double waypoint_spacing = 0.01;       ///< m between IK waypoints of straight-line moves
+  double removal_margin = 0.10;         ///< m beyond the workspace's +y boundary where the object is carried
+  double settle_time = 1.0;             ///< s allowed for the arm to converge on a waypoint
+  double tracking_tolerance = 0.02;     ///< rad, joint error at which a free move counts as arrived
+  IkOptions ik;                         ///< for every waypoint
+  ShakeOptions shake;                   ///< off by default
 };
 
 /// One segment of the shake as commanded and as the held object followed it.
 struct ShakeSegment {
-  std::string axis;                  ///< "approach", "jaw" (translations) or "rotation" (about the closing axis)
-  double amplitude = 0;              ///< A commanded, m or rad
-  double frequency = 0;              ///< Hz commanded (ShakeOptions' unless the joint bounds lowered it)
+  std::string axis;      ///< "approach", "jaw" (translations) or "rotation" (about the closing axis)
+  double amplitude = 0;  ///< A commanded, m or rad
+  double frequency = 0;  ///< Hz commanded (ShakeOptions' unless the joint bounds lowered it)
   /// (The axis is fixed at the hold pose, in the world: the approach and jaw axes and the closing axis then.)
-  double peak_acceleration = 0;      ///< (2πf)²·A commanded, m/s² or rad/s²
+  double peak_acceleration = 0;  ///< (2πf)²·A commanded, m/s² or rad/s²
   /// Measured on the TCP: its largest displacement from the hold pose along the axis (m) or rotation about it
   /// (rad); commanded: 2A. The arm's tracking error is the difference.
   double tcp_peak_displacement = 0;
@@ -102,17 +102,16 @@ struct ShakeSegment {
   double object_acceleration = 0;
 };
 
-
 struct ExecutionReport {
   bool success = false;
   FailureReason reason = FailureReason::None;
-  std::string detail;                ///< a sentence on what happened
-  FingerContact after_close;         ///< forces once the fingers settled
-  FingerContact after_hold;          ///< forces at the end of the hold
+  std::string detail;         ///< a sentence on what happened
+  FingerContact after_close;  ///< forces once the fingers settled
+  FingerContact after_hold;   ///< forces at the end of the hold
   FingerContact after_removal;
-  FingerContact after_shake;         ///< forces at the end of the shake (zero without one)
+  FingerContact after_shake;  ///< forces at the end of the shake (zero without one)
   bool contact = false, lifted = false, held = false, removed = false;
-  bool shaken = false;               ///< held through the shake (ShakeOptions::enabled only)
+  bool shaken = false;  ///< held through the shake (ShakeOptions::enabled only)
   /// The shake's segments that ran to their end (empty without a shake; the one the object was lost in is
   /// named in `detail`).
   std::vector<ShakeSegment> shake;
@@ -130,7 +129,8 @@ bool stepWhileFingersClose(TrialWorld& world, double max_seconds, double rest_sp
 /// Checks world.unstable() throughout; never throws for physics trouble. With options.shake.enabled the shake
 /// runs between the hold and the removal; losing the object there is DroppedDuringShake. Throws
 /// std::invalid_argument for shake options out of range (non-positive amplitudes, frequencies, cycles, knots).
-ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& grasp, const ExecutionOptions& options = {});
+ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& grasp,
+                             const ExecutionOptions& options = {});
 
 /// A grasp computed from the object's geometry (ground truth): top-down, at a height the fingers can reach,
 /// closing across the narrowest horizontal extent of the object's slice at that height, opening = width + margin.
@@ -142,18 +142,19 @@ bool geometricGrasp(const TrialWorld& world, int target, GraspPose& out, double 
 
 /// Options for enumerating grasp candidates on an object's collision geometry.
 struct GraspCandidateOptions {
-  double margin = 0.02;           ///< opening beyond the object's width, m (shrinks to min_margin where the stroke allows no more)
-  double min_margin = 0.008;      ///< m, the least opening beyond the object's width a candidate may have
+  double margin =
+      0.02;  ///< opening beyond the object's width, m (shrinks to min_margin where the stroke allows no more)
+  double min_margin = 0.008;  ///< m, the least opening beyond the object's width a candidate may have
   /// The TCP goes no deeper than this below the object's top, m (and never so deep that the hand's underside,
   /// GripperModel::hand_standoff behind the TCP, comes within 5 mm of it) ...
   double max_depth_below_top = 0.045;
   double min_depth_below_top = 0.012;  ///< ... and no higher than this below it, m
   double table_clearance = 0.004;      ///< m between the pads' lower edge and the table top at the lowest grasp
-  double angle_step_deg = 3.0;    ///< closing-direction step, degrees
-  double offset_step = 0.004;     ///< m between parallel closing lines
-  double height_step = 0.008;     ///< m between slice heights
-  double friction_cone_deg = 20;  ///< contact normals within this angle of the closing line count as antipodal
-  bool require_pad_clearance = true;  ///< drop candidates whose pads would hit the object while descending
+  double angle_step_deg = 3.0;         ///< closing-direction step, degrees
+  double offset_step = 0.004;          ///< m between parallel closing lines
+  double height_step = 0.008;          ///< m between slice heights
+  double friction_cone_deg = 20;       ///< contact normals within this angle of the closing line count as antipodal
+  bool require_pad_clearance = true;   ///< drop candidates whose pads would hit the object while descending
   /// With require_pad_clearance, also drop candidates whose pads or hand would come down on another object of
   /// the world: a pad's slab from its lower edge up to the hand, the hand's footprint (hand_width ×
   /// hand_length, GripperModel) from its underside up to the tallest neighbour. Alone on the table nothing changes.

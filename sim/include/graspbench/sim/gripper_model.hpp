@@ -27,10 +27,10 @@ struct GripperModel {
   double mimic_multiplier = 1;  ///< q(follower) = multiplier · q(driver) + offset
   double mimic_offset = 0;      ///< m
 
-  double min_opening = 0;   ///< m between the pads' inner faces with both fingers at their lower limits
-  double max_opening = 0;   ///< m between them at the upper limits: the stroke
-  double closed_gap = 0;    ///< m between them at q = 0 (opening = closed_gap + q_left + q_right)
-  double max_force = 0;     ///< N per finger: the smaller of the two joints' efforts
+  double min_opening = 0;       ///< m between the pads' inner faces with both fingers at their lower limits
+  double max_opening = 0;       ///< m between them at the upper limits: the stroke
+  double closed_gap = 0;        ///< m between them at q = 0 (opening = closed_gap + q_left + q_right)
+  double max_force = 0;         ///< N per finger: the smaller of the two joints' efforts
   double max_finger_speed = 0;  ///< m/s per finger: the smaller of the two joints' velocity limits
 
   /// The pad: each finger's collision shape that reaches farthest along the approach.

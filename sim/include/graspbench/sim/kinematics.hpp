@@ -16,23 +16,23 @@ namespace graspbench::sim {
 
 /// Settings of ArmKinematics::inverse.
 struct IkOptions {
-  int max_iterations = 300;              ///< iterations per attempt (the seed, then each restart)
-  double position_tolerance = 1e-4;      ///< m; success needs the tip position within this of the target
-  double orientation_tolerance = 1e-3;   ///< rad; success needs the tip rotation within this angle of the target
-  double damping = 0.05;                 ///< λ of the damped least squares (JJᵀ + λ²I)⁻¹, in m (rows mix m and rad)
-  double nullspace_gain = 0.1;           ///< fraction of (home − q) pursued per iteration in the Jacobian's null space
-  int restarts = 8;                      ///< extra attempts from random postures when an attempt does not converge
-  unsigned long long seed = 0;           ///< seeds the std::mt19937_64 that draws the restart postures
-  std::optional<Eigen::VectorXd> home;   ///< null-space target posture (dof values); default: middle of the limits
+  int max_iterations = 300;             ///< iterations per attempt (the seed, then each restart)
+  double position_tolerance = 1e-4;     ///< m; success needs the tip position within this of the target
+  double orientation_tolerance = 1e-3;  ///< rad; success needs the tip rotation within this angle of the target
+  double damping = 0.05;        ///< λ of the damped least squares (JJᵀ + λ²I)⁻¹, in m (rows mix m and rad)
+  double nullspace_gain = 0.1;  ///< fraction of (home − q) pursued per iteration in the Jacobian's null space
+  int restarts = 8;             ///< extra attempts from random postures when an attempt does not converge
+  unsigned long long seed = 0;  ///< seeds the std::mt19937_64 that draws the restart postures
+  std::optional<Eigen::VectorXd> home;  ///< null-space target posture (dof values); default: middle of the limits
 };
 
 /// Outcome of ArmKinematics::inverse.
 struct IkResult {
-  bool success = false;        ///< both tolerances met
-  Eigen::VectorXd q;           ///< the best posture found (within the joint limits), dof values
-  double position_error = 0;   ///< m, |p_target − p(q)|
+  bool success = false;          ///< both tolerances met
+  Eigen::VectorXd q;             ///< the best posture found (within the joint limits), dof values
+  double position_error = 0;     ///< m, |p_target − p(q)|
   double orientation_error = 0;  ///< rad, angle of R_target · R(q)ᵀ
-  int iterations = 0;          ///< iterations used over all attempts
+  int iterations = 0;            ///< iterations used over all attempts
 };
 
 /// The serial chain of a RobotModel between two links, with fixed joints folded into constant transforms.
@@ -48,8 +48,8 @@ class ArmKinematics {
   /// is missing and std::invalid_argument if `base_link` is not an ancestor of `tip_link`.
   ArmKinematics(const RobotModel& model, const std::string& base_link, const std::string& tip_link);
 
-  int dof() const;                                   ///< movable joints in the chain (7 for arm7 base->tcp)
-  const std::vector<int>& jointIndices() const;      ///< RobotModel joint index of each chain dof, in order
+  int dof() const;                               ///< movable joints in the chain (7 for arm7 base->tcp)
+  const std::vector<int>& jointIndices() const;  ///< RobotModel joint index of each chain dof, in order
   /// RobotModel link index of every link on the chain, `base_link` first and `tip_link` last (the order of
   /// linkPoses()).
   const std::vector<int>& chainLinks() const;

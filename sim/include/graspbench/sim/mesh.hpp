@@ -12,12 +12,12 @@ namespace graspbench::sim {
 /// A triangle mesh in metres. All sub-meshes of a file are merged, node transforms baked in.
 struct TriangleMesh {
   std::vector<Eigen::Vector3d> vertices;
-  std::vector<Eigen::Vector3d> normals;        ///< per vertex; same size as vertices
-  std::vector<Eigen::Vector2f> texcoords;      ///< per vertex, or empty
-  std::vector<Eigen::Vector3i> triangles;      ///< vertex indices, counter-clockwise seen from outside
+  std::vector<Eigen::Vector3d> normals;           ///< per vertex; same size as vertices
+  std::vector<Eigen::Vector2f> texcoords;         ///< per vertex, or empty
+  std::vector<Eigen::Vector3i> triangles;         ///< vertex indices, counter-clockwise seen from outside
   std::optional<Eigen::Vector3d> material_color;  ///< the file's diffuse colour, when it has one
-  std::string texture_path;                     ///< absolute path of the diffuse texture, or empty
-  std::string source;                           ///< file it came from (for messages)
+  std::string texture_path;                       ///< absolute path of the diffuse texture, or empty
+  std::string source;                             ///< file it came from (for messages)
 
   Eigen::AlignedBox3d bounds() const;
 };
@@ -34,7 +34,7 @@ std::vector<TriangleMesh> loadMeshParts(const std::string& path, double scale = 
 /// Volume, centre of mass and inertia of a closed mesh of uniform density (signed tetrahedra, so
 /// concave meshes are exact). A mesh wound inside-out is accepted and flipped.
 struct MassProperties {
-  double volume = 0;                                   ///< m³
+  double volume = 0;  ///< m³
   Eigen::Vector3d center_of_mass = Eigen::Vector3d::Zero();
   Eigen::Matrix3d inertia_per_mass = Eigen::Matrix3d::Zero();  ///< about the COM, mesh axes, divided by mass (m²)
 };
@@ -63,8 +63,9 @@ ConvexPiece simplifiedHull(const ConvexPiece& piece, double tolerance = kHullSim
 
 /// Options for approximate convex decomposition with HACD.
 struct DecompositionOptions {
-  int min_clusters = 2;          ///< HACD stops merging below this many pieces
-  double concavity = 0.01;       ///< allowed concavity per piece, fraction of the mesh's size (looser: fewer pieces, faster contacts)
+  int min_clusters = 2;  ///< HACD stops merging below this many pieces
+  double concavity =
+      0.01;  ///< allowed concavity per piece, fraction of the mesh's size (looser: fewer pieces, faster contacts)
   int max_vertices_per_hull = 64;
 };
 /// Convex pieces covering the mesh (HACD from Bullet's extras). Falls back to the single hull when HACD

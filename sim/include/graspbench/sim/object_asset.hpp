@@ -24,25 +24,25 @@ enum class ObjectFormat { Yaml, Urdf };
 struct ObjectSpec {
   ObjectFormat format = ObjectFormat::Yaml;
   std::string name;
-  std::string yaml_path;                  ///< absolute path of the YAML file; empty for a URDF object
-  std::string mesh_path;                  ///< absolute path of the mesh, resolved relative to the YAML file (URDF
-                                          ///< object: its first visual mesh, empty when the visuals are primitives)
-  double scale = 1.0;                     ///< mesh units -> metres (URDF objects: 1, their scales are per mesh)
-  std::optional<double> mass;             ///< kg; exactly one of mass and density is set
-  std::optional<double> density;          ///< kg/m³
-  double friction = 0.8;                  ///< Coulomb coefficient (Bullet multiplies it with the other body's)
+  std::string yaml_path;          ///< absolute path of the YAML file; empty for a URDF object
+  std::string mesh_path;          ///< absolute path of the mesh, resolved relative to the YAML file (URDF
+                                  ///< object: its first visual mesh, empty when the visuals are primitives)
+  double scale = 1.0;             ///< mesh units -> metres (URDF objects: 1, their scales are per mesh)
+  std::optional<double> mass;     ///< kg; exactly one of mass and density is set
+  std::optional<double> density;  ///< kg/m³
+  double friction = 0.8;          ///< Coulomb coefficient (Bullet multiplies it with the other body's)
   double rolling_friction = 0.0;
   double spinning_friction = 0.0;
   double restitution = 0.0;
-  Eigen::Vector3d color{0.7, 0.7, 0.7};   ///< RGB in [0, 1], used when the mesh has no material colour
+  Eigen::Vector3d color{0.7, 0.7, 0.7};  ///< RGB in [0, 1], used when the mesh has no material colour
   CollisionModel collision = CollisionModel::ConvexHull;
-  std::string collision_mesh_path;        ///< absolute; set exactly when a YAML object's collision is ConvexParts
+  std::string collision_mesh_path;  ///< absolute; set exactly when a YAML object's collision is ConvexParts
   std::vector<std::string> tags;
 
   // URDF objects only (format == Urdf).
-  std::string urdf_path;                  ///< absolute path of the URDF file
-  std::string urdf_link;                  ///< name of its one link
-  std::string tags_path;                  ///< absolute path of its tags sidecar (urdfTagsSidecarPath), empty if none
+  std::string urdf_path;                     ///< absolute path of the URDF file
+  std::string urdf_link;                     ///< name of its one link
+  std::string tags_path;                     ///< absolute path of its tags sidecar (urdfTagsSidecarPath), empty if none
   std::vector<std::string> urdf_mesh_paths;  ///< every mesh file its visuals and collisions name, in document
                                              ///< order (visuals first), without repeats
 
@@ -57,17 +57,17 @@ ObjectSpec loadObjectSpec(const std::string& yaml_path);
 /// object's body frame, whose origin is the centre of mass and whose axes are the mesh's axes.
 struct ObjectAsset {
   ObjectSpec spec;
-  TriangleMesh mesh;                      ///< vertices relative to the centre of mass
+  TriangleMesh mesh;                                      ///< vertices relative to the centre of mass
   Eigen::Vector3d mesh_offset = Eigen::Vector3d::Zero();  ///< centre of mass in the mesh file's coordinates (URDF:
                                                           ///< in the link frame)
-  double mass = 0;                        ///< kg
-  double volume = 0;                      ///< m³ enclosed by the mesh (URDF objects: by the visual mesh, 0 if open)
+  double mass = 0;                                        ///< kg
+  double volume = 0;  ///< m³ enclosed by the mesh (URDF objects: by the visual mesh, 0 if open)
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  ///< about the COM, body axes, kg·m²
   std::vector<ConvexPiece> collision_pieces;          ///< body frame
   /// What Bullet collides with: each piece through simplifiedHull (within kHullSimplificationTolerance of it).
   /// The pieces themselves stay exact for grasp planning, placement and heights.
   std::vector<ConvexPiece> collision_hulls;
-  Eigen::Vector3d extent = Eigen::Vector3d::Zero();   ///< bounding-box size, m
+  Eigen::Vector3d extent = Eigen::Vector3d::Zero();  ///< bounding-box size, m
   bool hasTag(const std::string& tag) const;
 };
 

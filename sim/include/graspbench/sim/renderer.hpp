@@ -21,8 +21,8 @@ struct RenderMesh {
   std::vector<Eigen::Vector3f> normals;
   /// Optional, per vertex; OpenGL/OBJ convention: (0, 0) at the texture's bottom-left, (1, 1) at its top-right.
   std::vector<Eigen::Vector2f> texcoords;
-  std::vector<uint32_t> indices;                  ///< three per triangle, into positions
-  Eigen::Vector4f color{0.7f, 0.7f, 0.7f, 1.f};   ///< RGBA in [0, 1], used when there is no texture
+  std::vector<uint32_t> indices;                 ///< three per triangle, into positions
+  Eigen::Vector4f color{0.7f, 0.7f, 0.7f, 1.f};  ///< RGBA in [0, 1], used when there is no texture
   cv::Mat texture;  ///< optional CV_8UC3, R, G, B order, row 0 at the top; used when texcoords are given
 };
 
@@ -31,7 +31,7 @@ using MeshId = int;
 
 /// One mesh drawn at one pose.
 struct DrawItem {
-  MeshId mesh = 0;                                                  ///< from Renderer::addMesh
+  MeshId mesh = 0;                                                    ///< from Renderer::addMesh
   Eigen::Isometry3d world_from_mesh = Eigen::Isometry3d::Identity();  ///< pose of the mesh frame in the world
   /// Per-axis scale applied in the mesh frame before the pose; non-zero, negative values mirror the mesh.
   Eigen::Vector3d scale = Eigen::Vector3d::Ones();

@@ -37,8 +37,8 @@ using random::normal;
 using random::standardNormal;
 using random::uniform;
 using random::uniformIndex;
+using random::uniformInt;
 using random::uniformQuaternion;
 using random::unit;
-using random::uniformInt;
 
 }  // namespace graspbench::sim

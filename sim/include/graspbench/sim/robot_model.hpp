@@ -31,21 +31,21 @@ enum class JointType { Fixed, Revolute, Prismatic };
 /// One collision or visual shape of a link.
 struct Geometry {
   enum class Type { Box, Cylinder, Sphere, Mesh } type = Type::Box;
-  Eigen::Vector3d box_size = Eigen::Vector3d::Zero();  ///< full extents, m (Box)
-  double radius = 0;                                   ///< m (Cylinder, Sphere)
-  double length = 0;                                   ///< m (Cylinder, along local z)
-  std::string mesh_path;                               ///< absolute path (Mesh); resolved relative to the URDF file
+  Eigen::Vector3d box_size = Eigen::Vector3d::Zero();    ///< full extents, m (Box)
+  double radius = 0;                                     ///< m (Cylinder, Sphere)
+  double length = 0;                                     ///< m (Cylinder, along local z)
+  std::string mesh_path;                                 ///< absolute path (Mesh); resolved relative to the URDF file
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();  ///< per-axis scale of the mesh (Mesh), unitless
-  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();   ///< link frame -> geometry frame
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();    ///< link frame -> geometry frame
   Eigen::Vector4d rgba = Eigen::Vector4d(0.7, 0.7, 0.7, 1.0);  ///< visuals only, each channel in [0, 1]
 };
 
 /// Mass properties of a link. A link without an `<inertial>` element has mass 0 (allowed only for a
 /// frame-only link attached by a fixed joint, such as a tool-centre-point frame).
 struct Inertial {
-  double mass = 0;                                            ///< kg
-  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();   ///< link frame -> centre-of-mass frame
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();          ///< about the COM, in the COM frame, kg·m²
+  double mass = 0;                                           ///< kg
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< link frame -> centre-of-mass frame
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();         ///< about the COM, in the COM frame, kg·m²
 };
 
 /// A rigid body of the robot.
@@ -57,29 +57,29 @@ struct Link {
 
 /// A `<mimic>` element: this joint's position is multiplier × q(joint) + offset.
 struct Mimic {
-  int joint = -1;          ///< index into RobotModel::joints of the joint that is followed
-  double multiplier = 1;   ///< unitless (m/m, rad/rad)
-  double offset = 0;       ///< m or rad
+  int joint = -1;         ///< index into RobotModel::joints of the joint that is followed
+  double multiplier = 1;  ///< unitless (m/m, rad/rad)
+  double offset = 0;      ///< m or rad
 };
 
 /// The joint that attaches a link to its parent.
 struct Joint {
   std::string name;
   JointType type = JointType::Fixed;
-  int parent_link = -1, child_link = -1;                      ///< indices into RobotModel::links
-  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();   ///< parent link frame -> child link frame at q = 0
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();            ///< unit axis in the child (joint) frame
-  double lower = 0, upper = 0;                                ///< rad or m (0 for fixed joints)
-  double effort = 0;                                          ///< N·m or N (0 for fixed joints)
-  double velocity = 0;                                        ///< rad/s or m/s (0 for fixed joints)
-  double damping = 0, friction = 0;                           ///< from `<dynamics>`, N·m·s/rad (N·s/m) and N·m (N)
-  std::optional<Mimic> mimic;                                 ///< from `<mimic>` (movable joints only)
+  int parent_link = -1, child_link = -1;                     ///< indices into RobotModel::links
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< parent link frame -> child link frame at q = 0
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();           ///< unit axis in the child (joint) frame
+  double lower = 0, upper = 0;                               ///< rad or m (0 for fixed joints)
+  double effort = 0;                                         ///< N·m or N (0 for fixed joints)
+  double velocity = 0;                                       ///< rad/s or m/s (0 for fixed joints)
+  double damping = 0, friction = 0;                          ///< from `<dynamics>`, N·m·s/rad (N·s/m) and N·m (N)
+  std::optional<Mimic> mimic;                                ///< from `<mimic>` (movable joints only)
 };
 
 /// A named frame: a link, or a massless link that was merged into `link` at a fixed offset.
 struct LinkFrame {
   std::string name;
-  int link = -1;                                                    ///< index into RobotModel::links
+  int link = -1;                                                      ///< index into RobotModel::links
   Eigen::Isometry3d link_from_frame = Eigen::Isometry3d::Identity();  ///< identity for a link itself
 };
 
@@ -103,8 +103,8 @@ struct UrdfLoadOptions {
 /// fixed joint, with a zero or non-finite multiplier, or on a fixed joint. A massless link on a movable joint
 /// is an error (only fixed joints can be merged).
 struct RobotModel {
-  std::string name;         ///< the `<robot name=...>` attribute
-  std::string source_path;  ///< the file (or source name) it was read from
+  std::string name;           ///< the `<robot name=...>` attribute
+  std::string source_path;    ///< the file (or source name) it was read from
   std::vector<Link> links;    ///< links[0] is the root; topological order (every parent before its children)
   std::vector<Joint> joints;  ///< joints[k].child_link == k + 1 (one joint per non-root link)
   /// The massless links merged into their parents, in the URDF's tree order.

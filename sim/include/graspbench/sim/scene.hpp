@@ -22,15 +22,15 @@
 namespace graspbench::sim {
 
 struct PhysicsSettings {
-  double timestep = 1.0 / 240.0;       ///< s
-  int solver_iterations = 50;          ///< sequential-impulse iterations per step (docs/trials.md: why 50 suffice)
+  double timestep = 1.0 / 240.0;         ///< s
+  int solver_iterations = 50;            ///< sequential-impulse iterations per step (docs/trials.md: why 50 suffice)
   Eigen::Vector3d gravity{0, 0, -9.81};  ///< m/s²
 };
 
 struct RobotSettings {
-  std::string urdf;                    ///< absolute path
+  std::string urdf;                                             ///< absolute path
   Eigen::Isometry3d base_pose = Eigen::Isometry3d::Identity();  ///< world <- robot root link
-  Eigen::VectorXd home;                ///< arm joint values (rad), one per arm joint; default: the URDF's mid-range
+  Eigen::VectorXd home;  ///< arm joint values (rad), one per arm joint; default: the URDF's mid-range
   std::string arm_base_link = "base";
   std::string tcp_link = "tcp";
   std::vector<std::string> finger_joints{"finger_joint_left", "finger_joint_right"};
@@ -40,7 +40,7 @@ struct RobotSettings {
 };
 
 struct TableSettings {
-  Eigen::Vector3d size{0.8, 1.0, 0.05};       ///< box extents, m
+  Eigen::Vector3d size{0.8, 1.0, 0.05};        ///< box extents, m
   Eigen::Vector3d position{0.55, 0.0, 0.375};  ///< box centre, m (top at z = 0.4 by default)
   double friction = 0.8;
   Eigen::Vector3d color{0.55, 0.42, 0.30};
@@ -67,20 +67,20 @@ struct PlacementSettings {
   PlacementMode mode = PlacementMode::Scatter;
   Eigen::Vector2d region_min{0.45, -0.12};  ///< xy of object centres (pile: the box's inner footprint), m
   Eigen::Vector2d region_max{0.65, 0.12};
-  double yaw_min = -3.14159265358979;       ///< rad
+  double yaw_min = -3.14159265358979;  ///< rad
   double yaw_max = 3.14159265358979;
-  double drop_height = 0.02;                ///< gap between the object's lowest point and the table, m
-  double settle_time = 1.0;                 ///< s of simulation after dropping, at most
+  double drop_height = 0.02;  ///< gap between the object's lowest point and the table, m
+  double settle_time = 1.0;   ///< s of simulation after dropping, at most
   /// Settling ends earlier, once every object has moved slower than rest_speed (its centre, and ω times 5 cm
   /// for its rotation) for rest_time; 0 always simulates the whole settle_time.
-  double rest_speed = 0.005;                ///< m/s
-  double rest_time = 0.1;                   ///< s
-  double min_separation = 0.02;             ///< m between objects' bounding circles (scatter, packed)
-  double pile_wall_height = 0.25;           ///< pile: height of the box's walls above the table, m
+  double rest_speed = 0.005;       ///< m/s
+  double rest_time = 0.1;          ///< s
+  double min_separation = 0.02;    ///< m between objects' bounding circles (scatter, packed)
+  double pile_wall_height = 0.25;  ///< pile: height of the box's walls above the table, m
 };
 
 struct Scene {
-  std::string path;                         ///< absolute path of the scene file
+  std::string path;  ///< absolute path of the scene file
   std::string name;
   PhysicsSettings physics;
   RobotSettings robot;
@@ -90,15 +90,16 @@ struct Scene {
   DepthNoiseOptions noise;
   PlacementSettings placement;
   int object_count_min = 1, object_count_max = 1;
-  unsigned long long seed = 1;              ///< default run seed
-  std::vector<std::string> object_files;    ///< resolved object files (YAML or URDF) of the pool, sorted (after require_tags)
+  unsigned long long seed = 1;  ///< default run seed
+  std::vector<std::string>
+      object_files;  ///< resolved object files (YAML or URDF) of the pool, sorted (after require_tags)
   /// Tags that pool entries of the form {urdf: ..., tags: [...]} add to those URDF files' own (sidecar) tags.
   std::map<std::string, std::vector<std::string>> pool_tags;
-  std::vector<std::string> require_tags;    ///< pool objects must carry every one of these tags (empty: all kept)
+  std::vector<std::string> require_tags;  ///< pool objects must carry every one of these tags (empty: all kept)
 
   // Loaded, immutable assets.
   std::shared_ptr<const RobotModel> robot_model;
-  GripperModel gripper;                     ///< read from robot_model for robot.finger_joints and robot.tcp_link
+  GripperModel gripper;  ///< read from robot_model for robot.finger_joints and robot.tcp_link
   std::vector<std::shared_ptr<const ObjectAsset>> objects;  ///< one per object file, same order
 
   /// Parses and loads everything the scene refers to. Throws InputError with every problem found.

@@ -33,10 +33,10 @@ struct FingerContact {
 
 /// One object instance in a world.
 struct PlacedObject {
-  int asset_index = -1;            ///< index into Scene::objects
+  int asset_index = -1;  ///< index into Scene::objects
   btRigidBody* body = nullptr;
   Eigen::Isometry3d body_from_object = Eigen::Isometry3d::Identity();  ///< principal frame <- mesh-COM frame
-  bool removed = false;            ///< taken out of the world (cleared in clutter rounds)
+  bool removed = false;  ///< taken out of the world (cleared in clutter rounds)
 };
 
 class TrialWorld;
@@ -63,7 +63,7 @@ class Robot {
   /// Fingers press with exactly `force_n` (N) each, as a joint force applied every step instead of a motor: the
   /// grip of a force-controlled gripper once it has closed, exact whatever the solver's iteration count.
   void holdFingersWithForce(double force_n);
-  double fingerOpening() const;  ///< m, distance between the pads' inner faces
+  double fingerOpening() const;                   ///< m, distance between the pads' inner faces
   std::array<double, 2> fingerPositions() const;  ///< the finger joints' positions (left, right), m
   /// The faster of the two fingers' joint speeds, m/s.
   double fingerSpeed() const;
@@ -92,14 +92,14 @@ class Robot {
   GripperModel gripper_;
   std::unique_ptr<ArmKinematics> kinematics_;
   btMultiBody* body_ = nullptr;
-  std::vector<int> arm_links_;          ///< multibody link index of each arm dof
+  std::vector<int> arm_links_;  ///< multibody link index of each arm dof
   Eigen::VectorXd arm_velocity_limits_;
   int finger_links_[2] = {-1, -1};
   std::vector<Eigen::Isometry3d> com_from_link_;  ///< per model link: COM frame <- link frame
   std::vector<const btCollisionObject*> left_colliders_, right_colliders_, all_colliders_;
   std::vector<double> arm_max_impulse_;
   double finger_max_impulse_ = 0;
-  double finger_hold_force_ = 0;        ///< N per finger applied each step by holdFingersWithForce; 0 = motors
+  double finger_hold_force_ = 0;  ///< N per finger applied each step by holdFingersWithForce; 0 = motors
   double timestep_ = 1.0 / 240.0;
   int tcp_link_ = -1;
   int arm_base_link_ = 0;

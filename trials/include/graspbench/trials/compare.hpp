@@ -15,19 +15,19 @@ namespace graspbench::trials {
 
 /// One run as read from its summary.json.
 struct ComparedRun {
-  std::string label;        ///< the row's name: given, or the detector (and model file stem)
-  std::string dir;          ///< the run's output folder
+  std::string label;  ///< the row's name: given, or the detector (and model file stem)
+  std::string dir;    ///< the run's output folder
   std::string scene_name, scene_hash;
   std::string detector, model;
   bool clutter = false;
   bool shake = false;         ///< the run shook each held object (summary.json has `shake`)
   bool ground_truth = false;  ///< the detector read ground truth (an upper bound, not a competitor)
   std::uint64_t seed = 0;
-  int trials = 0;             ///< trials, or clutter rounds
-  int attempts = 0;           ///< grasp attempts (== trials for single-object runs)
-  int successes = 0;          ///< successful attempts
-  int objects_placed = 0;     ///< objects put on the table (== trials for single-object runs)
-  int objects_cleared = 0;    ///< objects removed from the workspace (== successes for single-object runs)
+  int trials = 0;                      ///< trials, or clutter rounds
+  int attempts = 0;                    ///< grasp attempts (== trials for single-object runs)
+  int successes = 0;                   ///< successful attempts
+  int objects_placed = 0;              ///< objects put on the table (== trials for single-object runs)
+  int objects_cleared = 0;             ///< objects removed from the workspace (== successes for single-object runs)
   std::map<std::string, int> reasons;  ///< failed attempts by reason code (docs/trials.md)
 };
 
@@ -38,22 +38,22 @@ ComparedRun readComparedRun(const std::filesystem::path& dir, const std::string&
 
 /// One pairwise test within a protocol.
 struct PairwiseTest {
-  std::string metric;       ///< "success rate" (successes / attempts) or "percent cleared" (cleared / placed)
-  std::size_t a = 0, b = 0; ///< row indices into ProtocolTable::runs
+  std::string metric;        ///< "success rate" (successes / attempts) or "percent cleared" (cleared / placed)
+  std::size_t a = 0, b = 0;  ///< row indices into ProtocolTable::runs
   double rate_a = 0, rate_b = 0;
-  double z = 0;             ///< pooled two-proportion z of a against b
-  double p = 1;             ///< two-sided
-  double p_holm = 1;        ///< Holm-adjusted over the protocol's tests of this metric
-  bool significant = false; ///< p_holm < alpha
+  double z = 0;              ///< pooled two-proportion z of a against b
+  double p = 1;              ///< two-sided
+  double p_holm = 1;         ///< Holm-adjusted over the protocol's tests of this metric
+  bool significant = false;  ///< p_holm < alpha
 };
 
 /// All runs of one scene, with their pairwise tests.
 struct ProtocolTable {
   std::string scene_name, scene_hash;
   bool clutter = false;
-  bool shake = false;                ///< every run shook (a protocol never mixes runs with and without)
-  std::vector<ComparedRun> runs;     ///< in the order given
-  std::vector<PairwiseTest> tests;   ///< every pair once per metric (percent cleared only for clutter)
+  bool shake = false;               ///< every run shook (a protocol never mixes runs with and without)
+  std::vector<ComparedRun> runs;    ///< in the order given
+  std::vector<PairwiseTest> tests;  ///< every pair once per metric (percent cleared only for clutter)
 };
 
 struct CompareOptions {

@@ -22,13 +22,13 @@
 namespace graspbench::trials {
 
 struct DatagenOptions {
-  int images = 100;          ///< images of the training scenes (splits "train" and "val"), numbered 0 … images−1
+  int images = 100;  ///< images of the training scenes (splits "train" and "val"), numbered 0 … images−1
   /// With several training scenes, how many images each makes, in order: scene k makes the images numbered
   /// from the sum of the counts before it. Empty = one scene makes all `images`; else the counts sum to `images`.
   std::vector<int> scene_images;
-  int test_images = 0;       ///< images of the test scene (split "test"), numbered images … images+test_images−1
-  std::uint64_t seed = 1;    ///< every draw of image N comes from sim::trialRng(seed, N, "datagen.<purpose>")
-  int grasps_per_object = 16;       ///< candidates tested per object and image
+  int test_images = 0;         ///< images of the test scene (split "test"), numbered images … images+test_images−1
+  std::uint64_t seed = 1;      ///< every draw of image N comes from sim::trialRng(seed, N, "datagen.<purpose>")
+  int grasps_per_object = 16;  ///< candidates tested per object and image
   /// Candidates per object in test images; 0 = grasps_per_object. Denser test labels cover more of the
   /// grasps that work, so that the rectangle metric rejects fewer correct predictions for lack of a match.
   int test_grasps_per_object = 0;
@@ -38,23 +38,23 @@ struct DatagenOptions {
   /// Share of the candidates that are perturbed copies of antipodal ones (closing direction turned by
   /// 30–90°, or the centre moved 15–30 mm): plausible-looking grasps that mostly fail, i.e. negatives.
   double perturbed_fraction = 0.25;
-  double val_fraction = 0.1;        ///< training-scene images drawn into "val" (each with this probability; 1 = all)
-  int shard_index = 0;              ///< this process makes the images N with N % shard_count == shard_index
+  double val_fraction = 0.1;  ///< training-scene images drawn into "val" (each with this probability; 1 = all)
+  int shard_index = 0;        ///< this process makes the images N with N % shard_count == shard_index
   int shard_count = 1;
   int jobs = 1;                     ///< worker threads (one renderer each)
   RectToPoseOptions pose;           ///< rectangle → executed grasp, as in the trials
   sim::FreeGripperOptions gripper;  ///< the physical test
   sim::GraspCandidateOptions candidates;
-  bool write_point_cloud = false;   ///< also write Cornell's ASCII pcdNNNN.txt (about 15 MB per image)
+  bool write_point_cloud = false;  ///< also write Cornell's ASCII pcdNNNN.txt (about 15 MB per image)
 };
 
 /// One physically tested (or rejected) candidate.
 struct TestedGrasp {
-  GraspRect rect;            ///< in image pixels, as written to the dataset
-  int object = -1;           ///< world index of the object the candidate was drawn on
-  bool perturbed = false;    ///< drawn as a perturbed copy of an antipodal candidate
-  bool executable = false;   ///< rectToPose gave a pose (else: not tested, written as a negative)
-  sim::GraspPose pose;       ///< the executed pose (valid when executable)
+  GraspRect rect;           ///< in image pixels, as written to the dataset
+  int object = -1;          ///< world index of the object the candidate was drawn on
+  bool perturbed = false;   ///< drawn as a perturbed copy of an antipodal candidate
+  bool executable = false;  ///< rectToPose gave a pose (else: not tested, written as a negative)
+  sim::GraspPose pose;      ///< the executed pose (valid when executable)
   bool success = false;
   sim::FailureReason reason = sim::FailureReason::None;  ///< why the physical test failed (None: success or untested)
   PoseRejection rejection = PoseRejection::None;         ///< why rectToPose gave no pose (when not executable)
@@ -65,10 +65,10 @@ struct TestedGrasp {
 /// One generated image and its labels.
 struct GeneratedImage {
   int number = 0;
-  std::string split;                         ///< "train", "val" or "test"
+  std::string split;  ///< "train", "val" or "test"
   sim::Frame frame;
-  std::vector<sim::ObjectState> objects;     ///< the settled objects, world order
-  std::vector<std::string> object_names;     ///< their asset names
+  std::vector<sim::ObjectState> objects;  ///< the settled objects, world order
+  std::vector<std::string> object_names;  ///< their asset names
   std::vector<TestedGrasp> grasps;
   double wall_seconds = 0;
   int tested() const;
@@ -91,14 +91,14 @@ GeneratedImage generateImage(const sim::Scene& scene, const sim::FreeGripper& gr
                              const DatagenOptions& options, int number);
 
 struct DatagenSummary {
-  int images = 0;                 ///< made by this process
-  long tested = 0;                ///< candidates physically tested
+  int images = 0;   ///< made by this process
+  long tested = 0;  ///< candidates physically tested
   long positives = 0;
-  long not_executable = 0;        ///< candidates rectToPose rejected (negatives, not tested)
+  long not_executable = 0;  ///< candidates rectToPose rejected (negatives, not tested)
   double wall_seconds = 0;
-  double tested_per_second = 0;   ///< tested / wall_seconds
+  double tested_per_second = 0;                ///< tested / wall_seconds
   std::map<sim::FailureReason, long> reasons;  ///< failures of the tested candidates by reason
-  bool combined = false;          ///< this process found every shard finished and wrote the dataset's root files
+  bool combined = false;  ///< this process found every shard finished and wrote the dataset's root files
 };
 
 /// Makes this shard's images into `out/shard-<i>-of-<n>/` (Cornell layout, plus `pcdNNNNmask.png` object

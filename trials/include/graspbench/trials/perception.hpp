@@ -50,7 +50,8 @@ int nearestObject(const sim::TrialWorld& world, const Eigen::Vector3d& point);
 /// rectangle, between the jaws; ties go to the lower index. When the rectangle covers no present object, or
 /// the mask is empty or of another type, nearestObject(world, grasp_point). In clutter the nearest centre of
 /// mass is often a neighbour's: a grasp on a long handle lies nearer a small object's centre than its own.
-int aimedObject(const sim::TrialWorld& world, const cv::Mat& mask, const GraspRect& rect, const Eigen::Vector3d& grasp_point);
+int aimedObject(const sim::TrialWorld& world, const cv::Mat& mask, const GraspRect& rect,
+                const Eigen::Vector3d& grasp_point);
 
 /// How a rectangle becomes a grasp pose.
 struct RectToPoseOptions {
@@ -86,7 +87,7 @@ struct RectToPoseOptions {
   bool check_pad_clearance = true;
   double pad_thickness = kArm7Jaws.pad_thickness;  ///< m, a pad's extent along the closing direction beyond the opening
   double pad_length = kArm7Jaws.pad_length;        ///< m, a pad's extent along the jaw
-  double pad_reach = 0.010;          ///< m the pads reach beyond the TCP along the approach
+  double pad_reach = 0.010;                        ///< m the pads reach beyond the TCP along the approach
   double clearance_tolerance = 0.002;  ///< m a surface may rise above the pad's edge (depth noise, mesh facets)
   /// m of free space wanted beside each pad's inner face: the pad check also reads a line of points this far
   /// inside the opening, and the opening widens until it is clear too. A pad that comes down within a
@@ -95,7 +96,7 @@ struct RectToPoseOptions {
   /// clear the object is taken as without it and the pose is marked RectPose::tight (a trial tries such
   /// candidates after the others). Holes on the clearance line read as clear. 0: no clearance line.
   double pad_side_clearance = 0.003;
-  double widen_step = 0.005;         ///< m, step of the widened opening and of the shallower grasp depths
+  double widen_step = 0.005;  ///< m, step of the widened opening and of the shallower grasp depths
   /// When no opening clears the pads at grasp_depth, shallower grasps are tried down to this depth, m.
   double min_grasp_depth = 0.005;
   /// Grasp a round top at its widest part: when the depth profile along the closing line falls away from the
@@ -144,7 +145,7 @@ std::string toString(PoseRejection r);
 struct RectPose {
   std::optional<sim::GraspPose> pose;  ///< set when the rectangle gave a pose inside the workspace
   PoseRejection rejection = PoseRejection::None;
-  double depth = 0;                    ///< robust depth used at the centre, metres along the optical axis (0 if none)
+  double depth = 0;  ///< robust depth used at the centre, metres along the optical axis (0 if none)
   Eigen::Vector3d surface_point = Eigen::Vector3d::Zero();  ///< deprojected centre, world, m
   /// No opening within the stroke left RectToPoseOptions::pad_side_clearance beside the pads: `pose` is the
   /// narrowest whose pads clear the object at all.
@@ -168,8 +169,8 @@ std::optional<double> robustDepth(const cv::Mat& depth, double u, double v, int 
 /// footprint stays blocked in the depth image at every opening up to max_opening and every grasp depth
 /// down to min_grasp_depth, or (with check_hand_clearance) the raised hand keeps the pads above everything
 /// between them that they reached before the raise (HandBlocked).
-RectPose rectToPose(const GraspRect& rect, const sim::PinholeCamera& camera, const cv::Mat& depth,
-                    double table_top_z, const sim::Workspace& workspace, const RectToPoseOptions& options = {});
+RectPose rectToPose(const GraspRect& rect, const sim::PinholeCamera& camera, const cv::Mat& depth, double table_top_z,
+                    const sim::Workspace& workspace, const RectToPoseOptions& options = {});
 
 /// How far below the centre's surface (depth `centre_depth`, m) the TCP of a grasp along `rect` goes when the
 /// top is round across the closing line. The depth profile is sampled pixel by pixel along the closing line

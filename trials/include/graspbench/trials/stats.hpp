@@ -46,7 +46,8 @@ struct CheckResult {
 /// Two runs: H0 p_run >= p_baseline against H1 p_run < p_baseline, pooled two-proportion z statistic
 /// z = (p1 − p0) / sqrt(p̂(1 − p̂)(1/n1 + 1/n0)), p-value Φ(z); a regression when p-value < alpha.
 /// When the pooled rate is 0 or 1 both runs agree exactly and the p-value is 1.
-CheckResult checkAgainstBaseline(int successes, int trials, int baseline_successes, int baseline_trials, double alpha = 0.05);
+CheckResult checkAgainstBaseline(int successes, int trials, int baseline_successes, int baseline_trials,
+                                 double alpha = 0.05);
 
 /// A fixed minimum rate: H0 p >= min_rate against H1 p < min_rate, exact binomial p-value P(K <= k | n, min_rate);
 /// a regression when p-value < alpha.

@@ -57,41 +57,43 @@ struct TrialOptions {
 
 /// Wall-clock (and simulated) seconds spent in each stage of one attempt.
 struct StageTimes {
-  double reset = 0;         ///< s wall: world construction, placement and settling (first attempt only)
-  double render = 0;        ///< s wall
-  double detect = 0;        ///< s wall
-  double execute = 0;       ///< s wall in planning and executeGrasp() (all candidates tried)
-  double execute_sim = 0;   ///< s of simulated time of the executed grasp
-  double reset_sim = 0;     ///< s of simulated settling (placement, between attempts)
+  double reset = 0;        ///< s wall: world construction, placement and settling (first attempt only)
+  double render = 0;       ///< s wall
+  double detect = 0;       ///< s wall
+  double execute = 0;      ///< s wall in planning and executeGrasp() (all candidates tried)
+  double execute_sim = 0;  ///< s of simulated time of the executed grasp
+  double reset_sim = 0;    ///< s of simulated settling (placement, between attempts)
 };
 
 /// One grasp attempt: what was seen, chosen, executed and how it ended.
 struct Attempt {
   bool success = false;
   sim::FailureReason reason = sim::FailureReason::None;  ///< None on success; written as its code (sim::toString)
-  std::string detail;              ///< a sentence on what happened (or the exception's message for Error)
-  int target = -1;                 ///< world object index of the target (the object the rectangle covers most, else the one nearest the grasp point), -1 if none
-  std::string object;              ///< the target's object name, empty if none
-  std::vector<GraspRect> candidates;  ///< all rectangles the detector returned, in its order
-  std::optional<int> chosen;       ///< index into candidates of the executed rectangle
+  std::string detail;  ///< a sentence on what happened (or the exception's message for Error)
+  int target =
+      -1;  ///< world object index of the target (the object the rectangle covers most, else the one nearest the grasp point), -1 if none
+  std::string object;                  ///< the target's object name, empty if none
+  std::vector<GraspRect> candidates;   ///< all rectangles the detector returned, in its order
+  std::optional<int> chosen;           ///< index into candidates of the executed rectangle
   std::optional<sim::GraspPose> pose;  ///< its world grasp pose
   bool tight = false;                  ///< that pose left the pads no side clearance (RectPose::tight)
-  int candidates_tried = 0;        ///< candidates considered up to and including the executed one
-  sim::ExecutionReport execution;  ///< the executed grasp's report (forces, flags, simulated stage times)
+  int candidates_tried = 0;            ///< candidates considered up to and including the executed one
+  sim::ExecutionReport execution;      ///< the executed grasp's report (forces, flags, simulated stage times)
   StageTimes times;
-  cv::Mat rgb;                     ///< the RGB frame the detector saw (for thumbnails; not serialised)
+  cv::Mat rgb;  ///< the RGB frame the detector saw (for thumbnails; not serialised)
 };
 
 /// A trial (single-object scene: one attempt) or a clutter round (several attempts).
 struct TrialResult {
   int trial = 0;
   std::uint64_t run_seed = 0;
-  std::uint64_t placement_seed = 0, noise_seed = 0, detector_seed = 0, policy_seed = 0;  ///< trialSeed() of each purpose
+  std::uint64_t placement_seed = 0, noise_seed = 0, detector_seed = 0,
+                policy_seed = 0;  ///< trialSeed() of each purpose
   int objects_placed = 0;
-  std::vector<std::string> placed;  ///< object name of each placed object, in world order
+  std::vector<std::string> placed;                    ///< object name of each placed object, in world order
   std::vector<std::vector<std::string>> placed_tags;  ///< their tags (e.g. "fits", "too_wide"), same order
-  std::vector<Attempt> attempts;    ///< at least one
-  int cleared = 0;                  ///< objects removed by successful grasps
+  std::vector<Attempt> attempts;                      ///< at least one
+  int cleared = 0;                                    ///< objects removed by successful grasps
   double wall_seconds = 0;
   /// Outcome of a single-object trial: the first attempt's.
   bool success() const { return !attempts.empty() && attempts.front().success; }
@@ -102,7 +104,7 @@ struct TrialResult {
 /// the result depends only on those two numbers (not on the thread or the other trials). An exception inside
 /// the trial is caught and recorded as FailureReason::Error with its message (DetectorFailure as DetectorError);
 /// physics trouble is PhysicsUnstable.
-TrialResult runTrial(const sim::Scene& scene, Detector& detector, sim::WorldRenderer& renderer,
-                     std::uint64_t run_seed, int trial_index, const TrialOptions& options = {});
+TrialResult runTrial(const sim::Scene& scene, Detector& detector, sim::WorldRenderer& renderer, std::uint64_t run_seed,
+                     int trial_index, const TrialOptions& options = {});
 
 }  // namespace graspbench::trials
