@@ -12,6 +12,8 @@ endif()
 option(GRASPBENCH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GRASPBENCH_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(GRASPBENCH_WITH_TORCH "Build the libtorch detectors (DSGD, TorchScript)" ON)
+# OFF builds and tests the libraries alone: no `graspbench` program, and none of the tests that run it.
+option(GRASPBENCH_BUILD_APPS "Build the graspbench program (apps/)" ON)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
@@ -47,6 +49,9 @@ add_subdirectory(common)
 add_subdirectory(sim)
 add_subdirectory(detector)
 add_subdirectory(trials)
+if(GRASPBENCH_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
 add_subdirectory(tools)
 
 if(GRASPBENCH_BUILD_TESTS)

@@ -5,9 +5,9 @@
 
 #include <random>
 
-#include "graspbench/sim/frame_io.hpp"
-#include "graspbench/sim/renderer.hpp"
-#include "graspbench/sim/sensor_noise.hpp"
+#include "graspbench/render/frame_io.hpp"
+#include "graspbench/render/renderer.hpp"
+#include "graspbench/render/sensor_noise.hpp"
 
 using namespace graspbench::sim;
 

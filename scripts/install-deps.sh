@@ -23,6 +23,10 @@ PACKAGES=(
   slurmctld slurmd slurm-client munge jq
   # make fuzz and make test-sanitize (docs/hardening.md)
   clang libclang-rt-14-dev
+  # scripts/check-format.sh (ctest format.check): the layout in .clang-format
+  clang-format
+  # compiler cache for the three builds of `.ci/run` (its folder outside the clone, docs/hardening.md)
+  ccache
   # the example external detector tools/detectors/depth_peak_detector.py and its test (docs/bring-your-own.md)
   python3 python3-numpy python3-opencv
 )

@@ -601,4 +601,29 @@ Splits readSplits(const fs::path& file) {
   return s;
 }
 
+Dataset datasetSplit(const Dataset& dataset, const std::string& split) {
+  if (split == "all") return dataset;
+  const fs::path file = dataset.root / "splits.json";
+  if (!fs::exists(file))
+    throw std::invalid_argument(file.string() + ": not found (needed for split '" + split +
+                                "'; use split 'all' for every image)");
+  Splits s;
+  try {
+    s = readSplits(file);
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(e.what());
+  }
+  auto it = s.ids.find(split);
+  if (it == s.ids.end()) {
+    std::string known;
+    for (const auto& [name, ids] : s.ids) known += (known.empty() ? "" : ", ") + name;
+    throw std::invalid_argument(file.string() + ": split '" + split + "' not found (known: " + known + ", or 'all')");
+  }
+  try {
+    return dataset.subset(it->second);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(file.string() + ": split '" + split + "': " + e.what());
+  }
+}
+
 }  // namespace graspbench

@@ -7,7 +7,7 @@
 #include <regex>
 #include <sstream>
 
-#include "test_scratch.hpp"
+#include "support/test_scratch.hpp"
 
 namespace {
 namespace fs = std::filesystem;

@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "test_scratch.hpp"
+#include "support/test_scratch.hpp"
 
 namespace graspbench {
 namespace {

@@ -9,7 +9,7 @@
 
 #include "graspbench/detector/predictions.hpp"
 
-#include "test_scratch.hpp"
+#include "support/test_scratch.hpp"
 
 namespace fs = std::filesystem;
 

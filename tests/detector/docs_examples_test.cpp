@@ -12,7 +12,7 @@
 #include "graspbench/detector/metric.hpp"
 #include "graspbench/detector/predictions.hpp"
 
-#include "test_scratch.hpp"
+#include "support/test_scratch.hpp"
 
 namespace fs = std::filesystem;
 using namespace graspbench;

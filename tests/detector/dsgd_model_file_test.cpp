@@ -5,7 +5,7 @@
 
 #include <fstream>
 
-#include "test_scratch.hpp"
+#include "support/test_scratch.hpp"
 
 using namespace graspbench;
 

@@ -19,7 +19,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "graspbench/common/camera_file.hpp"
-#include "test_scratch.hpp"
+#include "support/test_scratch.hpp"
 
 namespace fs = std::filesystem;
 using namespace graspbench;

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "dsgd/test_util.hpp"
+#include "support/dsgd_test_util.hpp"
 #include "graspbench/detector/dsgd.hpp"
 #include "graspbench/detector/torch_detectors.hpp"
 

@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "dsgd/test_util.hpp"
+#include "support/dsgd_test_util.hpp"
 #include "graspbench/detector/dsgd.hpp"
 
 namespace graspbench {

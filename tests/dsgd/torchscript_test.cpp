@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "dsgd/test_util.hpp"
+#include "support/dsgd_test_util.hpp"
 #include "graspbench/detector/dsgd.hpp"
 #include "graspbench/detector/torch_detectors.hpp"
 

@@ -17,7 +17,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "dsgd/test_util.hpp"
+#include "support/dsgd_test_util.hpp"
 #include "graspbench/detector/dsgd_training.hpp"
 #include "graspbench/detector/predictions.hpp"
 

@@ -3,7 +3,7 @@
 
 #include <numbers>
 
-#include "dsgd/test_util.hpp"
+#include "support/dsgd_test_util.hpp"
 #include "graspbench/detector/dsgd.hpp"
 
 namespace graspbench {

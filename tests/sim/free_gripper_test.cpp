@@ -7,16 +7,14 @@
 #include <thread>
 
 #include "graspbench/sim/free_gripper.hpp"
-#include "shipped_solver_iterations.hpp"
+#include "support/shipped_solver_iterations.hpp"
+#include "support/cube_scenes.hpp"
 
 using namespace graspbench::sim;
 
 namespace {
 
-const Scene& cubeScene() {
-  static const Scene scene = Scene::load(std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/cube_scene.yaml");
-  return scene;
-}
+using graspbench_test::cubeScene;
 
 const FreeGripper& gripper() {
   static const FreeGripper g(cubeScene());
@@ -27,14 +25,7 @@ constexpr double kCubeYaw = 0.3;  // rad
 constexpr double kSide = 0.05;    // m
 
 /// A world with the 50 mm cube settled on the table at yaw kCubeYaw (the arm far above it at home).
-int placeCube(TrialWorld& world, double yaw = kCubeYaw) {
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  pose.translation() = Eigen::Vector3d(0.55, 0.0, world.scene().table.topZ() + 0.5 * kSide);
-  const int i = world.addObject(0, pose);
-  world.stepFor(0.3);
-  return i;
-}
+int placeCube(TrialWorld& world, double yaw = kCubeYaw) { return graspbench_test::placeCube(world, yaw); }
 
 /// Angle of a closing direction relative to the cube's face normals, folded into [0°, 45°].
 double relativeToFacesDeg(double yaw, double cube_yaw) {

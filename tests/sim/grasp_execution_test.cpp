@@ -1,7 +1,7 @@
 // Grasp execution: a geometric pick succeeds end to end, and the grip obeys Coulomb friction.
 #include <gtest/gtest.h>
 
-#include "ros_package_path.hpp"
+#include "support/ros_package_path.hpp"
 
 #include <cstdlib>
 #include <fstream>
@@ -12,26 +12,16 @@
 
 #include "graspbench/sim/grasp_execution.hpp"
 
-#include "shipped_solver_iterations.hpp"
-#include "test_scratch.hpp"
+#include "support/shipped_solver_iterations.hpp"
+#include "support/test_scratch.hpp"
+#include "support/cube_scenes.hpp"
 
 using namespace graspbench::sim;
 
 namespace {
 
-const Scene& cubeScene() {
-  static const Scene scene = Scene::load(std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/cube_scene.yaml");
-  return scene;
-}
-
-int placeCube(TrialWorld& world, double yaw) {
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  pose.translation() = Eigen::Vector3d(0.55, 0.0, world.scene().table.topZ() + 0.025);
-  const int i = world.addObject(0, pose);
-  world.stepFor(0.3);
-  return i;
-}
+using graspbench_test::cubeScene;
+using graspbench_test::placeCube;
 
 }  // namespace
 

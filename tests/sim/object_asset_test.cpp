@@ -12,7 +12,7 @@
 
 #include "graspbench/sim/object_asset.hpp"
 
-#include "test_scratch.hpp"
+#include "support/test_scratch.hpp"
 
 using namespace graspbench::sim;
 namespace fs = std::filesystem;

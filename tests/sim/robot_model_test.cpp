@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "ros_package_path.hpp"
+#include "support/ros_package_path.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -16,7 +16,7 @@
 #include <set>
 #include <string>
 
-#include "test_scratch.hpp"
+#include "support/test_scratch.hpp"
 
 namespace gs = graspbench::sim;
 namespace fs = std::filesystem;

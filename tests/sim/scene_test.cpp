@@ -10,7 +10,7 @@
 
 #include "graspbench/sim/scene.hpp"
 
-#include "test_scratch.hpp"
+#include "support/test_scratch.hpp"
 
 using namespace graspbench::sim;
 namespace fs = std::filesystem;

@@ -7,23 +7,14 @@
 #include <string>
 
 #include "graspbench/sim/grasp_execution.hpp"
+#include "support/cube_scenes.hpp"
 
 using namespace graspbench::sim;
 
 namespace {
 
-const Scene& cubeScene() {
-  static const Scene scene = Scene::load(std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/cube_scene.yaml");
-  return scene;
-}
-
-int placeCube(TrialWorld& world) {
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.translation() = Eigen::Vector3d(0.55, 0.0, world.scene().table.topZ() + 0.025);
-  const int i = world.addObject(0, pose);
-  world.stepFor(0.3);
-  return i;
-}
+using graspbench_test::cubeScene;
+using graspbench_test::placeCube;
 
 ExecutionReport pickAndShake(double grip_force, bool shake, ShakeOptions shake_options = {}) {
   TrialWorld world(cubeScene());

@@ -8,17 +8,14 @@
 
 #include "graspbench/sim/rng.hpp"
 #include "graspbench/sim/world.hpp"
+#include "support/cube_scenes.hpp"
 
 using namespace graspbench::sim;
 
 namespace {
 
-const std::string kSceneFile = std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/cube_scene.yaml";
-
-const Scene& cubeScene() {
-  static const Scene scene = Scene::load(kSceneFile);
-  return scene;
-}
+const std::string& kSceneFile = graspbench_test::kCubeSceneFile;
+using graspbench_test::cubeScene;
 
 Eigen::Isometry3d cubeOnTable(const Scene& scene, double x, double y) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();

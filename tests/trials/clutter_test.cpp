@@ -11,7 +11,7 @@
 
 #include "graspbench/trials/runner.hpp"
 
-#include "test_scratch.hpp"
+#include "support/test_scratch.hpp"
 
 using namespace graspbench;
 using namespace graspbench::trials;

@@ -11,7 +11,7 @@
 
 #include "graspbench/trials/runner.hpp"
 #include "graspbench/trials/stats.hpp"
-#include "run_fixtures.hpp"
+#include "support/run_fixtures.hpp"
 
 using namespace graspbench;
 using namespace graspbench::trials;

@@ -13,18 +13,15 @@
 #include "graspbench/sim/grasp_execution.hpp"
 #include "graspbench/trials/datagen.hpp"
 
-#include "test_scratch.hpp"
+#include "support/test_scratch.hpp"
+#include "support/cube_scenes.hpp"
 
 using namespace graspbench;
 namespace fs = std::filesystem;
 
 namespace {
 
-const sim::Scene& cubeScene() {
-  static const sim::Scene scene =
-      sim::Scene::load(std::string(GRASPBENCH_SOURCE_DIR) + "/tests/data/scenes/cube_scene_camera.yaml");
-  return scene;
-}
+const sim::Scene& cubeScene() { return graspbench_test::cubeCameraScene(); }
 
 trials::DatagenOptions smallOptions() {
   trials::DatagenOptions o;

@@ -18,7 +18,7 @@
 #include "graspbench/sim/world.hpp"
 #include "graspbench/sim/world_renderer.hpp"
 #include "graspbench/trials/runner.hpp"
-#include "run_fixtures.hpp"
+#include "support/run_fixtures.hpp"
 
 namespace graspbench {
 namespace {

@@ -15,7 +15,7 @@
 #include "graspbench/trials/merge.hpp"
 #include "graspbench/trials/runner.hpp"
 
-#include "run_fixtures.hpp"
+#include "support/run_fixtures.hpp"
 
 using namespace graspbench;
 using namespace graspbench::trials;

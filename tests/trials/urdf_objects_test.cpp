@@ -22,8 +22,8 @@
 #include "graspbench/sim/scene.hpp"
 #include "graspbench/sim/world.hpp"
 
-#include "cli_run.hpp"
-#include "test_scratch.hpp"
+#include "support/cli_run.hpp"
+#include "support/test_scratch.hpp"
 
 using namespace graspbench::sim;
 namespace fs = std::filesystem;

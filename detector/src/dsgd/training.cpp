@@ -15,7 +15,6 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 #include <tuple>
 #include <utility>
 
@@ -25,6 +24,7 @@
 
 #include "dsgd/preprocess.hpp"
 #include "graspbench/detector/table_objects.hpp"
+#include "graspbench/common/cores.hpp"
 #include "graspbench/common/atomic_file.hpp"
 #include "graspbench/common/camera_file.hpp"
 #include "graspbench/common/fnv1a.hpp"
@@ -94,7 +94,7 @@ struct Tally {
 };
 
 void setThreads(int threads) {
-  at::set_num_threads(threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency())));
+  at::set_num_threads(threadsOrAllCores(threads));
   dsgd::limitBlasThreads();
 }
 
@@ -349,31 +349,6 @@ CameraIntrinsics readDatasetCamera(const fs::path& root, std::string* note) {
   const CameraFile f = readCameraFile(file, {.require_intrinsics = false});
   c.width = f.width, c.height = f.height, c.fx = f.fx, c.fy = f.fy, c.cx = f.cx, c.cy = f.cy;
   return c;
-}
-
-Dataset datasetSplit(const Dataset& dataset, const std::string& split) {
-  if (split == "all") return dataset;
-  const fs::path file = dataset.root / "splits.json";
-  if (!fs::exists(file))
-    throw std::invalid_argument(file.string() + ": not found (needed for split '" + split +
-                                "'; use split 'all' for every image)");
-  Splits s;
-  try {
-    s = readSplits(file);
-  } catch (const std::runtime_error& e) {
-    throw std::invalid_argument(e.what());
-  }
-  auto it = s.ids.find(split);
-  if (it == s.ids.end()) {
-    std::string known;
-    for (const auto& [name, ids] : s.ids) known += (known.empty() ? "" : ", ") + name;
-    throw std::invalid_argument(file.string() + ": split '" + split + "' not found (known: " + known + ", or 'all')");
-  }
-  try {
-    return dataset.subset(it->second);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(file.string() + ": split '" + split + "': " + e.what());
-  }
 }
 
 std::string dsgdEpochCsvHeader() {

@@ -1,4 +1,4 @@
-#include "graspbench/sim/frame_io.hpp"
+#include "graspbench/render/frame_io.hpp"
 
 #include "graspbench/common/camera_file.hpp"
 #include "graspbench/common/image_file.hpp"

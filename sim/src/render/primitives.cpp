@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "graspbench/sim/renderer.hpp"
+#include "graspbench/render/renderer.hpp"
 
 namespace graspbench::sim {
 namespace {

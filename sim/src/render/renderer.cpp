@@ -1,6 +1,6 @@
 // OSMesa off-screen renderer: one framebuffer object with an RGBA8 colour attachment, an R16UI instance-id
 // attachment and a 32-bit float depth buffer, all written in one geometry pass.
-#include "graspbench/sim/renderer.hpp"
+#include "graspbench/render/renderer.hpp"
 
 #include <GL/osmesa.h>  // includes GL/gl.h and GL/glext.h (types, enums and PFNGL...PROC typedefs)
 

@@ -1,4 +1,4 @@
-#include "graspbench/sim/camera.hpp"
+#include "graspbench/render/camera.hpp"
 
 #include <gtest/gtest.h>
 

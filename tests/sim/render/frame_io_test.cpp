@@ -1,4 +1,4 @@
-#include "graspbench/sim/frame_io.hpp"
+#include "graspbench/render/frame_io.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 
-#include "test_scratch.hpp"
+#include "support/test_scratch.hpp"
 
 using namespace graspbench::sim;
 namespace fs = std::filesystem;

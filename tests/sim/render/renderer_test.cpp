@@ -1,4 +1,4 @@
-#include "graspbench/sim/renderer.hpp"
+#include "graspbench/render/renderer.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "graspbench/sim/sensor_noise.hpp"
+#include "graspbench/render/sensor_noise.hpp"
 
 #include <gtest/gtest.h>
 

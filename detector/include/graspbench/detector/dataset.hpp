@@ -169,4 +169,9 @@ void writeSplits(const std::filesystem::path& file, const Splits& splits);
 /// Throws std::runtime_error naming the file and key on malformed input.
 Splits readSplits(const std::filesystem::path& file);
 
+/// The samples of one split: `root/splits.json`'s list named `split`, or every sample for "all". Throws
+/// std::invalid_argument naming the split and the known ones when it is not in the file, or naming the
+/// file when it is missing (and `split` is not "all").
+Dataset datasetSplit(const Dataset& dataset, const std::string& split);
+
 }  // namespace graspbench

@@ -50,11 +50,6 @@ double augmentationAngle(unsigned long long seed, int epoch, std::size_t index, 
 /// Throws std::invalid_argument naming the file and key on a malformed file.
 CameraIntrinsics readDatasetCamera(const std::filesystem::path& root, std::string* note = nullptr);
 
-/// The samples of one split: `root/splits.json`'s list named `split`, or every sample for "all". Throws
-/// std::invalid_argument naming the split and the known ones when it is not in the file, or naming the
-/// file when it is missing (and `split` is not "all").
-Dataset datasetSplit(const Dataset& dataset, const std::string& split);
-
 // ------------------------------------------------------------------------------------------ training
 
 struct DsgdTrainRunOptions {

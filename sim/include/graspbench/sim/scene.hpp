@@ -12,12 +12,12 @@
 
 #include <Eigen/Geometry>
 
-#include "graspbench/sim/camera.hpp"
+#include "graspbench/render/camera.hpp"
 #include "graspbench/sim/diagnostics.hpp"
 #include "graspbench/sim/gripper_model.hpp"
 #include "graspbench/sim/object_asset.hpp"
 #include "graspbench/sim/robot_model.hpp"
-#include "graspbench/sim/sensor_noise.hpp"
+#include "graspbench/render/sensor_noise.hpp"
 
 namespace graspbench::sim {
 

@@ -6,8 +6,8 @@
 #include <random>
 #include <vector>
 
-#include "graspbench/sim/frame.hpp"
-#include "graspbench/sim/renderer.hpp"
+#include "graspbench/render/frame.hpp"
+#include "graspbench/render/renderer.hpp"
 #include "graspbench/sim/world.hpp"
 
 namespace graspbench::sim {

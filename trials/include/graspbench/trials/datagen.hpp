@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "graspbench/detector/grasp_rect.hpp"
-#include "graspbench/sim/frame.hpp"
+#include "graspbench/render/frame.hpp"
 #include "graspbench/sim/free_gripper.hpp"
 #include "graspbench/sim/scene.hpp"
 #include "graspbench/sim/world_renderer.hpp"

@@ -8,7 +8,7 @@
 
 #include "graspbench/detector/detector.hpp"
 #include "graspbench/detector/grasp_rect.hpp"
-#include "graspbench/sim/frame.hpp"
+#include "graspbench/render/frame.hpp"
 #include "graspbench/sim/grasp_execution.hpp"
 #include "graspbench/sim/scene.hpp"
 #include "graspbench/sim/world.hpp"
