@@ -7,10 +7,10 @@
 
 #include <map>
 #include <memory>
-#include <thread>
 
 #include <opencv2/imgproc.hpp>
 
+#include "graspbench/common/cores.hpp"
 #include "graspbench/detector/dsgd.hpp"
 
 namespace {
@@ -106,7 +106,7 @@ void baseNetworks(benchmark::State& state, const std::string& name) {
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
-  const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
+  const int cores = usableCores();
   for (const auto& name : DsgdConfig::names()) {
     const bool big = name != "cpu-small";
     auto* d = benchmark::RegisterBenchmark(("DetectFrame/" + name).c_str(), detectFrame, name)

@@ -7,7 +7,9 @@
 
 #include "graspbench/sim/world_renderer.hpp"
 
+#include "graspbench/detector/baselines.hpp"
 #include "graspbench/trials/perception.hpp"
+#include "support/cube_scenes.hpp"
 
 using namespace graspbench;
 using namespace graspbench::trials;
@@ -341,17 +343,92 @@ TEST(DetectorInput, TableDepthOnlyForATopDownCamera) {
   f.depth = boxDepth();
   f.rgb = cv::Mat(480, 640, CV_8UC3, cv::Scalar(1, 2, 3));
   f.mask = cv::Mat(480, 640, CV_16UC1, cv::Scalar(0));
-  RgbdImage in = toDetectorInput(f, 0.4, {10, 12});
+  RgbdImage in = toDetectorInput(f, 0.4);
   ASSERT_TRUE(in.table_depth);
   EXPECT_NEAR(*in.table_depth, 0.85, 1e-12);
   EXPECT_EQ(in.intrinsics.fx, 570.3);
   EXPECT_EQ(in.intrinsics.cx, 319.5);
-  EXPECT_EQ(in.object_ids, (std::vector<int>{10, 12}));
   EXPECT_EQ(in.depth.size(), f.depth.size());
-  EXPECT_EQ(in.mask.type(), CV_16UC1);
+  EXPECT_TRUE(in.mask.empty());  // the sensor's part only: ground truth is detectorInputFor()'s to add
+  EXPECT_TRUE(in.object_ids.empty());
   // Tilted by 30°: the table is not at one depth.
   f.camera.world_from_camera = sim::PinholeCamera::lookAt({0.1, 0.0, 1.0}, {0.55, 0.0, 0.4}, {1, 0, 0});
-  EXPECT_FALSE(toDetectorInput(f, 0.4, {10}).table_depth);
+  EXPECT_FALSE(toDetectorInput(f, 0.4).table_depth);
+}
+
+namespace {
+/// A detector that declares nothing: it must see no ground truth.
+struct PlainDetector : Detector {
+  std::vector<GraspRect> detect(const RgbdImage&) override { return {}; }
+  std::string name() const override { return "plain"; }
+};
+}  // namespace
+
+TEST(DetectorInput, OnlyADetectorThatUsesGroundTruthSeesTheMaskTheObjectsAndTheirGrasps) {
+  const sim::Scene& scene = graspbench_test::cubeCameraScene();
+  sim::TrialWorld world(scene);
+  const int cube = graspbench_test::placeCube(world, 0.3);
+  sim::WorldRenderer renderer(scene);
+  std::mt19937_64 rng(1);
+  const sim::Frame frame = renderer.render(world, rng);
+  const int cube_id = sim::mask_id::kFirstObject + cube;
+  ASSERT_GT(cv::countNonZero(frame.mask == cube_id), 100) << "the camera does not see the cube";
+
+  registerBuiltinDetectors();
+  const auto oracle = DetectorRegistry::instance().create("oracle", {});
+  const auto analytic = DetectorRegistry::instance().create("analytic", {});
+  const PlainDetector plain;
+  for (const Detector* d : {static_cast<const Detector*>(analytic.get()), static_cast<const Detector*>(&plain)}) {
+    std::vector<GroundTruthGrasp> truth(1);  // left over from an earlier frame: must be cleared
+    const RgbdImage seen = detectorInputFor(*d, frame, world, 0.01, truth);
+    EXPECT_TRUE(seen.mask.empty()) << d->name();
+    EXPECT_TRUE(seen.object_ids.empty()) << d->name();
+    EXPECT_FALSE(seen.ground_truth_grasps) << d->name();
+    EXPECT_TRUE(truth.empty()) << d->name();
+    EXPECT_EQ(seen.depth.size(), frame.depth.size()) << d->name();  // the sensor's part is all there
+    ASSERT_TRUE(seen.table_depth) << d->name();
+  }
+
+  std::vector<GroundTruthGrasp> truth;
+  const RgbdImage seen = detectorInputFor(*oracle, frame, world, 0.01, truth);
+  ASSERT_EQ(seen.mask.type(), CV_16UC1);
+  EXPECT_EQ(cv::countNonZero(seen.mask == cube_id), cv::countNonZero(frame.mask == cube_id));
+  EXPECT_EQ(seen.object_ids, std::vector<int>{cube_id});
+  ASSERT_EQ(truth.size(), 1u);
+  EXPECT_EQ(truth[0].object, cube);
+  ASSERT_TRUE(seen.ground_truth_grasps);
+  ASSERT_EQ(seen.ground_truth_grasps->size(), 1u);
+  EXPECT_EQ((*seen.ground_truth_grasps)[0].x, truth[0].rect.x);
+}
+
+// The detectors' and rectToPose's numbers without a scene (kArm7Jaws, the options' defaults) are arm7's URDF.
+TEST(JawGeometry, TheFallbackWithoutASceneIsArm7sUrdf) {
+  const sim::Scene& scene = graspbench_test::cubeScene();  // assets/robots/arm7/arm7.urdf
+  const JawGeometry urdf = jawGeometry(scene.gripper);
+  EXPECT_NEAR(urdf.max_opening, kArm7Jaws.max_opening, 1e-12);
+  EXPECT_NEAR(urdf.pad_length, kArm7Jaws.pad_length, 1e-12);
+  EXPECT_NEAR(urdf.pad_thickness, kArm7Jaws.pad_thickness, 1e-12);
+
+  const RectToPoseOptions fallback;
+  const RectToPoseOptions from_urdf = withGripper(fallback, scene.gripper);
+  EXPECT_NEAR(from_urdf.max_opening, fallback.max_opening, 1e-12);
+  EXPECT_NEAR(from_urdf.pad_thickness, fallback.pad_thickness, 1e-12);
+  EXPECT_NEAR(from_urdf.pad_length, fallback.pad_length, 1e-12);
+  EXPECT_NEAR(from_urdf.pad_reach, fallback.pad_reach, 1e-12);
+  EXPECT_NEAR(from_urdf.min_height_above_table, fallback.min_height_above_table, 1e-12);
+  EXPECT_NEAR(from_urdf.hand_standoff, fallback.hand_standoff, 1e-12);
+  EXPECT_NEAR(from_urdf.hand_length, fallback.hand_length, 1e-12);
+  EXPECT_NEAR(from_urdf.hand_width, fallback.hand_width, 1e-12);
+  EXPECT_TRUE(from_urdf.check_hand_clearance);
+
+  const AnalyticOptions analytic = AnalyticOptions::fromParams({}, urdf);
+  EXPECT_NEAR(analytic.max_opening, AnalyticOptions{}.max_opening, 1e-12);
+  EXPECT_NEAR(analytic.finger_pad, AnalyticOptions{}.finger_pad, 1e-12);
+  EXPECT_NEAR(analytic.finger_clearance, AnalyticOptions{}.finger_clearance, 1e-12);
+  EXPECT_NEAR(OracleOptions::fromParams({}, urdf).max_opening, OracleOptions{}.max_opening, 1e-12);
+  EXPECT_NEAR(OracleOptions::fromParams({}, urdf).finger_pad, OracleOptions{}.finger_pad, 1e-12);
+  EXPECT_NEAR(RandomOptions::fromParams({}, urdf).max_opening, RandomOptions{}.max_opening, 1e-12);
+  EXPECT_NEAR(RandomOptions::fromParams({}, urdf).finger_pad, RandomOptions{}.finger_pad, 1e-12);
 }
 
 // The stroke comes from the scene's URDF: a 90 mm rectangle is too wide for arm7 and fits its wide copy.

@@ -11,13 +11,10 @@
 
 namespace graspbench::trials {
 
-RgbdImage toDetectorInput(const sim::Frame& frame, double table_top_z, const std::vector<int>& object_ids,
-                          double max_tilt_rad) {
+RgbdImage toDetectorInput(const sim::Frame& frame, double table_top_z, double max_tilt_rad) {
   RgbdImage image;
   image.rgb = frame.rgb;
   image.depth = frame.depth;
-  image.mask = frame.mask;
-  image.object_ids = object_ids;
   const sim::PinholeCamera& c = frame.camera;
   image.intrinsics = CameraIntrinsics{c.width, c.height, c.fx, c.fy, c.cx, c.cy};
   const Eigen::Vector3d axis = c.world_from_camera.linear().col(2);
@@ -25,6 +22,26 @@ RgbdImage toDetectorInput(const sim::Frame& frame, double table_top_z, const std
   const double tilt = std::acos(std::clamp(-axis.z() / axis.norm(), -1.0, 1.0));
   const double height = c.world_from_camera.translation().z() - table_top_z;
   if (tilt <= max_tilt_rad && height > 0) image.table_depth = height * std::cos(tilt);
+  return image;
+}
+
+std::vector<int> presentObjectIds(const sim::TrialWorld& world) {
+  std::vector<int> ids;
+  for (int i = 0; i < world.objectCount(); ++i)
+    if (!world.object(i).removed) ids.push_back(sim::mask_id::kFirstObject + i);
+  return ids;
+}
+
+RgbdImage detectorInputFor(const Detector& detector, const sim::Frame& frame, const sim::TrialWorld& world,
+                           double opening_margin, std::vector<GroundTruthGrasp>& truth) {
+  RgbdImage image = toDetectorInput(frame, world.scene().table.topZ());
+  truth.clear();
+  if (!detector.usesGroundTruth()) return image;
+  image.mask = frame.mask;
+  image.object_ids = presentObjectIds(world);
+  truth = groundTruthGrasps(world, frame.camera, opening_margin);
+  image.ground_truth_grasps.emplace();
+  for (const auto& t : truth) image.ground_truth_grasps->push_back(t.rect);
   return image;
 }
 
@@ -42,6 +59,10 @@ RectToPoseOptions withGripper(RectToPoseOptions o, const sim::GripperModel& g) {
     o.check_hand_clearance = false;
   }
   return o;
+}
+
+JawGeometry jawGeometry(const sim::GripperModel& g) {
+  return JawGeometry{g.max_opening, g.pad_length, g.pad_thickness};
 }
 
 std::optional<GraspRect> projectGrasp(const sim::GraspPose& g, const sim::PinholeCamera& camera, double opening_margin,

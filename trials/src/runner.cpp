@@ -1,7 +1,5 @@
 #include "graspbench/trials/runner.hpp"
 
-#include <sched.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,12 +11,12 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "graspbench/common/cores.hpp"
 #include "graspbench/common/build_info.hpp"
 #include "graspbench/common/fnv1a.hpp"
 #include "graspbench/common/worker_pool.hpp"
@@ -136,15 +134,6 @@ cv::Mat thumbnail(const Attempt& a, int width) {
   return bgr;
 }
 
-/// The CPUs this process may run on: a Slurm task's or a container's share when its affinity is set, where
-/// hardware_concurrency() would count the whole node and oversubscribe it with one thread per core per task.
-int usableCores() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return CPU_COUNT(&set);
-  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-}
-
 std::string thumbName(int trial) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "thumbs/%04d.jpg", trial);
@@ -253,11 +242,12 @@ std::vector<int> shardTrials(int trials, int index, int count) {
   return out;
 }
 
-RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
-  const auto t_start = Clock::now();
+namespace {
+
+/// The run's arguments checked in the order the CLI reports them; returns the trial indices of this shard.
+std::vector<int> checkedShard(const RunOptions& o) {
   if (o.trials <= 0) throw std::invalid_argument("--trials: expected > 0, got " + std::to_string(o.trials));
-  const std::vector<int> shard = shardTrials(o.trials, o.shard_index, o.shard_count);
-  const std::string shard_name = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
+  std::vector<int> shard = shardTrials(o.trials, o.shard_index, o.shard_count);
   if (o.jobs <= 0) throw std::invalid_argument("--jobs: expected > 0, got " + std::to_string(o.jobs));
   if (o.out_dir.empty()) throw std::invalid_argument("--out: expected a folder, got an empty path");
   registerAvailableDetectors();
@@ -266,7 +256,12 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
     for (const auto& [name, desc] : DetectorRegistry::instance().list()) known += (known.empty() ? "" : ", ") + name;
     throw std::invalid_argument("--detector: unknown detector '" + o.detector + "' (known: " + known + ")");
   }
+  return shard;
+}
 
+/// What every record of the run carries: the scene, the detector and model, the commit and the settings that
+/// decide its results.
+Provenance runProvenance(const sim::Scene& scene, const RunOptions& o) {
   Provenance prov;
   prov.scene_path = scene.path;
   prov.scene_name = scene.name;
@@ -284,25 +279,89 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
   prov.round_top_depth = o.trial.pose.round_top_depth;
   prov.pad_side_clearance = o.trial.pose.pad_side_clearance;
   if (o.trial.execution.shake.enabled) prov.shake = o.trial.execution.shake;
+  return prov;
+}
+
+/// A detector for one of `jobs` workers, sharing the cores between them, with the scene's jaws.
+std::unique_ptr<Detector> makeRunDetector(const sim::Scene& scene, const RunOptions& o, int cores, int jobs) {
+  DetectorConfig cfg;
+  cfg.model_path = o.model_path;
+  cfg.threads = std::max(1, cores / jobs);
+  cfg.seed = o.seed;
+  cfg.params = o.detector_params;
+  cfg.jaws = jawGeometry(scene.gripper);
+  return DetectorRegistry::instance().create(o.detector, cfg);
+}
+
+/// Throws unless line `line_no` of an earlier run's trials.jsonl belongs to this run: the same identity
+/// (provenance keys, seed), known reason codes, and a trial of this run and shard. Returns its trial index.
+int resumedTrial(const std::string& line, int line_no, const fs::path& records, const json& want_prov,
+                 const RunOptions& o) {
+  const std::string where = records.string() + ": line " + std::to_string(line_no) + ": ";
+  const json j = json::parse(line);
+  const json p = j.value("provenance", json::object());
+  for (const char* key : kRunIdentityKeys) {  // a key missing on either side is null
+    const json want = want_prov.value(key, json());
+    if (p.value(key, json()) != want)
+      throw std::invalid_argument(where + "provenance." + key + ": expected " + want.dump() + " for this run, got " +
+                                  p.value(key, json()).dump());
+  }
+  if (j.value("seed", json()) != json(o.seed))
+    throw std::invalid_argument(where + "seed: expected " + std::to_string(o.seed) + " for this run, got " +
+                                j.value("seed", json()).dump());
+  // Reason codes become sim::FailureReason again when the summary counts them: refuse unknown ones here.
+  const json attempts = j.contains("attempts") ? j["attempts"] : json::array({j});
+  for (const json& attempt : attempts) {
+    const json code = attempt.is_object() ? attempt.value("reason", json()) : json();
+    if (!code.is_string() || !sim::parseFailureReason(code.get<std::string>()))
+      throw std::invalid_argument(where + "reason: expected a reason code (docs/trials.md), got " + code.dump());
+  }
+  const int t = j["trial"].get<int>();
+  if (t < 0 || t >= o.trials)
+    throw std::invalid_argument(where + "trial: expected 0.." + std::to_string(o.trials - 1) + " (--trials " +
+                                std::to_string(o.trials) + "), got " + std::to_string(t));
+  if (t % o.shard_count != o.shard_index)
+    throw std::invalid_argument(where + "trial " + std::to_string(t) + " is not in --shard " +
+                                std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count) + " (trial mod " +
+                                std::to_string(o.shard_count) + " == " + std::to_string(o.shard_index) +
+                                "); that folder holds another shard");
+  return t;
+}
+
+/// The trials an earlier, interrupted run of the same identity finished in `records` (empty when there is no
+/// such file); a cut-off last line is dropped from the file. Throws when the file exists without --resume.
+std::set<int> finishedTrials(const fs::path& records, const Provenance& prov, const RunOptions& o) {
+  std::set<int> done;
+  if (!fs::exists(records)) return done;
+  if (!o.resume)
+    throw std::invalid_argument(
+        records.string() +
+        ": exists; pass --resume to continue that run, --overwrite to replace it, or choose another --out");
+  std::uintmax_t valid = 0;
+  const auto lines = readRecordLines(records.string(), &valid);
+  const json want_prov = provenanceJson(prov);
+  int line_no = 0;
+  for (const std::string& line : lines) done.insert(resumedTrial(line, ++line_no, records, want_prov, o));
+  fs::resize_file(records, valid);  // drops a cut-off last line
+  return done;
+}
+
+}  // namespace
+
+RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
+  const auto t_start = Clock::now();
+  const std::vector<int> shard = checkedShard(o);
+  const Provenance prov = runProvenance(scene, o);
   TrialOptions topt = o.trial;
   topt.clutter = prov.clutter;
-
   if (o.resume && o.overwrite) throw std::invalid_argument("--resume and --overwrite exclude each other");
 
   // One detector per worker; the first is made before anything is written, so that a bad model or
   // parameter fails without leaving an empty run folder behind (which a rerun would then refuse).
   const int cores = usableCores();
-  auto makeDetector = [&](int jobs) {
-    DetectorConfig cfg;
-    cfg.model_path = o.model_path;
-    cfg.threads = std::max(1, cores / jobs);
-    cfg.seed = o.seed;
-    cfg.params = o.detector_params;
-    cfg.jaws = JawGeometry{scene.gripper.max_opening, scene.gripper.pad_length, scene.gripper.pad_thickness};
-    return DetectorRegistry::instance().create(o.detector, cfg);
-  };
+  const int shard_size = static_cast<int>(shard.size());
   std::vector<std::unique_ptr<Detector>> detectors;
-  detectors.push_back(makeDetector(std::max(1, std::min(o.jobs, static_cast<int>(shard.size())))));
+  detectors.push_back(makeRunDetector(scene, o, cores, std::max(1, std::min(o.jobs, shard_size))));
 
   fs::create_directories(o.out_dir);
   const fs::path dir(o.out_dir);
@@ -313,66 +372,18 @@ RunResult runTrials(const sim::Scene& scene, const RunOptions& o) {
   }
   if (o.thumbnails) fs::create_directories(dir / "thumbs");
 
-  // Finished trials of an earlier, interrupted run.
-  std::set<int> done;
-  if (fs::exists(records)) {
-    if (!o.resume)
-      throw std::invalid_argument(
-          records.string() +
-          ": exists; pass --resume to continue that run, --overwrite to replace it, or choose another --out");
-    std::uintmax_t valid = 0;
-    const auto lines = readRecordLines(records.string(), &valid);
-    const json want_prov = provenanceJson(prov);
-    int line_no = 0;
-    for (const std::string& line : lines) {
-      ++line_no;
-      const json j = json::parse(line);
-      const json p = j.value("provenance", json::object());
-      auto expect = [&](const char* key, const json& want) {  // a key missing on either side is null
-        if (p.value(key, json()) != want)
-          throw std::invalid_argument(records.string() + ": line " + std::to_string(line_no) + ": provenance." + key +
-                                      ": expected " + want.dump() + " for this run, got " +
-                                      p.value(key, json()).dump());
-      };
-      for (const char* key : kRunIdentityKeys) expect(key, want_prov.value(key, json()));
-      if (j.value("seed", json()) != json(o.seed))
-        throw std::invalid_argument(records.string() + ": line " + std::to_string(line_no) + ": seed: expected " +
-                                    std::to_string(o.seed) + " for this run, got " + j.value("seed", json()).dump());
-      // Reason codes become sim::FailureReason again when the summary counts them: refuse unknown ones here.
-      const json attempts = j.contains("attempts") ? j["attempts"] : json::array({j});
-      for (const json& attempt : attempts) {
-        const json code = attempt.is_object() ? attempt.value("reason", json()) : json();
-        if (!code.is_string() || !sim::parseFailureReason(code.get<std::string>()))
-          throw std::invalid_argument(records.string() + ": line " + std::to_string(line_no) +
-                                      ": reason: expected a reason code (docs/trials.md), got " + code.dump());
-      }
-      const int t = j["trial"].get<int>();
-      if (t < 0 || t >= o.trials)
-        throw std::invalid_argument(records.string() + ": line " + std::to_string(line_no) + ": trial: expected 0.." +
-                                    std::to_string(o.trials - 1) + " (--trials " + std::to_string(o.trials) +
-                                    "), got " + std::to_string(t));
-      if (t % o.shard_count != o.shard_index)
-        throw std::invalid_argument(records.string() + ": line " + std::to_string(line_no) + ": trial " +
-                                    std::to_string(t) + " is not in --shard " + shard_name + " (trial mod " +
-                                    std::to_string(o.shard_count) + " == " + std::to_string(o.shard_index) +
-                                    "); that folder holds another shard");
-      done.insert(t);
-    }
-    fs::resize_file(records, valid);  // drops a cut-off last line
-  }
-
+  const std::set<int> done = finishedTrials(records, prov, o);
   std::vector<int> todo;
   for (int i : shard)
     if (!done.count(i)) todo.push_back(i);
-  const int shard_size = static_cast<int>(shard.size());
 
   std::ofstream out(records, std::ios::app | std::ios::binary);
   if (!out) throw std::runtime_error(records.string() + ": cannot open for appending");
 
   const int jobs = std::max(1, std::min<int>(o.jobs, static_cast<int>(todo.size())));
   if (jobs != std::max(1, std::min(o.jobs, shard_size)))
-    detectors.front() = makeDetector(jobs);  // a resume left fewer trials
-  while (static_cast<int>(detectors.size()) < jobs) detectors.push_back(makeDetector(jobs));
+    detectors.front() = makeRunDetector(scene, o, cores, jobs);  // a resume left fewer trials
+  while (static_cast<int>(detectors.size()) < jobs) detectors.push_back(makeRunDetector(scene, o, cores, jobs));
   const bool ground_truth = detectors.empty() ? false : detectors.front()->usesGroundTruth();
 
   std::mutex write_mutex;

@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "graspbench/common/random.hpp"
 #include "graspbench/sim/rng.hpp"
 #include "graspbench/sim/world.hpp"
 #include "graspbench/trials/perception.hpp"
@@ -16,52 +17,23 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-std::vector<int> presentObjectIds(const sim::TrialWorld& world) {
-  std::vector<int> ids;
-  for (int i = 0; i < world.objectCount(); ++i)
-    if (!world.object(i).removed) ids.push_back(sim::mask_id::kFirstObject + i);
-  return ids;
-}
-
 int presentCount(const sim::TrialWorld& world) {
   int n = 0;
   for (int i = 0; i < world.objectCount(); ++i) n += !world.object(i).removed;
   return n;
 }
 
-/// One detect-select-execute attempt in the world as it is.
-void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector, sim::WorldRenderer& renderer,
-             std::mt19937_64& noise_rng, std::mt19937_64& policy_rng, std::uint64_t detector_seed,
-             const TrialOptions& o, Attempt& a) {
-  auto t = Clock::now();
-  const sim::Frame frame = renderer.render(world, noise_rng);
-  a.times.render = since(t);
-  a.rgb = frame.rgb;
-
-  t = Clock::now();
-  RgbdImage image = toDetectorInput(frame, scene.table.topZ(), presentObjectIds(world));
-  std::vector<GroundTruthGrasp> truth;
-  if (detector.usesGroundTruth()) {
-    truth = groundTruthGrasps(world, frame.camera, o.pose.opening_margin);
-    image.ground_truth_grasps.emplace();
-    for (const auto& t : truth) image.ground_truth_grasps->push_back(t.rect);
-  }
-  detector.reseed(detector_seed);
-  a.candidates = detector.detect(image);
-  a.times.detect = since(t);
-  if (a.candidates.empty()) {
-    a.reason = sim::FailureReason::NoGrasp;
-    a.detail = "the detector returned no candidate";
-    return;
-  }
-
-  t = Clock::now();
+/// Each candidate's pose: rectToPose()'s, except that a ground-truth rectangle is executed with the pose it was
+/// made from, on the object it was planned on (`planned_on`; -1 for every other candidate).
+std::vector<RectPose> candidatePoses(const sim::Scene& scene, const sim::Frame& frame,
+                                     const std::vector<GraspRect>& candidates,
+                                     const std::vector<GroundTruthGrasp>& truth, const TrialOptions& o,
+                                     std::vector<int>& planned_on) {
   std::vector<RectPose> poses;
-  std::vector<int> planned_on(a.candidates.size(), -1);  // a ground-truth rectangle's own object
-  poses.reserve(a.candidates.size());
-  for (const GraspRect& r : a.candidates) {
+  planned_on.assign(candidates.size(), -1);
+  poses.reserve(candidates.size());
+  for (const GraspRect& r : candidates) {
     poses.push_back(rectToPose(r, frame.camera, frame.depth, scene.table.topZ(), scene.workspace, o.pose));
-    // A ground-truth rectangle is executed with the pose it was made from, on the object it was planned on.
     for (const auto& t : truth)
       if (t.rect.x == r.x && t.rect.y == r.y && t.rect.angle == r.angle && t.rect.width == r.width) {
         poses.back().pose = t.pose;
@@ -70,10 +42,23 @@ void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector
         planned_on[poses.size() - 1] = t.object;
       }
   }
+  return poses;
+}
+
+/// Tries candidates in a given order until one is executed, remembering why the others were skipped.
+struct CandidateExecution {
+  sim::TrialWorld& world;
+  const sim::Frame& frame;
+  const std::vector<RectPose>& poses;
+  const std::vector<int>& planned_on;
+  const TrialOptions& o;
+  Attempt& a;
+  Clock::time_point started;  ///< when pose conversion began: Attempt::times.execute counts from here
   std::string last_skip;
   bool any_unreachable = false;  // a candidate failed IK or left the workspace (else none was executable at all)
-  // Tries the candidates in `order` (up to max_candidates); true when one was executed, which ends the attempt.
-  auto execute_first = [&](const std::vector<int>& order) {
+
+  /// Tries the candidates in `order` (up to max_candidates); true when one was executed, which ends the attempt.
+  bool executeFirst(const std::vector<int>& order) {
     const int limit = o.max_candidates ? std::min<int>(*o.max_candidates, int(order.size())) : int(order.size());
     for (int k = 0; k < limit; ++k) {
       const int ci = order[size_t(k)];
@@ -95,24 +80,56 @@ void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector
         last_skip = "candidate " + std::to_string(ci) + ": " + report.detail;
         continue;
       }
-      a.chosen = ci;
-      a.pose = rp.pose;
-      a.tight = rp.tight;
-      a.target = target;
-      a.object = world.objectAsset(target).spec.name;
-      a.success = report.success;
-      a.reason = report.success ? sim::FailureReason::None : report.reason;
-      a.detail = report.detail;
-      a.times.execute_sim = report.sim_approach + report.sim_close + report.sim_hold + report.sim_removal;
-      if (o.execution.shake.enabled) a.times.execute_sim += report.sim_shake;
-      a.execution = std::move(report);
-      a.times.execute = since(t);
+      record(ci, rp, target, std::move(report));
       return true;
     }
     return false;
-  };
+  }
+
+  /// The executed candidate and its outcome into the attempt.
+  void record(int ci, const RectPose& rp, int target, sim::ExecutionReport report) {
+    a.chosen = ci;
+    a.pose = rp.pose;
+    a.tight = rp.tight;
+    a.target = target;
+    a.object = world.objectAsset(target).spec.name;
+    a.success = report.success;
+    a.reason = report.success ? sim::FailureReason::None : report.reason;
+    a.detail = report.detail;
+    a.times.execute_sim = report.sim_approach + report.sim_close + report.sim_hold + report.sim_removal;
+    if (o.execution.shake.enabled) a.times.execute_sim += report.sim_shake;
+    a.execution = std::move(report);
+    a.times.execute = since(started);
+  }
+};
+
+/// One detect-select-execute attempt in the world as it is.
+void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector, sim::WorldRenderer& renderer,
+             std::mt19937_64& noise_rng, std::mt19937_64& policy_rng, std::uint64_t detector_seed,
+             const TrialOptions& o, Attempt& a) {
+  auto t = Clock::now();
+  const sim::Frame frame = renderer.render(world, noise_rng);
+  a.times.render = since(t);
+  a.rgb = frame.rgb;
+
+  t = Clock::now();
+  std::vector<GroundTruthGrasp> truth;
+  const RgbdImage image = detectorInputFor(detector, frame, world, o.pose.opening_margin, truth);
+  detector.reseed(detector_seed);
+  a.candidates = detector.detect(image);
+  a.times.detect = since(t);
+  if (a.candidates.empty()) {
+    a.reason = sim::FailureReason::NoGrasp;
+    a.detail = "the detector returned no candidate";
+    return;
+  }
+
+  t = Clock::now();
+  std::vector<int> planned_on;
+  std::vector<RectPose> poses = candidatePoses(scene, frame, a.candidates, truth, o, planned_on);
+  CandidateExecution execution{world, frame, poses, planned_on, o, a, t};
   const std::vector<int> order = candidateOrder(a.candidates, poses, o.policy, policy_rng);
-  if (!order.empty() && execute_first(order)) return;
+  if (!order.empty() && execution.executeFirst(order)) return;
   bool any_candidate = !order.empty();  // the policy admitted some candidate in either pass
   // Holes in the depth image were read as the surface beside them (RectToPoseOptions::hole_window). When that
   // left nothing executable, the candidates whose pads it blocked get a second pass with holes read as clear:
@@ -122,20 +139,20 @@ void attempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector
   if (std::find(retried.begin(), retried.end(), true) != retried.end()) {
     std::vector<int> retry = candidateOrder(a.candidates, poses, o.policy, policy_rng);
     retry.erase(std::remove_if(retry.begin(), retry.end(), [&](int i) { return !retried[size_t(i)]; }), retry.end());
-    if (!retry.empty() && execute_first(retry)) return;
+    if (!retry.empty() && execution.executeFirst(retry)) return;
     any_candidate |= !retry.empty();
   }
+  a.times.execute = since(t);
   if (!any_candidate) {
-    a.times.execute = since(t);
     a.reason = sim::FailureReason::NoGrasp;
     a.detail = "no candidate with confidence above " + std::to_string(o.policy.threshold) + " inside the workspace";
     return;
   }
-  a.times.execute = since(t);
   // Unreachable when some candidate was a real grasp the arm cannot make; no_grasp when none was a grasp
   // the gripper could make anywhere (too wide, no depth).
-  a.reason = any_unreachable ? sim::FailureReason::Unreachable : sim::FailureReason::NoGrasp;
-  a.detail = "none of " + std::to_string(a.candidates_tried) + " candidates is executable (last: " + last_skip + ")";
+  a.reason = execution.any_unreachable ? sim::FailureReason::Unreachable : sim::FailureReason::NoGrasp;
+  a.detail =
+      "none of " + std::to_string(a.candidates_tried) + " candidates is executable (last: " + execution.last_skip + ")";
 }
 
 }  // namespace
@@ -148,10 +165,8 @@ std::vector<int> candidateOrder(const std::vector<GraspRect>& rects, const std::
   } else {
     for (int i = 0; i < static_cast<int>(rects.size()); ++i)
       if (rects[size_t(i)].confidence > policy.threshold && poses[size_t(i)].pose) order.push_back(i);
-    // Fisher–Yates with sim::uniformInt (std::shuffle's sequence is implementation-defined): trying the
-    // shuffled list in order is a uniform random choice among the executable candidates.
-    for (int i = static_cast<int>(order.size()) - 1; i > 0; --i)
-      std::swap(order[size_t(i)], order[size_t(sim::uniformInt(policy_rng, 0, i))]);
+    // Trying the shuffled list in order is a uniform random choice among the executable candidates.
+    random::shuffle(order.begin(), order.end(), policy_rng);
   }
   // Grasps that leave the pads no side clearance come last: they shove the object more often (RectPose::tight).
   std::stable_partition(order.begin(), order.end(), [&](int i) { return !poses[size_t(i)].tight; });
@@ -188,11 +203,10 @@ std::string SelectionPolicy::toString() const {
   return buf;
 }
 
-TrialResult runTrial(const sim::Scene& scene, Detector& detector, sim::WorldRenderer& renderer, std::uint64_t run_seed,
-                     int trial_index, const TrialOptions& options) {
-  TrialOptions o = options;
-  o.pose = withGripper(options.pose, scene.gripper);  // the gripper read from the scene's URDF
-  const auto t_start = Clock::now();
+namespace {
+
+/// A trial's record before anything ran: its index and the seeds of each purpose, from the run seed.
+TrialResult seededTrial(std::uint64_t run_seed, int trial_index) {
   TrialResult r;
   r.trial = trial_index;
   r.run_seed = run_seed;
@@ -201,9 +215,13 @@ TrialResult runTrial(const sim::Scene& scene, Detector& detector, sim::WorldRend
   r.noise_seed = sim::trialSeed(run_seed, idx, "noise");
   r.detector_seed = sim::trialSeed(run_seed, idx, "detector");
   r.policy_seed = sim::trialSeed(run_seed, idx, "policy");
-  std::mt19937_64 placement_rng(r.placement_seed), noise_rng(r.noise_seed), policy_rng(r.policy_seed);
+  return r;
+}
 
-  Attempt first;
+/// A fresh world with the trial's objects placed and settled, what was placed recorded in `r` and the time in
+/// `first`; nullptr when placing failed or blew up, with that failure recorded as the trial's only attempt.
+std::unique_ptr<sim::TrialWorld> placedWorld(const sim::Scene& scene, std::mt19937_64& placement_rng, TrialResult& r,
+                                             Attempt& first) {
   std::unique_ptr<sim::TrialWorld> world;
   try {
     auto t = Clock::now();
@@ -222,13 +240,85 @@ TrialResult runTrial(const sim::Scene& scene, Detector& detector, sim::WorldRend
       first.reason = sim::FailureReason::PhysicsUnstable;
       first.detail = "the simulation blew up while the objects settled";
       r.attempts.push_back(std::move(first));
-      r.wall_seconds = since(t_start);
-      return r;
+      return nullptr;
     }
   } catch (const std::exception& e) {
     first.reason = sim::FailureReason::Error;
     first.detail = std::string("while placing the objects: ") + e.what();
     r.attempts.push_back(std::move(first));
+    return nullptr;
+  }
+  return world;
+}
+
+/// attempt() with a failure of the detector or of anything else recorded as the attempt's reason.
+void recordedAttempt(const sim::Scene& scene, sim::TrialWorld& world, Detector& detector, sim::WorldRenderer& renderer,
+                     std::mt19937_64& noise_rng, std::mt19937_64& policy_rng, std::uint64_t detector_seed,
+                     const TrialOptions& o, Attempt& a) {
+  try {
+    attempt(scene, world, detector, renderer, noise_rng, policy_rng, detector_seed, o, a);
+  } catch (const DetectorFailure& e) {
+    a.success = false;
+    a.reason = sim::FailureReason::DetectorError;
+    a.detail = e.what();
+  } catch (const std::exception& e) {
+    a.success = false;
+    a.reason = sim::FailureReason::Error;
+    a.detail = e.what();
+  }
+}
+
+/// Between two attempts of a clutter round: the grasped object leaves the world, the arm goes home with open
+/// fingers, objects that fell off the table or left the workspace are taken out (they count as not cleared),
+/// the rest settles. Its time goes to the last attempt. False when the round must end here (a failure, recorded
+/// as an attempt of its own, or nothing left on the table).
+bool resetBetweenAttempts(const sim::Scene& scene, sim::TrialWorld& world, const Eigen::VectorXd& home, int grasped,
+                          const TrialOptions& o, TrialResult& r) {
+  auto t = Clock::now();
+  const double sim_before = world.time();
+  try {
+    if (grasped >= 0) world.removeObject(grasped);
+    world.robot().setFingerOpening(scene.gripper.max_opening);
+    world.stepFor(0.2);
+    world.robot().resetPosture(home, scene.gripper.max_opening);
+    for (int i = 0; i < world.objectCount(); ++i) {
+      if (world.object(i).removed) continue;
+      const Eigen::Vector3d p = world.objectPose(i).translation();
+      if (!scene.workspace.contains(p) || p.z() < scene.table.topZ() - 0.02) world.removeObject(i);
+    }
+    world.stepFor(o.between_attempts_settle);
+  } catch (const std::exception& e) {
+    Attempt err;
+    err.reason = sim::FailureReason::Error;
+    err.detail = std::string("while resetting between attempts: ") + e.what();
+    r.attempts.push_back(std::move(err));
+    return false;
+  }
+  r.attempts.back().times.reset += since(t);
+  r.attempts.back().times.reset_sim += world.time() - sim_before;
+  if (world.unstable()) {
+    Attempt u;
+    u.reason = sim::FailureReason::PhysicsUnstable;
+    u.detail = "the simulation blew up while resetting between attempts";
+    r.attempts.push_back(std::move(u));
+    return false;
+  }
+  return presentCount(world) > 0;
+}
+
+}  // namespace
+
+TrialResult runTrial(const sim::Scene& scene, Detector& detector, sim::WorldRenderer& renderer, std::uint64_t run_seed,
+                     int trial_index, const TrialOptions& options) {
+  TrialOptions o = options;
+  o.pose = withGripper(options.pose, scene.gripper);  // the gripper read from the scene's URDF
+  const auto t_start = Clock::now();
+  TrialResult r = seededTrial(run_seed, trial_index);
+  std::mt19937_64 placement_rng(r.placement_seed), noise_rng(r.noise_seed), policy_rng(r.policy_seed);
+
+  Attempt first;
+  const std::unique_ptr<sim::TrialWorld> world = placedWorld(scene, placement_rng, r, first);
+  if (!world) {
     r.wall_seconds = since(t_start);
     return r;
   }
@@ -240,17 +330,7 @@ TrialResult runTrial(const sim::Scene& scene, Detector& detector, sim::WorldRend
     Attempt a = k == 0 ? std::move(first) : Attempt{};
     const std::uint64_t detector_seed =
         k == 0 ? r.detector_seed : sim::mixSeed(r.detector_seed + static_cast<std::uint64_t>(k));
-    try {
-      attempt(scene, *world, detector, renderer, noise_rng, policy_rng, detector_seed, o, a);
-    } catch (const DetectorFailure& e) {
-      a.success = false;
-      a.reason = sim::FailureReason::DetectorError;
-      a.detail = e.what();
-    } catch (const std::exception& e) {
-      a.success = false;
-      a.reason = sim::FailureReason::Error;
-      a.detail = e.what();
-    }
+    recordedAttempt(scene, *world, detector, renderer, noise_rng, policy_rng, detector_seed, o, a);
     const bool success = a.success;
     // A failed detector ends a clutter round too: its next frame (the next trial) restarts it.
     const bool fatal = a.reason == sim::FailureReason::Error || a.reason == sim::FailureReason::DetectorError ||
@@ -262,39 +342,7 @@ TrialResult runTrial(const sim::Scene& scene, Detector& detector, sim::WorldRend
     // A round ends (VGN's rules) when the detector finds no grasp or after max_consecutive_failures in a row.
     const bool no_grasp = r.attempts.back().reason == sim::FailureReason::NoGrasp;
     if (!o.clutter || fatal || no_grasp || consecutive_failures >= o.max_consecutive_failures) break;
-
-    // Next attempt: the grasped object leaves the world, the arm goes home with open fingers, objects that
-    // fell off the table or left the workspace are taken out (they count as not cleared), the rest settles.
-    auto t = Clock::now();
-    const double sim_before = world->time();
-    try {
-      if (success && target >= 0) world->removeObject(target);
-      world->robot().setFingerOpening(scene.gripper.max_opening);
-      world->stepFor(0.2);
-      world->robot().resetPosture(home, scene.gripper.max_opening);
-      for (int i = 0; i < world->objectCount(); ++i) {
-        if (world->object(i).removed) continue;
-        const Eigen::Vector3d p = world->objectPose(i).translation();
-        if (!scene.workspace.contains(p) || p.z() < scene.table.topZ() - 0.02) world->removeObject(i);
-      }
-      world->stepFor(o.between_attempts_settle);
-    } catch (const std::exception& e) {
-      Attempt err;
-      err.reason = sim::FailureReason::Error;
-      err.detail = std::string("while resetting between attempts: ") + e.what();
-      r.attempts.push_back(std::move(err));
-      break;
-    }
-    r.attempts.back().times.reset += since(t);
-    r.attempts.back().times.reset_sim += world->time() - sim_before;
-    if (world->unstable()) {
-      Attempt u;
-      u.reason = sim::FailureReason::PhysicsUnstable;
-      u.detail = "the simulation blew up while resetting between attempts";
-      r.attempts.push_back(std::move(u));
-      break;
-    }
-    if (presentCount(*world) == 0) break;
+    if (!resetBetweenAttempts(scene, *world, home, success ? target : -1, o, r)) break;
   }
   r.wall_seconds = since(t_start);
   return r;

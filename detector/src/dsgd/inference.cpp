@@ -4,7 +4,6 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <tuple>
 #include <utility>
 
@@ -12,6 +11,7 @@
 #include "dsgd/model_impl.hpp"
 #include "dsgd/networks.hpp"
 #include "dsgd/preprocess.hpp"
+#include "graspbench/common/cores.hpp"
 #include "graspbench/detector/dsgd.hpp"
 #include "graspbench/detector/table_objects.hpp"
 
@@ -146,7 +146,7 @@ DsgdDetector::DsgdDetector(DsgdModel model, DsgdOptions options) : model_(std::m
     if (!(value >= low && std::isfinite(value)))
       throw std::invalid_argument(std::string("dsgd: ") + name + ": expected a finite value >= " + std::to_string(low) +
                                   ", got " + std::to_string(value));
-  const int threads = options_.threads > 0 ? options_.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = threadsOrAllCores(options_.threads);
   torch::set_num_threads(threads);
   limitBlasThreads();
   if (options_.allow_cuda && torch::cuda::is_available()) model_.impl_->toDevice(torch::kCUDA);

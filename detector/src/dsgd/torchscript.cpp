@@ -4,13 +4,13 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-#include <thread>
 
 #include <opencv2/imgproc.hpp>
 #include <torch/script.h>
 #include <torch/torch.h>
 
 #include "dsgd/preprocess.hpp"
+#include "graspbench/common/cores.hpp"
 #include "graspbench/detector/depth_fill.hpp"
 #include "graspbench/detector/dsgd.hpp"  // saveTorchScriptModule
 #include "graspbench/detector/torch_detectors.hpp"
@@ -52,7 +52,7 @@ TorchScriptDetector::TorchScriptDetector(const std::string& path, TorchScriptOpt
     throw std::runtime_error(path + ": cannot load TorchScript model (" + what.substr(0, what.find('\n')) + ")");
   }
   impl_->module.eval();
-  torch::set_num_threads(o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency())));
+  torch::set_num_threads(threadsOrAllCores(o.threads));
   dsgd::limitBlasThreads();
 }
 

@@ -127,7 +127,7 @@ struct DsgdTrainer::Impl {
 
   template <typename T>
   std::vector<T> sample(std::vector<T> v, size_t n) {
-    std::shuffle(v.begin(), v.end(), rng);
+    random::shuffle(v.begin(), v.end(), rng);
     if (v.size() > n) v.resize(n);
     return v;
   }

@@ -15,12 +15,11 @@
 
 namespace graspbench::trials {
 
-/// Detector input from a rendered frame: rgb, depth and intrinsics copied from the frame, the instance mask
-/// and `object_ids` (the mask ids of the graspable objects, for the oracle), and `table_depth` — the
-/// camera's height above the table top (metres) when its optical axis points straight down (within
-/// `max_tilt_rad` of −z), std::nullopt otherwise (a tilted camera sees the table at varying depth).
-RgbdImage toDetectorInput(const sim::Frame& frame, double table_top_z, const std::vector<int>& object_ids,
-                          double max_tilt_rad = 0.01);
+/// What the sensor gives a detector from a rendered frame: rgb, depth and intrinsics copied from the frame, and
+/// `table_depth` — the camera's height above the table top (metres) when its optical axis points straight down
+/// (within `max_tilt_rad` of −z), std::nullopt otherwise (a tilted camera sees the table at varying depth). No
+/// ground truth: the mask, the object ids and the ground-truth grasps are left empty.
+RgbdImage toDetectorInput(const sim::Frame& frame, double table_top_z, double max_tilt_rad = 0.01);
 
 /// Ground-truth grasps of the objects still in the world, as rectangles in the camera's image: for each object,
 /// sim::geometricGrasp (planned on its collision geometry) projected through the camera. The rectangle's width
@@ -41,6 +40,17 @@ std::optional<GraspRect> projectGrasp(const sim::GraspPose& grasp, const sim::Pi
                                       double opening_margin, double pad_length);
 std::vector<GroundTruthGrasp> groundTruthGrasps(const sim::TrialWorld& world, const sim::PinholeCamera& camera,
                                                 double opening_margin);
+
+/// The mask ids (sim::mask_id) of the objects still in the world, in world order.
+std::vector<int> presentObjectIds(const sim::TrialWorld& world);
+
+/// The image `detector` is shown of `world` as `frame` saw it, the one place that decides what a detector may
+/// see: toDetectorInput() for every detector; for a detector whose usesGroundTruth() is true (the oracle) also
+/// the instance mask, the present objects' mask ids and their ground-truth grasps (groundTruthGrasps() with
+/// `opening_margin`), which are returned in `truth` as well, with the poses they were made from. Any other
+/// detector gets an empty mask, no ids and no ground-truth grasps, and `truth` is left empty.
+RgbdImage detectorInputFor(const Detector& detector, const sim::Frame& frame, const sim::TrialWorld& world,
+                           double opening_margin, std::vector<GroundTruthGrasp>& truth);
 
 /// World index of the present object whose centre of mass is nearest to `point`; -1 when none is left.
 int nearestObject(const sim::TrialWorld& world, const Eigen::Vector3d& point);
@@ -137,6 +147,11 @@ struct RectToPoseOptions {
 /// length and width; the hand check is switched off for a hand without collision shapes. runTrial() and datagen apply it, so the defaults above (arm7's hand) only matter
 /// to a caller of rectToPose() that has no scene.
 RectToPoseOptions withGripper(RectToPoseOptions o, const sim::GripperModel& gripper);
+
+/// The jaws of the scene's gripper (read from its URDF) in the detector library's plain numbers: what the
+/// trial runner hands every detector in DetectorConfig::jaws. kArm7Jaws, the detectors' fallback without a
+/// scene, is tested equal to jawGeometry() of arm7's URDF.
+JawGeometry jawGeometry(const sim::GripperModel& gripper);
 
 /// Why a rectangle did not give a pose (reported as "unreachable" when no candidate is left).
 enum class PoseRejection { None, NoDepth, OutsideImage, OutsideWorkspace, WiderThanStroke, PadsBlocked, HandBlocked };
