@@ -15,13 +15,18 @@ FUZZ_TARGETS ?=
 deps:
 	@bash scripts/install-deps.sh
 
+# The compiler cache (scripts/ccache-env.sh): objects live outside the clone and a fresh clone reuses them.
+export CCACHE_BASEDIR ?= $(CURDIR)
+
 configure: deps
-	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS) > $(BUILD).configure.log 2>&1 || (cat $(BUILD).configure.log; exit 1)
+	@CMAKE_FLAGS="$(CMAKE_FLAGS)" bash scripts/configure.sh $(BUILD)
 
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
-trials: build
+# Only the program: the default benchmark needs none of the tests or benchmarks.
+trials: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target graspbench
 	@bash scripts/default-trials.sh $(BUILD)
 
 test: build

@@ -9,13 +9,14 @@ BUILD="${FUZZ_BUILD:-build-fuzz}"
 SECONDS_PER_TARGET="${FUZZ_SECONDS:-60}"
 JOBS="${JOBS:-$(nproc)}"
 source scripts/sanitizer-env.sh
+source scripts/ccache-env.sh
 
 ALL_TARGETS=(scene object urdf urdf_object dsgd_model cornell jacquard predictions exec_reply camera)
 TARGETS=("$@")
 [ ${#TARGETS[@]} -eq 0 ] && TARGETS=("${ALL_TARGETS[@]}")
 
 # The project's libraries are instrumented (coverage, ASan, UBSan); Debian's are not. No tests, benches or torch.
-CC=clang CXX=clang++ cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+CC=clang CXX=clang++ cmake -S . -B "$BUILD" "${GRASPBENCH_CMAKE_LAUNCHER[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" \
   -DGRASPBENCH_FUZZ=ON -DGRASPBENCH_WITH_TORCH=OFF -DGRASPBENCH_BUILD_TESTS=OFF -DGRASPBENCH_BUILD_BENCH=OFF \
   > "$BUILD.configure.log" 2>&1 || { cat "$BUILD.configure.log"; exit 1; }

@@ -6,8 +6,9 @@ cd "$(dirname "$0")/.."
 BUILD="${1:-build-sanitize}"
 JOBS="${JOBS:-$(nproc)}"
 source scripts/sanitizer-env.sh
+source scripts/ccache-env.sh
 
-cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" \
+cmake -S . -B "$BUILD" "${GRASPBENCH_CMAKE_LAUNCHER[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" \
       -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" \
       -DGRASPBENCH_SANITIZE=ON -DGRASPBENCH_BUILD_BENCH=OFF > "$BUILD.configure.log" 2>&1 \
   || { cat "$BUILD.configure.log"; exit 1; }
