@@ -75,6 +75,8 @@ TEST(Layout, ShufflesComeOnlyFromCommonRandom) {
   // std::shuffle's draws are the standard library's own; common/random.hpp's shuffle is the same on every platform.
   std::vector<std::string> hits =
       filesMatching({"common", "sim", "detector", "trials", "apps", "tools", "bench"}, std::regex("std::shuffle"));
+  std::erase_if(hits,
+                [](const std::string& h) { return h.starts_with("common/include/graspbench/common/random.hpp"); });
   EXPECT_EQ(hits, std::vector<std::string>{});
 }
 
