@@ -41,6 +41,7 @@ endif()
 graspbench_add_tests(trials graspbench_trials)
 # The program's own tests: its commands end to end (exit codes, messages, the documented examples).
 graspbench_add_tests(apps graspbench_trials)
+graspbench_add_tests(tools make_objects_lib)
 
 # The build-info script test runs the same CMake that configured the build.
 target_compile_definitions(common_build_info_test PRIVATE GRASPBENCH_CMAKE_COMMAND="${CMAKE_COMMAND}")
