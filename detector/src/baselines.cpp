@@ -5,6 +5,7 @@
 #include <limits>
 #include <mutex>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -116,159 +117,221 @@ cv::Mat AnalyticDetector::heightMap(const RgbdImage& image) const {
   return heightAboveSupport(image, {options_.ransac_iterations, options_.ransac_threshold}, "analytic");
 }
 
-std::vector<GraspRect> AnalyticDetector::detect(const RgbdImage& image) {
-  const AnalyticOptions& o = options_;
-  const cv::Mat height = heightMap(image);
-  const cv::Mat& depth = image.depth;
-  const auto& k = image.intrinsics;
+namespace {
 
-  const cv::Mat objects = objectMask(height, o.min_height);
-  cv::Mat labels, stats, centroids;
-  const int n_labels = cv::connectedComponentsWithStats(objects, labels, stats, centroids, 8, CV_32S);
+/// What the analytic detector reads off one image: heights above the support plane, depth, the heights'
+/// gradients (for edge normals) and the camera.
+struct AnalyticMaps {
+  const cv::Mat& height;
+  const cv::Mat& depth;
+  cv::Mat gx, gy;
+  const CameraIntrinsics& k;
+};
 
-  // Height gradients for edge normals (missing depth counts as table there).
+/// Height gradients for edge normals (missing depth counts as table there).
+void heightGradients(const cv::Mat& height, cv::Mat& gx, cv::Mat& gy) {
   cv::Mat h0 = height.clone();
   cv::patchNaNs(h0, 0.0);
-  cv::Mat gx, gy;
   cv::Sobel(h0, gx, CV_32F, 1, 0, 3);
   cv::Sobel(h0, gy, CV_32F, 0, 1, 3);
+}
 
-  const double wsum = o.w_clearance + o.w_alignment + o.w_centrality + o.w_flatness;
-  std::vector<GraspRect> candidates;
+/// One connected object region: its label in `labels`, centroid and bounding box (pixels), and the distance of
+/// its farthest pixel from the centroid (at least 1).
+struct LabelledRegion {
+  const cv::Mat& labels;
+  int label;
+  double mx, my;
+  int bx, by, bw, bh;
+  double r_max = 1.0;
 
-  for (int label = 1; label < n_labels; ++label) {
-    if (stats.at<int>(label, cv::CC_STAT_AREA) < o.min_region) continue;
-    const double mx = centroids.at<double>(label, 0), my = centroids.at<double>(label, 1);
-    const int bx = stats.at<int>(label, cv::CC_STAT_LEFT), by = stats.at<int>(label, cv::CC_STAT_TOP);
-    const int bw = stats.at<int>(label, cv::CC_STAT_WIDTH), bh = stats.at<int>(label, cv::CC_STAT_HEIGHT);
-    double r_max = 1.0;  // farthest region pixel from the centroid
-    for (int v = by; v < by + bh; ++v)
-      for (int u = bx; u < bx + bw; ++u)
-        if (labels.at<int>(v, u) == label) r_max = std::max(r_max, std::hypot(u - mx, v - my));
+  /// Whether the pixel nearest (u, v) belongs to the region.
+  bool contains(double u, double v) const {
+    const int iu = static_cast<int>(std::lround(u)), iv = static_cast<int>(std::lround(v));
+    return inside(labels, iu, iv) && labels.at<int>(iv, iu) == label;
+  }
+};
 
-    const auto onRegion = [&](double u, double v) {
-      const int iu = static_cast<int>(std::lround(u)), iv = static_cast<int>(std::lround(v));
-      return inside(labels, iu, iv) && labels.at<int>(iv, iu) == label;
-    };
+LabelledRegion labelledRegion(const cv::Mat& labels, const cv::Mat& stats, const cv::Mat& centroids, int label) {
+  LabelledRegion r{labels,
+                   label,
+                   centroids.at<double>(label, 0),
+                   centroids.at<double>(label, 1),
+                   stats.at<int>(label, cv::CC_STAT_LEFT),
+                   stats.at<int>(label, cv::CC_STAT_TOP),
+                   stats.at<int>(label, cv::CC_STAT_WIDTH),
+                   stats.at<int>(label, cv::CC_STAT_HEIGHT)};
+  for (int v = r.by; v < r.by + r.bh; ++v)
+    for (int u = r.bx; u < r.bx + r.bw; ++u)
+      if (labels.at<int>(v, u) == label) r.r_max = std::max(r.r_max, std::hypot(u - r.mx, v - r.my));
+  return r;
+}
 
-    for (int v = by; v < by + bh; ++v)
-      for (int u = bx; u < bx + bw; ++u) {
-        if (u % o.stride != 0 || v % o.stride != 0 || labels.at<int>(v, u) != label) continue;
-        const double z_here = depth.at<float>(v, u);
-        for (int ai = 0; ai < o.angles; ++ai) {
-          const double theta = kPi * ai / o.angles;
-          const double c = std::cos(theta), s = std::sin(theta);
-          const double step_m = metresPerPixel(k, z_here, c, s);
-          const double pad_px = o.finger_pad / metresPerPixel(k, z_here, -s, c);
-          const int max_steps = static_cast<int>(std::ceil(o.max_opening / step_m)) + 2;
+/// Closing direction number `ai` of o.angles over [0, pi) at a centre `z` metres away: its unit step (c, s) in
+/// pixels, the metres one step spans, the pad's length in pixels and the most steps a walk takes before the
+/// stroke is exceeded.
+struct ClosingLine {
+  double theta, c, s, step_m, pad_px;
+  int max_steps;
+};
 
-          // Walk from (u0, v0) along +-d to the last region pixel; returns steps, or -1 when the walk
-          // leaves the image or exceeds the stroke (no visible edge within reach).
-          const auto walk = [&](double u0, double v0, double dir) {
-            int n = 0;
-            while (onRegion(u0 + dir * (n + 1) * c, v0 + dir * (n + 1) * s)) {
-              if (++n > max_steps) return -1;
-            }
-            const double ue = u0 + dir * (n + 1) * c, ve = v0 + dir * (n + 1) * s;
-            if (!inside(labels, static_cast<int>(std::lround(ue)), static_cast<int>(std::lround(ve)))) return -1;
-            return n;
-          };
+ClosingLine closingLine(const AnalyticOptions& o, const CameraIntrinsics& k, double z, int ai) {
+  ClosingLine line;
+  line.theta = kPi * ai / o.angles;
+  line.c = std::cos(line.theta), line.s = std::sin(line.theta);
+  line.step_m = metresPerPixel(k, z, line.c, line.s);
+  line.pad_px = o.finger_pad / metresPerPixel(k, z, -line.s, line.c);
+  line.max_steps = static_cast<int>(std::ceil(o.max_opening / line.step_m)) + 2;
+  return line;
+}
 
-          const int fwd = walk(u, v, +1), bwd = walk(u, v, -1);
-          if (fwd < 0 || bwd < 0) continue;
-          const double extent_px = fwd + bwd + 1.0;  // boundaries half a step beyond the last pixels
-          const double extent_m = extent_px * step_m;
-          if (extent_m + o.margin > o.max_opening) continue;
+/// Walks from (u0, v0) along `dir` (+1 or -1) times the line's step to the region's last pixel; returns the steps,
+/// or -1 when the walk leaves the image or exceeds the stroke (no visible edge within reach).
+int walkToEdge(const LabelledRegion& region, const ClosingLine& line, double u0, double v0, double dir) {
+  int n = 0;
+  while (region.contains(u0 + dir * (n + 1) * line.c, v0 + dir * (n + 1) * line.s)) {
+    if (++n > line.max_steps) return -1;
+  }
+  const double ue = u0 + dir * (n + 1) * line.c, ve = v0 + dir * (n + 1) * line.s;
+  if (!inside(region.labels, static_cast<int>(std::lround(ue)), static_cast<int>(std::lround(ve)))) return -1;
+  return n;
+}
 
-          // Grasp centre: the midpoint of the two boundaries.
-          const double gu = u + 0.5 * (fwd - bwd) * c, gv = v + 0.5 * (fwd - bwd) * s;
+/// Offsets across the pad, in pad lengths, of the lines that probe the jaws' contacts and clearance.
+constexpr double kAcrossPad[] = {-0.5, -0.25, 0.0, 0.25, 0.5};
 
-          // Across the pad: where does each jaw meet the edge, and how is the edge oriented there?
-          double align_sum = 0;
-          int align_n = 0;
-          double fmin = 1e9, fmax = -1e9, bmin = 1e9, bmax = -1e9;
-          int lines = 0;
-          const double ts[] = {-0.5, -0.25, 0.0, 0.25, 0.5};
-          for (double t : ts) {
-            const double su = gu - s * t * pad_px, sv = gv + c * t * pad_px;
-            if (!onRegion(su, sv)) continue;
-            const int f = walk(su, sv, +1), b = walk(su, sv, -1);
-            if (f < 0 || b < 0) continue;
-            ++lines;
-            fmin = std::min(fmin, double(f)), fmax = std::max(fmax, double(f));
-            bmin = std::min(bmin, double(b)), bmax = std::max(bmax, double(b));
-            for (int side = -1; side <= 1; side += 2) {
-              const int n = side > 0 ? f : b;
-              const int eu = static_cast<int>(std::lround(su + side * (n + 0.5) * c));
-              const int ev = static_cast<int>(std::lround(sv + side * (n + 0.5) * s));
-              if (!inside(gx, eu, ev)) continue;
-              const double ex = gx.at<float>(ev, eu), ey = gy.at<float>(ev, eu);
-              const double g = std::hypot(ex, ey);
-              if (g > 1e-9) align_sum += std::abs(ex * c + ey * s) / g, ++align_n;
-            }
-          }
-          if (lines == 0) continue;
-          const double normal_align = align_n ? align_sum / align_n : 0.0;
-          if (normal_align < o.min_normal_alignment) continue;       // outside the friction cone: not antipodal
-          const double spread = std::max(fmax - fmin, bmax - bmin);  // jaw not parallel to the edge
-          const double consistency = clamp01(1.0 - spread / std::max(1.0, 0.5 * pad_px));
-          const double alignment = 0.5 * normal_align + 0.5 * consistency;
+/// Across the pad at grasp centre (gu, gv): where each jaw meets the edge, and how the edge is oriented there.
+/// The mean of the normals' alignment with the closing line and the jaws' consistency along the edge; unset when
+/// no probe line finds both edges or the normals are outside the friction cone (not antipodal).
+std::optional<double> jawAlignment(const AnalyticOptions& o, const AnalyticMaps& maps, const LabelledRegion& region,
+                                   const ClosingLine& line, double gu, double gv) {
+  const double c = line.c, s = line.s, pad_px = line.pad_px;
+  double align_sum = 0;
+  int align_n = 0;
+  double fmin = 1e9, fmax = -1e9, bmin = 1e9, bmax = -1e9;
+  int lines = 0;
+  for (double t : kAcrossPad) {
+    const double su = gu - s * t * pad_px, sv = gv + c * t * pad_px;
+    if (!region.contains(su, sv)) continue;
+    const int f = walkToEdge(region, line, su, sv, +1), b = walkToEdge(region, line, su, sv, -1);
+    if (f < 0 || b < 0) continue;
+    ++lines;
+    fmin = std::min(fmin, double(f)), fmax = std::max(fmax, double(f));
+    bmin = std::min(bmin, double(b)), bmax = std::max(bmax, double(b));
+    for (int side = -1; side <= 1; side += 2) {
+      const int n = side > 0 ? f : b;
+      const int eu = static_cast<int>(std::lround(su + side * (n + 0.5) * c));
+      const int ev = static_cast<int>(std::lround(sv + side * (n + 0.5) * s));
+      if (!inside(maps.gx, eu, ev)) continue;
+      const double ex = maps.gx.at<float>(ev, eu), ey = maps.gy.at<float>(ev, eu);
+      const double g = std::hypot(ex, ey);
+      if (g > 1e-9) align_sum += std::abs(ex * c + ey * s) / g, ++align_n;
+    }
+  }
+  if (lines == 0) return std::nullopt;
+  const double normal_align = align_n ? align_sum / align_n : 0.0;
+  if (normal_align < o.min_normal_alignment) return std::nullopt;  // outside the friction cone: not antipodal
+  const double spread = std::max(fmax - fmin, bmax - bmin);        // jaw not parallel to the edge
+  const double consistency = clamp01(1.0 - spread / std::max(1.0, 0.5 * pad_px));
+  return 0.5 * normal_align + 0.5 * consistency;
+}
 
-          // Clearance: free (below min_height) pixels in a finger-sized box beyond each boundary.
-          const double clear_px = std::max(1.0, o.finger_clearance / step_m);
-          int free_n = 0, total_n = 0;
-          for (int side = -1; side <= 1; side += 2) {
-            const double edge = 0.5 * extent_px;  // boundary distance from the grasp centre, both sides
-            for (double a = 1.0; a <= clear_px + 0.5; a += 1.0)
-              for (double t : ts) {
-                const double pu = gu + side * (edge + a) * c - s * t * pad_px;
-                const double pv = gv + side * (edge + a) * s + c * t * pad_px;
-                const int iu = static_cast<int>(std::lround(pu)), iv = static_cast<int>(std::lround(pv));
-                ++total_n;
-                if (!inside(height, iu, iv)) continue;  // off the image: no room to verify
-                const float h = height.at<float>(iv, iu);
-                if (std::isnan(h))
-                  free_n += 0;  // unknown space counts as occupied
-                else if (h < o.min_height)
-                  ++free_n;
-              }
-          }
-          const double clearance = total_n ? double(free_n) / total_n : 0.0;
-
-          // Flatness of the top along the closing line, and closeness to the region centroid.
-          double hs = 0, hss = 0;
-          int hn = 0;
-          for (int n = -bwd; n <= fwd; ++n) {
-            const int iu = static_cast<int>(std::lround(u + n * c)), iv = static_cast<int>(std::lround(v + n * s));
-            const float h = height.at<float>(iv, iu);
-            if (std::isfinite(h)) hs += h, hss += double(h) * h, ++hn;
-          }
-          const double mean = hn ? hs / hn : 0.0;
-          const double sd = hn ? std::sqrt(std::max(0.0, hss / hn - mean * mean)) : 0.0;
-          const double flatness = mean > 0 ? clamp01(1.0 - 2.0 * sd / mean) : 0.0;
-          const double centrality = clamp01(1.0 - std::hypot(gu - mx, gv - my) / r_max);
-
-          GraspRect g;
-          g.x = gu;
-          g.y = gv;
-          const int cu = std::clamp(static_cast<int>(std::lround(gu)), 0, depth.cols - 1);
-          const int cv_ = std::clamp(static_cast<int>(std::lround(gv)), 0, depth.rows - 1);
-          const double zc = depth.at<float>(cv_, cu) > 0 ? double(depth.at<float>(cv_, cu)) : z_here;
-          g.width = (extent_m + o.margin) / metresPerPixel(k, zc, c, s);
-          g.height = o.finger_pad / metresPerPixel(k, zc, -s, c);
-          g.angle = theta;
-          g.confidence = clamp01((o.w_clearance * clearance + o.w_alignment * alignment + o.w_centrality * centrality +
-                                  o.w_flatness * flatness) /
-                                 wsum);
-          g.branch = "analytic";
-          candidates.push_back(g);
-        }
+/// Clearance: the share of free (below min_height) pixels in a finger-sized box beyond each boundary, the
+/// boundaries extent_px apart about (gu, gv). Unknown space and pixels off the image count as occupied.
+double jawClearance(const AnalyticOptions& o, const cv::Mat& height, const ClosingLine& line, double gu, double gv,
+                    double extent_px) {
+  const double c = line.c, s = line.s, pad_px = line.pad_px;
+  const double clear_px = std::max(1.0, o.finger_clearance / line.step_m);
+  int free_n = 0, total_n = 0;
+  for (int side = -1; side <= 1; side += 2) {
+    const double edge = 0.5 * extent_px;  // boundary distance from the grasp centre, both sides
+    for (double a = 1.0; a <= clear_px + 0.5; a += 1.0)
+      for (double t : kAcrossPad) {
+        const double pu = gu + side * (edge + a) * c - s * t * pad_px;
+        const double pv = gv + side * (edge + a) * s + c * t * pad_px;
+        const int iu = static_cast<int>(std::lround(pu)), iv = static_cast<int>(std::lround(pv));
+        ++total_n;
+        if (!inside(height, iu, iv)) continue;  // off the image: no room to verify
+        const float h = height.at<float>(iv, iu);
+        if (std::isnan(h))
+          free_n += 0;  // unknown space counts as occupied
+        else if (h < o.min_height)
+          ++free_n;
       }
   }
+  return total_n ? double(free_n) / total_n : 0.0;
+}
 
-  sortByConfidence(candidates);
-  // Non-maximum suppression. Candidates of the same direction scoring within 0.02 of a kept grasp are
-  // pixel-level variants of it; their confidence-weighted mean centre is steadier than the single best.
+/// Flatness of the top along the closing line through (u, v), from `bwd` steps back to `fwd` forward: 1 − 2·sd /
+/// mean of the heights there, in [0, 1]; 0 where no height is known.
+double topFlatness(const cv::Mat& height, const ClosingLine& line, int u, int v, int fwd, int bwd) {
+  const double c = line.c, s = line.s;
+  double hs = 0, hss = 0;
+  int hn = 0;
+  for (int n = -bwd; n <= fwd; ++n) {
+    const int iu = static_cast<int>(std::lround(u + n * c)), iv = static_cast<int>(std::lround(v + n * s));
+    const float h = height.at<float>(iv, iu);
+    if (std::isfinite(h)) hs += h, hss += double(h) * h, ++hn;
+  }
+  const double mean = hn ? hs / hn : 0.0;
+  const double sd = hn ? std::sqrt(std::max(0.0, hss / hn - mean * mean)) : 0.0;
+  return mean > 0 ? clamp01(1.0 - 2.0 * sd / mean) : 0.0;
+}
+
+/// The grasp closing along `line` through region pixel (u, v) (depth z_here), scored; unset when either end finds
+/// no edge within the stroke, the object with the margin is wider than the stroke, or the jaws are not antipodal.
+std::optional<GraspRect> closingGrasp(const AnalyticOptions& o, const AnalyticMaps& maps, const LabelledRegion& region,
+                                      const ClosingLine& line, int u, int v, double z_here) {
+  const double c = line.c, s = line.s;
+  const int fwd = walkToEdge(region, line, u, v, +1), bwd = walkToEdge(region, line, u, v, -1);
+  if (fwd < 0 || bwd < 0) return std::nullopt;
+  const double extent_px = fwd + bwd + 1.0;  // boundaries half a step beyond the last pixels
+  const double extent_m = extent_px * line.step_m;
+  if (extent_m + o.margin > o.max_opening) return std::nullopt;
+
+  // Grasp centre: the midpoint of the two boundaries.
+  const double gu = u + 0.5 * (fwd - bwd) * c, gv = v + 0.5 * (fwd - bwd) * s;
+  const std::optional<double> alignment = jawAlignment(o, maps, region, line, gu, gv);
+  if (!alignment) return std::nullopt;
+  const double clearance = jawClearance(o, maps.height, line, gu, gv, extent_px);
+  const double flatness = topFlatness(maps.height, line, u, v, fwd, bwd);
+  const double centrality = clamp01(1.0 - std::hypot(gu - region.mx, gv - region.my) / region.r_max);
+
+  const cv::Mat& depth = maps.depth;
+  const double wsum = o.w_clearance + o.w_alignment + o.w_centrality + o.w_flatness;
+  GraspRect g;
+  g.x = gu;
+  g.y = gv;
+  const int cu = std::clamp(static_cast<int>(std::lround(gu)), 0, depth.cols - 1);
+  const int cv_ = std::clamp(static_cast<int>(std::lround(gv)), 0, depth.rows - 1);
+  const double zc = depth.at<float>(cv_, cu) > 0 ? double(depth.at<float>(cv_, cu)) : z_here;
+  g.width = (extent_m + o.margin) / metresPerPixel(maps.k, zc, c, s);
+  g.height = o.finger_pad / metresPerPixel(maps.k, zc, -s, c);
+  g.angle = line.theta;
+  g.confidence = clamp01(
+      (o.w_clearance * clearance + o.w_alignment * *alignment + o.w_centrality * centrality + o.w_flatness * flatness) /
+      wsum);
+  g.branch = "analytic";
+  return g;
+}
+
+/// Every candidate of a region: each stride-th pixel of it, closing in each of o.angles directions.
+void addRegionCandidates(const AnalyticOptions& o, const AnalyticMaps& maps, const LabelledRegion& region,
+                         std::vector<GraspRect>& candidates) {
+  for (int v = region.by; v < region.by + region.bh; ++v)
+    for (int u = region.bx; u < region.bx + region.bw; ++u) {
+      if (u % o.stride != 0 || v % o.stride != 0 || region.labels.at<int>(v, u) != region.label) continue;
+      const double z_here = maps.depth.at<float>(v, u);
+      for (int ai = 0; ai < o.angles; ++ai)
+        if (const auto g = closingGrasp(o, maps, region, closingLine(o, maps.k, z_here, ai), u, v, z_here))
+          candidates.push_back(*g);
+    }
+}
+
+/// Non-maximum suppression of candidates sorted best first, keeping at most max_grasps. Candidates of the same
+/// direction scoring within 0.02 of a kept grasp are pixel-level variants of it; their confidence-weighted mean
+/// centre is steadier than the single best.
+std::vector<GraspRect> suppressNonMaxima(const std::vector<GraspRect>& candidates, const AnalyticOptions& o) {
   struct Cluster {
     double sx = 0, sy = 0, sw = 0, sc = 0, ss = 0, wsum = 0;
   };
@@ -302,6 +365,26 @@ std::vector<GraspRect> AnalyticDetector::detect(const RgbdImage& image) {
       kept[i].angle = normalizeAngle(0.5 * std::atan2(clusters[i].ss, clusters[i].sc));
     }
   return kept;
+}
+
+}  // namespace
+
+std::vector<GraspRect> AnalyticDetector::detect(const RgbdImage& image) {
+  const AnalyticOptions& o = options_;
+  const cv::Mat height = heightMap(image);
+  const cv::Mat objects = objectMask(height, o.min_height);
+  cv::Mat labels, stats, centroids;
+  const int n_labels = cv::connectedComponentsWithStats(objects, labels, stats, centroids, 8, CV_32S);
+  AnalyticMaps maps{height, image.depth, {}, {}, image.intrinsics};
+  heightGradients(height, maps.gx, maps.gy);
+
+  std::vector<GraspRect> candidates;
+  for (int label = 1; label < n_labels; ++label) {
+    if (stats.at<int>(label, cv::CC_STAT_AREA) < o.min_region) continue;
+    addRegionCandidates(o, maps, labelledRegion(labels, stats, centroids, label), candidates);
+  }
+  sortByConfidence(candidates);
+  return suppressNonMaxima(candidates, o);
 }
 
 // ----------------------------------------------------------------------------------------------- oracle
