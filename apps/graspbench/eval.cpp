@@ -1,6 +1,7 @@
 // `graspbench eval`: rectangle-metric accuracy of a DSGD model per branch (the paper's Table II) or of
 // any detector's predictions file; docs/training.md.
 #include <algorithm>
+#include <cstddef>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -113,45 +114,38 @@ void writePerImage(const std::string& path, const std::vector<DsgdImageOutcome>&
 }
 #endif
 
-void runEval(const EvalArgs& a) {
-  const MetricOptions metric = parseMetric(a.metric);
-  if (a.model.empty() == a.predictions.empty())
-    throw UsageError("eval: give exactly one of --model FILE and --predictions FILE");
-  if (!a.predictions.empty() && !a.params.empty())
-    throw UsageError("--param: DSGD options apply to --model only, not to --predictions");
-  const Dataset d = loadSplit(a.data, a.split);
-  if (d.samples.empty()) throw UsageError(a.data + ": split '" + a.split + "': no samples");
-  nlohmann::json j = {{"data", a.data}, {"split", a.split}, {"images", d.size()}, {"metric", a.metric}};
-
-  if (!a.predictions.empty()) {
-    if (!std::filesystem::is_regular_file(a.predictions))
-      throw UsageError(a.predictions + ": --predictions: no such file");
-    Predictions p;
-    try {
-      p = readPredictions(a.predictions);
-    } catch (const std::runtime_error& e) {
-      throw UsageError(e.what());
-    }
-    const EvaluationResult r = evaluate(d, p, metric);
-    j["predictions"] = a.predictions;
-    j["accuracy"] = {{"predictions", r.accuracy}};
-    j["correct"] = r.correct;
-    j["missing"] = r.missing;
-    j["unknown"] = r.unknown;
-    std::printf("%-12s %8s %8s %8s\n", "predictions", "images", "missing", "accuracy");
-    std::printf("%-12s %8zu %8zu %7.1f%%\n", "", r.images, r.missing, 100 * r.accuracy);
-    writeJson(a.out, j);
-    return;
-  }
-#ifdef GRASPBENCH_HAVE_TORCH
-  if (a.threads < 0) throw UsageError("--threads: expected >= 0, got " + std::to_string(a.threads));
-  if (!std::filesystem::is_regular_file(a.model)) throw UsageError(a.model + ": --model: no such file");
-  std::optional<DsgdModel> model;
+/// --predictions: the file's accuracy on the split; prints it and fills `j`.
+void evaluatePredictionsFile(const EvalArgs& a, const Dataset& d, const MetricOptions& metric, nlohmann::json& j) {
+  if (!std::filesystem::is_regular_file(a.predictions))
+    throw UsageError(a.predictions + ": --predictions: no such file");
+  Predictions p;
   try {
-    model.emplace(DsgdModel::load(a.model));
+    p = readPredictions(a.predictions);
   } catch (const std::runtime_error& e) {
     throw UsageError(e.what());
   }
+  const EvaluationResult r = evaluate(d, p, metric);
+  j["predictions"] = a.predictions;
+  j["accuracy"] = {{"predictions", r.accuracy}};
+  j["correct"] = r.correct;
+  j["missing"] = r.missing;
+  j["unknown"] = r.unknown;
+  std::printf("%-12s %8s %8s %8s\n", "predictions", "images", "missing", "accuracy");
+  std::printf("%-12s %8zu %8zu %7.1f%%\n", "", r.images, r.missing, 100 * r.accuracy);
+}
+
+#ifdef GRASPBENCH_HAVE_TORCH
+DsgdModel loadModel(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) throw UsageError(path + ": --model: no such file");
+  try {
+    return DsgdModel::load(path);
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
+}
+
+/// DsgdOptions from --threads and --param, then --rgn-threshold and --pgn-threshold over them.
+DsgdOptions dsgdOptionsFromFlags(const EvalArgs& a) {
   DetectorConfig dc;
   dc.threads = a.threads;
   dc.params = parseParams(a.params);
@@ -167,45 +161,28 @@ void runEval(const EvalArgs& a) {
     throw UsageError("--rgn-threshold: expected in [0, 1]");
   if (o.pgn_threshold && !(*o.pgn_threshold >= 0 && *o.pgn_threshold <= 1))
     throw UsageError("--pgn-threshold: expected in [0, 1]");
-  const CameraIntrinsics intr = loadDatasetCamera(a.data);
-  const std::string config = model->config().name;
-  const auto [rgn_threshold, pgn_threshold] = dsgdSelectionThresholds(model->config(), o);
-  const int input = model->config().input_size;
-  DsgdAccuracy r;
-  try {
-    r = evaluateDsgd(std::move(*model), d, intr, o, metric);
-  } catch (const std::runtime_error& e) {
-    throw UsageError(e.what());
-  }
-  j["model"] = a.model;
-  j["model_fnv1a64"] = fileFnv1a64(a.model);
-  j["config"] = config;
-  j["input_size"] = input;
-  j["threads"] = a.threads;
-  j["rgn_threshold"] = rgn_threshold;
-  j["pgn_threshold"] = pgn_threshold;
-  j["accuracy"] = {{"ggn", r.ggn}, {"pgn", r.pgn}, {"rgn", r.rgn}, {"dsgd", r.dsgd}};
-  j["accuracy_checked"] = {{"ggn", r.ggn_checked}, {"pgn", r.pgn_checked}, {"rgn", r.rgn_checked}};
-  const SwitchingGain gain = switchingGain(r);
-  j["switching"] = {{"best_branch", gain.branch},
-                    {"best_branch_checked", gain.branch_accuracy},
-                    {"gained", gain.gained},
-                    {"lost", gain.lost},
-                    {"sign_test_p", gain.p},
-                    {"best_branch_misses", gain.headroom.misses},
-                    {"recoverable", gain.headroom.recoverable},
-                    {"in_sample",
-                     {{"rgn_threshold", gain.in_sample.rgn_threshold},
-                      {"pgn_threshold", gain.in_sample.pgn_threshold},
-                      {"gained", gain.in_sample.switching_gains},
-                      {"lost", gain.in_sample.switching_losses},
-                      {"sign_test_p", gain.in_sample.sign_test_p}}}};
-  j["selected"] = r.selected;
-  const auto placement_moved = std::count_if(r.per_image.begin(), r.per_image.end(),
-                                             [](const DsgdImageOutcome& o) { return o.selected_rank > 0; });
-  j["placement_moved"] = placement_moved;
-  j["placement_candidates"] = o.placement_candidates;
-  j["ms_per_image"] = r.ms_per_image;
+  return o;
+}
+
+nlohmann::json switchingJson(const SwitchingGain& gain) {
+  return {{"best_branch", gain.branch},
+          {"best_branch_checked", gain.branch_accuracy},
+          {"gained", gain.gained},
+          {"lost", gain.lost},
+          {"sign_test_p", gain.p},
+          {"best_branch_misses", gain.headroom.misses},
+          {"recoverable", gain.headroom.recoverable},
+          {"in_sample",
+           {{"rgn_threshold", gain.in_sample.rgn_threshold},
+            {"pgn_threshold", gain.in_sample.pgn_threshold},
+            {"gained", gain.in_sample.switching_gains},
+            {"lost", gain.in_sample.switching_losses},
+            {"sign_test_p", gain.in_sample.sign_test_p}}}};
+}
+
+/// The table of branch accuracies and the lines on selection, placement, switching and headroom.
+void printModelAccuracy(const EvalArgs& a, const DsgdAccuracy& r, const SwitchingGain& gain,
+                        std::ptrdiff_t placement_moved) {
   std::printf("%s on %s/%s (%zu images, %s metric)\n", a.model.c_str(), a.data.c_str(), a.split.c_str(), r.images,
               a.metric.c_str());
   std::printf("%-8s %9s %14s\n", "branch", "accuracy", "with the check");
@@ -229,8 +206,63 @@ void runEval(const EvalArgs& a) {
       "an upper bound, not a calibration) gains %d and loses %d (sign test p = %.2g)\n",
       gain.in_sample.rgn_threshold, gain.in_sample.pgn_threshold, gain.in_sample.switching_gains,
       gain.in_sample.switching_losses, gain.in_sample.sign_test_p);
+}
+
+/// --model: each branch's accuracy and DSGD's on the split; prints them, fills `j` and writes --per-image.
+void evaluateModel(const EvalArgs& a, const Dataset& d, const MetricOptions& metric, nlohmann::json& j) {
+  if (a.threads < 0) throw UsageError("--threads: expected >= 0, got " + std::to_string(a.threads));
+  DsgdModel model = loadModel(a.model);
+  const DsgdOptions o = dsgdOptionsFromFlags(a);
+  const CameraIntrinsics intr = loadDatasetCamera(a.data);
+  const std::string config = model.config().name;
+  const auto [rgn_threshold, pgn_threshold] = dsgdSelectionThresholds(model.config(), o);
+  const int input = model.config().input_size;
+  DsgdAccuracy r;
+  try {
+    r = evaluateDsgd(std::move(model), d, intr, o, metric);
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
+  j["model"] = a.model;
+  j["model_fnv1a64"] = fileFnv1a64(a.model);
+  j["config"] = config;
+  j["input_size"] = input;
+  j["threads"] = a.threads;
+  j["rgn_threshold"] = rgn_threshold;
+  j["pgn_threshold"] = pgn_threshold;
+  j["accuracy"] = {{"ggn", r.ggn}, {"pgn", r.pgn}, {"rgn", r.rgn}, {"dsgd", r.dsgd}};
+  j["accuracy_checked"] = {{"ggn", r.ggn_checked}, {"pgn", r.pgn_checked}, {"rgn", r.rgn_checked}};
+  const SwitchingGain gain = switchingGain(r);
+  j["switching"] = switchingJson(gain);
+  j["selected"] = r.selected;
+  const auto placement_moved = std::count_if(r.per_image.begin(), r.per_image.end(),
+                                             [](const DsgdImageOutcome& o) { return o.selected_rank > 0; });
+  j["placement_moved"] = placement_moved;
+  j["placement_candidates"] = o.placement_candidates;
+  j["ms_per_image"] = r.ms_per_image;
+  printModelAccuracy(a, r, gain, placement_moved);
   writeJson(a.out, j);
   if (!a.per_image.empty()) writePerImage(a.per_image, r.per_image);
+}
+#endif
+
+void runEval(const EvalArgs& a) {
+  const MetricOptions metric = parseMetric(a.metric);
+  if (a.model.empty() == a.predictions.empty())
+    throw UsageError("eval: give exactly one of --model FILE and --predictions FILE");
+  if (!a.predictions.empty() && !a.params.empty())
+    throw UsageError("--param: DSGD options apply to --model only, not to --predictions");
+  const Dataset d = loadSplit(a.data, a.split);
+  if (d.samples.empty()) throw UsageError(a.data + ": split '" + a.split + "': no samples");
+  nlohmann::json j = {{"data", a.data}, {"split", a.split}, {"images", d.size()}, {"metric", a.metric}};
+
+  if (!a.predictions.empty()) {
+    evaluatePredictionsFile(a, d, metric, j);
+    writeJson(a.out, j);
+    return;
+  }
+#ifdef GRASPBENCH_HAVE_TORCH
+  evaluateModel(a, d, metric, j);
 #else
   throw UsageError("eval --model: this build has no libtorch (DSGD); --predictions works");
 #endif
