@@ -5,6 +5,7 @@
 #include <iostream>
 #include <map>
 #include <optional>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -90,7 +91,8 @@ void drawGrasp(cv::Mat& bgr, const GraspRect& g, const cv::Scalar& colour, int t
   cv::line(bgr, pt(3), pt(0), colour, std::max(1, thickness - 1), cv::LINE_AA, 4);
 }
 
-void runDetect(const DetectArgs& a) {
+/// --rgb, --depth and --camera as one image; the depth must have the colour image's size.
+RgbdImage readImage(const DetectArgs& a) {
   const cv::Mat rgb = readRgb(a.rgb);
   const cv::Mat depth = readDepth(a.depth);
   if (depth.size() != rgb.size())
@@ -100,7 +102,19 @@ void runDetect(const DetectArgs& a) {
   image.rgb = rgb;
   image.depth = depth;
   image.intrinsics = readCamera(a.camera, rgb.size());
+  return image;
+}
 
+/// What one run of the model on the image gave, and with which settings.
+struct Detection {
+  std::string config_name;
+  double rgn_threshold = 0, pgn_threshold = 0;  // the selection thresholds in effect
+  DsgdResult result;
+  std::vector<GraspRect> ranked;  // the order DsgdDetector::detect() gives a trial
+  double ms = 0;                  // detectAll's wall time
+};
+
+Detection detect(const DetectArgs& a, const RgbdImage& image) {
   DsgdModel model = [&] {
     try {
       return DsgdModel::load(a.model);
@@ -108,43 +122,43 @@ void runDetect(const DetectArgs& a) {
       throw UsageError(e.what());
     }
   }();
-  const std::string config_name = model.config().name;
+  Detection d;
+  d.config_name = model.config().name;
   DsgdOptions options;
   options.threads = a.threads;
   options.rgn_threshold = a.rgn_threshold;
   options.pgn_threshold = a.pgn_threshold;
-  const auto [rgn_threshold, pgn_threshold] = dsgdSelectionThresholds(model.config(), options);
+  std::tie(d.rgn_threshold, d.pgn_threshold) = dsgdSelectionThresholds(model.config(), options);
   if (a.crop_size > 0) options.crop_size = a.crop_size;
-  DsgdResult result;
-  std::vector<GraspRect> ranked;
-  double ms = 0;
   try {
     DsgdDetector detector(std::move(model), options);
     const auto t0 = std::chrono::steady_clock::now();
-    result = detector.detectAll(image);
-    ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    ranked = rankedDsgdGrasps(result);  // the order DsgdDetector::detect() gives a trial
+    d.result = detector.detectAll(image);
+    d.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    d.ranked = rankedDsgdGrasps(d.result);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
+  return d;
+}
 
-  std::error_code ec;
-  std::filesystem::create_directories(a.out, ec);
-  if (ec) throw UsageError(a.out + ": --out: cannot create directory (" + ec.message() + ")");
+/// OUT/grasps.json: the settings, the ranked grasps and each branch's list; returns its path.
+std::string writeGraspsJson(const DetectArgs& a, const cv::Mat& rgb, const Detection& d) {
   nlohmann::json j;
   j["model"] = a.model;
-  j["config"] = config_name;
+  j["config"] = d.config_name;
   j["image"] = {{"rgb", a.rgb}, {"depth", a.depth}, {"width", rgb.cols}, {"height", rgb.rows}};
-  j["thresholds"] = {{"rgn", rgn_threshold}, {"pgn", pgn_threshold}};
-  j["selected_branch"] = result.selected_branch;
-  j["detect_ms"] = ms;
+  j["thresholds"] = {{"rgn", d.rgn_threshold}, {"pgn", d.pgn_threshold}};
+  j["selected_branch"] = d.result.selected_branch;
+  j["detect_ms"] = d.ms;
   j["grasps"] = nlohmann::json::array();
-  for (size_t i = 0; i < ranked.size(); ++i) {
-    auto g = graspRectToJson(ranked[i]);
+  for (size_t i = 0; i < d.ranked.size(); ++i) {
+    auto g = graspRectToJson(d.ranked[i]);
     g["rank"] = i;
-    g["selected"] = (i == 0 && !result.selected_branch.empty());
+    g["selected"] = (i == 0 && !d.result.selected_branch.empty());
     j["grasps"].push_back(g);
   }
+  const DsgdResult& result = d.result;
   for (const auto& [name, list] : {std::pair{"ggn", &result.ggn}, {"pgn", &result.pgn}, {"rgn", &result.rgn}}) {
     j["branches"][name] = nlohmann::json::array();
     for (const auto& g : *list) j["branches"][name].push_back(graspRectToJson(g));
@@ -153,8 +167,12 @@ void runDetect(const DetectArgs& a) {
   std::ofstream out(json_path);
   out << j.dump(2) << "\n";
   if (!out) throw std::runtime_error(json_path + ": write failed");
+  return json_path;
+}
 
-  // Overlay: each branch's best grasp in its colour (BGR), the selected one thicker with a white outline.
+/// OUT/overlay.png: each branch's best grasp in its colour (BGR), the selected one thicker with a white
+/// outline, and each branch's top confidence; returns its path.
+std::string writeOverlay(const std::string& out_dir, const cv::Mat& rgb, const DsgdResult& result) {
   cv::Mat bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
   const std::map<std::string, cv::Scalar> colours{{"ggn", {255, 128, 0}}, {"pgn", {0, 200, 0}}, {"rgn", {0, 0, 255}}};
@@ -172,10 +190,21 @@ void runDetect(const DetectArgs& a) {
     cv::putText(bgr, text, {6, y}, cv::FONT_HERSHEY_SIMPLEX, 0.45, colours.at(name), 1, cv::LINE_AA);
     y += 16;
   }
-  const std::string png_path = (std::filesystem::path(a.out) / "overlay.png").string();
+  const std::string png_path = (std::filesystem::path(out_dir) / "overlay.png").string();
   if (!cv::imwrite(png_path, bgr)) throw std::runtime_error(png_path + ": write failed");
-  std::cout << "selected " << (result.selected_branch.empty() ? "none" : result.selected_branch) << " grasp; "
-            << ranked.size() << " candidates in " << cv::format("%.1f", ms) << " ms; wrote " << json_path << " and "
+  return png_path;
+}
+
+void runDetect(const DetectArgs& a) {
+  const RgbdImage image = readImage(a);
+  const Detection d = detect(a, image);
+  std::error_code ec;
+  std::filesystem::create_directories(a.out, ec);
+  if (ec) throw UsageError(a.out + ": --out: cannot create directory (" + ec.message() + ")");
+  const std::string json_path = writeGraspsJson(a, image.rgb, d);
+  const std::string png_path = writeOverlay(a.out, image.rgb, d.result);
+  std::cout << "selected " << (d.result.selected_branch.empty() ? "none" : d.result.selected_branch) << " grasp; "
+            << d.ranked.size() << " candidates in " << cv::format("%.1f", d.ms) << " ms; wrote " << json_path << " and "
             << png_path << "\n";
 }
 
