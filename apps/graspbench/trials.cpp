@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <tuple>
 
 #include <nlohmann/json.hpp>
@@ -28,7 +29,9 @@ struct TrialsArgs {
   bool shake = false;
 };
 
-void runTrialsCommand(const TrialsArgs& a, bool seed_given) {
+/// The checks and options that need no scene, made before it loads (loading takes seconds): counts, shard,
+/// policy, detector and its params, model file.
+trials::RunOptions optionsBeforeScene(const TrialsArgs& a) {
   if (a.trials <= 0) throw UsageError("--trials: expected > 0, got " + std::to_string(a.trials));
   if (a.jobs <= 0) throw UsageError("--jobs: expected > 0, got " + std::to_string(a.jobs));
   if (a.clutter && a.single) throw UsageError("--clutter and --single exclude each other");
@@ -54,14 +57,11 @@ void runTrialsCommand(const TrialsArgs& a, bool seed_given) {
   for (const auto& [key, value] : parseParams(a.params)) o.detector_params[key] = value;
   if (!a.model.empty() && !std::filesystem::is_regular_file(a.model))
     throw UsageError(a.model + ": --model: no such file");
-  const sim::Scene scene = loadSceneOrThrow(a.scene);
-  ensureWritableDirectory(a.out);
-  o.detector = a.detector;
-  o.model_path = a.model;
-  o.trials = a.trials;
-  o.seed = seed_given ? a.seed : scene.seed;
-  o.jobs = a.jobs;
-  o.out_dir = a.out;
+  return o;
+}
+
+/// --grasp-depth, --opening-margin and --pad-side-clearance against the scene's gripper, into `o`.
+void setPoseOptions(const TrialsArgs& a, const sim::Scene& scene, trials::RunOptions& o) {
   if (!(a.pose.grasp_depth >= 0 && a.pose.grasp_depth < 0.2))
     throw UsageError("--grasp-depth: expected metres in [0, 0.2), got " + std::to_string(a.pose.grasp_depth));
   // The margin must leave room inside the stroke of the scene's gripper (read from its URDF).
@@ -76,20 +76,10 @@ void runTrialsCommand(const TrialsArgs& a, bool seed_given) {
   o.trial.pose = a.pose;
   o.trial.pose.reject_wider_than_stroke = a.reject_wide;
   o.trial.pose.round_top_depth = !a.fixed_grasp_depth;
-  o.resume = a.resume;
-  o.overwrite = a.overwrite;
-  if (a.clutter) o.clutter = true;
-  if (a.single) o.clutter = false;
-  o.trial.execution.shake.enabled = a.shake;
-  o.thumbnails = !a.no_thumbnails;
-  o.progress = &std::cerr;
-  o.progress_tty = isatty(fileno(stderr));
-  trials::RunResult r;
-  try {
-    r = trials::runTrials(scene, o);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
+}
+
+/// The lines a run ends with: its shard, the outcome, the shake, the stage times and the files written.
+void printRun(const TrialsArgs& a, const trials::RunOptions& o, const sim::Scene& scene, const trials::RunResult& r) {
   std::ifstream in(r.summary_path);
   const nlohmann::json s = nlohmann::json::parse(in);
   if (o.shard_count > 1)
@@ -107,6 +97,34 @@ void runTrialsCommand(const TrialsArgs& a, bool seed_given) {
       100 * s["stage_share"].value("render", 0.0), 100 * s["stage_share"].value("detect", 0.0),
       100 * s["stage_share"].value("execute", 0.0), s.value("real_time_factor", 0.0));
   std::printf("wrote %s, %s, %s\n", r.records_path.c_str(), r.summary_path.c_str(), r.report_path.c_str());
+}
+
+void runTrialsCommand(const TrialsArgs& a, bool seed_given) {
+  trials::RunOptions o = optionsBeforeScene(a);
+  const sim::Scene scene = loadSceneOrThrow(a.scene);
+  ensureWritableDirectory(a.out);
+  o.detector = a.detector;
+  o.model_path = a.model;
+  o.trials = a.trials;
+  o.seed = seed_given ? a.seed : scene.seed;
+  o.jobs = a.jobs;
+  o.out_dir = a.out;
+  setPoseOptions(a, scene, o);
+  o.resume = a.resume;
+  o.overwrite = a.overwrite;
+  if (a.clutter) o.clutter = true;
+  if (a.single) o.clutter = false;
+  o.trial.execution.shake.enabled = a.shake;
+  o.thumbnails = !a.no_thumbnails;
+  o.progress = &std::cerr;
+  o.progress_tty = isatty(fileno(stderr));
+  trials::RunResult r;
+  try {
+    r = trials::runTrials(scene, o);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  printRun(a, o, scene, r);
 }
 
 nlohmann::json readSummary(const std::string& path, const char* what) {
@@ -132,9 +150,43 @@ std::pair<int, int> counts(const nlohmann::json& j, const std::string& path) {
   return {s, n};
 }
 
-}  // namespace
+struct CheckArgs {
+  std::string summary, baseline;
+  double min_success = -1;
+  double alpha = 0.05;
+};
 
-void addTrialsCommand(CLI::App& app) {
+/// `check`: exits 1 on a significant regression against --baseline or --min-success.
+void runCheck(const CheckArgs& a, bool baseline_given, bool min_given) {
+  if (!baseline_given && !min_given) throw UsageError("check: give --baseline FILE or --min-success X");
+  if (!(a.alpha > 0 && a.alpha < 1)) throw UsageError("--alpha: expected in (0, 1), got " + std::to_string(a.alpha));
+  const nlohmann::json run = readSummary(a.summary, "summary");
+  const auto [s, n] = counts(run, a.summary);
+  trials::CheckResult r;
+  if (baseline_given) {
+    const nlohmann::json b = readSummary(a.baseline, "--baseline");
+    // A shaken run's successes also survived the shake: against a baseline without one it would look worse.
+    if (run.contains("shake") != b.contains("shake"))
+      throw UsageError(a.summary + (run.contains("shake") ? " shook the held objects (--shake)" : " did not shake") +
+                       " but the baseline " + a.baseline + (b.contains("shake") ? " did (--shake)" : " did not") +
+                       ": compare runs of one protocol");
+    const auto [bs, bn] = counts(b, a.baseline);
+    r = trials::checkAgainstBaseline(s, n, bs, bn, a.alpha);
+    std::printf("run      %s: %d/%d = %.1f%%\nbaseline %s: %d/%d = %.1f%%\n", a.summary.c_str(), s, n, 100.0 * s / n,
+                a.baseline.c_str(), bs, bn, 100.0 * bs / bn);
+  } else {
+    if (!(a.min_success >= 0 && a.min_success <= 1))
+      throw UsageError("--min-success: expected a rate in [0, 1], got " + std::to_string(a.min_success));
+    r = trials::checkAgainstMinimum(s, n, a.min_success, a.alpha);
+    std::printf("run %s: %d/%d = %.1f%%, required minimum %.1f%%\n", a.summary.c_str(), s, n, 100.0 * s / n,
+                100 * a.min_success);
+  }
+  std::printf("%s: %s\n%s\n", r.method.c_str(), r.explanation.c_str(), r.regression ? "FAIL: regression" : "PASS");
+  std::fflush(stdout);
+  if (r.regression) std::exit(1);
+}
+
+void addRunCommand(CLI::App& app) {
   auto args = std::make_shared<TrialsArgs>();
   auto* t = app.add_subcommand(
       "trials", "Run seeded grasp trials with a detector and write trials.jsonl, summary.json, report.html");
@@ -172,49 +224,24 @@ void addTrialsCommand(CLI::App& app) {
   t->add_flag("--shake", args->shake,
               "Shake each held object after the hold (docs/trials.md, Shake test); off: the paper's protocol");
   t->callback([args, seed_opt] { runTrialsCommand(*args, seed_opt->count() > 0); });
+}
 
-  struct CheckArgs {
-    std::string summary, baseline;
-    double min_success = -1;
-    double alpha = 0.05;
-  };
-  auto c_args = std::make_shared<CheckArgs>();
+void addCheckCommand(CLI::App& app) {
+  auto args = std::make_shared<CheckArgs>();
   auto* c = app.add_subcommand("check", "CI gate: exit 1 when a run's success rate is significantly below a baseline");
-  c->add_option("summary", c_args->summary, "summary.json of the run to check")->required();
-  auto* base = c->add_option("--baseline", c_args->baseline, "summary.json of the baseline run");
-  auto* min = c->add_option("--min-success", c_args->min_success, "Required success rate in [0, 1]");
-  c->add_option("--alpha", c_args->alpha, "Significance level of the one-sided test")->capture_default_str();
+  c->add_option("summary", args->summary, "summary.json of the run to check")->required();
+  auto* base = c->add_option("--baseline", args->baseline, "summary.json of the baseline run");
+  auto* min = c->add_option("--min-success", args->min_success, "Required success rate in [0, 1]");
+  c->add_option("--alpha", args->alpha, "Significance level of the one-sided test")->capture_default_str();
   base->excludes(min);
-  c->callback([c_args, base, min] {
-    if (!base->count() && !min->count()) throw UsageError("check: give --baseline FILE or --min-success X");
-    if (!(c_args->alpha > 0 && c_args->alpha < 1))
-      throw UsageError("--alpha: expected in (0, 1), got " + std::to_string(c_args->alpha));
-    const nlohmann::json run = readSummary(c_args->summary, "summary");
-    const auto [s, n] = counts(run, c_args->summary);
-    trials::CheckResult r;
-    if (base->count()) {
-      const nlohmann::json b = readSummary(c_args->baseline, "--baseline");
-      // A shaken run's successes also survived the shake: against a baseline without one it would look worse.
-      if (run.contains("shake") != b.contains("shake"))
-        throw UsageError(c_args->summary +
-                         (run.contains("shake") ? " shook the held objects (--shake)" : " did not shake") +
-                         " but the baseline " + c_args->baseline +
-                         (b.contains("shake") ? " did (--shake)" : " did not") + ": compare runs of one protocol");
-      const auto [bs, bn] = counts(b, c_args->baseline);
-      r = trials::checkAgainstBaseline(s, n, bs, bn, c_args->alpha);
-      std::printf("run      %s: %d/%d = %.1f%%\nbaseline %s: %d/%d = %.1f%%\n", c_args->summary.c_str(), s, n,
-                  100.0 * s / n, c_args->baseline.c_str(), bs, bn, 100.0 * bs / bn);
-    } else {
-      if (!(c_args->min_success >= 0 && c_args->min_success <= 1))
-        throw UsageError("--min-success: expected a rate in [0, 1], got " + std::to_string(c_args->min_success));
-      r = trials::checkAgainstMinimum(s, n, c_args->min_success, c_args->alpha);
-      std::printf("run %s: %d/%d = %.1f%%, required minimum %.1f%%\n", c_args->summary.c_str(), s, n, 100.0 * s / n,
-                  100 * c_args->min_success);
-    }
-    std::printf("%s: %s\n%s\n", r.method.c_str(), r.explanation.c_str(), r.regression ? "FAIL: regression" : "PASS");
-    std::fflush(stdout);
-    if (r.regression) std::exit(1);
-  });
+  c->callback([args, base, min] { runCheck(*args, base->count() > 0, min->count() > 0); });
+}
+
+}  // namespace
+
+void addTrialsCommand(CLI::App& app) {
+  addRunCommand(app);
+  addCheckCommand(app);
 }
 
 }  // namespace graspbench::cli
