@@ -234,10 +234,11 @@ DatagenSummary runDatagen(const sim::Scene& train_scene, const sim::Scene* test_
   return runDatagen(std::vector<const sim::Scene*>{&train_scene}, test_scene, out, o, progress, progress_tty);
 }
 
-DatagenSummary runDatagen(const std::vector<const sim::Scene*>& train_scenes, const sim::Scene* test_scene,
-                          const fs::path& out, const DatagenOptions& o, std::ostream* progress, bool progress_tty) {
-  validateDatagenOptions(o, test_scene != nullptr);
-  const std::vector<int> scene_counts = trainingSceneCounts(o);
+namespace {
+
+/// One training scene per scene_images count, all with the first one's camera (one camera.json describes the
+/// dataset).
+void checkTrainingScenes(const std::vector<const sim::Scene*>& train_scenes, const std::vector<int>& scene_counts) {
   if (train_scenes.size() != scene_counts.size() || std::count(train_scenes.begin(), train_scenes.end(), nullptr) > 0)
     throw std::invalid_argument("datagen: expected " + std::to_string(scene_counts.size()) +
                                 " training scene(s), one per scene_images count, got " +
@@ -252,11 +253,13 @@ DatagenSummary runDatagen(const std::vector<const sim::Scene*>& train_scenes, co
                                   train_scene.path + "'s (" + std::to_string(a.width) + "x" + std::to_string(a.height) +
                                   " fx " + std::to_string(a.fx) + "); one dataset has one camera");
   }
-  const fs::path shard_dir = out / shardFolder(o.shard_index, o.shard_count);
-  fs::create_directories(shard_dir);
-  // Made in an order that interleaves the scenes (each image at its relative position within its scene, the
-  // test scene last in the list), so that the progress bar's estimate, which assumes the images made so far are
-  // typical, holds when a pile image costs 15 times a single-object one. The images and files do not depend on it.
+}
+
+/// This shard's image numbers in an order that interleaves the scenes (each image at its relative position
+/// within its scene, the test scene last in the list), so that the progress bar's estimate, which assumes the
+/// images made so far are typical, holds when a pile image costs 15 times a single-object one. The images and
+/// files do not depend on it.
+std::vector<int> interleavedImageNumbers(const std::vector<int>& scene_counts, const DatagenOptions& o) {
   std::vector<int> counts = scene_counts;
   counts.push_back(o.test_images);
   std::vector<std::pair<double, int>> ordered;  // (position within its scene, image number)
@@ -268,103 +271,90 @@ DatagenSummary runDatagen(const std::vector<const sim::Scene*>& train_scenes, co
   std::stable_sort(ordered.begin(), ordered.end());
   std::vector<int> numbers;
   for (const auto& [position, n] : ordered) numbers.push_back(n);
+  return numbers;
+}
 
-  std::vector<std::unique_ptr<sim::FreeGripper>> train_grippers;
-  for (const sim::Scene* s : train_scenes) train_grippers.push_back(std::make_unique<sim::FreeGripper>(*s));
-  std::unique_ptr<sim::FreeGripper> test_gripper;
-  if (test_scene && o.test_images > 0) test_gripper = std::make_unique<sim::FreeGripper>(*test_scene);
+/// What an image's files and grasps.jsonl line hold, made before the writer's lock is taken.
+struct ImageOutput {
+  std::vector<GraspRect> positives, negatives;
+  json grasps, objects;
+  std::string object;  // the Cornell object name: the first object's, or "none"
+  cv::Mat mask;        // 255 on the objects
+};
 
-  CornellWriter writer(shard_dir, CornellWriteOptions{o.write_point_cloud});
-  std::mutex mutex;
-  std::map<int, json> records;  // written sorted by image number, so the file does not depend on --jobs
-  DatagenSummary summary;
-  cli::ProgressBar bar(progress, progress_tty, "images", static_cast<int>(numbers.size()));
-  const auto t0 = Clock::now();
-
-  // One OSMesa context per thread and scene, made when the thread first renders that scene.
-  struct Renderers {
-    std::vector<std::unique_ptr<sim::WorldRenderer>> train;
-    std::unique_ptr<sim::WorldRenderer> test;
-  };
-  forEachOnWorkers(
-      o.jobs, numbers.size(),
-      [&](int) {
-        return Renderers{std::vector<std::unique_ptr<sim::WorldRenderer>>(train_scenes.size()), nullptr};
-      },
-      [&](Renderers& renderers, int, std::size_t i) {
-        const int number = numbers[i];
-        const bool is_test = number >= o.images;
-        const auto k = static_cast<std::size_t>(is_test ? 0 : datagenTrainingScene(o, number));
-        const sim::Scene& scene = is_test ? *test_scene : *train_scenes[k];
-        auto& renderer = is_test ? renderers.test : renderers.train[k];
-        if (!renderer) renderer = std::make_unique<sim::WorldRenderer>(scene);
-        GeneratedImage img = generateImage(scene, is_test ? *test_gripper : *train_grippers[k], *renderer, o, number);
-
-        std::vector<GraspRect> positives, negatives;
-        json grasps = json::array();
-        for (const TestedGrasp& g : img.grasps) {
-          (g.success ? positives : negatives).push_back(g.rect);
-          json jg = {
-              {"rect", graspRectToJson(g.rect)}, {"object", img.object_names.at(static_cast<std::size_t>(g.object))},
-              {"object_index", g.object},        {"perturbed", g.perturbed},
-              {"executable", g.executable},      {"success", g.success},
-              {"reason", g.reasonCode()}};
-          if (g.executable) jg["pose"] = poseJson(g.pose);
-          grasps.push_back(std::move(jg));
-        }
-        json objects = json::array();
-        for (std::size_t k = 0; k < img.objects.size(); ++k) {
-          const Eigen::Isometry3d& p = img.objects[k].pose;
-          const Eigen::Quaterniond q(p.linear());
-          objects.push_back({{"name", img.object_names[k]},
-                             {"asset", scene.object_files.at(static_cast<std::size_t>(img.objects[k].asset_index))},
-                             {"position", {p.translation().x(), p.translation().y(), p.translation().z()}},
-                             {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}});
-        }
-        const std::string object = img.object_names.empty() ? "none" : img.object_names.front();
-        cv::Mat mask(img.frame.mask.size(), CV_8UC1, cv::Scalar(0));
-        if (!img.frame.mask.empty()) mask.setTo(255, img.frame.mask >= sim::mask_id::kFirstObject);
-
-        std::lock_guard<std::mutex> lock(mutex);
-        const sim::PinholeCamera& c = img.frame.camera;
-        writer.add(number, img.frame.rgb, img.frame.depth, CameraIntrinsics{c.width, c.height, c.fx, c.fy, c.cx, c.cy},
-                   positives, negatives, object);
-        // Beside the Cornell files (which readers ignore): the objects' mask, for the RGN's segmentation loss.
-        char folder[8];
-        std::snprintf(folder, sizeof folder, "%02d", number / 100);
-        const fs::path mask_file = shard_dir / folder / (sampleId(number) + "mask.png");
-        if (!cv::imwrite(mask_file.string(), mask)) throw std::runtime_error(mask_file.string() + ": cannot write");
-        records[number] = {{"id", sampleId(number)},
-                           {"number", number},
-                           {"split", img.split},
-                           {"scene", scene.path},
-                           {"objects", objects},
-                           {"grasps", grasps},
-                           {"positives", positives.size()},
-                           {"negatives", negatives.size()},
-                           {"tested", img.tested()},
-                           {"wall_seconds", img.wall_seconds}};
-        summary.images++;
-        summary.tested += img.tested();
-        summary.positives += img.positives();
-        for (const TestedGrasp& g : img.grasps) {
-          if (!g.executable)
-            summary.not_executable++;
-          else if (!g.success)
-            summary.reasons[g.reason]++;
-        }
-        bar.update("grasps tested " + std::to_string(summary.tested) + ", positive " +
-                   std::to_string(summary.positives));
-      });
-  writer.finish();
-
-  summary.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-  summary.tested_per_second = summary.wall_seconds > 0 ? summary.tested / summary.wall_seconds : 0;
-  {
-    std::ofstream lines(shard_dir / "grasps.jsonl");
-    for (const auto& [number, record] : records) lines << record.dump() << "\n";
-    if (!lines) throw std::runtime_error((shard_dir / "grasps.jsonl").string() + ": write failed");
+ImageOutput imageOutput(const GeneratedImage& img, const sim::Scene& scene) {
+  ImageOutput out;
+  out.grasps = json::array();
+  for (const TestedGrasp& g : img.grasps) {
+    (g.success ? out.positives : out.negatives).push_back(g.rect);
+    json jg = {{"rect", graspRectToJson(g.rect)}, {"object", img.object_names.at(static_cast<std::size_t>(g.object))},
+               {"object_index", g.object},        {"perturbed", g.perturbed},
+               {"executable", g.executable},      {"success", g.success},
+               {"reason", g.reasonCode()}};
+    if (g.executable) jg["pose"] = poseJson(g.pose);
+    out.grasps.push_back(std::move(jg));
   }
+  out.objects = json::array();
+  for (std::size_t k = 0; k < img.objects.size(); ++k) {
+    const Eigen::Isometry3d& p = img.objects[k].pose;
+    const Eigen::Quaterniond q(p.linear());
+    out.objects.push_back({{"name", img.object_names[k]},
+                           {"asset", scene.object_files.at(static_cast<std::size_t>(img.objects[k].asset_index))},
+                           {"position", {p.translation().x(), p.translation().y(), p.translation().z()}},
+                           {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}});
+  }
+  out.object = img.object_names.empty() ? "none" : img.object_names.front();
+  out.mask = cv::Mat(img.frame.mask.size(), CV_8UC1, cv::Scalar(0));
+  if (!img.frame.mask.empty()) out.mask.setTo(255, img.frame.mask >= sim::mask_id::kFirstObject);
+  return out;
+}
+
+/// Beside the Cornell files (which readers ignore): the objects' mask, for the RGN's segmentation loss.
+void writeMask(const fs::path& shard_dir, int number, const cv::Mat& mask) {
+  char folder[8];
+  std::snprintf(folder, sizeof folder, "%02d", number / 100);
+  const fs::path mask_file = shard_dir / folder / (sampleId(number) + "mask.png");
+  if (!cv::imwrite(mask_file.string(), mask)) throw std::runtime_error(mask_file.string() + ": cannot write");
+}
+
+/// The image's line of grasps.jsonl.
+json imageRecord(const GeneratedImage& img, const sim::Scene& scene, const ImageOutput& out) {
+  return {{"id", sampleId(img.number)},
+          {"number", img.number},
+          {"split", img.split},
+          {"scene", scene.path},
+          {"objects", out.objects},
+          {"grasps", out.grasps},
+          {"positives", out.positives.size()},
+          {"negatives", out.negatives.size()},
+          {"tested", img.tested()},
+          {"wall_seconds", img.wall_seconds}};
+}
+
+void countImage(const GeneratedImage& img, DatagenSummary& summary) {
+  summary.images++;
+  summary.tested += img.tested();
+  summary.positives += img.positives();
+  for (const TestedGrasp& g : img.grasps) {
+    if (!g.executable)
+      summary.not_executable++;
+    else if (!g.success)
+      summary.reasons[g.reason]++;
+  }
+}
+
+/// grasps.jsonl: one line per image, in image number order.
+void writeGraspLines(const fs::path& shard_dir, const std::map<int, json>& records) {
+  std::ofstream lines(shard_dir / "grasps.jsonl");
+  for (const auto& [number, record] : records) lines << record.dump() << "\n";
+  if (!lines) throw std::runtime_error((shard_dir / "grasps.jsonl").string() + ": write failed");
+}
+
+/// shard.json: the options, the scenes, this shard's totals and its images by split.
+json shardJson(const std::vector<const sim::Scene*>& train_scenes, const std::vector<int>& scene_counts,
+               const sim::Scene* test_scene, const DatagenOptions& o, const DatagenSummary& summary,
+               const std::map<int, json>& records) {
+  const sim::Scene& train_scene = *train_scenes.front();
   json scenes = json::array();
   for (std::size_t k = 0; k < train_scenes.size(); ++k)
     scenes.push_back(
@@ -396,7 +386,69 @@ DatagenSummary runDatagen(const std::vector<const sim::Scene*>& train_scenes, co
   json splits = json::object();
   for (const auto& [number, record] : records) splits[record["split"].get<std::string>()].push_back(sampleId(number));
   shard["splits"] = splits;
-  writeJsonAtomically(shard_dir / "shard.json", shard);
+  return shard;
+}
+
+}  // namespace
+
+DatagenSummary runDatagen(const std::vector<const sim::Scene*>& train_scenes, const sim::Scene* test_scene,
+                          const fs::path& out, const DatagenOptions& o, std::ostream* progress, bool progress_tty) {
+  validateDatagenOptions(o, test_scene != nullptr);
+  const std::vector<int> scene_counts = trainingSceneCounts(o);
+  checkTrainingScenes(train_scenes, scene_counts);
+  const fs::path shard_dir = out / shardFolder(o.shard_index, o.shard_count);
+  fs::create_directories(shard_dir);
+  const std::vector<int> numbers = interleavedImageNumbers(scene_counts, o);
+
+  std::vector<std::unique_ptr<sim::FreeGripper>> train_grippers;
+  for (const sim::Scene* s : train_scenes) train_grippers.push_back(std::make_unique<sim::FreeGripper>(*s));
+  std::unique_ptr<sim::FreeGripper> test_gripper;
+  if (test_scene && o.test_images > 0) test_gripper = std::make_unique<sim::FreeGripper>(*test_scene);
+
+  CornellWriter writer(shard_dir, CornellWriteOptions{o.write_point_cloud});
+  std::mutex mutex;
+  std::map<int, json> records;  // written sorted by image number, so the file does not depend on --jobs
+  DatagenSummary summary;
+  cli::ProgressBar bar(progress, progress_tty, "images", static_cast<int>(numbers.size()));
+  const auto t0 = Clock::now();
+
+  // One OSMesa context per thread and scene, made when the thread first renders that scene.
+  struct Renderers {
+    std::vector<std::unique_ptr<sim::WorldRenderer>> train;
+    std::unique_ptr<sim::WorldRenderer> test;
+  };
+  forEachOnWorkers(
+      o.jobs, numbers.size(),
+      [&](int) {
+        return Renderers{std::vector<std::unique_ptr<sim::WorldRenderer>>(train_scenes.size()), nullptr};
+      },
+      [&](Renderers& renderers, int, std::size_t i) {
+        const int number = numbers[i];
+        const bool is_test = number >= o.images;
+        const auto k = static_cast<std::size_t>(is_test ? 0 : datagenTrainingScene(o, number));
+        const sim::Scene& scene = is_test ? *test_scene : *train_scenes[k];
+        auto& renderer = is_test ? renderers.test : renderers.train[k];
+        if (!renderer) renderer = std::make_unique<sim::WorldRenderer>(scene);
+        const GeneratedImage img =
+            generateImage(scene, is_test ? *test_gripper : *train_grippers[k], *renderer, o, number);
+        const ImageOutput image_out = imageOutput(img, scene);
+
+        std::lock_guard<std::mutex> lock(mutex);
+        const sim::PinholeCamera& c = img.frame.camera;
+        writer.add(number, img.frame.rgb, img.frame.depth, CameraIntrinsics{c.width, c.height, c.fx, c.fy, c.cx, c.cy},
+                   image_out.positives, image_out.negatives, image_out.object);
+        writeMask(shard_dir, number, image_out.mask);
+        records[number] = imageRecord(img, scene, image_out);
+        countImage(img, summary);
+        bar.update("grasps tested " + std::to_string(summary.tested) + ", positive " +
+                   std::to_string(summary.positives));
+      });
+  writer.finish();
+
+  summary.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  summary.tested_per_second = summary.wall_seconds > 0 ? summary.tested / summary.wall_seconds : 0;
+  writeGraspLines(shard_dir, records);
+  writeJsonAtomically(shard_dir / "shard.json", shardJson(train_scenes, scene_counts, test_scene, o, summary, records));
   summary.combined = combineDatagenShards(out, o.shard_count);
   return summary;
 }
