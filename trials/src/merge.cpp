@@ -97,16 +97,17 @@ std::string formatIndexRanges(const std::vector<int>& v) {
   return out;
 }
 
-MergeResult mergeRuns(const MergeOptions& o) {
-  if (o.shard_dirs.empty()) throw std::invalid_argument("merge: expected at least one shard folder, got none");
-  if (o.out_dir.empty()) throw std::invalid_argument("--out: expected a folder, got an empty path");
-  if (o.trials && *o.trials <= 0)
-    throw std::invalid_argument("--trials: expected > 0, got " + std::to_string(*o.trials));
-  std::vector<Shard> shards;
-  for (const std::string& d : o.shard_dirs) shards.push_back(readShard(d));
+namespace {
 
-  // N: given, or what the shards' summaries say (they must agree with it and with each other).
-  std::optional<int> n = o.trials;
+/// The run's trial count N and where it came from (for messages).
+struct RunLength {
+  int trials = 0;
+  std::string from;  // "--trials" or the summary.json that gave it
+};
+
+/// N: given, or what the shards' summaries say (they must agree with it and with each other).
+RunLength runLength(const std::vector<Shard>& shards, const std::optional<int>& given) {
+  std::optional<int> n = given;
   std::string n_from = "--trials";
   for (const Shard& s : shards) {
     if (!s.summary) continue;
@@ -125,58 +126,64 @@ MergeResult mergeRuns(const MergeOptions& o) {
     throw std::invalid_argument(
         "merge: no shard has a summary.json with shard.run_trials (all were killed before "
         "finishing?); give the run's trial count with --trials N");
+  return {*n, n_from};
+}
 
-  // One pass over every record: same run, index in range, no index twice.
+/// Every record of the shards, checked: which line holds each trial, the first record and the commits.
+struct RecordIndex {
   std::optional<json> ref;  // the first record: every other one must belong to its run
   std::string ref_where;
   std::map<int, std::pair<size_t, size_t>> owner;  // trial -> (shard, line)
   std::set<std::string> commits;
+};
+
+/// Throws unless `rec` (at `at`) belongs to the run of the first record: same run identity keys, same seed.
+void checkSameRun(const json& rec, const std::string& at, const RecordIndex& index) {
+  const json p = rec.value("provenance", json::object());
+  const json rp = index.ref->value("provenance", json::object());
+  for (const char* key : kRunIdentityKeys)
+    if (p.value(key, json()) != rp.value(key, json()))
+      throw std::invalid_argument(at + ": provenance." + key + ": " + p.value(key, json()).dump() + ", but " +
+                                  index.ref_where + " has " + rp.value(key, json()).dump() +
+                                  " (records of different runs)");
+  if (rec.value("seed", json()) != index.ref->value("seed", json()))
+    throw std::invalid_argument(at + ": seed: " + rec.value("seed", json()).dump() + ", but " + index.ref_where +
+                                " has " + index.ref->value("seed", json()).dump() + " (records of different runs)");
+}
+
+/// One pass over every record: same run, index in range, no index twice.
+RecordIndex indexRecords(const std::vector<Shard>& shards, const RunLength& n) {
+  RecordIndex index;
   for (size_t si = 0; si < shards.size(); ++si) {
     const Shard& s = shards[si];
     for (size_t li = 0; li < s.lines.size(); ++li) {
       const json rec = json::parse(s.lines[li]);
       const int t = rec["trial"].get<int>();
-      if (t < 0 || t >= *n)
-        throw std::invalid_argument(where(s, li) + ": trial: expected 0.." + std::to_string(*n - 1) + " (" + n_from +
-                                    ": " + std::to_string(*n) + " trials), got " + std::to_string(t));
-      if (auto it = owner.find(t); it != owner.end())
+      if (t < 0 || t >= n.trials)
+        throw std::invalid_argument(where(s, li) + ": trial: expected 0.." + std::to_string(n.trials - 1) + " (" +
+                                    n.from + ": " + std::to_string(n.trials) + " trials), got " + std::to_string(t));
+      if (auto it = index.owner.find(t); it != index.owner.end())
         throw std::invalid_argument(where(s, li) + ": trial " + std::to_string(t) + " is also in " +
                                     where(shards[it->second.first], it->second.second) +
                                     " (overlapping shards: each index must come from exactly one)");
-      owner[t] = {si, li};
+      index.owner[t] = {si, li};
       const json p = rec.value("provenance", json::object());
-      commits.insert(p.value("git_commit", std::string("unknown")));
-      if (!ref) {
-        ref = rec;
-        ref_where = where(s, li);
+      index.commits.insert(p.value("git_commit", std::string("unknown")));
+      if (!index.ref) {
+        index.ref = rec;
+        index.ref_where = where(s, li);
         continue;
       }
-      const json rp = ref->value("provenance", json::object());
-      for (const char* key : kRunIdentityKeys)
-        if (p.value(key, json()) != rp.value(key, json()))
-          throw std::invalid_argument(where(s, li) + ": provenance." + key + ": " + p.value(key, json()).dump() +
-                                      ", but " + ref_where + " has " + rp.value(key, json()).dump() +
-                                      " (records of different runs)");
-      if (rec.value("seed", json()) != ref->value("seed", json()))
-        throw std::invalid_argument(where(s, li) + ": seed: " + rec.value("seed", json()).dump() + ", but " +
-                                    ref_where + " has " + ref->value("seed", json()).dump() +
-                                    " (records of different runs)");
+      checkSameRun(rec, where(s, li), index);
     }
   }
-  if (!ref) throw std::invalid_argument("merge: the shard folders hold no trial records");
+  if (!index.ref) throw std::invalid_argument("merge: the shard folders hold no trial records");
+  return index;
+}
 
-  MergeResult res;
-  res.run_trials = *n;
-  for (int t = 0; t < *n; ++t)
-    if (!owner.count(t)) res.missing.push_back(t);
-  if (!res.missing.empty() && !o.allow_partial)
-    throw std::invalid_argument("merge: missing trial indices " + formatIndexRanges(res.missing) + " (" +
-                                std::to_string(res.missing.size()) + " of " + std::to_string(*n) +
-                                "): a shard not given or not finished; resume it (`graspbench trials ... --shard i/n "
-                                "--resume`) or pass --allow-partial");
-  res.git_commits.assign(commits.begin(), commits.end());
-
-  // Output folder: never a shard's own (its trials.jsonl would be replaced by the merge).
+/// Output folder: never a shard's own (its trials.jsonl would be replaced by the merge). Returns the path
+/// of the merged trials.jsonl.
+fs::path prepareOutputFolder(const MergeOptions& o, const std::vector<Shard>& shards) {
   fs::create_directories(o.out_dir);
   const fs::path out(o.out_dir);
   for (const Shard& s : shards)
@@ -187,12 +194,18 @@ MergeResult mergeRuns(const MergeOptions& o) {
   if (fs::exists(records) && !o.overwrite)
     throw std::invalid_argument(records.string() + ": exists; pass --overwrite to replace it, or choose another --out");
   if (o.overwrite) fs::remove_all(out / "thumbs");
+  return records;
+}
 
-  // Records in trial order, each line as its shard wrote it.
+/// Writes the records in trial order, each line as its shard wrote it, and copies their thumbnails (when
+/// `o.thumbnails`). Returns the lines; `any_thumbs` tells whether a thumbnail was copied.
+std::vector<std::string> writeMergedRecords(const MergeOptions& o, const std::vector<Shard>& shards,
+                                            const RecordIndex& index, const fs::path& records, bool& any_thumbs) {
+  const fs::path out(o.out_dir);
   std::string text;
   std::vector<std::string> lines;
-  bool any_thumbs = false;
-  for (const auto& [t, at] : owner) {
+  any_thumbs = false;
+  for (const auto& [t, at] : index.owner) {
     const Shard& s = shards[at.first];
     lines.push_back(s.lines[at.second]);
     text += s.lines[at.second] + '\n';
@@ -205,33 +218,72 @@ MergeResult mergeRuns(const MergeOptions& o) {
     }
   }
   writeFileAtomically(records, text);
+  return lines;
+}
 
-  // The merged run took as long as its longest shard when the shards ran side by side.
+/// The shards as the merged summary lists them, with their wall times and whether any used ground truth.
+struct ShardTotals {
+  json list = json::array();
   double wall_max = 0, wall_sum = 0;
   bool ground_truth = false;
-  json shard_list = json::array();
+};
+
+/// The merged run took as long as its longest shard when the shards ran side by side.
+ShardTotals shardTotals(const std::vector<Shard>& shards) {
+  ShardTotals totals;
   for (size_t si = 0; si < shards.size(); ++si) {
     const Shard& s = shards[si];
     json e = {{"dir", s.dir.string()}, {"records", s.lines.size()}, {"summary", s.summary.has_value()}};
     if (s.summary) {
       const double w = s.summary->value("wall_seconds", 0.0);
-      wall_max = std::max(wall_max, w);
-      wall_sum += w;
-      ground_truth = ground_truth || s.summary->value("ground_truth", false);
+      totals.wall_max = std::max(totals.wall_max, w);
+      totals.wall_sum += w;
+      totals.ground_truth = totals.ground_truth || s.summary->value("ground_truth", false);
       e["wall_seconds"] = w;
       if (s.summary->contains("shard")) e["shard"] = (*s.summary)["shard"];
     }
-    shard_list.push_back(std::move(e));
+    totals.list.push_back(std::move(e));
   }
-  const json extra = {{"shard", {{"index", 0}, {"count", 1}, {"run_trials", *n}}},
+  return totals;
+}
+
+}  // namespace
+
+MergeResult mergeRuns(const MergeOptions& o) {
+  if (o.shard_dirs.empty()) throw std::invalid_argument("merge: expected at least one shard folder, got none");
+  if (o.out_dir.empty()) throw std::invalid_argument("--out: expected a folder, got an empty path");
+  if (o.trials && *o.trials <= 0)
+    throw std::invalid_argument("--trials: expected > 0, got " + std::to_string(*o.trials));
+  std::vector<Shard> shards;
+  for (const std::string& d : o.shard_dirs) shards.push_back(readShard(d));
+  const RunLength n = runLength(shards, o.trials);
+  const RecordIndex index = indexRecords(shards, n);
+
+  MergeResult res;
+  res.run_trials = n.trials;
+  for (int t = 0; t < n.trials; ++t)
+    if (!index.owner.count(t)) res.missing.push_back(t);
+  if (!res.missing.empty() && !o.allow_partial)
+    throw std::invalid_argument("merge: missing trial indices " + formatIndexRanges(res.missing) + " (" +
+                                std::to_string(res.missing.size()) + " of " + std::to_string(n.trials) +
+                                "): a shard not given or not finished; resume it (`graspbench trials ... --shard i/n "
+                                "--resume`) or pass --allow-partial");
+  res.git_commits.assign(index.commits.begin(), index.commits.end());
+
+  const fs::path records = prepareOutputFolder(o, shards);
+  bool any_thumbs = false;
+  const std::vector<std::string> lines = writeMergedRecords(o, shards, index, records, any_thumbs);
+  const ShardTotals totals = shardTotals(shards);
+  const json extra = {{"shard", {{"index", 0}, {"count", 1}, {"run_trials", n.trials}}},
                       {"merge",
-                       {{"shards", shard_list},
+                       {{"shards", totals.list},
                         {"missing", res.missing},
                         {"missing_ranges", formatIndexRanges(res.missing)},
                         {"partial", !res.missing.empty()},
                         {"git_commits", res.git_commits},
-                        {"wall_seconds_sum", wall_sum}}}};
-  res.run = writeSummaryAndReport(out, lines, provenanceOf(*ref), ground_truth, wall_max, any_thumbs, extra);
+                        {"wall_seconds_sum", totals.wall_sum}}}};
+  res.run = writeSummaryAndReport(fs::path(o.out_dir), lines, provenanceOf(*index.ref), totals.ground_truth,
+                                  totals.wall_max, any_thumbs, extra);
   return res;
 }
 
