@@ -85,110 +85,119 @@ std::optional<sim::ShakeOptions> shakeFromProvenance(const json& provenance) {
   return o;
 }
 
-json summarize(const std::vector<json>& records, const Provenance& p, bool ground_truth, double wall_seconds) {
-  const bool shake = p.shake.has_value();
+namespace {
+
+/// Every failure reason at 0. Without a shake its reason cannot occur and is left out: such summaries stay as
+/// they were.
+json zeroReasonCounts(bool shake) {
   json reasons = json::object();
   for (sim::FailureReason r : sim::allFailureReasons())
-    // Without a shake its reason cannot occur and is left out: such summaries stay as they were.
     if (r != sim::FailureReason::None && (shake || r != sim::FailureReason::DroppedDuringShake))
       reasons[sim::toString(r)] = 0;
+  return reasons;
+}
+
+/// The counts and times summarize() adds up over the records' attempts.
+struct Tally {
+  json reasons;                                                    // code -> failed attempts
   std::map<std::string, std::pair<int, int>> per_object, per_tag;  // name -> (attempts, successes)
   std::map<std::string, std::pair<int, int>> per_object_shake;     // name -> (held, survived the shake)
   int attempts = 0, successes = 0, tried = 0, placed = 0, cleared = 0, rounds_cleared = 0;
   int held = 0, survived_shake = 0;
   double t_reset = 0, t_render = 0, t_detect = 0, t_execute = 0, sim_exec = 0, sim_reset = 0, trial_wall = 0;
+};
+
+void tallyAttempt(const json& a, const json& rec, bool shake, Tally& t) {
+  ++t.attempts;
+  const bool ok = a.value("outcome", "") == "success";
+  t.successes += ok;
+  if (!ok) {
+    const std::string code = sim::toString(recordedReason(a, rec));
+    t.reasons[code] = t.reasons.value(code, 0) + 1;
+  }
+  std::string obj = a.value("object", "");
+  if (obj.empty()) obj = "(none)";
+  auto& po = t.per_object[obj];
+  ++po.first;
+  po.second += ok;
+  if (shake) {
+    const json stages = a.value("stages", json::object());
+    const bool was_held = stages.value("held", false), shaken = was_held && stages.value("shaken", false);
+    t.held += was_held;
+    t.survived_shake += shaken;
+    t.per_object_shake[obj].first += was_held;
+    t.per_object_shake[obj].second += shaken;
+  }
+  for (const json& tag : a.value("object_tags", json::array())) {
+    auto& pt = t.per_tag[tag.get<std::string>()];
+    ++pt.first;
+    pt.second += ok;
+  }
+  t.tried += a.value("candidates_tried", 0);
+  const json times = a.value("times", json::object());
+  t.t_reset += times.value("reset", 0.0);
+  t.t_render += times.value("render", 0.0);
+  t.t_detect += times.value("detect", 0.0);
+  t.t_execute += times.value("execute", 0.0);
+  t.sim_exec += times.value("execute_sim", 0.0);
+  t.sim_reset += times.value("reset_sim", 0.0);
+}
+
+Tally tallyRecords(const std::vector<json>& records, const Provenance& p) {
+  const bool shake = p.shake.has_value();
+  Tally t;
+  t.reasons = zeroReasonCounts(shake);
   for (const json& rec : records) {
-    trial_wall += rec.value("wall_seconds", 0.0);
-    for (const json* a : attemptsOf(rec)) {
-      ++attempts;
-      const bool ok = a->value("outcome", "") == "success";
-      successes += ok;
-      if (!ok) {
-        const std::string code = sim::toString(recordedReason(*a, rec));
-        reasons[code] = reasons.value(code, 0) + 1;
-      }
-      std::string obj = a->value("object", "");
-      if (obj.empty()) obj = "(none)";
-      auto& po = per_object[obj];
-      ++po.first;
-      po.second += ok;
-      if (shake) {
-        const json stages = a->value("stages", json::object());
-        const bool was_held = stages.value("held", false), shaken = was_held && stages.value("shaken", false);
-        held += was_held;
-        survived_shake += shaken;
-        per_object_shake[obj].first += was_held;
-        per_object_shake[obj].second += shaken;
-      }
-      for (const json& tag : a->value("object_tags", json::array())) {
-        auto& pt = per_tag[tag.get<std::string>()];
-        ++pt.first;
-        pt.second += ok;
-      }
-      tried += a->value("candidates_tried", 0);
-      const json t = a->value("times", json::object());
-      t_reset += t.value("reset", 0.0);
-      t_render += t.value("render", 0.0);
-      t_detect += t.value("detect", 0.0);
-      t_execute += t.value("execute", 0.0);
-      sim_exec += t.value("execute_sim", 0.0);
-      sim_reset += t.value("reset_sim", 0.0);
-    }
+    t.trial_wall += rec.value("wall_seconds", 0.0);
+    for (const json* a : attemptsOf(rec)) tallyAttempt(*a, rec, shake, t);
     if (p.clutter) {
-      placed += static_cast<int>(rec.value("objects_placed", json::array()).size());
-      cleared += rec.value("cleared", 0);
-      rounds_cleared += rec.value("outcome", "") == "success";
+      t.placed += static_cast<int>(rec.value("objects_placed", json::array()).size());
+      t.cleared += rec.value("cleared", 0);
+      t.rounds_cleared += rec.value("outcome", "") == "success";
     }
   }
-  json s;
-  s["trials"] = records.size();
-  if (p.clutter) s["attempts"] = attempts;
-  s["successes"] = successes;
-  s["success_rate"] = attempts ? double(successes) / attempts : 0.0;
-  const auto w = wilsonInterval(successes, attempts);
-  s["wilson95"] = {w.first, w.second};
-  s["reasons"] = reasons;
+  return t;
+}
+
+json perObjectJson(const Tally& t, bool shake) {
   json po = json::object();
-  for (const auto& [name, c] : per_object) {
+  for (const auto& [name, c] : t.per_object) {
     po[name] = {
         {"trials", c.first}, {"successes", c.second}, {"success_rate", c.first ? double(c.second) / c.first : 0.0}};
-    if (shake) {
-      po[name]["held"] = per_object_shake[name].first;
-      po[name]["survived_shake"] = per_object_shake[name].second;
+    if (shake) {  // every object an attempt was made on has its shake counts
+      po[name]["held"] = t.per_object_shake.at(name).first;
+      po[name]["survived_shake"] = t.per_object_shake.at(name).second;
     }
   }
-  s["per_object"] = po;
-  if (shake) {
-    // Of the attempts that passed the hold, how many also survived the shake (a success needs both).
-    s["shake"] = shakeJson(*p.shake);
-    s["shake_survival"] = {
-        {"held", held}, {"survived", survived_shake}, {"rate", held ? double(survived_shake) / held : 0.0}};
-  }
+  return po;
+}
+
+json perTagJson(const Tally& t) {
   json pt = json::object();
-  for (const auto& [name, c] : per_tag)
+  for (const auto& [name, c] : t.per_tag)
     pt[name] = {{"trials", c.first},
                 {"successes", c.second},
                 {"success_rate", c.first ? double(c.second) / c.first : 0.0},
                 {"wilson95", {wilsonInterval(c.second, c.first).first, wilsonInterval(c.second, c.first).second}}};
-  s["per_tag"] = pt;
-  if (p.clutter) {
-    s["objects_placed"] = placed;
-    s["objects_cleared"] = cleared;
-    s["percent_cleared"] = placed ? 100.0 * cleared / placed : 0.0;
-    s["rounds_cleared"] = rounds_cleared;
-  }
+  return pt;
+}
+
+/// Wall, trial, stage and simulated times, and the physics real-time factor.
+void addTimes(json& s, const Tally& t, double wall_seconds) {
   s["wall_seconds"] = wall_seconds;
-  s["trial_seconds"] = trial_wall;
-  const double stage_total = t_reset + t_render + t_detect + t_execute;
-  s["stage_seconds"] = {{"reset", t_reset}, {"render", t_render}, {"detect", t_detect}, {"execute", t_execute}};
+  s["trial_seconds"] = t.trial_wall;
+  const double stage_total = t.t_reset + t.t_render + t.t_detect + t.t_execute;
+  s["stage_seconds"] = {{"reset", t.t_reset}, {"render", t.t_render}, {"detect", t.t_detect}, {"execute", t.t_execute}};
   auto share = [&](double v) { return stage_total > 0 ? v / stage_total : 0.0; };
-  s["stage_share"] = {{"reset", share(t_reset)},
-                      {"render", share(t_render)},
-                      {"detect", share(t_detect)},
-                      {"execute", share(t_execute)}};
-  s["sim_seconds"] = sim_exec + sim_reset;
-  s["real_time_factor"] = (t_reset + t_execute) > 0 ? (sim_exec + sim_reset) / (t_reset + t_execute) : 0.0;
-  s["candidates_tried_mean"] = attempts ? double(tried) / attempts : 0.0;
+  s["stage_share"] = {{"reset", share(t.t_reset)},
+                      {"render", share(t.t_render)},
+                      {"detect", share(t.t_detect)},
+                      {"execute", share(t.t_execute)}};
+  s["sim_seconds"] = t.sim_exec + t.sim_reset;
+  s["real_time_factor"] = (t.t_reset + t.t_execute) > 0 ? (t.sim_exec + t.sim_reset) / (t.t_reset + t.t_execute) : 0.0;
+}
+
+void addProvenance(json& s, const Provenance& p, bool ground_truth) {
   s["detector"] = p.detector;
   s["ground_truth"] = ground_truth;
   s["model"] = p.model_path;
@@ -198,6 +207,38 @@ json summarize(const std::vector<json>& records, const Provenance& p, bool groun
   s["policy"] = p.policy;
   s["clutter"] = p.clutter;
   s["git_commit"] = p.git_commit;
+}
+
+}  // namespace
+
+json summarize(const std::vector<json>& records, const Provenance& p, bool ground_truth, double wall_seconds) {
+  const bool shake = p.shake.has_value();
+  const Tally t = tallyRecords(records, p);
+  json s;
+  s["trials"] = records.size();
+  if (p.clutter) s["attempts"] = t.attempts;
+  s["successes"] = t.successes;
+  s["success_rate"] = t.attempts ? double(t.successes) / t.attempts : 0.0;
+  const auto w = wilsonInterval(t.successes, t.attempts);
+  s["wilson95"] = {w.first, w.second};
+  s["reasons"] = t.reasons;
+  s["per_object"] = perObjectJson(t, shake);
+  if (shake) {
+    // Of the attempts that passed the hold, how many also survived the shake (a success needs both).
+    s["shake"] = shakeJson(*p.shake);
+    s["shake_survival"] = {
+        {"held", t.held}, {"survived", t.survived_shake}, {"rate", t.held ? double(t.survived_shake) / t.held : 0.0}};
+  }
+  s["per_tag"] = perTagJson(t);
+  if (p.clutter) {
+    s["objects_placed"] = t.placed;
+    s["objects_cleared"] = t.cleared;
+    s["percent_cleared"] = t.placed ? 100.0 * t.cleared / t.placed : 0.0;
+    s["rounds_cleared"] = t.rounds_cleared;
+  }
+  addTimes(s, t, wall_seconds);
+  s["candidates_tried_mean"] = t.attempts ? double(t.tried) / t.attempts : 0.0;
+  addProvenance(s, p, ground_truth);
   return s;
 }
 
@@ -243,9 +284,9 @@ RunResult writeSummaryAndReport(const std::filesystem::path& dir, const std::vec
   return res;
 }
 
-std::string reportHtml(const json& s, const std::vector<json>& records, bool thumbnails) {
-  std::ostringstream h;
-  const bool clutter = s.value("clutter", false);
+namespace {
+
+void writeHead(std::ostream& h, const json& s) {
   const std::string detector = s.value("detector", "");
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>graspbench trials: " << esc(detector)
     << " on " << esc(s["scene"].value("name", "")) << "</title>\n<style>\n"
@@ -254,61 +295,73 @@ std::string reportHtml(const json& s, const std::vector<json>& records, bool thu
        "font-size:12px}.card "
        "img{width:250px;display:block}.ok{color:#1a7f37}.bad{color:#c62828}\n</style></head><body>\n";
   h << "<h1>" << esc(detector) << (s.value("ground_truth", false) ? " (ground truth: an upper bound)" : "") << " on "
-    << esc(s["scene"].value("name", "")) << "</h1>\n<table>\n";
-  const int successes = s.value("successes", 0);
-  const int attempts = s.value("attempts", s.value("trials", 0));
-  auto row = [&](const std::string& k, const std::string& v) {
-    h << "<tr><th>" << esc(k) << "</th><td>" << esc(v) << "</td></tr>\n";
-  };
-  row(clutter ? "rounds" : "trials", std::to_string(s.value("trials", 0)));
-  if (clutter) row("grasp attempts", std::to_string(attempts));
-  row("successes", std::to_string(successes));
-  row("success rate", num(100 * s.value("success_rate", 0.0), 1) +
-                          "% (Wilson 95%: " + num(100 * s["wilson95"][0].get<double>(), 1) + "% to " +
-                          num(100 * s["wilson95"][1].get<double>(), 1) + "%)");
-  if (clutter) row("percent cleared", num(s.value("percent_cleared", 0.0), 1) + "%");
-  const bool shake = s.contains("shake_survival");
-  if (shake) {
+    << esc(s["scene"].value("name", "")) << "</h1>\n";
+}
+
+void row(std::ostream& h, const std::string& k, const std::string& v) {
+  h << "<tr><th>" << esc(k) << "</th><td>" << esc(v) << "</td></tr>\n";
+}
+
+/// The summary table's first rows: counts, rate, percent cleared and the shake.
+void writeOutcomeRows(std::ostream& h, const json& s, int successes, int attempts) {
+  const bool clutter = s.value("clutter", false);
+  row(h, clutter ? "rounds" : "trials", std::to_string(s.value("trials", 0)));
+  if (clutter) row(h, "grasp attempts", std::to_string(attempts));
+  row(h, "successes", std::to_string(successes));
+  row(h, "success rate",
+      num(100 * s.value("success_rate", 0.0), 1) + "% (Wilson 95%: " + num(100 * s["wilson95"][0].get<double>(), 1) +
+          "% to " + num(100 * s["wilson95"][1].get<double>(), 1) + "%)");
+  if (clutter) row(h, "percent cleared", num(s.value("percent_cleared", 0.0), 1) + "%");
+  if (s.contains("shake_survival")) {
     const json& sv = s["shake_survival"];
     const json& sh = s["shake"];
-    row("survived shake", std::to_string(sv.value("survived", 0)) + " of " + std::to_string(sv.value("held", 0)) +
-                              " held (" + num(100 * sv.value("rate", 0.0), 1) + "%)");
-    row("shake", "x, y, z: " + num(100 * sh.value("translation_amplitude", 0.0), 1) + " cm at " +
-                     num(sh.value("translation_frequency", 0.0), 2) +
-                     " Hz; about the closing axis: " + num(sh.value("rotation_amplitude", 0.0), 2) + " rad at " +
-                     num(sh.value("rotation_frequency", 0.0), 2) + " Hz; " + std::to_string(sh.value("cycles", 0)) +
-                     " cycles each");
+    row(h, "survived shake",
+        std::to_string(sv.value("survived", 0)) + " of " + std::to_string(sv.value("held", 0)) + " held (" +
+            num(100 * sv.value("rate", 0.0), 1) + "%)");
+    row(h, "shake",
+        "x, y, z: " + num(100 * sh.value("translation_amplitude", 0.0), 1) + " cm at " +
+            num(sh.value("translation_frequency", 0.0), 2) + " Hz; about the closing axis: " +
+            num(sh.value("rotation_amplitude", 0.0), 2) + " rad at " + num(sh.value("rotation_frequency", 0.0), 2) +
+            " Hz; " + std::to_string(sh.value("cycles", 0)) + " cycles each");
   }
-  row("policy", s.value("policy", ""));
-  row("seed", std::to_string(s.value("seed", 0ull)));
-  row("scene", s["scene"].value("path", "") + " (hash " + s["scene"].value("hash", "") + ")");
+}
+
+/// The summary table's remaining rows: what ran, where and how long.
+void writeRunRows(std::ostream& h, const json& s) {
+  row(h, "policy", s.value("policy", ""));
+  row(h, "seed", std::to_string(s.value("seed", 0ull)));
+  row(h, "scene", s["scene"].value("path", "") + " (hash " + s["scene"].value("hash", "") + ")");
   if (!s.value("model", std::string()).empty())
-    row("model", s.value("model", "") + " (hash " + s.value("model_hash", "") + ")");
-  row("git commit", s.value("git_commit", ""));
+    row(h, "model", s.value("model", "") + " (hash " + s.value("model_hash", "") + ")");
+  row(h, "git commit", s.value("git_commit", ""));
   if (s.contains("merge")) {  // graspbench merge: the shards ran elsewhere
     const json& m = s["merge"];
-    row("merged from", std::to_string(m.value("shards", json::array()).size()) + " shard folders");
+    row(h, "merged from", std::to_string(m.value("shards", json::array()).size()) + " shard folders");
     if (m.value("partial", false))
-      row("missing trials", m.value("missing_ranges", std::string()) + " (" + std::to_string(m["missing"].size()) +
-                                " of " + std::to_string(s["shard"].value("run_trials", 0)) + ")");
-    row("wall time", num(s.value("wall_seconds", 0.0), 1) + " s (the longest shard; " +
-                         num(m.value("wall_seconds_sum", 0.0), 1) + " s summed over the shards)");
+      row(h, "missing trials",
+          m.value("missing_ranges", std::string()) + " (" + std::to_string(m["missing"].size()) + " of " +
+              std::to_string(s["shard"].value("run_trials", 0)) + ")");
+    row(h, "wall time",
+        num(s.value("wall_seconds", 0.0), 1) + " s (the longest shard; " + num(m.value("wall_seconds_sum", 0.0), 1) +
+            " s summed over the shards)");
   } else {
-    row("wall time", num(s.value("wall_seconds", 0.0), 1) + " s (this invocation)");
+    row(h, "wall time", num(s.value("wall_seconds", 0.0), 1) + " s (this invocation)");
   }
   if (const json sh = s.value("shard", json::object()); sh.value("count", 1) > 1)
-    row("shard", std::to_string(sh.value("index", 0)) + "/" + std::to_string(sh.value("count", 1)) + " of " +
-                     std::to_string(sh.value("run_trials", 0)) + " trials (indices t with t mod " +
-                     std::to_string(sh.value("count", 1)) + " = " + std::to_string(sh.value("index", 0)) + ")");
+    row(h, "shard",
+        std::to_string(sh.value("index", 0)) + "/" + std::to_string(sh.value("count", 1)) + " of " +
+            std::to_string(sh.value("run_trials", 0)) + " trials (indices t with t mod " +
+            std::to_string(sh.value("count", 1)) + " = " + std::to_string(sh.value("index", 0)) + ")");
   const json sh = s["stage_share"];
-  row("time per stage", "reset " + num(100 * sh.value("reset", 0.0), 1) + "%, render " +
-                            num(100 * sh.value("render", 0.0), 1) + "%, detect " +
-                            num(100 * sh.value("detect", 0.0), 1) + "%, execute " +
-                            num(100 * sh.value("execute", 0.0), 1) + "%");
-  row("physics real-time factor", num(s.value("real_time_factor", 0.0), 2) + "x");
-  h << "</table>\n";
+  row(h, "time per stage",
+      "reset " + num(100 * sh.value("reset", 0.0), 1) + "%, render " + num(100 * sh.value("render", 0.0), 1) +
+          "%, detect " + num(100 * sh.value("detect", 0.0), 1) + "%, execute " +
+          num(100 * sh.value("execute", 0.0), 1) + "%");
+  row(h, "physics real-time factor", num(s.value("real_time_factor", 0.0), 2) + "x");
+}
 
-  // Outcome chart: one bar per outcome (success and each reason with a count), inline SVG.
+/// Outcome chart: one bar per outcome (success and each reason with a count), inline SVG.
+void writeOutcomeChart(std::ostream& h, const json& s, int successes, int attempts) {
   std::vector<std::pair<std::string, int>> bars{{"success", successes}};
   for (const auto& [k, v] : s["reasons"].items())
     if (v.get<int>() > 0) bars.emplace_back(k, v.get<int>());
@@ -328,7 +381,12 @@ std::string reportHtml(const json& s, const std::vector<json>& records, bool thu
       << "%)</text>\n";
   }
   h << "</svg>\n";
+}
 
+/// The per-object table and, when the objects have tags, the per-tag one.
+void writeBreakdownTables(std::ostream& h, const json& s) {
+  const bool clutter = s.value("clutter", false);
+  const bool shake = s.contains("shake_survival");
   h << "<h2>Per object</h2>\n<table><tr><th>object</th><th>" << (clutter ? "attempts" : "trials")
     << "</th><th>successes</th><th>rate</th>" << (shake ? "<th>survived shake</th>" : "") << "</tr>\n";
   for (const auto& [name, v] : s["per_object"].items()) {
@@ -348,7 +406,10 @@ std::string reportHtml(const json& s, const std::vector<json>& records, bool thu
         << "%)</td></tr>\n";
     h << "</table>\n";
   }
+}
 
+/// One card per trial: its thumbnail, object, outcome and candidates tried.
+void writeTrialCards(std::ostream& h, const std::vector<json>& records, bool clutter, bool thumbnails) {
   h << "<h2>Trials</h2>\n<p>Yellow: all candidates; green/red: the executed grasp (success/failure).</p>\n<div "
        "class=\"grid\">\n";
   for (const json& r : records) {
@@ -364,7 +425,24 @@ std::string reportHtml(const json& s, const std::vector<json>& records, bool thu
     if (!ok && !r.value("detail", std::string()).empty()) h << "<br>" << esc(r.value("detail", ""));
     h << "<br>candidates tried " << r.value("candidates_tried", 0) << "</div>\n";
   }
-  h << "</div>\n</body></html>\n";
+  h << "</div>\n";
+}
+
+}  // namespace
+
+std::string reportHtml(const json& s, const std::vector<json>& records, bool thumbnails) {
+  std::ostringstream h;
+  const int successes = s.value("successes", 0);
+  const int attempts = s.value("attempts", s.value("trials", 0));
+  writeHead(h, s);
+  h << "<table>\n";
+  writeOutcomeRows(h, s, successes, attempts);
+  writeRunRows(h, s);
+  h << "</table>\n";
+  writeOutcomeChart(h, s, successes, attempts);
+  writeBreakdownTables(h, s);
+  writeTrialCards(h, records, s.value("clutter", false), thumbnails);
+  h << "</body></html>\n";
   return h.str();
 }
 
