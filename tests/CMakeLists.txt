@@ -77,6 +77,20 @@ if(TARGET graspbench)
                    $<TARGET_FILE:graspbench>)
   set_tests_properties(docs.compare_example PROPERTIES TIMEOUT 600)
 
+  # Every command of docs/*.md whose printed output the page shows, run in a scratch folder and compared with the
+  # page (tests/docs/check_doc_examples.py, docs/hardening.md: Documented examples). Debian's python3 only.
+  find_program(GRASPBENCH_DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(GRASPBENCH_DEBIAN_PYTHON3)
+    set(GRASPBENCH_DOC_EXAMPLE_TOOLS)
+    if(TARGET make_objects)
+      set(GRASPBENCH_DOC_EXAMPLE_TOOLS --make-objects $<TARGET_FILE:make_objects>)
+    endif()
+    add_test(NAME docs.examples
+             COMMAND ${GRASPBENCH_DEBIAN_PYTHON3} ${CMAKE_SOURCE_DIR}/tests/docs/check_doc_examples.py
+                     $<TARGET_FILE:graspbench> ${CMAKE_SOURCE_DIR} ${GRASPBENCH_DOC_EXAMPLE_TOOLS})
+    set_tests_properties(docs.examples PROPERTIES TIMEOUT 600)
+  endif()
+
   # The same gate for the shipped DSGD model (assets/models, docs/training.md): perception, selection and execution
   # end to end, so a change that silently degrades the model's grasps fails `make test`.
   set(GRASPBENCH_SHIPPED_MODEL ${CMAKE_SOURCE_DIR}/assets/models/dsgd-cpu-small.dsgd)
