@@ -118,7 +118,9 @@ TEST(UrdfObjectTrials, DocumentedFilesAreTheTestSet) {
       runInSource(documentedCommand(blocks[3].text, "scene").replace(0, 16, kProgram));
   EXPECT_EQ(validate.code, 0) << validate.output;
   EXPECT_NE(validate.output.find("tests/data/scenes/urdf_objects.yaml: valid"), std::string::npos) << validate.output;
-  EXPECT_EQ(blocks[4].text.rfind("analytic on urdf_objects: ", 0), 0u) << blocks[4].text;
+  // What both commands print: the scene's verdict, then the trials' summary.
+  EXPECT_EQ(blocks[4].text.rfind("tests/data/scenes/urdf_objects.yaml: valid\nanalytic on urdf_objects: ", 0), 0u)
+      << blocks[4].text;
 }
 
 TEST(UrdfObjectTrials, BulletBodiesCarryTheUrdfMassInertiaAndContactCoefficients) {
