@@ -42,6 +42,8 @@ A command whose output cannot be checked here (it needs minutes, a fuzzing build
 `<!-- output: not checked (REASON) -->` instead; an sh block followed directly by an unmarked output block is an
 error, so a new example is either checked or says why not.
 
+The pages a page names (`docs/X.md`, `results/Y.md`) must exist, so a link cannot outlive a page either.
+
 Usage: check_doc_examples.py PROGRAM SOURCE_DIR [--make-objects PATH] [--page NAME]... [--show] [--jobs N]
 Exit status 0 when every checked example matches, 1 otherwise, 2 for a malformed page or bad arguments.
 """
@@ -60,7 +62,7 @@ import time
 CHECKED = re.compile(r"^<!--\s*output:\s*checked by tests/docs\s*(?:;(?P<options>.*?))?\s*-->$")
 NOT_CHECKED = re.compile(r"^<!--\s*output:\s*not checked \((?P<reason>.+)\)\s*-->$")
 FILE = re.compile(r"^<!--\s*file:\s*(?P<path>\S+)\s*-->$")
-FENCE = re.compile(r"^(?P<indent>\s*)(?P<fence>```+|~~~+)(?P<info>.*)$")
+FENCE = re.compile(r"^(?P<indent> {0,3})(?P<fence>```+|~~~+)(?P<info>.*)$")  # 4 spaces: an indented code block
 ELLIPSIS = "\u2026"
 COPIED = ("scenes", "assets", "tests", "tools", "scripts")
 DEFAULT_TIMEOUT_S = 120
@@ -99,12 +101,13 @@ def read_blocks(lines):
     while i < len(lines):
         m = FENCE.match(lines[i])
         if not m:
-            items.append(("line", lines[i].strip(), i + 1))
+            items.append(("line", lines[i].rstrip(), i + 1))
             i += 1
             continue
         indent, fence, info = m.group("indent"), m.group("fence"), m.group("info").strip()
+        closing = re.compile(r"^ {0,3}" + re.escape(fence[0]) + "{" + str(len(fence)) + r",}\s*$")
         body, j = [], i + 1
-        while j < len(lines) and not (lines[j].strip().startswith(fence) and lines[j].strip().strip(fence[0]) == ""):
+        while j < len(lines) and not closing.match(lines[j]):
             body.append(lines[j][len(indent):] if lines[j].startswith(indent) else lines[j].lstrip())
             j += 1
         if j == len(lines):
@@ -125,14 +128,14 @@ def parse_page(path, name):
     examples, files = [], {}
 
     def next_significant(k):
-        while k < len(items) and items[k][0] == "line" and items[k][1] == "":
+        while k < len(items) and items[k][0] == "line" and items[k][1].strip() == "":
             k += 1
         return k
 
     for k, (kind, value, number) in enumerate(items):
         if kind == "line" and (CHECKED.match(value) or NOT_CHECKED.match(value)):
             before = k - 1
-            while before >= 0 and items[before][0] == "line" and items[before][1] == "":
+            while before >= 0 and items[before][0] == "line" and items[before][1].strip() == "":
                 before -= 1
             after = next_significant(k + 1)
             if before < 0 or items[before][0] != "block" or items[before][1].info != "sh":
@@ -155,6 +158,23 @@ def parse_page(path, name):
                 raise PageError(f"{name}:{items[after][1].first_line}: output after a ```sh block needs a marker: "
                                 "<!-- output: checked by tests/docs --> or <!-- output: not checked (why) -->")
     return examples, files
+
+
+def missing_pages(docs):
+    """Pages named in docs/*.md and docs/results/*.md (`docs/X.md`, `results/Y.md`) that do not exist."""
+    named = re.compile(r"(?<![\w/.-])(?:docs/)?((?:results/)?[\w.-]+\.md)\b")
+    missing = []
+    for folder in (docs, os.path.join(docs, "results")):
+        for page in sorted(p for p in os.listdir(folder) if p.endswith(".md")):
+            with open(os.path.join(folder, page), encoding="utf-8") as f:
+                text = f.read()
+            for m in named.finditer(text):
+                target = m.group(1)
+                if ("/" in target or m.group(0).startswith("docs/")) and not os.path.exists(os.path.join(docs, target)):
+                    line = text.count("\n", 0, m.start()) + 1
+                    missing.append(f"{os.path.relpath(os.path.join(folder, page), os.path.dirname(docs))}:{line}: "
+                                   f"no page {m.group(0)}")
+    return missing
 
 
 def pattern_of(expected):
@@ -310,6 +330,10 @@ def main():
             parsed[page] = parse_page(os.path.join(docs, page), "docs/" + page)
     except PageError as e:
         print(f"check_doc_examples: {e}", file=sys.stderr)
+        return 2
+    missing = missing_pages(docs)
+    if missing:
+        print("check_doc_examples: " + "\n".join(missing), file=sys.stderr)
         return 2
     runner = Runner(args.program, args.source, args.make_objects)
     runner.show = args.show
