@@ -18,7 +18,9 @@ repository's scenes/, assets/, tests/, tools/ and scripts/, so relative paths re
 repository root and nothing is written into the tree. `build/graspbench` stands for the program under test
 (`build/tools/make_objects` for the object generator, when given), and an absolute `/tmp/...` path for a folder
 of the scratch folder; in what the commands print, both are written back as the page shows them. The blocks of
-one page run in page order in one scratch folder, so a later block may use what an earlier one wrote.
+one page run in page order in one scratch folder, so a later block may use what an earlier one wrote. They run
+with OMP_WAIT_POLICY=PASSIVE (as make runs the program) and without ROS_PACKAGE_PATH and DISPLAY, which a page
+sets where it needs them. docs/results/ is a record of measurements and is not run.
 
 Matching, line by line after trailing spaces are dropped: `…` inside a line matches any text on that line (a
 time, a hash), and a line holding only `…` matches any number of lines, none included (progress lines, the
