@@ -2,7 +2,7 @@
 # The recipe of the DSGD model graspbench ships (assets/models/dsgd-cpu-small.dsgd): physics-labelled data from
 # the training objects (plus a test split from the held-out objects), training with the paper's schedule,
 # selection thresholds calibrated on images of the val objects (trained on by no network, absent from test),
-# evaluation on the held-out split. docs/training.md records the wall times measured on a 2-core machine.
+# evaluation on the held-out split. docs/results/2026-12-21-shipped-model-695460a4.md records the wall times measured on a 2-core machine.
 #   scripts/train-shipped-model.sh [BUILD] [WORK]    (WORK: where the dataset and checkpoints go)
 # CLUTTER=1 makes the training images 800 of single objects, 100 packed and 100 piled instead of 900 single ones:
 # the clutter experiment of docs/training.md, whose model is not the shipped one. CLEAN=1 makes them 450 noisy and

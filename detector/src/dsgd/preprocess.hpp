@@ -28,7 +28,7 @@ cv::Mat applyCrop(const cv::Mat& image, const CropTransform& t, int input_size, 
 
 /// Sets OpenBLAS's own thread pool to one thread when OpenBLAS provides libblas (looked up at run time,
 /// so other BLAS builds are left alone). libtorch parallelises operators itself; OpenBLAS threads on top
-/// oversubscribe the cores (docs/dsgd.md has the measurement). Returns true if OpenBLAS was found.
+/// oversubscribe the cores (docs/results/2026-12-14-dsgd-inference-cost.md has the measurement). Returns true if OpenBLAS was found.
 bool limitBlasThreads();
 
 }  // namespace graspbench::dsgd
