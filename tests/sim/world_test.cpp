@@ -4,8 +4,6 @@
 #include <array>
 #include <random>
 
-#include <BulletDynamics/Featherstone/btMultiBody.h>
-
 #include "graspbench/sim/rng.hpp"
 #include "graspbench/sim/world.hpp"
 #include "support/cube_scenes.hpp"
@@ -111,7 +109,7 @@ TEST(World, MimicFingerFollowsTheDrivenFinger) {
     robot.holdFingersWithForce(1e-9);  // motors off; a negligible closing force
     const int left = scene->gripper.finger_joints[0];
     for (int k = 0; k < 60; ++k) {  // 0.25 s of 5 N opening the left finger only
-      robot.multibody()->addJointTorque(left, btScalar(5.0));
+      robot.addJointEffort(left, 5.0);
       world.step();
     }
     const std::array<double, 2> after = robot.fingerPositions();

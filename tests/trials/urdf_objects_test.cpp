@@ -14,7 +14,6 @@
 #include <string>
 #include <vector>
 
-#include <BulletDynamics/Dynamics/btRigidBody.h>
 #include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
@@ -131,17 +130,16 @@ TEST(UrdfObjectTrials, BulletBodiesCarryTheUrdfMassInertiaAndContactCoefficients
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     pose.translation() = Eigen::Vector3d(0.55, 0.0, 0.6);
     const int i = world.addObject(k, pose);
-    const btRigidBody& body = *world.object(i).body;
+    const BodyProperties body = world.objectBodyProperties(i);
     const std::string& name = asset.spec.name;
-    EXPECT_DOUBLE_EQ(1.0 / body.getInvMass(), *asset.spec.mass) << name;
-    EXPECT_EQ(body.getFriction(), asset.spec.friction) << name;
-    EXPECT_EQ(body.getRollingFriction(), asset.spec.rolling_friction) << name;
-    EXPECT_EQ(body.getSpinningFriction(), asset.spec.spinning_friction) << name;
-    EXPECT_EQ(body.getRestitution(), asset.spec.restitution) << name;
+    EXPECT_DOUBLE_EQ(body.mass, *asset.spec.mass) << name;
+    EXPECT_EQ(body.friction, asset.spec.friction) << name;
+    EXPECT_EQ(body.rolling_friction, asset.spec.rolling_friction) << name;
+    EXPECT_EQ(body.spinning_friction, asset.spec.spinning_friction) << name;
+    EXPECT_EQ(body.restitution, asset.spec.restitution) << name;
     // Bullet keeps the principal moments: those of the URDF tensor (the step block's has a product ixz).
     Eigen::Vector3d principal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(asset.inertia).eigenvalues();
-    const btVector3 local = body.getLocalInertia();
-    Eigen::Vector3d bullet(local.x(), local.y(), local.z());
+    Eigen::Vector3d bullet = body.principal_inertia;
     std::sort(principal.data(), principal.data() + 3);
     std::sort(bullet.data(), bullet.data() + 3);
     EXPECT_LT((principal - bullet).cwiseAbs().maxCoeff(), 1e-15) << name << ": " << bullet.transpose();

@@ -82,6 +82,7 @@ struct TrialWorld::Bullet {
   std::vector<std::unique_ptr<btCollisionObject>> objects;  // rigid bodies and link colliders
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;
   std::unique_ptr<btMultiBody> robot;
+  std::vector<btRigidBody*> object_bodies;  // TrialWorld::objects_[i]'s body at index i
   std::unique_ptr<btMotionState> table_state;
   btRigidBody* table = nullptr;
 
@@ -105,8 +106,20 @@ struct TrialWorld::Bullet {
 // ---------------------------------------------------------------------------------------------- Robot
 
 struct Robot::Impl {
+  btMultiBody* body = nullptr;                        ///< owned by TrialWorld::Bullet
   std::vector<btMultiBodyJointMotor*> arm_motors;     ///< chain order
   std::vector<btMultiBodyJointMotor*> finger_motors;  ///< left, right
+  std::vector<const btCollisionObject*> left_colliders, right_colliders, all_colliders;
+
+  bool isCollider(const btCollisionObject* o) const {
+    return std::find(all_colliders.begin(), all_colliders.end(), o) != all_colliders.end();
+  }
+  bool isLeftFinger(const btCollisionObject* o) const {
+    return std::find(left_colliders.begin(), left_colliders.end(), o) != left_colliders.end();
+  }
+  bool isRightFinger(const btCollisionObject* o) const {
+    return std::find(right_colliders.begin(), right_colliders.end(), o) != right_colliders.end();
+  }
 };
 
 Robot::Robot() : impl_(std::make_unique<Impl>()) {}
@@ -130,13 +143,13 @@ std::array<double, 2> Robot::fingerTargets(double opening_m) const {
 
 Eigen::VectorXd Robot::armPositions() const {
   Eigen::VectorXd q(arm_links_.size());
-  for (size_t i = 0; i < arm_links_.size(); ++i) q[i] = body_->getJointPos(arm_links_[i]);
+  for (size_t i = 0; i < arm_links_.size(); ++i) q[i] = impl_->body->getJointPos(arm_links_[i]);
   return q;
 }
 
 Eigen::VectorXd Robot::armVelocities() const {
   Eigen::VectorXd v(arm_links_.size());
-  for (size_t i = 0; i < arm_links_.size(); ++i) v[i] = body_->getJointVel(arm_links_[i]);
+  for (size_t i = 0; i < arm_links_.size(); ++i) v[i] = impl_->body->getJointVel(arm_links_[i]);
   return v;
 }
 
@@ -156,18 +169,18 @@ void Robot::resetPosture(const Eigen::VectorXd& q, double opening_m) {
     throw std::invalid_argument("Robot::resetPosture: expected " + std::to_string(arm_links_.size()) +
                                 " joint values, got " + std::to_string(q.size()));
   for (size_t i = 0; i < arm_links_.size(); ++i) {
-    body_->setJointPos(arm_links_[i], btScalar(q[i]));
-    body_->setJointVel(arm_links_[i], 0);
+    impl_->body->setJointPos(arm_links_[i], btScalar(q[i]));
+    impl_->body->setJointVel(arm_links_[i], 0);
   }
   const std::array<double, 2> finger_q = fingerTargets(opening_m);
   for (int k = 0; k < 2; ++k) {
-    body_->setJointPos(finger_links_[k], btScalar(finger_q[k]));
-    body_->setJointVel(finger_links_[k], 0);
+    impl_->body->setJointPos(finger_links_[k], btScalar(finger_q[k]));
+    impl_->body->setJointVel(finger_links_[k], 0);
   }
   btAlignedObjectArray<btQuaternion> scratch_q;
   btAlignedObjectArray<btVector3> scratch_m;
-  body_->forwardKinematics(scratch_q, scratch_m);
-  body_->updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
+  impl_->body->forwardKinematics(scratch_q, scratch_m);
+  impl_->body->updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
   setArmTargets(q, Eigen::VectorXd::Zero(q.size()));
   setFingerOpening(opening_m);
 }
@@ -202,22 +215,23 @@ void Robot::closeFingers(double max_force_n, double speed_mps) {
 }
 
 double Robot::fingerSpeed() const {
-  return std::max(std::abs(body_->getJointVel(finger_links_[0])), std::abs(body_->getJointVel(finger_links_[1])));
+  return std::max(std::abs(impl_->body->getJointVel(finger_links_[0])),
+                  std::abs(impl_->body->getJointVel(finger_links_[1])));
 }
 
 std::array<double, 2> Robot::fingerPositions() const {
-  return {double(body_->getJointPos(finger_links_[0])), double(body_->getJointPos(finger_links_[1]))};
+  return {double(impl_->body->getJointPos(finger_links_[0])), double(impl_->body->getJointPos(finger_links_[1]))};
 }
 
 double Robot::fingerOpening() const {
-  return body_->getJointPos(finger_links_[0]) + body_->getJointPos(finger_links_[1]) + gripper_.closed_gap;
+  return impl_->body->getJointPos(finger_links_[0]) + impl_->body->getJointPos(finger_links_[1]) + gripper_.closed_gap;
 }
 
 Eigen::Isometry3d Robot::linkPose(int link) const {
   if (link < 0 || link >= static_cast<int>(model_->links.size()))
     throw std::out_of_range("Robot::linkPose: no link " + std::to_string(link));
   const btTransform world_from_com =
-      link == 0 ? body_->getBaseWorldTransform() : body_->getLink(link - 1).m_cachedWorldTransform;
+      link == 0 ? impl_->body->getBaseWorldTransform() : impl_->body->getLink(link - 1).m_cachedWorldTransform;
   return toEigen(world_from_com) * com_from_link_[link];
 }
 
@@ -228,8 +242,10 @@ Eigen::Isometry3d Robot::armBasePose() const {
   return arm_base_offset_ ? linkPose(arm_base_link_) * *arm_base_offset_ : linkPose(arm_base_link_);
 }
 
-bool Robot::isRobotCollider(const btCollisionObject* o) const {
-  return std::find(all_colliders_.begin(), all_colliders_.end(), o) != all_colliders_.end();
+void Robot::addJointEffort(int joint, double effort) {
+  if (joint < 0 || joint >= impl_->body->getNumLinks())
+    throw std::out_of_range("Robot::addJointEffort: no joint " + std::to_string(joint));
+  impl_->body->addJointTorque(joint, btScalar(effort));
 }
 
 // ---------------------------------------------------------------------------------------------- World
@@ -374,9 +390,9 @@ void TrialWorld::buildRobot() {
     } else {
       w.addCollisionObject(collider.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
     }
-    r.all_colliders_.push_back(collider.get());
-    if (i - 1 == finger_joint[0]) r.left_colliders_.push_back(collider.get());
-    if (i - 1 == finger_joint[1]) r.right_colliders_.push_back(collider.get());
+    r.impl_->all_colliders.push_back(collider.get());
+    if (i - 1 == finger_joint[0]) r.impl_->left_colliders.push_back(collider.get());
+    if (i - 1 == finger_joint[1]) r.impl_->right_colliders.push_back(collider.get());
     bt_->shapes.push_back(std::move(compound));
     bt_->objects.push_back(std::move(collider));
   }
@@ -435,7 +451,7 @@ void TrialWorld::buildRobot() {
     w.addMultiBodyConstraint(gear.get());
     bt_->constraints.push_back(std::move(gear));
   }
-  r.body_ = body.get();
+  r.impl_->body = body.get();
   bt_->robot = std::move(body);
 
   Eigen::VectorXd home = rs.home.size() ? rs.home : 0.5 * (r.kinematics_->lowerLimits() + r.kinematics_->upperLimits());
@@ -476,9 +492,9 @@ int TrialWorld::addObject(int asset_index, const Eigen::Isometry3d& world_from_o
   bt_->world->addRigidBody(rb.get());
   PlacedObject placed;
   placed.asset_index = asset_index;
-  placed.body = rb.get();
   placed.body_from_object = body_from_object;
   objects_.push_back(placed);
+  bt_->object_bodies.push_back(rb.get());
   bt_->shapes.push_back(std::move(compound));
   bt_->objects.push_back(std::move(rb));
   return static_cast<int>(objects_.size()) - 1;
@@ -627,9 +643,10 @@ double TrialWorld::settle(double max_seconds, double rest_speed, double rest_tim
     step();
     if (!(rest_speed > 0)) continue;
     bool resting = true;
-    for (const auto& o : objects_) {
-      if (o.removed) continue;
-      const double v = o.body->getLinearVelocity().length(), w = o.body->getAngularVelocity().length();
+    for (size_t i = 0; i < objects_.size(); ++i) {
+      if (objects_[i].removed) continue;
+      const btRigidBody* body = bt_->object_bodies[i];
+      const double v = body->getLinearVelocity().length(), w = body->getAngularVelocity().length();
       resting = resting && v < rest_speed && 0.05 * w < rest_speed;
     }
     resting_for = resting ? resting_for + dt : 0.0;
@@ -641,17 +658,29 @@ double TrialWorld::settle(double max_seconds, double rest_speed, double rest_tim
 void TrialWorld::removeObject(int i) {
   PlacedObject& o = objects_.at(i);
   if (o.removed) return;
-  bt_->world->removeRigidBody(o.body);
+  bt_->world->removeRigidBody(bt_->object_bodies[size_t(i)]);
   o.removed = true;
 }
 
 Eigen::Isometry3d TrialWorld::objectPose(int i) const {
   const PlacedObject& o = objects_.at(i);
-  return toEigen(o.body->getWorldTransform()) * o.body_from_object;
+  return toEigen(bt_->object_bodies[size_t(i)]->getWorldTransform()) * o.body_from_object;
 }
 
 Eigen::Vector3d TrialWorld::objectLinearVelocity(int i) const {
-  return toEigen(objects_.at(i).body->getLinearVelocity());
+  return toEigen(bt_->object_bodies.at(i)->getLinearVelocity());
+}
+
+BodyProperties TrialWorld::objectBodyProperties(int i) const {
+  const btRigidBody& body = *bt_->object_bodies.at(i);
+  BodyProperties out;
+  out.mass = body.getMass();
+  out.principal_inertia = toEigen(body.getLocalInertia());
+  out.friction = body.getFriction();
+  out.rolling_friction = body.getRollingFriction();
+  out.spinning_friction = body.getSpinningFriction();
+  out.restitution = body.getRestitution();
+  return out;
 }
 
 double TrialWorld::objectTopZ(int i) const {
@@ -674,34 +703,36 @@ void TrialWorld::step(int n) {
   const btScalar dt = btScalar(scene_.physics.timestep);
   for (int k = 0; k < n; ++k) {
     if (robot_.finger_hold_force_ > 0)  // forces are cleared after every step: apply it before each one
-      for (int f : robot_.finger_links_) robot_.body_->addJointTorque(f, btScalar(-robot_.finger_hold_force_));
+      for (int f : robot_.finger_links_) robot_.impl_->body->addJointTorque(f, btScalar(-robot_.finger_hold_force_));
     bt_->world->stepSimulation(dt, 0, dt);
     time_ += scene_.physics.timestep;
     // There is no floor: an object that fell off the table would fall for ever and, at 50 m/s, look like a
     // solver blow-up. Half a metre below the table top it is out of the experiment.
     for (int i = 0; i < objectCount(); ++i)
       if (!objects_[i].removed &&
-          objects_[i].body->getWorldTransform().getOrigin().z() < scene_.table.topZ() - kFallenBelowTable)
+          bt_->object_bodies[size_t(i)]->getWorldTransform().getOrigin().z() < scene_.table.topZ() - kFallenBelowTable)
         removeObject(i);
   }
 }
 
 bool TrialWorld::unstable() const {
-  for (const auto& o : objects_) {
-    if (o.removed) continue;
-    const btVector3 v = o.body->getLinearVelocity(), w = o.body->getAngularVelocity();
-    const btVector3 p = o.body->getWorldTransform().getOrigin();
+  for (size_t i = 0; i < objects_.size(); ++i) {
+    if (objects_[i].removed) continue;
+    const btRigidBody* body = bt_->object_bodies[i];
+    const btVector3 v = body->getLinearVelocity(), w = body->getAngularVelocity();
+    const btVector3 p = body->getWorldTransform().getOrigin();
     if (!std::isfinite(v.length()) || !std::isfinite(p.length()) || v.length() > kMaxSaneSpeed || w.length() > 500)
       return true;
   }
-  for (int k = 0; k < robot_.body_->getNumLinks(); ++k)
-    if (!std::isfinite(robot_.body_->getJointVel(k)) || std::abs(robot_.body_->getJointVel(k)) > 100) return true;
+  for (int k = 0; k < robot_.impl_->body->getNumLinks(); ++k)
+    if (!std::isfinite(robot_.impl_->body->getJointVel(k)) || std::abs(robot_.impl_->body->getJointVel(k)) > 100)
+      return true;
   return false;
 }
 
 FingerContact TrialWorld::fingerContact(int i) const {
   FingerContact out;
-  const btCollisionObject* target = objects_.at(i).body;
+  const btCollisionObject* target = bt_->object_bodies.at(i);
   const double dt = scene_.physics.timestep;
   const int n = bt_->dispatcher.getNumManifolds();
   for (int k = 0; k < n; ++k) {
@@ -710,10 +741,8 @@ FingerContact TrialWorld::fingerContact(int i) const {
     const btCollisionObject* b = m->getBody1();
     const btCollisionObject* other = a == target ? b : (b == target ? a : nullptr);
     if (!other) continue;
-    const auto& left = robot_.left_colliders_;
-    const auto& right = robot_.right_colliders_;
-    const bool is_left = std::find(left.begin(), left.end(), other) != left.end();
-    const bool is_right = std::find(right.begin(), right.end(), other) != right.end();
+    const bool is_left = robot_.impl_->isLeftFinger(other);
+    const bool is_right = robot_.impl_->isRightFinger(other);
     if (!is_left && !is_right) continue;
     for (int c = 0; c < m->getNumContacts(); ++c) {
       const btManifoldPoint& pt = m->getContactPoint(c);
@@ -732,17 +761,14 @@ FingerContact TrialWorld::fingerContact(int i) const {
 }
 
 bool TrialWorld::robotTouches(int i, bool include_fingers) const {
-  const btCollisionObject* target = objects_.at(i).body;
+  const btCollisionObject* target = bt_->object_bodies.at(i);
   const int n = bt_->dispatcher.getNumManifolds();
   for (int k = 0; k < n; ++k) {
     const btPersistentManifold* m = bt_->dispatcher.getManifoldByIndexInternal(k);
     const btCollisionObject* other =
         m->getBody0() == target ? m->getBody1() : (m->getBody1() == target ? m->getBody0() : nullptr);
-    if (!other || !robot_.isRobotCollider(other)) continue;
-    const bool finger = std::find(robot_.left_colliders_.begin(), robot_.left_colliders_.end(), other) !=
-                            robot_.left_colliders_.end() ||
-                        std::find(robot_.right_colliders_.begin(), robot_.right_colliders_.end(), other) !=
-                            robot_.right_colliders_.end();
+    if (!other || !robot_.impl_->isCollider(other)) continue;
+    const bool finger = robot_.impl_->isLeftFinger(other) || robot_.impl_->isRightFinger(other);
     if (finger && !include_fingers) continue;
     for (int c = 0; c < m->getNumContacts(); ++c)
       if (m->getContactPoint(c).getDistance() < 0.001) return true;
@@ -751,7 +777,7 @@ bool TrialWorld::robotTouches(int i, bool include_fingers) const {
 }
 
 bool TrialWorld::onTable(int i) const {
-  const btCollisionObject* target = objects_.at(i).body;
+  const btCollisionObject* target = bt_->object_bodies.at(i);
   const int n = bt_->dispatcher.getNumManifolds();
   for (int k = 0; k < n; ++k) {
     const btPersistentManifold* m = bt_->dispatcher.getManifoldByIndexInternal(k);

@@ -16,10 +16,6 @@
 #include "graspbench/sim/kinematics.hpp"
 #include "graspbench/sim/scene.hpp"
 
-class btCollisionObject;
-class btMultiBody;
-class btRigidBody;
-
 namespace graspbench::sim {
 
 /// Normal force pressing each finger onto one object, summed over its contact points.
@@ -31,10 +27,20 @@ struct FingerContact {
   bool both(double threshold_n) const { return left_n > threshold_n && right_n > threshold_n; }
 };
 
+/// What the physics engine holds for one object's body (TrialWorld::objectBodyProperties).
+struct BodyProperties {
+  double mass = 0;  ///< kg
+  /// kg·m², the moments about the body's principal axes (the diagonal of its inertia in the principal frame)
+  Eigen::Vector3d principal_inertia = Eigen::Vector3d::Zero();
+  double friction = 0;           ///< Coulomb coefficient (ObjectSpec::friction)
+  double rolling_friction = 0;   ///< ObjectSpec::rolling_friction
+  double spinning_friction = 0;  ///< ObjectSpec::spinning_friction
+  double restitution = 0;        ///< ObjectSpec::restitution
+};
+
 /// One object instance in a world.
 struct PlacedObject {
-  int asset_index = -1;  ///< index into Scene::objects
-  btRigidBody* body = nullptr;
+  int asset_index = -1;                                                ///< index into Scene::objects
   Eigen::Isometry3d body_from_object = Eigen::Isometry3d::Identity();  ///< principal frame <- mesh-COM frame
   bool removed = false;  ///< taken out of the world (cleared in clutter rounds)
 };
@@ -73,10 +79,10 @@ class Robot {
   Eigen::Isometry3d linkPose(int link) const;
   /// World <- arm base link (the frame kinematics() works in).
   Eigen::Isometry3d armBasePose() const;
-  const std::vector<const btCollisionObject*>& leftFingerColliders() const { return left_colliders_; }
-  const std::vector<const btCollisionObject*>& rightFingerColliders() const { return right_colliders_; }
-  bool isRobotCollider(const btCollisionObject* o) const;
-  btMultiBody* multibody() const { return body_; }
+  /// Adds `effort` (N for a prismatic joint, N·m for a revolute one) to joint `joint` (an index into
+  /// RobotModel::joints) for the next step only: the engine clears applied forces after every step. Throws
+  /// std::out_of_range for an index outside the model's joints.
+  void addJointEffort(int joint, double effort);
   const RobotModel& model() const { return *model_; }
   /// The gripper read from the URDF (Scene::gripper; read from the model when a scene built in code has none).
   const GripperModel& gripper() const { return gripper_; }
@@ -85,18 +91,16 @@ class Robot {
 
  private:
   friend class TrialWorld;
-  struct Impl;  ///< the Bullet motors (kept out of this header)
+  struct Impl;  ///< the Bullet multibody, its colliders and motors (kept out of this header)
   Robot();
   std::unique_ptr<Impl> impl_;
   const RobotModel* model_ = nullptr;
   GripperModel gripper_;
   std::unique_ptr<ArmKinematics> kinematics_;
-  btMultiBody* body_ = nullptr;
   std::vector<int> arm_links_;  ///< multibody link index of each arm dof
   Eigen::VectorXd arm_velocity_limits_;
   int finger_links_[2] = {-1, -1};
   std::vector<Eigen::Isometry3d> com_from_link_;  ///< per model link: COM frame <- link frame
-  std::vector<const btCollisionObject*> left_colliders_, right_colliders_, all_colliders_;
   std::vector<double> arm_max_impulse_;
   double finger_max_impulse_ = 0;
   double finger_hold_force_ = 0;  ///< N per finger applied each step by holdFingersWithForce; 0 = motors
@@ -131,6 +135,8 @@ class TrialWorld {
   /// World pose of object i's mesh-COM frame (mesh axes, origin at the centre of mass).
   Eigen::Isometry3d objectPose(int i) const;
   Eigen::Vector3d objectLinearVelocity(int i) const;
+  /// Mass, inertia and contact coefficients the engine holds for object i.
+  BodyProperties objectBodyProperties(int i) const;
   /// Lowest point of object i's collision geometry in the world, m.
   double objectBottomZ(int i) const;
   /// Highest point of object i's collision shape (world z, m).
