@@ -48,6 +48,101 @@ std::unique_ptr<btCollisionShape> geometryShape(const Geometry& g) {
   return nullptr;
 }
 
+/// The robot's links as Bullet sees them: each link's Bullet frame is its centre of mass with principal axes.
+struct LinkInertials {
+  std::vector<Eigen::Isometry3d> link_from_com;  ///< per model link: link frame <- COM frame
+  std::vector<Eigen::Isometry3d> com_from_link;  ///< per model link: COM frame <- link frame
+  std::vector<Eigen::Vector3d> inertia_diag;     ///< per model link: principal moments, kg·m²
+  std::vector<double> mass;                      ///< per model link, kg
+};
+
+LinkInertials linkInertials(const RobotModel& m) {
+  const int n_links = static_cast<int>(m.links.size());
+  LinkInertials out;
+  out.link_from_com.resize(n_links);
+  out.com_from_link.resize(n_links);
+  out.inertia_diag.resize(n_links);
+  out.mass.resize(n_links);
+  for (int i = 0; i < n_links; ++i) {
+    const Inertial& in = m.links[i].inertial;
+    // Massless helper links (e.g. the TCP frame) get a token mass: Featherstone needs invertible links.
+    out.mass[i] = in.mass > 0 ? in.mass : 1e-3;
+    const Eigen::Matrix3d inertia = in.mass > 0 ? in.inertia : Eigen::Matrix3d::Identity() * 1e-7;
+    auto [axes, diag] = principalAxes(inertia);
+    Eigen::Isometry3d principal = Eigen::Isometry3d::Identity();
+    principal.linear() = axes;
+    out.link_from_com[i] = in.origin * principal;
+    out.inertia_diag[i] = diag;
+    out.com_from_link[i] = out.link_from_com[i].inverse();
+  }
+  return out;
+}
+
+/// Sets up multibody link k, the child of model joint `j` (= joints[k]), between the two links' COM frames.
+void setUpJointLink(btMultiBody& body, int k, const Joint& j, const LinkInertials& inertials) {
+  const int child = j.child_link, parent = j.parent_link;
+  const Eigen::Isometry3d& pc = inertials.link_from_com[parent];  // parent link <- parent COM
+  const Eigen::Isometry3d& cc = inertials.link_from_com[child];   // child link <- child COM
+  // Rotation taking parent-COM coordinates to child-COM coordinates at q = 0.
+  const Eigen::Matrix3d rot_parent_to_this = (cc.linear().transpose() * j.origin.linear().transpose() * pc.linear());
+  const Eigen::Vector3d parent_com_to_pivot = pc.linear().transpose() * (j.origin.translation() - pc.translation());
+  const Eigen::Vector3d pivot_to_com = cc.linear().transpose() * cc.translation();
+  const Eigen::Vector3d axis = cc.linear().transpose() * j.axis;
+  // btQuaternion built from the matrix maps parent to this frame (Bullet's rotParentToThis convention).
+  const btQuaternion q = toBt(rot_parent_to_this);
+  const int bt_parent = parent - 1;
+  const btScalar mass = btScalar(inertials.mass[child]);
+  const btVector3 inertia = toBt(inertials.inertia_diag[child]);
+  switch (j.type) {
+    case JointType::Revolute:
+      body.setupRevolute(k, mass, inertia, bt_parent, q, toBt(axis), toBt(parent_com_to_pivot), toBt(pivot_to_com),
+                         true);
+      break;
+    case JointType::Prismatic:
+      body.setupPrismatic(k, mass, inertia, bt_parent, q, toBt(axis), toBt(parent_com_to_pivot), toBt(pivot_to_com),
+                          true);
+      break;
+    case JointType::Fixed:
+      body.setupFixed(k, mass, inertia, bt_parent, q, toBt(parent_com_to_pivot), toBt(pivot_to_com), true);
+      break;
+  }
+  body.getLink(k).m_jointDamping = btScalar(j.damping);
+  body.getLink(k).m_jointFriction = btScalar(j.friction);
+}
+
+/// The robot as a fixed-base multibody with its root link at `world_from_root`: one multibody link per model
+/// joint, finalized, not yet in a world.
+std::unique_ptr<btMultiBody> robotMultiBody(const RobotModel& m, const Eigen::Isometry3d& world_from_root,
+                                            const LinkInertials& inertials) {
+  const int n_links = static_cast<int>(m.links.size());
+  auto body = std::make_unique<btMultiBody>(n_links - 1, btScalar(inertials.mass[0]), toBt(inertials.inertia_diag[0]),
+                                            true, false);
+  const Eigen::Isometry3d world_from_base_com = world_from_root * inertials.link_from_com[0];
+  body->setBasePos(toBt(Eigen::Vector3d(world_from_base_com.translation())));
+  body->setWorldToBaseRot(toBt(Eigen::Matrix3d(world_from_base_com.linear())).inverse());
+  for (int k = 0; k < n_links - 1; ++k) setUpJointLink(*body, k, m.joints[k], inertials);
+  body->finalizeMultiDof();
+  body->setHasSelfCollision(false);
+  body->setLinearDamping(0);
+  body->setAngularDamping(0);
+  body->setUseGyroTerm(true);
+  body->setCanSleep(false);
+  return body;
+}
+
+/// A link's collision shapes as one compound in its COM frame; the children go to `shapes`, which owns them.
+std::unique_ptr<btCompoundShape> linkCompound(const Link& link, const Eigen::Isometry3d& com_from_link,
+                                              std::vector<std::unique_ptr<btCollisionShape>>& shapes) {
+  auto compound = std::make_unique<btCompoundShape>();
+  for (const Geometry& g : link.collisions) {
+    auto shape = geometryShape(g);
+    shape->setMargin(std::min<btScalar>(shape->getMargin(), btScalar(0.001)));
+    compound->addChildShape(toBt(com_from_link * g.origin), shape.get());
+    shapes.push_back(std::move(shape));
+  }
+  return compound;
+}
+
 constexpr double kPadFriction = 1.0;            // fingers' rubber pads; Bullet multiplies it with the object's μ
 constexpr double kPadSpinningFriction = 0.003;  // torsional friction (m) keeps a pinched object from pivoting
 constexpr double kMaxSaneSpeed = 50.0;          // m/s; beyond this the simulation has blown up
@@ -231,6 +326,25 @@ void TrialWorld::buildRobot() {
   const RobotModel& m = *scene_.robot_model;
   const RobotSettings& rs = scene_.robot;
   Robot& r = robot_;
+  setUpRobotModel();
+  const LinkInertials inertials = linkInertials(m);
+  r.com_from_link_ = inertials.com_from_link;
+  auto body = robotMultiBody(m, rs.base_pose, inertials);
+  bt_->world->addMultiBody(body.get());
+  r.impl_->body = body.get();
+  bt_->robot = std::move(body);  // the stages below find it there
+  addRobotColliders();
+  addRobotMotors();
+  addFingerGear();
+
+  Eigen::VectorXd home = rs.home.size() ? rs.home : 0.5 * (r.kinematics_->lowerLimits() + r.kinematics_->upperLimits());
+  r.resetPosture(home, r.gripper_.max_opening);
+}
+
+void TrialWorld::setUpRobotModel() {
+  const RobotModel& m = *scene_.robot_model;
+  const RobotSettings& rs = scene_.robot;
+  Robot& r = robot_;
   r.model_ = &m;
   // Scene::load fills Scene::gripper; a scene put together in code may leave it to be read here.
   r.gripper_ = scene_.gripper.finger_joints[0] >= 0 ? scene_.gripper : GripperModel::fromRobot(m, rs);
@@ -245,84 +359,22 @@ void TrialWorld::buildRobot() {
     if (j.mimic && j.name != rs.finger_joints[0] && j.name != rs.finger_joints[1])
       throw std::invalid_argument(m.source_path + ": joint '" + j.name +
                                   "' has a <mimic>; only a finger joint may mimic");
+  for (int f = 0; f < 2; ++f) r.finger_links_[f] = m.jointIndex(rs.finger_joints[f]);
+}
 
-  // Each link's Bullet frame is its centre of mass with principal axes.
-  const int n_links = static_cast<int>(m.links.size());
-  std::vector<Eigen::Isometry3d> link_from_com(n_links);
-  std::vector<Eigen::Vector3d> inertia_diag(n_links);
-  std::vector<double> mass(n_links);
-  r.com_from_link_.resize(n_links);
-  for (int i = 0; i < n_links; ++i) {
-    const Inertial& in = m.links[i].inertial;
-    // Massless helper links (e.g. the TCP frame) get a token mass: Featherstone needs invertible links.
-    mass[i] = in.mass > 0 ? in.mass : 1e-3;
-    const Eigen::Matrix3d inertia = in.mass > 0 ? in.inertia : Eigen::Matrix3d::Identity() * 1e-7;
-    auto [axes, diag] = principalAxes(inertia);
-    Eigen::Isometry3d principal = Eigen::Isometry3d::Identity();
-    principal.linear() = axes;
-    link_from_com[i] = in.origin * principal;
-    inertia_diag[i] = diag;
-    r.com_from_link_[i] = link_from_com[i].inverse();
-  }
-
-  auto body = std::make_unique<btMultiBody>(n_links - 1, btScalar(mass[0]), toBt(inertia_diag[0]), true, false);
-  const Eigen::Isometry3d world_from_base_com = rs.base_pose * link_from_com[0];
-  body->setBasePos(toBt(Eigen::Vector3d(world_from_base_com.translation())));
-  body->setWorldToBaseRot(toBt(Eigen::Matrix3d(world_from_base_com.linear())).inverse());
-
-  for (int k = 0; k < n_links - 1; ++k) {
-    const Joint& j = m.joints[k];
-    const int child = j.child_link, parent = j.parent_link;
-    const Eigen::Isometry3d& pc = link_from_com[parent];  // parent link <- parent COM
-    const Eigen::Isometry3d& cc = link_from_com[child];   // child link <- child COM
-    // Rotation taking parent-COM coordinates to child-COM coordinates at q = 0.
-    const Eigen::Matrix3d rot_parent_to_this = (cc.linear().transpose() * j.origin.linear().transpose() * pc.linear());
-    const Eigen::Vector3d parent_com_to_pivot = pc.linear().transpose() * (j.origin.translation() - pc.translation());
-    const Eigen::Vector3d pivot_to_com = cc.linear().transpose() * cc.translation();
-    const Eigen::Vector3d axis = cc.linear().transpose() * j.axis;
-    // btQuaternion built from the matrix maps parent to this frame (Bullet's rotParentToThis convention).
-    const btQuaternion q = toBt(rot_parent_to_this);
-    const int bt_parent = parent - 1;
-    switch (j.type) {
-      case JointType::Revolute:
-        body->setupRevolute(k, btScalar(mass[child]), toBt(inertia_diag[child]), bt_parent, q, toBt(axis),
-                            toBt(parent_com_to_pivot), toBt(pivot_to_com), true);
-        break;
-      case JointType::Prismatic:
-        body->setupPrismatic(k, btScalar(mass[child]), toBt(inertia_diag[child]), bt_parent, q, toBt(axis),
-                             toBt(parent_com_to_pivot), toBt(pivot_to_com), true);
-        break;
-      case JointType::Fixed:
-        body->setupFixed(k, btScalar(mass[child]), toBt(inertia_diag[child]), bt_parent, q, toBt(parent_com_to_pivot),
-                         toBt(pivot_to_com), true);
-        break;
-    }
-    body->getLink(k).m_jointDamping = btScalar(j.damping);
-    body->getLink(k).m_jointFriction = btScalar(j.friction);
-  }
-  body->finalizeMultiDof();
-  body->setHasSelfCollision(false);
-  body->setLinearDamping(0);
-  body->setAngularDamping(0);
-  body->setUseGyroTerm(true);
-  body->setCanSleep(false);
+void TrialWorld::addRobotColliders() {
+  const RobotModel& m = *scene_.robot_model;
+  Robot& r = robot_;
+  btMultiBody* body = bt_->robot.get();
   btMultiBodyDynamicsWorld& w = *bt_->world;
-  w.addMultiBody(body.get());
-
-  const int finger_joint[2] = {m.jointIndex(rs.finger_joints[0]), m.jointIndex(rs.finger_joints[1])};
+  const int* finger_joint = r.finger_links_;
   // Colliders: one compound per link with collision geometry. They live in the default group (a link whose
   // colliders are all in the static group drops out of the simulation island and its motor is skipped).
-  for (int i = 0; i < n_links; ++i) {
+  for (int i = 0; i < static_cast<int>(m.links.size()); ++i) {
     const Link& link = m.links[i];
     if (link.collisions.empty()) continue;
-    auto compound = std::make_unique<btCompoundShape>();
-    for (const Geometry& g : link.collisions) {
-      auto shape = geometryShape(g);
-      shape->setMargin(std::min<btScalar>(shape->getMargin(), btScalar(0.001)));
-      compound->addChildShape(toBt(r.com_from_link_[i] * g.origin), shape.get());
-      bt_->shapes.push_back(std::move(shape));
-    }
-    auto collider = std::make_unique<btMultiBodyLinkCollider>(body.get(), i - 1);
+    auto compound = linkCompound(link, r.com_from_link_[i], bt_->shapes);
+    auto collider = std::make_unique<btMultiBodyLinkCollider>(body, i - 1);
     collider->setCollisionShape(compound.get());
     const bool is_finger = (i - 1 == finger_joint[0]) || (i - 1 == finger_joint[1]);
     collider->setFriction(btScalar(is_finger ? kPadFriction : 0.5));
@@ -348,17 +400,23 @@ void TrialWorld::buildRobot() {
     bt_->shapes.push_back(std::move(compound));
     bt_->objects.push_back(std::move(collider));
   }
+}
 
+void TrialWorld::addRobotMotors() {
+  const RobotModel& m = *scene_.robot_model;
+  Robot& r = robot_;
+  btMultiBody* body = bt_->robot.get();
+  btMultiBodyDynamicsWorld& w = *bt_->world;
   // Limits and motors for every movable joint.
   const auto& chain = r.kinematics_->jointIndices();
-  for (int k = 0; k < n_links - 1; ++k) {
+  for (int k = 0; k < static_cast<int>(m.links.size()) - 1; ++k) {
     const Joint& j = m.joints[k];
     if (j.type == JointType::Fixed) continue;
-    auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(body.get(), k, btScalar(j.lower), btScalar(j.upper));
+    auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(body, k, btScalar(j.lower), btScalar(j.upper));
     w.addMultiBodyConstraint(limit.get());
     bt_->constraints.push_back(std::move(limit));
     const double max_impulse = j.effort * scene_.physics.timestep;
-    auto motor = std::make_unique<btMultiBodyJointMotor>(body.get(), k, 0, btScalar(max_impulse));
+    auto motor = std::make_unique<btMultiBodyJointMotor>(body, k, 0, btScalar(max_impulse));
     w.addMultiBodyConstraint(motor.get());
     const bool in_arm = std::find(chain.begin(), chain.end(), k) != chain.end();
     if (in_arm) {
@@ -383,31 +441,31 @@ void TrialWorld::buildRobot() {
   r.arm_velocity_limits_.resize(static_cast<Eigen::Index>(links.size()));
   for (size_t i = 0; i < links.size(); ++i) r.arm_velocity_limits_[Eigen::Index(i)] = m.joints[links[i]].velocity;
   for (int f = 0; f < 2; ++f) {
-    r.finger_links_[f] = finger_joint[f];
     for (auto& c : bt_->constraints)
-      if (auto* motor = dynamic_cast<btMultiBodyJointMotor*>(c.get()); motor && motor->getLinkA() == finger_joint[f])
+      if (auto* motor = dynamic_cast<btMultiBodyJointMotor*>(c.get()); motor && motor->getLinkA() == r.finger_links_[f])
         r.impl_->finger_motors.push_back(motor);
-    r.finger_max_impulse_ = m.joints[finger_joint[f]].effort * scene_.physics.timestep;
+    r.finger_max_impulse_ = m.joints[r.finger_links_[f]].effort * scene_.physics.timestep;
   }
-  if (const int fo = r.gripper_.mimic_follower; fo >= 0) {
-    // <mimic>: a gear constraint holds q_follower = multiplier · q_driver + offset (Bullet's row reads
-    // q_A·1 + q_B·ratio = target, with A the follower and B the driver).
-    const int follower = finger_joint[fo], driver = finger_joint[1 - fo];
-    auto gear = std::make_unique<btMultiBodyGearConstraint>(body.get(), follower, body.get(), driver,
-                                                            btVector3(0, 0, 0), btVector3(0, 0, 0),
-                                                            btMatrix3x3::getIdentity(), btMatrix3x3::getIdentity());
-    gear->setGearRatio(btScalar(-r.gripper_.mimic_multiplier));
-    gear->setRelativePositionTarget(btScalar(r.gripper_.mimic_offset));
-    gear->setErp(btScalar(0.2));
-    gear->setMaxAppliedImpulse(btScalar(10 * m.joints[follower].effort * scene_.physics.timestep));
-    w.addMultiBodyConstraint(gear.get());
-    bt_->constraints.push_back(std::move(gear));
-  }
-  r.impl_->body = body.get();
-  bt_->robot = std::move(body);
+}
 
-  Eigen::VectorXd home = rs.home.size() ? rs.home : 0.5 * (r.kinematics_->lowerLimits() + r.kinematics_->upperLimits());
-  r.resetPosture(home, r.gripper_.max_opening);
+void TrialWorld::addFingerGear() {
+  const RobotModel& m = *scene_.robot_model;
+  const Robot& r = robot_;
+  const int fo = r.gripper_.mimic_follower;
+  if (fo < 0) return;
+  btMultiBody* body = bt_->robot.get();
+  // <mimic>: a gear constraint holds q_follower = multiplier · q_driver + offset (Bullet's row reads
+  // q_A·1 + q_B·ratio = target, with A the follower and B the driver).
+  const int follower = r.finger_links_[fo], driver = r.finger_links_[1 - fo];
+  auto gear =
+      std::make_unique<btMultiBodyGearConstraint>(body, follower, body, driver, btVector3(0, 0, 0), btVector3(0, 0, 0),
+                                                  btMatrix3x3::getIdentity(), btMatrix3x3::getIdentity());
+  gear->setGearRatio(btScalar(-r.gripper_.mimic_multiplier));
+  gear->setRelativePositionTarget(btScalar(r.gripper_.mimic_offset));
+  gear->setErp(btScalar(0.2));
+  gear->setMaxAppliedImpulse(btScalar(10 * m.joints[follower].effort * scene_.physics.timestep));
+  bt_->world->addMultiBodyConstraint(gear.get());
+  bt_->constraints.push_back(std::move(gear));
 }
 
 int TrialWorld::addObject(int asset_index, const Eigen::Isometry3d& world_from_object) {

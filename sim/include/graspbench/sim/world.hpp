@@ -163,7 +163,14 @@ class TrialWorld {
 
  private:
   struct Bullet;
+  /// Puts the scene's robot into the world, in its home posture, by stages: its model, gripper and frames; the
+  /// multibody; one collider per link with collision geometry; every movable joint's limit and motor; the gear
+  /// that holds a mimicking finger to the other.
   void buildRobot();
+  void setUpRobotModel();
+  void addRobotColliders();
+  void addRobotMotors();
+  void addFingerGear();
   /// Scatter and packed placement: `count` objects standing as authored, apart by min_separation; an object
   /// for which no free spot is found in 100 draws is left out rather than put into another one.
   void placeStanding(std::mt19937_64& rng, int count, bool packed);
