@@ -13,7 +13,6 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
-#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -339,21 +338,9 @@ Joint convertJoint(const Context& ctx, const urdf::Joint& in) {
   return out;
 }
 
-}  // namespace
-
-RobotModel RobotModel::loadUrdf(const std::string& path, const UrdfLoadOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open URDF file for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw std::runtime_error(path + ": error while reading the URDF file");
-  RobotModel model = parseUrdf(text.str(), path, options);
-  for (const auto& w : model.warnings) std::cerr << "warning: " << w << "\n";
-  return model;
-}
-
-RobotModel RobotModel::parseUrdf(const std::string& xml, const std::string& source_name,
-                                 const UrdfLoadOptions& options) {
+/// The load context of `source_name`: its folder, against which relative mesh paths resolve, and the folders
+/// `package://` URIs are looked for in (options.package_paths, then ROS_PACKAGE_PATH when asked).
+Context makeContext(const std::string& source_name, const UrdfLoadOptions& options) {
   Context ctx;
   ctx.source = source_name;
   ctx.base_dir = fs::path(source_name).parent_path();
@@ -366,7 +353,11 @@ RobotModel RobotModel::parseUrdf(const std::string& xml, const std::string& sour
         if (!entry.empty()) search.emplace_back(entry);
     }
   ctx.packages = std::make_shared<PackageIndex>(std::move(search));
+  return ctx;
+}
 
+/// urdfdom's model of `xml`, checked: XML text, a valid URDF, exactly one root link.
+urdf::ModelInterfaceSharedPtr parseModel(const Context& ctx, const std::string& xml) {
   if (const auto bad = detail::findXmlTextProblem(xml))
     ctx.fail("malformed XML: line " + std::to_string(bad->line) + ", column " + std::to_string(bad->column) + ": " +
              bad->message);
@@ -383,75 +374,81 @@ RobotModel RobotModel::parseUrdf(const std::string& xml, const std::string& sour
     for (const auto& r : roots) list += (list.empty() ? "" : ", ") + r;
     ctx.fail("expected exactly one root link, got " + std::to_string(roots.size()) + " (" + list + ")");
   }
+  return model;
+}
 
-  RobotModel out;
-  out.name = model->getName();
-  out.source_path = source_name;
+/// Converts urdfdom's tree into a RobotModel's links and joints: depth-first, children ordered by joint name, so
+/// the order does not depend on urdfdom internals.
+struct TreeWalk {
+  Context& ctx;
+  const urdf::ModelInterface& model;
+  RobotModel& out;
+  std::map<std::string, const urdf::Joint*> urdf_joints;  ///< the URDF joint of each converted joint, by name
 
-  // Depth-first, children ordered by joint name, so the order does not depend on urdfdom internals.
-  // `parent_index` is the model link the URDF link hangs from and `parent_offset` that link's frame <- the URDF
-  // parent's frame (identity unless the URDF parent was merged into it).
-  std::map<std::string, const urdf::Joint*> urdf_joints;
-  std::function<void(const urdf::LinkConstSharedPtr&, int, const Eigen::Isometry3d&)> visit =
-      [&](const urdf::LinkConstSharedPtr& link, int parent_index, const Eigen::Isometry3d& parent_offset) {
-        Link converted = convertLink(ctx, *link);
-        int index = static_cast<int>(out.links.size());
-        Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();  // model link <- this URDF link
-        if (parent_index < 0) {
-          out.links.push_back(std::move(converted));
-        } else {
-          const auto& uj = *link->parent_joint;
-          urdf_joints[uj.name] = &uj;
-          Joint j = convertJoint(ctx, uj);
-          j.origin = parent_offset * j.origin;
-          j.parent_link = parent_index;
-          const bool massless = !link->inertial || link->inertial->mass == 0;
-          const bool has_shapes = !converted.collisions.empty() || !converted.visuals.empty();
-          if (j.type == JointType::Fixed && massless && (has_shapes || !link->child_joints.empty())) {
-            // Merged into the parent: shapes move over with composed origins, the name stays a frame.
-            Link& parent = out.links[parent_index];
-            for (Geometry g : converted.collisions) {
-              g.origin = j.origin * g.origin;
-              parent.collisions.push_back(std::move(g));
-            }
-            for (Geometry g : converted.visuals) {
-              g.origin = j.origin * g.origin;
-              parent.visuals.push_back(std::move(g));
-            }
-            out.merged_frames.push_back(LinkFrame{converted.name, parent_index, j.origin});
-            index = parent_index;
-            offset = j.origin;
-          } else {
-            if (massless && j.type == JointType::Fixed) converted.inertial = Inertial{};  // a massless frame link
-            j.child_link = index;
-            validateInertial(ctx, converted,
-                             static_cast<bool>(link->inertial) && !(massless && j.type == JointType::Fixed),
-                             j.type != JointType::Fixed, j.name);
-            // A moving link without colliders drops out of Bullet's simulation islands and its motor is skipped.
-            if (j.type != JointType::Fixed && converted.collisions.empty())
-              ctx.fail("link '" + converted.name + "': has no <collision> but moves (joint '" + j.name +
-                       "' is not fixed); a moving link needs at least one collision shape");
-            out.links.push_back(std::move(converted));
-            out.joints.push_back(std::move(j));
-          }
-        }
-        std::vector<urdf::JointSharedPtr> children = link->child_joints;
-        std::sort(children.begin(), children.end(), [](const auto& a, const auto& b) { return a->name < b->name; });
-        for (const auto& cj : children) {
-          auto child = model->getLink(cj->child_link_name);
-          if (!child) ctx.fail("joint '" + cj->name + "': child link '" + cj->child_link_name + "' not found");
-          visit(child, index, offset);
-        }
-      };
-  visit(model->getRoot(), -1, Eigen::Isometry3d::Identity());
-  if (const double m0 = out.links[0].inertial.mass; !(m0 >= 0))
-    ctx.fail("link '" + out.links[0].name + "': inertial mass: expected >= 0, got " + num(m0));
-  if (out.links.size() + out.merged_frames.size() != model->links_.size())
-    ctx.fail("only " + std::to_string(out.links.size() + out.merged_frames.size()) + " of " +
-             std::to_string(model->links_.size()) + " links are reachable from the root link '" +
-             model->getRoot()->name + "'");
+  /// Converts `link` and its subtree. `parent_index` is the model link it hangs from (-1 for the root) and
+  /// `parent_offset` that link's frame <- the URDF parent's frame (identity unless the URDF parent was merged into
+  /// it).
+  void visit(const urdf::LinkConstSharedPtr& link, int parent_index, const Eigen::Isometry3d& parent_offset) {
+    Link converted = convertLink(ctx, *link);
+    int index = static_cast<int>(out.links.size());
+    Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();  // model link <- this URDF link
+    if (parent_index < 0)
+      out.links.push_back(std::move(converted));
+    else
+      index = attach(*link, std::move(converted), parent_index, parent_offset, offset);
+    std::vector<urdf::JointSharedPtr> children = link->child_joints;
+    std::sort(children.begin(), children.end(), [](const auto& a, const auto& b) { return a->name < b->name; });
+    for (const auto& cj : children) {
+      auto child = model.getLink(cj->child_link_name);
+      if (!child) ctx.fail("joint '" + cj->name + "': child link '" + cj->child_link_name + "' not found");
+      visit(child, index, offset);
+    }
+  }
 
-  // <mimic>: resolved once every joint has its index.
+  /// Attaches a non-root link by its parent joint: merged into the parent when it is a massless link on a fixed
+  /// joint with shapes or children, else a model link of its own with its joint (checked). Returns the model link
+  /// it became (part of) and sets `offset` to that link's frame <- this URDF link's.
+  int attach(const urdf::Link& link, Link converted, int parent_index, const Eigen::Isometry3d& parent_offset,
+             Eigen::Isometry3d& offset) {
+    const auto& uj = *link.parent_joint;
+    urdf_joints[uj.name] = &uj;
+    Joint j = convertJoint(ctx, uj);
+    j.origin = parent_offset * j.origin;
+    j.parent_link = parent_index;
+    const bool massless = !link.inertial || link.inertial->mass == 0;
+    const bool has_shapes = !converted.collisions.empty() || !converted.visuals.empty();
+    if (j.type == JointType::Fixed && massless && (has_shapes || !link.child_joints.empty())) {
+      // Merged into the parent: shapes move over with composed origins, the name stays a frame.
+      Link& parent = out.links[parent_index];
+      for (Geometry g : converted.collisions) {
+        g.origin = j.origin * g.origin;
+        parent.collisions.push_back(std::move(g));
+      }
+      for (Geometry g : converted.visuals) {
+        g.origin = j.origin * g.origin;
+        parent.visuals.push_back(std::move(g));
+      }
+      out.merged_frames.push_back(LinkFrame{converted.name, parent_index, j.origin});
+      offset = j.origin;
+      return parent_index;
+    }
+    const int index = static_cast<int>(out.links.size());
+    if (massless && j.type == JointType::Fixed) converted.inertial = Inertial{};  // a massless frame link
+    j.child_link = index;
+    validateInertial(ctx, converted, static_cast<bool>(link.inertial) && !(massless && j.type == JointType::Fixed),
+                     j.type != JointType::Fixed, j.name);
+    // A moving link without colliders drops out of Bullet's simulation islands and its motor is skipped.
+    if (j.type != JointType::Fixed && converted.collisions.empty())
+      ctx.fail("link '" + converted.name + "': has no <collision> but moves (joint '" + j.name +
+               "' is not fixed); a moving link needs at least one collision shape");
+    out.links.push_back(std::move(converted));
+    out.joints.push_back(std::move(j));
+    return index;
+  }
+};
+
+/// <mimic>: resolved once every joint has its index (`urdf_joints`: the URDF joint of each model joint, by name).
+void resolveMimics(const Context& ctx, const std::map<std::string, const urdf::Joint*>& urdf_joints, RobotModel& out) {
   for (Joint& j : out.joints) {
     const urdf::Joint& uj = *urdf_joints.at(j.name);
     if (!uj.mimic) continue;
@@ -472,6 +469,38 @@ RobotModel RobotModel::parseUrdf(const std::string& xml, const std::string& sour
     mimic.joint = static_cast<int>(followed - out.joints.begin());
     j.mimic = mimic;
   }
+}
+
+}  // namespace
+
+RobotModel RobotModel::loadUrdf(const std::string& path, const UrdfLoadOptions& options) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open URDF file for reading");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw std::runtime_error(path + ": error while reading the URDF file");
+  RobotModel model = parseUrdf(text.str(), path, options);
+  for (const auto& w : model.warnings) std::cerr << "warning: " << w << "\n";
+  return model;
+}
+
+RobotModel RobotModel::parseUrdf(const std::string& xml, const std::string& source_name,
+                                 const UrdfLoadOptions& options) {
+  Context ctx = makeContext(source_name, options);
+  const urdf::ModelInterfaceSharedPtr model = parseModel(ctx, xml);
+
+  RobotModel out;
+  out.name = model->getName();
+  out.source_path = source_name;
+  TreeWalk walk{ctx, *model, out, {}};
+  walk.visit(model->getRoot(), -1, Eigen::Isometry3d::Identity());
+  if (const double m0 = out.links[0].inertial.mass; !(m0 >= 0))
+    ctx.fail("link '" + out.links[0].name + "': inertial mass: expected >= 0, got " + num(m0));
+  if (out.links.size() + out.merged_frames.size() != model->links_.size())
+    ctx.fail("only " + std::to_string(out.links.size() + out.merged_frames.size()) + " of " +
+             std::to_string(model->links_.size()) + " links are reachable from the root link '" +
+             model->getRoot()->name + "'");
+  resolveMimics(ctx, walk.urdf_joints, out);
   out.warnings = std::move(ctx.warnings);
   return out;
 }
