@@ -47,6 +47,105 @@ std::string vecText(const Eigen::VectorXd& v) {
   return s.str();
 }
 
+/// Throws std::invalid_argument (prefixed with `description`) for a target pose with non-finite entries or a linear
+/// part that is not a rotation, and for options out of their ranges.
+void checkIkRequest(const std::string& description, const Eigen::Isometry3d& target, const IkOptions& options) {
+  if (!target.matrix().allFinite()) {
+    std::ostringstream s;
+    s << description << ": inverse: target pose has non-finite entries:\n" << target.matrix();
+    throw std::invalid_argument(s.str());
+  }
+  const Eigen::Matrix3d r_target = target.linear();
+  const double orth = (r_target.transpose() * r_target - Eigen::Matrix3d::Identity()).norm();
+  if (orth > 1e-6 || r_target.determinant() < 0)
+    throw std::invalid_argument(description + ": inverse: target rotation is not a rotation matrix (|RᵀR − I| = " +
+                                std::to_string(orth) + ", det = " + std::to_string(r_target.determinant()) + ")");
+  if (!(options.damping >= 0) || options.max_iterations < 1 || options.restarts < 0 ||
+      !(options.position_tolerance > 0) || !(options.orientation_tolerance > 0))
+    throw std::invalid_argument(description +
+                                ": inverse: options need damping >= 0, max_iterations >= 1, restarts >= 0 and "
+                                "positive tolerances");
+}
+
+/// The 6-d pose error of `tip` against `target` (whose rotation is `r_target`): position (m), then the rotation
+/// vector (rad) taking the tip's orientation to the target's.
+Eigen::Matrix<double, 6, 1> poseError(const Eigen::Isometry3d& target, const Eigen::Matrix3d& r_target,
+                                      const Eigen::Isometry3d& tip) {
+  Eigen::Matrix<double, 6, 1> e;
+  e.head<3>() = target.translation() - tip.translation();
+  e.tail<3>() = rotationVector(r_target * tip.linear().transpose());
+  return e;
+}
+
+/// The best posture over all attempts: a success beats a failure, then the lower score decides.
+struct BestPosture {
+  IkResult result;
+  double score = std::numeric_limits<double>::infinity();
+
+  void offer(const Eigen::VectorXd& q, bool ok, double position_error, double orientation_error, double q_score) {
+    if ((ok && !result.success) || (ok == result.success && q_score < score)) {
+      result.success = ok;
+      result.q = q;
+      result.position_error = position_error;
+      result.orientation_error = orientation_error;
+      score = q_score;
+    }
+  }
+};
+
+/// The pull toward `home` in the exact null space of the active Jacobian `ja`, so that posture motion does not
+/// disturb the tip; zero for the joints that are not `active`.
+Eigen::VectorXd nullSpacePull(const Eigen::Matrix<double, 6, Eigen::Dynamic>& ja, const Eigen::VectorXd& q,
+                              const Eigen::VectorXd& home, const std::vector<bool>& active, double gain) {
+  const int n = static_cast<int>(q.size());
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(ja, Eigen::ComputeFullV);
+  const auto& sv = svd.singularValues();
+  Eigen::MatrixXd nproj = Eigen::MatrixXd::Identity(n, n);
+  for (Eigen::Index i = 0; i < sv.size(); ++i)
+    if (sv[i] > 1e-9) nproj -= svd.matrixV().col(i) * svd.matrixV().col(i).transpose();
+  Eigen::VectorXd pull = gain * (home - q);
+  for (int k = 0; k < n; ++k)
+    if (!active[static_cast<size_t>(k)]) pull[k] = 0;
+  Eigen::VectorXd null_dq = nproj * pull;
+  for (int k = 0; k < n; ++k)
+    if (!active[static_cast<size_t>(k)]) null_dq[k] = 0;
+  return null_dq;
+}
+
+/// One damped-least-squares joint step at `q` for the Cartesian correction `step` ([m; rad]) through Jacobian `j`
+/// (λ² = `lambda2`), plus `nullspace_gain` of the pull toward `home`. A joint that would leave [lower, upper] is
+/// put on its limit, taken out of the solve, and the remaining joints are asked for what it can no longer give.
+Eigen::VectorXd limitedStep(const Eigen::Matrix<double, 6, Eigen::Dynamic>& j, const Eigen::Matrix<double, 6, 1>& step,
+                            const Eigen::VectorXd& q, const Eigen::VectorXd& home, const Eigen::VectorXd& lower,
+                            const Eigen::VectorXd& upper, double lambda2, double nullspace_gain) {
+  const int n = static_cast<int>(q.size());
+  std::vector<bool> active(static_cast<size_t>(n), true);
+  Eigen::VectorXd dq = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXd fixed_dq = Eigen::VectorXd::Zero(n);
+  for (int pass = 0; pass <= n; ++pass) {
+    Eigen::Matrix<double, 6, Eigen::Dynamic> ja = j;
+    for (int k = 0; k < n; ++k)
+      if (!active[static_cast<size_t>(k)]) ja.col(k).setZero();
+    const Eigen::Matrix<double, 6, 1> residual = step - j * fixed_dq;
+    const Eigen::Matrix<double, 6, 6> a = ja * ja.transpose() + lambda2 * Eigen::Matrix<double, 6, 6>::Identity();
+    const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(a);
+    dq = fixed_dq + ja.transpose() * ldlt.solve(residual);
+    if (nullspace_gain > 0 && n > 0) dq += nullSpacePull(ja, q, home, active, nullspace_gain);
+    bool clamped = false;
+    for (int k = 0; k < n; ++k) {
+      if (!active[static_cast<size_t>(k)]) continue;
+      const double next = q[k] + dq[k];
+      if (next > upper[k] || next < lower[k]) {
+        active[static_cast<size_t>(k)] = false;
+        fixed_dq[k] = std::clamp(next, lower[k], upper[k]) - q[k];
+        clamped = true;
+      }
+    }
+    if (!clamped) break;
+  }
+  return dq;
+}
+
 }  // namespace
 
 ArmKinematics::ArmKinematics(const RobotModel& model, const std::string& base_link, const std::string& tip_link) {
@@ -161,32 +260,18 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> ArmKinematics::jacobian(const Eigen::Ve
 IkResult ArmKinematics::inverse(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed,
                                 const IkOptions& options) const {
   checkQ(seed, "inverse: seed");
-  if (!target.matrix().allFinite()) {
-    std::ostringstream s;
-    s << description_ << ": inverse: target pose has non-finite entries:\n" << target.matrix();
-    throw std::invalid_argument(s.str());
-  }
-  const Eigen::Matrix3d r_target = target.linear();
-  const double orth = (r_target.transpose() * r_target - Eigen::Matrix3d::Identity()).norm();
-  if (orth > 1e-6 || r_target.determinant() < 0)
-    throw std::invalid_argument(description_ + ": inverse: target rotation is not a rotation matrix (|RᵀR − I| = " +
-                                std::to_string(orth) + ", det = " + std::to_string(r_target.determinant()) + ")");
-  if (!(options.damping >= 0) || options.max_iterations < 1 || options.restarts < 0 ||
-      !(options.position_tolerance > 0) || !(options.orientation_tolerance > 0))
-    throw std::invalid_argument(description_ +
-                                ": inverse: options need damping >= 0, max_iterations >= 1, restarts >= 0 and "
-                                "positive tolerances");
+  checkIkRequest(description_, target, options);
   Eigen::VectorXd home = (lower_ + upper_) / 2;
   if (options.home) {
     checkQ(*options.home, "inverse: options.home");
     home = options.home->cwiseMax(lower_).cwiseMin(upper_);
   }
 
+  const Eigen::Matrix3d r_target = target.linear();
   const int n = dof();
   const double lambda2 = options.damping * options.damping;
-  IkResult best;
-  best.q = seed.cwiseMax(lower_).cwiseMin(upper_);
-  double best_score = std::numeric_limits<double>::infinity();
+  BestPosture best;
+  best.result.q = seed.cwiseMax(lower_).cwiseMin(upper_);
   int total_iterations = 0;
   std::mt19937_64 rng(options.seed);
 
@@ -196,19 +281,11 @@ IkResult ArmKinematics::inverse(const Eigen::Isometry3d& target, const Eigen::Ve
     for (int it = 0;; ++it) {
       const auto frames = jointFrames(q);
       const Eigen::Isometry3d tip = tipFrom(frames);
-      Eigen::Matrix<double, 6, 1> e;
-      e.head<3>() = target.translation() - tip.translation();
-      e.tail<3>() = rotationVector(r_target * tip.linear().transpose());
+      const Eigen::Matrix<double, 6, 1> e = poseError(target, r_target, tip);
       const double ep = e.head<3>().norm(), eo = e.tail<3>().norm();
       const bool ok = ep < options.position_tolerance && eo < options.orientation_tolerance;
       const double score = ep + 0.1 * eo;  // 0.1 m per rad: ranks failed attempts only
-      if ((ok && !best.success) || (ok == best.success && score < best_score)) {
-        best.success = ok;
-        best.q = q;
-        best.position_error = ep;
-        best.orientation_error = eo;
-        best_score = score;
-      }
+      best.offer(q, ok, ep, eo, score);
       if (ok || it == options.max_iterations) return ok;
       if (score < kStallRatio * attempt_best) {
         attempt_best = score;
@@ -224,59 +301,20 @@ IkResult ArmKinematics::inverse(const Eigen::Isometry3d& target, const Eigen::Ve
       if (eo > kMaxStepOrientation) step.tail<3>() *= kMaxStepOrientation / eo;
 
       const Eigen::Matrix<double, 6, Eigen::Dynamic> j = jacobianFrom(frames, tip.translation());
-      std::vector<bool> active(static_cast<size_t>(n), true);
-      Eigen::VectorXd dq = Eigen::VectorXd::Zero(n);
-      Eigen::VectorXd fixed_dq = Eigen::VectorXd::Zero(n);
-      // Clamping loop: a joint that would leave its limits is put on the limit, taken out of the solve,
-      // and the remaining joints are asked for what it can no longer give.
-      for (int pass = 0; pass <= n; ++pass) {
-        Eigen::Matrix<double, 6, Eigen::Dynamic> ja = j;
-        for (int k = 0; k < n; ++k)
-          if (!active[static_cast<size_t>(k)]) ja.col(k).setZero();
-        const Eigen::Matrix<double, 6, 1> residual = step - j * fixed_dq;
-        const Eigen::Matrix<double, 6, 6> a = ja * ja.transpose() + lambda2 * Eigen::Matrix<double, 6, 6>::Identity();
-        const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(a);
-        dq = fixed_dq + ja.transpose() * ldlt.solve(residual);
-        // Exact null-space projector of the active Jacobian, so posture motion does not disturb the tip.
-        if (options.nullspace_gain > 0 && n > 0) {
-          Eigen::JacobiSVD<Eigen::MatrixXd> svd(ja, Eigen::ComputeFullV);
-          const auto& sv = svd.singularValues();
-          Eigen::MatrixXd nproj = Eigen::MatrixXd::Identity(n, n);
-          for (Eigen::Index i = 0; i < sv.size(); ++i)
-            if (sv[i] > 1e-9) nproj -= svd.matrixV().col(i) * svd.matrixV().col(i).transpose();
-          Eigen::VectorXd pull = options.nullspace_gain * (home - q);
-          for (int k = 0; k < n; ++k)
-            if (!active[static_cast<size_t>(k)]) pull[k] = 0;
-          Eigen::VectorXd null_dq = nproj * pull;
-          for (int k = 0; k < n; ++k)
-            if (!active[static_cast<size_t>(k)]) null_dq[k] = 0;
-          dq += null_dq;
-        }
-        bool clamped = false;
-        for (int k = 0; k < n; ++k) {
-          if (!active[static_cast<size_t>(k)]) continue;
-          const double next = q[k] + dq[k];
-          if (next > upper_[k] || next < lower_[k]) {
-            active[static_cast<size_t>(k)] = false;
-            fixed_dq[k] = std::clamp(next, lower_[k], upper_[k]) - q[k];
-            clamped = true;
-          }
-        }
-        if (!clamped) break;
-      }
+      const Eigen::VectorXd dq = limitedStep(j, step, q, home, lower_, upper_, lambda2, options.nullspace_gain);
       if (!dq.allFinite()) return false;  // only with damping 0 at a singularity; keep the best so far
       q = (q + dq).cwiseMax(lower_).cwiseMin(upper_);
     }
   };
 
-  bool done = attempt(best.q);
+  bool done = attempt(best.result.q);
   for (int r = 0; r < options.restarts && !done; ++r) {
     Eigen::VectorXd q0(n);
     for (int k = 0; k < n; ++k) q0[k] = random::uniform(rng, lower_[k], upper_[k]);
     done = attempt(q0);
   }
-  best.iterations = total_iterations;
-  return best;
+  best.result.iterations = total_iterations;
+  return best.result;
 }
 
 }  // namespace graspbench::sim
