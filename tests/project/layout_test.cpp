@@ -65,6 +65,18 @@ TEST(Layout, DetectorNeverSeesTheSimulator) {
   EXPECT_EQ(filesMatching({"detector"}, sim_include), std::vector<std::string>{});
 }
 
+TEST(Layout, NoPublicHeaderNamesABulletType) {
+  // Bullet stays behind sim's wall: its types (btRigidBody, btMultiBody, ...) only in sim/src. Comment lines may
+  // name them; a declaration, member or signature may not, nor a void* standing for one.
+  const std::regex bullet_type("(^|\\n)[^/\\n]*\\bbt[A-Z][A-Za-z]+\\b");
+  const std::regex bullet_include("#include\\s*[\"<](btBullet|BulletDynamics|BulletCollision|LinearMath)");
+  for (const std::string& folder : {"common/include", "sim/include", "detector/include", "trials/include"}) {
+    EXPECT_EQ(filesMatching({folder}, bullet_type), std::vector<std::string>{});
+    EXPECT_EQ(filesMatching({folder}, bullet_include), std::vector<std::string>{});
+  }
+  EXPECT_EQ(filesMatching({"sim/include"}, std::regex("void\\s*\\*")), std::vector<std::string>{});
+}
+
 TEST(Layout, LibtorchStaysInsideTheDetectorSources) {
   const std::regex torch_include("#include\\s*[\"<](torch|ATen|c10)/");
   EXPECT_EQ(filesMatching({"common", "sim", "trials", "apps", "bench", "tools", "detector/include"}, torch_include),
