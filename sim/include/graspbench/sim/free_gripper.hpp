@@ -13,6 +13,7 @@
 #include <Eigen/Geometry>
 
 #include "graspbench/sim/grasp_execution.hpp"
+#include "graspbench/sim/grasp_planner.hpp"
 #include "graspbench/sim/scene.hpp"
 #include "graspbench/sim/world.hpp"
 
@@ -78,6 +79,6 @@ class FreeGripper {
   std::unique_ptr<Impl> impl_;
 };
 
-// GraspCandidateOptions and geometricGraspCandidates() are declared in grasp_execution.hpp (included above).
+// GraspCandidateOptions and geometricGraspCandidates() are declared in grasp_planner.hpp (included above).
 
 }  // namespace graspbench::sim
