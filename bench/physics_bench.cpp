@@ -4,6 +4,7 @@
 #include <thread>
 
 #include "graspbench/sim/grasp_execution.hpp"
+#include "graspbench/sim/grasp_planner.hpp"
 #include "graspbench/sim/rng.hpp"
 #include "graspbench/sim/world_renderer.hpp"
 

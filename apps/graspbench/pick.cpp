@@ -5,6 +5,7 @@
 
 #include "command_helpers.hpp"
 #include "graspbench/sim/grasp_execution.hpp"
+#include "graspbench/sim/grasp_planner.hpp"
 #include "graspbench/sim/rng.hpp"
 
 namespace graspbench::cli {

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "graspbench/sim/free_gripper.hpp"
+#include "graspbench/sim/grasp_planner.hpp"
 #include "support/shipped_solver_iterations.hpp"
 #include "support/cube_scenes.hpp"
 

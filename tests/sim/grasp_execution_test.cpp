@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "graspbench/sim/grasp_execution.hpp"
+#include "graspbench/sim/grasp_planner.hpp"
 
 #include "support/shipped_solver_iterations.hpp"
 #include "support/test_scratch.hpp"

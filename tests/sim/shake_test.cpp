@@ -7,6 +7,7 @@
 #include <string>
 
 #include "graspbench/sim/grasp_execution.hpp"
+#include "graspbench/sim/grasp_planner.hpp"
 #include "support/cube_scenes.hpp"
 
 using namespace graspbench::sim;

@@ -15,6 +15,7 @@
 #include "graspbench/detector/grasp_rect.hpp"
 #include "graspbench/render/frame.hpp"
 #include "graspbench/sim/free_gripper.hpp"
+#include "graspbench/sim/grasp_planner.hpp"
 #include "graspbench/sim/scene.hpp"
 #include "graspbench/sim/world_renderer.hpp"
 #include "graspbench/trials/perception.hpp"

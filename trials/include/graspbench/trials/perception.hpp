@@ -9,7 +9,7 @@
 #include "graspbench/detector/detector.hpp"
 #include "graspbench/detector/grasp_rect.hpp"
 #include "graspbench/render/frame.hpp"
-#include "graspbench/sim/grasp_execution.hpp"
+#include "graspbench/sim/grasp_planner.hpp"
 #include "graspbench/sim/scene.hpp"
 #include "graspbench/sim/world.hpp"
 
