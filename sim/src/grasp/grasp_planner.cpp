@@ -116,9 +116,21 @@ std::vector<Chord> lineChords(const std::vector<std::vector<Eigen::Vector2d>>& p
   return merged;
 }
 
-}  // namespace
+/// Collision pieces (convex vertex sets) in world coordinates, m.
+using Pieces = std::vector<std::vector<Eigen::Vector3d>>;
+/// A horizontal section of a set of pieces: one convex polygon per piece that the plane cuts.
+using Section = std::vector<std::vector<Eigen::Vector2d>>;
+/// Horizontal sections of a set of pieces, computed once per height (0.1 mm keys).
+using Sections = std::map<long, Section>;
 
-std::vector<GraspPose> geometricGraspCandidates(const TrialWorld& world, int target, const GraspCandidateOptions& o) {
+const Section& sectionOf(Sections& cache, const Pieces& of, double z) {
+  const long key = std::lround(z * 1e4);
+  auto it = cache.find(key);
+  if (it == cache.end()) it = cache.emplace(key, sectionPolygons(of, key * 1e-4)).first;
+  return it->second;
+}
+
+void validateCandidateOptions(const TrialWorld& world, int target, const GraspCandidateOptions& o) {
   if (target < 0 || target >= world.objectCount())
     throw std::out_of_range("geometricGraspCandidates: object " + std::to_string(target) + " not in [0, " +
                             std::to_string(world.objectCount()) + ")");
@@ -135,13 +147,10 @@ std::vector<GraspPose> geometricGraspCandidates(const TrialWorld& world, int tar
   if (!(o.friction_cone_deg > 0 && o.friction_cone_deg < 90))
     throw std::invalid_argument("GraspCandidateOptions.friction_cone_deg: expected in (0, 90), got " +
                                 std::to_string(o.friction_cone_deg));
-  if (o.max_candidates && *o.max_candidates == 0) return {};
+}
 
-  const ObjectAsset& asset = world.objectAsset(target);
-  const Eigen::Isometry3d pose = world.objectPose(target);
-  // The grasp is planned on the collision geometry: it is what the fingers will actually meet.
-  std::vector<std::vector<Eigen::Vector3d>> pieces;
-  double top = -1e9;
+/// Appends the collision pieces of `asset` placed at `pose` to `pieces`, raising `top` to their highest vertex.
+void appendWorldPieces(const ObjectAsset& asset, const Eigen::Isometry3d& pose, Pieces& pieces, double& top) {
   for (const auto& piece : asset.collision_pieces) {
     std::vector<Eigen::Vector3d> world_piece;
     for (const auto& v : piece) {
@@ -150,124 +159,160 @@ std::vector<GraspPose> geometricGraspCandidates(const TrialWorld& world, int tar
     }
     pieces.push_back(std::move(world_piece));
   }
-  // The other objects still in the world, for the neighbour clearance below.
-  std::vector<std::vector<Eigen::Vector3d>> others;
-  double others_top = -1e9;
+}
+
+/// A grasp found on a section, before the clearance checks: its score (lower is better), the TCP's height z (m),
+/// the closing angle (rad), the opening (m), the chord's centre (world xy, m), the closing direction d and the
+/// line's normal n.
+struct Candidate {
+  double score, z, angle, opening;
+  Eigen::Vector2d centre, d, n;
+};
+
+/// One object in its world as the planner sees it: the target's collision geometry, that of the other objects
+/// still there (for the neighbour clearance), and the gripper's dimensions that the checks use. The sections
+/// of both are cached per height across the enumeration and the checks.
+class CandidatePlanner {
+ public:
+  CandidatePlanner(const TrialWorld& world, int target, const GraspCandidateOptions& o);
+
+  /// Every antipodal grasp on the target's sections that fits the stroke, best first.
+  std::vector<Candidate> rankedCandidates();
+  /// Whether the pads, sweeping down from above, clear the object itself on the way to `c`.
+  bool padsClear(const Candidate& c) { return padSlabsClear(sections_, pieces_, c, top_); }
+  /// Whether the pads and the hand clear the other objects on the way to `c`.
+  bool neighboursClear(const Candidate& c);
+
+ private:
+  void addChordRuns(const Section& section, double z, double angle, const Eigen::Vector2d& d, const Eigen::Vector2d& n,
+                    const Eigen::Vector2d& origin, std::vector<Candidate>& out) const;
+  bool padSlabsClear(Sections& cache, const Pieces& of, const Candidate& c, double z_end);
+
+  const GraspCandidateOptions& o_;
+  Pieces pieces_, others_;
+  double top_ = -1e9, others_top_ = -1e9;
+  Eigen::Vector2d com_;
+  /// The gripper as read from the URDF (Scene::gripper, as the robot holds it).
+  const GripperModel& gripper_;
+  double stroke_, pad_thickness_, pad_reach_, pad_half_width_, cos_cone_;
+  double z_low_, z_high_;  ///< the TCP's lowest and highest grasp height, m
+  double hand_half_width_, hand_half_length_;
+  Sections sections_, other_sections_;
+};
+
+CandidatePlanner::CandidatePlanner(const TrialWorld& world, int target, const GraspCandidateOptions& o)
+    : o_(o), gripper_(world.robot().gripper()) {
+  const Eigen::Isometry3d pose = world.objectPose(target);
+  // The grasp is planned on the collision geometry: it is what the fingers will actually meet.
+  appendWorldPieces(world.objectAsset(target), pose, pieces_, top_);
+  // The other objects still in the world, for the neighbour clearance.
   if (o.require_pad_clearance && o.clear_neighbours)
     for (int i = 0; i < world.objectCount(); ++i) {
       if (i == target || world.object(i).removed) continue;
-      const Eigen::Isometry3d other_pose = world.objectPose(i);
-      for (const auto& piece : world.objectAsset(i).collision_pieces) {
-        std::vector<Eigen::Vector3d> world_piece;
-        for (const auto& v : piece) {
-          world_piece.push_back(other_pose * v);
-          others_top = std::max(others_top, world_piece.back().z());
-        }
-        others.push_back(std::move(world_piece));
-      }
+      appendWorldPieces(world.objectAsset(i), world.objectPose(i), others_, others_top_);
     }
-  const Eigen::Vector2d com = pose.translation().head<2>();
+  com_ = pose.translation().head<2>();
   const double table_top = world.scene().table.topZ();
-  // The gripper as read from the URDF (Scene::gripper, as the robot holds it).
-  const GripperModel& gripper = world.robot().gripper();
-  const double stroke = gripper.max_opening;
-  const double pad_thickness = gripper.pad_thickness;
-  const double pad_reach = gripper.pad_reach;  // the pads' lower edge below the TCP
+  stroke_ = gripper_.max_opening;
+  pad_thickness_ = gripper_.pad_thickness;
+  pad_reach_ = gripper_.pad_reach;  // the pads' lower edge below the TCP
   // The pad-clearance lines run 1 mm inside the pad's side edges.
-  const double pad_half_width = std::round((0.5 * gripper.pad_length - 0.001) * 1e6) / 1e6;
-  const double cos_cone = std::cos(o.friction_cone_deg * M_PI / 180.0);
+  pad_half_width_ = std::round((0.5 * gripper_.pad_length - 0.001) * 1e6) / 1e6;
+  cos_cone_ = std::cos(o.friction_cone_deg * M_PI / 180.0);
   // Heights the hand can use: the pads' lower edge (with table_clearance to spare) clear of the table, and the
   // TCP at most max_depth_below_top under the object's top, less where the hand's underside (5 mm to spare)
-  // would meet it first. High grasps first.
-  const double max_depth = gripper.hand_length > 0 ? std::min(o.max_depth_below_top, gripper.hand_standoff - 0.005)
-                                                   : o.max_depth_below_top;  // a hand without collision shapes
-  const double z_low = std::max(table_top + std::round((pad_reach + o.table_clearance) * 1e6) / 1e6, top - max_depth);
-  const double z_high = std::max(z_low, top - o.min_depth_below_top);
-  std::vector<double> heights;
-  for (double z = z_high; z >= z_low - 1e-9; z -= o.height_step) heights.push_back(z);
+  // would meet it first.
+  const double max_depth = gripper_.hand_length > 0 ? std::min(o.max_depth_below_top, gripper_.hand_standoff - 0.005)
+                                                    : o.max_depth_below_top;  // a hand without collision shapes
+  z_low_ = std::max(table_top + std::round((pad_reach_ + o.table_clearance) * 1e6) / 1e6, top_ - max_depth);
+  z_high_ = std::max(z_low_, top_ - o.min_depth_below_top);
+  hand_half_width_ = 0.5 * std::max(gripper_.hand_width, 0.0);
+  hand_half_length_ = 0.5 * std::max(gripper_.hand_length, 0.0);
+}
 
-  struct Candidate {
-    double score, z, angle, opening;
-    Eigen::Vector2d centre, d, n;
-  };
+std::vector<Candidate> CandidatePlanner::rankedCandidates() {
+  // High grasps first.
+  std::vector<double> heights;
+  for (double z = z_high_; z >= z_low_ - 1e-9; z -= o_.height_step) heights.push_back(z);
   std::vector<Candidate> candidates;
-  // Horizontal sections of a set of pieces, computed once per height (0.1 mm keys).
-  using Sections = std::map<long, std::vector<std::vector<Eigen::Vector2d>>>;
-  auto sectionOf = [](Sections& cache, const std::vector<std::vector<Eigen::Vector3d>>& of,
-                      double z) -> const std::vector<std::vector<Eigen::Vector2d>>& {
-    const long key = std::lround(z * 1e4);
-    auto it = cache.find(key);
-    if (it == cache.end()) it = cache.emplace(key, sectionPolygons(of, key * 1e-4)).first;
-    return it->second;
-  };
-  Sections sections, other_sections;
-  auto sectionAt = [&](double z) -> const std::vector<std::vector<Eigen::Vector2d>>& {
-    return sectionOf(sections, pieces, z);
-  };
   for (double z : heights) {
-    const auto& section = sectionAt(z);
+    const Section& section = sectionOf(sections_, pieces_, z);
     if (section.empty()) continue;
     // Angles as k·step (not accumulated): with a whole-degree step they are exactly the integers of degrees.
-    for (int k = 0; k * o.angle_step_deg < 180.0; ++k) {
-      const double a = (k * o.angle_step_deg) * M_PI / 180.0;
+    for (int k = 0; k * o_.angle_step_deg < 180.0; ++k) {
+      const double a = (k * o_.angle_step_deg) * M_PI / 180.0;
       const Eigen::Vector2d d(std::cos(a), std::sin(a)), n(-std::sin(a), std::cos(a));
-      for (double s = -0.15; s <= 0.15; s += o.offset_step) {
-        const Eigen::Vector2d origin = com + s * n;
-        const std::vector<Chord> chords = lineChords(section, origin, d);
-        // The jaws close on the outer ends of a run of chords: one solid stretch, or several with gaps
-        // between (across a bowl's or a mug's cavity, through a torus's hole, over an L's inner corner).
-        for (size_t first = 0; first < chords.size(); ++first)
-          for (size_t last = first; last < chords.size(); ++last) {
-            const Chord c{chords[first].lo, chords[last].hi, chords[first].cos_lo, chords[last].cos_hi};
-            const double width = c.hi - c.lo;
-            if (width + o.min_margin > stroke) break;
-            if (width < 0.005) continue;
-            // Antipodal: both contact normals within the friction cone's half-angle of the closing line.
-            if (c.cos_lo < cos_cone || c.cos_hi < cos_cone) continue;
-            const Eigen::Vector2d centre = origin + 0.5 * (c.lo + c.hi) * d;
-            // Near the centre of mass (less torque on the grip), high on the object, and not too thin.
-            const double score = (centre - com).norm() + 0.3 * (z_high - z) + 0.5 * std::max(0.0, 0.025 - width);
-            candidates.push_back({score, z, a, std::min(stroke, width + o.margin), centre, d, n});
-          }
+      for (double s = -0.15; s <= 0.15; s += o_.offset_step) {
+        const Eigen::Vector2d origin = com_ + s * n;
+        addChordRuns(section, z, a, d, n, origin, candidates);
       }
     }
   }
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const Candidate& x, const Candidate& y) { return x.score < y.score; });
+  return candidates;
+}
 
-  // The pads sweep down from above: no solid between the pads' lower edge and the object's top may lie
-  // under a pad (between its inner and outer face) anywhere across the pad's width. Checked in score order
-  // and only until max_candidates are found: that check costs more than the enumeration.
-  auto padSlabsClear = [&](Sections& cache, const std::vector<std::vector<Eigen::Vector3d>>& of, const Candidate& c,
-                           double z_end) {
-    const double inner = 0.5 * c.opening - 0.0005, outer = 0.5 * c.opening + pad_thickness + 0.002;
-    for (double z = c.z - pad_reach; z < z_end; z += 0.004)
-      for (double s : {-pad_half_width, 0.0, pad_half_width})
-        for (const Chord& ch : lineChords(sectionOf(cache, of, z), c.centre + s * c.n, c.d))
-          // A chord overlapping either pad's slab [inner, outer] (on both sides of the centre) blocks it.
-          if ((ch.hi > inner && ch.lo < outer) || (ch.lo < -inner && ch.hi > -outer)) return false;
-    return true;
-  };
-  auto padsClear = [&](const Candidate& c) { return padSlabsClear(sections, pieces, c, top); };
-  // Neighbours: nothing of theirs under a pad's slab between the pads' lower edge and the hand's underside,
-  // nor under the hand's footprint from there up to the tallest of them (the hand comes down from above it).
-  const double hand_half_width = 0.5 * std::max(gripper.hand_width, 0.0),
-               hand_half_length = 0.5 * std::max(gripper.hand_length, 0.0);
-  auto neighboursClear = [&](const Candidate& c) {
-    if (others.empty()) return true;
-    const double hand_bottom = c.z + gripper.hand_standoff;
-    if (!padSlabsClear(other_sections, others, c, std::min(hand_bottom, others_top))) return false;
-    if (hand_half_width <= 0 || hand_half_length <= 0) return true;  // a hand without collision shapes
-    for (double z = hand_bottom; z < others_top; z += 0.004)
-      for (double s = -hand_half_length; s <= hand_half_length + 1e-9; s += std::max(0.004, hand_half_length / 4))
-        for (const Chord& ch : lineChords(sectionOf(other_sections, others, z), c.centre + s * c.n, c.d))
-          if (ch.hi > -hand_half_width && ch.lo < hand_half_width) return false;
-    return true;
-  };
+/// The jaws close on the outer ends of a run of chords of the line origin + t·d: one solid stretch, or several
+/// with gaps between (across a bowl's or a mug's cavity, through a torus's hole, over an L's inner corner).
+void CandidatePlanner::addChordRuns(const Section& section, double z, double angle, const Eigen::Vector2d& d,
+                                    const Eigen::Vector2d& n, const Eigen::Vector2d& origin,
+                                    std::vector<Candidate>& out) const {
+  const std::vector<Chord> chords = lineChords(section, origin, d);
+  for (size_t first = 0; first < chords.size(); ++first)
+    for (size_t last = first; last < chords.size(); ++last) {
+      const Chord c{chords[first].lo, chords[last].hi, chords[first].cos_lo, chords[last].cos_hi};
+      const double width = c.hi - c.lo;
+      if (width + o_.min_margin > stroke_) break;
+      if (width < 0.005) continue;
+      // Antipodal: both contact normals within the friction cone's half-angle of the closing line.
+      if (c.cos_lo < cos_cone_ || c.cos_hi < cos_cone_) continue;
+      const Eigen::Vector2d centre = origin + 0.5 * (c.lo + c.hi) * d;
+      // Near the centre of mass (less torque on the grip), high on the object, and not too thin.
+      const double score = (centre - com_).norm() + 0.3 * (z_high_ - z) + 0.5 * std::max(0.0, 0.025 - width);
+      out.push_back({score, z, angle, std::min(stroke_, width + o_.margin), centre, d, n});
+    }
+}
+
+/// The pads sweep down from above: no solid of `of` between the pads' lower edge and `z_end` may lie under a
+/// pad (between its inner and outer face) anywhere across the pad's width.
+bool CandidatePlanner::padSlabsClear(Sections& cache, const Pieces& of, const Candidate& c, double z_end) {
+  const double inner = 0.5 * c.opening - 0.0005, outer = 0.5 * c.opening + pad_thickness_ + 0.002;
+  for (double z = c.z - pad_reach_; z < z_end; z += 0.004)
+    for (double s : {-pad_half_width_, 0.0, pad_half_width_})
+      for (const Chord& ch : lineChords(sectionOf(cache, of, z), c.centre + s * c.n, c.d))
+        // A chord overlapping either pad's slab [inner, outer] (on both sides of the centre) blocks it.
+        if ((ch.hi > inner && ch.lo < outer) || (ch.lo < -inner && ch.hi > -outer)) return false;
+  return true;
+}
+
+/// Neighbours: nothing of theirs under a pad's slab between the pads' lower edge and the hand's underside, nor
+/// under the hand's footprint from there up to the tallest of them (the hand comes down from above it).
+bool CandidatePlanner::neighboursClear(const Candidate& c) {
+  if (others_.empty()) return true;
+  const double hand_bottom = c.z + gripper_.hand_standoff;
+  if (!padSlabsClear(other_sections_, others_, c, std::min(hand_bottom, others_top_))) return false;
+  if (hand_half_width_ <= 0 || hand_half_length_ <= 0) return true;  // a hand without collision shapes
+  for (double z = hand_bottom; z < others_top_; z += 0.004)
+    for (double s = -hand_half_length_; s <= hand_half_length_ + 1e-9; s += std::max(0.004, hand_half_length_ / 4))
+      for (const Chord& ch : lineChords(sectionOf(other_sections_, others_, z), c.centre + s * c.n, c.d))
+        if (ch.hi > -hand_half_width_ && ch.lo < hand_half_width_) return false;
+  return true;
+}
+
+}  // namespace
+
+std::vector<GraspPose> geometricGraspCandidates(const TrialWorld& world, int target, const GraspCandidateOptions& o) {
+  validateCandidateOptions(world, target, o);
+  if (o.max_candidates && *o.max_candidates == 0) return {};
+  CandidatePlanner planner(world, target, o);
+  const std::vector<Candidate> candidates = planner.rankedCandidates();
+  // The clearance checks run in score order and only until max_candidates are found: they cost more than the
+  // enumeration.
   std::vector<GraspPose> out;
   for (const Candidate& c : candidates) {
-    if (o.require_pad_clearance && !padsClear(c)) continue;
-    if (o.require_pad_clearance && o.clear_neighbours && !neighboursClear(c)) continue;
+    if (o.require_pad_clearance && !planner.padsClear(c)) continue;
+    if (o.require_pad_clearance && o.clear_neighbours && !planner.neighboursClear(c)) continue;
     GraspPose g;
     g.position = Eigen::Vector3d(c.centre.x(), c.centre.y(), c.z);
     g.approach = Eigen::Vector3d(0, 0, -1);
