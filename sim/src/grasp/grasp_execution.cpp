@@ -258,6 +258,231 @@ bool planShake(const ArmKinematics& kin, const Eigen::Isometry3d& base_from_worl
   return true;
 }
 
+/// Every waypoint of one grasp, solved with IK before anything is simulated.
+struct GraspPlan {
+  Eigen::VectorXd pregrasp;                    ///< the arm's posture at the pre-grasp pose
+  std::vector<Eigen::VectorXd> descent, lift;  ///< straight-line paths into the grasp and up from it
+  Eigen::VectorXd removal;                     ///< the arm's posture where the object is carried out
+  std::vector<PlannedShake> shake;             ///< the shake's segments (empty without one)
+};
+
+/// Plans every waypoint of `grasp` (an unreachable grasp costs no simulation time): the failure, always
+/// Unreachable, or nothing. `worst_error` becomes the planned waypoints' largest IK position error, m.
+std::optional<Failure> planGrasp(TrialWorld& world, const GraspPose& grasp, const ExecutionOptions& o, GraspPlan& plan,
+                                 double& worst_error) {
+  Robot& robot = world.robot();
+  const ArmKinematics& kin = robot.kinematics();
+  const Scene& scene = world.scene();
+  const Eigen::Isometry3d base_from_world = robot.armBasePose().inverse();
+  const Eigen::Isometry3d at_grasp = grasp.tcpPose();
+  Eigen::Isometry3d pregrasp = at_grasp;
+  pregrasp.translation() -= o.pregrasp_distance * grasp.approach.normalized();
+  Eigen::Isometry3d lifted = at_grasp;
+  lifted.translation().z() += o.lift_height;
+  Eigen::Isometry3d carried = lifted;
+  carried.translation().y() = scene.workspace.max.y() + o.removal_margin;
+  carried.translation().x() = 0.5 * (scene.workspace.min.x() + scene.workspace.max.x());
+
+  IkOptions ik = o.ik;
+  if (scene.robot.home.size()) ik.home = scene.robot.home;
+  const IkResult pre = kin.inverse(base_from_world * pregrasp, robot.armPositions(), ik);
+  if (!pre.success) return Failure{FailureReason::Unreachable, "no IK solution for the pre-grasp pose"};
+  worst_error = pre.position_error;
+  plan.pregrasp = pre.q;
+  if (!solvePath(kin, base_from_world, pregrasp, at_grasp, pre.q, o, plan.descent, worst_error))
+    return Failure{FailureReason::Unreachable, "no IK solution along the descent"};
+  if (!solvePath(kin, base_from_world, at_grasp, lifted, plan.descent.back(), o, plan.lift, worst_error))
+    return Failure{FailureReason::Unreachable, "no IK solution along the lift"};
+  const IkResult carry = kin.inverse(base_from_world * carried, plan.lift.back(), ik);
+  if (!carry.success) return Failure{FailureReason::Unreachable, "no IK solution for the removal pose"};
+  plan.removal = carry.q;
+  if (o.shake.enabled) {
+    validateShake(o.shake);
+    if (!planShake(kin, base_from_world, lifted, plan.lift.back(), robot.armVelocityLimits(), o, plan.shake,
+                   worst_error))
+      return Failure{FailureReason::Unreachable, "no IK solution along the shake"};
+  }
+  return std::nullopt;
+}
+
+/// The held object's (or the TCP's) displacement from `from` to `to` along the shake segment's axis: a distance
+/// for a translation (m), the rotation about the axis for a turn (rad).
+double displacementAlong(const PlannedShake& p, const Eigen::Isometry3d& from, const Eigen::Isometry3d& to) {
+  if (!p.rotation) return (to.translation() - from.translation()).dot(p.axis);
+  const Eigen::AngleAxisd turn(to.linear() * from.linear().transpose());
+  return turn.angle() * turn.axis().dot(p.axis);
+}
+
+/// The simulated stages of one planned grasp, run in order. Each returns false once the grasp has failed; the
+/// report then says why, and how long each stage simulated (a failed stage's time counts too).
+class GraspRun {
+ public:
+  using Watch = std::function<std::optional<Failure>()>;
+
+  GraspRun(TrialWorld& world, int target, const ExecutionOptions& options, ExecutionReport& report)
+      : world_(world),
+        robot_(world.robot()),
+        target_(target),
+        o_(options),
+        report_(report),
+        ex_(world, target, options),
+        watch_(world, target, options) {}
+
+  /// Free move to the pre-grasp with the fingers open by `opening` (m), then the straight descent. Before
+  /// closing only the fingers may touch the object, and it may not be shoved far.
+  bool approach(double opening, const GraspPlan& plan) {
+    t0_ = world_.time();
+    robot_.setFingerOpening(std::clamp(opening, 0.0, robot_.gripper().max_opening));
+    const Watch approach_watch = [this]() -> std::optional<Failure> {
+      if (auto f = watch_.approach("hand or arm")) return Failure{f->reason, f->detail};
+      return std::nullopt;
+    };
+    if (auto f = ex_.moveJoints(plan.pregrasp, approach_watch)) return approachFailure(*f);
+    if (auto f = ex_.followPath(plan.descent, o_.pregrasp_distance, approach_watch)) return approachFailure(*f);
+    report_.sim_approach = world_.time() - t0_;
+    return true;
+  }
+
+  /// Closes the fingers under the force limit.
+  bool close() {
+    t0_ = world_.time();
+    const auto closed = watch_.close(report_.after_close);
+    report_.sim_close = world_.time() - t0_;
+    report_.contact = !closed;
+    if (closed) return fail(closed->reason, closed->detail);
+    return true;
+  }
+
+  /// Lift and hold: contact must be kept (brief solver chatter allowed) and the object must stay up.
+  bool liftAndHold(const GraspPlan& plan) {
+    t0_ = world_.time();
+    if (auto f = ex_.followPath(plan.lift, o_.lift_height, contactWatch(FailureReason::SlippedDuringHold)))
+      return failAfter(report_.sim_hold, f->reason, f->detail + " (lift)");
+    report_.lifted = watch_.startHold();
+    if (!report_.lifted)
+      return failAfter(report_.sim_hold, FailureReason::SlippedDuringHold, "the object did not leave the table");
+    const Watch hold_watch = [this]() -> std::optional<Failure> {
+      if (auto f = watch_.hold()) return Failure{f->reason, f->detail};
+      return std::nullopt;
+    };
+    if (auto f = ex_.wait(o_.hold_time, hold_watch)) return failAfter(report_.sim_hold, f->reason, f->detail);
+    report_.after_hold = world_.fingerContact(target_);
+    report_.held = true;
+    report_.sim_hold = world_.time() - t0_;
+    return true;
+  }
+
+  /// The shake: the arm moves the TCP through the planned excursions; the object must stay put in the gripper,
+  /// as in the hold but measured in the TCP's frame. Each segment that runs to its end goes into the report.
+  bool shake(std::vector<PlannedShake>& segments) {
+    t0_ = world_.time();
+    watch_.startShake();
+    const Watch shake_watch = [this]() -> std::optional<Failure> {
+      if (auto f = watch_.shake()) return Failure{f->reason, f->detail};
+      return std::nullopt;
+    };
+    for (PlannedShake& p : segments) {
+      if (auto f = shakeSegment(p, shake_watch))
+        return failAfter(report_.sim_shake, f->reason, f->detail + " (shake " + p.segment.axis + ")");
+      report_.shake.push_back(p.segment);
+      if (auto f = ex_.settle(p.q.back(), shake_watch))
+        return fail(f->reason, f->detail + " (shake " + p.segment.axis + ")");
+    }
+    report_.after_shake = world_.fingerContact(target_);
+    report_.shaken = true;
+    report_.sim_shake = world_.time() - t0_;
+    return true;
+  }
+
+  /// Removal: carry the object out of the workspace; it must still be in the gripper there.
+  bool remove(const GraspPlan& plan) {
+    t0_ = world_.time();
+    if (auto f = ex_.moveJoints(plan.removal, contactWatch(FailureReason::DroppedDuringRemoval)))
+      return failAfter(report_.sim_removal, f->reason, f->detail);
+    report_.after_removal = world_.fingerContact(target_);
+    report_.sim_removal = world_.time() - t0_;
+    const bool outside = !world_.scene().workspace.contains(world_.objectPose(target_).translation());
+    report_.removed = outside && report_.after_removal.both(o_.contact_force_threshold);
+    if (!report_.removed)
+      return fail(FailureReason::DroppedDuringRemoval,
+                  outside ? "contact lost at the removal point" : "the object is still inside the workspace");
+    return true;
+  }
+
+ private:
+  bool fail(FailureReason reason, const std::string& detail) {
+    report_.success = false;
+    report_.reason = reason;
+    report_.detail = detail;
+    return false;
+  }
+
+  /// A failed stage still simulated: its time counts in the report (the trial's execute_sim).
+  bool failAfter(double& stage_seconds, FailureReason reason, const std::string& detail) {
+    stage_seconds = world_.time() - t0_;
+    return fail(reason, detail);
+  }
+
+  /// A descent that stalls with the fingers on something has collided, not timed out.
+  bool approachFailure(const Failure& f) {
+    report_.sim_approach = world_.time() - t0_;  // a failed stage still simulated this long
+    if (f.reason == FailureReason::Timeout && world_.robotTouches(target_, true))
+      return fail(FailureReason::CollisionOnApproach, "the fingers landed on the object");
+    // In clutter the hand may come down on a neighbour instead: that stall is a collision too.
+    if (f.reason == FailureReason::Timeout)
+      for (int i = 0; i < world_.objectCount(); ++i)
+        if (i != target_ && !world_.object(i).removed && world_.robotTouches(i, true))
+          return fail(FailureReason::CollisionOnApproach,
+                      "the hand landed on " + world_.objectAsset(i).spec.name + ", a neighbour of the target");
+    return fail(f.reason, f.detail + " (approach)");
+  }
+
+  /// Finger contact kept; losing it for longer than the grace fails with `reason`.
+  Watch contactWatch(FailureReason reason) {
+    return [this, reason]() -> std::optional<Failure> {
+      if (auto f = watch_.contact(reason)) return Failure{f->reason, f->detail};
+      return std::nullopt;
+    };
+  }
+
+  /// Runs one planned segment of the shake, the arm tracking the knots' postures, and measures into
+  /// p.segment how far the TCP and the object went along its axis and the acceleration the object was shaken
+  /// with. The failure of a step, or nothing.
+  std::optional<Failure> shakeSegment(PlannedShake& p, const Watch& shake_watch) {
+    const double dt = world_.scene().physics.timestep;
+    const Eigen::Isometry3d start = world_.objectPose(target_), tcp_start = robot_.tcpPose();
+    const double duration = p.cycles * 2 * M_PI / p.omega;
+    const int steps = std::max(1, static_cast<int>(std::ceil(duration / dt)));
+    const int last_knot = static_cast<int>(p.q.size()) - 1;
+    double fundamental = 0;  // ∫ displacement · side · cos φ dt
+    for (int n = 1; n <= steps; ++n) {
+      const double phi = std::min(n * dt * p.omega, p.cycles * 2 * M_PI);
+      const int k = std::min(static_cast<int>(phi / p.phase_step), last_knot - 1);
+      const double u = phi / p.phase_step - k;
+      robot_.setArmTargets(p.q[size_t(k)] + u * (p.q[size_t(k + 1)] - p.q[size_t(k)]),
+                           p.omega * (p.dq[size_t(k)] + u * (p.dq[size_t(k + 1)] - p.dq[size_t(k)])));
+      if (auto f = ex_.stepAndCheck(shake_watch)) return f;
+      const double d = displacementAlong(p, start, world_.objectPose(target_));
+      p.segment.object_peak_displacement = std::max(p.segment.object_peak_displacement, std::abs(d));
+      p.segment.tcp_peak_displacement =
+          std::max(p.segment.tcp_peak_displacement, std::abs(displacementAlong(p, tcp_start, robot_.tcpPose())));
+      fundamental += d * p.side(phi) * std::cos(phi) * dt;
+    }
+    // d = ±A(1 − cos φ) projects on ±cos φ as −A·duration/2.
+    p.segment.object_acceleration = -2 * fundamental / duration * p.omega * p.omega;
+    return std::nullopt;
+  }
+
+  TrialWorld& world_;
+  Robot& robot_;
+  int target_;
+  const ExecutionOptions& o_;
+  ExecutionReport& report_;
+  Executor ex_;
+  detail::GraspWatch watch_;
+  double t0_ = 0;  ///< simulated time at the start of the current stage, s
+};
+
 }  // namespace
 
 bool stepWhileFingersClose(TrialWorld& world, double max_seconds, double rest_speed, double rest_time) {
@@ -276,169 +501,22 @@ bool stepWhileFingersClose(TrialWorld& world, double max_seconds, double rest_sp
 
 ExecutionReport executeGrasp(TrialWorld& world, int target, const GraspPose& grasp, const ExecutionOptions& o) {
   ExecutionReport report;
-  Robot& robot = world.robot();
-  const ArmKinematics& kin = robot.kinematics();
-  const Scene& scene = world.scene();
-  auto fail = [&](FailureReason reason, const std::string& detail) {
+  auto fail = [&](const Failure& f) {
     report.success = false;
-    report.reason = reason;
-    report.detail = detail;
+    report.reason = f.reason;
+    report.detail = f.detail;
     return report;
   };
   if (!grasp.position.allFinite() || !grasp.approach.allFinite() || grasp.approach.norm() < 1e-9 ||
       !std::isfinite(grasp.yaw))
-    return fail(FailureReason::Unreachable, "grasp pose is not finite");
+    return fail({FailureReason::Unreachable, "grasp pose is not finite"});
+  GraspPlan plan;
+  if (auto f = planGrasp(world, grasp, o, plan, report.max_ik_position_error)) return fail(*f);
 
-  // ---- Plan every waypoint first: an unreachable grasp costs no simulation time.
-  const Eigen::Isometry3d base_from_world = robot.armBasePose().inverse();
-  const Eigen::Isometry3d at_grasp = grasp.tcpPose();
-  Eigen::Isometry3d pregrasp = at_grasp;
-  pregrasp.translation() -= o.pregrasp_distance * grasp.approach.normalized();
-  Eigen::Isometry3d lifted = at_grasp;
-  lifted.translation().z() += o.lift_height;
-  Eigen::Isometry3d carried = lifted;
-  carried.translation().y() = scene.workspace.max.y() + o.removal_margin;
-  carried.translation().x() = 0.5 * (scene.workspace.min.x() + scene.workspace.max.x());
-
-  IkOptions ik = o.ik;
-  if (scene.robot.home.size()) ik.home = scene.robot.home;
-  const IkResult pre = kin.inverse(base_from_world * pregrasp, robot.armPositions(), ik);
-  if (!pre.success) return fail(FailureReason::Unreachable, "no IK solution for the pre-grasp pose");
-  report.max_ik_position_error = pre.position_error;
-  std::vector<Eigen::VectorXd> descent, lift;
-  if (!solvePath(kin, base_from_world, pregrasp, at_grasp, pre.q, o, descent, report.max_ik_position_error))
-    return fail(FailureReason::Unreachable, "no IK solution along the descent");
-  if (!solvePath(kin, base_from_world, at_grasp, lifted, descent.back(), o, lift, report.max_ik_position_error))
-    return fail(FailureReason::Unreachable, "no IK solution along the lift");
-  const IkResult carry = kin.inverse(base_from_world * carried, lift.back(), ik);
-  if (!carry.success) return fail(FailureReason::Unreachable, "no IK solution for the removal pose");
-  std::vector<PlannedShake> shake;
-  if (o.shake.enabled) {
-    validateShake(o.shake);
-    if (!planShake(kin, base_from_world, lifted, lift.back(), robot.armVelocityLimits(), o, shake,
-                   report.max_ik_position_error))
-      return fail(FailureReason::Unreachable, "no IK solution along the shake");
-  }
-
-  Executor ex(world, target, o);
-  detail::GraspWatch watch(world, target, o);
-  // Before closing: only the fingers may touch the object, and it may not be shoved far.
-  auto approach_watch = [&]() -> std::optional<Failure> {
-    if (auto f = watch.approach("hand or arm")) return Failure{f->reason, f->detail};
-    return std::nullopt;
-  };
-
-  // ---- Approach: free move to the pre-grasp with the fingers open, then the straight descent.
-  double t0 = world.time();
-  robot.setFingerOpening(std::clamp(grasp.opening, 0.0, robot.gripper().max_opening));
-  // A descent that stalls with the fingers on something has collided, not timed out.
-  auto approach_failure = [&](const Failure& f) {
-    report.sim_approach = world.time() - t0;  // a failed stage still simulated this long
-    if (f.reason == FailureReason::Timeout && world.robotTouches(target, true))
-      return fail(FailureReason::CollisionOnApproach, "the fingers landed on the object");
-    // In clutter the hand may come down on a neighbour instead: that stall is a collision too.
-    if (f.reason == FailureReason::Timeout)
-      for (int i = 0; i < world.objectCount(); ++i)
-        if (i != target && !world.object(i).removed && world.robotTouches(i, true))
-          return fail(FailureReason::CollisionOnApproach,
-                      "the hand landed on " + world.objectAsset(i).spec.name + ", a neighbour of the target");
-    return fail(f.reason, f.detail + " (approach)");
-  };
-  if (auto f = ex.moveJoints(pre.q, approach_watch)) return approach_failure(*f);
-  if (auto f = ex.followPath(descent, o.pregrasp_distance, approach_watch)) return approach_failure(*f);
-  report.sim_approach = world.time() - t0;
-
-  // ---- Close under the force limit.
-  t0 = world.time();
-  const auto closed = watch.close(report.after_close);
-  report.sim_close = world.time() - t0;
-  report.contact = !closed;
-  if (closed) return fail(closed->reason, closed->detail);
-
-  // ---- Lift and hold: contact must be kept (brief solver chatter allowed) and the object must stay up.
-  t0 = world.time();
-  auto contact_watch = [&](FailureReason reason) {
-    return [&, reason]() -> std::optional<Failure> {
-      if (auto f = watch.contact(reason)) return Failure{f->reason, f->detail};
-      return std::nullopt;
-    };
-  };
-  // A failed stage still simulated: its time counts in the report (the trial's execute_sim).
-  auto fail_after = [&](double& stage_seconds, FailureReason reason, const std::string& detail) {
-    stage_seconds = world.time() - t0;
-    return fail(reason, detail);
-  };
-  if (auto f = ex.followPath(lift, o.lift_height, contact_watch(FailureReason::SlippedDuringHold)))
-    return fail_after(report.sim_hold, f->reason, f->detail + " (lift)");
-  report.lifted = watch.startHold();
-  if (!report.lifted)
-    return fail_after(report.sim_hold, FailureReason::SlippedDuringHold, "the object did not leave the table");
-  auto hold_watch = [&]() -> std::optional<Failure> {
-    if (auto f = watch.hold()) return Failure{f->reason, f->detail};
-    return std::nullopt;
-  };
-  if (auto f = ex.wait(o.hold_time, hold_watch)) return fail_after(report.sim_hold, f->reason, f->detail);
-  report.after_hold = world.fingerContact(target);
-  report.held = true;
-  report.sim_hold = world.time() - t0;
-
-  // ---- Shake (optional): the arm moves the TCP through the planned excursions; the object must stay put in
-  // the gripper, as in the hold but measured in the TCP's frame.
-  if (o.shake.enabled) {
-    t0 = world.time();
-    watch.startShake();
-    auto shake_watch = [&]() -> std::optional<Failure> {
-      if (auto f = watch.shake()) return Failure{f->reason, f->detail};
-      return std::nullopt;
-    };
-    const double dt = scene.physics.timestep;
-    for (PlannedShake& p : shake) {
-      const Eigen::Isometry3d start = world.objectPose(target), tcp_start = robot.tcpPose();
-      const double duration = p.cycles * 2 * M_PI / p.omega;
-      const int steps = std::max(1, static_cast<int>(std::ceil(duration / dt)));
-      const int last_knot = static_cast<int>(p.q.size()) - 1;
-      double fundamental = 0;  // ∫ displacement · side · cos φ dt
-      for (int n = 1; n <= steps; ++n) {
-        const double phi = std::min(n * dt * p.omega, p.cycles * 2 * M_PI);
-        const int k = std::min(static_cast<int>(phi / p.phase_step), last_knot - 1);
-        const double u = phi / p.phase_step - k;
-        robot.setArmTargets(p.q[size_t(k)] + u * (p.q[size_t(k + 1)] - p.q[size_t(k)]),
-                            p.omega * (p.dq[size_t(k)] + u * (p.dq[size_t(k + 1)] - p.dq[size_t(k)])));
-        if (auto f = ex.stepAndCheck(shake_watch))
-          return fail_after(report.sim_shake, f->reason, f->detail + " (shake " + p.segment.axis + ")");
-        auto along = [&](const Eigen::Isometry3d& from, const Eigen::Isometry3d& to) {
-          if (!p.rotation) return (to.translation() - from.translation()).dot(p.axis);
-          const Eigen::AngleAxisd turn(to.linear() * from.linear().transpose());
-          return turn.angle() * turn.axis().dot(p.axis);
-        };
-        const double d = along(start, world.objectPose(target));
-        p.segment.object_peak_displacement = std::max(p.segment.object_peak_displacement, std::abs(d));
-        p.segment.tcp_peak_displacement =
-            std::max(p.segment.tcp_peak_displacement, std::abs(along(tcp_start, robot.tcpPose())));
-        fundamental += d * p.side(phi) * std::cos(phi) * dt;
-      }
-      // d = ±A(1 − cos φ) projects on ±cos φ as −A·duration/2.
-      p.segment.object_acceleration = -2 * fundamental / duration * p.omega * p.omega;
-      report.shake.push_back(p.segment);
-      if (auto f = ex.settle(p.q.back(), shake_watch))
-        return fail(f->reason, f->detail + " (shake " + p.segment.axis + ")");
-    }
-    report.after_shake = world.fingerContact(target);
-    report.shaken = true;
-    report.sim_shake = world.time() - t0;
-  }
-
-  // ---- Removal: carry it out of the workspace; it must still be in the gripper there.
-  t0 = world.time();
-  if (auto f = ex.moveJoints(carry.q, contact_watch(FailureReason::DroppedDuringRemoval)))
-    return fail_after(report.sim_removal, f->reason, f->detail);
-  report.after_removal = world.fingerContact(target);
-  report.sim_removal = world.time() - t0;
-  const bool outside = !scene.workspace.contains(world.objectPose(target).translation());
-  report.removed = outside && report.after_removal.both(o.contact_force_threshold);
-  if (!report.removed)
-    return fail(FailureReason::DroppedDuringRemoval,
-                outside ? "contact lost at the removal point" : "the object is still inside the workspace");
+  GraspRun run(world, target, o, report);
+  if (!run.approach(grasp.opening, plan) || !run.close() || !run.liftAndHold(plan)) return report;
+  if (o.shake.enabled && !run.shake(plan.shake)) return report;
+  if (!run.remove(plan)) return report;
   report.success = true;
   report.reason = FailureReason::None;
   report.detail =
