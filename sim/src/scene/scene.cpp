@@ -124,7 +124,181 @@ void addPoolEntry(Scene& s, YamlReader& r, const fs::path& base, const YAML::Nod
   }
 }
 
-/// Parses the scene file itself (no assets loaded). Problems are collected in `r`.
+/// The robot's package_paths: folders (relative to the scene file at `base`) searched for the URDF's packages.
+void parsePackagePaths(Scene& s, YamlReader& r, const fs::path& base, YAML::Node pp) {
+  if (!pp.IsSequence()) {
+    r.error("robot.package_paths", pp, "expected a list of folders (relative to the scene file)");
+    return;
+  }
+  for (size_t k = 0; k < pp.size(); ++k) {
+    const std::string key = "robot.package_paths[" + std::to_string(k) + "]";
+    if (!pp[k].IsScalar()) {
+      r.error(key, pp[k], "expected a folder path");
+      continue;
+    }
+    const std::string dir = fs::absolute(base / pp[k].as<std::string>()).lexically_normal().string();
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) r.error(key, pp[k], "folder not found: " + dir);
+    s.robot.package_paths.push_back(dir);
+  }
+}
+
+/// The robot section `n` (paths relative to the scene file at `base`).
+void parseRobot(Scene& s, YamlReader& r, const fs::path& base, YAML::Node n) {
+  r.checkKeys(n, "robot", {"urdf", "base_pose", "home", "arm_base_link", "tcp_link", "finger_joints", "package_paths"});
+  if (auto urdf = r.scalar<std::string>(n, "robot", "urdf", true, "a URDF file path")) {
+    s.robot.urdf = fs::absolute(base / *urdf).lexically_normal().string();
+    if (!detail::pathExists(s.robot.urdf)) r.error("robot.urdf", n["urdf"], "file not found: " + s.robot.urdf);
+  }
+  s.robot.base_pose = poseFromYaml(r, n, "robot", "base_pose");
+  if (n["home"]) {
+    if (auto home = r.numberList(n["home"], "robot.home"))
+      s.robot.home = Eigen::Map<const Eigen::VectorXd>(home->data(), static_cast<Eigen::Index>(home->size()));
+  }
+  s.robot.arm_base_link =
+      r.scalar<std::string>(n, "robot", "arm_base_link", false, "a link name").value_or(s.robot.arm_base_link);
+  s.robot.tcp_link = r.scalar<std::string>(n, "robot", "tcp_link", false, "a link name").value_or(s.robot.tcp_link);
+  if (YAML::Node f = n["finger_joints"]) {
+    if (!f.IsSequence() || f.size() != 2 || !f[0].IsScalar() || !f[1].IsScalar())
+      r.error("robot.finger_joints", f, "expected a list of two joint names");
+    else
+      s.robot.finger_joints = {f[0].as<std::string>(), f[1].as<std::string>()};
+  }
+  if (YAML::Node pp = n["package_paths"]) parsePackagePaths(s, r, base, pp);
+}
+
+/// The camera's depth noise: the camera section's `noise` map.
+void parseDepthNoise(DepthNoiseOptions& o, YamlReader& r, YAML::Node noise) {
+  r.checkKeys(noise, "camera.noise",
+              {"enabled", "axial_base", "axial_quadratic", "axial_z0", "lateral_sigma_px", "disparity_step_px",
+               "baseline", "discontinuity_relative_jump", "discontinuity_dilation_px", "discontinuity_drop_probability",
+               "min_range", "max_range", "projector_shadows", "projector_side"});
+  const std::string np = "camera.noise";
+  if (auto e = r.scalar<bool>(noise, np, "enabled", false, "true or false")) o.enabled = *e;
+  o.axial_base_m = r.number(noise, np, "axial_base", o.axial_base_m, false, 0.0);
+  o.axial_quadratic_per_m = r.number(noise, np, "axial_quadratic", o.axial_quadratic_per_m, false, 0.0);
+  o.axial_z0_m = r.number(noise, np, "axial_z0", o.axial_z0_m);
+  o.lateral_sigma_px = r.number(noise, np, "lateral_sigma_px", o.lateral_sigma_px, false, 0.0);
+  if (noise["disparity_step_px"])
+    o.disparity_step_px = r.number(noise, np, "disparity_step_px", 0.125, false, 0.0, true);
+  o.baseline_m = r.number(noise, np, "baseline", o.baseline_m, false, 0.0, true);
+  if (noise["discontinuity_relative_jump"])
+    o.discontinuity_relative_jump = r.number(noise, np, "discontinuity_relative_jump", 0.02, false, 0.0, true);
+  o.discontinuity_dilation_px =
+      r.integer(noise, np, "discontinuity_dilation_px", o.discontinuity_dilation_px, false, 0, 50);
+  o.discontinuity_drop_probability =
+      r.number(noise, np, "discontinuity_drop_probability", o.discontinuity_drop_probability, false, 0.0, false, 1.0);
+  if (auto shadows = r.scalar<bool>(noise, np, "projector_shadows", false, "true or false"))
+    o.projector_shadows = *shadows;
+  o.projector_side = r.integer(noise, np, "projector_side", o.projector_side, false, -1, 1);
+  if (noise["min_range"]) o.min_range_m = r.number(noise, np, "min_range", 0.4, false, 0.0);
+  if (noise["max_range"]) o.max_range_m = r.number(noise, np, "max_range", 4.5, false, 0.0, true);
+  try {
+    o.validate();
+  } catch (const std::invalid_argument& e) {
+    r.error(np, noise, e.what());
+  }
+}
+
+/// The camera section `n`: intrinsics, the pose from position, look_at and up, and the depth noise.
+void parseCamera(Scene& s, YamlReader& r, YAML::Node n) {
+  r.checkKeys(n, "camera",
+              {"width", "height", "fx", "fy", "cx", "cy", "near", "far", "position", "look_at", "up", "noise"});
+  PinholeCamera& c = s.camera;
+  c.width = r.integer(n, "camera", "width", c.width, false, -1000000, 1000000);
+  c.height = r.integer(n, "camera", "height", c.height, false, -1000000, 1000000);
+  c.fx = r.number(n, "camera", "fx", c.fx);
+  c.fy = r.number(n, "camera", "fy", c.fy);
+  c.cx = r.number(n, "camera", "cx", (c.width - 1) * 0.5);
+  c.cy = r.number(n, "camera", "cy", (c.height - 1) * 0.5);
+  c.near_m = r.number(n, "camera", "near", c.near_m);
+  c.far_m = r.number(n, "camera", "far", c.far_m);
+  const Eigen::Vector3d eye = r.vector<3>(n, "camera", "position", Eigen::Vector3d(0.55, 0.0, 1.25));
+  const Eigen::Vector3d target = r.vector<3>(n, "camera", "look_at", Eigen::Vector3d(0.55, 0.0, 0.4));
+  const Eigen::Vector3d up = r.vector<3>(n, "camera", "up", Eigen::Vector3d(-1, 0, 0));
+  if ((eye - target).norm() < 1e-6)
+    r.error("camera.look_at", n, "must differ from camera.position");
+  else if (up.cross(target - eye).norm() < 1e-9)
+    r.error("camera.up", n, "must not be parallel to the viewing direction");
+  else
+    c.world_from_camera = PinholeCamera::lookAt(eye, target, up);
+  try {
+    c.validate();
+  } catch (const std::invalid_argument& e) {
+    std::string what = e.what();
+    if (what.rfind("camera: ", 0) == 0) what = what.substr(8);  // the key path already says "camera"
+    r.error("camera", n, what);
+  }
+  if (YAML::Node noise = r.map(n, "camera", "noise", false); noise.IsMap()) parseDepthNoise(s.noise, r, noise);
+}
+
+/// The objects section `n`: the pool (files, folders and globs relative to the scene file at `base`), the
+/// required tags and the object count.
+void parseObjects(Scene& s, YamlReader& r, const fs::path& base, YAML::Node n) {
+  r.checkKeys(n, "objects", {"pool", "count", "require_tags"});
+  if (YAML::Node tags = n["require_tags"]) s.require_tags = tagList(r, tags, "objects.require_tags");
+  YAML::Node pool = n["pool"];
+  if (!pool)
+    r.error("objects.pool", n, "missing required key (expected a list of object files, folders or globs)");
+  else {
+    if (!pool.IsSequence()) pool = YAML::Node(std::vector<YAML::Node>{pool});
+    for (size_t i = 0; i < pool.size(); ++i)
+      addPoolEntry(s, r, base, pool[i], "objects.pool[" + std::to_string(i) + "]");
+    std::sort(s.object_files.begin(), s.object_files.end());
+    s.object_files.erase(std::unique(s.object_files.begin(), s.object_files.end()), s.object_files.end());
+  }
+  if (YAML::Node count = n["count"]) {
+    if (count.IsSequence()) {
+      auto v = r.numberList(count, "objects.count");
+      if (v && (v->size() != 2 || (*v)[0] < 1 || (*v)[1] < (*v)[0] || (*v)[1] > 50))
+        r.error("objects.count", count, "expected [min, max] with 1 <= min <= max <= 50");
+      else if (v) {
+        s.object_count_min = static_cast<int>((*v)[0]);
+        s.object_count_max = static_cast<int>((*v)[1]);
+      }
+    } else {
+      s.object_count_min = s.object_count_max = r.integer(n, "objects", "count", 1, false, 1, 50);
+    }
+  }
+}
+
+/// The placement section `n`.
+void parsePlacement(PlacementSettings& p, YamlReader& r, YAML::Node n) {
+  r.checkKeys(n, "placement",
+              {"mode", "region", "yaw", "drop_height", "settle_time", "rest_speed", "rest_time", "min_separation",
+               "pile_wall_height"});
+  if (auto mode = r.scalar<std::string>(n, "placement", "mode", false, "scatter, packed or pile")) {
+    if (*mode == "scatter")
+      p.mode = PlacementMode::Scatter;
+    else if (*mode == "packed")
+      p.mode = PlacementMode::Packed;
+    else if (*mode == "pile")
+      p.mode = PlacementMode::Pile;
+    else
+      r.error("placement.mode", n["mode"], "expected scatter, packed or pile, got '" + *mode + "'");
+  }
+  if (YAML::Node region = r.map(n, "placement", "region", false); region.IsMap()) {
+    r.checkKeys(region, "placement.region", {"min", "max"});
+    p.region_min = r.vector<2>(region, "placement.region", "min", p.region_min, true);
+    p.region_max = r.vector<2>(region, "placement.region", "max", p.region_max, true);
+    if ((p.region_min.array() > p.region_max.array()).any()) r.error("placement.region", region, "expected min <= max");
+  }
+  if (n["yaw"]) {
+    Eigen::Vector2d yaw = r.vector<2>(n, "placement", "yaw", Eigen::Vector2d(p.yaw_min, p.yaw_max));
+    if (yaw[0] > yaw[1]) r.error("placement.yaw", n["yaw"], "expected [min, max] with min <= max (radians)");
+    p.yaw_min = yaw[0];
+    p.yaw_max = yaw[1];
+  }
+  p.drop_height = r.number(n, "placement", "drop_height", p.drop_height, false, 0.0, false, 1.0);
+  p.settle_time = r.number(n, "placement", "settle_time", p.settle_time, false, 0.0, false, 30.0);
+  p.rest_speed = r.number(n, "placement", "rest_speed", p.rest_speed, false, 0.0, false, 1.0);
+  p.rest_time = r.number(n, "placement", "rest_time", p.rest_time, false, 0.0, false, 30.0);
+  p.min_separation = r.number(n, "placement", "min_separation", p.min_separation, false, 0.0);
+  p.pile_wall_height = r.number(n, "placement", "pile_wall_height", p.pile_wall_height, false, 0.0, true, 2.0);
+}
+
+/// Parses the scene file itself (no assets loaded), section by section in the file format's order. Problems
+/// are collected in `r`.
 Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root) {
   Scene s;
   s.path = fs::absolute(path).lexically_normal().string();
@@ -144,47 +318,7 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
         r.integer(n, "physics", "solver_iterations", s.physics.solver_iterations, false, 1, 10000);
     s.physics.gravity = r.vector<3>(n, "physics", "gravity", s.physics.gravity);
   }
-
-  if (YAML::Node n = r.map(root, "", "robot", true); n.IsMap()) {
-    r.checkKeys(n, "robot",
-                {"urdf", "base_pose", "home", "arm_base_link", "tcp_link", "finger_joints", "package_paths"});
-    if (auto urdf = r.scalar<std::string>(n, "robot", "urdf", true, "a URDF file path")) {
-      s.robot.urdf = fs::absolute(base / *urdf).lexically_normal().string();
-      if (!detail::pathExists(s.robot.urdf)) r.error("robot.urdf", n["urdf"], "file not found: " + s.robot.urdf);
-    }
-    s.robot.base_pose = poseFromYaml(r, n, "robot", "base_pose");
-    if (n["home"]) {
-      if (auto home = r.numberList(n["home"], "robot.home"))
-        s.robot.home = Eigen::Map<const Eigen::VectorXd>(home->data(), static_cast<Eigen::Index>(home->size()));
-    }
-    s.robot.arm_base_link =
-        r.scalar<std::string>(n, "robot", "arm_base_link", false, "a link name").value_or(s.robot.arm_base_link);
-    s.robot.tcp_link = r.scalar<std::string>(n, "robot", "tcp_link", false, "a link name").value_or(s.robot.tcp_link);
-    if (YAML::Node f = n["finger_joints"]) {
-      if (!f.IsSequence() || f.size() != 2 || !f[0].IsScalar() || !f[1].IsScalar())
-        r.error("robot.finger_joints", f, "expected a list of two joint names");
-      else
-        s.robot.finger_joints = {f[0].as<std::string>(), f[1].as<std::string>()};
-    }
-    if (YAML::Node pp = n["package_paths"]) {
-      if (!pp.IsSequence()) {
-        r.error("robot.package_paths", pp, "expected a list of folders (relative to the scene file)");
-      } else {
-        for (size_t k = 0; k < pp.size(); ++k) {
-          const std::string key = "robot.package_paths[" + std::to_string(k) + "]";
-          if (!pp[k].IsScalar()) {
-            r.error(key, pp[k], "expected a folder path");
-            continue;
-          }
-          const std::string dir = fs::absolute(base / pp[k].as<std::string>()).lexically_normal().string();
-          std::error_code ec;
-          if (!fs::is_directory(dir, ec)) r.error(key, pp[k], "folder not found: " + dir);
-          s.robot.package_paths.push_back(dir);
-        }
-      }
-    }
-  }
-
+  if (YAML::Node n = r.map(root, "", "robot", true); n.IsMap()) parseRobot(s, r, base, n);
   if (YAML::Node n = r.map(root, "", "table", false); n.IsMap()) {
     r.checkKeys(n, "table", {"size", "position", "friction", "color"});
     s.table.size = r.vector<3>(n, "table", "size", s.table.size);
@@ -193,7 +327,6 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
     s.table.friction = r.number(n, "table", "friction", s.table.friction, false, 0.0);
     s.table.color = r.vector<3>(n, "table", "color", s.table.color);
   }
-
   if (YAML::Node n = r.map(root, "", "workspace", false); n.IsMap()) {
     r.checkKeys(n, "workspace", {"min", "max"});
     s.workspace.min = r.vector<3>(n, "workspace", "min", s.workspace.min, true);
@@ -201,132 +334,9 @@ Scene parseScene(const std::string& path, YamlReader& r, const YAML::Node& root)
     if ((s.workspace.min.array() >= s.workspace.max.array()).any())
       r.error("workspace", n, "expected min < max on every axis");
   }
-
-  if (YAML::Node n = r.map(root, "", "camera", false); n.IsMap()) {
-    r.checkKeys(n, "camera",
-                {"width", "height", "fx", "fy", "cx", "cy", "near", "far", "position", "look_at", "up", "noise"});
-    PinholeCamera& c = s.camera;
-    c.width = r.integer(n, "camera", "width", c.width, false, -1000000, 1000000);
-    c.height = r.integer(n, "camera", "height", c.height, false, -1000000, 1000000);
-    c.fx = r.number(n, "camera", "fx", c.fx);
-    c.fy = r.number(n, "camera", "fy", c.fy);
-    c.cx = r.number(n, "camera", "cx", (c.width - 1) * 0.5);
-    c.cy = r.number(n, "camera", "cy", (c.height - 1) * 0.5);
-    c.near_m = r.number(n, "camera", "near", c.near_m);
-    c.far_m = r.number(n, "camera", "far", c.far_m);
-    const Eigen::Vector3d eye = r.vector<3>(n, "camera", "position", Eigen::Vector3d(0.55, 0.0, 1.25));
-    const Eigen::Vector3d target = r.vector<3>(n, "camera", "look_at", Eigen::Vector3d(0.55, 0.0, 0.4));
-    const Eigen::Vector3d up = r.vector<3>(n, "camera", "up", Eigen::Vector3d(-1, 0, 0));
-    if ((eye - target).norm() < 1e-6)
-      r.error("camera.look_at", n, "must differ from camera.position");
-    else if (up.cross(target - eye).norm() < 1e-9)
-      r.error("camera.up", n, "must not be parallel to the viewing direction");
-    else
-      c.world_from_camera = PinholeCamera::lookAt(eye, target, up);
-    try {
-      c.validate();
-    } catch (const std::invalid_argument& e) {
-      std::string what = e.what();
-      if (what.rfind("camera: ", 0) == 0) what = what.substr(8);  // the key path already says "camera"
-      r.error("camera", n, what);
-    }
-    if (YAML::Node noise = r.map(n, "camera", "noise", false); noise.IsMap()) {
-      r.checkKeys(noise, "camera.noise",
-                  {"enabled", "axial_base", "axial_quadratic", "axial_z0", "lateral_sigma_px", "disparity_step_px",
-                   "baseline", "discontinuity_relative_jump", "discontinuity_dilation_px",
-                   "discontinuity_drop_probability", "min_range", "max_range", "projector_shadows", "projector_side"});
-      DepthNoiseOptions& o = s.noise;
-      const std::string np = "camera.noise";
-      if (auto e = r.scalar<bool>(noise, np, "enabled", false, "true or false")) o.enabled = *e;
-      o.axial_base_m = r.number(noise, np, "axial_base", o.axial_base_m, false, 0.0);
-      o.axial_quadratic_per_m = r.number(noise, np, "axial_quadratic", o.axial_quadratic_per_m, false, 0.0);
-      o.axial_z0_m = r.number(noise, np, "axial_z0", o.axial_z0_m);
-      o.lateral_sigma_px = r.number(noise, np, "lateral_sigma_px", o.lateral_sigma_px, false, 0.0);
-      if (noise["disparity_step_px"])
-        o.disparity_step_px = r.number(noise, np, "disparity_step_px", 0.125, false, 0.0, true);
-      o.baseline_m = r.number(noise, np, "baseline", o.baseline_m, false, 0.0, true);
-      if (noise["discontinuity_relative_jump"])
-        o.discontinuity_relative_jump = r.number(noise, np, "discontinuity_relative_jump", 0.02, false, 0.0, true);
-      o.discontinuity_dilation_px =
-          r.integer(noise, np, "discontinuity_dilation_px", o.discontinuity_dilation_px, false, 0, 50);
-      o.discontinuity_drop_probability = r.number(noise, np, "discontinuity_drop_probability",
-                                                  o.discontinuity_drop_probability, false, 0.0, false, 1.0);
-      if (auto shadows = r.scalar<bool>(noise, np, "projector_shadows", false, "true or false"))
-        o.projector_shadows = *shadows;
-      o.projector_side = r.integer(noise, np, "projector_side", o.projector_side, false, -1, 1);
-      if (noise["min_range"]) o.min_range_m = r.number(noise, np, "min_range", 0.4, false, 0.0);
-      if (noise["max_range"]) o.max_range_m = r.number(noise, np, "max_range", 4.5, false, 0.0, true);
-      try {
-        o.validate();
-      } catch (const std::invalid_argument& e) {
-        r.error(np, noise, e.what());
-      }
-    }
-  }
-
-  if (YAML::Node n = r.map(root, "", "objects", true); n.IsMap()) {
-    r.checkKeys(n, "objects", {"pool", "count", "require_tags"});
-    if (YAML::Node tags = n["require_tags"]) s.require_tags = tagList(r, tags, "objects.require_tags");
-    YAML::Node pool = n["pool"];
-    if (!pool)
-      r.error("objects.pool", n, "missing required key (expected a list of object files, folders or globs)");
-    else {
-      if (!pool.IsSequence()) pool = YAML::Node(std::vector<YAML::Node>{pool});
-      for (size_t i = 0; i < pool.size(); ++i)
-        addPoolEntry(s, r, base, pool[i], "objects.pool[" + std::to_string(i) + "]");
-      std::sort(s.object_files.begin(), s.object_files.end());
-      s.object_files.erase(std::unique(s.object_files.begin(), s.object_files.end()), s.object_files.end());
-    }
-    if (YAML::Node count = n["count"]) {
-      if (count.IsSequence()) {
-        auto v = r.numberList(count, "objects.count");
-        if (v && (v->size() != 2 || (*v)[0] < 1 || (*v)[1] < (*v)[0] || (*v)[1] > 50))
-          r.error("objects.count", count, "expected [min, max] with 1 <= min <= max <= 50");
-        else if (v) {
-          s.object_count_min = static_cast<int>((*v)[0]);
-          s.object_count_max = static_cast<int>((*v)[1]);
-        }
-      } else {
-        s.object_count_min = s.object_count_max = r.integer(n, "objects", "count", 1, false, 1, 50);
-      }
-    }
-  }
-
-  if (YAML::Node n = r.map(root, "", "placement", false); n.IsMap()) {
-    r.checkKeys(n, "placement",
-                {"mode", "region", "yaw", "drop_height", "settle_time", "rest_speed", "rest_time", "min_separation",
-                 "pile_wall_height"});
-    PlacementSettings& p = s.placement;
-    if (auto mode = r.scalar<std::string>(n, "placement", "mode", false, "scatter, packed or pile")) {
-      if (*mode == "scatter")
-        p.mode = PlacementMode::Scatter;
-      else if (*mode == "packed")
-        p.mode = PlacementMode::Packed;
-      else if (*mode == "pile")
-        p.mode = PlacementMode::Pile;
-      else
-        r.error("placement.mode", n["mode"], "expected scatter, packed or pile, got '" + *mode + "'");
-    }
-    if (YAML::Node region = r.map(n, "placement", "region", false); region.IsMap()) {
-      r.checkKeys(region, "placement.region", {"min", "max"});
-      p.region_min = r.vector<2>(region, "placement.region", "min", p.region_min, true);
-      p.region_max = r.vector<2>(region, "placement.region", "max", p.region_max, true);
-      if ((p.region_min.array() > p.region_max.array()).any())
-        r.error("placement.region", region, "expected min <= max");
-    }
-    if (n["yaw"]) {
-      Eigen::Vector2d yaw = r.vector<2>(n, "placement", "yaw", Eigen::Vector2d(p.yaw_min, p.yaw_max));
-      if (yaw[0] > yaw[1]) r.error("placement.yaw", n["yaw"], "expected [min, max] with min <= max (radians)");
-      p.yaw_min = yaw[0];
-      p.yaw_max = yaw[1];
-    }
-    p.drop_height = r.number(n, "placement", "drop_height", p.drop_height, false, 0.0, false, 1.0);
-    p.settle_time = r.number(n, "placement", "settle_time", p.settle_time, false, 0.0, false, 30.0);
-    p.rest_speed = r.number(n, "placement", "rest_speed", p.rest_speed, false, 0.0, false, 1.0);
-    p.rest_time = r.number(n, "placement", "rest_time", p.rest_time, false, 0.0, false, 30.0);
-    p.min_separation = r.number(n, "placement", "min_separation", p.min_separation, false, 0.0);
-    p.pile_wall_height = r.number(n, "placement", "pile_wall_height", p.pile_wall_height, false, 0.0, true, 2.0);
-  }
+  if (YAML::Node n = r.map(root, "", "camera", false); n.IsMap()) parseCamera(s, r, n);
+  if (YAML::Node n = r.map(root, "", "objects", true); n.IsMap()) parseObjects(s, r, base, n);
+  if (YAML::Node n = r.map(root, "", "placement", false); n.IsMap()) parsePlacement(s.placement, r, n);
   return s;
 }
 
