@@ -394,24 +394,8 @@ std::string badNumbers(const Geometry& g) {
   return "";
 }
 
-}  // namespace
-
-bool isUrdfFile(const std::string& path) { return lowercase(fs::path(path).extension().string()) == ".urdf"; }
-
-bool isTagsSidecar(const std::string& path) {
-  const std::string name = lowercase(fs::path(path).filename().string());
-  const std::string suffix = ".tags.yaml";
-  return name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-std::string urdfTagsSidecarPath(const std::string& urdf_path) {
-  const fs::path p(urdf_path);
-  return (p.parent_path() / (p.stem().string() + ".tags.yaml")).string();
-}
-
-ObjectAsset loadUrdfObjectAsset(const std::string& urdf_path) {
-  const std::string path = fs::absolute(urdf_path).lexically_normal().string();
-  Problems problems(path);
+/// The text of the URDF file at `path`; an unreadable file or text that is not XML is raised at once.
+std::string readUrdfText(const std::string& path, Problems& problems) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     problems.add("", 0, "cannot open the URDF file");
@@ -424,80 +408,103 @@ ObjectAsset loadUrdfObjectAsset(const std::string& urdf_path) {
     problems.add("", bad->line, "malformed XML: column " + std::to_string(bad->column) + ": " + bad->message);
     problems.raise();
   }
-  // Structure first, with line numbers: one link, an <inertial>, at least one <collision>.
-  TiXmlDocument doc;
-  doc.Parse(text.str().c_str(), nullptr, TIXML_ENCODING_UTF8);
+  return text.str();
+}
+
+/// The object's elements as TinyXML reads them: for the structure checks, and for the lines that problems name.
+struct LinkXml {
+  const TiXmlElement* robot = nullptr;
+  const TiXmlElement* link = nullptr;
+  const TiXmlElement* inertial = nullptr;  ///< null when the link has none
+  std::vector<const TiXmlElement*> collisions, visuals;
+  std::string key;  ///< "link '<name>'", how problems name the link
+
+  /// The line of the k-th of `elements`, or the link's where there are fewer.
+  int rowOf(const std::vector<const TiXmlElement*>& elements, size_t k) const {
+    return k < elements.size() ? elements[k]->Row() : link->Row();
+  }
+};
+
+/// Parses `text` into `doc` and checks its structure, with line numbers: one link, an <inertial>, at least one
+/// <collision>. A file that is not one link's URDF is raised at once; a missing element is only added.
+LinkXml readLinkXml(TiXmlDocument& doc, const std::string& text, Problems& problems) {
+  LinkXml xml;
+  doc.Parse(text.c_str(), nullptr, TIXML_ENCODING_UTF8);
   if (doc.Error()) {
     problems.add("", doc.ErrorRow(), std::string("malformed XML: ") + doc.ErrorDesc());
     problems.raise();
   }
-  const TiXmlElement* robot = doc.FirstChildElement("robot");
-  if (!robot) {
+  xml.robot = doc.FirstChildElement("robot");
+  if (!xml.robot) {
     problems.add("", 0, "expected a <robot> root element (a URDF file)");
     problems.raise();
   }
-  const auto links = childElements(robot, "link");
+  const auto links = childElements(xml.robot, "link");
   if (links.size() != 1) {
     std::string names;
     for (const auto* l : links)
       names += std::string(names.empty() ? "" : ", ") + (l->Attribute("name") ? l->Attribute("name") : "?");
-    problems.add("<robot>", robot->Row(),
+    problems.add("<robot>", xml.robot->Row(),
                  std::to_string(links.size()) + " links" + (names.empty() ? "" : " (" + names + ")") +
                      ", expected exactly one: an object is one rigid body (merge the links into one, or load the "
                      "file as the scene's robot)");
     problems.raise();
   }
-  const TiXmlElement* link_xml = links[0];
-  const std::string link_key =
-      "link '" + std::string(link_xml->Attribute("name") ? link_xml->Attribute("name") : "") + "'";
-  const TiXmlElement* inertial_xml = link_xml->FirstChildElement("inertial");
-  if (!inertial_xml)
-    problems.add(link_key, link_xml->Row(),
+  xml.link = links[0];
+  xml.key = "link '" + std::string(xml.link->Attribute("name") ? xml.link->Attribute("name") : "") + "'";
+  xml.inertial = xml.link->FirstChildElement("inertial");
+  if (!xml.inertial)
+    problems.add(xml.key, xml.link->Row(),
                  "missing <inertial> (expected <mass> and <inertia>: an object needs a mass; pybullet would make it "
                  "static)");
-  const auto collisions_xml = childElements(link_xml, "collision");
-  if (collisions_xml.empty())
-    problems.add(link_key, link_xml->Row(), "missing <collision> (expected at least one: the object must collide)");
-  const ContactValues contact = readContact(link_xml, link_key, problems);
+  xml.collisions = childElements(xml.link, "collision");
+  if (xml.collisions.empty())
+    problems.add(xml.key, xml.link->Row(), "missing <collision> (expected at least one: the object must collide)");
+  xml.visuals = childElements(xml.link, "visual");
+  return xml;
+}
 
-  // Values through urdfdom, as for robots: origins, inertial, geometry, mesh paths relative to the URDF.
+/// The file's values through urdfdom, as for robots: origins, inertial, geometry, mesh paths relative to the
+/// URDF. A file urdfdom rejects is raised at once.
+RobotModel parseUrdfValues(const std::string& text, const std::string& path, Problems& problems) {
   RobotModel model;
   try {
-    model = RobotModel::parseUrdf(text.str(), path);
+    model = RobotModel::parseUrdf(text, path);
   } catch (const std::exception& e) {
     std::string what = e.what();
     if (what.rfind(path + ": ", 0) == 0) what = what.substr(path.size() + 2);
     problems.add("", 0, what);
     problems.raise();
   }
-  const Link& link = model.links.at(0);
+  return model;
+}
+
+/// Adds what is wrong with the link's numbers: its geometries' (badNumbers), its inertial origin, a mass that
+/// is not positive and finite, an inertia tensor that is not finite and positive definite.
+void checkLinkNumbers(const Link& link, const LinkXml& xml, Problems& problems) {
   const Inertial& inertial = link.inertial;
   const Eigen::Matrix3d& I = inertial.inertia;
-  const auto rowOf = [&](const std::vector<const TiXmlElement*>& elements, size_t k) {
-    return k < elements.size() ? elements[k]->Row() : link_xml->Row();
-  };
-  const auto visuals_xml = childElements(link_xml, "visual");
-  for (const auto& [list, xml, tag] : {std::tuple{&link.visuals, &visuals_xml, " <visual>"},
-                                       std::tuple{&link.collisions, &collisions_xml, " <collision>"}})
+  for (const auto& [list, elements, tag] : {std::tuple{&link.visuals, &xml.visuals, " <visual>"},
+                                            std::tuple{&link.collisions, &xml.collisions, " <collision>"}})
     for (size_t k = 0; k < list->size(); ++k)
       if (const std::string bad = badNumbers((*list)[k]); !bad.empty())
-        problems.add(link_key + tag, rowOf(*xml, k), bad);
-  if (inertial_xml &&
+        problems.add(xml.key + tag, xml.rowOf(*elements, k), bad);
+  if (xml.inertial &&
       (!inertial.origin.matrix().allFinite() || inertial.origin.translation().cwiseAbs().maxCoeff() > kMaxLength))
-    problems.add(link_key + " <inertial><origin>", inertial_xml->Row(), "expected finite values within +-100 m");
-  if (!inertial_xml) {
-    // Reported above.
-  } else if (const TiXmlElement* mass_xml = inertial_xml->FirstChildElement("mass");
+    problems.add(xml.key + " <inertial><origin>", xml.inertial->Row(), "expected finite values within +-100 m");
+  if (!xml.inertial) {
+    // Reported by readLinkXml.
+  } else if (const TiXmlElement* mass_xml = xml.inertial->FirstChildElement("mass");
              !(inertial.mass > 0) || !std::isfinite(inertial.mass)) {
-    problems.add(link_key + " <inertial><mass>", mass_xml ? mass_xml->Row() : inertial_xml->Row(),
+    problems.add(xml.key + " <inertial><mass>", mass_xml ? mass_xml->Row() : xml.inertial->Row(),
                  "value: expected a mass > 0 kg, got " + num(inertial.mass) + " (mass 0 is static in pybullet)");
   }
-  const TiXmlElement* inertia_xml = inertial_xml ? inertial_xml->FirstChildElement("inertia") : nullptr;
+  const TiXmlElement* inertia_xml = xml.inertial ? xml.inertial->FirstChildElement("inertia") : nullptr;
   const int inertia_line = inertia_xml ? inertia_xml->Row() : 0;
-  if (!inertial_xml) {
-    // Reported above.
+  if (!xml.inertial) {
+    // Reported by readLinkXml.
   } else if (!I.allFinite()) {
-    problems.add(link_key + " <inertial><inertia>", inertia_line, "expected finite entries");
+    problems.add(xml.key + " <inertial><inertia>", inertia_line, "expected finite entries");
   } else {
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I);
     if (!(eig.eigenvalues().minCoeff() > 0)) {
@@ -505,18 +512,20 @@ ObjectAsset loadUrdfObjectAsset(const std::string& urdf_path) {
       s << "expected a positive definite tensor, got principal moments " << eig.eigenvalues().transpose()
         << " kg*m^2 (ixx " << num(I(0, 0)) << ", iyy " << num(I(1, 1)) << ", izz " << num(I(2, 2)) << ", ixy "
         << num(I(0, 1)) << ", ixz " << num(I(0, 2)) << ", iyz " << num(I(1, 2)) << ")";
-      problems.add(link_key + " <inertial><inertia>", inertia_line, s.str());
+      problems.add(xml.key + " <inertial><inertia>", inertia_line, s.str());
     }
   }
-  problems.raiseIfAny();
+}
 
-  ObjectAsset asset;
-  ObjectSpec& spec = asset.spec;
+/// The object's spec from the file at `path`: its link, mass and contact values, its mesh files, and the name
+/// and tags of its sidecar when there is one.
+ObjectSpec urdfObjectSpec(const std::string& path, const Link& link, const ContactValues& contact) {
+  ObjectSpec spec;
   spec.format = ObjectFormat::Urdf;
   spec.urdf_path = path;
   spec.urdf_link = link.name;
   spec.name = fs::path(path).stem().string();
-  spec.mass = inertial.mass;
+  spec.mass = link.inertial.mass;
   spec.friction = contact.lateral_friction;
   spec.rolling_friction = contact.rolling_friction;
   spec.spinning_friction = contact.spinning_friction;
@@ -536,33 +545,32 @@ ObjectAsset loadUrdfObjectAsset(const std::string& urdf_path) {
     spec.tags_path = sidecar;
     readTagsSidecar(sidecar, spec);
   }
+  return spec;
+}
 
-  // Body frame: the link frame moved to the centre of mass. URDF's inertia is given in the <inertial> frame.
-  const Eigen::Vector3d com = inertial.origin.translation();
-  asset.mass = inertial.mass;
-  asset.inertia = inertial.origin.linear() * I * inertial.origin.linear().transpose();
-  asset.mesh_offset = com;
-
-  // Visual: every <visual> (or, with none, every <collision>) merged into one mesh. A <material> colour wins
-  // over the mesh file's own, as in pybullet; the first visual that has one colours the object.
+/// Visual: every <visual> (or, with none, every <collision>) merged into one mesh, in the body frame (`com`
+/// subtracted). A <material> colour wins over the mesh file's own, as in pybullet; the first visual that has one
+/// colours the object (and sets spec.color). Problems with the geometry are raised.
+TriangleMesh visualMesh(const Link& link, const LinkXml& xml, const std::string& path, const Eigen::Vector3d& com,
+                        ObjectSpec& spec, Problems& problems) {
   const bool draw_collisions = link.visuals.empty();
   const std::vector<Geometry>& drawn = draw_collisions ? link.collisions : link.visuals;
   TriangleMesh mesh;
   std::optional<Eigen::Vector3d> urdf_color;
   for (size_t k = 0; k < drawn.size(); ++k) {
-    const std::string where = link_key + (draw_collisions ? " <collision> " : " <visual> ") + std::to_string(k);
+    const std::string where = xml.key + (draw_collisions ? " <collision> " : " <visual> ") + std::to_string(k);
     try {
       appendMesh(mesh, geometryMesh(drawn[k], path + ": " + where));
     } catch (const std::exception& e) {
-      problems.add(link_key + (draw_collisions ? " <collision>" : " <visual>"),
-                   rowOf(draw_collisions ? collisions_xml : visuals_xml, k), e.what());
+      problems.add(xml.key + (draw_collisions ? " <collision>" : " <visual>"),
+                   xml.rowOf(draw_collisions ? xml.collisions : xml.visuals, k), e.what());
     }
-    if (!draw_collisions && !urdf_color && k < visuals_xml.size() && visualHasColor(robot, visuals_xml[k]))
+    if (!draw_collisions && !urdf_color && k < xml.visuals.size() && visualHasColor(xml.robot, xml.visuals[k]))
       urdf_color = drawn[k].rgba.head<3>();
   }
   problems.raiseIfAny();
   if (mesh.triangles.empty()) {
-    problems.add(link_key, link_xml->Row(), "its geometry has no triangles to draw");
+    problems.add(xml.key, xml.link->Row(), "its geometry has no triangles to draw");
     problems.raise();
   }
   if (urdf_color) {
@@ -571,10 +579,13 @@ ObjectAsset loadUrdfObjectAsset(const std::string& urdf_path) {
   }
   for (auto& v : mesh.vertices) v -= com;
   if (mesh.source.empty()) mesh.source = path;
-  asset.extent = mesh.bounds().sizes();
-  asset.mesh = std::move(mesh);
+  return mesh;
+}
 
-  // Collision: one convex hull per mesh of each collision mesh file (no decomposition), one per primitive.
+/// Collision: one convex hull per mesh of each collision mesh file (no decomposition), one per primitive, in the
+/// body frame (`com` subtracted), appended to `pieces`. Problems with the geometry are added.
+void addCollisionPieces(const Link& link, const LinkXml& xml, const std::string& path, const Eigen::Vector3d& com,
+                        std::vector<ConvexPiece>& pieces, Problems& problems) {
   for (size_t k = 0; k < link.collisions.size(); ++k) {
     const Geometry& g = link.collisions[k];
     try {
@@ -585,16 +596,56 @@ ObjectAsset loadUrdfObjectAsset(const std::string& urdf_path) {
       } else {
         parts.push_back(primitiveMesh(g));
         parts.back().source =
-            path + ": " + link_key + " <collision> " + std::to_string(k) + " (" + geometryName(g) + ")";
+            path + ": " + xml.key + " <collision> " + std::to_string(k) + " (" + geometryName(g) + ")";
       }
       for (auto& part : parts) {
         for (auto& v : part.vertices) v -= com;
-        asset.collision_pieces.push_back(exactHull(part));
+        pieces.push_back(exactHull(part));
       }
     } catch (const std::exception& e) {
-      problems.add(link_key + " <collision>", rowOf(collisions_xml, k), e.what());
+      problems.add(xml.key + " <collision>", xml.rowOf(xml.collisions, k), e.what());
     }
   }
+}
+
+}  // namespace
+
+bool isUrdfFile(const std::string& path) { return lowercase(fs::path(path).extension().string()) == ".urdf"; }
+
+bool isTagsSidecar(const std::string& path) {
+  const std::string name = lowercase(fs::path(path).filename().string());
+  const std::string suffix = ".tags.yaml";
+  return name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::string urdfTagsSidecarPath(const std::string& urdf_path) {
+  const fs::path p(urdf_path);
+  return (p.parent_path() / (p.stem().string() + ".tags.yaml")).string();
+}
+
+ObjectAsset loadUrdfObjectAsset(const std::string& urdf_path) {
+  const std::string path = fs::absolute(urdf_path).lexically_normal().string();
+  Problems problems(path);
+  const std::string text = readUrdfText(path, problems);
+  TiXmlDocument doc;
+  const LinkXml xml = readLinkXml(doc, text, problems);
+  const ContactValues contact = readContact(xml.link, xml.key, problems);
+  const RobotModel model = parseUrdfValues(text, path, problems);
+  const Link& link = model.links.at(0);
+  checkLinkNumbers(link, xml, problems);
+  problems.raiseIfAny();
+
+  ObjectAsset asset;
+  asset.spec = urdfObjectSpec(path, link, contact);
+  // Body frame: the link frame moved to the centre of mass. URDF's inertia is given in the <inertial> frame.
+  const Inertial& inertial = link.inertial;
+  const Eigen::Vector3d com = inertial.origin.translation();
+  asset.mass = inertial.mass;
+  asset.inertia = inertial.origin.linear() * inertial.inertia * inertial.origin.linear().transpose();
+  asset.mesh_offset = com;
+  asset.mesh = visualMesh(link, xml, path, com, asset.spec, problems);
+  asset.extent = asset.mesh.bounds().sizes();
+  addCollisionPieces(link, xml, path, com, asset.collision_pieces, problems);
   problems.raiseIfAny();
   for (const auto& piece : asset.collision_pieces) asset.collision_hulls.push_back(simplifiedHull(piece));
   return asset;
