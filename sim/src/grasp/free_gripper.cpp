@@ -81,8 +81,8 @@ Eigen::Isometry3d handFromTcp(const Scene& scene, int hand, const std::string& w
   const std::vector<int> tcp_chain = ancestors(arm, tcp);
   if (hand < 0 || std::find(tcp_chain.begin(), tcp_chain.end(), hand) == tcp_chain.end())
     throw std::invalid_argument(where + ": the TCP link '" + scene.robot.tcp_link +
-                                "' is not below the link that holds both finger joints ('" + arm.links[hand].name +
-                                "')");
+                                "' is not below the link that holds both finger joints ('" +
+                                (hand < 0 ? std::string("none") : arm.links[hand].name) + "')");
   if (hand == 0)
     throw std::invalid_argument(where + ": the finger joints hang from the root link; there is no hand to cut off");
 
