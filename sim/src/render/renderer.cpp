@@ -242,6 +242,101 @@ bool outsideFrustum(const PinholeCamera& camera, const Eigen::Vector3d& c, doubl
          beyond(c.y() - top * c.z(), top) || beyond(bottom * c.z() - c.y(), bottom);
 }
 
+// Throws std::invalid_argument naming the first malformed part of `mesh`, the `mesh_index`-th one added.
+void validateMesh(const RenderMesh& mesh, size_t mesh_index) {
+  const size_t n = mesh.positions.size();
+  auto bad = [&](const std::string& what) {
+    throw std::invalid_argument("renderer: addMesh (mesh " + std::to_string(mesh_index) + "): " + what);
+  };
+  if (mesh.indices.size() % 3 != 0)
+    bad("indices: expected a multiple of 3, got " + std::to_string(mesh.indices.size()));
+  for (size_t i = 0; i < mesh.indices.size(); ++i)
+    if (mesh.indices[i] >= n)
+      bad("indices[" + std::to_string(i) + "]: expected < " + std::to_string(n) + " (vertex count), got " +
+          std::to_string(mesh.indices[i]));
+  for (size_t i = 0; i < n; ++i)
+    if (!mesh.positions[i].allFinite()) bad("positions[" + std::to_string(i) + "]: not finite");
+  if (!mesh.normals.empty() && mesh.normals.size() != n)
+    bad("normals: expected 0 or " + std::to_string(n) + " entries, got " + std::to_string(mesh.normals.size()));
+  if (!mesh.texcoords.empty() && mesh.texcoords.size() != n)
+    bad("texcoords: expected 0 or " + std::to_string(n) + " entries, got " + std::to_string(mesh.texcoords.size()));
+  if (!mesh.texture.empty() && mesh.texture.type() != CV_8UC3)
+    bad("texture: expected CV_8UC3 (RGB), got OpenCV type " + std::to_string(mesh.texture.type()));
+  if (!mesh.texture.empty() && mesh.texcoords.empty()) bad("texture given without texcoords");
+  if (!mesh.color.allFinite()) bad("color: not finite");
+
+  for (size_t i = 0; i < mesh.normals.size(); ++i)
+    if (!mesh.normals[i].allFinite()) bad("normals[" + std::to_string(i) + "]: not finite");
+}
+
+// `mesh` (given without normals) with every triangle on its own three vertices carrying its face normal, for flat
+// shading; texcoords are carried along when there are any. Only positions, normals, texcoords and indices are set.
+RenderMesh flatShaded(const RenderMesh& mesh) {
+  RenderMesh flat;
+  const bool uv = !mesh.texcoords.empty();
+  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+    const Eigen::Vector3f& a = mesh.positions[mesh.indices[t]];
+    const Eigen::Vector3f& b = mesh.positions[mesh.indices[t + 1]];
+    const Eigen::Vector3f& c = mesh.positions[mesh.indices[t + 2]];
+    Eigen::Vector3f normal = (b - a).cross(c - a);
+    normal = normal.norm() > 0.f ? normal.normalized() : Eigen::Vector3f::UnitZ();  // degenerate: any
+    for (size_t k = 0; k < 3; ++k) {
+      flat.indices.push_back(static_cast<uint32_t>(flat.positions.size()));
+      flat.positions.push_back(mesh.positions[mesh.indices[t + k]]);
+      flat.normals.push_back(normal);
+      if (uv) flat.texcoords.push_back(mesh.texcoords[mesh.indices[t + k]]);
+    }
+  }
+  return flat;
+}
+
+// Sets g.bound_centre (the centre of the bounding box) and g.bound_radius (with a margin for float rounding) to
+// a sphere that holds every one of `positions` (mesh frame, m); leaves them alone for no positions.
+void setBoundingSphere(const std::vector<Eigen::Vector3f>& positions, GpuMesh& g) {
+  if (positions.empty()) return;
+  Eigen::Vector3f lo = positions[0], hi = positions[0];
+  for (const Eigen::Vector3f& p : positions) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  g.bound_centre = (0.5f * (lo + hi)).cast<double>();
+  for (const Eigen::Vector3f& p : positions)
+    g.bound_radius = std::max(g.bound_radius, (p.cast<double>() - g.bound_centre).norm());
+  g.bound_radius = g.bound_radius * (1.0 + 1e-6) + 1e-9;  // margin for float rounding
+}
+
+// Throws std::invalid_argument unless `camera` is valid, matches the renderer's `width` x `height` and every item
+// names one of the `mesh_count` meshes with a finite pose and a finite scale that is non-zero on every axis.
+void validateRenderInput(const PinholeCamera& camera, const std::vector<DrawItem>& items, int width, int height,
+                         size_t mesh_count) {
+  camera.validate();
+  if (camera.width != width || camera.height != height) {
+    std::ostringstream s;
+    s << "renderer: camera size " << camera.width << " x " << camera.height << " differs from the renderer's " << width
+      << " x " << height;
+    throw std::invalid_argument(s.str());
+  }
+  for (size_t i = 0; i < items.size(); ++i) {
+    if (items[i].mesh < 0 || items[i].mesh >= static_cast<int>(mesh_count)) {
+      throw std::invalid_argument("renderer: items[" + std::to_string(i) + "].mesh: expected an id in [0, " +
+                                  std::to_string(mesh_count) + "), got " + std::to_string(items[i].mesh));
+    }
+    if (!items[i].world_from_mesh.matrix().allFinite() || !items[i].scale.allFinite())
+      throw std::invalid_argument("renderer: items[" + std::to_string(i) + "]: pose or scale not finite");
+    if (items[i].scale.cwiseAbs().minCoeff() == 0.0)
+      throw std::invalid_argument("renderer: items[" + std::to_string(i) + "].scale: expected non-zero on every axis");
+  }
+}
+
+// Turns the window depth read back into `depth` (CV_32FC1, d in [0, 1]) into metres along the optical axis of
+// `camera`; cleared pixels (d = 1) become 0. Same formula as PinholeCamera::depthFromWindow, inlined for speed.
+void depthFromWindowInPlace(const PinholeCamera& camera, cv::Mat& depth) {
+  const double n = camera.near_m, f = camera.far_m, nf = n * f, span = f - n;
+  float* d = depth.ptr<float>();
+  const size_t count = depth.total();
+  for (size_t i = 0; i < count; ++i) d[i] = d[i] < 1.f ? static_cast<float>(nf / (f - d[i] * span)) : 0.f;
+}
+
 }  // namespace
 
 struct Renderer::Impl {
@@ -337,6 +432,134 @@ struct Renderer::Impl {
     gl.DrawBuffers(2, draw);
     checkGl("framebuffer setup");
   }
+
+  // Uploads `data`'s positions, normals, texcoords (when there are any) and indices into a new vertex array and
+  // its buffers, whose names go to g.vao and g.buffers.
+  void uploadGeometry(const RenderMesh& data, GpuMesh& g) {
+    const size_t vertices = data.positions.size();
+    gl.GenVertexArrays(1, &g.vao);
+    gl.BindVertexArray(g.vao);
+    gl.GenBuffers(4, g.buffers);
+    // Eigen::Vector3f / Vector2f are plain packed floats, so the std::vectors upload as they are.
+    static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float) && sizeof(Eigen::Vector2f) == 2 * sizeof(float));
+    gl.BindBuffer(GL_ARRAY_BUFFER, g.buffers[0]);
+    gl.BufferData(GL_ARRAY_BUFFER, vertices * sizeof(Eigen::Vector3f), data.positions.data(), GL_STATIC_DRAW);
+    gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+    gl.EnableVertexAttribArray(0);
+    gl.BindBuffer(GL_ARRAY_BUFFER, g.buffers[1]);
+    gl.BufferData(GL_ARRAY_BUFFER, vertices * sizeof(Eigen::Vector3f), data.normals.data(), GL_STATIC_DRAW);
+    gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+    gl.EnableVertexAttribArray(1);
+    if (!data.texcoords.empty()) {
+      gl.BindBuffer(GL_ARRAY_BUFFER, g.buffers[2]);
+      gl.BufferData(GL_ARRAY_BUFFER, vertices * sizeof(Eigen::Vector2f), data.texcoords.data(), GL_STATIC_DRAW);
+      gl.VertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
+      gl.EnableVertexAttribArray(2);
+    }
+    gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.buffers[3]);
+    gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, data.indices.size() * sizeof(uint32_t), data.indices.data(), GL_STATIC_DRAW);
+    gl.BindVertexArray(0);
+  }
+
+  // Uploads `texture` (CV_8UC3, RGB, top row first) into a new mipmapped, repeating texture named in g.texture.
+  void uploadTexture(const cv::Mat& texture, GpuMesh& g) {
+    const cv::Mat tex = texture.isContinuous() ? texture : texture.clone();
+    gl.GenTextures(1, &g.texture);
+    gl.ActiveTexture(GL_TEXTURE0);
+    gl.BindTexture(GL_TEXTURE_2D, g.texture);
+    gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, tex.cols, tex.rows, 0, GL_RGB, GL_UNSIGNED_BYTE, tex.data);
+    gl.GenerateMipmap(GL_TEXTURE_2D);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+    gl.BindTexture(GL_TEXTURE_2D, 0);
+  }
+
+  // Binds the framebuffer and clears colour to `background` (RGB), instance ids to 0 and depth to the far plane.
+  void clearTargets(const Eigen::Vector3f& background) {
+    gl.BindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+    gl.Viewport(0, 0, width, height);
+    const float background_rgba[4] = {background.x(), background.y(), background.z(), 1.f};
+    const GLuint zero_id[4] = {0, 0, 0, 0};
+    const float far_depth = 1.f;
+    gl.ClearBufferfv(GL_COLOR, 0, background_rgba);
+    gl.ClearBufferuiv(GL_COLOR, 1, zero_id);
+    gl.ClearBufferfv(GL_DEPTH, 0, &far_depth);
+  }
+
+  // GL state that draw() keeps from one item to the next, so that unchanged state is not set again.
+  struct DrawState {
+    const Program* program = nullptr;
+    int cull = 0;  // 0: culling off, +1: cull back faces, -1: cull front faces
+  };
+
+  // Sets both programs' lighting uniforms from `options` and starts a frame's draw state: the textured program in
+  // use, texture unit 0 active, culling off.
+  DrawState beginDrawing(const RendererOptions& options) {
+    const Eigen::Vector3f light = options.light_direction_camera.normalized();
+    for (const Program* p : {&plain, &textured}) {
+      gl.UseProgram(p->id);
+      gl.Uniform3fv(p->light, 1, light.data());
+      gl.Uniform1f(p->ambient, options.ambient);
+      gl.Uniform1f(p->diffuse, options.diffuse);
+    }
+    gl.Uniform1i(textured.texture, 0);
+    gl.ActiveTexture(GL_TEXTURE0);
+    gl.Disable(GL_CULL_FACE);
+    return DrawState{&textured, 0};
+  }
+
+  // Draws mesh `g` at `camera_from_mesh` (scale included) with instance id `instance_id`, switching program and
+  // face culling in `state` only where they change.
+  void draw(const GpuMesh& g, const Eigen::Matrix4d& clip_from_camera, const Eigen::Matrix4d& camera_from_mesh,
+            uint16_t instance_id, bool cull_back_faces, DrawState& state) {
+    const Eigen::Matrix4f mv = camera_from_mesh.cast<float>();
+    const Eigen::Matrix4f mvp = (clip_from_camera * camera_from_mesh).cast<float>();
+    const Eigen::Matrix3f normal_matrix = camera_from_mesh.topLeftCorner<3, 3>().inverse().transpose().cast<float>();
+    const Program* wanted = g.textured ? &textured : &plain;
+    if (wanted != state.program) {
+      gl.UseProgram(wanted->id);
+      state.program = wanted;
+    }
+    const Program& p = *state.program;
+    gl.UniformMatrix4fv(p.clip_from_mesh, 1, GL_FALSE, mvp.data());  // Eigen is column-major, as GL
+    gl.UniformMatrix4fv(p.camera_from_mesh, 1, GL_FALSE, mv.data());
+    gl.UniformMatrix3fv(p.normal_matrix, 1, GL_FALSE, normal_matrix.data());
+    gl.Uniform4fv(p.color, 1, g.color.data());
+    gl.Uniform1ui(p.instance, instance_id);
+    if (g.textured) gl.BindTexture(GL_TEXTURE_2D, g.texture);
+    // A mirroring transform (negative scale) swaps which side of each triangle faces outwards.
+    const int mirror = camera_from_mesh.topLeftCorner<3, 3>().determinant() < 0 ? -1 : 1;
+    const int orientation = cull_back_faces ? g.closed_orientation * mirror : 0;
+    if (orientation != state.cull) {
+      if (orientation == 0) {
+        gl.Disable(GL_CULL_FACE);
+      } else {
+        if (state.cull == 0) gl.Enable(GL_CULL_FACE);
+        gl.CullFace(orientation > 0 ? GL_BACK : GL_FRONT);
+      }
+      state.cull = orientation;
+    }
+    gl.BindVertexArray(g.vao);
+    gl.DrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
+  }
+
+  // Reads colour, instance ids and window depth back into `frame`'s images, (re)allocated to width x height.
+  void readBack(Frame& frame) {
+    // create() keeps buffers of the right size and type; glReadPixels needs them continuous (no ROI views).
+    for (cv::Mat* image : {&frame.rgb, &frame.mask, &frame.depth})
+      if (!image->isContinuous()) image->release();
+    frame.rgb.create(height, width, CV_8UC3);
+    frame.mask.create(height, width, CV_16UC1);
+    frame.depth.create(height, width, CV_32FC1);
+    // Window row r is image row r (see PinholeCamera::glProjection), so the read-back needs no flip.
+    gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+    gl.ReadPixels(0, 0, width, height, GL_RGB, GL_UNSIGNED_BYTE, frame.rgb.data);
+    gl.ReadBuffer(GL_COLOR_ATTACHMENT1);
+    gl.ReadPixels(0, 0, width, height, GL_RED_INTEGER, GL_UNSIGNED_SHORT, frame.mask.data);
+    gl.ReadPixels(0, 0, width, height, GL_DEPTH_COMPONENT, GL_FLOAT, frame.depth.data);
+  }
 };
 
 Renderer::Renderer(const RendererOptions& options) : options_(options), impl_(std::make_unique<Impl>()) {
@@ -428,107 +651,21 @@ std::string Renderer::glInfo() const {
 }
 
 MeshId Renderer::addMesh(const RenderMesh& mesh) {
-  const size_t n = mesh.positions.size();
-  auto bad = [&](const std::string& what) {
-    throw std::invalid_argument("renderer: addMesh (mesh " + std::to_string(impl_->meshes.size()) + "): " + what);
-  };
-  if (mesh.indices.size() % 3 != 0)
-    bad("indices: expected a multiple of 3, got " + std::to_string(mesh.indices.size()));
-  for (size_t i = 0; i < mesh.indices.size(); ++i)
-    if (mesh.indices[i] >= n)
-      bad("indices[" + std::to_string(i) + "]: expected < " + std::to_string(n) + " (vertex count), got " +
-          std::to_string(mesh.indices[i]));
-  for (size_t i = 0; i < n; ++i)
-    if (!mesh.positions[i].allFinite()) bad("positions[" + std::to_string(i) + "]: not finite");
-  if (!mesh.normals.empty() && mesh.normals.size() != n)
-    bad("normals: expected 0 or " + std::to_string(n) + " entries, got " + std::to_string(mesh.normals.size()));
-  if (!mesh.texcoords.empty() && mesh.texcoords.size() != n)
-    bad("texcoords: expected 0 or " + std::to_string(n) + " entries, got " + std::to_string(mesh.texcoords.size()));
-  if (!mesh.texture.empty() && mesh.texture.type() != CV_8UC3)
-    bad("texture: expected CV_8UC3 (RGB), got OpenCV type " + std::to_string(mesh.texture.type()));
-  if (!mesh.texture.empty() && mesh.texcoords.empty()) bad("texture given without texcoords");
-  if (!mesh.color.allFinite()) bad("color: not finite");
-
-  for (size_t i = 0; i < mesh.normals.size(); ++i)
-    if (!mesh.normals[i].allFinite()) bad("normals[" + std::to_string(i) + "]: not finite");
-
+  validateMesh(mesh, impl_->meshes.size());
   // Without normals every triangle gets its own three vertices carrying its face normal (flat shading).
-  const RenderMesh* source = &mesh;
-  RenderMesh flat;
-  if (mesh.normals.empty()) {
-    const bool uv = !mesh.texcoords.empty();
-    for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-      const Eigen::Vector3f& a = mesh.positions[mesh.indices[t]];
-      const Eigen::Vector3f& b = mesh.positions[mesh.indices[t + 1]];
-      const Eigen::Vector3f& c = mesh.positions[mesh.indices[t + 2]];
-      Eigen::Vector3f normal = (b - a).cross(c - a);
-      normal = normal.norm() > 0.f ? normal.normalized() : Eigen::Vector3f::UnitZ();  // degenerate: any
-      for (size_t k = 0; k < 3; ++k) {
-        flat.indices.push_back(static_cast<uint32_t>(flat.positions.size()));
-        flat.positions.push_back(mesh.positions[mesh.indices[t + k]]);
-        flat.normals.push_back(normal);
-        if (uv) flat.texcoords.push_back(mesh.texcoords[mesh.indices[t + k]]);
-      }
-    }
-    source = &flat;
-  }
-  const RenderMesh& data = *source;
-  const size_t vertices = data.positions.size();
+  const RenderMesh flat = mesh.normals.empty() ? flatShaded(mesh) : RenderMesh{};
+  const RenderMesh& data = mesh.normals.empty() ? flat : mesh;
 
   Impl& m = *impl_;
   m.makeCurrent();
-  Gl& gl = m.gl;
   GpuMesh g;
   g.textured = !mesh.texture.empty();
   g.color = mesh.color;
   g.index_count = static_cast<GLsizei>(data.indices.size());
   g.closed_orientation = closedOrientation(data.positions, data.indices);
-  if (vertices > 0) {
-    Eigen::Vector3f lo = data.positions[0], hi = data.positions[0];
-    for (const Eigen::Vector3f& p : data.positions) {
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-    }
-    g.bound_centre = (0.5f * (lo + hi)).cast<double>();
-    for (const Eigen::Vector3f& p : data.positions)
-      g.bound_radius = std::max(g.bound_radius, (p.cast<double>() - g.bound_centre).norm());
-    g.bound_radius = g.bound_radius * (1.0 + 1e-6) + 1e-9;  // margin for float rounding
-  }
-  gl.GenVertexArrays(1, &g.vao);
-  gl.BindVertexArray(g.vao);
-  gl.GenBuffers(4, g.buffers);
-  // Eigen::Vector3f / Vector2f are plain packed floats, so the std::vectors upload as they are.
-  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float) && sizeof(Eigen::Vector2f) == 2 * sizeof(float));
-  gl.BindBuffer(GL_ARRAY_BUFFER, g.buffers[0]);
-  gl.BufferData(GL_ARRAY_BUFFER, vertices * sizeof(Eigen::Vector3f), data.positions.data(), GL_STATIC_DRAW);
-  gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-  gl.EnableVertexAttribArray(0);
-  gl.BindBuffer(GL_ARRAY_BUFFER, g.buffers[1]);
-  gl.BufferData(GL_ARRAY_BUFFER, vertices * sizeof(Eigen::Vector3f), data.normals.data(), GL_STATIC_DRAW);
-  gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-  gl.EnableVertexAttribArray(1);
-  if (!data.texcoords.empty()) {
-    gl.BindBuffer(GL_ARRAY_BUFFER, g.buffers[2]);
-    gl.BufferData(GL_ARRAY_BUFFER, vertices * sizeof(Eigen::Vector2f), data.texcoords.data(), GL_STATIC_DRAW);
-    gl.VertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
-    gl.EnableVertexAttribArray(2);
-  }
-  gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.buffers[3]);
-  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, data.indices.size() * sizeof(uint32_t), data.indices.data(), GL_STATIC_DRAW);
-  gl.BindVertexArray(0);
-  if (g.textured) {
-    const cv::Mat tex = mesh.texture.isContinuous() ? mesh.texture : mesh.texture.clone();
-    gl.GenTextures(1, &g.texture);
-    gl.ActiveTexture(GL_TEXTURE0);
-    gl.BindTexture(GL_TEXTURE_2D, g.texture);
-    gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, tex.cols, tex.rows, 0, GL_RGB, GL_UNSIGNED_BYTE, tex.data);
-    gl.GenerateMipmap(GL_TEXTURE_2D);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
-    gl.BindTexture(GL_TEXTURE_2D, 0);
-  }
+  setBoundingSphere(data.positions, g);
+  m.uploadGeometry(data, g);
+  if (g.textured) m.uploadTexture(mesh.texture, g);
   m.checkGl("mesh upload");
   m.meshes.push_back(g);
   return static_cast<MeshId>(m.meshes.size() - 1);
@@ -541,48 +678,12 @@ Frame Renderer::render(const PinholeCamera& camera, const std::vector<DrawItem>&
 }
 
 void Renderer::render(const PinholeCamera& camera, const std::vector<DrawItem>& items, Frame& frame) {
-  camera.validate();
   Impl& m = *impl_;
-  if (camera.width != m.width || camera.height != m.height) {
-    std::ostringstream s;
-    s << "renderer: camera size " << camera.width << " x " << camera.height << " differs from the renderer's "
-      << m.width << " x " << m.height;
-    throw std::invalid_argument(s.str());
-  }
-  for (size_t i = 0; i < items.size(); ++i) {
-    if (items[i].mesh < 0 || items[i].mesh >= static_cast<int>(m.meshes.size())) {
-      throw std::invalid_argument("renderer: items[" + std::to_string(i) + "].mesh: expected an id in [0, " +
-                                  std::to_string(m.meshes.size()) + "), got " + std::to_string(items[i].mesh));
-    }
-    if (!items[i].world_from_mesh.matrix().allFinite() || !items[i].scale.allFinite())
-      throw std::invalid_argument("renderer: items[" + std::to_string(i) + "]: pose or scale not finite");
-    if (items[i].scale.cwiseAbs().minCoeff() == 0.0)
-      throw std::invalid_argument("renderer: items[" + std::to_string(i) + "].scale: expected non-zero on every axis");
-  }
+  validateRenderInput(camera, items, m.width, m.height, m.meshes.size());
 
   m.makeCurrent();
-  Gl& gl = m.gl;
-  gl.BindFramebuffer(GL_FRAMEBUFFER, m.framebuffer);
-  gl.Viewport(0, 0, m.width, m.height);
-  const float background[4] = {options_.background.x(), options_.background.y(), options_.background.z(), 1.f};
-  const GLuint zero_id[4] = {0, 0, 0, 0};
-  const float far_depth = 1.f;
-  gl.ClearBufferfv(GL_COLOR, 0, background);
-  gl.ClearBufferuiv(GL_COLOR, 1, zero_id);
-  gl.ClearBufferfv(GL_DEPTH, 0, &far_depth);
-
-  const Eigen::Vector3f light = options_.light_direction_camera.normalized();
-  for (const Program* p : {&m.plain, &m.textured}) {
-    gl.UseProgram(p->id);
-    gl.Uniform3fv(p->light, 1, light.data());
-    gl.Uniform1f(p->ambient, options_.ambient);
-    gl.Uniform1f(p->diffuse, options_.diffuse);
-  }
-  gl.Uniform1i(m.textured.texture, 0);
-  gl.ActiveTexture(GL_TEXTURE0);
-  const Program* current = &m.textured;
-  int cull_state = 0;  // 0: culling off, +1: cull back faces, -1: cull front faces
-  gl.Disable(GL_CULL_FACE);
+  m.clearTargets(options_.background);
+  Impl::DrawState state = m.beginDrawing(options_);
 
   const Eigen::Matrix4d clip_from_camera = camera.glProjection().cast<double>();
   const Eigen::Isometry3d camera_from_world = camera.world_from_camera.inverse(Eigen::Isometry);
@@ -598,59 +699,15 @@ void Renderer::render(const PinholeCamera& camera, const std::vector<DrawItem>& 
     // Composed in double, handed to GL in float.
     const Eigen::Matrix4d camera_from_mesh =
         (camera_from_world * item.world_from_mesh).matrix() * Eigen::Affine3d(item.scale.asDiagonal()).matrix();
-    const Eigen::Matrix4f mv = camera_from_mesh.cast<float>();
-    const Eigen::Matrix4f mvp = (clip_from_camera * camera_from_mesh).cast<float>();
-    const Eigen::Matrix3f normal_matrix = camera_from_mesh.topLeftCorner<3, 3>().inverse().transpose().cast<float>();
-    const Program* wanted = g.textured ? &m.textured : &m.plain;
-    if (wanted != current) {
-      gl.UseProgram(wanted->id);
-      current = wanted;
-    }
-    const Program& p = *current;
-    gl.UniformMatrix4fv(p.clip_from_mesh, 1, GL_FALSE, mvp.data());  // Eigen is column-major, as GL
-    gl.UniformMatrix4fv(p.camera_from_mesh, 1, GL_FALSE, mv.data());
-    gl.UniformMatrix3fv(p.normal_matrix, 1, GL_FALSE, normal_matrix.data());
-    gl.Uniform4fv(p.color, 1, g.color.data());
-    gl.Uniform1ui(p.instance, item.instance_id);
-    if (g.textured) gl.BindTexture(GL_TEXTURE_2D, g.texture);
-    // A mirroring transform (negative scale) swaps which side of each triangle faces outwards.
-    const int mirror = camera_from_mesh.topLeftCorner<3, 3>().determinant() < 0 ? -1 : 1;
-    const int orientation = options_.cull_back_faces ? g.closed_orientation * mirror : 0;
-    if (orientation != cull_state) {
-      if (orientation == 0) {
-        gl.Disable(GL_CULL_FACE);
-      } else {
-        if (cull_state == 0) gl.Enable(GL_CULL_FACE);
-        gl.CullFace(orientation > 0 ? GL_BACK : GL_FRONT);
-      }
-      cull_state = orientation;
-    }
-    gl.BindVertexArray(g.vao);
-    gl.DrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
+    m.draw(g, clip_from_camera, camera_from_mesh, item.instance_id, options_.cull_back_faces, state);
     ++m.last_drawn;
   }
-  gl.BindVertexArray(0);
+  m.gl.BindVertexArray(0);
 
   frame.camera = camera;
-  // create() keeps buffers of the right size and type; glReadPixels needs them continuous (no ROI views).
-  for (cv::Mat* image : {&frame.rgb, &frame.mask, &frame.depth})
-    if (!image->isContinuous()) image->release();
-  frame.rgb.create(m.height, m.width, CV_8UC3);
-  frame.mask.create(m.height, m.width, CV_16UC1);
-  frame.depth.create(m.height, m.width, CV_32FC1);
-  // Window row r is image row r (see PinholeCamera::glProjection), so the read-back needs no flip.
-  gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
-  gl.ReadPixels(0, 0, m.width, m.height, GL_RGB, GL_UNSIGNED_BYTE, frame.rgb.data);
-  gl.ReadBuffer(GL_COLOR_ATTACHMENT1);
-  gl.ReadPixels(0, 0, m.width, m.height, GL_RED_INTEGER, GL_UNSIGNED_SHORT, frame.mask.data);
-  gl.ReadPixels(0, 0, m.width, m.height, GL_DEPTH_COMPONENT, GL_FLOAT, frame.depth.data);
+  m.readBack(frame);
   m.checkGl("render");
-
-  // Same formula as PinholeCamera::depthFromWindow, inlined for speed; cleared pixels (d = 1) become 0.
-  const double n = camera.near_m, f = camera.far_m, nf = n * f, span = f - n;
-  float* d = frame.depth.ptr<float>();
-  const size_t count = frame.depth.total();
-  for (size_t i = 0; i < count; ++i) d[i] = d[i] < 1.f ? static_cast<float>(nf / (f - d[i] * span)) : 0.f;
+  depthFromWindowInPlace(camera, frame.depth);
 }
 
 }  // namespace graspbench::sim
